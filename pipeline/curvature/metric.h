@@ -1,0 +1,60 @@
+// Stages 2–3: anisotropy metric II+ (paper §5.1, §6), guiding direction and alignment weights
+// (§6 "Choosing the guiding direction", "Alignment"), and the abstract curvature shape: every
+// face's triangle in its metric frame (design notes "Abstract metric").
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "curvature/curvature.h"
+
+namespace dupin {
+
+struct MetricOptions {
+  double a = 5.0;               //!< a in f(x) = 1 + a·x/κ (paper: 0.1 isotropic … 50 strongly anisotropic)
+  double kappa_quantile = 0.98; //!< κ = this quantile of per-face max |k| (robust max, ignores outliers)
+  double lambda = 0.1;          //!< λ: alignment weight; parabolic 4λ, hyperbolic 2λ, elliptic λ
+  double hard_weight = 1e4;     //!< weight standing in for a hard constraint in highly curved faces
+};
+
+//! Per-face orthonormal frame: e1, e2 span the face plane, n = e1 × e2 the face normal.
+struct FaceFrame {
+  Vec3 e1, e2, n;
+};
+
+struct MetricResult {
+  std::vector<FaceFrame> frame;        //!< #F; e1 along the face's first edge
+  std::vector<Eigen::Matrix2d> tensor; //!< #F II+ in (e1, e2) coordinates, SPD
+  std::vector<Eigen::Matrix2d> sqrt_tensor;  //!< #F II+^{1/2}
+  double kappa = 0;                    //!< κ used in f
+  bool guide_is_dmax = true;           //!< the parabolic vote: G_u follows d_max (else d_min)
+  double vote_dmax = 0, vote_dmin = 0; //!< Σ|H| of parabolic faces whose curved direction is d_max / d_min
+  std::vector<Vec3> guide;             //!< #F G_u on the surface (unit, tangent)
+  std::vector<Vec2> guide_q;           //!< #F G_u pulled back to the q-frame: normalise(II+^{1/2} d)
+  std::vector<double> alignment_weight;//!< #F λ_f (4λ/2λ/λ by class, 0 planar, hard_weight if highly curved)
+  std::vector<uint8_t> hard;           //!< #F 1 where alignment is a hard constraint
+};
+
+//! Abstract curvature shape: each face's triangle mapped by II+^{1/2} into the plane.
+struct CurvatureShape {
+  std::vector<std::array<Vec2, 3>> q;      //!< #F corner positions q_i = II+^{1/2} p_i (p_i in the face frame)
+  std::vector<std::array<double, 3>> cot;  //!< #F cotangent of the q-angle at corner i
+  std::vector<double> area;                //!< #F q-area (> 0)
+  //! #3F per half-edge h (face f) with twin h' (face g): angle r such that a direction at angle φ
+  //! in f's q-frame is the direction φ + r in g's q-frame (edge direction to edge direction).
+  //! 0 on boundary half-edges. r[h'] = -r[h].
+  std::vector<double> connection;
+  std::vector<double> angle_defect;        //!< #V 2π − Σ q-angles (π − Σ at boundary vertices)
+};
+
+MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const CurvatureResult& c,
+                            const MetricOptions& opt = {});
+
+CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
+                                       const MetricResult& metric);
+
+//! Optional embedded curvature shape for display (least-squares fit of the q-triangles), #V.
+std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& t,
+                                        const CurvatureShape& shape);
+
+}  // namespace dupin

@@ -1,0 +1,57 @@
+// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", design notes "Extraction"):
+// the hexagonal tiling overlaid on every triangle's (a, b) image with CGAL Arrangement_2 over an
+// exact kernel, lifted by barycentric interpolation, stitched across edges and cuts.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "curvature/metric.h"
+#include "param/param.h"
+
+namespace dupin {
+
+struct ExtractOptions {
+  double sliver_fraction = 0.05;  //!< boundary cells with less than this fraction of a full cell's
+                                  //!< (q-)area are merged into a neighbour
+};
+
+//! Per output vertex: where it sits and where reshaping may move it.
+struct HexVertex {
+  int face = -1;                 //!< input triangle containing it
+  Vec3 bary = Vec3::Zero();      //!< barycentric coordinates in that triangle
+  Vec2 lattice = Vec2::Zero();   //!< (a, b) in that triangle's chart
+  bool boundary = false;         //!< lies on the input boundary (clipped cell corner)
+  //! The three lines of motion (hex edges at this vertex), -1 where the edge was clipped.
+  std::array<int, 3> neighbor{-1, -1, -1};
+  //! Lifted alternative positions when moving away from `neighbor[i]` along that edge by δ·R:
+  //! [i][0] at δ = 1/4 (rectangular "brick"), [i][1] at δ = 1/2 (concave). δ = 0 is the vertex.
+  std::array<std::array<Vec3, 2>, 3> alternative{};
+  std::array<Vec3, 3> direction{};  //!< unit 3D direction of each line (toward the alternatives)
+};
+
+struct HexFace {
+  Eigen::Vector2i cell{0, 0};  //!< lattice cell (integer hex center) in the chart of `source_face`
+  int source_face = -1;        //!< input triangle containing the cell center (or most of the cell)
+  CurvatureClass curvature = CurvatureClass::Planar;
+  bool singular = false;       //!< a singular (non-hex) cell around a ±1/6 singularity
+  bool boundary = false;       //!< clipped by the input boundary
+};
+
+struct ExtractReport {
+  int num_faces = 0, num_vertices = 0, num_singular_faces = 0, num_boundary_faces = 0;
+  int merged_slivers = 0;
+  int euler_characteristic = 0;
+};
+
+struct HexMesh {
+  PolyMesh mesh;
+  std::vector<HexVertex> vertex_info;  //!< #V of mesh
+  std::vector<HexFace> face_info;      //!< #F of mesh
+  ExtractReport report;
+};
+
+HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
+                         const ParamResult& param, const ExtractOptions& opt = {},
+                         const CancelToken* cancel = nullptr);
+
+}  // namespace dupin

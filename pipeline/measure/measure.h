@@ -1,0 +1,52 @@
+// Stage 9: measures every result is judged by (paper §7; design notes "Measures").
+#pragma once
+#include <nlohmann/json_fwd.hpp>
+#include <map>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace dupin {
+
+//! Paper planarity of one face: mean over its runs of four consecutive vertices (i..i+3 for every
+//! i, cyclically) of distance between the diagonals (i,i+2) and (i+1,i+3) / mean diagonal length,
+//! in percent. Triangles are 0.
+struct FacePlanarity {
+  double mean_percent = 0;       //!< the paper's figure
+  double rms_percent = 0;        //!< RMS over runs
+  double max_percent = 0;        //!< max over runs
+  double plane_distance = 0;     //!< max vertex distance to the best-fit plane / mean edge length
+};
+FacePlanarity measure_face_planarity(const PolyMesh& m, int face);
+std::vector<FacePlanarity> measure_planarity(const PolyMesh& m);
+
+//! Distance of a polygon mesh to a triangle surface, sampled both ways (CGAL AABB tree),
+//! in percent of the reference's bbox diagonal.
+struct DistanceStats {
+  double mean = 0, rms = 0, max = 0;  //!< symmetric: max is the Hausdorff distance
+  double mean_out_to_in = 0, max_out_to_in = 0, mean_in_to_out = 0, max_in_to_out = 0;
+};
+DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8);
+
+struct StructureStats {
+  std::map<int, int> faces_by_degree;            //!< degree → count
+  std::map<int, int> interior_vertices_by_degree;
+  int num_faces = 0, num_vertices = 0, num_non_hex = 0;
+  int convex_hex = 0, rectangular_hex = 0, concave_hex = 0;
+  int euler_characteristic = 0, boundary_loops = 0;
+  bool manifold = true;
+};
+StructureStats measure_structure(const PolyMesh& m);
+
+struct MeshStatistics {
+  StructureStats structure;
+  DistanceStats distance;
+  double planarity_mean = 0, planarity_max = 0;   //!< over faces, paper planarity %
+  double fraction_planar = 0;                     //!< faces ≤ 1 %
+  double plane_distance_max = 0;
+  std::vector<FacePlanarity> face_planarity;
+};
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output);
+nlohmann::json to_json(const MeshStatistics& s, bool per_face = false);
+
+}  // namespace dupin

@@ -1,0 +1,80 @@
+// The dupin pipeline driver (paper Fig. 7): stages 0–9 in order, each timed, with progress and
+// cancellation. The CLI and the server call only this.
+#pragma once
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "core/cancel.h"
+#include "core/mesh.h"
+#include "curvature/metric.h"
+#include "extract/extract.h"
+#include "field/field.h"
+#include "io/validate.h"
+#include "measure/measure.h"
+#include "param/param.h"
+#include "planarize/planarize.h"
+#include "reshape/reshape.h"
+#include "tpi/tpi.h"
+
+namespace dupin {
+
+enum class Method : uint8_t { Dupin = 0, Tpi = 1 };
+
+enum class StopAfter : uint8_t { Done = 0, Extract, Reshape };
+
+//! Every user-facing option. Defaults are the paper's; `describe_options()` lists them with ranges.
+struct PipelineOptions {
+  Method method = Method::Dupin;
+  double hex_size = 0;      //!< hex diameter in model units where flat; 0 → target_faces
+  int target_faces = 0;     //!< wanted #hexagons; 0 → automatic (about 0.4 × #triangles, as in the paper's Table 1)
+  bool deterministic = true;  //!< stable orders and fixed seeds everywhere
+  StopAfter stop_after = StopAfter::Done;
+  bool compute_distance = true;  //!< sample the output/input distance (stage 9)
+  ValidateOptions validate;
+  CurvatureOptions curvature;
+  MetricOptions metric;
+  FieldOptions field;
+  ParamOptions param;
+  ExtractOptions extract;
+  ReshapeOptions reshape;
+  PlanarizeOptions planarize;
+  TpiOptions tpi;
+};
+
+//! Per-face type in the result.
+enum class FaceType : uint8_t { HexConvex, HexRectangular, HexConcave, Pentagon, Heptagon, OtherPolygon, BoundaryCell };
+const char* to_string(FaceType t);
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct PipelineResult {
+  PolyMesh mesh;                          //!< in model units
+  std::vector<double> planarity_before;   //!< #F paper planarity (%) before planarization
+  std::vector<double> planarity;          //!< #F after
+  std::vector<FaceType> face_type;        //!< #F
+  std::vector<CurvatureClass> face_class; //!< #F curvature class at the face's cell
+  MeshStatistics statistics;              //!< measured against the validated input
+  ValidationReport validation;
+  std::vector<StageTime> times;
+  std::vector<std::string> warnings;
+  int num_singularities = 0;
+};
+
+//! Throws InvalidInput naming the option ("params.a must be in [0.01, 100]") before any work.
+void validate_options(const PipelineOptions& opt);
+
+//! Full pipeline on a raw polygon soup in model units.
+PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt = {},
+                            const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
+
+//! Parameter descriptions (name, default, range, meaning) for --help and GET /v1/info;
+//! `options_from_json` reads the same names.
+nlohmann::json describe_options();
+PipelineOptions options_from_json(const nlohmann::json& params);  //!< throws InvalidInput naming the field
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true);
+
+}  // namespace dupin

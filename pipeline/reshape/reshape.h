@@ -1,0 +1,40 @@
+// Stage 7: hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3, 11, 13; design notes "Reshaping"):
+// per vertex pick the line of motion best aligned with G_u (a perfect matching), vote δ by the
+// curvature classes around it (0 convex, ¼ rectangular, ½ concave), move and lift.
+#pragma once
+#include <vector>
+
+#include "extract/extract.h"
+
+namespace dupin {
+
+enum class HexShape : uint8_t { Convex = 0, Rectangular = 1, Concave = 2, NonHex = 3 };
+const char* to_string(HexShape s);
+
+struct ReshapeOptions {
+  bool enabled = true;        //!< off → keep the convex hexagons
+  bool smooth_blend = true;   //!< blend δ over the vertex's neighbourhood (Fig. 11) instead of a hard vote
+  int blend_rings = 1;        //!< rings of neighbouring vertices averaged when blending
+};
+
+struct ReshapeReport {
+  int convex = 0, rectangular = 0, concave = 0;  //!< hexagons by measured shape
+  int split_votes = 0;                           //!< vertices whose three classes all differed
+  int matching_conflicts = 0;                    //!< vertices whose preferred edge was not mutual
+};
+
+struct ReshapeResult {
+  PolyMesh mesh;                       //!< same connectivity as the input HexMesh
+  std::vector<double> vertex_delta;    //!< #V δ applied
+  std::vector<int> vertex_line;        //!< #V chosen line of motion (0..2, -1 none)
+  std::vector<HexShape> face_shape;    //!< #F measured shape
+  ReshapeReport report;
+};
+
+ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const CurvatureResult& curvature,
+                            const MetricResult& metric, const ReshapeOptions& opt = {});
+
+//! Measured shape of a planar-ish hexagon: convex / rectangular (two straight angles) / concave.
+HexShape classify_hex_shape(const PolyMesh& mesh, int face);
+
+}  // namespace dupin

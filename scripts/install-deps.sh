@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages dupin needs (build, tests, server smoke tests).
+# Idempotent: runs `apt-get update` at most once and installs only what is missing.
+# Used by README.md, .ci/run and docker/Dockerfile (one list of packages).
+set -euo pipefail
+
+BUILD_PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libeigen3-dev libopenmesh-dev libdraco-dev libsuitesparse-dev
+  libcpp-httplib-dev nlohmann-json3-dev zlib1g-dev libbrotli-dev libssl-dev
+  libgtest-dev libgmock-dev
+)
+TEST_PACKAGES=(curl python3 nginx-light)
+
+want=("${BUILD_PACKAGES[@]}")
+case "${1:-all}" in
+  build) ;;
+  all) want+=("${TEST_PACKAGES[@]}") ;;
+  *) echo "usage: $0 [build|all]" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#want[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
