@@ -30,6 +30,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(pipeline)
+add_subdirectory(api)
 add_subdirectory(cli)
 if(DUPIN_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
   add_subdirectory(server)

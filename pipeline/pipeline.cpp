@@ -1,1 +1,260 @@
+// The pipeline driver (paper Fig. 7): reads top to bottom, one line per stage, each timed.
 #include "pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace dupin {
+
+const char* to_string(FaceType t) {
+  switch (t) {
+    case FaceType::HexConvex: return "hex_convex";
+    case FaceType::HexRectangular: return "hex_rectangular";
+    case FaceType::HexConcave: return "hex_concave";
+    case FaceType::Pentagon: return "pentagon";
+    case FaceType::Heptagon: return "heptagon";
+    case FaceType::OtherPolygon: return "polygon";
+    case FaceType::BoundaryCell: return "boundary_cell";
+  }
+  return "polygon";
+}
+
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw InvalidInput("options: " + field + " " + what, "params." + field);
+}
+
+class StageTimer {
+ public:
+  StageTimer(std::vector<StageTime>& times, const ProgressCallback& progress, const CancelToken* cancel)
+      : times_(times), progress_(progress), cancel_(cancel) {}
+  // Runs f as stage `name`: checks the cancel token, reports progress, accumulates its time
+  // (components of one input add up under one name).
+  template <class F>
+  auto operator()(const char* name, F&& f) {
+    check_cancel(cancel_, name);
+    if (progress_) progress_(name, 0.0);
+    auto t0 = std::chrono::steady_clock::now();
+    auto finish = [&] {
+      double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (auto& st : times_)
+        if (st.stage == name) return void(st.seconds += s);
+      times_.push_back({name, s});
+    };
+    if constexpr (std::is_void_v<decltype(f())>) {
+      f();
+      finish();
+      if (progress_) progress_(name, 1.0);
+    } else {
+      auto r = f();
+      finish();
+      if (progress_) progress_(name, 1.0);
+      return r;
+    }
+  }
+
+ private:
+  std::vector<StageTime>& times_;
+  const ProgressCallback& progress_;
+  const CancelToken* cancel_;
+};
+
+// One connected component's output, in normalised units.
+struct ComponentOutput {
+  PolyMesh mesh;
+  std::vector<double> planarity_before;
+  std::vector<FaceType> face_type;
+  std::vector<CurvatureClass> face_class;
+  int singularities = 0;
+};
+
+FaceType type_from_degree(int degree, bool boundary, HexShape shape) {
+  if (boundary) return FaceType::BoundaryCell;
+  if (degree == 5) return FaceType::Pentagon;
+  if (degree == 7) return FaceType::Heptagon;
+  if (degree != 6) return FaceType::OtherPolygon;
+  switch (shape) {
+    case HexShape::Rectangular: return FaceType::HexRectangular;
+    case HexShape::Concave: return FaceType::HexConcave;
+    default: return FaceType::HexConvex;
+  }
+}
+
+ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
+                           StageTimer& stage, std::vector<std::string>& warnings) {
+  ComponentOutput out;
+  auto tpi = stage("tpi", [&] { return compute_tpi(m, t, opt.tpi); });
+  if (!tpi.degenerate.empty()) {
+    std::ostringstream w;
+    w << "tpi: " << tpi.degenerate.size()
+      << " dual vertices come from near-parallel tangent planes (regularised), first at triangle "
+      << tpi.degenerate.front();
+    warnings.push_back(w.str());
+  }
+  out.mesh = std::move(tpi.mesh);
+  for (int f = 0; f < out.mesh.num_faces(); ++f) {
+    out.face_type.push_back(type_from_degree(int(out.mesh.F[f].size()), false, classify_hex_shape(out.mesh, f)));
+    out.face_class.push_back(CurvatureClass::Planar);
+  }
+  return out;
+}
+
+ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
+                             const ParamOptions& param_opt, StageTimer& stage,
+                             std::vector<std::string>& warnings, const CancelToken* cancel) {
+  auto curvature = stage("curvature", [&] { return compute_curvature(m, t, opt.curvature, cancel); });
+  auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
+  auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
+  auto field = stage("field", [&] { return compute_rosy_field(m, t, metric, shape, opt.field, cancel); });
+  auto param = stage("param", [&] { return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel); });
+  if (param.report.flipped_triangles > 0)
+    warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
+                       " triangles have a flipped parametrization");
+  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel); });
+
+  ComponentOutput out;
+  out.singularities = int(param.singularities.size());
+  PolyMesh shaped;
+  std::vector<HexShape> shapes;
+  if (opt.stop_after == StopAfter::Extract) {
+    shaped = hex.mesh;
+  } else {
+    auto reshaped = stage("reshape", [&] { return reshape_hexes(m, hex, curvature, metric, opt.reshape); });
+    shaped = std::move(reshaped.mesh);
+  }
+  if (opt.stop_after == StopAfter::Done) {
+    auto planar = stage("planarize", [&] { return planarize(shaped, m, opt.planarize, cancel); });
+    if (!planar.report.reached_target) {
+      std::ostringstream w;
+      w << "planarize: target " << opt.planarize.target_planarity << " % not reached (max "
+        << planar.report.max_planarity_after << " % after " << planar.report.iterations << " iterations)";
+      warnings.push_back(w.str());
+    }
+    out.planarity_before = std::move(planar.planarity_before);
+    out.mesh = std::move(planar.mesh);
+  } else {
+    out.mesh = std::move(shaped);
+  }
+  for (int f = 0; f < out.mesh.num_faces(); ++f) {
+    const auto& info = hex.face_info[f];
+    out.face_type.push_back(type_from_degree(int(out.mesh.F[f].size()), info.boundary,
+                                             classify_hex_shape(out.mesh, f)));
+    out.face_class.push_back(info.curvature);
+  }
+  return out;
+}
+
+// Faces of one component, re-indexed.
+TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c) {
+  TriMesh out;
+  std::vector<int> map(m.num_vertices(), -1);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    if (comp[f] != c) continue;
+    std::array<int, 3> nf;
+    for (int i = 0; i < 3; ++i) {
+      int v = m.F[f][i];
+      if (map[v] < 0) {
+        map[v] = out.num_vertices();
+        out.V.push_back(m.V[v]);
+      }
+      nf[i] = map[v];
+    }
+    out.F.push_back(nf);
+  }
+  return out;
+}
+
+}  // namespace
+
+void validate_options(const PipelineOptions& o) {
+  require(std::isfinite(o.hex_size) && o.hex_size >= 0, "hex_size", "must be >= 0 (0 = use target_faces)");
+  require(o.target_faces >= 0 && o.target_faces <= 1'000'000, "target_faces", "must be in [0, 1000000]");
+  require(o.curvature.radius >= 0.5 && o.curvature.radius <= 20, "curvature_radius", "must be in [0.5, 20]");
+  require(o.curvature.delta_min >= 0 && o.curvature.delta_min < 0.9, "delta_min", "must be in [0, 0.9)");
+  require(o.curvature.delta_max >= 0 && o.curvature.delta_max < 0.9, "delta_max", "must be in [0, 0.9)");
+  require(o.curvature.delta_min + o.curvature.delta_max < 1, "delta_max", "delta_min + delta_max must be < 1");
+  require(o.curvature.tau >= 0 && o.curvature.tau <= 1, "tau", "must be in [0, 1]");
+  require(o.metric.a >= 0.01 && o.metric.a <= 100, "a", "must be in [0.01, 100]");
+  require(o.metric.lambda >= 0 && o.metric.lambda <= 100, "lambda", "must be in [0, 100]");
+  require(o.planarize.target_planarity > 0, "planarity_target", "must be > 0");
+  require(o.planarize.max_iterations >= 0, "planarize_iterations", "must be >= 0");
+  require(o.planarize.w_closeness >= 0 && o.planarize.w_fairness >= 0, "closeness_weight", "weights must be >= 0");
+  require(o.validate.max_faces >= 1, "max_faces", "must be >= 1");
+  require(o.validate.weld_tolerance >= 0 && o.validate.weld_tolerance <= 0.1, "weld_tolerance", "must be in [0, 0.1]");
+}
+
+PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
+                            const ProgressCallback& progress, const CancelToken* cancel) {
+  validate_options(opt);
+  PipelineResult result;
+  StageTimer stage(result.times, progress, cancel);
+
+  auto input = stage("validate", [&] { return validate_mesh(raw, opt.validate); });
+  result.validation = input.report;
+  const Normalization norm = compute_normalization(input.mesh.V);
+  TriMesh unit = input.mesh;
+  for (auto& p : unit.V) p = norm.to_unit(p);
+
+  int num_components = 0;
+  face_components(unit, input.topology, &num_components);
+  PolyMesh merged;
+  for (int c = 0; c < num_components; ++c) {
+    TriMesh part = num_components == 1 ? unit : component_mesh(unit, input.component, c);
+    TriTopology topo = num_components == 1 ? input.topology : build_topology(part);
+    ParamOptions param_opt = opt.param;
+    param_opt.hex_size = opt.hex_size / norm.scale;
+    const int auto_target = std::max(1, int(std::lround(0.4 * unit.num_faces())));
+    const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
+    param_opt.target_faces = std::max(1, int(std::lround(double(total_target) * part.num_faces() / unit.num_faces())));
+
+    ComponentOutput out;
+    try {
+      out = opt.method == Method::Tpi
+                ? remesh_tpi(part, topo, opt, stage, result.warnings)
+                : remesh_dupin(part, topo, opt, param_opt, stage, result.warnings, cancel);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error& e) {
+      if (num_components == 1) throw;
+      result.warnings.push_back("component " + std::to_string(c) + " (" + std::to_string(part.num_faces()) +
+                                " triangles) skipped: " + e.what());
+      continue;
+    }
+    const int offset = merged.num_vertices();
+    merged.V.insert(merged.V.end(), out.mesh.V.begin(), out.mesh.V.end());
+    for (auto f : out.mesh.F) {
+      for (int& v : f) v += offset;
+      merged.F.push_back(std::move(f));
+    }
+    result.planarity_before.insert(result.planarity_before.end(), out.planarity_before.begin(), out.planarity_before.end());
+    result.face_type.insert(result.face_type.end(), out.face_type.begin(), out.face_type.end());
+    result.face_class.insert(result.face_class.end(), out.face_class.begin(), out.face_class.end());
+    result.num_singularities += out.singularities;
+  }
+  if (merged.num_faces() == 0)
+    throw TopologyError("pipeline: no output faces (input too small for the requested hex size?)");
+
+  PipelineOptions measure_opt = opt;
+  result.statistics = stage("measure", [&] {
+    MeshStatistics s;
+    if (measure_opt.compute_distance) {
+      s = measure_all(unit, merged);
+    } else {
+      s.structure = measure_structure(merged);
+      s.face_planarity = measure_planarity(merged);
+    }
+    return s;
+  });
+  for (auto& fp : result.statistics.face_planarity) result.planarity.push_back(fp.mean_percent);
+  if (result.planarity_before.size() != result.planarity.size()) result.planarity_before = result.planarity;
+
+  result.mesh = std::move(merged);
+  for (auto& p : result.mesh.V) p = norm.to_model(p);
+  return result;
+}
+
+}  // namespace dupin

@@ -1,7 +1,6 @@
 // The dupin pipeline driver (paper Fig. 7): stages 0–9 in order, each timed, with progress and
 // cancellation. The CLI and the server call only this.
 #pragma once
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -70,11 +69,5 @@ void validate_options(const PipelineOptions& opt);
 //! Full pipeline on a raw polygon soup in model units.
 PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt = {},
                             const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr);
-
-//! Parameter descriptions (name, default, range, meaning) for --help and GET /v1/info;
-//! `options_from_json` reads the same names.
-nlohmann::json describe_options();
-PipelineOptions options_from_json(const nlohmann::json& params);  //!< throws InvalidInput naming the field
-nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true);
 
 }  // namespace dupin

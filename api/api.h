@@ -1,0 +1,42 @@
+// The one place that turns JSON (and CLI flags) into pipeline types and back. The option table
+// is written once here and serves `dupin --help`, GET /v1/info and request parsing.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline.h"
+
+namespace dupin::api {
+
+//! One user-facing parameter of PipelineOptions.
+struct OptionSpec {
+  std::string name;         //!< JSON / query / CLI name (snake_case; CLI uses --name with '-' for '_')
+  std::string type;         //!< "number", "integer", "boolean", "string"
+  nlohmann::json default_value;
+  double min = 0, max = 0;  //!< range for numbers/integers
+  std::vector<std::string> choices;  //!< for strings
+  std::string description;
+};
+
+//! All parameters, in display order, defaults read from a default-constructed PipelineOptions.
+const std::vector<OptionSpec>& option_specs();
+
+//! {"name": {"type", "default", "min", "max", "choices", "description"}, ...}
+nlohmann::json describe_options();
+
+//! Reads `params` (an object; unknown keys and out-of-range values throw InvalidInput whose field
+//! is "params.<name>"). String values are accepted for numbers/booleans (query strings).
+PipelineOptions options_from_json(const nlohmann::json& params);
+
+//! JSON response body: mesh (vertices, faces), per-face planarity/type/class, statistics,
+//! validation repairs, per-stage times, warnings.
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true);
+
+//! {"error": {"code", "message", "field"}}
+nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field = {});
+
+//! HTTP status for an error code of the dupin::Error hierarchy.
+int http_status_for(const std::string& code);
+
+}  // namespace dupin::api
