@@ -17,19 +17,55 @@ struct GeneratorOptions {
 };
 
 //! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
-//! schwarz_p, canopy, genus2. Throws InvalidInput for an unknown name.
+//! schwarz_p, canopy, genus2. Throws InvalidInput for an unknown name. How the options map:
+//!   sphere     make_sphere(radius, resolution)
+//!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
+//!   torus      make_torus(major_radius, radius, resolution, round(resolution·r/(R·√3/2)))
+//!   cylinder   make_cylinder(radius, height, resolution, rows so triangles are near-equilateral)
+//!   hyperbolic_paraboloid, monkey_saddle, roof, canopy: (scale, resolution)
+//!   schwarz_p, genus2: (resolution)
+//! All meshes are manifold, welded, consistently oriented (CCW seen from the side the normal
+//! points to: outward for closed shapes, +z for height fields), with near-equilateral triangles
+//! and valence 6 almost everywhere (so their TPI duals are hexagon-dominant).
 TriMesh generate_shape(const std::string& name, const GeneratorOptions& opt = {});
 std::vector<std::string> generator_names();
 
-TriMesh make_sphere(double r, int resolution);             //!< icosphere, subdivision level ~ resolution
+//! Geodesic icosphere |p| = r: every icosahedron face split into k² triangles and projected,
+//! frequency k = max(1, resolution / 4); 20k² faces, 10k² + 2 vertices, χ = 2.
+//! (resolution 32 → k = 8 → 1280 faces.) Curvature 1/r everywhere.
+TriMesh make_sphere(double r, int resolution);
+//! Same icosphere scaled: p = (a·x, b·y, c·z) with |(x,y,z)| = 1, i.e. x²/a² + y²/b² + z²/c² = 1.
 TriMesh make_ellipsoid(double a, double b, double c, int resolution);
-TriMesh make_torus(double R, double r, int n_major, int n_minor);  //!< (R + r cos θ) around z
-TriMesh make_cylinder(double r, double height, int n_around, int n_along);  //!< open, axis z
-TriMesh make_hyperbolic_paraboloid(double half_width, int n);      //!< z = x·y on [-w, w]²
-TriMesh make_monkey_saddle(double half_width, int n);               //!< z = x³ − 3xy²
-TriMesh make_roof(double half_width, int n);        //!< height field with elliptic and hyperbolic regions
-TriMesh make_schwarz_p(int n);                       //!< one cell of cos x + cos y + cos z = 0
-TriMesh make_canopy(double half_width, int n);       //!< disk-topology wavy canopy
-TriMesh make_genus2(int resolution);                 //!< closed genus-2 surface
+//! p(φ, θ) = ((R + r cos θ) cos φ, (R + r cos θ) sin φ, r sin θ), θ = 0 on the outer equator;
+//! n_major vertices around φ, n_minor rings around θ (rounded up to even, ≥ 4), odd rings shifted
+//! by half a φ-step. Outward normal (cos θ cos φ, cos θ sin φ, sin θ); K = cos θ / (r (R + r cos θ)).
+//! χ = 0, no boundary.
+TriMesh make_torus(double R, double r, int n_major, int n_minor);
+//! Open cylinder p(φ, z) = (r cos φ, r sin φ, z), z ∈ [−height/2, height/2], n_around vertices per
+//! ring, n_along + 1 rings (odd rings shifted half a step). Outward normal, χ = 0, two boundary loops.
+TriMesh make_cylinder(double r, double height, int n_around, int n_along);
+//! Height fields on [−w, w]² sampled on a triangular lattice (n cells along x, round(2n/√3) rows
+//! along y, odd rows shifted half a cell): normal points to +z, χ = 1, one boundary loop.
+//! z = x·y (K = −1/(1 + x² + y²)²).
+TriMesh make_hyperbolic_paraboloid(double half_width, int n);
+//! z = x³ − 3xy² (K = −36(x² + y²)/(1 + |∇z|²)², zero only at the origin).
+TriMesh make_monkey_saddle(double half_width, int n);
+//! z = (w/4)(cos(πx/w) + cos(πy/w)): sign K = sign(cos(πx/w) cos(πy/w)), so elliptic at the
+//! centre dome and the four corner bowls, hyperbolic in the four edge-middle regions.
+TriMesh make_roof(double half_width, int n);
+//! Cell [−π, π]³ of Schwarz P, cos x + cos y + cos z = 0: eight mirrored copies of the octant
+//! patch in [0, π]³, each meshed as a polar disk (max(2, n/4) rings) over the plane ⟂ (1,1,1)
+//! and lifted onto the surface along (1,1,1). Normal (sin x, sin y, sin z)·sign (away from the
+//! cell centre in the +++ octant). Sphere with six holes on the cube faces: χ = −4, six boundary loops.
+TriMesh make_schwarz_p(int n);
+//! Disk ρ ≤ w in max(1, n/2) concentric rings (6k vertices on ring k), with s = ρ/w, α the polar
+//! angle: z = w·(0.3 (1 − s²) + 0.1 s⁵ cos 5α) (a polynomial in x, y: smooth). Normal +z, χ = 1,
+//! one boundary loop.
+TriMesh make_canopy(double half_width, int n);
+//! Closed genus-2 surface: hull of a 5×3×1 voxel slab with two holes (x ∈ [−2.5, 2.5],
+//! y ∈ [−1.5, 1.5], z ∈ [−0.5, 0.5] before smoothing), Loop-subdivided
+//! clamp(round(log2(resolution/4)), 1, 6) times (resolution 32 → 3 levels, 6656 faces). No
+//! closed-form curvature; outward normal, χ = −2.
+TriMesh make_genus2(int resolution);
 
 }  // namespace dupin
