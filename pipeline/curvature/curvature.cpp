@@ -1,7 +1,279 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 1: normal-cycle shape operator (Cohen-Steiner & Morvan 2003), principal curvatures and
+// directions per face, curvature classes (paper §6 "Curvature computation and classification").
 #include "curvature/curvature.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
 #include "core/errors.h"
+#include "curvature/metric.h"
+#include "curvature/sym2.h"
+
 namespace dupin {
-const char* to_string(CurvatureClass c) { switch (c) { case CurvatureClass::Planar: return "planar"; case CurvatureClass::Elliptic: return "elliptic"; case CurvatureClass::Parabolic: return "parabolic"; default: return "hyperbolic"; } }
-CurvatureResult compute_curvature(const TriMesh&, const TriTopology&, const CurvatureOptions&, const CancelToken*) { throw SolverError("curvature: not implemented yet"); }
+
+const char* to_string(CurvatureClass c) {
+  switch (c) {
+    case CurvatureClass::Planar: return "planar";
+    case CurvatureClass::Elliptic: return "elliptic";
+    case CurvatureClass::Parabolic: return "parabolic";
+    case CurvatureClass::Hyperbolic: return "hyperbolic";
+  }
+  return "unknown";
 }
+
+namespace {
+
+// Per undirected edge, everything the ball sweep needs, precomputed once: the sweep visits
+// every edge ~30 times, so it must only clip and accumulate.
+struct EdgeData {
+  int a, b;          // endpoints
+  double len;        // |e|
+  double dual_area;  // (A_f1 + A_f2) / 3: the part of the surface this edge stands for
+  double w[6];       // β |e| ē ēᵀ, symmetric, (xx, xy, xz, yy, yz, zz); all 0 on boundary edges
+  bool interior;
+};
+
+// Length fraction of segment a→b inside the ball |x − c| ≤ R (exact sphere clip).
+inline double inside_fraction(const Vec3& a, const Vec3& b, const Vec3& c, double R2) {
+  const Vec3 d = b - a, o = a - c;
+  const double A = d.squaredNorm(), B = o.dot(d), C = o.squaredNorm() - R2;
+  if (A <= 0) return C <= 0 ? 1.0 : 0.0;
+  const double disc = B * B - A * C;
+  if (disc <= 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double t0 = std::max(0.0, (-B - s) / A), t1 = std::min(1.0, (-B + s) / A);
+  return std::max(0.0, t1 - t0);
+}
+
+inline Eigen::Matrix3d cross_matrix(const Vec3& n) {
+  Eigen::Matrix3d K;
+  K << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
+  return K;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  q = std::clamp(q, 0.0, 1.0);
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+}  // namespace
+
+CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
+                                  const CurvatureOptions& opt, const CancelToken* cancel) {
+  const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
+  if (opt.radius <= 0)
+    throw InvalidInput("curvature: radius must be positive (got " + std::to_string(opt.radius) + ")",
+                       "curvature.radius");
+  CurvatureResult res;
+  res.vertex_shape_operator.assign(nv, Eigen::Matrix3d::Zero());
+  res.vertex_normal.assign(nv, Vec3::Zero());
+  res.k_min.assign(nf, 0.0);
+  res.k_max.assign(nf, 0.0);
+  res.d_min.assign(nf, Vec3::Zero());
+  res.d_max.assign(nf, Vec3::Zero());
+  res.face_class.assign(nf, CurvatureClass::Planar);
+  res.highly_curved.assign(nf, 0);
+  res.rho.assign(nf, 0.0);
+  if (nf == 0) return res;
+
+  std::vector<Vec3> fn(nf);
+  std::vector<double> fa(nf);
+  for (int f = 0; f < nf; ++f) {
+    fn[f] = face_normal(m, f);
+    fa[f] = face_area(m, f);
+  }
+  // Angle-weighted vertex normals (insensitive to how the fan is triangulated).
+  for (int f = 0; f < nf; ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 &p = m.V[m.F[f][i]], &q = m.V[m.F[f][(i + 1) % 3]], &r = m.V[m.F[f][(i + 2) % 3]];
+      const Vec3 u = q - p, w = r - p;
+      const double ang = std::atan2(u.cross(w).norm(), u.dot(w));
+      res.vertex_normal[m.F[f][i]] += ang * fn[f];
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    const double l = res.vertex_normal[v].norm();
+    if (l > 0) res.vertex_normal[v] /= l;
+  }
+
+  // Edge data and the vertex → (neighbour, edge) adjacency in CSR form.
+  std::vector<EdgeData> E(ne);
+  std::vector<int> deg(nv + 1, 0);
+  for (int e = 0; e < ne; ++e) {
+    const int h = t.edge_halfedges[e][0], g = t.edge_halfedges[e][1];
+    EdgeData& d = E[e];
+    d.a = tail_vertex(m, h);
+    d.b = head_vertex(m, h);
+    const Vec3 ev = m.V[d.b] - m.V[d.a];
+    d.len = ev.norm();
+    d.interior = g >= 0;
+    std::fill(d.w, d.w + 6, 0.0);
+    d.dual_area = 0;
+    if (d.interior && d.len > 0) {
+      const int f1 = face_of(h), f2 = face_of(g);
+      d.dual_area = (fa[f1] + fa[f2]) / 3.0;
+      // Signed dihedral angle: positive where the edge is convex w.r.t. the outward normals,
+      // i.e. f2's far corner lies below f1's plane.
+      const Vec3& n1 = fn[f1];
+      const Vec3& n2 = fn[f2];
+      double beta = std::atan2(n1.cross(n2).norm(), n1.dot(n2));
+      const Vec3 far2 = m.V[m.F[f2][(corner_of(g) + 2) % 3]];
+      if ((far2 - m.V[d.a]).dot(n1) > 0) beta = -beta;
+      const Vec3 u = ev / d.len;
+      const double s = beta * d.len;
+      d.w[0] = s * u.x() * u.x();
+      d.w[1] = s * u.x() * u.y();
+      d.w[2] = s * u.x() * u.z();
+      d.w[3] = s * u.y() * u.y();
+      d.w[4] = s * u.y() * u.z();
+      d.w[5] = s * u.z() * u.z();
+    }
+    deg[d.a + 1]++;
+    deg[d.b + 1]++;
+  }
+  for (int v = 0; v < nv; ++v) deg[v + 1] += deg[v];
+  std::vector<int> adj_v(deg[nv]), adj_e(deg[nv]);
+  {
+    std::vector<int> fill(deg.begin(), deg.end() - 1);
+    for (int e = 0; e < ne; ++e) {
+      adj_v[fill[E[e].a]] = E[e].b;
+      adj_e[fill[E[e].a]++] = e;
+      adj_v[fill[E[e].b]] = E[e].a;
+      adj_e[fill[E[e].b]++] = e;
+    }
+  }
+
+  const double mel = mean_edge_length(m);
+  if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");
+  const double R = opt.radius * mel, R2 = R * R;
+  res.ball_radius = R;
+
+  // Ball sweep per vertex: BFS through vertices inside the ball (so the ball stays connected
+  // on the surface: "geodesic-ish"), every edge incident to such a vertex clipped to the ball.
+  // Boundary edges carry no dihedral angle and no area, so a half-ball at an open edge is
+  // normalised by the area its interior edges stand for and does not shrink towards zero.
+  std::vector<int> vstamp(nv, -1), estamp(ne, -1), queue;
+  queue.reserve(256);
+  for (int v = 0; v < nv; ++v) {
+    if ((v & 1023) == 0) check_cancel(cancel, "curvature");
+    if (deg[v + 1] == deg[v]) continue;  // isolated vertex: no neighbourhood, zero curvature
+    const Vec3 c = m.V[v];
+    double acc[6] = {0, 0, 0, 0, 0, 0}, area = 0;
+    queue.clear();
+    queue.push_back(v);
+    vstamp[v] = v;
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      const int u = queue[qi];
+      for (int k = deg[u]; k < deg[u + 1]; ++k) {
+        const int w = adj_v[k], e = adj_e[k];
+        const bool w_in = (m.V[w] - c).squaredNorm() <= R2;
+        if (w_in && vstamp[w] != v) {
+          vstamp[w] = v;
+          queue.push_back(w);
+        }
+        if (estamp[e] == v) continue;
+        estamp[e] = v;
+        const EdgeData& d = E[e];
+        if (!d.interior) continue;
+        // u is inside; the edge is whole when w is inside too (ball is convex).
+        const double frac = w_in ? 1.0 : inside_fraction(m.V[u], m.V[w], c, R2);
+        if (frac <= 0) continue;
+        for (int j = 0; j < 6; ++j) acc[j] += frac * d.w[j];
+        area += frac * d.dual_area;
+      }
+    }
+    if (area <= 0) continue;
+    Eigen::Matrix3d T;
+    T << acc[0], acc[1], acc[2], acc[1], acc[3], acc[4], acc[2], acc[4], acc[5];
+    T /= area;
+    // The normal-cycle tensor has the principal curvatures on swapped axes (an edge along the
+    // min-curvature direction carries the bending across it); the quarter turn n× swaps them
+    // back and also removes the normal component: S = [n]× T [n]×ᵀ.
+    const Eigen::Matrix3d K = cross_matrix(res.vertex_normal[v]);
+    Eigen::Matrix3d S = K * T * K.transpose();
+    res.vertex_shape_operator[v] = 0.5 * (S + S.transpose());
+  }
+
+  // Faces: mean of the corners' shape operators, restricted to the face plane.
+  for (int f = 0; f < nf; ++f) {
+    const FaceFrame fr = face_frame(m, f);
+    const Eigen::Matrix3d S = (res.vertex_shape_operator[m.F[f][0]] +
+                               res.vertex_shape_operator[m.F[f][1]] +
+                               res.vertex_shape_operator[m.F[f][2]]) / 3.0;
+    Eigen::Matrix<double, 3, 2> B;
+    B.col(0) = fr.e1;
+    B.col(1) = fr.e2;
+    const Eigen::Matrix2d S2 = B.transpose() * S * B;
+    const sym2::Eig eg = sym2::eig(S2);
+    res.k_min[f] = eg.l0;
+    res.k_max[f] = eg.l1;
+    res.d_min[f] = B * eg.u0;
+    res.d_max[f] = B * eg.u1;
+    res.rho[f] = std::hypot(eg.l0, eg.l1);
+  }
+
+  // Classification (see CurvatureOptions for the guarded quantile rule).
+  const double rho_ref = quantile(res.rho, opt.rho_ref_quantile);
+  const double rho_med = quantile(res.rho, 0.5);
+  res.rho_planar_threshold =
+      opt.delta_min > 0 ? std::min(quantile(res.rho, opt.delta_min), opt.planar_relative * rho_ref)
+                        : -1.0;
+  res.rho_curved_threshold =
+      opt.delta_max > 0
+          ? std::max(quantile(res.rho, 1.0 - opt.delta_max), opt.curved_relative * rho_med)
+          : std::numeric_limits<double>::infinity();
+  for (int f = 0; f < nf; ++f) {
+    const double rho = res.rho[f];
+    if (rho <= res.rho_planar_threshold) {
+      res.face_class[f] = CurvatureClass::Planar;
+      continue;
+    }
+    const double a = std::abs(res.k_min[f]), b = std::abs(res.k_max[f]);
+    if (std::min(a, b) < opt.tau * std::max(a, b))
+      res.face_class[f] = CurvatureClass::Parabolic;
+    else
+      res.face_class[f] = res.k_min[f] * res.k_max[f] > 0 ? CurvatureClass::Elliptic
+                                                          : CurvatureClass::Hyperbolic;
+    res.highly_curved[f] = rho >= res.rho_curved_threshold && rho > opt.curved_relative * rho_med;
+  }
+  return res;
+}
+
+std::vector<std::array<uint8_t, 3>> class_colors(const CurvatureResult& c) {
+  std::vector<std::array<uint8_t, 3>> out(c.face_class.size());
+  for (size_t f = 0; f < out.size(); ++f) {
+    std::array<uint8_t, 3> col;
+    switch (c.face_class[f]) {
+      case CurvatureClass::Planar: col = {190, 190, 190}; break;
+      case CurvatureClass::Elliptic: col = {220, 60, 50}; break;
+      case CurvatureClass::Parabolic: col = {60, 180, 75}; break;
+      case CurvatureClass::Hyperbolic: col = {50, 90, 220}; break;
+    }
+    if (f < c.highly_curved.size() && c.highly_curved[f])
+      for (auto& x : col) x = static_cast<uint8_t>(x * 0.55);
+    out[f] = col;
+  }
+  return out;
+}
+
+std::vector<std::pair<Vec3, Vec3>> direction_segments(const TriMesh& m, const CurvatureResult& c,
+                                                      double length) {
+  if (length <= 0) length = 0.4 * mean_edge_length(m);
+  std::vector<std::pair<Vec3, Vec3>> out;
+  out.reserve(2 * m.F.size());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec3 ctr = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3.0;
+    const Vec3 a = 0.5 * length * c.d_max[f], b = 0.5 * length * c.d_min[f];
+    out.emplace_back(ctr - a, ctr + a);
+    out.emplace_back(ctr - b, ctr + b);
+  }
+  return out;
+}
+
+}  // namespace dupin

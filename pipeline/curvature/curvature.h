@@ -1,7 +1,10 @@
 // Stage 1: discrete shape operator (Cohen-Steiner & Morvan 2003 normal cycle), principal
 // curvatures and directions per vertex and face, curvature classes (paper §6, Nieser 2012 ch. 4).
 #pragma once
+#include <Eigen/Core>
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/cancel.h"
@@ -12,11 +15,21 @@ namespace dupin {
 enum class CurvatureClass : uint8_t { Planar = 0, Elliptic = 1, Parabolic = 2, Hyperbolic = 3 };
 const char* to_string(CurvatureClass c);
 
+//! Classification rule (paper §6 with a guard for shapes of near-constant curvature): with ρ_ref
+//! the `rho_ref_quantile` quantile of ρ (a robust maximum),
+//!  - planar         ⇔ ρ ≤ quantile_{δ_min}(ρ)   and ρ < planar_relative · ρ_ref,
+//!  - highly curved  ⇔ ρ ≥ quantile_{1−δ_max}(ρ) and ρ > curved_relative · median(ρ).
+//! The relative guards keep a sphere, cylinder or torus (ρ nearly constant) free of spurious
+//! planar / highly-curved faces that the pure quantile rule would create; on shapes whose
+//! curvature really varies they are inactive and the paper's quantile rule decides.
 struct CurvatureOptions {
   double radius = 3.0;      //!< neighbourhood radius of the normal-cycle estimator, in mean edge lengths
   double delta_min = 0.2;   //!< δ_min: bottom fraction of faces by ρ = sqrt(k_min²+k_max²) → planar
   double delta_max = 0.1;   //!< δ_max: top fraction of faces by ρ → highly curved (hard alignment)
   double tau = 0.2;         //!< τ: parabolic when min(|k1|,|k2|) < τ·max(|k1|,|k2|)
+  double rho_ref_quantile = 0.98;  //!< quantile of ρ used as robust maximum ρ_ref
+  double planar_relative = 0.2;    //!< planar only if also ρ < this · ρ_ref
+  double curved_relative = 1.5;    //!< highly curved only if also ρ > this · median ρ
 };
 
 struct CurvatureResult {
@@ -28,13 +41,25 @@ struct CurvatureResult {
   std::vector<Vec3> d_min, d_max;
   std::vector<CurvatureClass> face_class;   //!< #F
   std::vector<uint8_t> highly_curved;       //!< #F 1 if in the top δ_max by ρ
+  std::vector<double> rho;                  //!< #F ρ = sqrt(k_min² + k_max²)
   double rho_planar_threshold = 0;          //!< ρ below which a face is planar
   double rho_curved_threshold = 0;          //!< ρ above which a face is highly curved
+  double ball_radius = 0;                   //!< absolute radius of the estimator's ball (mesh units)
 };
 
 //! Curvature of a manifold, normalised (unit bbox diagonal) triangle mesh.
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                   const CurvatureOptions& opt = {},
                                   const CancelToken* cancel = nullptr);
+
+//! Display colour (RGB) per face for `dupin analyze`: planar grey, elliptic red, parabolic
+//! green, hyperbolic blue; highly curved faces are drawn darker. #F.
+std::vector<std::array<uint8_t, 3>> class_colors(const CurvatureResult& c);
+
+//! Principal direction line segments for display: per face two segments through the centroid,
+//! first d_max then d_min, each of total length `length` (mesh units; ≤ 0 means 0.4 × mean
+//! edge length). 2·#F segments, face f's at 2f (d_max) and 2f+1 (d_min).
+std::vector<std::pair<Vec3, Vec3>> direction_segments(const TriMesh& m, const CurvatureResult& c,
+                                                      double length = 0);
 
 }  // namespace dupin

@@ -22,6 +22,10 @@ struct FaceFrame {
   Vec3 e1, e2, n;
 };
 
+//! Frame of face f: e1 = unit first edge F[f][0] → F[f][1], n the unit face normal, e2 = n × e1.
+//! Degenerate faces get some orthonormal frame (never NaN).
+FaceFrame face_frame(const TriMesh& m, int f);
+
 struct MetricResult {
   std::vector<FaceFrame> frame;        //!< #F; e1 along the face's first edge
   std::vector<Eigen::Matrix2d> tensor; //!< #F II+ in (e1, e2) coordinates, SPD
