@@ -1,8 +1,18 @@
-// Stage 0 I/O: read OBJ/OFF/PLY/STL (OpenMesh), Draco .drc (libdraco) and the JSON mesh
-// {"vertices": [[x,y,z],...], "faces": [[i,j,k,...],...]}; write OBJ/OFF/PLY/Draco with n-gons.
+// Stage 0 I/O: read OBJ/OFF/PLY/STL, Draco .drc (libdraco) and the JSON mesh
+// {"vertices": [[x,y,z],...], "faces": [[i,j,k,...],...]}; write OBJ/OFF/PLY/STL/Draco/JSON.
 // Readers return a raw polygon soup (no validation, no triangulation): see validate.h.
+//
+// OBJ, OFF, PLY and STL are parsed by our own readers, not OpenMesh's: OpenMesh builds a
+// half-edge mesh while reading and silently drops every face it cannot add ("complex edge",
+// "complex vertex"), which would hide exactly the defects validation must name; it also cannot
+// report a bad index with its line. Our readers keep every face as written, resolve OBJ's
+// relative (negative) indices, accept `v/vt/vn` corners, never trust a count in a header to
+// allocate memory, and throw IOError naming the line / what is missing on truncated input.
+// OpenMesh stays the reference the tests compare the readers against.
 #pragma once
 #include <nlohmann/json_fwd.hpp>
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,8 +29,15 @@ const char* to_string(MeshFormat f);
 //! Polygon soup as read; faces may be n-gons, indices are not checked.
 using RawMesh = PolyMesh;
 
-RawMesh read_mesh(const std::string& path);  //!< format from the extension; throws IOError
-RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format);
+struct FaceAttributes;
+
+//! Format from the extension (sniffed from the bytes when the extension is unknown); throws IOError.
+RawMesh read_mesh(const std::string& path);
+//! `format` Unknown → sniffed. Throws IOError on syntax errors and truncation (message names the
+//! line or element and what is missing), InvalidInput for JSON meshes with bad elements.
+//! PLY face properties "planarity" and "red/green/blue" are returned in `attr` when given.
+RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format,
+                              FaceAttributes* attr = nullptr);
 RawMesh mesh_from_json(const nlohmann::json& j);  //!< throws InvalidInput naming "vertices[i]" etc.
 
 //! Per-face scalar and colour data written where the format supports it (PLY face properties).
@@ -29,8 +46,18 @@ struct FaceAttributes {
   std::vector<std::array<uint8_t, 3>> color;  //!< #F or empty
 };
 
-void write_mesh(const std::string& path, const PolyMesh& m, const FaceAttributes& attr = {});
-std::string write_mesh_to_memory(const PolyMesh& m, MeshFormat format, const FaceAttributes& attr = {});
+struct WriteOptions {
+  bool binary = true;               //!< PLY and STL: binary little endian (else ascii)
+  int draco_quantization_bits = 0;  //!< 0 = lossless float32 positions; 1..30 = quantized
+};
+
+//! OBJ, OFF, PLY and JSON keep n-gon faces and write coordinates with round-trip precision
+//! (shortest decimal that reads back to the same double). STL and Draco are triangle-only:
+//! n-gons are ear-clipped (triangulate.h), and they store float32 positions.
+void write_mesh(const std::string& path, const PolyMesh& m, const FaceAttributes& attr = {},
+                const WriteOptions& wo = {});
+std::string write_mesh_to_memory(const PolyMesh& m, MeshFormat format,
+                                 const FaceAttributes& attr = {}, const WriteOptions& wo = {});
 nlohmann::json mesh_to_json(const PolyMesh& m);
 
 //! OBJ with texture coordinates per corner (for `dupin param`).

@@ -1,6 +1,579 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 0 validation and repair (design table, stage 0; issue 2 "Validation with a report"):
+// raw polygon soup → manifold, consistently oriented TriMesh, in linear time.
 #include "io/validate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
 #include "core/errors.h"
+#include "io/triangulate.h"
+
 namespace dupin {
-ValidatedMesh validate_mesh(const PolyMesh&, const ValidateOptions&) { throw InvalidInput("validate: not implemented yet"); }
+
+namespace {
+
+std::string fname(int f) { return "faces[" + std::to_string(f) + "]"; }
+std::string vname(int v) { return "vertices[" + std::to_string(v) + "]"; }
+
+std::string fmt(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
 }
+
+// "faces[3], faces[9], ... (12 in all)": a few examples keep messages short on huge meshes.
+std::string examples(const std::vector<int>& ids, std::string (*name)(int), size_t max = 5) {
+  std::string s;
+  for (size_t i = 0; i < ids.size() && i < max; ++i) s += (i ? ", " : "") + name(ids[i]);
+  if (ids.size() > max) s += ", ...";
+  return s;
+}
+
+void add_repair(ValidationReport& r, std::string kind, std::string msg, int count) {
+  if (count > 0) r.repairs.push_back({std::move(kind), std::move(msg), count});
+}
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// Greedy weld on a uniform hash grid: each vertex joins the first earlier representative within
+// eps, else becomes one. Cells are 4·eps wide, so a query touches 1–8 cells (1.4 on average):
+// O(n) expected. Returns rep[i] (an input index, rep[rep[i]] == rep[i]).
+std::vector<int> weld_vertices(const std::vector<Vec3>& V, double eps) {
+  const int n = static_cast<int>(V.size());
+  std::vector<int> rep(n);
+  Vec3 lo = V[0];
+  for (const auto& p : V) lo = lo.cwiseMin(p);
+  const double diag = bbox_diagonal(V);
+  double cell = 4 * eps;
+  if (!(cell > 0)) cell = diag > 0 ? diag * 1e-9 : 1.0;  // exact weld only
+  // Keep cell indices well inside int64 even for a tolerance far below the mesh size.
+  cell = std::max(cell, diag * 1e-15);
+  struct Slot {
+    int64_t x, y, z;
+    int head;  // first representative in this cell, -1 = empty slot
+  };
+  size_t cap = 16;
+  while (cap < 2 * static_cast<size_t>(n)) cap <<= 1;
+  std::vector<Slot> table(cap, Slot{0, 0, 0, -1});
+  std::vector<int> next_in_cell(n, -1);
+  auto hash = [](int64_t x, int64_t y, int64_t z) {
+    uint64_t h = uint64_t(x) * 0x9E3779B97F4A7C15ull ^ uint64_t(y) * 0xC2B2AE3D27D4EB4Full ^
+                 uint64_t(z) * 0x165667B19E3779F9ull;
+    return h ^ (h >> 29);
+  };
+  auto slot_of = [&](int64_t x, int64_t y, int64_t z) -> Slot& {
+    size_t i = hash(x, y, z) & (cap - 1);
+    while (table[i].head >= 0 && !(table[i].x == x && table[i].y == y && table[i].z == z))
+      i = (i + 1) & (cap - 1);
+    return table[i];
+  };
+  auto cidx = [&](double c, double l) { return static_cast<int64_t>(std::floor((c - l) / cell)); };
+  const double eps2 = eps * eps;
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = V[i];
+    int found = -1;
+    int64_t a0[3], a1[3];
+    for (int k = 0; k < 3; ++k) {
+      a0[k] = cidx(p[k] - eps, lo[k]);
+      a1[k] = cidx(p[k] + eps, lo[k]);
+    }
+    for (int64_t x = a0[0]; x <= a1[0] && found < 0; ++x)
+      for (int64_t y = a0[1]; y <= a1[1] && found < 0; ++y)
+        for (int64_t z = a0[2]; z <= a1[2] && found < 0; ++z) {
+          const Slot& s = slot_of(x, y, z);
+          for (int r = s.head; r >= 0; r = next_in_cell[r])
+            if ((V[r] - p).squaredNorm() <= eps2) {
+              found = r;
+              break;
+            }
+        }
+    if (found >= 0) {
+      rep[i] = found;
+      continue;
+    }
+    rep[i] = i;
+    Slot& s = slot_of(cidx(p.x(), lo.x()), cidx(p.y(), lo.y()), cidx(p.z(), lo.z()));
+    if (s.head < 0) {
+      s.x = cidx(p.x(), lo.x());
+      s.y = cidx(p.y(), lo.y());
+      s.z = cidx(p.z(), lo.z());
+    }
+    next_in_cell[i] = s.head;
+    s.head = i;
+  }
+  return rep;
+}
+
+// Drops consecutive (cyclic) repeats in place; returns how many corners were removed.
+int collapse_consecutive(std::vector<int>& f) {
+  int before = static_cast<int>(f.size());
+  f.erase(std::unique(f.begin(), f.end()), f.end());
+  while (f.size() > 1 && f.front() == f.back()) f.pop_back();
+  return before - static_cast<int>(f.size());
+}
+
+// Index of a corner whose vertex appeared earlier in f (O(n²) for small faces, sort otherwise).
+bool find_repeat(const std::vector<int>& f, int& first, int& second) {
+  const int n = static_cast<int>(f.size());
+  if (n <= 16) {
+    for (int j = 1; j < n; ++j)
+      for (int i = 0; i < j; ++i)
+        if (f[i] == f[j]) {
+          first = i, second = j;
+          return true;
+        }
+    return false;
+  }
+  std::vector<std::pair<int, int>> s(n);
+  for (int i = 0; i < n; ++i) s[i] = {f[i], i};
+  std::sort(s.begin(), s.end());
+  for (int i = 1; i < n; ++i)
+    if (s[i].first == s[i - 1].first) {
+      first = s[i - 1].second, second = s[i].second;
+      return true;
+    }
+  return false;
+}
+
+// Splits a polygon that visits a vertex twice (a "figure eight" created by welding) into
+// simple loops; loops with fewer than 3 corners are dropped.
+void split_pinched(std::vector<int> f, std::vector<std::vector<int>>& out) {
+  int i, j;
+  collapse_consecutive(f);
+  if (f.size() < 3) return;
+  if (!find_repeat(f, i, j)) {
+    out.push_back(std::move(f));
+    return;
+  }
+  std::vector<int> a(f.begin() + i, f.begin() + j);
+  std::vector<int> b(f.begin(), f.begin() + i);
+  b.insert(b.end(), f.begin() + j, f.end());
+  split_pinched(std::move(a), out);
+  split_pinched(std::move(b), out);
+}
+
+}  // namespace
+
+ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
+  ValidatedMesh out;
+  ValidationReport& rep = out.report;
+  const int nv = raw.num_vertices(), nf = raw.num_faces();
+  rep.input_vertices = nv;
+  rep.input_faces = nf;
+
+  // --- rejections on the raw input --------------------------------------------------------
+  if (nf == 0 || nv == 0)
+    throw InvalidInput("validate: the mesh is empty (" + std::to_string(nv) + " vertices, " +
+                           std::to_string(nf) + " faces)",
+                       nf == 0 ? "faces" : "vertices");
+  if (nf > opt.max_faces)
+    throw TooLarge("validate: the mesh has " + std::to_string(nf) + " faces; the limit is " +
+                       std::to_string(opt.max_faces),
+                   "faces");
+  for (int v = 0; v < nv; ++v)
+    if (!raw.V[v].allFinite())
+      throw InvalidInput("validate: " + vname(v) + " has a non-finite coordinate (" + fmt(raw.V[v].x()) +
+                             ", " + fmt(raw.V[v].y()) + ", " + fmt(raw.V[v].z()) + ")",
+                         vname(v));
+  long long triangles = 0;
+  int collapsed_faces = 0;
+  std::vector<int> collapsed_examples;
+  std::vector<std::vector<int>> faces(raw.F.begin(), raw.F.end());
+  for (int f = 0; f < nf; ++f) {
+    auto& face = faces[f];
+    if (face.size() < 3)
+      throw InvalidInput("validate: " + fname(f) + " has " + std::to_string(face.size()) +
+                             " vertices; a face needs at least 3",
+                         fname(f));
+    for (size_t k = 0; k < face.size(); ++k) {
+      int i = face[k];
+      std::string el = fname(f) + "[" + std::to_string(k) + "]";
+      if (i < 0) throw InvalidInput("validate: " + el + " = " + std::to_string(i) + " is a negative vertex index", el);
+      if (i >= nv)
+        throw InvalidInput("validate: " + el + " = " + std::to_string(i) + " is out of range (the mesh has " +
+                               std::to_string(nv) + " vertices)",
+                           el);
+    }
+    // Consecutive repeats ("f 1 2 3 3", Rhino's triangle-as-quad) are harmless: collapse them.
+    // A vertex visited twice with others in between is an indexing error.
+    if (collapse_consecutive(face) > 0) {
+      ++collapsed_faces;
+      if (collapsed_examples.size() < 5) collapsed_examples.push_back(f);
+    }
+    int a, b;
+    if (face.size() >= 3 && find_repeat(face, a, b))
+      throw InvalidInput("validate: " + fname(f) + " uses vertex " + std::to_string(face[a]) +
+                             " twice (a face must not repeat a vertex)",
+                         fname(f));
+    triangles += std::max<long long>(0, static_cast<long long>(face.size()) - 2);
+  }
+  if (triangles > opt.max_faces)
+    throw TooLarge("validate: the mesh has " + std::to_string(triangles) +
+                       " triangles after triangulation; the limit is " + std::to_string(opt.max_faces),
+                   "faces");
+  add_repair(rep, "collapse_repeated_corner",
+             "collapsed consecutive repeated corners in " + std::to_string(collapsed_faces) + " faces (" +
+                 examples(collapsed_examples, fname) + ")",
+             collapsed_faces);
+
+  // --- weld --------------------------------------------------------------------------------
+  const double diag = bbox_diagonal(raw.V);
+  const double eps = std::max(0.0, opt.weld_tolerance) * diag;
+  std::vector<int> weld = weld_vertices(raw.V, eps);
+  {
+    int merged = 0, ex_from = -1;
+    for (int v = 0; v < nv; ++v)
+      if (weld[v] != v) {
+        if (ex_from < 0) ex_from = v;
+        ++merged;
+      }
+    add_repair(rep, "weld",
+               "welded " + std::to_string(merged) + " vertices onto others closer than " +
+                   fmt(opt.weld_tolerance) + " x bbox diagonal (" + fmt(eps) + " model units)" +
+                   (ex_from >= 0 ? ", e.g. " + vname(ex_from) + " onto " + vname(weld[ex_from]) : ""),
+               merged);
+  }
+
+  // --- remap, degenerate faces, triangulation -----------------------------------------------
+  std::vector<std::array<int, 3>> T;
+  std::vector<int> src;  // input face of each triangle
+  T.reserve(triangles);
+  src.reserve(triangles);
+  std::vector<int> degenerate, pinched;
+  int polys = 0, quads = 0, poly_tris = 0;
+  std::vector<std::vector<int>> loops;
+  for (int f = 0; f < nf; ++f) {
+    auto& face = faces[f];
+    for (int& i : face) i = weld[i];
+    collapse_consecutive(face);
+    if (face.size() < 3) {
+      degenerate.push_back(f);
+      continue;
+    }
+    loops.clear();
+    int a, b;
+    if (find_repeat(face, a, b)) {
+      pinched.push_back(f);
+      split_pinched(face, loops);
+      if (loops.empty()) degenerate.push_back(f);
+    } else {
+      loops.push_back(face);
+    }
+    for (const auto& loop : loops) {
+      size_t before = T.size();
+      if (loop.size() > 3) {
+        ++polys;
+        quads += loop.size() == 4;
+      }
+      triangulate_polygon(raw.V, loop.data(), static_cast<int>(loop.size()), T);
+      if (loop.size() > 3) poly_tris += static_cast<int>(T.size() - before);
+      src.resize(T.size(), f);
+    }
+  }
+  add_repair(rep, "drop_degenerate",
+             "dropped " + std::to_string(degenerate.size()) +
+                 " faces with fewer than 3 distinct vertices after welding (" + examples(degenerate, fname) + ")",
+             static_cast<int>(degenerate.size()));
+  add_repair(rep, "split_pinched_face",
+             "split " + std::to_string(pinched.size()) +
+                 " faces that visit a vertex twice after welding into simple loops (" + examples(pinched, fname) + ")",
+             static_cast<int>(pinched.size()));
+  add_repair(rep, "triangulate",
+             "triangulated " + std::to_string(polys) + " polygons (" + std::to_string(quads) + " quads, " +
+                 std::to_string(polys - quads) + " n-gons) into " + std::to_string(poly_tris) +
+                 " triangles by ear clipping in their best-fit planes",
+             polys);
+
+  // --- zero-area and duplicate triangles ------------------------------------------------------
+  {
+    const double min_area = opt.min_face_area * diag * diag;
+    std::vector<int> zero;
+    size_t w = 0;
+    for (size_t t = 0; t < T.size(); ++t) {
+      const auto& tr = T[t];
+      double area = 0.5 * (raw.V[tr[1]] - raw.V[tr[0]]).cross(raw.V[tr[2]] - raw.V[tr[0]]).norm();
+      if (!(area > min_area)) {
+        if (zero.empty() || zero.back() != src[t]) zero.push_back(src[t]);
+        continue;
+      }
+      T[w] = tr;
+      src[w++] = src[t];
+    }
+    T.resize(w);
+    src.resize(w);
+    add_repair(rep, "drop_zero_area",
+               "dropped zero-area triangles (area <= " + fmt(opt.min_face_area) + " x bbox diagonal^2) from " +
+                   std::to_string(zero.size()) + " faces (" + examples(zero, fname) + ")",
+               static_cast<int>(zero.size()));
+  }
+  {
+    std::vector<int> order(T.size());
+    std::iota(order.begin(), order.end(), 0);
+    auto key = [&](int t) {
+      auto k = T[t];
+      std::sort(k.begin(), k.end());
+      return k;
+    };
+    std::vector<std::array<int, 3>> keys(T.size());
+    for (size_t t = 0; t < T.size(); ++t) keys[t] = key(static_cast<int>(t));
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
+    std::vector<uint8_t> drop(T.size(), 0);
+    std::vector<int> dups;
+    for (size_t i = 1; i < order.size(); ++i)
+      if (keys[order[i]] == keys[order[i - 1]]) {
+        drop[order[i]] = 1;
+        dups.push_back(src[order[i]]);
+      }
+    std::sort(dups.begin(), dups.end());
+    size_t w = 0;
+    for (size_t t = 0; t < T.size(); ++t)
+      if (!drop[t]) {
+        T[w] = T[t];
+        src[w++] = src[t];
+      }
+    T.resize(w);
+    src.resize(w);
+    add_repair(rep, "drop_duplicate_face",
+               "dropped " + std::to_string(dups.size()) + " triangles that repeat another triangle's vertices (" +
+                   examples(dups, fname) + ")",
+               static_cast<int>(dups.size()));
+  }
+  const int nt = static_cast<int>(T.size());
+  if (nt == 0)
+    throw TopologyError("validate: no faces left after dropping degenerate, zero-area and duplicate faces", "faces");
+
+  // --- edges: bucket half-edges by their lower vertex (counting sort, linear) -----------------
+  auto tail = [&](int h) { return T[h / 3][h % 3]; };
+  auto head = [&](int h) { return T[h / 3][(h % 3 + 1) % 3]; };
+  std::vector<int> start(nv + 1), bucket(3 * nt), opposite(3 * nt);
+  std::vector<uint8_t> same_dir(3 * nt);  // twin runs the same way: inconsistent orientation
+  auto pair_twins = [&]() {
+    std::fill(start.begin(), start.end(), 0);
+    std::fill(opposite.begin(), opposite.end(), -1);
+    std::fill(same_dir.begin(), same_dir.end(), 0);
+    for (int h = 0; h < 3 * nt; ++h) start[std::min(tail(h), head(h)) + 1]++;
+    for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (int h = 0; h < 3 * nt; ++h) bucket[fill[std::min(tail(h), head(h))]++] = h;
+    }
+    for (int v = 0; v < nv; ++v) {
+      auto b = bucket.begin() + start[v], e = bucket.begin() + start[v + 1];
+      std::sort(b, e, [&](int x, int y) {
+        int hx = std::max(tail(x), head(x)), hy = std::max(tail(y), head(y));
+        return hx != hy ? hx < hy : x < y;
+      });
+      for (auto i = b; i != e;) {
+        int other = std::max(tail(*i), head(*i));
+        auto j = i;
+        while (j != e && std::max(tail(*j), head(*j)) == other) ++j;
+        long k = j - i;
+        if (k > 2) {
+          std::vector<int> fs;
+          for (auto q = i; q != j; ++q) fs.push_back(src[*q / 3]);
+          throw TopologyError("validate: edge (" + std::to_string(v) + ", " + std::to_string(other) +
+                                  ") is shared by " + std::to_string(k) + " faces (" + examples(fs, fname, 8) +
+                                  "): non-manifold edge",
+                              fname(fs[2]));
+        }
+        if (k == 2) {
+          opposite[*i] = *(i + 1);
+          opposite[*(i + 1)] = *i;
+          same_dir[*i] = same_dir[*(i + 1)] = tail(*i) == tail(*(i + 1));
+        }
+        i = j;
+      }
+    }
+  };
+  pair_twins();
+
+  // --- orientation: BFS per component, flip parity across same-direction twins --------------
+  std::vector<int> comp(nt, -1);
+  std::vector<uint8_t> flip(nt, 0);
+  int ncomp = 0, flipped = 0, outward_components = 0, outward_faces = 0;
+  {
+    std::vector<int> queue, members;
+    for (int f0 = 0; f0 < nt; ++f0) {
+      if (comp[f0] >= 0) continue;
+      members.clear();
+      queue.assign(1, f0);
+      comp[f0] = ncomp;
+      bool closed = true;
+      for (size_t qi = 0; qi < queue.size(); ++qi) {
+        int f = queue[qi];
+        members.push_back(f);
+        for (int i = 0; i < 3; ++i) {
+          int h = 3 * f + i, o = opposite[h];
+          if (o < 0) {
+            closed = false;
+            continue;
+          }
+          int g = o / 3;
+          uint8_t want = flip[f] ^ same_dir[h];
+          if (comp[g] < 0) {
+            comp[g] = ncomp;
+            flip[g] = want;
+            queue.push_back(g);
+          } else if (flip[g] != want) {
+            throw TopologyError("validate: the surface containing " + fname(src[f]) +
+                                    " is not orientable (Moebius strip or Klein bottle): orientation "
+                                    "conflict across edge (" + std::to_string(tail(h)) + ", " +
+                                    std::to_string(head(h)) + ") between " + fname(src[f]) + " and " +
+                                    fname(src[g]),
+                                fname(src[g]));
+          }
+          if (same_dir[h] && !opt.fix_orientation)
+            throw TopologyError("validate: " + fname(src[f]) + " and " + fname(src[g]) +
+                                    " have opposite orientations across edge (" + std::to_string(tail(h)) +
+                                    ", " + std::to_string(head(h)) + ") and fix_orientation is off",
+                                fname(src[g]));
+        }
+      }
+      // Keep the majority orientation: flip the smaller set.
+      int nflip = 0;
+      for (int f : members) nflip += flip[f];
+      if (2 * nflip > static_cast<int>(members.size()))
+        for (int f : members) flip[f] ^= 1;
+      flipped += std::min(nflip, static_cast<int>(members.size()) - nflip);
+      // A closed component should face outward (positive enclosed volume).
+      if (closed && opt.fix_orientation) {
+        Vec3 c = Vec3::Zero();
+        for (int f : members) c += raw.V[T[f][0]];
+        c /= static_cast<double>(members.size());
+        double vol = 0;
+        for (int f : members) {
+          Vec3 a = raw.V[T[f][0]] - c, b = raw.V[T[f][1]] - c, d = raw.V[T[f][2]] - c;
+          double s = a.dot(b.cross(d));
+          vol += flip[f] ? -s : s;
+        }
+        if (vol < 0) {
+          for (int f : members) flip[f] ^= 1;
+          ++outward_components;
+          outward_faces += static_cast<int>(members.size());
+        }
+      }
+      ++ncomp;
+    }
+  }
+  for (int f = 0; f < nt; ++f)
+    if (flip[f]) std::swap(T[f][1], T[f][2]);
+  add_repair(rep, "flip",
+             "flipped " + std::to_string(flipped) +
+                 " faces to make the orientation consistent (each component keeps its majority orientation)",
+             flipped);
+  add_repair(rep, "orient_outward",
+             "reversed " + std::to_string(outward_components) + " closed components (" +
+                 std::to_string(outward_faces) + " faces) that faced inward",
+             outward_components);
+
+  // --- non-manifold vertices: one fan per vertex ---------------------------------------------
+  // After orientation the half-edge twins are (a→b, b→a); the outgoing half-edges of one
+  // vertex that are linked through twins form its fans (union-find, linear).
+  std::vector<Vec3> V = raw.V;
+  std::vector<int> vsrc(nv);
+  std::iota(vsrc.begin(), vsrc.end(), 0);
+  {
+    auto nxt = [](int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
+    pair_twins();  // flips changed which half-edge runs where
+    UnionFind uf(3 * nt);
+    for (int h = 0; h < 3 * nt; ++h) {
+      int o = opposite[h];
+      if (o > h) {
+        uf.unite(h, nxt(o));  // both leave tail(h)
+        uf.unite(o, nxt(h));  // both leave tail(o)
+      }
+    }
+    std::vector<int> vertex_of_root(3 * nt, -1);
+    std::vector<uint8_t> claimed(nv, 0);
+    std::vector<int> split_vertices;
+    std::vector<int> first_face_of_vertex(nv, -1);
+    for (int h = 0; h < 3 * nt; ++h) {
+      int v = tail(h), r = uf.find(h);
+      if (vertex_of_root[r] < 0) {
+        if (!claimed[v]) {
+          claimed[v] = 1;
+          vertex_of_root[r] = v;
+          first_face_of_vertex[v] = src[h / 3];
+        } else {
+          if (!opt.split_nonmanifold_vertices)
+            throw TopologyError("validate: " + vname(v) +
+                                    " is non-manifold: its faces form separate fans that meet only at "
+                                    "this vertex (bow-tie), e.g. " + fname(first_face_of_vertex[v]) + " and " +
+                                    fname(src[h / 3]),
+                                vname(v));
+          vertex_of_root[r] = static_cast<int>(V.size());
+          V.push_back(V[v]);
+          vsrc.push_back(v);
+          if (split_vertices.empty() || split_vertices.back() != v) split_vertices.push_back(v);
+        }
+      }
+    }
+    if (!split_vertices.empty()) {
+      for (int h = 0; h < 3 * nt; ++h) T[h / 3][h % 3] = vertex_of_root[uf.find(h)];
+      std::sort(split_vertices.begin(), split_vertices.end());
+      split_vertices.erase(std::unique(split_vertices.begin(), split_vertices.end()), split_vertices.end());
+    }
+    add_repair(rep, "split_nonmanifold_vertex",
+               "split " + std::to_string(split_vertices.size()) + " non-manifold (bow-tie) vertices, one copy per fan (" +
+                   examples(split_vertices, vname) + ")",
+               static_cast<int>(split_vertices.size()));
+  }
+
+  // --- compact vertices ------------------------------------------------------------------------
+  const int nv2 = static_cast<int>(V.size());
+  std::vector<uint8_t> used(nv2, 0);
+  for (const auto& t : T)
+    for (int v : t) used[v] = 1;
+  std::vector<int> newid(nv2, -1);
+  int unreferenced = 0, kept = 0;
+  std::vector<int> unref_examples;
+  for (int v = 0; v < nv2; ++v) {
+    bool is_rep = v >= nv || weld[v] == v;
+    if (!is_rep) continue;  // welded away: reported by "weld"
+    if (!used[v]) {
+      ++unreferenced;
+      if (unref_examples.size() < 5) unref_examples.push_back(vsrc[v]);
+      if (opt.drop_unreferenced) continue;
+    }
+    newid[v] = kept++;
+  }
+  if (opt.drop_unreferenced)
+    add_repair(rep, "drop_unreferenced",
+               "dropped " + std::to_string(unreferenced) + " vertices that no face uses (" +
+                   examples(unref_examples, vname) + ")",
+               unreferenced);
+  out.mesh.V.resize(kept);
+  out.source_vertex.resize(kept);
+  for (int v = 0; v < nv2; ++v)
+    if (newid[v] >= 0) {
+      out.mesh.V[newid[v]] = V[v];
+      out.source_vertex[newid[v]] = vsrc[v];
+    }
+  out.mesh.F.resize(nt);
+  for (int f = 0; f < nt; ++f)
+    for (int k = 0; k < 3; ++k) out.mesh.F[f][k] = newid[T[f][k]];
+  out.source_face = std::move(src);
+
+  out.topology = build_topology(out.mesh);
+  out.component = face_components(out.mesh, out.topology, &rep.components);
+  rep.boundary_loops = static_cast<int>(out.topology.boundary_loops.size());
+  rep.euler_characteristic = euler_characteristic(out.mesh, out.topology);
+  rep.output_vertices = out.mesh.num_vertices();
+  rep.output_faces = out.mesh.num_faces();
+  return out;
+}
+
+}  // namespace dupin

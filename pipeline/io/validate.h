@@ -14,10 +14,13 @@ struct ValidateOptions {
   int max_faces = 2'000'000;      //!< triangle limit after triangulation; above → TooLarge
   bool fix_orientation = true;    //!< flip faces to make orientation consistent per component
   bool drop_unreferenced = true;  //!< remove vertices no face uses
+  bool split_nonmanifold_vertices = false;  //!< bow-tie vertex: split it per fan (repair) instead of TopologyError
 };
 
 struct Repair {
-  std::string kind;     //!< "weld", "triangulate", "drop_zero_area", "flip", "drop_unreferenced", "drop_duplicate_face"
+  std::string kind;     //!< "weld", "collapse_repeated_corner", "drop_degenerate", "split_pinched_face",
+                        //!< "triangulate", "drop_zero_area", "drop_duplicate_face", "flip",
+                        //!< "orient_outward", "split_nonmanifold_vertex", "drop_unreferenced"
   std::string message;  //!< human readable, names the elements
   int count = 0;
 };
@@ -33,11 +36,20 @@ struct ValidatedMesh {
   TriMesh mesh;
   TriTopology topology;
   std::vector<int> component;  //!< #F component id
+  std::vector<int> source_face;    //!< #F input face (index into raw.F) each triangle comes from
+  std::vector<int> source_vertex;  //!< #V input vertex (index into raw.V) each vertex comes from
   ValidationReport report;
 };
 
-//! Throws InvalidInput (NaN/Inf, index out of range, repeated index in a face, empty),
-//! TooLarge (face limit), TopologyError (non-manifold edge/vertex, unorientable).
+//! Order of work (linear time): empty / face limit / finite coordinates / indices → weld (spatial
+//! hash grid) → collapse repeated corners → triangulate (ear clipping, best-fit plane) → drop
+//! zero-area and duplicate triangles → non-manifold edges → orientation (BFS per component,
+//! majority kept; closed components face outward) → non-manifold vertices → drop unreferenced.
+//! Element names in messages are input indices ("faces[7]" is raw.F[7], "vertices[3]" raw.V[3]).
+//! Throws InvalidInput (NaN/Inf, index out of range or negative, a vertex repeated in a face,
+//! face with < 3 vertices, empty), TooLarge (face limit), TopologyError (non-manifold edge/vertex,
+//! unorientable, inconsistent orientation with fix_orientation off, nothing left after repairs).
+//! Several components are fine: they are counted, `component` labels them.
 ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt = {});
 
 }  // namespace dupin
