@@ -1,12 +1,266 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 9: planarity and structure measures and their JSON form (paper §7; design "Measures").
+// The CGAL distance measure lives in distance.cpp.
 #include "measure/measure.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+#include <unordered_map>
+
 #include "core/errors.h"
+
 namespace dupin {
-FacePlanarity measure_face_planarity(const PolyMesh&, int) { throw SolverError("measure: not implemented yet"); }
-std::vector<FacePlanarity> measure_planarity(const PolyMesh&) { throw SolverError("measure: not implemented yet"); }
-DistanceStats measure_distance(const TriMesh&, const PolyMesh&, int) { throw SolverError("measure: not implemented yet"); }
-StructureStats measure_structure(const PolyMesh&) { throw SolverError("measure: not implemented yet"); }
-MeshStatistics measure_all(const TriMesh&, const PolyMesh&) { throw SolverError("measure: not implemented yet"); }
-nlohmann::json to_json(const MeshStatistics&, bool) { throw SolverError("measure: not implemented yet"); }
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kReflexTolerance = 1.0 * kPi / 180;       // an angle > 181° is reflex
+constexpr double kStraightTolerance = 10.0 * kPi / 180;    // within 10° of 180° counts as straight
+
+// Distance between the infinite lines a + s·u and b + t·w (falls back to point–line distance
+// when they are parallel, where the common normal is undefined).
+double line_distance(const Vec3& a, const Vec3& u, const Vec3& b, const Vec3& w) {
+  const Vec3 n = u.cross(w);
+  const double nn = n.norm(), scale = u.norm() * w.norm();
+  if (nn > 1e-12 * scale) return std::abs((b - a).dot(n)) / nn;
+  const double ul = u.norm();
+  return ul > 0 ? (b - a).cross(u).norm() / ul : (b - a).norm();
 }
+
+// Best-fit plane (PCA) of a point set: centroid and unit normal (smallest covariance direction),
+// with the sign of the Newell normal so it agrees with the face's CCW orientation.
+void fit_plane(const std::vector<Vec3>& P, Vec3& centroid, Vec3& normal, Vec3& e1, Vec3& e2) {
+  centroid = Vec3::Zero();
+  for (const auto& p : P) centroid += p;
+  centroid /= static_cast<double>(P.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : P) C += (p - centroid) * (p - centroid).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  normal = es.eigenvectors().col(0);
+  e1 = es.eigenvectors().col(2);
+  Vec3 newell = Vec3::Zero();
+  for (size_t i = 0; i < P.size(); ++i) newell += P[i].cross(P[(i + 1) % P.size()]);
+  if (newell.dot(normal) < 0) normal = -normal;
+  e2 = normal.cross(e1);
+}
+
+std::vector<Vec3> face_points(const PolyMesh& m, int f) {
+  std::vector<Vec3> P;
+  P.reserve(m.F[f].size());
+  for (int v : m.F[f]) P.push_back(m.V[v]);
+  return P;
+}
+
+enum class HexShape { convex, rectangular, concave };
+
+// Interior angles of the polygon in its best-fit plane, CCW about its own normal.
+HexShape classify_polygon(const std::vector<Vec3>& P) {
+  Vec3 c, n, e1, e2;
+  fit_plane(P, c, n, e1, e2);
+  const size_t k = P.size();
+  std::vector<Vec2> q(k);
+  for (size_t i = 0; i < k; ++i) q[i] = Vec2((P[i] - c).dot(e1), (P[i] - c).dot(e2));
+  int straight = 0;
+  bool reflex = false;
+  for (size_t i = 0; i < k; ++i) {
+    const Vec2 a = q[(i + k - 1) % k], b = q[i], d = q[(i + 1) % k];
+    const Vec2 in = b - a, out = d - b;
+    const double turn = std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));  // left > 0
+    const double interior = kPi - turn;
+    if (interior > kPi + kReflexTolerance) reflex = true;
+    if (std::abs(interior - kPi) <= kStraightTolerance) ++straight;
+  }
+  if (reflex) return HexShape::concave;
+  if (straight >= 2) return HexShape::rectangular;
+  return HexShape::convex;
+}
+
+}  // namespace
+
+FacePlanarity measure_face_planarity(const PolyMesh& m, int face) {
+  if (face < 0 || face >= m.num_faces())
+    throw InvalidInput("measure: face " + std::to_string(face) + " out of range", "faces[" + std::to_string(face) + "]");
+  const auto& F = m.F[face];
+  const int n = static_cast<int>(F.size());
+  FacePlanarity r;
+  if (n < 4) return r;
+  for (int v : F)
+    if (v < 0 || v >= m.num_vertices())
+      throw InvalidInput("measure: face " + std::to_string(face) + " has vertex index " + std::to_string(v) +
+                             " out of range", "faces[" + std::to_string(face) + "]");
+  double sum = 0, sum2 = 0, mx = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3& a = m.V[F[i]];
+    const Vec3& b = m.V[F[(i + 1) % n]];
+    const Vec3& c = m.V[F[(i + 2) % n]];
+    const Vec3& d = m.V[F[(i + 3) % n]];
+    const Vec3 u = c - a, w = d - b;
+    const double mean_diag = 0.5 * (u.norm() + w.norm());
+    const double p = mean_diag > 0 ? 100.0 * line_distance(a, u, b, w) / mean_diag : 0.0;
+    sum += p;
+    sum2 += p * p;
+    mx = std::max(mx, p);
+  }
+  r.mean_percent = sum / n;
+  r.rms_percent = std::sqrt(sum2 / n);
+  r.max_percent = mx;
+  const auto P = face_points(m, face);
+  Vec3 c, nrm, e1, e2;
+  fit_plane(P, c, nrm, e1, e2);
+  double edge = 0, dist = 0;
+  for (int i = 0; i < n; ++i) {
+    edge += (P[(i + 1) % n] - P[i]).norm();
+    dist = std::max(dist, std::abs((P[i] - c).dot(nrm)));
+  }
+  edge /= n;
+  r.plane_distance = edge > 0 ? dist / edge : 0.0;
+  return r;
+}
+
+std::vector<FacePlanarity> measure_planarity(const PolyMesh& m) {
+  std::vector<FacePlanarity> out(m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) out[f] = measure_face_planarity(m, f);
+  return out;
+}
+
+StructureStats measure_structure(const PolyMesh& m) {
+  StructureStats s;
+  s.num_faces = m.num_faces();
+  auto key = [](int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); };
+  std::unordered_map<uint64_t, int> directed;  // (tail, head) → multiplicity
+  std::vector<int> used(m.num_vertices(), 0);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const auto& F = m.F[f];
+    const int n = static_cast<int>(F.size());
+    s.faces_by_degree[n]++;
+    if (n != 6) ++s.num_non_hex;
+    if (n < 3) s.manifold = false;
+    for (int i = 0; i < n; ++i) {
+      const int a = F[i], b = F[(i + 1) % n];
+      if (a < 0 || a >= m.num_vertices())
+        throw InvalidInput("measure: face " + std::to_string(f) + " has vertex index " + std::to_string(a) +
+                               " out of range", "faces[" + std::to_string(f) + "]");
+      used[a] = 1;
+      if (a == b) s.manifold = false;
+      if (++directed[key(a, b)] > 1) s.manifold = false;  // same direction twice: fin or flip
+    }
+    if (n == 6) {
+      switch (classify_polygon(face_points(m, f))) {
+        case HexShape::convex: ++s.convex_hex; break;
+        case HexShape::rectangular: ++s.rectangular_hex; break;
+        case HexShape::concave: ++s.concave_hex; break;
+      }
+    }
+  }
+  s.num_vertices = static_cast<int>(std::count(used.begin(), used.end(), 1));
+  // Undirected edges, vertex degrees and boundary half-edges (those without a twin).
+  int edges = 0;
+  std::vector<int> degree(m.num_vertices(), 0);
+  std::vector<uint8_t> on_boundary(m.num_vertices(), 0);
+  std::unordered_multimap<int, int> boundary_out;  // tail → head
+  for (const auto& [k, count] : directed) {
+    const int a = int(k >> 32), b = int(k & 0xffffffffu);
+    const bool twin = directed.count(key(b, a)) > 0;
+    if (!twin || a < b) {
+      ++edges;
+      ++degree[a];
+      ++degree[b];
+    }
+    if (!twin) {
+      boundary_out.emplace(a, b);
+      on_boundary[a] = on_boundary[b] = 1;
+    }
+  }
+  s.euler_characteristic = s.num_vertices - edges + s.num_faces;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (used[v] && !on_boundary[v]) s.interior_vertices_by_degree[degree[v]]++;
+  // Boundary loops: walk tail → head until back at the start; at a vertex where several boundary
+  // fans meet (non-manifold) any unused continuation is taken.
+  while (!boundary_out.empty()) {
+    auto it = boundary_out.begin();
+    const int start = it->first;
+    int head = it->second;
+    boundary_out.erase(it);
+    while (head != start) {
+      auto nx = boundary_out.find(head);
+      if (nx == boundary_out.end()) break;  // open chain (only on non-manifold input)
+      head = nx->second;
+      boundary_out.erase(nx);
+    }
+    ++s.boundary_loops;
+  }
+  return s;
+}
+
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output) {
+  MeshStatistics s;
+  s.structure = measure_structure(output);
+  s.distance = measure_distance(reference, output);
+  s.face_planarity = measure_planarity(output);
+  int planar = 0;
+  double sum = 0;
+  for (const auto& p : s.face_planarity) {
+    sum += p.mean_percent;
+    s.planarity_max = std::max(s.planarity_max, p.mean_percent);
+    s.plane_distance_max = std::max(s.plane_distance_max, p.plane_distance);
+    planar += p.mean_percent <= 1.0;
+  }
+  if (!s.face_planarity.empty()) {
+    s.planarity_mean = sum / s.face_planarity.size();
+    s.fraction_planar = double(planar) / s.face_planarity.size();
+  }
+  return s;
+}
+
+nlohmann::json to_json(const MeshStatistics& s, bool per_face) {
+  using nlohmann::json;
+  auto degree_map = [](const std::map<int, int>& m) {
+    json j = json::object();
+    for (auto [k, v] : m) j[std::to_string(k)] = v;
+    return j;
+  };
+  const auto& st = s.structure;
+  const auto& d = s.distance;
+  json j = {
+      {"structure",
+       {{"faces_by_degree", degree_map(st.faces_by_degree)},
+        {"interior_vertices_by_degree", degree_map(st.interior_vertices_by_degree)},
+        {"num_faces", st.num_faces},
+        {"num_vertices", st.num_vertices},
+        {"num_non_hex", st.num_non_hex},
+        {"convex_hex", st.convex_hex},
+        {"rectangular_hex", st.rectangular_hex},
+        {"concave_hex", st.concave_hex},
+        {"euler_characteristic", st.euler_characteristic},
+        {"boundary_loops", st.boundary_loops},
+        {"manifold", st.manifold}}},
+      {"distance",
+       {{"mean", d.mean},
+        {"rms", d.rms},
+        {"max", d.max},
+        {"mean_out_to_in", d.mean_out_to_in},
+        {"max_out_to_in", d.max_out_to_in},
+        {"mean_in_to_out", d.mean_in_to_out},
+        {"max_in_to_out", d.max_in_to_out}}},
+      {"planarity_mean", s.planarity_mean},
+      {"planarity_max", s.planarity_max},
+      {"fraction_planar", s.fraction_planar},
+      {"plane_distance_max", s.plane_distance_max},
+  };
+  if (per_face) {
+    json mean = json::array(), rms = json::array(), mx = json::array(), pd = json::array();
+    for (const auto& p : s.face_planarity) {
+      mean.push_back(p.mean_percent);
+      rms.push_back(p.rms_percent);
+      mx.push_back(p.max_percent);
+      pd.push_back(p.plane_distance);
+    }
+    j["face_planarity"] = {{"mean_percent", mean}, {"rms_percent", rms}, {"max_percent", mx}, {"plane_distance", pd}};
+  }
+  return j;
+}
+
+}  // namespace dupin

@@ -21,13 +21,23 @@ FacePlanarity measure_face_planarity(const PolyMesh& m, int face);
 std::vector<FacePlanarity> measure_planarity(const PolyMesh& m);
 
 //! Distance of a polygon mesh to a triangle surface, sampled both ways (CGAL AABB tree),
-//! in percent of the reference's bbox diagonal.
+//! in percent of the reference's bbox diagonal. Polygons are fanned around their vertex centroid.
+//! Each side samples every triangle of its surface at `samples_per_face` deterministic
+//! barycentric points (R2 low-discrepancy sequence, area-weighted for mean and RMS) plus every
+//! vertex (max only), and measures the distance to the other surface.
 struct DistanceStats {
-  double mean = 0, rms = 0, max = 0;  //!< symmetric: max is the Hausdorff distance
+  double mean = 0;  //!< average of the two one-sided means
+  double rms = 0;   //!< sqrt of the average of the two one-sided mean squares
+  double max = 0;   //!< max of both sides: the (sampled) Hausdorff distance
   double mean_out_to_in = 0, max_out_to_in = 0, mean_in_to_out = 0, max_in_to_out = 0;
 };
 DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8);
 
+//! Combinatorics of a polygon mesh. Hexagons are classified in their best-fit plane: concave if
+//! an interior angle exceeds 181°, else rectangular ("brick") if at least two angles are within
+//! 10° of 180°, else convex. `manifold`: no face with < 3 vertices or a repeated consecutive
+//! vertex, and no directed edge used twice (so every edge is in ≤ 2 faces, oppositely oriented).
+//! Vertex degree = number of incident edges; "interior" = not on a boundary edge.
 struct StructureStats {
   std::map<int, int> faces_by_degree;            //!< degree → count
   std::map<int, int> interior_vertices_by_degree;
@@ -47,6 +57,10 @@ struct MeshStatistics {
   std::vector<FacePlanarity> face_planarity;
 };
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output);
+//! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
+//!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",
+//!  "plane_distance_max", and with per_face "face_planarity": {"mean_percent": [#F],
+//!  "rms_percent": [#F], "max_percent": [#F], "plane_distance": [#F]}}.
 nlohmann::json to_json(const MeshStatistics& s, bool per_face = false);
 
 }  // namespace dupin

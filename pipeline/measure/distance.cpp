@@ -1,0 +1,131 @@
+// Stage 9: two-sided surface distance with CGAL AABB trees (design "Measures", fidelity).
+// The only file of the measure stage that instantiates CGAL templates.
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/errors.h"
+#include "measure/measure.h"
+
+namespace dupin {
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Point = K::Point_3;
+using Triangle = K::Triangle_3;
+using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+Point to_point(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
+
+// Deterministic, well-spread barycentric samples: the R2 low-discrepancy sequence folded into
+// the triangle (a point with u + v > 1 is reflected back).
+std::vector<Vec3> barycentric_samples(int count) {
+  const double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // 1/φ₂, 1/φ₂²
+  std::vector<Vec3> out;
+  for (int i = 0; i < count; ++i) {
+    double u = std::fmod(0.5 + a1 * (i + 1), 1.0), v = std::fmod(0.5 + a2 * (i + 1), 1.0);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    out.emplace_back(1 - u - v, u, v);
+  }
+  return out;
+}
+
+struct Sided {
+  double mean = 0, rms = 0, max = 0;
+};
+
+// Samples `source` triangles (their corners, for the max, and area-weighted interior samples, for
+// mean and RMS) against the tree of the other surface.
+Sided sample_against(const std::vector<Triangle>& source, const std::vector<Vec3>& corners, const Tree& tree,
+                     int samples_per_face) {
+  const auto bary = barycentric_samples(samples_per_face);
+  Sided s;
+  double wsum = 0, dsum = 0, d2sum = 0, dmax = 0;
+  for (const auto& p : corners) dmax = std::max(dmax, std::sqrt(tree.squared_distance(to_point(p))));
+  for (const auto& t : source) {
+    const double area = std::sqrt(t.squared_area());
+    const double w = area / bary.size();
+    for (const auto& b : bary) {
+      const Point q(b[0] * t[0].x() + b[1] * t[1].x() + b[2] * t[2].x(), b[0] * t[0].y() + b[1] * t[1].y() + b[2] * t[2].y(),
+                    b[0] * t[0].z() + b[1] * t[1].z() + b[2] * t[2].z());
+      const double d2 = tree.squared_distance(q), d = std::sqrt(d2);
+      wsum += w;
+      dsum += w * d;
+      d2sum += w * d2;
+      dmax = std::max(dmax, d);
+    }
+  }
+  if (wsum > 0) {
+    s.mean = dsum / wsum;
+    s.rms = std::sqrt(d2sum / wsum);
+  }
+  s.max = dmax;
+  return s;
+}
+
+}  // namespace
+
+DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face) {
+  if (reference.num_faces() == 0) throw InvalidInput("measure: reference mesh has no faces", "reference");
+  if (output.num_faces() == 0) throw InvalidInput("measure: output mesh has no faces", "output");
+  samples_per_face = std::max(samples_per_face, 1);
+  std::vector<Triangle> ref, out;
+  ref.reserve(reference.num_faces());
+  for (const auto& f : reference.F) ref.emplace_back(to_point(reference.V[f[0]]), to_point(reference.V[f[1]]), to_point(reference.V[f[2]]));
+  // Polygons as fans around their vertex centroid: exact for planar convex faces, and a
+  // reasonable surface for slightly non-planar ones.
+  std::vector<Vec3> out_corners;
+  for (int f = 0; f < output.num_faces(); ++f) {
+    const auto& F = output.F[f];
+    if (F.size() < 3) continue;
+    Vec3 c = Vec3::Zero();
+    for (int v : F) {
+      if (v < 0 || v >= output.num_vertices())
+        throw InvalidInput("measure: output face " + std::to_string(f) + " has vertex index " + std::to_string(v) +
+                               " out of range", "faces[" + std::to_string(f) + "]");
+      c += output.V[v];
+    }
+    c /= static_cast<double>(F.size());
+    for (size_t i = 0; i < F.size(); ++i)
+      out.emplace_back(to_point(c), to_point(output.V[F[i]]), to_point(output.V[F[(i + 1) % F.size()]]));
+  }
+  if (out.empty()) throw InvalidInput("measure: output mesh has no polygon with 3 or more vertices", "output");
+  std::vector<uint8_t> used(output.num_vertices(), 0);
+  for (const auto& F : output.F)
+    for (int v : F) used[v] = 1;
+  for (int v = 0; v < output.num_vertices(); ++v)
+    if (used[v]) out_corners.push_back(output.V[v]);
+  // Degenerate triangles break CGAL's closest-point code; they add nothing to the surface.
+  auto drop_degenerate = [](std::vector<Triangle>& T) {
+    T.erase(std::remove_if(T.begin(), T.end(), [](const Triangle& t) { return t.is_degenerate(); }), T.end());
+  };
+  drop_degenerate(ref);
+  drop_degenerate(out);
+  if (ref.empty()) throw InvalidInput("measure: reference mesh has only degenerate faces", "reference");
+  if (out.empty()) throw InvalidInput("measure: output mesh has only degenerate faces", "output");
+
+  Tree ref_tree(ref.begin(), ref.end()), out_tree(out.begin(), out.end());
+  ref_tree.accelerate_distance_queries();
+  out_tree.accelerate_distance_queries();
+  const Sided o2i = sample_against(out, out_corners, ref_tree, samples_per_face);
+  const Sided i2o = sample_against(ref, reference.V, out_tree, samples_per_face);
+
+  const double pct = 100.0 / bbox_diagonal(reference.V);
+  DistanceStats s;
+  s.mean_out_to_in = o2i.mean * pct;
+  s.max_out_to_in = o2i.max * pct;
+  s.mean_in_to_out = i2o.mean * pct;
+  s.max_in_to_out = i2o.max * pct;
+  s.mean = 0.5 * (o2i.mean + i2o.mean) * pct;
+  s.rms = std::sqrt(0.5 * (o2i.rms * o2i.rms + i2o.rms * i2o.rms)) * pct;
+  s.max = std::max(o2i.max, i2o.max) * pct;
+  return s;
+}
+
+}  // namespace dupin

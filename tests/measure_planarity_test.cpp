@@ -1,0 +1,200 @@
+// Measures: paper planarity on hand-computed faces, structure counts on a hand-built hex patch.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "core/mesh.h"
+#include "generate/generators.h"
+#include "measure/measure.h"
+
+using namespace dupin;
+
+namespace {
+
+PolyMesh one_face(std::vector<Vec3> V) {
+  PolyMesh m;
+  m.V = std::move(V);
+  m.F.emplace_back();
+  for (int i = 0; i < m.num_vertices(); ++i) m.F[0].push_back(i);
+  return m;
+}
+
+std::vector<Vec3> regular_hexagon(const Eigen::Matrix3d& R, const Vec3& t) {
+  std::vector<Vec3> V;
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * std::numbers::pi / 3;
+    V.push_back(R * Vec3(std::cos(a), std::sin(a), 0) + t);
+  }
+  return V;
+}
+
+// Seven pointy-top unit hexagons (a centre and its ring), welded by position.
+PolyMesh hex_flower() {
+  PolyMesh m;
+  std::map<std::pair<long, long>, int> id;
+  auto vertex = [&](const Vec2& p) {
+    auto key = std::make_pair(std::lround(p.x() * 1e6), std::lround(p.y() * 1e6));
+    auto [it, inserted] = id.emplace(key, m.num_vertices());
+    if (inserted) m.V.emplace_back(p.x(), p.y(), 0);
+    return it->second;
+  };
+  std::vector<Vec2> centers = {Vec2(0, 0)};
+  for (int k = 0; k < 6; ++k)
+    centers.push_back(std::sqrt(3.0) * Vec2(std::cos(k * std::numbers::pi / 3), std::sin(k * std::numbers::pi / 3)));
+  for (const auto& c : centers) {
+    std::vector<int> f;
+    for (int k = 0; k < 6; ++k) {
+      const double a = std::numbers::pi / 6 + k * std::numbers::pi / 3;
+      f.push_back(vertex(c + Vec2(std::cos(a), std::sin(a))));
+    }
+    m.F.push_back(f);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(Planarity, PlanarRegularHexagonIsZero) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const auto m = one_face(regular_hexagon(R, Vec3(5, -2, 1)));
+  const auto p = measure_face_planarity(m, 0);
+  EXPECT_NEAR(p.mean_percent, 0, 1e-12);
+  EXPECT_NEAR(p.rms_percent, 0, 1e-12);
+  EXPECT_NEAR(p.max_percent, 0, 1e-12);
+  EXPECT_NEAR(p.plane_distance, 0, 1e-12);
+}
+
+TEST(Planarity, TrianglesAreZero) {
+  const auto m = one_face({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 1)});
+  EXPECT_EQ(measure_face_planarity(m, 0).mean_percent, 0);
+}
+
+// Unit square with vertex (1,1) lifted by z: diagonals a + s·u, u = (1,1,z) from (0,0,0), and
+// b + t·w, w = (−1,1,0) from b = (1,0,0). u × w = (−z, −z, 2), (b − a)·(u × w) = −z, so the
+// distance is z / √(2z² + 4); diagonal lengths √(2 + z²) and √2. All four runs of the quad use
+// the same two diagonals, so mean = RMS = max = 100 · (z / √(2z² + 4)) / ((√(2 + z²) + √2) / 2).
+TEST(Planarity, LiftedCornerQuadClosedForm) {
+  for (double z : {0.01, 0.1, 0.5}) {
+    const auto m = one_face({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, z), Vec3(0, 1, 0)});
+    const auto p = measure_face_planarity(m, 0);
+    const double expected = 100 * (z / std::sqrt(2 * z * z + 4)) / ((std::sqrt(2 + z * z) + std::sqrt(2.0)) / 2);
+    EXPECT_NEAR(p.mean_percent, expected, 1e-12);
+    EXPECT_NEAR(p.rms_percent, expected, 1e-12);
+    EXPECT_NEAR(p.max_percent, expected, 1e-12);
+  }
+  // z = 0.1 worked by hand: 0.1/√4.02 = 0.0498755; (1.4177447 + 1.4142136)/2 = 1.4159792.
+  const auto m = one_face({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0.1), Vec3(0, 1, 0)});
+  EXPECT_NEAR(measure_face_planarity(m, 0).mean_percent, 3.52234, 1e-4);
+}
+
+// Symmetric twist: corners at heights +h, −h, +h, −h. The diagonals lie in the planes z = ±h and
+// cross in projection, so their distance is 2h; both have length √2: planarity = 100·√2·h. The
+// covariance is diag(1, 1, 4h²)/4-ish with no coupling, so the best-fit plane is z = 0, every
+// vertex is h away, and every edge is √(1 + 4h²) long.
+TEST(Planarity, SymmetricTwistedQuadClosedForm) {
+  const double h = 0.05;
+  const auto m = one_face({Vec3(0, 0, h), Vec3(1, 0, -h), Vec3(1, 1, h), Vec3(0, 1, -h)});
+  const auto p = measure_face_planarity(m, 0);
+  EXPECT_NEAR(p.mean_percent, 100 * std::sqrt(2.0) * h, 1e-12);
+  EXPECT_NEAR(p.plane_distance, h / std::sqrt(1 + 4 * h * h), 1e-12);
+}
+
+// A hexagon with runs of different planarity: mean, RMS and max differ and are consistent.
+TEST(Planarity, RunsAggregate) {
+  auto V = regular_hexagon(Eigen::Matrix3d::Identity(), Vec3::Zero());
+  V[0].z() = 0.2;
+  const auto p = measure_face_planarity(one_face(V), 0);
+  EXPECT_GT(p.max_percent, p.rms_percent);
+  EXPECT_GT(p.rms_percent, p.mean_percent);
+  EXPECT_GT(p.mean_percent, 0);
+  // Runs not containing vertex 0 (there are 6 − 4 = 2 of them) are planar.
+  const int n = 6;
+  int zero = 0;
+  PolyMesh m = one_face(V);
+  for (int i = 0; i < n; ++i) {
+    bool has0 = false;
+    for (int k = 0; k < 4; ++k) has0 |= (i + k) % n == 0;
+    zero += !has0;
+  }
+  EXPECT_EQ(zero, 2);
+  EXPECT_LE(p.mean_percent * n / (n - zero), p.max_percent + 1e-12);
+}
+
+TEST(Structure, HexFlower) {
+  const PolyMesh m = hex_flower();
+  ASSERT_EQ(m.num_vertices(), 24);
+  const auto s = measure_structure(m);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_EQ(s.num_faces, 7);
+  EXPECT_EQ(s.num_vertices, 24);
+  EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{6, 7}}));
+  EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{3, 6}}));
+  EXPECT_EQ(s.num_non_hex, 0);
+  EXPECT_EQ(s.convex_hex, 7);
+  EXPECT_EQ(s.euler_characteristic, 24 - 30 + 7);
+  EXPECT_EQ(s.boundary_loops, 1);
+}
+
+TEST(Structure, MixedDegreesAndFlip) {
+  PolyMesh m = hex_flower();
+  // Split the central hexagon into a quad and a quad along its long diagonal 0–3.
+  std::vector<int> c = m.F[0];
+  m.F[0] = {c[0], c[1], c[2], c[3]};
+  m.F.push_back({c[3], c[4], c[5], c[0]});
+  auto s = measure_structure(m);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{4, 2}, {6, 6}}));
+  EXPECT_EQ(s.num_non_hex, 2);
+  EXPECT_EQ(s.euler_characteristic, 1);
+  EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{3, 4}, {4, 2}}));
+  // Flipping one outer hexagon makes its shared edges run the same way twice.
+  std::reverse(m.F[1].begin(), m.F[1].end());
+  EXPECT_FALSE(measure_structure(m).manifold);
+}
+
+TEST(Structure, HexagonShapes) {
+  auto shape = [](std::vector<Vec2> q) {
+    std::vector<Vec3> V;
+    for (const auto& p : q) V.emplace_back(p.x(), p.y(), 0.01 * p.x() * p.y());  // slightly bent
+    return measure_structure(one_face(V));
+  };
+  auto convex = shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {0, 2}, {-1, 1}});
+  EXPECT_EQ(convex.convex_hex, 1);
+  auto brick = shape({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}});
+  EXPECT_EQ(brick.rectangular_hex, 1);
+  auto concave = shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {1, 1}, {0, 2}});
+  EXPECT_EQ(concave.concave_hex, 1);
+  EXPECT_EQ(concave.convex_hex + concave.rectangular_hex, 0);
+}
+
+TEST(Structure, ClosedTriangleMeshEuler) {
+  const TriMesh t = make_torus(3, 1, 24, 10);
+  PolyMesh m;
+  m.V = t.V;
+  for (const auto& f : t.F) m.F.push_back({f[0], f[1], f[2]});
+  const auto s = measure_structure(m);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_EQ(s.euler_characteristic, 0);
+  EXPECT_EQ(s.boundary_loops, 0);
+  EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{6, t.num_vertices()}}));
+}
+
+TEST(MeasureAll, JsonCarriesEveryField) {
+  const TriMesh ref = make_hyperbolic_paraboloid(1, 12);
+  PolyMesh m = hex_flower();
+  for (auto& p : m.V) p = Vec3(p.x() / 4, p.y() / 4, p.x() * p.y() / 16);
+  const auto s = measure_all(ref, m);
+  const auto j = to_json(s, true);
+  EXPECT_EQ(j["structure"]["faces_by_degree"]["6"], 7);
+  EXPECT_EQ(j["structure"]["boundary_loops"], 1);
+  EXPECT_EQ(j["face_planarity"]["mean_percent"].size(), 7u);
+  EXPECT_DOUBLE_EQ(j["planarity_max"].get<double>(), s.planarity_max);
+  EXPECT_GT(s.planarity_max, 0);  // the lifted flower is not planar
+  EXPECT_GE(s.planarity_max, s.planarity_mean);
+  EXPECT_GT(j["distance"]["max"].get<double>(), 0);
+  EXPECT_FALSE(to_json(s, false).contains("face_planarity"));
+}
