@@ -54,10 +54,10 @@ std::vector<Vec3> face_points(const PolyMesh& m, int f) {
   return P;
 }
 
-enum class HexShape { convex, rectangular, concave };
+enum class HexKind { convex, rectangular, concave };
 
 // Interior angles of the polygon in its best-fit plane, CCW about its own normal.
-HexShape classify_polygon(const std::vector<Vec3>& P) {
+HexKind classify_polygon(const std::vector<Vec3>& P) {
   Vec3 c, n, e1, e2;
   fit_plane(P, c, n, e1, e2);
   const size_t k = P.size();
@@ -73,9 +73,9 @@ HexShape classify_polygon(const std::vector<Vec3>& P) {
     if (interior > kPi + kReflexTolerance) reflex = true;
     if (std::abs(interior - kPi) <= kStraightTolerance) ++straight;
   }
-  if (reflex) return HexShape::concave;
-  if (straight >= 2) return HexShape::rectangular;
-  return HexShape::convex;
+  if (reflex) return HexKind::concave;
+  if (straight >= 2) return HexKind::rectangular;
+  return HexKind::convex;
 }
 
 }  // namespace
@@ -149,9 +149,9 @@ StructureStats measure_structure(const PolyMesh& m) {
     }
     if (n == 6) {
       switch (classify_polygon(face_points(m, f))) {
-        case HexShape::convex: ++s.convex_hex; break;
-        case HexShape::rectangular: ++s.rectangular_hex; break;
-        case HexShape::concave: ++s.concave_hex; break;
+        case HexKind::convex: ++s.convex_hex; break;
+        case HexKind::rectangular: ++s.rectangular_hex; break;
+        case HexKind::concave: ++s.concave_hex; break;
       }
     }
   }

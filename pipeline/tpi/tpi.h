@@ -1,6 +1,6 @@
 // Baseline: tangent-plane intersection (Troche 2008; Zimmer 2013 without the variational part).
 // The dual of the triangle mesh; each dual face lies on its vertex's tangent plane, each dual
-// vertex is the regularised least-squares intersection of its triangle's three planes.
+// vertex is the intersection of its triangle's three planes (regularised where near-parallel).
 #pragma once
 #include <vector>
 
@@ -9,17 +9,28 @@
 namespace dupin {
 
 struct TpiOptions {
-  double regularization = 1e-3;     //!< pull toward the triangle centroid (× mean edge length²)
-  double degenerate_condition = 1e-6;  //!< smallest/largest eigenvalue of the 3-plane system below
+  //! μ in min_x Σ_i (n_i·x − n_i·p_i)² + μ·|x − c|² (c the triangle centroid), used only for
+  //! degenerate triangles. Both terms are squared lengths, so μ is dimensionless (scale-free).
+  double regularization = 1e-3;
+  double degenerate_condition = 1e-6;  //!< smallest/largest eigenvalue of Σ n_i n_iᵀ below
                                        //!< this marks a near-parallel (degenerate) dual vertex
 };
 
+//! Tangent plane of vertex v: through V[v], normal = area-weighted mean of the incident face
+//! normals. Dual vertex of a well-conditioned triangle: the exact intersection of its three
+//! planes, so every dual face whose triangles are all well-conditioned is planar to rounding.
+//! Degenerate triangles get the regularised least-squares point (pulled toward the centroid in
+//! the weak directions) and are listed in `degenerate`; their faces are no longer exactly planar.
 struct TpiResult {
-  PolyMesh mesh;                   //!< one face per interior input vertex, one vertex per triangle
+  PolyMesh mesh;                   //!< one face per interior input vertex, CCW seen from outside;
+                                   //!< one vertex per input triangle that some face uses
   std::vector<int> face_vertex;    //!< #F input vertex each dual face belongs to
-  std::vector<int> degenerate;     //!< input triangles whose planes were near-parallel
+  std::vector<int> vertex_triangle;  //!< #V input triangle each dual vertex belongs to
+  std::vector<int> degenerate;     //!< input triangles whose planes were near-parallel (ascending)
+  std::vector<Vec3> vertex_normals;  //!< #V(input) unit tangent-plane normals
 };
 
+//! Throws TopologyError if the mesh has no interior vertex (the dual would be empty).
 TpiResult compute_tpi(const TriMesh& m, const TriTopology& t, const TpiOptions& opt = {});
 
 }  // namespace dupin
