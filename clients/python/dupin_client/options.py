@@ -1,0 +1,120 @@
+"""Typed remeshing options: a dataclass for the documented parameters, and a class built at run
+time from the server's GET /v1/info (so a newer server's parameters are usable without a new
+client). A field left at None is not sent: the server's default applies."""
+from dataclasses import dataclass, field, fields, make_dataclass, asdict
+from typing import List, Optional
+
+from .errors import DupinError
+
+
+@dataclass
+class Options:
+    """The documented parameters (api/options.cpp); None = the server's default (shown here)."""
+    method: Optional[str] = None             # "dupin" (default) | "tpi" (tangent-plane baseline)
+    hex_size: Optional[float] = None         # hex diameter in model units; 0 = use target_faces
+    target_faces: Optional[int] = None       # wanted #hexagons when hex_size = 0; 0 = automatic
+    stop_after: Optional[str] = None         # "done" | "extract" | "reshape"
+    deterministic: Optional[bool] = None     # true: identical input gives identical output
+    compute_distance: Optional[bool] = None  # measure output/input distance (true)
+    curvature_radius: Optional[float] = None # normal-cycle radius in mean edge lengths
+    delta_min: Optional[float] = None        # fraction of faces treated as planar (0.2)
+    delta_max: Optional[float] = None        # fraction aligned as hard constraints (0.1)
+    tau: Optional[float] = None              # parabolic when min|k| < tau max|k|
+    a: Optional[float] = None                # metric anisotropy a in f(x) = 1 + a x / kappa (5)
+    reshape: Optional[bool] = None           # convex / rectangular / concave hexagons (true)
+    smooth_blend: Optional[bool] = None      # smooth shape blend across regions
+    planarity_target: Optional[float] = None # stop planarization below this planarity (percent)
+    planarize_iterations: Optional[int] = None
+    closeness_weight: Optional[float] = None
+    fairness_weight: Optional[float] = None
+    planarize_method: Optional[str] = None   # "plane" | "quad_runs"
+    fixed_vertices: Optional[List[int]] = None
+    weld_tolerance: Optional[float] = None
+    max_faces: Optional[int] = None
+    timeout_s: Optional[float] = None        # per-request deadline (server caps it)
+    lambda_: Optional[float] = field(default=None, metadata={"name": "lambda"})  # alignment weight
+
+    def to_params(self):
+        """The parameters to send: set fields only, under their wire names."""
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if v is not None:
+                out[f.metadata.get("name", f.name)] = v
+        return out
+
+
+_PY_TYPES = {"number": float, "integer": int, "boolean": bool, "string": str, "array": list}
+
+
+def _spec_table(info):
+    """The {"name": {"type", "default", "min", "max", "choices", "description"}} table of /v1/info."""
+    for key in ("options", "params", "parameters"):
+        if isinstance(info.get(key), dict):
+            return info[key]
+    raise DupinError("bad_response", "GET /v1/info has no options table", None, 0)
+
+
+def options_from_info(info):
+    """A dataclass type whose fields are exactly the server's parameters, defaulting to None
+    (server default). Instances have to_params(), validate() (type, range, choices as the server
+    declares them) and the class has .specs (the raw table) and .defaults."""
+    specs = _spec_table(info)
+    cls_fields = []
+    for name, spec in specs.items():
+        py = _PY_TYPES.get(spec.get("type"), object)
+        attr = name + "_" if name in ("lambda",) else name
+        cls_fields.append((attr, Optional[py], field(default=None, metadata={"name": name, "spec": spec})))
+
+    def to_params(self):
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if v is not None:
+                out[f.metadata["name"]] = v
+        return out
+
+    def validate(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if v is None:
+                continue
+            s, name = f.metadata["spec"], f.metadata["name"]
+            t, where = s.get("type"), "params." + name
+            if t in ("number", "integer"):
+                if isinstance(v, bool) or not isinstance(v, (int, float)):
+                    raise DupinError("invalid_option", "{} must be a {}".format(name, t), where)
+                if t == "integer" and float(v) != int(v):
+                    raise DupinError("invalid_option", "{} must be an integer".format(name), where)
+                lo, hi = s.get("min"), s.get("max")
+                if lo is not None and hi is not None and not (lo <= v <= hi):
+                    raise DupinError("invalid_option", "{} must be in [{}, {}] (got {})".format(name, lo, hi, v), where)
+            elif t == "boolean" and not isinstance(v, bool):
+                raise DupinError("invalid_option", "{} must be a boolean".format(name), where)
+            elif t == "string":
+                if s.get("choices") and v not in s["choices"]:
+                    raise DupinError("invalid_option", "{} must be one of {} (got {!r})".format(
+                        name, ", ".join(s["choices"]), v), where)
+        return self
+
+    cls = make_dataclass("ServerOptions", cls_fields,
+                         namespace={"to_params": to_params, "validate": validate})
+    cls.specs = specs
+    cls.defaults = {n: s.get("default") for n, s in specs.items()}
+    return cls
+
+
+def as_params(options=None, params=None):
+    """Merges an Options-like object (anything with to_params(), or a dict) with keyword params;
+    keywords win. Python-safe names are mapped back ("lambda_" -> "lambda", "hex-size" ok)."""
+    out = {}
+    if options is not None:
+        out.update(options.to_params() if hasattr(options, "to_params") else dict(options))
+    for k, v in (params or {}).items():
+        if v is None:
+            continue
+        k = k.replace("-", "_")
+        if k.endswith("_") and k[:-1] in ("lambda",):
+            k = k[:-1]
+        out[k] = v
+    return out
