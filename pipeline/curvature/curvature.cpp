@@ -27,12 +27,13 @@ const char* to_string(CurvatureClass c) {
 namespace {
 
 // Per undirected edge, everything the ball sweep needs, precomputed once: the sweep visits
-// every edge ~30 times, so it must only clip and accumulate.
+// every edge ~30 times, so it must only clip, transport and accumulate.
 struct EdgeData {
   int a, b;          // endpoints
-  double len;        // |e|
-  double dual_area;  // (A_f1 + A_f2) / 3: the part of the surface this edge stands for
-  double w[6];       // β |e| ē ēᵀ, symmetric, (xx, xy, xz, yy, yz, zz); all 0 on boundary edges
+  double dual_area;  // (A_f1 + A_f2) / 3 (A_f / 3 on the boundary): Σ over edges = mesh area
+  double s;          // β |e|, β the signed dihedral angle; 0 on boundary edges (no crease)
+  Vec3 u;            // unit edge direction
+  Vec3 n;            // edge normal, unit mean of the two face normals (u ⟂ n exactly)
   bool interior;
 };
 
@@ -111,11 +112,13 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     d.a = tail_vertex(m, h);
     d.b = head_vertex(m, h);
     const Vec3 ev = m.V[d.b] - m.V[d.a];
-    d.len = ev.norm();
-    d.interior = g >= 0;
-    std::fill(d.w, d.w + 6, 0.0);
-    d.dual_area = 0;
-    if (d.interior && d.len > 0) {
+    const double len = ev.norm();
+    d.interior = g >= 0 && len > 0;
+    d.u = len > 0 ? Vec3(ev / len) : Vec3::Zero();
+    d.n = fn[face_of(h)];
+    d.s = 0;
+    d.dual_area = fa[face_of(h)] / 3.0;  // boundary edge: its one face's share
+    if (d.interior) {
       const int f1 = face_of(h), f2 = face_of(g);
       d.dual_area = (fa[f1] + fa[f2]) / 3.0;
       // Signed dihedral angle: positive where the edge is convex w.r.t. the outward normals,
@@ -125,14 +128,9 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
       double beta = std::atan2(n1.cross(n2).norm(), n1.dot(n2));
       const Vec3 far2 = m.V[m.F[f2][(corner_of(g) + 2) % 3]];
       if ((far2 - m.V[d.a]).dot(n1) > 0) beta = -beta;
-      const Vec3 u = ev / d.len;
-      const double s = beta * d.len;
-      d.w[0] = s * u.x() * u.x();
-      d.w[1] = s * u.x() * u.y();
-      d.w[2] = s * u.x() * u.z();
-      d.w[3] = s * u.y() * u.y();
-      d.w[4] = s * u.y() * u.z();
-      d.w[5] = s * u.z() * u.z();
+      d.s = beta * len;
+      const Vec3 ns = n1 + n2;
+      if (ns.norm() > 1e-12) d.n = ns.normalized();
     }
     deg[d.a + 1]++;
     deg[d.b + 1]++;
@@ -156,14 +154,18 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
 
   // Ball sweep per vertex: BFS through vertices inside the ball (so the ball stays connected
   // on the surface: "geodesic-ish"), every edge incident to such a vertex clipped to the ball.
-  // Boundary edges carry no dihedral angle and no area, so a half-ball at an open edge is
-  // normalised by the area its interior edges stand for and does not shrink towards zero.
+  // The curvature measure of a polyhedral surface lives on its interior edges; boundary edges
+  // are not creases and add only area. The denominator is the area of the ball's part of the
+  // surface (edge-dual areas clipped like the edges), so a half-ball at an open edge is
+  // normalised by the area it really covers. (Dropping the boundary faces' share instead
+  // doubles the error at open edges: measured on z = xy and the open cylinder.)
   std::vector<int> vstamp(nv, -1), estamp(ne, -1), queue;
   queue.reserve(256);
   for (int v = 0; v < nv; ++v) {
     if ((v & 1023) == 0) check_cancel(cancel, "curvature");
     if (deg[v + 1] == deg[v]) continue;  // isolated vertex: no neighbourhood, zero curvature
     const Vec3 c = m.V[v];
+    const Vec3 nv_v = res.vertex_normal[v];
     double acc[6] = {0, 0, 0, 0, 0, 0}, area = 0;
     queue.clear();
     queue.push_back(v);
@@ -180,11 +182,24 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
         if (estamp[e] == v) continue;
         estamp[e] = v;
         const EdgeData& d = E[e];
-        if (!d.interior) continue;
         // u is inside; the edge is whole when w is inside too (ball is convex).
         const double frac = w_in ? 1.0 : inside_fraction(m.V[u], m.V[w], c, R2);
         if (frac <= 0) continue;
-        for (int j = 0; j < 6; ++j) acc[j] += frac * d.w[j];
+        // Transport the edge direction into the tangent plane at v by the minimal rotation
+        // n_e → n_v instead of projecting it: projection loses the tilted edges' weight
+        // (a whole-sphere ball would keep only 2/3 of the trace), rotation keeps |ē| = 1.
+        const double cth = d.n.dot(nv_v);
+        if (cth <= -0.5) continue;  // the ball wrapped around to a back side: not this sheet
+        const Vec3 ax = d.n.cross(nv_v);
+        const Vec3 axu = ax.cross(d.u);
+        const Vec3 ut = d.u + axu + ax.cross(axu) / (1.0 + cth);
+        const double s = frac * d.s;
+        acc[0] += s * ut.x() * ut.x();
+        acc[1] += s * ut.x() * ut.y();
+        acc[2] += s * ut.x() * ut.z();
+        acc[3] += s * ut.y() * ut.y();
+        acc[4] += s * ut.y() * ut.z();
+        acc[5] += s * ut.z() * ut.z();
         area += frac * d.dual_area;
       }
     }
