@@ -2,7 +2,20 @@
 // system matrix factorised once (ShapeUp, Bouaziz 2012), closeness to the input surface via a
 // CGAL AABB tree, fairness, boundary vertices kept on the input boundary. Also Liu 2006's
 // quad-run planarity variant.
+//
+// Energy over the vertex positions X (#V by 3), all terms quadratic in X once the local step has
+// fixed its targets, so the global matrix never changes within a phase:
+//   w_p Σ_groups Σ_{v∈g} |(x_v − x̄_g) − (p_v − p̄_g)|²   p: projection onto g's best-fit plane
+//   + w_c Σ_v |x_v − c_v|²                              c_v: closest point on the input surface
+//   + w_f Σ_v |(L X)_v − (L X₀)_v|²                     L: uniform Laplacian, X₀ the input
+//   + w_b Σ_{boundary v} |x_v − b_v|²                   b_v: closest point on the input boundary
+// Groups are the faces (Plane) or every run of 4 consecutive vertices of every face (QuadRuns).
+// Fixed vertices are eliminated (hard). The fairness target L X₀ keeps each vertex where it sat
+// relative to its neighbours, so it neither shrinks the mesh nor distorts regular hexagons.
+// If the soft phase stalls above the target, a "strict" phase multiplies w_p and w_b by
+// `strict_factor` (one more factorisation) so the planar faces win over closeness and fairness.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "core/cancel.h"
@@ -15,21 +28,38 @@ enum class PlanarizeMethod : uint8_t { Plane = 0, QuadRuns = 1 };
 struct PlanarizeOptions {
   PlanarizeMethod method = PlanarizeMethod::Plane;  //!< per-face best-fit plane (default) or Liu 2006 4-runs
   double target_planarity = 1.0;  //!< stop when every face's paper planarity (%) is below this
-  int max_iterations = 200;       //!< hard cap on local/global iterations
-  double stagnation = 1e-4;       //!< stop when the max planarity improves by less than this fraction
+  double target_mean_planarity = 0.1;  //!< ... and the mean over faces (%) is below this
+  int max_iterations = 200;       //!< hard cap on local/global iterations (all phases together)
+  double stagnation = 1e-4;       //!< stop when the max planarity improves by less than this fraction per iteration
   double w_planarity = 1.0;       //!< weight of the planarity projection
   double w_closeness = 0.1;       //!< weight of attraction to the closest point on the input surface
   double w_fairness = 0.01;       //!< weight of the Laplacian fairness term
   double w_boundary = 1.0;        //!< weight keeping boundary vertices on the input boundary polyline
+  bool strict_phase = true;       //!< if the soft phase stalls above target, refactorise with w_p, w_b × strict_factor
+  double strict_factor = 100.0;   //!< planarity/boundary weight multiplier of the strict phase
+  int soft_window = 4;            //!< soft phase ends when max planarity fell by < soft_progress over this many iterations
+  double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
+  int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
+  bool snap_boundary = true;      //!< finally put boundary vertices exactly on the input boundary polyline
   std::vector<int> fixed_vertices;  //!< vertices that must not move
 };
 
 struct PlanarizeReport {
-  int iterations = 0;
-  double energy = 0;
+  int iterations = 0;             //!< global steps (back-substitutions), all phases
+  int strict_iterations = 0;      //!< of which in the strict phase
+  int factorizations = 0;         //!< 1, or 2 when the strict phase ran
+  int anderson_rejections = 0;    //!< accelerated steps that raised the energy and were undone
+  double energy = 0;              //!< final energy with the options' (soft) weights
+  double energy_before = 0;       //!< same energy at the input positions
   double max_planarity_before = 0, max_planarity_after = 0;    //!< paper planarity, percent
   double mean_planarity_before = 0, mean_planarity_after = 0;
-  bool reached_target = false;
+  double max_surface_distance = 0;   //!< max vertex distance to the input surface (normalised units)
+  double max_boundary_distance = 0;  //!< max boundary-vertex distance to the input boundary polyline
+  double seconds = 0;                //!< wall time of the whole stage
+  double cpu_seconds = 0;            //!< CPU time of the calling thread (robust on a loaded machine)
+  bool reached_target = false;       //!< every face below target_planarity (the mean target is a wish)
+  std::vector<double> max_history, mean_history;  //!< planarity (%) at the start and after each iteration
+  std::vector<std::string> warnings;
 };
 
 struct PlanarizeResult {
@@ -39,7 +69,9 @@ struct PlanarizeResult {
 };
 
 //! `reference` is the (normalised) input surface; boundary vertices of `mesh` (on edges used by
-//! one face) are kept on reference's boundary.
+//! one face) are kept on reference's boundary (triangle edges without a twin). Throws
+//! InvalidInput for bad indices or options, SolverError if the system cannot be factorised,
+//! Cancelled when `cancel` fires.
 PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference,
                           const PlanarizeOptions& opt = {}, const CancelToken* cancel = nullptr);
 

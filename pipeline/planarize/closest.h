@@ -1,0 +1,35 @@
+// Closest points on the input surface and on its boundary polyline for planarization (stage 8,
+// design notes "Planarization"); the CGAL AABB trees live only in closest.cpp.
+#pragma once
+#include <memory>
+
+#include "core/mesh.h"
+
+namespace dupin::planarize_detail {
+
+//! Per-query warm start: the previous answer of the same vertex. CGAL uses it as an initial
+//! distance bound, which prunes almost the whole tree when the vertex moved a little.
+struct ClosestHint {
+  Vec3 point = Vec3::Zero();
+  int primitive = -1;  //!< triangle (or boundary segment) index, -1: no hint yet
+};
+
+class SurfaceProjector {
+ public:
+  //! Builds an AABB tree over the non-degenerate triangles of `reference` and one over its
+  //! boundary edges (half-edges without twin). Throws InvalidInput if no triangle is usable.
+  explicit SurfaceProjector(const TriMesh& reference);
+  ~SurfaceProjector();
+  SurfaceProjector(const SurfaceProjector&) = delete;
+  SurfaceProjector& operator=(const SurfaceProjector&) = delete;
+
+  bool has_boundary() const;
+  Vec3 closest_on_surface(const Vec3& p, ClosestHint& hint) const;
+  Vec3 closest_on_boundary(const Vec3& p, ClosestHint& hint) const;  //!< requires has_boundary()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dupin::planarize_detail
