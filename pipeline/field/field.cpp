@@ -1,6 +1,246 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 4: 6-RoSy field as the power vector z = u⁶ (Knöppel et al. 2013), aligned to the pulled
+// back guiding field with per-class weights (paper §5.2, §6 "Alignment"); singularity indices.
 #include "field/field.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "core/errors.h"
+
 namespace dupin {
-FieldResult compute_rosy_field(const TriMesh&, const TriTopology&, const MetricResult&, const CurvatureShape&, const FieldOptions&, const CancelToken*) { throw SolverError("field: not implemented yet"); }
+
+namespace {
+
+using Cplx = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+// Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
+double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
+
+FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
+                        const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
+                        const FieldOptions& opt, const CancelToken* cancel) {
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  auto need = [&](size_t n, size_t want, const char* what) {
+    if (n != want)
+      throw InvalidInput(std::string("field: ") + what + " has " + std::to_string(n) +
+                         " entries, expected " + std::to_string(want));
+  };
+  need(metric.guide_q.size(), nf, "metric.guide_q");
+  need(metric.alignment_weight.size(), nf, "metric.alignment_weight");
+  need(shape.q.size(), nf, "shape.q");
+  need(shape.area.size(), nf, "shape.area");
+  need(shape.connection.size(), 3 * size_t(nf), "shape.connection");
+  need(shape.angle_defect.size(), nv, "shape.angle_defect");
+  if (face_class) need(face_class->size(), nf, "face_class");
+  if (!(opt.alignment_scale >= 0))
+    throw InvalidInput("field: alignment_scale must be non-negative", "field.alignment_scale");
+
+  FieldResult res;
+  if (nf == 0) return res;
+  const bool have_hard = metric.hard.size() == size_t(nf);
+
+  double mean_area = 0;
+  for (int f = 0; f < nf; ++f) mean_area += shape.area[f];
+  mean_area /= nf;
+  if (!(mean_area > 0)) throw SolverError("field: total q-area is not positive");
+
+  // Per-face alignment weight and target g_f = e^{6i(θ_G + π/2)}.
+  std::vector<double> lambda(nf, 0.0);
+  std::vector<Cplx> target(nf);
+  double soft_sum = 0;
+  int soft_count = 0;
+  for (int f = 0; f < nf; ++f) {
+    const Vec2& g = metric.guide_q[f];
+    const double th = std::atan2(g.y(), g.x()) + kPi / 2;
+    target[f] = std::polar(1.0, 6 * th);
+    const bool hard = have_hard && metric.hard[f];
+    if (!hard && metric.alignment_weight[f] > 0) soft_sum += metric.alignment_weight[f], ++soft_count;
+  }
+  for (int f = 0; f < nf; ++f) {
+    double w = metric.alignment_weight[f];
+    if (!opt.hard_in_curved && have_hard && metric.hard[f])
+      w = soft_count ? soft_sum / soft_count : 0.0;
+    if (!(w >= 0) || !std::isfinite(w))
+      throw InvalidInput("field: face " + std::to_string(f) + " has alignment weight " +
+                             std::to_string(w),
+                         "faces[" + std::to_string(f) + "]");
+    lambda[f] = opt.alignment_scale * w * shape.area[f] / mean_area;
+  }
+
+  // Connection Laplacian (Hermitian) plus the alignment diagonal.
+  std::vector<double> edge_w(3 * nf, 0.0);
+  std::vector<Eigen::Triplet<Cplx>> trip;
+  trip.reserve(7 * nf);
+  std::vector<double> diag(nf, 0.0);
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int o = t.opposite[h];
+    if (o < h) continue;  // boundary (−1) or visited from the twin
+    const int f = face_of(h), g = face_of(o);
+    const Vec2 ef = shape.q[f][(corner_of(h) + 1) % 3] - shape.q[f][corner_of(h)];
+    const Vec2 eg = shape.q[g][(corner_of(o) + 1) % 3] - shape.q[g][corner_of(o)];
+    const double l2 = 0.5 * (ef.squaredNorm() + eg.squaredNorm());
+    const double w = 3 * l2 / (2 * (shape.area[f] + shape.area[g]));
+    edge_w[h] = edge_w[o] = w;
+    const Cplx rho = std::polar(1.0, 6 * shape.connection[h]);
+    diag[f] += w;
+    diag[g] += w;
+    // |z_g − ρ z_f|²: entry (g, f) = −w ρ, (f, g) = −w ρ̄; the solver reads the lower triangle.
+    if (g > f) trip.emplace_back(g, f, -w * rho);
+    else trip.emplace_back(f, g, -w * std::conj(rho));
+  }
+  double mean_diag = 0;
+  for (int f = 0; f < nf; ++f) mean_diag += diag[f] + lambda[f];
+  mean_diag /= nf;
+  if (!(mean_diag > 0)) mean_diag = 1;
+  // The shift makes L + εM definite on components that admit a parallel field; it also is the
+  // inverse-iteration shift there.
+  const double eps = 1e-7 * mean_diag;
+  for (int f = 0; f < nf; ++f)
+    trip.emplace_back(f, f, Cplx(diag[f] + lambda[f] + eps * shape.area[f] / mean_area, 0.0));
+  Eigen::SparseMatrix<Cplx> A(nf, nf);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cplx>, Eigen::Lower> solver;
+  solver.compute(A);
+  if (solver.info() != Eigen::Success)
+    throw SolverError("field: factorisation of the connection Laplacian failed (" +
+                      std::to_string(nf) + " faces)");
+  check_cancel(cancel, "field");
+
+  Eigen::VectorXcd rhs(nf);
+  for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
+  Eigen::VectorXcd z = solver.solve(rhs);
+
+  // Components without any alignment: smallest eigenvector by inverse iteration (the other
+  // components decouple in A, so masking keeps them untouched).
+  int ncomp = 0;
+  const std::vector<int> comp = face_components(m, t, &ncomp);
+  std::vector<uint8_t> free_comp(ncomp, 1);
+  for (int f = 0; f < nf; ++f)
+    if (lambda[f] > 0) free_comp[comp[f]] = 0;
+  int n_eigen = 0;
+  for (int c = 0; c < ncomp; ++c) n_eigen += free_comp[c];
+  if (n_eigen > 0) {
+    Eigen::VectorXcd x = Eigen::VectorXcd::Zero(nf);
+    for (int f = 0; f < nf; ++f)  // start from the (normalised) guide: deterministic, sensible
+      if (free_comp[comp[f]]) x[f] = target[f];
+    for (int it = 0; it < opt.eigen_iterations; ++it) {
+      Eigen::VectorXcd mx(nf);
+      for (int f = 0; f < nf; ++f) mx[f] = free_comp[comp[f]] ? x[f] * (shape.area[f] / mean_area) : Cplx(0);
+      x = solver.solve(mx);
+      std::vector<double> norm2(ncomp, 0.0);
+      for (int f = 0; f < nf; ++f) norm2[comp[f]] += std::norm(x[f]) * shape.area[f] / mean_area;
+      for (int f = 0; f < nf; ++f)
+        if (free_comp[comp[f]] && norm2[comp[f]] > 0) x[f] /= std::sqrt(norm2[comp[f]]);
+      check_cancel(cancel, "field");
+    }
+    for (int f = 0; f < nf; ++f)
+      if (free_comp[comp[f]]) z[f] = x[f];
+  }
+
+  res.power.resize(nf);
+  res.angle.resize(nf);
+  for (int f = 0; f < nf; ++f) {
+    const double a = std::abs(z[f]);
+    const Cplx u = (a > 1e-300 && std::isfinite(a)) ? z[f] / a : target[f];
+    res.power[f] = u;
+    res.angle[f] = std::arg(u) / 6;
+  }
+
+  // Matching (period jumps), energies.
+  res.period_jump.assign(3 * nf, 0);
+  FieldReport& rep = res.report;
+  rep.eigen_components = n_eigen;
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int o = t.opposite[h];
+    if (o < h) continue;
+    const int f = face_of(h), g = face_of(o);
+    const double d = res.angle[g] - res.angle[f] - shape.connection[h];
+    const int p = static_cast<int>(std::lround(d / (kPi / 3)));
+    res.period_jump[h] = p;
+    res.period_jump[o] = -p;
+    rep.smoothness_energy +=
+        edge_w[h] * std::norm(res.power[g] - std::polar(1.0, 6 * shape.connection[h]) * res.power[f]);
+  }
+  for (int f = 0; f < nf; ++f) rep.alignment_energy += lambda[f] * std::norm(res.power[f] - target[f]);
+
+  // Indices: exact integers from the matching and the connection's holonomy.
+  res.vertex_index_sixths.assign(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    if (t.vertex_halfedge[v] < 0 || t.is_boundary_vertex[v]) continue;
+    long sum_p = 0;
+    double sum_r = 0;
+    for (int h : outgoing_halfedges(m, t, v)) {
+      const int c = prev_halfedge(h);
+      sum_p += res.period_jump[c];
+      sum_r += shape.connection[c];
+    }
+    const double mv = (sum_r - shape.angle_defect[v]) / (2 * kPi);
+    const long mi = std::lround(mv);
+    if (std::abs(mv - mi) > 1e-3)
+      throw SolverError("field: vertex " + std::to_string(v) +
+                        ": connection holonomy does not match the angle defect (off by " +
+                        std::to_string(mv - mi) + " turns)");
+    const int idx = static_cast<int>(-sum_p - 6 * mi);
+    res.vertex_index_sixths[v] = idx;
+    rep.index_sum_sixths += idx;
+    if (idx != 0) {
+      res.singularities.push_back({v, idx});
+      (idx > 0 ? rep.num_positive : rep.num_negative)++;
+    }
+  }
+
+  // Alignment error: closest branch of u against the target direction θ_G + π/2.
+  std::array<double, 4> sum{}, mx{};
+  std::array<int, 4> cnt{};
+  double sum_all = 0, sum_hard = 0;
+  for (int f = 0; f < nf; ++f) {
+    if (!(lambda[f] > 0)) continue;
+    const Vec2& g = metric.guide_q[f];
+    const double th = std::atan2(g.y(), g.x()) + kPi / 2;
+    const double err = std::abs(branch_residual(res.angle[f] - th)) * 180 / kPi;
+    ++rep.num_aligned_faces;
+    sum_all += err;
+    rep.max_alignment_error_all_deg = std::max(rep.max_alignment_error_all_deg, err);
+    if (have_hard && metric.hard[f]) {
+      ++rep.num_hard_faces;
+      sum_hard += err;
+      rep.max_alignment_error_hard_deg = std::max(rep.max_alignment_error_hard_deg, err);
+    }
+    if (face_class) {
+      const int c = static_cast<int>((*face_class)[f]);
+      if (c >= 0 && c < 4) {
+        sum[c] += err;
+        cnt[c]++;
+        mx[c] = std::max(mx[c], err);
+      }
+    }
+  }
+  if (rep.num_aligned_faces) rep.mean_alignment_error_all_deg = sum_all / rep.num_aligned_faces;
+  if (rep.num_hard_faces) rep.mean_alignment_error_hard_deg = sum_hard / rep.num_hard_faces;
+  for (int c = 0; c < 4; ++c) {
+    rep.mean_alignment_error_deg[c] = cnt[c] ? sum[c] / cnt[c] : 0.0;
+    rep.max_alignment_error_deg[c] = mx[c];
+  }
+  return res;
 }
+
+}  // namespace
+
+FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
+                               const CurvatureShape& shape, const FieldOptions& opt,
+                               const CancelToken* cancel) {
+  return solve_field(m, t, metric, shape, nullptr, opt, cancel);
+}
+
+FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
+                               const CurvatureShape& shape,
+                               const std::vector<CurvatureClass>& face_class,
+                               const FieldOptions& opt, const CancelToken* cancel) {
+  return solve_field(m, t, metric, shape, &face_class, opt, cancel);
+}
+
+}  // namespace dupin

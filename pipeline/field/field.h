@@ -1,6 +1,25 @@
 // Stage 4: globally optimal 6-RoSy field on the abstract curvature shape (Knöppel et al. 2013),
 // aligned to the guiding field (paper §5.2, §6 "Alignment").
+//
+// Discretisation (field.cpp): one unknown z_f = u_f⁶ ∈ ℂ per face, in the face's q-frame.
+//   E(z) = Σ_edges w_e |z_g − e^{6i r_h} z_f|²  +  Σ_f λ'_f |z_f − g_f|²
+// with r_h = CurvatureShape::connection, w_e = 3ℓ_e² / (2(A_f + A_g)) (the positive "diamond"
+// weight: edge length over centroid distance, √3 on equilateral triangles; cotan weights can be
+// negative on the anisotropic q-triangles), g_f = e^{6i(arg guide_q + π/2)} and
+// λ'_f = alignment_scale · λ_f · A_f / mean(A): λ_f (MetricResult::alignment_weight) is the
+// weight of an average-sized face, so the healing length is about sqrt(w/λ) faces.
+// One sparse Hermitian solve (L + Λ) z = Λ g; components without any alignment take the smallest
+// eigenvector of L (inverse iteration on the same factorisation).
+//
+// Singularity index at an interior vertex v, in sixths (an exact integer identity):
+//   index(v) = −Σ_j p_j − 6·m_v,  m_v = round((Σ_j r_j − defect_v) / 2π),
+// sums over the half-edges prev(h_j) crossed going counter-clockwise around v
+// (h_j = outgoing_halfedges(v)), p = period_jump, r = connection, defect = angle_defect.
+// Σ_v index(v) = 6χ exactly on closed meshes. Boundary rule: boundary vertices carry no index and
+// are never singular; with the real-valued boundary turning b_v = (Σ_j δ_j + defect_v)/2π
+// (δ_j the residual field rotation across crossing j), Σ_interior index/6 + Σ_boundary b_v = χ.
 #pragma once
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -9,7 +28,10 @@
 namespace dupin {
 
 struct FieldOptions {
-  bool hard_in_curved = true;  //!< highly curved faces are hard constraints (metric.hard)
+  bool hard_in_curved = true;  //!< highly curved faces are hard constraints (metric.hard); if
+                               //!< false they get the mean weight of the other aligned faces
+  double alignment_scale = 1.0;  //!< multiplies every λ_f (1 = the metric's weights as given)
+  int eigen_iterations = 30;     //!< inverse-power iterations for components without alignment
 };
 
 struct Singularity {
@@ -22,23 +44,39 @@ struct FieldReport {
   int num_positive = 0, num_negative = 0;  //!< singularities with positive / negative index
   int index_sum_sixths = 0;                //!< Σ indices in sixths (= 6χ on closed meshes)
   // Angle between the field's closest branch and the field target, degrees, per class
-  // (indexed by CurvatureClass).
+  // (indexed by CurvatureClass). Filled only by the overload that is given the face classes.
   std::array<double, 4> mean_alignment_error_deg{}, max_alignment_error_deg{};
+  //! Same over all faces with λ_f > 0 (plain mean over faces).
+  double mean_alignment_error_all_deg = 0, max_alignment_error_all_deg = 0;
+  //! Same over hard (metric.hard) faces only.
+  double mean_alignment_error_hard_deg = 0, max_alignment_error_hard_deg = 0;
+  int num_aligned_faces = 0, num_hard_faces = 0;
+  int eigen_components = 0;  //!< components solved as an eigenproblem (no alignment at all)
 };
 
 struct FieldResult {
   std::vector<std::complex<double>> power;  //!< #F z = u⁶ in the face's q-frame (unit modulus)
-  //! #F representative direction u (angle in the q-frame) of the 6 directions. The lattice a-axis
-  //! (center-to-center) follows u; the field target is G_u rotated by 90°, so hex *edges*
-  //! (30°, 90°, 150° in the lattice) run along G_u (design notes "Reshaping").
+  //! #F representative direction u (angle in the q-frame, in (−π/6, π/6]) of the 6 directions.
+  //! The lattice a-axis (center-to-center) follows u; the field target is G_u rotated by 90°, so
+  //! hex *edges* (30°, 90°, 150° in the lattice) run along G_u (design notes "Reshaping").
   std::vector<double> angle;
-  std::vector<int> period_jump;             //!< #3F per half-edge: matching in ℤ₆ (0 at boundary)
-  std::vector<Singularity> singularities;
+  //! #3F per half-edge h (face f, twin h' in face g): the integer p with
+  //! angle[g] ≈ angle[f] + connection[h] + p·π/3 (closest branch); p[h'] = −p[h]; 0 at boundary.
+  std::vector<int> period_jump;
+  std::vector<Singularity> singularities;  //!< interior vertices with index ≠ 0, by vertex id
+  std::vector<int> vertex_index_sixths;    //!< #V index per vertex (0 on boundary vertices)
   FieldReport report;
 };
 
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape, const FieldOptions& opt = {},
                                const CancelToken* cancel = nullptr);
+
+//! Same, and reports the alignment error per curvature class (#F face_class, e.g.
+//! CurvatureResult::face_class).
+FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
+                               const CurvatureShape& shape,
+                               const std::vector<CurvatureClass>& face_class,
+                               const FieldOptions& opt = {}, const CancelToken* cancel = nullptr);
 
 }  // namespace dupin

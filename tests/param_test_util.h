@@ -1,0 +1,168 @@
+// Test helpers for the field and param stages: an isotropic metric / curvature shape with an
+// analytic guide (design notes "Abstract metric" with II+ = I), the real stage chain, and the
+// exact seamlessness check the extraction stage relies on.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "core/mesh.h"
+#include "curvature/curvature.h"
+#include "curvature/metric.h"
+#include "field/field.h"
+#include "param/param.h"
+
+namespace dupin::testing {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct StageInput {
+  TriMesh mesh;
+  TriTopology topo;
+  CurvatureResult curvature;  // empty for the isotropic builder
+  MetricResult metric;
+  CurvatureShape shape;
+  std::vector<CurvatureClass> face_class;
+};
+
+//! Isotropic metric (II+ = I): q = the triangle in its face frame (e1 along the first edge),
+//! connection edge-direction to edge-direction, guide = guide_fn(centroid, normal) projected into
+//! the face, alignment weight `weight` everywhere (class Elliptic, or Planar where weight = 0).
+inline StageInput make_isotropic_input(TriMesh mesh,
+                                       const std::function<Vec3(const Vec3&, const Vec3&)>& guide_fn,
+                                       double weight = 0.1) {
+  StageInput in;
+  in.mesh = std::move(mesh);
+  const TriMesh& m = in.mesh;
+  in.topo = build_topology(m);
+  const TriTopology& t = in.topo;
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  MetricResult& mr = in.metric;
+  CurvatureShape& s = in.shape;
+  mr.frame.resize(nf);
+  mr.tensor.assign(nf, Eigen::Matrix2d::Identity());
+  mr.sqrt_tensor.assign(nf, Eigen::Matrix2d::Identity());
+  mr.guide.resize(nf);
+  mr.guide_q.resize(nf);
+  mr.alignment_weight.assign(nf, weight);
+  mr.hard.assign(nf, 0);
+  in.face_class.assign(nf, weight > 0 ? CurvatureClass::Elliptic : CurvatureClass::Planar);
+  s.q.resize(nf);
+  s.cot.resize(nf);
+  s.area.resize(nf);
+  s.connection.assign(3 * nf, 0.0);
+  s.angle_defect.assign(nv, 0.0);
+  std::vector<double> angle_sum(nv, 0.0);
+  for (int f = 0; f < nf; ++f) {
+    const Vec3 &p0 = m.V[m.F[f][0]], &p1 = m.V[m.F[f][1]], &p2 = m.V[m.F[f][2]];
+    FaceFrame fr;
+    fr.e1 = (p1 - p0).normalized();
+    fr.n = (p1 - p0).cross(p2 - p0).normalized();
+    fr.e2 = fr.n.cross(fr.e1);
+    mr.frame[f] = fr;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 d = m.V[m.F[f][i]] - p0;
+      s.q[f][i] = Vec2(d.dot(fr.e1), d.dot(fr.e2));
+    }
+    const Vec2 a = s.q[f][1] - s.q[f][0], b = s.q[f][2] - s.q[f][0];
+    s.area[f] = 0.5 * (a.x() * b.y() - a.y() * b.x());
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 u = s.q[f][(i + 1) % 3] - s.q[f][i], w = s.q[f][(i + 2) % 3] - s.q[f][i];
+      const double cr = u.x() * w.y() - u.y() * w.x(), dt = u.dot(w);
+      s.cot[f][i] = dt / cr;
+      angle_sum[m.F[f][i]] += std::atan2(cr, dt);
+    }
+    const Vec3 c = (p0 + p1 + p2) / 3;
+    Vec3 g = guide_fn(c, fr.n);
+    g -= g.dot(fr.n) * fr.n;
+    if (g.norm() < 1e-12) g = fr.e1;
+    g.normalize();
+    mr.guide[f] = g;
+    mr.guide_q[f] = Vec2(g.dot(fr.e1), g.dot(fr.e2));
+  }
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int o = t.opposite[h];
+    if (o < 0 || o < h) continue;
+    const int f = face_of(h), i = corner_of(h), g = face_of(o), j = corner_of(o);
+    const Vec2 ef = s.q[f][(i + 1) % 3] - s.q[f][i];
+    const Vec2 eg = s.q[g][j] - s.q[g][(j + 1) % 3];
+    const double r = std::remainder(std::atan2(eg.y(), eg.x()) - std::atan2(ef.y(), ef.x()), 2 * kPi);
+    s.connection[h] = r;
+    s.connection[o] = -r;
+  }
+  for (int v = 0; v < nv; ++v)
+    if (t.vertex_halfedge[v] >= 0)
+      s.angle_defect[v] = (t.is_boundary_vertex[v] ? kPi : 2 * kPi) - angle_sum[v];
+  return in;
+}
+
+//! The real stages 1–3 on a mesh normalised to unit bbox diagonal.
+inline StageInput make_real_input(TriMesh mesh) {
+  StageInput in;
+  const Normalization n = compute_normalization(mesh.V);
+  for (auto& p : mesh.V) p = n.to_unit(p);
+  in.mesh = std::move(mesh);
+  in.topo = build_topology(in.mesh);
+  in.curvature = compute_curvature(in.mesh, in.topo);
+  in.metric = compute_metric(in.mesh, in.topo, in.curvature);
+  in.shape = compute_curvature_shape(in.mesh, in.topo, in.metric);
+  in.face_class = in.curvature.face_class;
+  return in;
+}
+
+inline FieldResult run_field(const StageInput& in, const FieldOptions& opt = FieldOptions{}) {
+  return compute_rosy_field(in.mesh, in.topo, in.metric, in.shape, in.face_class, opt);
+}
+
+//! Exact seamlessness: for every interior half-edge h (face f, twin in g) and both shared
+//! vertices, uv_g == R^{rotation[h]} uv_f + translation[h] bit for bit; the twin stores the
+//! inverse; uncut edges have the identity. Returns the number of violations (0 expected).
+inline int count_seam_violations(const TriMesh& m, const TriTopology& t, const ParamResult& p,
+                                 std::string* first = nullptr) {
+  int bad = 0;
+  auto fail = [&](const std::string& s) {
+    if (!bad && first) *first = s;
+    ++bad;
+  };
+  for (int h = 0; h < 3 * m.num_faces(); ++h) {
+    const int o = t.opposite[h];
+    const int k = p.rotation[h];
+    const Vec2i tr = p.translation[h];
+    if (k < 0 || k >= 6) fail("rotation out of range at half-edge " + std::to_string(h));
+    if (o < 0) {
+      if (k != 0 || tr != Vec2i::Zero()) fail("boundary half-edge with a transition " + std::to_string(h));
+      continue;
+    }
+    const bool cut = p.is_cut[t.edge_of[h]];
+    if (!cut && (k != 0 || tr != Vec2i::Zero())) fail("uncut edge with a transition " + std::to_string(h));
+    // Twin consistency: T_o ∘ T_h = identity.
+    const Mat2i Rh = lattice_rotation(k), Ro = lattice_rotation(p.rotation[o]);
+    if (Ro * Rh != Mat2i::Identity() || Ro * tr + p.translation[o] != Vec2i::Zero())
+      fail("twin transitions not inverse at half-edge " + std::to_string(h));
+    const int f = face_of(h), g = face_of(o);
+    // h runs A→B: A = corner i of f = corner j+1 of g, B = corner i+1 of f = corner j of g.
+    const int i = corner_of(h), j = corner_of(o);
+    const Vec2 fa = p.uv[f][i], fb = p.uv[f][(i + 1) % 3];
+    const Vec2 ga = p.uv[g][(j + 1) % 3], gb = p.uv[g][j];
+    const Eigen::Matrix2d R = Rh.cast<double>();
+    const Vec2 T = tr.cast<double>();
+    const Vec2 ma = R * fa + T, mb = R * fb + T;
+    if (ma.x() != ga.x() || ma.y() != ga.y() || mb.x() != gb.x() || mb.y() != gb.y())
+      fail("seam mismatch at half-edge " + std::to_string(h) + " (|d| = " +
+           std::to_string(std::max((ma - ga).norm(), (mb - gb).norm())) + ")");
+  }
+  return bad;
+}
+
+inline double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+//! Torus (R + r cos θ) around z: the φ-direction (around the z axis) at p.
+inline Vec3 torus_phi_direction(const Vec3& p, const Vec3&) { return Vec3(-p.y(), p.x(), 0.0); }
+
+}  // namespace dupin::testing
