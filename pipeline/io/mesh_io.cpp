@@ -2,6 +2,7 @@
 // STL, Draco and the JSON mesh. See mesh_io.h for why OBJ/OFF/PLY/STL do not go through OpenMesh.
 #include "io/mesh_io.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -515,7 +516,7 @@ bool stl_is_binary(Sv s) {
   if (84 + 50ull * n == s.size()) return true;  // exact size: binary even if it starts with "solid"
   size_t i = 0;
   while (i < s.size() && is_ws(s[i])) ++i;
-  return s.substr(i, 5) != "solid";
+  return lower(s.substr(i, 5)) != "solid";
 }
 
 RawMesh read_stl(Sv s) {
@@ -546,7 +547,7 @@ RawMesh read_stl(Sv s) {
   }
   size_t first = 0;
   while (first < s.size() && is_ws(s[first])) ++first;
-  if (s.size() < 84 && s.substr(first, 5) != "solid")
+  if (s.size() < 84 && lower(s.substr(first, 5)) != "solid")
     throw IOError("io: stl: " + std::to_string(s.size()) +
                   " bytes is too short for a binary STL (84-byte header)");
   Tokens t{s.data(), s.data() + s.size()};
@@ -898,7 +899,7 @@ MeshFormat sniff_format(const std::string& bytes) {
   size_t i = 0;
   while (i < s.size() && is_ws(s[i])) ++i;
   Sv rest = s.substr(i);
-  if (rest.substr(0, 5) == "solid") return MeshFormat::Stl;
+  if (lower(rest.substr(0, 5)) == "solid") return MeshFormat::Stl;
   if (!rest.empty() && rest[0] == '{') return MeshFormat::Json;
   {
     size_t j = 0;

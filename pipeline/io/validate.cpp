@@ -2,6 +2,7 @@
 // raw polygon soup → manifold, consistently oriented TriMesh, in linear time.
 #include "io/validate.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -49,51 +50,50 @@ struct UnionFind {
 };
 
 // Greedy weld on a uniform hash grid: each vertex joins the first earlier representative within
-// eps, else becomes one. Cells are 4·eps wide, so a query touches 1–8 cells (1.4 on average):
-// O(n) expected. Returns rep[i] (an input index, rep[rep[i]] == rep[i]).
+// eps, else becomes one. Cells are 16·eps wide, so a query touches 1.4 cells on average (at most
+// 8): O(n) expected. Cells are at least 1/2e6 of the largest extent so that the three cell
+// coordinates pack into one 64-bit key (21 bits each). Returns rep[i] (an input index).
 std::vector<int> weld_vertices(const std::vector<Vec3>& V, double eps) {
   const int n = static_cast<int>(V.size());
   std::vector<int> rep(n);
-  Vec3 lo = V[0];
-  for (const auto& p : V) lo = lo.cwiseMin(p);
-  const double diag = bbox_diagonal(V);
-  double cell = 4 * eps;
-  if (!(cell > 0)) cell = diag > 0 ? diag * 1e-9 : 1.0;  // exact weld only
-  // Keep cell indices well inside int64 even for a tolerance far below the mesh size.
-  cell = std::max(cell, diag * 1e-15);
+  Vec3 lo = V[0], hi = V[0];
+  for (const auto& p : V) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double extent = (hi - lo).maxCoeff();
+  double cell = std::max(16 * eps, extent / 2.0e6);
+  if (!(cell > 0)) cell = 1.0;  // all vertices coincide
   struct Slot {
-    int64_t x, y, z;
-    int head;  // first representative in this cell, -1 = empty slot
+    uint64_t key;
+    int head;  // first representative in this cell
   };
+  const uint64_t empty = ~uint64_t(0);
   size_t cap = 16;
-  while (cap < 2 * static_cast<size_t>(n)) cap <<= 1;
-  std::vector<Slot> table(cap, Slot{0, 0, 0, -1});
+  while (cap < static_cast<size_t>(n) + static_cast<size_t>(n) / 2) cap <<= 1;
+  std::vector<Slot> table(cap, Slot{empty, -1});
   std::vector<int> next_in_cell(n, -1);
-  auto hash = [](int64_t x, int64_t y, int64_t z) {
-    uint64_t h = uint64_t(x) * 0x9E3779B97F4A7C15ull ^ uint64_t(y) * 0xC2B2AE3D27D4EB4Full ^
-                 uint64_t(z) * 0x165667B19E3779F9ull;
-    return h ^ (h >> 29);
-  };
-  auto slot_of = [&](int64_t x, int64_t y, int64_t z) -> Slot& {
-    size_t i = hash(x, y, z) & (cap - 1);
-    while (table[i].head >= 0 && !(table[i].x == x && table[i].y == y && table[i].z == z))
-      i = (i + 1) & (cap - 1);
+  auto cidx = [&](double c, double l) { return static_cast<uint64_t>(std::floor((c - l) / cell) + 1); };
+  auto pack = [](uint64_t x, uint64_t y, uint64_t z) { return x | (y << 21) | (z << 42); };
+  auto slot_of = [&](uint64_t key) -> Slot& {
+    uint64_t h = key * 0x9E3779B97F4A7C15ull;
+    size_t i = (h ^ (h >> 31)) & (cap - 1);
+    while (table[i].key != empty && table[i].key != key) i = (i + 1) & (cap - 1);
     return table[i];
   };
-  auto cidx = [&](double c, double l) { return static_cast<int64_t>(std::floor((c - l) / cell)); };
   const double eps2 = eps * eps;
   for (int i = 0; i < n; ++i) {
     const Vec3& p = V[i];
     int found = -1;
-    int64_t a0[3], a1[3];
+    uint64_t a0[3], a1[3];
     for (int k = 0; k < 3; ++k) {
       a0[k] = cidx(p[k] - eps, lo[k]);
       a1[k] = cidx(p[k] + eps, lo[k]);
     }
-    for (int64_t x = a0[0]; x <= a1[0] && found < 0; ++x)
-      for (int64_t y = a0[1]; y <= a1[1] && found < 0; ++y)
-        for (int64_t z = a0[2]; z <= a1[2] && found < 0; ++z) {
-          const Slot& s = slot_of(x, y, z);
+    for (uint64_t x = a0[0]; x <= a1[0] && found < 0; ++x)
+      for (uint64_t y = a0[1]; y <= a1[1] && found < 0; ++y)
+        for (uint64_t z = a0[2]; z <= a1[2] && found < 0; ++z) {
+          const Slot& s = slot_of(pack(x, y, z));
           for (int r = s.head; r >= 0; r = next_in_cell[r])
             if ((V[r] - p).squaredNorm() <= eps2) {
               found = r;
@@ -105,12 +105,9 @@ std::vector<int> weld_vertices(const std::vector<Vec3>& V, double eps) {
       continue;
     }
     rep[i] = i;
-    Slot& s = slot_of(cidx(p.x(), lo.x()), cidx(p.y(), lo.y()), cidx(p.z(), lo.z()));
-    if (s.head < 0) {
-      s.x = cidx(p.x(), lo.x());
-      s.y = cidx(p.y(), lo.y());
-      s.z = cidx(p.z(), lo.z());
-    }
+    uint64_t key = pack(cidx(p.x(), lo.x()), cidx(p.y(), lo.y()), cidx(p.z(), lo.z()));
+    Slot& s = slot_of(key);
+    s.key = key;
     next_in_cell[i] = s.head;
     s.head = i;
   }
@@ -191,9 +188,9 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
   long long triangles = 0;
   int collapsed_faces = 0;
   std::vector<int> collapsed_examples;
-  std::vector<std::vector<int>> faces(raw.F.begin(), raw.F.end());
+  std::vector<int> face;  // reused buffer: no allocation per face
   for (int f = 0; f < nf; ++f) {
-    auto& face = faces[f];
+    face.assign(raw.F[f].begin(), raw.F[f].end());
     if (face.size() < 3)
       throw InvalidInput("validate: " + fname(f) + " has " + std::to_string(face.size()) +
                              " vertices; a face needs at least 3",
@@ -256,8 +253,8 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
   int polys = 0, quads = 0, poly_tris = 0;
   std::vector<std::vector<int>> loops;
   for (int f = 0; f < nf; ++f) {
-    auto& face = faces[f];
-    for (int& i : face) i = weld[i];
+    face.clear();
+    for (int i : raw.F[f]) face.push_back(weld[i]);
     collapse_consecutive(face);
     if (face.size() < 3) {
       degenerate.push_back(f);
@@ -265,14 +262,14 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
     }
     loops.clear();
     int a, b;
-    if (find_repeat(face, a, b)) {
+    const bool is_pinched = find_repeat(face, a, b);
+    if (is_pinched) {
       pinched.push_back(f);
       split_pinched(face, loops);
       if (loops.empty()) degenerate.push_back(f);
-    } else {
-      loops.push_back(face);
     }
-    for (const auto& loop : loops) {
+    for (size_t li = 0; li < (is_pinched ? loops.size() : 1); ++li) {
+      const auto& loop = is_pinched ? loops[li] : face;
       size_t before = T.size();
       if (loop.size() > 3) {
         ++polys;
@@ -320,26 +317,39 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                static_cast<int>(zero.size()));
   }
   {
-    std::vector<int> order(T.size());
-    std::iota(order.begin(), order.end(), 0);
-    auto key = [&](int t) {
-      auto k = T[t];
-      std::sort(k.begin(), k.end());
-      return k;
-    };
-    std::vector<std::array<int, 3>> keys(T.size());
-    for (size_t t = 0; t < T.size(); ++t) keys[t] = key(static_cast<int>(t));
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
-    std::vector<uint8_t> drop(T.size(), 0);
+    // Same vertex set = duplicate (either orientation). Counting sort by the smallest vertex,
+    // then the small buckets by (middle, largest, id): linear, keeps the first occurrence.
+    const int n = static_cast<int>(T.size());
+    std::vector<std::array<int, 3>> keys(n);
+    std::vector<int> first(nv + 1, 0), order(n);
+    for (int t = 0; t < n; ++t) {
+      keys[t] = T[t];
+      std::sort(keys[t].begin(), keys[t].end());
+      first[keys[t][0] + 1]++;
+    }
+    for (int v = 0; v < nv; ++v) first[v + 1] += first[v];
+    {
+      std::vector<int> fill(first.begin(), first.end() - 1);
+      for (int t = 0; t < n; ++t) order[fill[keys[t][0]]++] = t;
+    }
+    std::vector<uint8_t> drop(n, 0);
     std::vector<int> dups;
-    for (size_t i = 1; i < order.size(); ++i)
-      if (keys[order[i]] == keys[order[i - 1]]) {
-        drop[order[i]] = 1;
-        dups.push_back(src[order[i]]);
-      }
+    for (int v = 0; v < nv; ++v) {
+      auto b = order.begin() + first[v], e = order.begin() + first[v + 1];
+      if (e - b < 2) continue;
+      std::sort(b, e, [&](int x, int y) {
+        return keys[x][1] != keys[y][1] ? keys[x][1] < keys[y][1]
+               : keys[x][2] != keys[y][2] ? keys[x][2] < keys[y][2] : x < y;
+      });
+      for (auto i = b + 1; i != e; ++i)
+        if (keys[*i] == keys[*(i - 1)]) {
+          drop[*i] = 1;
+          dups.push_back(src[*i]);
+        }
+    }
     std::sort(dups.begin(), dups.end());
     size_t w = 0;
-    for (size_t t = 0; t < T.size(); ++t)
+    for (int t = 0; t < n; ++t)
       if (!drop[t]) {
         T[w] = T[t];
         src[w++] = src[t];
@@ -487,7 +497,14 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
   std::iota(vsrc.begin(), vsrc.end(), 0);
   {
     auto nxt = [](int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
-    pair_twins();  // flips changed which half-edge runs where
+    // Reversing (a,b,c) to (a,c,b) moves the half-edge of corner i to corner 2 - i.
+    auto moved = [&](int h) { return flip[h / 3] ? 3 * (h / 3) + 2 - h % 3 : h; };
+    {
+      std::vector<int> opp(3 * nt, -1);
+      for (int h = 0; h < 3 * nt; ++h)
+        if (opposite[h] >= 0) opp[moved(h)] = moved(opposite[h]);
+      opposite.swap(opp);
+    }
     UnionFind uf(3 * nt);
     for (int h = 0; h < 3 * nt; ++h) {
       int o = opposite[h];
