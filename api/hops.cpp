@@ -1,0 +1,278 @@
+// Grasshopper Hops compatibility: metadata and solve translation for the remesh component
+// (service layer, DESIGN.md "Service").
+#include "hops.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "api.h"
+#include "core/errors.h"
+
+namespace dupin::api::hops {
+namespace {
+
+// The pipeline parameters exposed as Hops inputs. Type, default, range and description come
+// from option_specs(), so nothing here is written twice.
+const std::vector<std::pair<std::string, std::string>>& exposed() {
+  static const std::vector<std::pair<std::string, std::string>> e = {
+      {"Method", "method"},
+      {"HexSize", "hex_size"},
+      {"TargetFaces", "target_faces"},
+      {"Anisotropy", "a"},
+      {"PlanarityTarget", "planarity_target"},
+      {"Reshape", "reshape"},
+      {"Deterministic", "deterministic"},
+      {"TimeoutS", "timeout_s"},
+  };
+  return e;
+}
+
+const OptionSpec* spec_of(const std::string& name) {
+  for (auto& s : option_specs())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string param_type(const std::string& t) {
+  if (t == "number") return "Number";
+  if (t == "integer") return "Integer";
+  if (t == "boolean") return "Boolean";
+  return "Text";
+}
+
+// "HexSize", "hexsize", "hex_size" all name the same input.
+std::string norm(const std::string& s) {
+  std::string o;
+  for (char c : s)
+    if (c != '_' && c != ' ') o += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return o;
+}
+
+nlohmann::json input(const std::string& name, const std::string& nick, const std::string& desc,
+                     const std::string& type, int at_least, int at_most) {
+  return {{"Name", name}, {"Nickname", nick}, {"Description", desc}, {"ParamType", type},
+          {"AtLeast", at_least}, {"AtMost", at_most}, {"TreeAccess", at_least < 0}};
+}
+
+// `data` is a JSON-encoded string; Hops sends "1.5", "true", "\"text\"" or a point object.
+// Some clients send the bare value instead: accept it too.
+nlohmann::json decode_data(const nlohmann::json& item, const std::string& field) {
+  if (!item.is_object() || !item.contains("data"))
+    throw InvalidInput("hops: " + field + " must be an object {\"type\", \"data\"}", field);
+  const auto& d = item["data"];
+  if (!d.is_string()) return d;
+  const auto& s = d.get_ref<const std::string&>();
+  try {
+    return nlohmann::json::parse(s);
+  } catch (const nlohmann::json::parse_error&) {
+    return d;  // an unquoted string ("dupin")
+  }
+}
+
+double as_number(const nlohmann::json& v, const std::string& field) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_string()) {
+    const auto& s = v.get_ref<const std::string&>();
+    char* end = nullptr;
+    double x = std::strtod(s.c_str(), &end);
+    if (!s.empty() && end == s.c_str() + s.size()) return x;
+  }
+  throw InvalidInput("hops: " + field + " must be a number", field);
+}
+
+// Branches of a tree in path order (so {10} comes after {9}).
+std::vector<std::pair<std::vector<int>, const nlohmann::json*>> branches(const nlohmann::json& tree,
+                                                                         const std::string& name) {
+  if (!tree.is_object()) throw InvalidInput("hops: " + name + " needs an \"InnerTree\" object", name);
+  std::vector<std::pair<std::vector<int>, const nlohmann::json*>> out;
+  for (auto it = tree.begin(); it != tree.end(); ++it) {
+    if (!it.value().is_array())
+      throw InvalidInput("hops: " + name + " branch " + it.key() + " must be a list", name + it.key());
+    out.emplace_back(parse_path(it.key(), name), &it.value());
+  }
+  std::sort(out.begin(), out.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  return out;
+}
+
+std::string path_key(int i) { return "{" + std::to_string(i) + "}"; }
+
+nlohmann::json item(const char* type, const nlohmann::json& value) { return {{"type", type}, {"data", value.dump()}}; }
+
+}  // namespace
+
+std::vector<int> parse_path(const std::string& key, const std::string& field) {
+  std::string s = key;
+  if (!s.empty() && s.front() == '{') {
+    if (s.back() != '}') throw InvalidInput("hops: bad tree path '" + key + "'", field);
+    s = s.substr(1, s.size() - 2);
+  }
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, ';')) {
+    char* end = nullptr;
+    long v = std::strtol(part.c_str(), &end, 10);
+    if (part.empty() || end != part.c_str() + part.size() || v < 0)
+      throw InvalidInput("hops: bad tree path '" + key + "'", field);
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) throw InvalidInput("hops: bad tree path '" + key + "'", field);
+  return out;
+}
+
+nlohmann::json remesh_metadata() {
+  nlohmann::json inputs = nlohmann::json::array();
+  inputs.push_back(input("Vertices", "V", "mesh vertices", "Point", 1, 2147483647));
+  inputs.push_back(input("Faces", "F", "mesh faces: one branch per face holding its vertex indices", "Integer", -1, -1));
+  for (auto& [hops_name, name] : exposed()) {
+    nlohmann::json in;
+    if (name == "timeout_s") {
+      in = input(hops_name, name, "time limit in seconds (capped by the server)", "Number", 0, 1);
+    } else {
+      const OptionSpec* s = spec_of(name);
+      if (!s) continue;
+      std::string desc = s->description;
+      if (!s->choices.empty()) {
+        desc += " (";
+        for (size_t i = 0; i < s->choices.size(); ++i) desc += (i ? ", " : "") + s->choices[i];
+        desc += ")";
+      }
+      in = input(hops_name, name, desc, param_type(s->type), 0, 1);  // optional: AtLeast 0
+      in["Default"] = s->default_value;
+      if (s->type == "number" || s->type == "integer") {
+        in["Minimum"] = s->min;
+        in["Maximum"] = s->max;
+      }
+    }
+    inputs.push_back(in);
+  }
+  nlohmann::json outputs = nlohmann::json::array(
+      {{{"Name", "Vertices"}, {"Nickname", "V"}, {"ParamType", "Point"}},
+       {{"Name", "Faces"}, {"Nickname", "F"}, {"ParamType", "Integer"}},
+       {{"Name", "Planarity"}, {"Nickname", "P"}, {"ParamType", "Number"}},
+       {{"Name", "Stats"}, {"Nickname", "S"}, {"ParamType", "Text"}}});
+  nlohmann::json names_in = nlohmann::json::array(), names_out = nlohmann::json::array();
+  for (auto& i : inputs) names_in.push_back(i["Name"]);
+  for (auto& o : outputs) names_out.push_back(o["Name"]);
+  return {{"Uri", "/remesh"},
+          {"Name", "Dupin Remesh"},
+          {"Nickname", "PHex"},
+          {"Description", "Planar hex-dominant remeshing (Dupin meshing): triangle mesh in, planar hexagons out"},
+          {"Category", "Dupin"},
+          {"Subcategory", "Remesh"},
+          {"Inputs", inputs},
+          {"Outputs", outputs},
+          {"InputNames", names_in},
+          {"OutputNames", names_out},
+          {"Warnings", nlohmann::json::array()},
+          {"Errors", nlohmann::json::array()}};
+}
+
+nlohmann::json components() { return nlohmann::json::array({remesh_metadata()}); }
+
+bool pointer_is_remesh(const std::string& pointer) {
+  std::string p = pointer.substr(0, pointer.find_first_of("?#"));
+  while (!p.empty() && p.back() == '/') p.pop_back();
+  auto slash = p.rfind('/');
+  std::string last = slash == std::string::npos ? p : p.substr(slash + 1);
+  return last == "remesh";
+}
+
+RemeshRequest parse_solve(const nlohmann::json& body) {
+  if (!body.is_object()) throw InvalidInput("hops: the solve body must be a JSON object", "body");
+  if (!body.contains("values") || !body["values"].is_array())
+    throw InvalidInput("hops: the solve body needs \"values\": a list of {\"ParamName\", \"InnerTree\"}", "values");
+  std::map<std::string, const nlohmann::json*> trees;  // by normalised ParamName
+  for (auto& v : body["values"]) {
+    if (!v.is_object() || !v.contains("ParamName") || !v["ParamName"].is_string())
+      throw InvalidInput("hops: every entry of \"values\" needs a \"ParamName\"", "values");
+    if (!v.contains("InnerTree"))
+      throw InvalidInput("hops: " + v["ParamName"].get<std::string>() + " has no \"InnerTree\"", v["ParamName"].get<std::string>());
+    trees[norm(v["ParamName"].get<std::string>())] = &v["InnerTree"];
+  }
+  auto need = [&](const char* name) -> const nlohmann::json& {
+    auto it = trees.find(norm(name));
+    if (it == trees.end()) throw InvalidInput(std::string("hops: missing input ") + name, name);
+    return *it->second;
+  };
+
+  RemeshRequest r;
+  // Vertices: all items of all branches, in path order.
+  for (auto& [path, list] : branches(need("Vertices"), "Vertices")) {
+    for (auto& it : *list) {
+      std::string field = "Vertices[" + std::to_string(r.mesh.V.size()) + "]";
+      auto p = decode_data(it, field);
+      if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
+        throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
+      r.mesh.V.emplace_back(as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field));
+    }
+  }
+  // Faces: one branch per face.
+  for (auto& [path, list] : branches(need("Faces"), "Faces")) {
+    std::string field = "Faces{" + std::to_string(r.mesh.F.size()) + "}";
+    std::vector<int> face;
+    for (auto& it : *list) {
+      auto v = decode_data(it, field);
+      double x = as_number(v, field);
+      if (x != std::floor(x) || x < 0 || x > 2147483647.0)
+        throw InvalidInput("hops: " + field + " must hold vertex indices", field);
+      face.push_back(static_cast<int>(x));
+    }
+    if (!face.empty()) r.mesh.F.push_back(std::move(face));
+  }
+  // Optional parameter items: the first item of the first branch.
+  nlohmann::json params = nlohmann::json::object();
+  for (auto& [hops_name, name] : exposed()) {
+    auto it = trees.find(norm(hops_name));
+    if (it == trees.end()) it = trees.find(norm(name));
+    if (it == trees.end()) continue;
+    auto br = branches(*it->second, hops_name);
+    if (br.empty() || br.front().second->empty()) continue;  // unconnected optional input
+    auto v = decode_data(br.front().second->front(), hops_name);
+    const OptionSpec* s = spec_of(name);
+    // Hops sends integers for Number inputs fed by integer sliders, and strings as text:
+    // hand everything over as strings so options_from_json coerces by the declared type.
+    if (s && s->type == "string" && !v.is_string()) throw InvalidInput("hops: " + hops_name + " must be text", hops_name);
+    params[name] = v.is_string() ? v : nlohmann::json(v.dump());
+  }
+  try {
+    apply_params(r, params);
+  } catch (const Error& e) {
+    // Name the Hops input, not the JSON param.
+    std::string field = e.field();
+    for (auto& [hops_name, name] : exposed())
+      if (field == "params." + name) field = hops_name;
+    throw InvalidInput(e.what(), field);
+  }
+  return r;
+}
+
+nlohmann::json solve_answer(const PipelineResult& r) {
+  nlohmann::json verts = nlohmann::json::array();
+  for (auto& p : r.mesh.V) verts.push_back(item("Rhino.Geometry.Point3d", {{"X", p.x()}, {"Y", p.y()}, {"Z", p.z()}}));
+  nlohmann::json faces = nlohmann::json::object();
+  for (int f = 0; f < r.mesh.num_faces(); ++f) {
+    nlohmann::json b = nlohmann::json::array();
+    for (int v : r.mesh.F[f]) b.push_back(item("System.Int32", v));
+    faces[path_key(f)] = b;
+  }
+  nlohmann::json plan = nlohmann::json::array();
+  for (double x : r.planarity) plan.push_back(item("System.Double", x));
+  nlohmann::json stats = result_to_json(r, false);
+  stats.erase("faces");  // per-face data is already in Planarity
+  nlohmann::json values = nlohmann::json::array(
+      {{{"ParamName", "Vertices"}, {"InnerTree", {{path_key(0), verts}}}},
+       {{"ParamName", "Faces"}, {"InnerTree", faces}},
+       {{"ParamName", "Planarity"}, {"InnerTree", {{path_key(0), plan}}}},
+       {{"ParamName", "Stats"}, {"InnerTree", {{path_key(0), nlohmann::json::array({item("System.String", stats.dump())})}}}}});
+  return {{"values", values}, {"errors", nlohmann::json::array()}, {"warnings", r.warnings}};
+}
+
+nlohmann::json failure_answer(const std::vector<std::string>& errors, const std::vector<std::string>& warnings) {
+  return {{"values", nlohmann::json::array()}, {"errors", errors}, {"warnings", warnings}};
+}
+
+}  // namespace dupin::api::hops

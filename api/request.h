@@ -1,0 +1,60 @@
+// Request parsing for POST /v1/remesh: a JSON body {"mesh", "params"} or a raw mesh body with
+// params in the query string, turned into the pipeline's types. HTTP-agnostic (no httplib here).
+#pragma once
+#include <nlohmann/json.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/mesh_io.h"
+#include "pipeline.h"
+
+namespace dupin::api {
+
+//! Parameters that belong to the request, not to PipelineOptions (they never reach
+//! options_from_json): "timeout_s", and "_test_*" hooks the server honours only when enabled.
+bool is_request_param(const std::string& name);
+
+struct RemeshRequest {
+  PolyMesh mesh;                 //!< raw polygon soup as sent (validated later by the pipeline)
+  PipelineOptions options;       //!< parsed and range-checked
+  nlohmann::json params = nlohmann::json::object();          //!< pipeline params as given
+  nlohmann::json request_params = nlohmann::json::object();  //!< timeout_s, _test_* (as given)
+  double timeout_s = 0;          //!< requested deadline in seconds; 0 = server default
+};
+
+//! Query-string pairs → params object. Values stay strings (options_from_json coerces them);
+//! array params (fixed_vertices) are split on ',' into integers. A repeated key throws
+//! InvalidInput naming "params.<key>".
+nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query);
+
+//! Parses a JSON body: {"mesh": {"vertices", "faces"}, "params": {...}}. `query_params` (from
+//! params_from_query) are defaults that the body's params override. Throws InvalidInput with
+//! field "body" for malformed JSON, "mesh"/"params" for missing or mistyped members, and the
+//! mesh reader's field ("vertices[3]") for bad elements.
+RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params = nlohmann::json::object());
+
+//! Parses a raw mesh body of the given format with params from the query string.
+RemeshRequest parse_mesh_request(const std::string& body, MeshFormat format,
+                                 const nlohmann::json& query_params = nlohmann::json::object());
+
+//! Splits params into pipeline and request params and fills `r` (options, timeout_s). Exposed for
+//! the Hops endpoint, which builds its mesh itself.
+void apply_params(RemeshRequest& r, const nlohmann::json& params);
+
+//! Media type without parameters, lower-case: "Application/JSON; charset=utf-8" → "application/json".
+std::string media_type(const std::string& content_type);
+
+//! What the client asked the response to be, from its Accept header.
+enum class ResponseKind { Json, Mesh };
+struct ResponseFormat {
+  ResponseKind kind = ResponseKind::Json;
+  MeshFormat mesh_format = MeshFormat::Unknown;  //!< for Mesh
+  std::string content_type = "application/json";
+};
+//! First entry of the Accept list (in the order written; q-values are ignored) that names JSON,
+//! */* or a mesh media type (model/obj, application/octet-stream = Draco, ...). Empty or
+//! unrecognised → JSON.
+ResponseFormat response_format(const std::string& accept);
+
+}  // namespace dupin::api

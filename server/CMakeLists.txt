@@ -1,0 +1,25 @@
+# dupin-server: HTTP logic in dupin_server_lib (tests link it), the binary is main.cpp only.
+find_package(PkgConfig REQUIRED)
+# Debian's cpp-httplib 0.11 is a compiled library; its .pc sets the CPPHTTPLIB_*_SUPPORT defines
+# it was built with (OpenSSL, zlib, brotli) — other defines would break the ABI.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(ZLIB REQUIRED)
+
+add_library(dupin_server_lib STATIC server.cpp config.cpp metrics.cpp worker_pool.cpp)
+target_include_directories(dupin_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dupin_server_lib PUBLIC dupin_api PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
+target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}")
+target_compile_options(dupin_server_lib PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+
+add_executable(dupin-server main.cpp)
+target_link_libraries(dupin-server PRIVATE dupin_server_lib)
+target_compile_options(dupin-server PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+
+if(DUPIN_BUILD_TESTS)
+  find_program(CURL_PROGRAM curl)
+  if(CURL_PROGRAM)
+    add_test(NAME server_smoke
+             COMMAND ${PROJECT_SOURCE_DIR}/scripts/smoke-test.sh $<TARGET_FILE:dupin-server> $<TARGET_FILE:dupin>)
+    set_tests_properties(server_smoke PROPERTIES TIMEOUT 120)
+  endif()
+endif()

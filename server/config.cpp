@@ -1,0 +1,144 @@
+// dupin-server configuration from flags and DUPIN_* environment variables.
+#include "config.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <stdexcept>
+#include <thread>
+
+namespace dupin::server {
+namespace {
+
+struct Setting {
+  const char* flag;
+  std::vector<const char*> env;
+  std::function<void(ServerConfig&, const std::string&, const std::string&)> set;
+};
+
+int to_int(const std::string& v, const std::string& name, int lo, int hi) {
+  char* end = nullptr;
+  long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || end != v.c_str() + v.size() || x < lo || x > hi)
+    throw std::invalid_argument(name + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                "] (got '" + v + "')");
+  return static_cast<int>(x);
+}
+
+double to_double(const std::string& v, const std::string& name, double lo) {
+  char* end = nullptr;
+  double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !(x >= lo))
+    throw std::invalid_argument(name + " must be a number >= " + std::to_string(lo) + " (got '" + v + "')");
+  return x;
+}
+
+bool to_bool(const std::string& v, const std::string& name) {
+  if (v == "1" || v == "true" || v == "yes" || v == "on") return true;
+  if (v == "0" || v == "false" || v == "no" || v == "off") return false;
+  throw std::invalid_argument(name + " must be true or false (got '" + v + "')");
+}
+
+const std::vector<Setting>& settings() {
+  static const std::vector<Setting> s = {
+      {"bind", {"DUPIN_BIND", "DUPIN_HOST"}, [](ServerConfig& c, const std::string& v, const std::string&) { c.host = v; }},
+      {"host", {}, [](ServerConfig& c, const std::string& v, const std::string&) { c.host = v; }},
+      {"port", {"DUPIN_PORT"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.port = to_int(v, n, 0, 65535); }},
+      {"workers", {"DUPIN_WORKERS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.workers = to_int(v, n, 0, 1024); }},
+      {"queue", {"DUPIN_QUEUE"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.queue = to_int(v, n, 0, 100000); }},
+      {"http-threads", {"DUPIN_HTTP_THREADS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.http_threads = to_int(v, n, 0, 10000); }},
+      {"max-body-mb", {"DUPIN_MAX_BODY_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_body_mb = to_double(v, n, 0); }},
+      {"max-decompressed-mb", {"DUPIN_MAX_DECOMPRESSED_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_decompressed_mb = to_double(v, n, 0); }},
+      {"max-faces", {"DUPIN_MAX_FACES"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_faces = to_int(v, n, 1, 100'000'000); }},
+      {"timeout-s", {"DUPIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.timeout_s = to_double(v, n, 0.001); }},
+      {"retry-after-s", {"DUPIN_RETRY_AFTER_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.retry_after_s = to_double(v, n, 0); }},
+      {"drain-timeout-s", {"DUPIN_DRAIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.drain_timeout_s = to_double(v, n, 0); }},
+      {"log-format", {"DUPIN_LOG_FORMAT"}, [](ServerConfig& c, const std::string& v, const std::string& n) {
+         if (v != "json" && v != "text" && v != "none") throw std::invalid_argument(n + " must be json, text or none (got '" + v + "')");
+         c.log_format = v;
+       }},
+      {"test-hooks", {"DUPIN_TEST_HOOKS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.test_hooks = to_bool(v, n); }},
+  };
+  return s;
+}
+
+}  // namespace
+
+int ServerConfig::effective_workers() const {
+  if (workers > 0) return workers;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+int ServerConfig::effective_http_threads() const {
+  if (http_threads > 0) return http_threads;
+  // Every queued or running job holds a connection thread while it waits; the rest answer
+  // health checks, metrics and 503s at once.
+  return 2 * (effective_workers() + queue) + 8;
+}
+
+double ServerConfig::effective_drain_timeout() const { return drain_timeout_s > 0 ? drain_timeout_s : timeout_s + 5; }
+
+ServerConfig parse_config(int argc, const char* const* argv, bool* help) {
+  ServerConfig c;
+  for (auto& s : settings())
+    for (const char* e : s.env)
+      if (const char* v = std::getenv(e); v && *v) {
+        s.set(c, v, e);
+        break;  // the first variable of the list wins (DUPIN_BIND over DUPIN_HOST)
+      }
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      if (help) *help = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + a + "' (see --help)");
+    std::string key = a.substr(2), value;
+    bool has_value = false;
+    if (auto eq = key.find('='); eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+      has_value = true;
+    }
+    std::replace(key.begin(), key.end(), '_', '-');
+    const Setting* found = nullptr;
+    for (auto& s : settings())
+      if (key == s.flag) found = &s;
+    if (!found) throw std::invalid_argument("unknown flag --" + key + " (see --help)");
+    if (!has_value) {
+      if (key == "test-hooks") {
+        value = "true";
+      } else if (i + 1 < argc) {
+        value = argv[++i];
+      } else {
+        throw std::invalid_argument("--" + key + " needs a value");
+      }
+    }
+    found->set(c, value, "--" + key);
+  }
+  return c;
+}
+
+std::string usage() {
+  return R"(dupin-server: the dupin REST service (POST /v1/remesh, GET /v1/info, Hops at /remesh)
+
+usage: dupin-server [flags]        every flag also reads from the environment variable shown
+
+  --port N               DUPIN_PORT            listen port (default 8080; 0 = any free port)
+  --bind ADDR            DUPIN_BIND/DUPIN_HOST  listen address (default 0.0.0.0)
+  --workers N            DUPIN_WORKERS         pipeline worker threads (default: number of cores)
+  --queue N              DUPIN_QUEUE           jobs waiting for a worker before 503 (default 16)
+  --http-threads N       DUPIN_HTTP_THREADS    connection threads (default 2*(workers+queue)+8)
+  --max-body-mb X        DUPIN_MAX_BODY_MB     largest request body (default 64; 413 above)
+  --max-decompressed-mb X DUPIN_MAX_DECOMPRESSED_MB  largest gzip body once inflated (default 512)
+  --max-faces N          DUPIN_MAX_FACES       largest mesh in triangles (default 2000000; 413 above)
+  --timeout-s X          DUPIN_TIMEOUT_S       default and maximum time per request (default 300; 504)
+  --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
+  --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5)
+  --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
+  --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms param (tests only)
+)";
+}
+
+}  // namespace dupin::server

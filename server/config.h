@@ -1,0 +1,35 @@
+// dupin-server configuration: command-line flags and DUPIN_* environment variables (flags win).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace dupin::server {
+
+struct ServerConfig {
+  std::string host = "0.0.0.0";  //!< --bind / --host, DUPIN_BIND / DUPIN_HOST
+  int port = 8080;               //!< --port, DUPIN_PORT; 0 = any free port
+  int workers = 0;               //!< --workers, DUPIN_WORKERS: pipeline threads; 0 = #cores
+  int queue = 16;                //!< --queue, DUPIN_QUEUE: jobs waiting for a worker before 503
+  int http_threads = 0;          //!< --http-threads, DUPIN_HTTP_THREADS: connection threads; 0 = 2·(workers+queue)+8
+  double max_body_mb = 64;       //!< --max-body-mb, DUPIN_MAX_BODY_MB: request body as sent (413 above)
+  double max_decompressed_mb = 512;  //!< --max-decompressed-mb, DUPIN_MAX_DECOMPRESSED_MB: gzip body once inflated
+  int max_faces = 2'000'000;     //!< --max-faces, DUPIN_MAX_FACES: triangles after triangulation (413 above)
+  double timeout_s = 300;        //!< --timeout-s, DUPIN_TIMEOUT_S: default and maximum per-request deadline (504)
+  double retry_after_s = 2;      //!< --retry-after-s, DUPIN_RETRY_AFTER_S: Retry-After on 503
+  double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
+  std::string log_format = "json";  //!< --log-format, DUPIN_LOG_FORMAT: json | text | none
+  bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms (tests only)
+
+  int effective_workers() const;
+  int effective_http_threads() const;
+  double effective_drain_timeout() const;
+};
+
+//! Reads the environment, then the flags. Throws std::invalid_argument naming the flag or variable.
+//! Sets *help when --help is given.
+ServerConfig parse_config(int argc, const char* const* argv, bool* help = nullptr);
+
+//! The --help text.
+std::string usage();
+
+}  // namespace dupin::server

@@ -1,0 +1,56 @@
+// dupin-server entry point: configuration, signals (SIGTERM/SIGINT → graceful drain), serve.
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <pthread.h>
+#include <thread>
+
+#include "config.h"
+#include "server.h"
+
+int main(int argc, char** argv) {
+  using namespace dupin::server;
+  ServerConfig cfg;
+  try {
+    bool help = false;
+    cfg = parse_config(argc, argv, &help);
+    if (help) {
+      std::cout << usage();
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "dupin-server: " << e.what() << "\n";
+    return 2;
+  }
+  // Block the signals in every thread (the pool threads inherit the mask); one thread waits for them.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  try {
+    Server server(cfg);
+    int port = server.bind();
+    std::fprintf(stderr,
+                 "dupin-server listening on %s:%d (%d workers, queue %d)\n"
+                 "  try: curl -s http://127.0.0.1:%d/v1/info\n",
+                 cfg.host.c_str(), port, cfg.effective_workers(), cfg.queue, port);
+    std::thread signals([&server, set] {
+      int sig = 0;
+      sigwait(&set, &sig);
+      std::fprintf(stderr, "dupin-server: signal %d, draining\n", sig);
+      server.drain_and_stop();
+    });
+    server.listen();
+    // listen() returns after drain_and_stop(); if it ended for another reason, wake the waiter.
+    if (!server.draining()) pthread_kill(signals.native_handle(), SIGTERM);
+    signals.join();
+    std::fprintf(stderr, "dupin-server: stopped\n");
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,768 @@
+// dupin-server: routes, limits, the worker-pool hand-off, errors, logging and metrics
+// (DESIGN.md "Service", issue 7).
+#include "server.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "api.h"
+#include "core/errors.h"
+#include "hops.h"
+#include "io/mesh_io.h"
+#include "metrics.h"
+#include "pipeline.h"
+#include "request.h"
+#include "worker_pool.h"
+
+// After Eigen (via pipeline.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <zlib.h>
+
+#ifndef DUPIN_VERSION
+#define DUPIN_VERSION "0.0.0"
+#endif
+
+namespace dupin::server {
+
+using Clock = std::chrono::steady_clock;
+
+// ---------------------------------------------------------------------------------------------
+// gzip
+
+std::string gzip_compress(const std::string& data) {
+  z_stream z{};
+  if (deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("gzip: deflateInit2 failed");
+  std::string out;
+  out.resize(deflateBound(&z, data.size()) + 32);
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  int rc = deflate(&z, Z_FINISH);
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END) throw std::runtime_error("gzip: deflate failed");
+  out.resize(z.total_out);
+  return out;
+}
+
+std::string gzip_decompress(const std::string& data, size_t max_bytes) {
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw std::runtime_error("gzip: inflateInit2 failed");  // gzip or zlib header
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  std::string out;
+  char buf[65536];
+  int rc = Z_OK;
+  while (rc != Z_STREAM_END) {
+    z.next_out = reinterpret_cast<Bytef*>(buf);
+    z.avail_out = sizeof(buf);
+    rc = inflate(&z, Z_NO_FLUSH);
+    if (rc != Z_OK && rc != Z_STREAM_END) {
+      inflateEnd(&z);
+      throw std::runtime_error("gzip: corrupt or truncated data");
+    }
+    out.append(buf, sizeof(buf) - z.avail_out);
+    if (out.size() > max_bytes) {
+      inflateEnd(&z);
+      throw std::runtime_error("gzip: inflated data exceeds the limit");
+    }
+    if (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0) {
+      inflateEnd(&z);
+      throw std::runtime_error("gzip: truncated data");
+    }
+  }
+  inflateEnd(&z);
+  return out;
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Per-request context for the access log. httplib runs routing, the handler and the logger of
+// one request on the same connection thread, so a thread_local carries it.
+
+struct RequestLog {
+  bool started = false;
+  Clock::time_point start;
+  int faces_in = -1, faces_out = -1;
+  std::string error_code, error_id;
+};
+thread_local RequestLog t_log;
+
+std::string route_of(const std::string& path) {
+  static const char* known[] = {"/v1/remesh", "/v1/info", "/livez", "/readyz", "/metrics", "/", "/remesh", "/solve"};
+  for (const char* k : known)
+    if (path == k) return k;
+  return "other";
+}
+
+std::string new_error_id() {
+  static std::atomic<unsigned> counter{0};
+  static const unsigned seed = std::random_device{}();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%08x-%06x", seed, counter.fetch_add(1) & 0xffffff);
+  return buf;
+}
+
+std::string iso_now() {
+  auto now = std::chrono::system_clock::now();
+  std::time_t t = std::chrono::system_clock::to_time_t(now);
+  auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+  return out;
+}
+
+// A request's failure: status, the error JSON's members, and whether to send Retry-After.
+struct Failure {
+  int status = 500;
+  std::string code, message, field;
+  bool retry_after = false;
+  bool close = false;  //!< the body was not read completely: close the connection
+};
+
+Failure failure_from(const Error& e) {
+  return {api::http_status_for(e.code()), e.code(), e.what(), e.field()};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Client-disconnect detection. cpp-httplib 0.11 gives a handler no access to its socket (no
+// is_connection_closed yet), so find the connection's fd by its address pair: the fd stays ours
+// while the handler runs on its connection thread. Linux-specific (/proc/self/fd).
+
+std::string addr_string(const sockaddr_storage& a, int* port) {
+  char buf[INET6_ADDRSTRLEN] = {0};
+  if (a.ss_family == AF_INET) {
+    auto* s = reinterpret_cast<const sockaddr_in*>(&a);
+    inet_ntop(AF_INET, &s->sin_addr, buf, sizeof buf);
+    *port = ntohs(s->sin_port);
+  } else if (a.ss_family == AF_INET6) {
+    auto* s = reinterpret_cast<const sockaddr_in6*>(&a);
+    inet_ntop(AF_INET6, &s->sin6_addr, buf, sizeof buf);
+    *port = ntohs(s->sin6_port);
+  } else {
+    *port = -1;
+  }
+  return buf;
+}
+
+int find_connection_fd(const httplib::Request& req) {
+  DIR* dir = opendir("/proc/self/fd");
+  if (!dir) return -1;
+  int found = -1;
+  while (dirent* e = readdir(dir)) {
+    char* end = nullptr;
+    long fd = std::strtol(e->d_name, &end, 10);
+    if (end == e->d_name || *end) continue;
+    sockaddr_storage peer{}, local{};
+    socklen_t pl = sizeof peer, ll = sizeof local;
+    if (getpeername(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
+    if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
+    int pport = -1, lport = -1;
+    std::string paddr = addr_string(peer, &pport);
+    addr_string(local, &lport);
+    if (pport == req.remote_port && lport == req.local_port && paddr == req.remote_addr) {
+      found = static_cast<int>(fd);
+      break;
+    }
+  }
+  closedir(dir);
+  return found;
+}
+
+// The peer closed (or reset) the connection. A client that half-closes its sending side after
+// the request counts as gone too; HTTP clients do not do that.
+bool peer_gone(int fd) {
+  if (fd < 0) return false;
+  pollfd p{fd, static_cast<short>(POLLRDHUP), 0};
+  if (poll(&p, 1, 0) <= 0) return false;
+  return p.revents & (POLLRDHUP | POLLHUP | POLLERR | POLLNVAL);
+}
+
+// One pipeline run handed from a connection thread to a worker.
+struct Job {
+  CancelToken token;
+  api::RemeshRequest request;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  std::optional<PipelineResult> result;
+  std::exception_ptr error;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct Server::Impl {
+  ServerConfig cfg;
+  WorkerPool pool;
+  Metrics metrics;
+  httplib::Server http;
+  std::thread thread;
+  int port = -1;
+  std::atomic<bool> draining{false};
+  std::atomic<int> in_flight{0};
+  std::mutex hook_mutex;
+  std::function<void(const CancelToken&)> test_hook;
+  std::mutex log_mutex;
+  std::mutex listen_mutex;
+  std::condition_variable listen_cv;
+  bool listening = false;
+
+  explicit Impl(ServerConfig c) : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue) {
+    const int threads = cfg.effective_http_threads();
+    http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    http.set_keep_alive_max_count(100);
+    http.set_read_timeout(30, 0);
+    http.set_write_timeout(30, 0);
+    http.set_payload_max_length(max_body());
+    routes();
+  }
+
+  size_t max_body() const { return static_cast<size_t>(cfg.max_body_mb * 1024 * 1024); }
+  size_t max_inflated() const { return static_cast<size_t>(cfg.max_decompressed_mb * 1024 * 1024); }
+
+  // -- responses ------------------------------------------------------------------------------
+
+  void send_json(httplib::Response& res, int status, const nlohmann::json& j) {
+    res.status = status;
+    res.set_content(j.dump(), "application/json");
+  }
+
+  void send_failure(httplib::Response& res, const Failure& f) {
+    Failure g = f;
+    if (g.status >= 500 && g.code != "busy" && g.code != "timeout" && g.code != "cancelled") {
+      // Internal: log the detail with an id, send only the id.
+      t_log.error_id = new_error_id();
+      log_internal(g.message);
+      g.message = "internal error (id " + t_log.error_id + ")";
+      g.field.clear();
+    }
+    t_log.error_code = g.code;
+    metrics.error(g.code);
+    send_json(res, g.status, api::error_json(g.code, g.message, g.field));
+    if (g.retry_after) res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
+    if (g.close) res.set_header("Connection", "close");
+  }
+
+  void log_internal(const std::string& what) {
+    if (cfg.log_format == "none") return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    if (cfg.log_format == "json")
+      std::cerr << nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}.dump() << "\n";
+    else
+      std::cerr << iso_now() << " ERROR id=" << t_log.error_id << " " << what << "\n";
+  }
+
+  // -- body -------------------------------------------------------------------------------------
+
+  // Reads the body under the limits: the declared length is checked before anything is read;
+  // chunked bodies and inflated gzip bodies are counted as they arrive (httplib 0.11 bounds
+  // neither). httplib inflates gzip/deflate/br bodies itself before they reach the receiver.
+  std::optional<Failure> read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body) {
+    const std::string enc = api::media_type(req.get_header_value("Content-Encoding"));
+    const bool compressed = !enc.empty() && enc != "identity";
+    if (compressed && enc != "gzip" && enc != "deflate" && enc != "br" && enc != "x-gzip")
+      return Failure{415, "unsupported_media_type", "request: Content-Encoding '" + enc + "' is not supported (use gzip)", "Content-Encoding", false, true};
+    if (enc == "x-gzip")
+      return Failure{415, "unsupported_media_type", "request: use Content-Encoding: gzip", "Content-Encoding", false, true};
+    if (req.has_header("Content-Length")) {
+      const auto len = std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
+      if (len > max_body())
+        return Failure{413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
+                                             std::to_string(max_body()) + " bytes", "body", false, true};
+    }
+    const size_t limit = compressed ? max_inflated() : max_body();
+    bool over = false;
+    const bool ok = reader([&](const char* data, size_t n) {
+      if (body.size() + n > limit) {
+        over = true;
+        return false;
+      }
+      body.append(data, n);
+      return true;
+    });
+    if (over)
+      return Failure{413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
+                                           (compressed ? " bytes once decompressed" : " bytes"), "body", false, true};
+    if (!ok)
+      return Failure{400, "invalid_input", compressed ? "request: the body is not valid " + enc + " data (or was cut short)"
+                                                      : "request: could not read the body (cut short?)", "body", false, true};
+    return std::nullopt;
+  }
+
+  // -- running a pipeline -------------------------------------------------------------------
+
+  struct Outcome {
+    std::optional<PipelineResult> result;
+    Failure failure;
+  };
+
+  void apply_limits(api::RemeshRequest& r) {
+    if (r.request_params.is_object())
+      for (auto it = r.request_params.begin(); it != r.request_params.end(); ++it)
+        if (it.key().rfind("_test_", 0) == 0 && !cfg.test_hooks)
+          throw InvalidInput("params: unknown parameter '" + it.key() + "' (GET /v1/info lists them)", "params." + it.key());
+    r.options.validate.max_faces = std::min(r.options.validate.max_faces, cfg.max_faces);
+    const long long max_f = r.options.validate.max_faces;
+    // Each face is at least one triangle: a raw count above the limit is too large already.
+    if (static_cast<long long>(r.mesh.F.size()) > max_f)
+      throw TooLarge("request: " + std::to_string(r.mesh.F.size()) + " faces exceed the limit of " + std::to_string(max_f), "faces");
+    if (static_cast<long long>(r.mesh.V.size()) > 3 * max_f + 3)
+      throw TooLarge("request: " + std::to_string(r.mesh.V.size()) + " vertices exceed the limit of " +
+                         std::to_string(3 * max_f + 3), "vertices");
+    t_log.faces_in = static_cast<int>(r.mesh.F.size());
+  }
+
+  Outcome run(const httplib::Request& req, api::RemeshRequest&& request) {
+    Outcome out;
+    if (draining) {
+      metrics.rejected("draining");
+      out.failure = {503, "busy", "server: shutting down, retry on another instance", "", true};
+      return out;
+    }
+    apply_limits(request);
+    const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg.timeout_s) : cfg.timeout_s;
+    double sleep_ms = 0;
+    if (cfg.test_hooks && request.request_params.contains("_test_sleep_ms")) {
+      const auto& v = request.request_params["_test_sleep_ms"];
+      sleep_ms = v.is_number() ? v.get<double>() : std::atof(v.is_string() ? v.get<std::string>().c_str() : "0");
+    }
+    std::function<void(const CancelToken&)> hook;
+    {
+      std::lock_guard<std::mutex> lock(hook_mutex);
+      hook = test_hook;
+    }
+    auto job = std::make_shared<Job>();
+    job->request = std::move(request);
+    const bool accepted = pool.try_submit([job, hook, sleep_ms] {
+      try {
+        check_cancel(&job->token, "server");
+        if (hook) hook(job->token);
+        for (auto until = Clock::now() + std::chrono::microseconds(static_cast<long long>(sleep_ms * 1000));
+             Clock::now() < until;) {
+          check_cancel(&job->token, "server");
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        auto r = run_pipeline(job->request.mesh, job->request.options, {}, &job->token);
+        std::lock_guard<std::mutex> lock(job->mutex);
+        job->result = std::move(r);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(job->mutex);
+        job->error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(job->mutex);
+      job->done = true;
+      job->cv.notify_all();
+    });
+    if (!accepted) {
+      metrics.rejected("queue_full");
+      out.failure = {503, "busy", "server: all " + std::to_string(pool.workers()) + " workers busy and " +
+                                      std::to_string(pool.capacity()) + " jobs queued; retry later", "", true};
+      return out;
+    }
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
+    int fd = -2;  // looked up on the first tick: most requests finish before
+    std::unique_lock<std::mutex> lock(job->mutex);
+    while (!job->done) {
+      job->cv.wait_for(lock, std::chrono::milliseconds(25));
+      if (job->done) break;
+      if (Clock::now() >= deadline) {
+        job->token.cancel();
+        metrics.cancelled("timeout");
+        std::ostringstream m;
+        m << "server: the request took longer than " << timeout << " s and was cancelled";
+        out.failure = {504, "timeout", m.str(), "params.timeout_s"};
+        return out;
+      }
+      if (fd == -2) {
+        lock.unlock();
+        fd = find_connection_fd(req);
+        lock.lock();
+      }
+      if (peer_gone(fd)) {
+        job->token.cancel();
+        metrics.cancelled("disconnect");
+        out.failure = {499, "cancelled", "server: client closed the connection", "", false, true};
+        return out;
+      }
+    }
+    if (job->result) {
+      out.result = std::move(job->result);
+      for (auto& t : out.result->times) metrics.stage(t.stage, t.seconds);
+      t_log.faces_out = out.result->mesh.num_faces();
+      return out;
+    }
+    try {
+      std::rethrow_exception(job->error);
+    } catch (const Error& e) {
+      out.failure = failure_from(e);
+    } catch (const std::bad_alloc&) {
+      out.failure = {500, "internal", "out of memory"};
+    } catch (const std::exception& e) {
+      out.failure = {500, "internal", std::string("pipeline: ") + e.what()};
+    } catch (...) {
+      out.failure = {500, "internal", "pipeline: unknown exception"};
+    }
+    return out;
+  }
+
+  // Parses with `parse`, runs, and turns every exception into a Failure.
+  template <class Parse>
+  Outcome parse_and_run(const httplib::Request& req, Parse&& parse) {
+    Outcome out;
+    try {
+      api::RemeshRequest r = parse();
+      return run(req, std::move(r));
+    } catch (const Error& e) {
+      out.failure = failure_from(e);
+    } catch (const nlohmann::json::exception& e) {
+      out.failure = {400, "invalid_input", std::string("request: ") + e.what(), "body"};
+    } catch (const std::bad_alloc&) {
+      out.failure = {413, "too_large", "request: not enough memory for this mesh", "body"};
+    } catch (const std::exception& e) {
+      out.failure = {500, "internal", std::string("request: ") + e.what()};
+    }
+    return out;
+  }
+
+  // -- endpoints ----------------------------------------------------------------------------
+
+  struct InFlight {
+    std::atomic<int>& n;
+    explicit InFlight(std::atomic<int>& c) : n(c) { ++n; }
+    ~InFlight() { --n; }
+  };
+
+  void remesh(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+    InFlight guard(in_flight);
+    if (draining) {
+      metrics.rejected("draining");
+      return send_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
+    }
+    std::string body;
+    if (auto f = read_body(req, reader, body)) return send_failure(res, *f);
+    const std::string ct = api::media_type(req.get_header_value("Content-Type"));
+    const api::ResponseFormat want = api::response_format(req.get_header_value("Accept"));
+    std::multimap<std::string, std::string> query(req.params.begin(), req.params.end());
+
+    Outcome out = parse_and_run(req, [&] {
+      nlohmann::json qp = api::params_from_query(query);
+      MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
+      if (fmt == MeshFormat::Json) return api::parse_json_request(body, qp);
+      if (fmt == MeshFormat::Unknown)
+        throw Error("unsupported_media_type",
+                    "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
+                    "model/ply, model/off, model/stl, application/octet-stream for Draco)", "Content-Type");
+      return api::parse_mesh_request(body, fmt, qp);
+    });
+    body.clear();
+    body.shrink_to_fit();
+    if (!out.result) return send_failure(res, out.failure);
+    const PipelineResult& r = *out.result;
+    try {
+      if (want.kind == api::ResponseKind::Json) {
+        send_json(res, 200, api::result_to_json(r));
+        return;
+      }
+      FaceAttributes attr;
+      attr.planarity = r.planarity;
+      std::string mesh = write_mesh_to_memory(r.mesh, want.mesh_format, attr);
+      double pmax = 0, psum = 0;
+      for (double p : r.planarity) {
+        pmax = std::max(pmax, p);
+        psum += p;
+      }
+      double total = 0;
+      for (auto& t : r.times) total += t.seconds;
+      res.set_header("X-Dupin-Vertices", std::to_string(r.mesh.num_vertices()));
+      res.set_header("X-Dupin-Faces", std::to_string(r.mesh.num_faces()));
+      res.set_header("X-Dupin-Planarity-Max", std::to_string(pmax));
+      res.set_header("X-Dupin-Planarity-Mean", std::to_string(r.planarity.empty() ? 0.0 : psum / r.planarity.size()));
+      res.set_header("X-Dupin-Time-S", std::to_string(total));
+      res.set_header("X-Dupin-Warnings", std::to_string(r.warnings.size()));
+      res.set_header("X-Dupin-Statistics", to_json(r.statistics, false).dump());
+      res.status = 200;
+      const bool text = want.mesh_format == MeshFormat::Obj || want.mesh_format == MeshFormat::Off;
+      if (text && req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos) {
+        // httplib compresses only text/* and JSON by itself.
+        res.set_header("Content-Encoding", "gzip");
+        res.set_header("Vary", "Accept-Encoding");
+        res.set_content(gzip_compress(mesh), want.content_type.c_str());
+      } else {
+        res.set_content(std::move(mesh), want.content_type.c_str());
+      }
+    } catch (const Error& e) {
+      send_failure(res, failure_from(e));
+    } catch (const std::exception& e) {
+      send_failure(res, {500, "internal", std::string("response: ") + e.what()});
+    }
+  }
+
+  // Hops answers are always {"values", "errors", "warnings"} with status 200: a stock Hops
+  // component shows the errors on the canvas instead of a bare HTTP failure. The error code and
+  // the status the REST API would have used go in X-Dupin-Error / X-Dupin-Status.
+  void hops_failure(httplib::Response& res, const Failure& f, const std::vector<std::string>& warnings = {}) {
+    Failure g = f;
+    if (g.status >= 500 && g.code != "busy" && g.code != "timeout" && g.code != "cancelled") {
+      t_log.error_id = new_error_id();
+      log_internal(g.message);
+      g.message = "internal error (id " + t_log.error_id + ")";
+    }
+    t_log.error_code = g.code;
+    metrics.error(g.code);
+    std::string msg = g.message;
+    if (!g.field.empty()) msg += " [" + g.field + "]";
+    send_json(res, 200, api::hops::failure_answer({msg}, warnings));
+    res.set_header("X-Dupin-Error", g.code);
+    res.set_header("X-Dupin-Status", std::to_string(g.status));
+    if (g.retry_after) res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
+    if (g.close) res.set_header("Connection", "close");
+  }
+
+  void hops_solve(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader, bool check_pointer) {
+    InFlight guard(in_flight);
+    if (draining) {
+      metrics.rejected("draining");
+      return hops_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
+    }
+    std::string body;
+    if (auto f = read_body(req, reader, body)) return hops_failure(res, *f);
+    Outcome out = parse_and_run(req, [&] {
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(body);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw InvalidInput(std::string("hops: malformed JSON (") + e.what() + ")", "body");
+      }
+      if (check_pointer) {
+        std::string pointer = j.is_object() && j.contains("pointer") && j["pointer"].is_string() ? j["pointer"].get<std::string>() : "";
+        if (!api::hops::pointer_is_remesh(pointer))
+          throw InvalidInput("hops: unknown component '" + pointer + "' (this server offers /remesh)", "pointer");
+      }
+      return api::hops::parse_solve(j);
+    });
+    if (!out.result) return hops_failure(res, out.failure);
+    send_json(res, 200, api::hops::solve_answer(*out.result));
+  }
+
+  nlohmann::json info() const {
+    nlohmann::json params = api::describe_options();
+    params["timeout_s"] = {{"type", "number"}, {"default", cfg.timeout_s}, {"min", 0.001}, {"max", cfg.timeout_s},
+                           {"description", "time limit for this request in seconds (504 and cancelled above; capped by the server)"}};
+    return {{"name", "dupin"},
+            {"version", DUPIN_VERSION},
+            {"api", "v1"},
+            {"description", "planar hex-dominant remeshing (Dupin meshing)"},
+            {"params", params},
+            {"limits", {{"max_body_bytes", max_body()},
+                        {"max_decompressed_bytes", max_inflated()},
+                        {"max_faces", cfg.max_faces},
+                        {"timeout_s", cfg.timeout_s},
+                        {"workers", pool.workers()},
+                        {"queue", pool.capacity()}}},
+            {"formats", {{"request", {"application/json", "model/obj", "text/plain", "model/ply", "model/off", "model/stl",
+                                      "application/octet-stream"}},
+                         {"response", {"application/json", "model/obj", "model/ply", "model/off", "model/stl",
+                                       "application/octet-stream"}},
+                         {"content_encoding", {"gzip"}}}},
+            {"endpoints", {"POST /v1/remesh", "GET /v1/info", "GET /livez", "GET /readyz", "GET /metrics", "GET /",
+                           "GET /remesh", "POST /remesh", "POST /solve"}}};
+  }
+
+  void routes() {
+    using httplib::Request;
+    using httplib::Response;
+    http.set_pre_routing_handler([](const Request&, Response&) {
+      t_log = RequestLog{};
+      t_log.started = true;
+      t_log.start = Clock::now();
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+    http.Get("/livez", [this](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
+    http.Get("/readyz", [this](const Request&, Response& res) {
+      nlohmann::json j = {{"workers", pool.workers()}, {"workers_busy", pool.busy()}, {"queue_depth", pool.queued()},
+                          {"queue_capacity", pool.capacity()}};
+      if (draining) {
+        j["status"] = "draining";
+        send_json(res, 503, j);
+      } else if (pool.saturated()) {
+        j["status"] = "saturated";
+        send_json(res, 503, j);
+        res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
+      } else {
+        j["status"] = "ready";
+        send_json(res, 200, j);
+      }
+    });
+    http.Get("/metrics", [this](const Request&, Response& res) {
+      res.set_content(metrics.render(pool.queued(), pool.capacity(), pool.busy(), pool.workers(), in_flight, draining),
+                      "text/plain; version=0.0.4; charset=utf-8");
+    });
+    http.Get("/v1/info", [this](const Request&, Response& res) { send_json(res, 200, info()); });
+    http.Get("/v1/remesh", [this](const Request&, Response& res) {
+      res.set_header("Allow", "POST");
+      send_failure(res, {405, "method_not_allowed", "POST a mesh to /v1/remesh (GET /v1/info describes the parameters)", ""});
+    });
+    http.Post("/v1/remesh", [this](const Request& req, Response& res, const httplib::ContentReader& reader) { remesh(req, res, reader); });
+    // Hops
+    http.Get("/", [this](const Request&, Response& res) { send_json(res, 200, api::hops::components()); });
+    http.Get("/remesh", [this](const Request&, Response& res) { send_json(res, 200, api::hops::remesh_metadata()); });
+    http.Post("/solve", [this](const Request& req, Response& res, const httplib::ContentReader& reader) { hops_solve(req, res, reader, true); });
+    http.Post("/remesh", [this](const Request& req, Response& res, const httplib::ContentReader& reader) { hops_solve(req, res, reader, false); });
+
+    // Statuses httplib sets by itself (404, 400 on a bad request line, 413 from the
+    // expect-100 check, ...) get the JSON error body too.
+    http.set_error_handler(httplib::Server::HandlerWithResponse([this](const Request&, Response& res) {
+      if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+      const int s = res.status;
+      std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 415 ? "unsupported_media_type"
+                       : s == 405 ? "method_not_allowed" : s < 500 ? "invalid_input" : "internal";
+      std::string msg = s == 404 ? "no such endpoint (GET /v1/info lists them)"
+                      : s == 413 ? "request body too large" : "request rejected with HTTP status " + std::to_string(s);
+      t_log.error_code = code;
+      res.set_content(api::error_json(code, msg, s == 413 ? "body" : "").dump(), "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }));
+    http.set_exception_handler([this](const Request&, Response& res, std::exception_ptr ep) {
+      std::string what = "unknown exception";
+      try {
+        if (ep) std::rethrow_exception(ep);
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+      }
+      send_failure(res, {500, "internal", what});
+    });
+    // Refuse an oversized upload before the client sends it (curl waits for 100 Continue).
+    http.set_expect_100_continue_handler([this](const Request& req, Response& res) {
+      if (req.has_header("Content-Length") &&
+          std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > max_body()) {
+        res.status = 413;
+        res.set_header("Connection", "close");
+        return 413;
+      }
+      return 100;
+    });
+    http.set_logger([this](const Request& req, const Response& res) { access_log(req, res); });
+  }
+
+  void access_log(const httplib::Request& req, const httplib::Response& res) {
+    const double seconds = t_log.started ? std::chrono::duration<double>(Clock::now() - t_log.start).count() : 0.0;
+    const std::string route = route_of(req.path);
+    metrics.request(route, req.method, res.status, seconds);
+    if (cfg.log_format != "none") {
+      std::string line;
+      if (cfg.log_format == "json") {
+        nlohmann::json j = {{"ts", iso_now()}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+                            {"ms", std::round(seconds * 1e4) / 10}, {"remote", req.remote_addr}};
+        if (t_log.faces_in >= 0) j["faces_in"] = t_log.faces_in;
+        if (t_log.faces_out >= 0) j["faces"] = t_log.faces_out;
+        if (!t_log.error_code.empty()) j["error"] = t_log.error_code;
+        if (!t_log.error_id.empty()) j["id"] = t_log.error_id;
+        line = j.dump();
+      } else {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.1fms", seconds * 1e3);
+        std::ostringstream s;
+        s << iso_now() << " " << req.method << " " << req.path << " " << res.status << " " << buf;
+        if (t_log.faces_in >= 0) s << " faces_in=" << t_log.faces_in;
+        if (t_log.faces_out >= 0) s << " faces=" << t_log.faces_out;
+        if (!t_log.error_code.empty()) s << " error=" << t_log.error_code;
+        if (!t_log.error_id.empty()) s << " id=" << t_log.error_id;
+        line = s.str();
+      }
+      std::lock_guard<std::mutex> lock(log_mutex);
+      std::cerr << line << "\n";
+    }
+    t_log = RequestLog{};
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+
+Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+
+Server::~Server() {
+  stop();
+  if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+int Server::bind() {
+  auto& i = *impl_;
+  if (i.cfg.port == 0) {
+    i.port = i.http.bind_to_any_port(i.cfg.host);
+    if (i.port < 0) throw std::runtime_error("dupin-server: cannot bind " + i.cfg.host);
+  } else {
+    if (!i.http.bind_to_port(i.cfg.host, i.cfg.port))
+      throw std::runtime_error("dupin-server: cannot bind " + i.cfg.host + ":" + std::to_string(i.cfg.port));
+    i.port = i.cfg.port;
+  }
+  return i.port;
+}
+
+void Server::listen() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->listen_mutex);
+    impl_->listening = true;
+  }
+  impl_->listen_cv.notify_all();
+  impl_->http.listen_after_bind();
+}
+
+int Server::start() {
+  int p = bind();
+  impl_->thread = std::thread([this] { listen(); });
+  std::unique_lock<std::mutex> lock(impl_->listen_mutex);
+  impl_->listen_cv.wait(lock, [&] { return impl_->listening; });
+  lock.unlock();
+  // listen_after_bind sets is_running before its accept loop; wait for it.
+  for (int k = 0; k < 400 && !impl_->http.is_running(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return p;
+}
+
+void Server::drain_and_stop() {
+  auto& i = *impl_;
+  i.draining = true;
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i.cfg.effective_drain_timeout()));
+  while (Clock::now() < until && (i.in_flight > 0 || i.pool.busy() > 0 || i.pool.queued() > 0))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  i.http.stop();
+}
+
+void Server::stop() {
+  if (impl_->http.is_running()) impl_->http.stop();
+}
+
+int Server::port() const { return impl_->port; }
+bool Server::draining() const { return impl_->draining; }
+const ServerConfig& Server::config() const { return impl_->cfg; }
+Metrics& Server::metrics() { return impl_->metrics; }
+
+void Server::set_test_hook(std::function<void(const CancelToken&)> hook) {
+  std::lock_guard<std::mutex> lock(impl_->hook_mutex);
+  impl_->test_hook = std::move(hook);
+}
+
+}  // namespace dupin::server
