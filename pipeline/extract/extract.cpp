@@ -1,6 +1,828 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", design notes "Extraction").
+//
+// The paper overlays the hexagonal tiling on every triangle's (a, b) image with a CGAL
+// Arrangement_2 over exact rationals. We compute the same overlay faces directly: every face of
+// that arrangement is (triangle ∩ hex cell), a convex polygon, so each triangle is clipped against
+// the six bisector half-planes of every cell near it (Sutherland–Hodgman). Every topological
+// decision is an exact sign: the bisectors have small integer coefficients, so the signs needed
+// are of (i) an affine form at a corner (doubles), (ii) a 2×2 determinant of such forms at an
+// edge crossing, (iii) an integer at a hex vertex. A floating-point filter with a proven error
+// bound decides almost all of them; ties fall back to CGAL::Gmpq. No intersection point is ever
+// constructed for topology, and every point gets a symbolic, chart-independent key (mesh vertex;
+// mesh edge + hex edge or hex vertex in the edge's owner chart; face + hex vertex), so crossings
+// seen from the two sides of an edge (also across cuts, through R^k·+t in integers) coincide.
+// This is the arrangement's result at a fraction of its cost (no DCEL, no point location).
+//
+// Stitching: pieces of one lattice cell are united across triangle edges where they share a
+// segment; the union's boundary (segments whose reverse lies in the same cell cancel) is the
+// output face. Points where fewer than three cells meet (two on the input boundary) are dropped,
+// which removes the triangle vertices and edges.
 #include "extract/extract.h"
+
+#include <CGAL/Gmpq.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
 #include "core/errors.h"
+
 namespace dupin {
-HexMesh extract_hex_mesh(const TriMesh&, const TriTopology&, const CurvatureResult&, const ParamResult&, const ExtractOptions&, const CancelToken*) { throw SolverError("extract: not implemented yet"); }
+namespace {
+
+using Q = CGAL::Gmpq;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Cell neighbour directions in CCW order and the integer normals w = 2·M·d of their bisectors,
+// M = [[1, ½], [½, 1]] the lattice metric. Cell c is {p : ℓ_l(p) = 1 + w_l·c − w_l·p ≥ 0, l < 6}.
+constexpr int kD[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}};
+constexpr int kW[6][2] = {{2, 1}, {1, 2}, {-1, 1}, {-2, -1}, {-1, -2}, {1, -1}};
+// Hex edges at an "up" vertex (a+⅓, b+⅓), times 3; a "down" vertex has the negatives.
+constexpr int kE[3][2] = {{1, -2}, {-2, 1}, {1, 1}};
+
+int dir_index(int x, int y) {
+  for (int l = 0; l < 6; ++l)
+    if (kD[l][0] == x && kD[l][1] == y) return l;
+  return -1;
 }
+
+Vec2i rot(int k, const Vec2i& v) { return lattice_rotation(k) * v; }
+
+struct Key {
+  int32_t t, a, b, c, d;
+  bool operator==(const Key& o) const {
+    return t == o.t && a == o.a && b == o.b && c == o.c && d == o.d;
+  }
+};
+struct KeyHash {
+  size_t operator()(const Key& k) const {
+    uint64_t h = 1469598103934665603ull;
+    for (int32_t v : {k.t, k.a, k.b, k.c, k.d}) {
+      h ^= uint32_t(v);
+      h *= 1099511628211ull;
+      h ^= h >> 29;
+    }
+    return h;
+  }
+};
+
+// A vertex of a clipped polygon, symbolically.
+struct PVert {
+  uint8_t kind;  // 0 corner i, 1 crossing of triangle edge i with bisector l, 2 bisector ∩ bisector (H = 3p)
+  int8_t i = 0, l = 0;
+  int64_t H0 = 0, H1 = 0;
+};
+
+enum PointKind : uint8_t { kCorner = 0, kEdgeCross = 1, kEdgeHex = 2, kFaceHex = 3 };
+
+struct GPoint {
+  uint8_t kind = kCorner;
+  bool boundary = false;
+  int face = -1;         // home face (first one that produced it)
+  int vertex = -1;       // corners: mesh vertex
+  int edge = -1;         // edge points: mesh edge
+  Vec3 bary = Vec3::Zero();
+  Vec2 uv = Vec2::Zero();  // in the home chart
+  Vec2i H{0, 0};           // hex vertices: 3·(a, b) in the home chart
+  Vec3 pos = Vec3::Zero();
+};
+
+struct Piece {
+  int face;
+  Vec2i cell;
+  int begin, end;  // range in the flat segment arrays
+  double area;     // lattice area (a full cell has area 1)
+};
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);  // smallest id as root: deterministic
+  }
+};
+
+// Everything about the triangle being clipped: its corners and, for the current cell, the six
+// bisector forms at the corners with error bounds and lazily computed exact signs.
+struct Clipper {
+  std::array<Vec2, 3> P;
+  Vec2i c{0, 0};
+  int64_t K[6];
+  double v[6][3], e[6][3];
+  int8_t s[6][3];  // 2 = not yet known
+  int* fallbacks;
+
+  void set_cell(const Vec2i& cell) {
+    c = cell;
+    for (int l = 0; l < 6; ++l) {
+      K[l] = 1 + int64_t(kW[l][0]) * c[0] + int64_t(kW[l][1]) * c[1];
+      for (int i = 0; i < 3; ++i) {
+        const double t0 = kW[l][0] * P[i][0], t1 = kW[l][1] * P[i][1];  // exact (×1, ×2)
+        const double r = (double(K[l]) - t0) - t1;
+        v[l][i] = r;
+        e[l][i] = 2 * kEps * (std::abs(double(K[l])) + std::abs(t0) + std::abs(t1));
+        s[l][i] = 2;
+      }
+    }
+  }
+  Q exact_value(int l, int i) const {
+    return Q(double(K[l])) - Q(kW[l][0]) * Q(P[i][0]) - Q(kW[l][1]) * Q(P[i][1]);
+  }
+  int corner_sign(int l, int i) {
+    if (s[l][i] != 2) return s[l][i];
+    const double r = v[l][i];
+    if (std::abs(r) > e[l][i]) return s[l][i] = r > 0 ? 1 : -1;
+    ++*fallbacks;
+    return s[l][i] = int8_t(CGAL::sign(exact_value(l, i)));
+  }
+  // Sign of bisector l at the crossing of triangle edge i (P_i → P_j) with bisector lp, where
+  // ℓ_lp has strictly opposite signs at the two ends: sign(ℓ'0 ℓ1 − ℓ0 ℓ'1) · sign(ℓ'0).
+  int crossing_sign(int i, int lp, int l) {
+    const int j = (i + 1) % 3;
+    if (l == lp) return 0;
+    const double a = v[lp][i], ea = e[lp][i], b = v[l][j], eb = e[l][j];
+    const double cc = v[l][i], ec = e[l][i], d = v[lp][j], ed = e[lp][j];
+    const double det = a * b - cc * d;
+    const double bound = 2 * (std::abs(a) * eb + std::abs(b) * ea + ea * eb + std::abs(cc) * ed +
+                              std::abs(d) * ec + ec * ed +
+                              4 * kEps * (std::abs(a * b) + std::abs(cc * d)));
+    int sd;
+    if (std::abs(det) > bound) {
+      sd = det > 0 ? 1 : -1;
+    } else {
+      ++*fallbacks;
+      sd = CGAL::sign(exact_value(lp, i) * exact_value(l, j) - exact_value(l, i) * exact_value(lp, j));
+    }
+    return sd * corner_sign(lp, i);
+  }
+  int sign(const PVert& p, int l) {
+    switch (p.kind) {
+      case 0: return corner_sign(l, p.i);
+      case 1: return crossing_sign(p.i, p.l, l);
+      default: {
+        const int64_t r = 3 * K[l] - kW[l][0] * p.H0 - kW[l][1] * p.H1;
+        return (r > 0) - (r < 0);
+      }
+    }
+  }
+  // 3× the intersection of bisectors la and lb of the current cell (always integral: det = ±3).
+  void bisector_intersection(int la, int lb, int64_t& H0, int64_t& H1) const {
+    const int64_t a0 = kW[la][0], a1 = kW[la][1], b0 = kW[lb][0], b1 = kW[lb][1];
+    const int64_t det = a0 * b1 - a1 * b0;  // ±3
+    const int64_t x = K[la] * b1 - K[lb] * a1, y = a0 * K[lb] - b0 * K[la];
+    H0 = 3 * x / det;
+    H1 = 3 * y / det;
+  }
+  // Approximate local (a, b) of a polygon vertex (geometry only, never topology).
+  Vec2 position(const PVert& p) const {
+    switch (p.kind) {
+      case 0: return P[p.i];
+      case 1: {
+        const int j = (p.i + 1) % 3;
+        const double t = v[p.l][p.i] / (v[p.l][p.i] - v[p.l][j]);
+        return (1 - t) * P[p.i] + t * P[j];
+      }
+      default: return Vec2(p.H0 / 3.0, p.H1 / 3.0);
+    }
+  }
+
+  // Clips the triangle against cell c. supports: 0..2 triangle edge i (from corner i), 3 + l
+  // bisector l. Returns false if the intersection has no interior.
+  bool clip(std::vector<PVert>& poly, std::vector<int8_t>& sup, std::vector<PVert>& out,
+            std::vector<int8_t>& osup) {
+    poly.assign({PVert{0, 0, 0}, PVert{0, 1, 0}, PVert{0, 2, 0}});
+    sup.assign({0, 1, 2});
+    std::vector<int> sg;
+    for (int l = 0; l < 6; ++l) {
+      const int n = static_cast<int>(poly.size());
+      sg.resize(n);
+      bool any_pos = false, any_neg = false;
+      for (int k = 0; k < n; ++k) {
+        sg[k] = sign(poly[k], l);
+        any_pos |= sg[k] > 0;
+        any_neg |= sg[k] < 0;
+      }
+      if (!any_pos) return false;
+      if (!any_neg) continue;
+      out.clear();
+      osup.clear();
+      for (int k = 0; k < n; ++k) {
+        const int kb = (k + 1) % n;
+        const int sa = sg[k], sb = sg[kb];
+        const int8_t S = sup[k];
+        if (sa > 0) {
+          out.push_back(poly[k]);
+          osup.push_back(S);
+          if (sb < 0) {
+            out.push_back(cross(poly[k], S, l));
+            osup.push_back(int8_t(3 + l));
+          }
+        } else if (sa == 0) {
+          out.push_back(poly[k]);
+          osup.push_back(sb < 0 ? int8_t(3 + l) : S);
+        } else if (sb > 0) {
+          out.push_back(cross(poly[k], S, l));
+          osup.push_back(S);
+        }
+      }
+      poly.swap(out);
+      sup.swap(osup);
+    }
+    return poly.size() >= 3;
+  }
+  PVert cross(const PVert& a, int8_t S, int l) const {
+    PVert r{};
+    if (S < 3) {
+      r.kind = 1;
+      r.i = S;
+      r.l = int8_t(l);
+    } else {
+      r.kind = 2;
+      bisector_intersection(S - 3, l, r.H0, r.H1);
+    }
+    (void)a;
+    return r;
+  }
+};
+
+// Orientation of a uv triangle, exactly (Shewchuk's orient2d bound, then rationals).
+int orientation(const std::array<Vec2, 3>& P, int* fallbacks) {
+  const double l = (P[1][0] - P[0][0]) * (P[2][1] - P[0][1]);
+  const double r = (P[1][1] - P[0][1]) * (P[2][0] - P[0][0]);
+  const double det = l - r;
+  if (std::abs(det) > 3.4e-16 * (std::abs(l) + std::abs(r))) return det > 0 ? 1 : -1;
+  ++*fallbacks;
+  const Q d = (Q(P[1][0]) - Q(P[0][0])) * (Q(P[2][1]) - Q(P[0][1])) -
+              (Q(P[1][1]) - Q(P[0][1])) * (Q(P[2][0]) - Q(P[0][0]));
+  return CGAL::sign(d);
+}
+
+Vec3 barycentric(const std::array<Vec2, 3>& P, const Vec2& x) {
+  const Vec2 e1 = P[1] - P[0], e2 = P[2] - P[0], d = x - P[0];
+  const double det = e1[0] * e2[1] - e1[1] * e2[0];
+  const double b1 = (d[0] * e2[1] - d[1] * e2[0]) / det;
+  const double b2 = (e1[0] * d[1] - e1[1] * d[0]) / det;
+  return Vec3(1 - b1 - b2, b1, b2);
+}
+
+Vec3 lift(const TriMesh& m, int f, const Vec3& b) {
+  return b[0] * m.V[m.F[f][0]] + b[1] * m.V[m.F[f][1]] + b[2] * m.V[m.F[f][2]];
+}
+
+struct Located {
+  int face;
+  Vec3 bary;
+};
+
+// Straight walk in the parametrization from s toward p (both in f's chart, s inside f), across
+// triangle edges through their transitions; stops on the input boundary.
+Located walk(const TriMesh& m, const TriTopology& t, const ParamResult& param, int f, Vec2 s,
+             Vec2 p) {
+  for (int step = 0; step < 256; ++step) {
+    const auto& P = param.uv[f];
+    const Vec3 bp = barycentric(P, p);
+    if (bp.minCoeff() >= -1e-12) return {f, bp};
+    const Vec3 bs = barycentric(P, s);
+    // Exit edge: the first barycentric coordinate to hit zero along s → p.
+    int exit = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c) {
+      if (bp[c] >= 0) continue;
+      const double lam = std::max(0.0, bs[c]) / (std::max(0.0, bs[c]) - bp[c]);
+      if (lam < best) best = lam, exit = c;
+    }
+    const Vec2 x = s + best * (p - s);
+    // Corner c is opposite half-edge (c+1)%3 (from corner c+1 to c+2).
+    const int h = 3 * f + (exit + 1) % 3;
+    const int o = t.opposite[h];
+    if (o < 0) {
+      Vec3 b = barycentric(P, x).cwiseMax(0.0);
+      return {f, b / b.sum()};
+    }
+    const Eigen::Matrix2d R = lattice_rotation(param.rotation[h]).cast<double>();
+    const Vec2 tr = param.translation[h].cast<double>();
+    s = R * x + tr;
+    p = R * p + tr;
+    f = o / 3;
+  }
+  const Vec3 b = barycentric(param.uv[f], s).cwiseMax(0.0);
+  return {f, b / b.sum()};
+}
+
+}  // namespace
+
+HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
+                         const ParamResult& param, const ExtractOptions& opt,
+                         const CancelToken* cancel) {
+  const int nf = m.num_faces();
+  if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
+      static_cast<int>(param.translation.size()) != 3 * nf)
+    throw InvalidInput("extract: parametrization has " + std::to_string(param.uv.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
+    throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
+
+  HexMesh out;
+  int fallbacks = 0;
+
+  // Seamlessness is what makes the two sides of an edge agree; check it exactly up front.
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int o = t.opposite[h];
+    if (o < 0) continue;
+    const int k = param.rotation[h];
+    const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+    const Vec2 tr = param.translation[h].cast<double>();
+    const int f = h / 3, g = o / 3;
+    // Tail of h is the head of o.
+    const Vec2 a_f = param.uv[f][h % 3], b_f = param.uv[f][(h % 3 + 1) % 3];
+    const Vec2 a_g = param.uv[g][(o % 3 + 1) % 3], b_g = param.uv[g][o % 3];
+    if (R * a_f + tr != a_g || R * b_f + tr != b_g)
+      throw SolverError("extract: the parametrization is not exactly seamless across edge " +
+                            std::to_string(t.edge_of[h]) + " (faces " + std::to_string(f) + ", " +
+                            std::to_string(g) + ")",
+                        "edges[" + std::to_string(t.edge_of[h]) + "]");
+  }
+
+  // ---- 1. Pieces: every (triangle ∩ cell) with interior, with symbolic vertices.
+  std::vector<GPoint> pts;
+  std::unordered_map<Key, int, KeyHash> point_of;
+  point_of.reserve(4 * nf);
+  std::vector<Piece> pieces;
+  std::vector<int> seg_point;      // flat: start point of each piece segment
+  std::vector<int8_t> seg_support;  // 0..2 triangle edge, 3+l bisector l
+  std::vector<Vec2> seg_uv;        // local (a, b) of the start point
+  std::vector<int> seg_piece;
+  pieces.reserve(3 * nf);
+
+  Clipper cl;
+  cl.fallbacks = &fallbacks;
+  std::vector<PVert> poly, spare;
+  std::vector<int8_t> sup, spare_sup;
+
+  for (int f = 0; f < nf; ++f) {
+    if ((f & 1023) == 0) check_cancel(cancel, "extract");
+    cl.P = param.uv[f];
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(cl.P[i][0]) || !std::isfinite(cl.P[i][1]))
+        throw InvalidInput("extract: face " + std::to_string(f) + " has non-finite lattice coordinates",
+                           "faces[" + std::to_string(f) + "]");
+    const int orient = orientation(cl.P, &fallbacks);
+    if (orient <= 0)
+      throw SolverError("extract: face " + std::to_string(f) +
+                            (orient == 0 ? " is degenerate" : " is flipped") +
+                            " in the parametrization; extraction needs a locally injective map",
+                        "faces[" + std::to_string(f) + "]");
+    double lo[2], hi[2];
+    for (int d = 0; d < 2; ++d) {
+      lo[d] = std::min({cl.P[0][d], cl.P[1][d], cl.P[2][d]});
+      hi[d] = std::max({cl.P[0][d], cl.P[1][d], cl.P[2][d]});
+    }
+    // A cell reaches at most ⅔ from its center in a and in b.
+    const int a0 = static_cast<int>(std::floor(lo[0] - 0.67)), a1 = static_cast<int>(std::ceil(hi[0] + 0.67));
+    const int b0 = static_cast<int>(std::floor(lo[1] - 0.67)), b1 = static_cast<int>(std::ceil(hi[1] + 0.67));
+    for (int ca = a0; ca <= a1; ++ca)
+      for (int cb = b0; cb <= b1; ++cb) {
+        cl.set_cell(Vec2i(ca, cb));
+        if (!cl.clip(poly, sup, spare, spare_sup)) continue;
+        Piece pc{f, Vec2i(ca, cb), static_cast<int>(seg_point.size()), 0, 0.0};
+        const int n = static_cast<int>(poly.size());
+        std::vector<Vec2> loc(n);
+        for (int k = 0; k < n; ++k) loc[k] = cl.position(poly[k]);
+        for (int k = 0; k < n; ++k) {
+          const PVert& pv = poly[k];
+          Key key{};
+          GPoint gp;
+          gp.face = f;
+          gp.uv = loc[k];
+          if (pv.kind == 0) {
+            const int v = m.F[f][pv.i];
+            key = {kCorner, v, 0, 0, 0};
+            gp.kind = kCorner;
+            gp.vertex = v;
+            gp.bary = Vec3::Zero();
+            gp.bary[pv.i] = 1;
+            gp.boundary = t.is_boundary_vertex[v];
+          } else if (pv.kind == 1) {
+            const int i = pv.i, j = (i + 1) % 3, h = 3 * f + i, e = t.edge_of[h];
+            const int own = t.edge_halfedges[e][0];
+            const int k_own = own == h ? 0 : param.rotation[h];
+            const Vec2i t_own = own == h ? Vec2i(0, 0) : param.translation[h];
+            // A hex vertex on the edge: the crossing also lies on a neighbouring bisector.
+            int lh = -1;
+            for (int dl : {1, 5})
+              if (cl.crossing_sign(i, pv.l, (pv.l + dl) % 6) == 0) lh = (pv.l + dl) % 6;
+            const double tt = cl.v[pv.l][i] / (cl.v[pv.l][i] - cl.v[pv.l][j]);
+            gp.bary = Vec3::Zero();
+            gp.bary[i] = 1 - tt;
+            gp.bary[j] = tt;
+            gp.edge = e;
+            gp.boundary = t.opposite[h] < 0;
+            if (lh >= 0) {
+              Vec2i H(3 * ca + kD[pv.l][0] + kD[lh][0], 3 * cb + kD[pv.l][1] + kD[lh][1]);
+              gp.kind = kEdgeHex;
+              gp.H = H;
+              gp.uv = H.cast<double>() / 3.0;
+              const Vec2i Ho = rot(k_own, H) + 3 * t_own;
+              key = {kEdgeHex, e, Ho[0], Ho[1], 0};
+            } else {
+              gp.kind = kEdgeCross;
+              const Vec2i co = rot(k_own, Vec2i(ca, cb)) + t_own;
+              const Vec2i dd = rot(k_own, Vec2i(kD[pv.l][0], kD[pv.l][1]));
+              int di = dir_index(dd[0], dd[1]);
+              Vec2i base = co;
+              if (di == 2 || di == 3 || di == 4) {
+                base = co + dd;
+                di = dir_index(-dd[0], -dd[1]);
+              }
+              key = {kEdgeCross, e, base[0], base[1], di};
+            }
+          } else {
+            gp.kind = kFaceHex;
+            gp.H = Vec2i(int(pv.H0), int(pv.H1));
+            gp.uv = gp.H.cast<double>() / 3.0;
+            gp.bary = barycentric(cl.P, gp.uv);
+            key = {kFaceHex, f, gp.H[0], gp.H[1], 0};
+          }
+          auto [it, inserted] = point_of.emplace(key, static_cast<int>(pts.size()));
+          if (inserted) {
+            gp.pos = lift(m, f, gp.bary);
+            pts.push_back(gp);
+          }
+          // Symbolic keys are exact, so a repeated key is a true zero-length side: skip it.
+          if (static_cast<int>(seg_point.size()) > pc.begin && seg_point.back() == it->second) {
+            seg_support.back() = sup[k];
+            continue;
+          }
+          seg_point.push_back(it->second);
+          seg_support.push_back(sup[k]);
+          seg_uv.push_back(loc[k]);
+          seg_piece.push_back(static_cast<int>(pieces.size()));
+        }
+        while (static_cast<int>(seg_point.size()) > pc.begin + 1 && seg_point.back() == seg_point[pc.begin]) {
+          seg_point.pop_back(), seg_support.pop_back(), seg_uv.pop_back(), seg_piece.pop_back();
+        }
+        if (static_cast<int>(seg_point.size()) - pc.begin < 3) {
+          seg_point.resize(pc.begin), seg_support.resize(pc.begin), seg_uv.resize(pc.begin),
+              seg_piece.resize(pc.begin);
+          continue;
+        }
+        double area = 0;
+        for (int k = 0; k < n; ++k) {
+          const Vec2& p = loc[k];
+          const Vec2& q = loc[(k + 1) % n];
+          area += p[0] * q[1] - p[1] * q[0];
+        }
+        pc.end = static_cast<int>(seg_point.size());
+        pc.area = 0.5 * area;
+        pieces.push_back(pc);
+      }
+  }
+  const int ns = static_cast<int>(seg_point.size()), np = static_cast<int>(pieces.size());
+  out.report.num_pieces = np;
+  auto seg_next = [&](int s) {
+    const Piece& pc = pieces[seg_piece[s]];
+    return s + 1 == pc.end ? pc.begin : s + 1;
+  };
+  auto seg_end = [&](int s) { return seg_point[seg_next(s)]; };
+  auto pair_key = [](int p, int q) { return (uint64_t(uint32_t(p)) << 32) | uint32_t(q); };
+
+  // ---- 2. Stitch pieces of one cell across triangle edges (and cuts).
+  std::unordered_map<uint64_t, int> seg_of;
+  seg_of.reserve(2 * ns);
+  for (int s = 0; s < ns; ++s) {
+    auto [it, inserted] = seg_of.emplace(pair_key(seg_point[s], seg_end(s)), s);
+    if (!inserted)
+      throw SolverError("extract: segment between points " + std::to_string(seg_point[s]) + " and " +
+                        std::to_string(seg_end(s)) + " is used twice in one direction (faces " +
+                        std::to_string(pieces[seg_piece[it->second]].face) + ", " +
+                        std::to_string(pieces[seg_piece[s]].face) + "): the parametrization overlaps itself");
+  }
+  std::vector<int> reverse(ns, -1);
+  for (int s = 0; s < ns; ++s) {
+    auto it = seg_of.find(pair_key(seg_end(s), seg_point[s]));
+    if (it != seg_of.end()) reverse[s] = it->second;
+  }
+  UnionFind uf(np);
+  for (int s = 0; s < ns; ++s) {
+    const int r = reverse[s];
+    if (seg_support[s] >= 3 || r < 0 || seg_support[r] >= 3) continue;
+    const Piece& a = pieces[seg_piece[s]];
+    const Piece& b = pieces[seg_piece[r]];
+    if (a.face == b.face) continue;
+    const int h = 3 * a.face + seg_support[s];
+    if (t.opposite[h] < 0 || t.opposite[h] / 3 != b.face) continue;
+    // Same lattice cell on both sides? (Not when a hex edge runs exactly along the triangle edge.)
+    const Vec2i mapped = rot(param.rotation[h], a.cell) + param.translation[h];
+    if (mapped == b.cell) uf.unite(seg_piece[s], seg_piece[r]);
+  }
+
+  // Remaining (boundary-of-cell) segments, given the current union.
+  std::vector<uint8_t> remain(ns);
+  auto compute_remaining = [&] {
+    for (int s = 0; s < ns; ++s) {
+      const int r = reverse[s];
+      remain[s] = !(r >= 0 && uf.find(seg_piece[r]) == uf.find(seg_piece[s]));
+    }
+  };
+  compute_remaining();
+  auto on_input_boundary = [&](int s) {
+    return seg_support[s] < 3 && t.opposite[3 * pieces[seg_piece[s]].face + seg_support[s]] < 0;
+  };
+
+  // ---- 3. Merge boundary slivers into the neighbour sharing the longest border.
+  {
+    std::vector<double> area(np, 0.0);
+    std::vector<uint8_t> bnd(np, 0);
+    for (int p = 0; p < np; ++p) area[uf.find(p)] += pieces[p].area;
+    for (int s = 0; s < ns; ++s)
+      if (remain[s] && on_input_boundary(s)) bnd[uf.find(seg_piece[s])] = 1;
+    std::vector<int> slivers;
+    for (int p = 0; p < np; ++p)
+      if (uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction) slivers.push_back(p);
+    std::stable_sort(slivers.begin(), slivers.end(), [&](int a, int b) { return area[a] < area[b]; });
+    if (!slivers.empty()) {
+      std::unordered_map<uint64_t, double> shared;
+      for (int s = 0; s < ns; ++s) {
+        const int r = reverse[s];
+        if (!remain[s] || r < 0) continue;
+        const int A = uf.find(seg_piece[s]), B = uf.find(seg_piece[r]);
+        shared[pair_key(A, B)] += (pts[seg_end(s)].pos - pts[seg_point[s]].pos).norm();
+      }
+      std::vector<std::vector<std::pair<int, double>>> nbrs(np);
+      for (const auto& [k, len] : shared) nbrs[int(k >> 32)].push_back({int(k & 0xffffffffu), len});
+      for (int A : slivers) {
+        int best = -1;
+        double best_len = -1;
+        auto cand = nbrs[A];
+        std::sort(cand.begin(), cand.end());
+        for (auto [B, len] : cand)
+          if (uf.find(B) != uf.find(A) && len > best_len) best = B, best_len = len;
+        if (best < 0) continue;
+        uf.unite(A, best);
+        ++out.report.merged_slivers;
+      }
+      compute_remaining();
+    }
+  }
+
+  // ---- 4. Cells: compact ids, loops of remaining segments.
+  std::vector<int> cell_of_root(np, -1);
+  std::vector<int> cell_piece;  // representative (largest) piece per cell
+  int nc = 0;
+  for (int p = 0; p < np; ++p) {
+    const int r = uf.find(p);
+    if (cell_of_root[r] < 0) {
+      cell_of_root[r] = nc++;
+      cell_piece.push_back(p);
+    }
+    int& rep = cell_piece[cell_of_root[r]];
+    if (pieces[p].area > pieces[rep].area) rep = p;
+  }
+  auto cell_of_seg = [&](int s) { return cell_of_root[uf.find(seg_piece[s])]; };
+
+  // Successor of every remaining segment inside its cell.
+  std::unordered_map<uint64_t, int> start_in_cell;
+  start_in_cell.reserve(ns);
+  for (int s = 0; s < ns; ++s) {
+    if (!remain[s]) continue;
+    auto [it, inserted] = start_in_cell.emplace(pair_key(cell_of_seg(s), seg_point[s]), s);
+    if (!inserted)
+      throw SolverError("extract: lattice cell of face " + std::to_string(pieces[seg_piece[s]].face) +
+                        " touches itself at a point (pinched cell); the hex size is too coarse for this mesh");
+  }
+  std::vector<std::vector<int>> loops(nc);  // segment ids, in order
+  std::vector<uint8_t> used(ns, 0);
+  for (int s0 = 0; s0 < ns; ++s0) {
+    if (!remain[s0] || used[s0]) continue;
+    const int c = cell_of_seg(s0);
+    if (!loops[c].empty())
+      throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
+                            std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
+                            std::to_string(pieces[cell_piece[c]].face) +
+                            " is not a disk (several boundary loops); the hex size is too coarse for this mesh",
+                        "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
+    int s = s0;
+    while (!used[s]) {
+      used[s] = 1;
+      loops[c].push_back(s);
+      auto it = start_in_cell.find(pair_key(c, seg_end(s)));
+      if (it == start_in_cell.end())
+        throw SolverError("extract: boundary of a lattice cell of face " +
+                          std::to_string(pieces[seg_piece[s]].face) + " is open");
+      s = it->second;
+    }
+  }
+
+  // ---- 5. Which points survive: ≥ 3 cells meet (≥ 2 on the input boundary), or a boundary corner.
+  const int npt = static_cast<int>(pts.size());
+  std::vector<int> ncells(npt, 0), last_cell(npt, -1);
+  {
+    std::vector<std::pair<int, int>> pc;
+    pc.reserve(ns);
+    for (int c = 0; c < nc; ++c)
+      for (int s : loops[c]) pc.push_back({seg_point[s], c});
+    std::sort(pc.begin(), pc.end());
+    pc.erase(std::unique(pc.begin(), pc.end()), pc.end());
+    for (auto [p, c] : pc) ncells[p]++;
+  }
+  std::vector<uint8_t> keep(npt, 0);
+  const double cos_corner = std::cos(opt.boundary_corner_angle_deg * M_PI / 180.0);
+  std::vector<int> bnext(m.num_vertices(), -1), bprev(m.num_vertices(), -1);
+  for (const auto& loop : t.boundary_loops)
+    for (int h : loop) {
+      bnext[tail_vertex(m, h)] = head_vertex(m, h);
+      bprev[head_vertex(m, h)] = tail_vertex(m, h);
+    }
+  for (int p = 0; p < npt; ++p) {
+    const GPoint& g = pts[p];
+    if (!g.boundary) {
+      keep[p] = ncells[p] >= 3;
+      continue;
+    }
+    keep[p] = ncells[p] >= 2;
+    if (!keep[p] && g.kind == kCorner && bnext[g.vertex] >= 0 && bprev[g.vertex] >= 0) {
+      const Vec3 a = (m.V[g.vertex] - m.V[bprev[g.vertex]]).normalized();
+      const Vec3 b = (m.V[bnext[g.vertex]] - m.V[g.vertex]).normalized();
+      keep[p] = a.dot(b) < cos_corner;
+    }
+  }
+  // A boundary cell left with fewer than three corners keeps its boundary points.
+  std::vector<std::vector<int>> face_raw(nc);  // indices into loops[c] of kept points
+  for (int c = 0; c < nc; ++c) {
+    auto collect = [&] {
+      face_raw[c].clear();
+      for (int k = 0; k < static_cast<int>(loops[c].size()); ++k)
+        if (keep[seg_point[loops[c][k]]]) face_raw[c].push_back(k);
+    };
+    collect();
+    if (face_raw[c].size() < 3) {
+      for (int s : loops[c])
+        if (pts[seg_point[s]].boundary) keep[seg_point[s]] = 1;
+      collect();
+    }
+    if (face_raw[c].size() < 3)
+      throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
+                            std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
+                            std::to_string(pieces[cell_piece[c]].face) + " has only " +
+                            std::to_string(face_raw[c].size()) +
+                            " corners; the parametrization is too distorted there",
+                        "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
+  }
+  // A point kept late (above) may sit on a neighbour's loop: recollect everything once.
+  for (int c = 0; c < nc; ++c) {
+    face_raw[c].clear();
+    for (int k = 0; k < static_cast<int>(loops[c].size()); ++k)
+      if (keep[seg_point[loops[c][k]]]) face_raw[c].push_back(k);
+  }
+
+  // ---- 6. Output mesh.
+  std::vector<int> vid(npt, -1);
+  PolyMesh& pm = out.mesh;
+  for (int c = 0; c < nc; ++c) {
+    std::vector<int> fv;
+    for (int k : face_raw[c]) {
+      const int p = seg_point[loops[c][k]];
+      if (vid[p] < 0) {
+        vid[p] = pm.num_vertices();
+        pm.V.push_back(pts[p].pos);
+      }
+      fv.push_back(vid[p]);
+    }
+    pm.F.push_back(std::move(fv));
+  }
+  const int nv = pm.num_vertices();
+  std::vector<int> point_of_vid(nv);
+  for (int p = 0; p < npt; ++p)
+    if (vid[p] >= 0) point_of_vid[vid[p]] = p;
+
+  // Face info.
+  std::vector<uint8_t> singular_vertex(m.num_vertices(), 0);
+  for (const auto& s : param.singularities)
+    if (s.vertex >= 0 && s.vertex < m.num_vertices() && s.index_sixths != 0) singular_vertex[s.vertex] = 1;
+  out.face_info.resize(nc);
+  for (int c = 0; c < nc; ++c) {
+    HexFace& hf = out.face_info[c];
+    const Piece& rep = pieces[cell_piece[c]];
+    hf.cell = rep.cell;
+    hf.source_face = rep.face;
+    if (rep.face < static_cast<int>(curvature.face_class.size())) hf.curvature = curvature.face_class[rep.face];
+    for (int s : loops[c]) hf.boundary |= on_input_boundary(s);
+  }
+  for (int p = 0; p < np; ++p)
+    for (int s = pieces[p].begin; s < pieces[p].end; ++s) {
+      const GPoint& g = pts[seg_point[s]];
+      if (g.kind == kCorner && singular_vertex[g.vertex])
+        out.face_info[cell_of_root[uf.find(p)]].singular = true;
+    }
+  for (int c = 0; c < nc; ++c) {
+    HexFace& hf = out.face_info[c];
+    if (!hf.boundary && pm.F[c].size() != 6) hf.singular = true;
+    out.report.num_singular_faces += hf.singular;
+    out.report.num_boundary_faces += hf.boundary;
+  }
+
+  // ---- 7. Vertex info: lines of motion and alternative positions (paper §6 "Reshaping").
+  out.vertex_info.resize(nv);
+  for (int v = 0; v < nv; ++v) {
+    const GPoint& g = pts[point_of_vid[v]];
+    HexVertex& hv = out.vertex_info[v];
+    hv.face = g.face;
+    hv.bary = g.bary;
+    hv.lattice = g.uv;
+    hv.boundary = g.boundary;
+    hv.hex = (g.kind == kEdgeHex || g.kind == kFaceHex) && !g.boundary;
+  }
+  // Direction (in the home chart of u) of the first segment from u toward its output neighbour.
+  auto home_direction = [&](int u_point, int s, bool forward) -> Vec2 {
+    const int sn = seg_next(s);
+    Vec2 d = forward ? Vec2(seg_uv[sn] - seg_uv[s]) : Vec2(seg_uv[s] - seg_uv[sn]);
+    const GPoint& g = pts[u_point];
+    const int pf = pieces[seg_piece[s]].face;
+    if (pf != g.face) {
+      // Only edge points have pieces in another face: the other side of their edge.
+      int h = -1;
+      for (int i = 0; i < 3; ++i)
+        if (t.edge_of[3 * pf + i] == g.edge) h = 3 * pf + i;
+      if (h < 0) return Vec2::Zero();
+      d = lattice_rotation(param.rotation[h]).cast<double>() * d;
+    }
+    return d;
+  };
+  for (int c = 0; c < nc; ++c) {
+    const auto& L = loops[c];
+    const auto& R = face_raw[c];
+    const int nk = static_cast<int>(R.size());
+    for (int q = 0; q < nk; ++q) {
+      const int ka = R[q], kb = R[(q + 1) % nk];
+      const int sa = L[ka];                                                  // first segment from u
+      const int sb = L[(kb + static_cast<int>(L.size()) - 1) % L.size()];   // last segment into w
+      const int pu = seg_point[sa], pw = seg_point[L[kb]];
+      const int u = vid[pu], w = vid[pw];
+      for (auto [x, px, y, s, fwd] : {std::tuple{u, pu, w, sa, true}, std::tuple{w, pw, u, sb, false}}) {
+        HexVertex& hv = out.vertex_info[x];
+        if (!hv.hex) continue;
+        const Vec2 d = home_direction(px, s, fwd);
+        if (d.squaredNorm() == 0) continue;
+        const GPoint& g = pts[px];
+        const int up = ((g.H[0] % 3) + 3) % 3 == 1 ? 1 : -1;
+        int best = -1;
+        double best_cos = -2;
+        for (int j = 0; j < 3; ++j) {
+          const Vec2 e = up * Vec2(kE[j][0], kE[j][1]);
+          const double cj = d.dot(e) / (d.norm() * e.norm());
+          if (cj > best_cos) best_cos = cj, best = j;
+        }
+        if (best_cos > 0.99 && hv.neighbor[best] < 0) hv.neighbor[best] = y;
+      }
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    HexVertex& hv = out.vertex_info[v];
+    const Vec3 pos = pm.V[v];
+    for (int j = 0; j < 3; ++j) {
+      hv.alternative[j] = {pos, pos};
+      hv.alternative_face[j] = {hv.face, hv.face};
+    }
+    if (!hv.hex) continue;
+    const GPoint& g = pts[point_of_vid[v]];
+    const int up = ((g.H[0] % 3) + 3) % 3 == 1 ? 1 : -1;
+    const Vec2 h = g.H.cast<double>() / 3.0;
+    for (int j = 0; j < 3; ++j) {
+      if (hv.neighbor[j] < 0) continue;
+      const Vec2 e = up * Vec2(kE[j][0], kE[j][1]) / 3.0;  // toward neighbour j; |e| = R
+      for (int a = 0; a < 2; ++a) {
+        const double delta = a == 0 ? 0.25 : 0.5;
+        const Located loc = walk(m, t, param, g.face, h, h - delta * e);
+        hv.alternative[j][a] = lift(m, loc.face, loc.bary);
+        hv.alternative_face[j][a] = loc.face;
+      }
+      const Vec3 d = hv.alternative[j][1] - pos;
+      hv.direction[j] = d.norm() > 0 ? Vec3(d.normalized()) : Vec3::Zero();
+    }
+  }
+
+  out.report.num_faces = pm.num_faces();
+  out.report.num_vertices = nv;
+  {
+    std::unordered_map<uint64_t, int> edges;
+    for (const auto& f : pm.F)
+      for (size_t i = 0; i < f.size(); ++i) {
+        const int a = f[i], b = f[(i + 1) % f.size()];
+        edges.emplace(pair_key(std::min(a, b), std::max(a, b)), 0);
+      }
+    out.report.euler_characteristic = nv - static_cast<int>(edges.size()) + pm.num_faces();
+  }
+  out.report.exact_fallbacks = fallbacks;
+  return out;
+}
+
+}  // namespace dupin

@@ -13,6 +13,9 @@ namespace dupin {
 struct ExtractOptions {
   double sliver_fraction = 0.05;  //!< boundary cells with less than this fraction of a full cell's
                                   //!< (q-)area are merged into a neighbour
+  double boundary_corner_angle_deg = 30;  //!< input boundary vertices turning by more than this
+                                          //!< stay output vertices (so the result follows the
+                                          //!< boundary's corners); smoother ones are dropped
 };
 
 //! Per output vertex: where it sits and where reshaping may move it.
@@ -27,6 +30,10 @@ struct HexVertex {
   //! [i][0] at δ = 1/4 (rectangular "brick"), [i][1] at δ = 1/2 (concave). δ = 0 is the vertex.
   std::array<std::array<Vec3, 2>, 3> alternative{};
   std::array<Vec3, 3> direction{};  //!< unit 3D direction of each line (toward the alternatives)
+  //! Input triangle containing each alternative (-1 where the line is missing); reshaping's
+  //! curvature vote reads the classes of these faces.
+  std::array<std::array<int, 2>, 3> alternative_face{{{-1, -1}, {-1, -1}, {-1, -1}}};
+  bool hex = false;  //!< a lattice hex vertex (has lines of motion); false for boundary crossings
 };
 
 struct HexFace {
@@ -41,6 +48,8 @@ struct ExtractReport {
   int num_faces = 0, num_vertices = 0, num_singular_faces = 0, num_boundary_faces = 0;
   int merged_slivers = 0;
   int euler_characteristic = 0;
+  int num_pieces = 0;           //!< (triangle ∩ cell) polygons before stitching
+  int exact_fallbacks = 0;      //!< sign tests the floating-point filter could not decide (ties)
 };
 
 struct HexMesh {

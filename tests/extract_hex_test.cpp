@@ -1,0 +1,224 @@
+// Exact hex extraction (issue 5, paper §6 "Hex-Mesh Generation"): structure on synthetic,
+// exactly seamless parametrizations with known answers.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "extract/extract.h"
+#include "extract_test_util.h"
+
+namespace dupin {
+namespace {
+
+using namespace testutil;
+
+HexMesh run(const TriMesh& m, const TriTopology& t, const ParamResult& p, ExtractOptions o = {}) {
+  return extract_hex_mesh(m, t, uniform_curvature(m, CurvatureClass::Elliptic), p, o);
+}
+
+TEST(ExtractHex, TorusAlignedAllHexagonsDegree3Euler0) {
+  const TriMesh m = make_torus(3.0, 1.0, 60, 24);
+  const TriTopology t = build_topology(m);
+  for (int seed = 0; seed < 4; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(0, 1);
+    const ParamResult p = torus_param(m, t, 3.0, Vec2i(12, 0), Vec2i(-3, 6), Vec2(U(rng), U(rng)));
+    const HexMesh hm = run(m, t, p);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << c.why;
+    EXPECT_EQ(c.boundary_loops, 0);
+    EXPECT_EQ(c.euler, 0);
+    EXPECT_EQ(hm.report.euler_characteristic, 0);
+    // Cells: |det(v1, v2)| = 72 lattice points in the fundamental domain.
+    EXPECT_EQ(hm.mesh.num_faces(), 72);
+    EXPECT_EQ(c.face_degree.size(), 1u);
+    EXPECT_EQ(c.face_degree.begin()->first, 6);
+    EXPECT_EQ(c.interior_not_degree3, 0);
+    EXPECT_EQ(hm.mesh.num_vertices(), 2 * 72);
+    EXPECT_EQ(hm.report.num_singular_faces, 0);
+    for (const auto& v : hm.vertex_info) {
+      ASSERT_TRUE(v.hex);
+      for (int j = 0; j < 3; ++j) EXPECT_GE(v.neighbor[j], 0);
+    }
+  }
+}
+
+TEST(ExtractHex, TorusSheared) {
+  // A non-orthogonal period lattice still tiles: |det| cells, all hexagons.
+  const TriMesh m = make_torus(3.0, 1.0, 48, 20);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = torus_param(m, t, 3.0, Vec2i(9, 2), Vec2i(-2, 5), Vec2(0.123, 0.456));
+  const HexMesh hm = run(m, t, p);
+  const PolyCheck c = check_polymesh(hm.mesh);
+  ASSERT_TRUE(c.ok) << c.why;
+  EXPECT_EQ(c.euler, 0);
+  EXPECT_EQ(hm.mesh.num_faces(), 9 * 5 + 2 * 2);
+  EXPECT_EQ(c.face_degree.at(6), hm.mesh.num_faces());
+  EXPECT_EQ(c.interior_not_degree3, 0);
+}
+
+TEST(ExtractHex, PlanarSquareRandomLatticeTransforms) {
+  const TriMesh m = make_square(24, 0.3, 7);
+  const TriTopology t = build_topology(m);
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int seed = 0; seed < 60; ++seed) {
+    const double h = 0.12 + 0.1 * U(rng);
+    const double angle = 2 * kPi * U(rng);
+    const Vec2 off(4 * U(rng) - 2, 4 * U(rng) - 2);
+    const int k = seed % 6;
+    const ParamResult p = planar_param(m, t, h, angle, off, k);
+    const HexMesh hm = run(m, t, p);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << "seed " << seed << ": " << c.why;
+    EXPECT_EQ(c.boundary_loops, 1) << "seed " << seed;
+    EXPECT_EQ(c.euler, 1) << "seed " << seed;
+    EXPECT_EQ(c.interior_not_degree3, 0) << "seed " << seed;
+    const auto inner = interior_face_degrees(hm.mesh, c);
+    EXPECT_EQ(inner.size(), 1u) << "seed " << seed;
+    if (!inner.empty()) EXPECT_EQ(inner.begin()->first, 6);
+    // Area is preserved: the faces tile the square.
+    double area = 0;
+    for (const auto& F : hm.mesh.F)
+      for (size_t i = 0; i < F.size(); ++i) {
+        const Vec3& a = hm.mesh.V[F[i]];
+        const Vec3& b = hm.mesh.V[F[(i + 1) % F.size()]];
+        area += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+      }
+    EXPECT_GT(area, 3.5) << "seed " << seed;  // boundary chords cut < 1/8 of the 4.0
+    EXPECT_LE(area, 4.0 + 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(ExtractHex, DegenerateAlignmentsAreExact) {
+  // Unjittered grid with lattice coordinates on half-integers: mesh vertices on bisectors,
+  // diagonals along hex edges (a = b), hex vertices on triangle edges.
+  const TriMesh m = make_square(16, 0.0);
+  const TriTopology t = build_topology(m);
+  for (int k = 0; k < 6; ++k)
+    for (double off : {0.0, 0.5, 1.0 / 3.0}) {
+      std::vector<std::array<Vec2, 3>> uv(m.num_faces());
+      const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+      for (int f = 0; f < m.num_faces(); ++f)
+        for (int i = 0; i < 3; ++i) {
+          const Vec3& q = m.V[m.F[f][i]];
+          uv[f][i] = R * snap(Vec2(q[0] * 4 + off, q[1] * 4 + off));  // (x, y) ↦ 4(x, y): 0.5 steps
+        }
+      const ParamResult p = param_from_corners(m, t, uv);
+      const HexMesh hm = run(m, t, p);
+      const PolyCheck c = check_polymesh(hm.mesh);
+      ASSERT_TRUE(c.ok) << "k " << k << " off " << off << ": " << c.why;
+      EXPECT_EQ(c.boundary_loops, 1);
+      EXPECT_EQ(c.euler, 1);
+      EXPECT_EQ(c.interior_not_degree3, 0);
+      const auto inner = interior_face_degrees(hm.mesh, c);
+      ASSERT_FALSE(inner.empty());
+      EXPECT_EQ(inner.begin()->first, 6);
+      EXPECT_EQ(inner.size(), 1u);
+    }
+}
+
+TEST(ExtractHex, ConeGivesOnePentagon) {
+  const ConeMesh cone = make_cone(20, 0.3);
+  const TriTopology t = build_topology(cone.mesh);
+  const ParamResult p = param_from_corners(cone.mesh, t, cone.uv, {{cone.apex, 1}});
+  int rotated = 0;
+  for (int h = 0; h < 3 * cone.mesh.num_faces(); ++h) rotated += p.rotation[h] != 0;
+  ASSERT_GT(rotated, 0);  // the seam really carries a rotation
+  const HexMesh hm = run(cone.mesh, t, p);
+  const PolyCheck c = check_polymesh(hm.mesh);
+  ASSERT_TRUE(c.ok) << c.why;
+  EXPECT_EQ(c.boundary_loops, 1);
+  EXPECT_EQ(c.euler, 1);
+  EXPECT_EQ(c.interior_not_degree3, 0);
+  const auto inner = interior_face_degrees(hm.mesh, c);
+  EXPECT_EQ(inner.at(5), 1);
+  EXPECT_EQ(inner.size(), 2u);  // pentagon + hexagons
+  EXPECT_EQ(hm.report.num_singular_faces, 1);
+  int singular_pentagons = 0;
+  for (int f = 0; f < hm.mesh.num_faces(); ++f)
+    singular_pentagons += hm.face_info[f].singular && hm.mesh.F[f].size() == 5;
+  EXPECT_EQ(singular_pentagons, 1);
+}
+
+TEST(ExtractHex, CylinderTwoBoundaryLoops) {
+  const TriMesh m = make_cylinder(1.0, 2.0, 48, 16);
+  const TriTopology t = build_topology(m);
+  for (int seed = 0; seed < 6; ++seed) {
+    const ParamResult p = cylinder_param(m, t, 1.0, 8, Vec2(0.1 * seed, 0.37 * seed), seed);
+    const HexMesh hm = run(m, t, p);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << c.why;
+    EXPECT_EQ(c.boundary_loops, 2);
+    EXPECT_EQ(c.euler, 0);
+    EXPECT_EQ(c.interior_not_degree3, 0);
+    const auto inner = interior_face_degrees(hm.mesh, c);
+    EXPECT_EQ(inner.size(), 1u);
+    EXPECT_EQ(inner.begin()->first, 6);
+  }
+}
+
+TEST(ExtractHex, HyperbolicParaboloidOneBoundaryLoop) {
+  const TriMesh m = make_hyperbolic_paraboloid(1.0, 24);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = heightfield_param(m, t, 0.15, 0.3, Vec2(0.2, 0.7));
+  const HexMesh hm = run(m, t, p);
+  const PolyCheck c = check_polymesh(hm.mesh);
+  ASSERT_TRUE(c.ok) << c.why;
+  EXPECT_EQ(c.boundary_loops, 1);
+  EXPECT_EQ(c.euler, 1);
+  EXPECT_EQ(c.interior_not_degree3, 0);
+  // Every output vertex lies on the surface z = x·y (barycentric lift of a fine mesh).
+  for (const auto& v : hm.mesh.V) EXPECT_NEAR(v[2], v[0] * v[1], 5e-3);
+  // The square's four corners are kept.
+  int corners = 0;
+  for (const auto& v : hm.mesh.V) corners += std::abs(std::abs(v[0]) - 1) < 1e-12 && std::abs(std::abs(v[1]) - 1) < 1e-12;
+  EXPECT_EQ(corners, 4);
+}
+
+TEST(ExtractHex, AlternativesLieAlongHexEdges) {
+  // Planar, linear map: the alternatives are exactly h − δ·e_j, i.e. on the segment toward the
+  // neighbour's opposite side at δ·(edge length).
+  const TriMesh m = make_square(20, 0.2, 3);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = planar_param(m, t, 0.2, 0.4, Vec2(0.3, 0.1));
+  const HexMesh hm = run(m, t, p);
+  int checked = 0;
+  for (int v = 0; v < hm.mesh.num_vertices(); ++v) {
+    const HexVertex& hv = hm.vertex_info[v];
+    if (!hv.hex) continue;
+    for (int j = 0; j < 3; ++j) {
+      const int w = hv.neighbor[j];
+      if (w < 0 || !hm.vertex_info[w].hex) continue;
+      const Vec3 x = hm.mesh.V[v], y = hm.mesh.V[w];
+      const double len = (y - x).norm();
+      // Edge length in the plane is h·R (R = 1/√3 in lattice units).
+      EXPECT_NEAR(len, 0.2 / std::sqrt(3.0), 1e-6);
+      for (int a = 0; a < 2; ++a) {
+        const double delta = a == 0 ? 0.25 : 0.5;
+        const Vec3 expect = x - delta * (y - x);
+        // Clipped at the boundary otherwise.
+        if (std::abs(expect[0]) < 0.99 && std::abs(expect[1]) < 0.99)
+          EXPECT_NEAR((hv.alternative[j][a] - expect).norm(), 0, 1e-6);
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(ExtractHex, BenchmarkTenThousandTriangles) {
+  const TriMesh m = make_torus(3.0, 1.0, 100, 50);  // 10,000 triangles
+  const TriTopology t = build_topology(m);
+  const ParamResult p = torus_param(m, t, 3.0, Vec2i(24, 0), Vec2i(-6, 12), Vec2(0.3, 0.6));
+  const auto t0 = std::chrono::steady_clock::now();
+  const HexMesh hm = run(m, t, p);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("extract: %d triangles -> %d hexes in %.1f ms (%d exact fallbacks)\n", m.num_faces(),
+              hm.mesh.num_faces(), ms, hm.report.exact_fallbacks);
+  EXPECT_EQ(hm.mesh.num_faces(), 24 * 12);
+  EXPECT_LT(ms, 2000);
+}
+
+}  // namespace
+}  // namespace dupin
