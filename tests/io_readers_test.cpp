@@ -221,6 +221,13 @@ TEST(IoFormat, ExtensionContentTypeSniff) {
   // Unknown → sniffed.
   expect_identical(read_mesh_from_memory(write_mesh_to_memory(m, MeshFormat::Off), MeshFormat::Unknown), m);
   EXPECT_STREQ(to_string(MeshFormat::Draco), "draco");
+  // Guessed media types (octet-stream → Draco, text/plain → OBJ) yield to unmistakable content.
+  auto stl_bytes = write_mesh_to_memory(m, MeshFormat::Stl);
+  EXPECT_EQ(read_mesh_from_memory(stl_bytes, MeshFormat::Draco).num_faces(),
+            read_mesh_from_memory(stl_bytes, MeshFormat::Stl).num_faces());
+  expect_identical(read_mesh_from_memory(write_mesh_to_memory(m, MeshFormat::Ply), MeshFormat::Obj), m);
+  // A declared PLY is not second-guessed.
+  EXPECT_THROW(read_mesh_from_memory(write_mesh_to_memory(m, MeshFormat::Obj), MeshFormat::Ply), IOError);
 }
 
 // Mutation fuzz: flip, insert, delete and truncate bytes of valid files.

@@ -74,6 +74,11 @@ TEST(IoValidate, NonFiniteCoordinates) {
   // NaN read from a file reaches validation (the reader does not hide it).
   auto r = read_mesh_from_memory("v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::Obj);
   EXPECT_EQ(expect_error<InvalidInput>([&] { validate_mesh(r); }).field(), "vertices[1]");
+  // Finite but so large that the bounding box overflows.
+  auto big = triangle_pair();
+  big.V[0] = Vec3(-1e308, 0, 0);
+  big.V[2] = Vec3(1e308, 1e308, 0);
+  EXPECT_THROW(validate_mesh(big), InvalidInput);
 }
 
 TEST(IoValidate, IndexOutOfRangeAndNegative) {

@@ -946,7 +946,15 @@ RawMesh read_mesh(const std::string& path) {
 }
 
 RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceAttributes* attr) {
-  if (format == MeshFormat::Unknown) format = sniff_format(bytes);
+  // application/octet-stream → Draco and text/plain → OBJ are guesses: let unmistakable
+  // content (a PLY/OFF/STL/JSON/Draco signature) override them.
+  if (format == MeshFormat::Unknown) {
+    format = sniff_format(bytes);
+  } else if ((format == MeshFormat::Draco && bytes.compare(0, 5, "DRACO") != 0) ||
+             format == MeshFormat::Obj) {
+    MeshFormat sniffed = sniff_format(bytes);
+    if (sniffed != MeshFormat::Unknown && sniffed != MeshFormat::Obj) format = sniffed;
+  }
   if (attr) *attr = {};
   switch (format) {
     case MeshFormat::Obj: return read_obj(bytes);

@@ -228,6 +228,8 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
 
   // --- weld --------------------------------------------------------------------------------
   const double diag = bbox_diagonal(raw.V);
+  if (!std::isfinite(diag))
+    throw InvalidInput("validate: coordinates are too large (the bounding box diagonal overflows)", "vertices");
   const double eps = std::max(0.0, opt.weld_tolerance) * diag;
   std::vector<int> weld = weld_vertices(raw.V, eps);
   {
