@@ -26,3 +26,13 @@ foreach(src ${test_sources})
     DUPIN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# server_* tests also link the HTTP layer (server/), when it is built.
+if(TARGET dupin_server_lib)
+  foreach(src ${test_sources})
+    get_filename_component(name ${src} NAME_WE)
+    if(name MATCHES "^server_" AND TARGET ${name})
+      target_link_libraries(${name} PRIVATE dupin_server_lib)
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,452 @@
+# dupin REST API (DESIGN.md "Service"). Written in a plain YAML subset (block mappings and
+# sequences, one-line scalars, [a, b] lists) so tests/server_api_test.cpp can read it without a
+# YAML library and check the running server against it: every path answers with a declared
+# status, and every `required` key of the JSON answers is present.
+openapi: 3.0.3
+info:
+  title: dupin
+  version: 0.1.0
+  description: "Planar hex-dominant (PHex) remeshing of freeform surfaces (Dupin meshing). Stateless: a request carries its whole mesh."
+servers:
+  - url: http://localhost:8080
+paths:
+  /v1/remesh:
+    post:
+      summary: Remesh a triangle mesh into a planar hex-dominant mesh
+      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers."
+      parameters:
+        - name: method
+          in: query
+          required: false
+          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list. Body params override query params."
+          schema:
+            type: string
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/RemeshRequest"
+          model/obj:
+            schema:
+              type: string
+          text/plain:
+            schema:
+              type: string
+          model/ply:
+            schema:
+              type: string
+              format: binary
+          model/off:
+            schema:
+              type: string
+          model/stl:
+            schema:
+              type: string
+              format: binary
+          application/octet-stream:
+            schema:
+              type: string
+              format: binary
+      responses:
+        "200":
+          description: "The PHex mesh with per-face planarity and type, statistics, per-stage times and warnings (or the mesh alone, see Accept)."
+          headers:
+            X-Dupin-Faces:
+              description: number of output faces (mesh answers)
+              schema:
+                type: integer
+            X-Dupin-Vertices:
+              description: number of output vertices (mesh answers)
+              schema:
+                type: integer
+            X-Dupin-Planarity-Max:
+              description: largest face planarity in percent (mesh answers)
+              schema:
+                type: number
+            X-Dupin-Statistics:
+              description: statistics as one-line JSON (mesh answers)
+              schema:
+                type: string
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/RemeshResponse"
+            model/obj:
+              schema:
+                type: string
+        "400":
+          $ref: "#/components/responses/Error"
+        "413":
+          $ref: "#/components/responses/Error"
+        "415":
+          $ref: "#/components/responses/Error"
+        "422":
+          $ref: "#/components/responses/Error"
+        "499":
+          $ref: "#/components/responses/Error"
+        "500":
+          $ref: "#/components/responses/Error"
+        "503":
+          $ref: "#/components/responses/Busy"
+        "504":
+          $ref: "#/components/responses/Error"
+  /v1/info:
+    get:
+      summary: Version, every parameter with default, range and meaning, and the server's limits
+      responses:
+        "200":
+          description: service description
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Info"
+  /livez:
+    get:
+      summary: Liveness (the process serves HTTP)
+      responses:
+        "200":
+          description: alive
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Status"
+  /readyz:
+    get:
+      summary: Readiness; 503 while the worker pool and queue are full or while draining after SIGTERM
+      responses:
+        "200":
+          description: ready
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Readiness"
+        "503":
+          description: saturated or draining
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Readiness"
+  /metrics:
+    get:
+      summary: Prometheus metrics (text exposition 0.0.4)
+      description: "dupin_http_requests_total{route,method,status}, dupin_http_request_duration_seconds{route}, dupin_stage_duration_seconds{stage}, dupin_queue_depth, dupin_queue_capacity, dupin_workers_busy, dupin_workers, dupin_rejected_requests_total{reason}, dupin_cancelled_jobs_total{reason}, dupin_errors_total{code}, dupin_in_flight_requests, dupin_draining."
+      responses:
+        "200":
+          description: metrics
+          content:
+            text/plain:
+              schema:
+                type: string
+  /:
+    get:
+      summary: Grasshopper Hops, list of components
+      responses:
+        "200":
+          description: component metadata list
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/HopsMetadata"
+  /remesh:
+    get:
+      summary: Grasshopper Hops, metadata of the remesh component
+      responses:
+        "200":
+          description: component metadata
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/HopsMetadata"
+    post:
+      summary: Grasshopper Hops, solve the remesh component (same body as POST /solve; pointer not needed)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/HopsSolveRequest"
+      responses:
+        "200":
+          description: "Always 200 with values, errors and warnings (errors non-empty on failure; X-Dupin-Error and X-Dupin-Status carry the REST error code and status)."
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/HopsSolveResponse"
+  /solve:
+    post:
+      summary: Grasshopper Hops, solve dispatched on pointer (a URL or name ending in /remesh)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/HopsSolveRequest"
+      responses:
+        "200":
+          description: "Always 200 with values, errors and warnings."
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/HopsSolveResponse"
+components:
+  responses:
+    Error:
+      description: "An error: 400 malformed input, 413 too large, 415 media type, 422 a mesh that cannot be remeshed (message names the element), 499 client closed the connection, 500 internal (message carries an id, detail is only logged), 504 time limit."
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+    Busy:
+      description: "Worker pool and queue are full, or the server is draining: retry after Retry-After seconds."
+      headers:
+        Retry-After:
+          description: seconds to wait
+          schema:
+            type: integer
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+  schemas:
+    Mesh:
+      type: object
+      required: [vertices, faces]
+      properties:
+        vertices:
+          type: array
+          description: "#V by 3 coordinates"
+          items:
+            type: array
+            items:
+              type: number
+        faces:
+          type: array
+          description: "#F faces, each a list of vertex indices counter-clockwise"
+          items:
+            type: array
+            items:
+              type: integer
+    RemeshRequest:
+      type: object
+      required: [mesh]
+      properties:
+        mesh:
+          $ref: "#/components/schemas/Mesh"
+        params:
+          type: object
+          description: "Parameters by name as listed by GET /v1/info (unknown names are rejected with 400 naming params.<name>)."
+    FaceInfo:
+      type: object
+      required: [planarity, planarity_before, type, curvature]
+      properties:
+        planarity:
+          type: number
+          description: paper planarity in percent after planarization
+        planarity_before:
+          type: number
+        type:
+          type: string
+          enum: [hex_convex, hex_rectangular, hex_concave, pentagon, heptagon, polygon, boundary_cell]
+        curvature:
+          type: string
+    RemeshResponse:
+      type: object
+      required: [mesh, faces, statistics, validation, times, warnings]
+      properties:
+        mesh:
+          $ref: "#/components/schemas/Mesh"
+        faces:
+          type: array
+          items:
+            $ref: "#/components/schemas/FaceInfo"
+        statistics:
+          type: object
+          description: structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates
+        validation:
+          type: object
+          required: [input_vertices, input_faces, output_vertices, output_faces, repairs]
+          properties:
+            input_vertices:
+              type: integer
+            input_faces:
+              type: integer
+            output_vertices:
+              type: integer
+            output_faces:
+              type: integer
+            repairs:
+              type: array
+              items:
+                type: object
+        times:
+          type: object
+          required: [total]
+          description: seconds per stage, and total
+          properties:
+            total:
+              type: number
+        warnings:
+          type: array
+          items:
+            type: string
+    Error:
+      type: object
+      required: [error]
+      properties:
+        error:
+          type: object
+          required: [code, message, field]
+          properties:
+            code:
+              type: string
+              enum: [invalid_input, io, too_large, unsupported_media_type, topology, solver, busy, timeout, cancelled, not_found, method_not_allowed, internal]
+            message:
+              type: string
+            field:
+              type: string
+              nullable: true
+              description: "the offending element or option: body, params.hex_size, vertices[3], faces[12], Content-Type"
+    Info:
+      type: object
+      required: [name, version, api, params, limits, formats, endpoints]
+      properties:
+        name:
+          type: string
+        version:
+          type: string
+        api:
+          type: string
+        params:
+          type: object
+          description: "name -> {type, default, min, max, choices, description}"
+        limits:
+          type: object
+          required: [max_body_bytes, max_decompressed_bytes, max_faces, timeout_s, workers, queue]
+          properties:
+            max_body_bytes:
+              type: integer
+            max_decompressed_bytes:
+              type: integer
+            max_faces:
+              type: integer
+            timeout_s:
+              type: number
+            workers:
+              type: integer
+            queue:
+              type: integer
+        formats:
+          type: object
+        endpoints:
+          type: array
+          items:
+            type: string
+    Status:
+      type: object
+      required: [status]
+      properties:
+        status:
+          type: string
+    Readiness:
+      type: object
+      required: [status, workers, workers_busy, queue_depth, queue_capacity]
+      properties:
+        status:
+          type: string
+          enum: [ready, saturated, draining]
+        workers:
+          type: integer
+        workers_busy:
+          type: integer
+        queue_depth:
+          type: integer
+        queue_capacity:
+          type: integer
+    HopsParam:
+      type: object
+      required: [Name, Nickname, ParamType]
+      properties:
+        Name:
+          type: string
+        Nickname:
+          type: string
+        Description:
+          type: string
+        ParamType:
+          type: string
+          enum: [Point, Integer, Number, Boolean, Text]
+        AtLeast:
+          type: integer
+        AtMost:
+          type: integer
+        Default: {}
+        Minimum:
+          type: number
+        Maximum:
+          type: number
+    HopsMetadata:
+      type: object
+      required: [Uri, Name, Description, Inputs, Outputs]
+      properties:
+        Uri:
+          type: string
+        Name:
+          type: string
+        Description:
+          type: string
+        Inputs:
+          type: array
+          items:
+            $ref: "#/components/schemas/HopsParam"
+        Outputs:
+          type: array
+          items:
+            $ref: "#/components/schemas/HopsParam"
+    HopsItem:
+      type: object
+      required: [type, data]
+      properties:
+        type:
+          type: string
+          description: "System.Double, System.Int32, System.Boolean, System.String, Rhino.Geometry.Point3d"
+        data:
+          type: string
+          description: "JSON-encoded value: \"1.5\", \"true\", a quoted string, or {\"X\":..,\"Y\":..,\"Z\":..}"
+    HopsTree:
+      type: object
+      required: [ParamName, InnerTree]
+      properties:
+        ParamName:
+          type: string
+        InnerTree:
+          type: object
+          description: "path key ({0}, {0;1} or 0) -> list of HopsItem"
+    HopsSolveRequest:
+      type: object
+      required: [values]
+      properties:
+        pointer:
+          type: string
+        values:
+          type: array
+          items:
+            $ref: "#/components/schemas/HopsTree"
+    HopsSolveResponse:
+      type: object
+      required: [values, errors, warnings]
+      properties:
+        values:
+          type: array
+          items:
+            $ref: "#/components/schemas/HopsTree"
+        errors:
+          type: array
+          items:
+            type: string
+        warnings:
+          type: array
+          items:
+            type: string
