@@ -1,1 +1,325 @@
-int main(){return 0;}
+// dupin command line: generate test shapes, remesh, measure, and inspect intermediate stages.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "api.h"
+#include "core/errors.h"
+#include "generate/generators.h"
+#include "io/mesh_io.h"
+#include "pipeline.h"
+
+using namespace dupin;
+
+namespace {
+
+constexpr int kOk = 0, kUsage = 2, kInvalidInput = 3, kFailure = 4;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Positional arguments and --key value pairs ("--flag" alone means "true").
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> flags;
+  bool has(const std::string& k) const { return flags.count(k) > 0; }
+  std::string get(const std::string& k, const std::string& def = "") const {
+    auto it = flags.find(k);
+    return it == flags.end() ? def : it->second;
+  }
+};
+
+Args parse_args(int argc, char** argv, int first) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "-o") s = "--output";
+    if (s.rfind("--", 0) == 0 && s.size() > 2) {
+      std::string key = s.substr(2);
+      for (auto& c : key)
+        if (c == '-') c = '_';
+      auto eq = key.find('=');
+      if (eq != std::string::npos) {
+        a.flags[key.substr(0, eq)] = key.substr(eq + 1);
+      } else if (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0 && std::strcmp(argv[i + 1], "-o") != 0) {
+        a.flags[key] = argv[++i];
+      } else {
+        a.flags[key] = "true";
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out,
+               "dupin %s: planar hex-dominant remeshing (Dupin meshing)\n\n"
+               "usage:\n"
+               "  dupin remesh IN -o OUT [--report report.json] [--method dupin|tpi] [options]\n"
+               "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] -o OUT\n"
+               "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
+               "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
+               "  dupin param IN -o OUT.obj\n"
+               "  dupin info            (every option as JSON)\n\n"
+               "formats: .obj .off .ply .stl .drc .json (by extension)\n"
+               "exit codes: 0 ok, 2 bad usage, 3 invalid input, 4 pipeline failure\n\n"
+               "remesh options (default, range):\n",
+               DUPIN_VERSION);
+  for (const auto& s : api::option_specs()) {
+    std::string name = s.name;
+    for (auto& c : name)
+      if (c == '_') c = '-';
+    std::string range;
+    if (s.type == "number" || s.type == "integer")
+      range = "[" + nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump() + "]";
+    for (auto& c : s.choices) range += (range.empty() ? "" : "|") + c;
+    std::fprintf(out, "  --%-22s %s (default %s%s%s)\n", name.c_str(), s.description.c_str(),
+                 s.default_value.dump().c_str(), range.empty() ? "" : ", ", range.c_str());
+  }
+  std::fprintf(out, "\ngenerator shapes:");
+  for (auto& n : generator_names()) std::fprintf(out, " %s", n.c_str());
+  std::fprintf(out, "\n");
+}
+
+// Every --flag that names a pipeline option goes into the params object.
+PipelineOptions options_from_flags(const Args& a, const std::vector<std::string>& own) {
+  nlohmann::json params = nlohmann::json::object();
+  for (auto& [k, v] : a.flags) {
+    bool is_own = false;
+    for (auto& o : own) is_own |= o == k;
+    if (is_own) continue;
+    bool known = false;
+    for (auto& s : api::option_specs()) known |= s.name == k;
+    if (!known) throw UsageError("unknown option --" + k + " (see dupin --help)");
+    if (k == "fixed_vertices") {
+      nlohmann::json arr = nlohmann::json::array();
+      std::string item;
+      for (char c : v + ",") {
+        if (c == ',') {
+          if (!item.empty()) arr.push_back(std::stoll(item));
+          item.clear();
+        } else {
+          item += c;
+        }
+      }
+      params[k] = arr;
+    } else {
+      params[k] = v;
+    }
+  }
+  return api::options_from_json(params);
+}
+
+std::string require_output(const Args& a) {
+  if (!a.has("output")) throw UsageError("missing -o OUT");
+  return a.get("output");
+}
+
+int cmd_generate(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("generate: expected one SHAPE");
+  GeneratorOptions g;
+  if (a.has("resolution")) g.resolution = std::stoi(a.get("resolution"));
+  if (a.has("radius")) g.radius = std::stod(a.get("radius"));
+  if (a.has("major_radius")) g.major_radius = std::stod(a.get("major_radius"));
+  if (a.has("height")) g.height = std::stod(a.get("height"));
+  if (a.has("scale")) g.scale = std::stod(a.get("scale"));
+  TriMesh m = generate_shape(a.positional[0], g);
+  PolyMesh p;
+  p.V = m.V;
+  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
+  write_mesh(require_output(a), p);
+  std::fprintf(stderr, "generate: %s with %d vertices, %d triangles\n", a.positional[0].c_str(),
+               m.num_vertices(), m.num_faces());
+  return kOk;
+}
+
+void print_statistics(const PipelineResult& r) {
+  const auto& s = r.statistics;
+  std::printf("faces %d (non-hex %d, convex %d, rectangular %d, concave %d), vertices %d, singularities %d\n",
+              s.structure.num_faces, s.structure.num_non_hex, s.structure.convex_hex, s.structure.rectangular_hex,
+              s.structure.concave_hex, s.structure.num_vertices, r.num_singularities);
+  std::printf("faces by degree:");
+  for (auto& [d, n] : s.structure.faces_by_degree) std::printf(" %d:%d", d, n);
+  std::printf("\ninterior vertices by degree:");
+  for (auto& [d, n] : s.structure.interior_vertices_by_degree) std::printf(" %d:%d", d, n);
+  std::printf("\nplanarity %% mean %.4f max %.4f, faces <= 1%%: %.1f%%\n", s.planarity_mean, s.planarity_max,
+              100.0 * s.fraction_planar);
+  std::printf("distance %% of bbox diagonal: mean %.4f rms %.4f max (Hausdorff) %.4f\n", s.distance.mean,
+              s.distance.rms, s.distance.max);
+  std::printf("euler %d, boundary loops %d, manifold %s\n", s.structure.euler_characteristic,
+              s.structure.boundary_loops, s.structure.manifold ? "yes" : "no");
+  double total = 0;
+  std::printf("times (s):");
+  for (auto& t : r.times) {
+    std::printf(" %s %.3f", t.stage.c_str(), t.seconds);
+    total += t.seconds;
+  }
+  std::printf(" | total %.3f\n", total);
+  for (auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
+}
+
+int cmd_remesh(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("remesh: expected one input mesh");
+  const std::string out = require_output(a);
+  PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet"});
+  const bool quiet = a.has("quiet");
+  PolyMesh raw = read_mesh(a.positional[0]);
+  auto progress = [quiet](const std::string& stage, double f) {
+    if (!quiet && f == 0.0) std::fprintf(stderr, "dupin: %s...\n", stage.c_str());
+  };
+  PipelineResult r = run_pipeline(raw, opt, progress);
+  FaceAttributes attr;
+  attr.planarity = r.planarity;
+  write_mesh(out, r.mesh, attr);
+  if (a.has("report")) {
+    std::ofstream rep(a.get("report"));
+    rep << api::result_to_json(r, false).dump(2) << "\n";
+    if (!rep) throw IOError("cannot write report " + a.get("report"));
+  }
+  print_statistics(r);
+  return kOk;
+}
+
+TriMesh read_triangles(const std::string& path, ValidatedMesh* keep = nullptr) {
+  auto v = validate_mesh(read_mesh(path));
+  TriMesh m = v.mesh;
+  if (keep) *keep = std::move(v);
+  return m;
+}
+
+int cmd_measure(const Args& a) {
+  if (a.positional.size() != 2) throw UsageError("measure: expected INPUT_TRI OUTPUT_POLY");
+  TriMesh in = read_triangles(a.positional[0]);
+  PolyMesh out = read_mesh(a.positional[1]);
+  // Distances are relative to the input's bbox diagonal, so measure in normalised units.
+  auto norm = compute_normalization(in.V);
+  for (auto& p : in.V) p = norm.to_unit(p);
+  for (auto& p : out.V) p = norm.to_unit(p);
+  MeshStatistics s = measure_all(in, out);
+  if (a.has("json")) {
+    std::printf("%s\n", to_json(s, a.has("per_face")).dump(2).c_str());
+  } else {
+    PipelineResult r;
+    r.statistics = s;
+    print_statistics(r);
+  }
+  return kOk;
+}
+
+int cmd_analyze(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("analyze: expected one input mesh");
+  const std::string out = require_output(a);
+  PipelineOptions opt = options_from_flags(a, {"output", "directions"});
+  ValidatedMesh v;
+  read_triangles(a.positional[0], &v);
+  auto norm = compute_normalization(v.mesh.V);
+  TriMesh unit = v.mesh;
+  for (auto& p : unit.V) p = norm.to_unit(p);
+  auto c = compute_curvature(unit, v.topology, opt.curvature);
+  auto metric = compute_metric(unit, v.topology, c, opt.metric);
+  PolyMesh p;
+  p.V = v.mesh.V;
+  for (auto& f : v.mesh.F) p.F.push_back({f[0], f[1], f[2]});
+  FaceAttributes attr;
+  attr.color = class_colors(c);
+  write_mesh(out, p, attr);
+  if (a.has("directions")) {
+    auto segs = direction_segments(unit, c, 0.5 * mean_edge_length(unit));
+    for (auto& [s, e] : segs) {
+      s = norm.to_model(s);
+      e = norm.to_model(e);
+    }
+    write_lines_obj(a.get("directions"), segs);
+  }
+  int count[4] = {0, 0, 0, 0}, curved = 0;
+  for (size_t f = 0; f < c.face_class.size(); ++f) {
+    count[int(c.face_class[f])]++;
+    curved += c.highly_curved[f];
+  }
+  const double n = std::max<size_t>(1, c.face_class.size());
+  std::printf("faces %zu: planar %.1f%% elliptic %.1f%% parabolic %.1f%% hyperbolic %.1f%%, highly curved %.1f%%\n",
+              c.face_class.size(), 100 * count[0] / n, 100 * count[1] / n, 100 * count[2] / n, 100 * count[3] / n,
+              100 * curved / n);
+  std::printf("guiding direction: %s (parabolic vote d_max %.3g vs d_min %.3g), kappa %.4g (normalised units)\n",
+              metric.guide_is_dmax ? "d_max" : "d_min", metric.vote_dmax, metric.vote_dmin, metric.kappa);
+  return kOk;
+}
+
+int cmd_param(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("param: expected one input mesh");
+  const std::string out = require_output(a);
+  PipelineOptions opt = options_from_flags(a, {"output"});
+  ValidatedMesh v;
+  read_triangles(a.positional[0], &v);
+  auto norm = compute_normalization(v.mesh.V);
+  TriMesh unit = v.mesh;
+  for (auto& p : unit.V) p = norm.to_unit(p);
+  auto c = compute_curvature(unit, v.topology, opt.curvature);
+  auto metric = compute_metric(unit, v.topology, c, opt.metric);
+  auto shape = compute_curvature_shape(unit, v.topology, metric);
+  auto field = compute_rosy_field(unit, v.topology, metric, shape, opt.field);
+  ParamOptions po = opt.param;
+  po.hex_size = opt.hex_size / norm.scale;
+  po.target_faces = opt.target_faces > 0 ? opt.target_faces : std::max(1, int(0.4 * unit.num_faces()));
+  auto param = compute_seamless_param(unit, v.topology, metric, shape, field, po);
+  write_obj_with_uv(out, v.mesh, param.uv);
+  std::printf("singularities %zu, flipped triangles %d, rounding iterations %d, h %.4g, seam residual %.3g\n",
+              param.singularities.size(), param.report.flipped_triangles, param.report.rounding_iterations,
+              param.report.h, param.report.seam_residual);
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    print_usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? kUsage : kOk;
+  }
+  const std::string cmd = argv[1];
+  try {
+    Args a = parse_args(argc, argv, 2);
+    if (a.has("help")) {
+      print_usage(stdout);
+      return kOk;
+    }
+    if (cmd == "remesh") return cmd_remesh(a);
+    if (cmd == "generate") return cmd_generate(a);
+    if (cmd == "measure") return cmd_measure(a);
+    if (cmd == "analyze") return cmd_analyze(a);
+    if (cmd == "param") return cmd_param(a);
+    if (cmd == "info") {
+      std::printf("%s\n", api::describe_options().dump(2).c_str());
+      return kOk;
+    }
+    throw UsageError("unknown command '" + cmd + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "dupin: %s\n", e.what());
+    return kUsage;
+  } catch (const InvalidInput& e) {
+    std::fprintf(stderr, "dupin: invalid input: %s%s%s\n", e.what(), e.field().empty() ? "" : " at ", e.field().c_str());
+    return e.field().rfind("params.", 0) == 0 ? kUsage : kInvalidInput;
+  } catch (const IOError& e) {
+    std::fprintf(stderr, "dupin: %s\n", e.what());
+    return kInvalidInput;
+  } catch (const TooLarge& e) {
+    std::fprintf(stderr, "dupin: input too large: %s\n", e.what());
+    return kInvalidInput;
+  } catch (const TopologyError& e) {
+    std::fprintf(stderr, "dupin: invalid input: %s\n", e.what());
+    return kInvalidInput;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "dupin: pipeline failed: %s\n", e.what());
+    return kFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dupin: %s\n", e.what());
+    return kFailure;
+  }
+}

@@ -1,0 +1,223 @@
+// Benchmark harness: per mesh and per stage times and quality, dupin vs. the TPI baseline,
+// printed as Markdown tables (bench/RESULTS.md is this program's output). Each run happens in a
+// forked child so one mesh's failure or memory high-water mark does not affect the next.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "api.h"
+#include "core/errors.h"
+#include "generate/generators.h"
+#include "io/mesh_io.h"
+#include "pipeline.h"
+
+using namespace dupin;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Input {
+  std::string name;
+  PolyMesh mesh;
+};
+
+PolyMesh to_poly(const TriMesh& m) {
+  PolyMesh p;
+  p.V = m.V;
+  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
+  return p;
+}
+
+double stage_seconds(const PipelineResult& r, std::initializer_list<const char*> names) {
+  double s = 0;
+  for (auto& t : r.times)
+    for (auto n : names)
+      if (t.stage == n) s += t.seconds;
+  return s;
+}
+
+long peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;
+}
+
+// Runs one pipeline in a child process; the child prints one table row (or an error row).
+void run_row(const Input& in, const PipelineOptions& opt, const char* method) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    int ntri = 0;
+    try {
+      auto v = validate_mesh(in.mesh, opt.validate);
+      ntri = v.mesh.num_faces();
+      auto t0 = std::chrono::steady_clock::now();
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = r.statistics;
+      int hex = 0;
+      auto it = s.structure.faces_by_degree.find(6);
+      if (it != s.structure.faces_by_degree.end()) hex = it->second;
+      int interior = 0, deg3 = 0;
+      for (auto& [d, n] : s.structure.interior_vertices_by_degree) {
+        interior += n;
+        if (d == 3) deg3 += n;
+      }
+      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.3f | %.1f | %.1f | %.1f | %.4f | %.4f | %ld |\n",
+                  in.name.c_str(), method, ntri, s.structure.num_faces, hex, s.structure.num_non_hex,
+                  stage_seconds(r, {"validate"}), stage_seconds(r, {"curvature", "metric", "curvature_shape"}),
+                  stage_seconds(r, {"field", "param"}), stage_seconds(r, {"extract", "reshape", "tpi"}),
+                  stage_seconds(r, {"planarize"}), total, s.planarity_mean, s.planarity_max,
+                  100.0 * s.fraction_planar, 100.0 * hex / std::max(1, s.structure.num_faces),
+                  100.0 * deg3 / std::max(1, interior), s.distance.max, s.distance.mean, peak_rss_mb());
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      if (msg.size() > 90) msg = msg.substr(0, 90) + "...";
+      std::printf("| %s | %s | %d | failed: %s |||||||||||||||||\n", in.name.c_str(), method, ntri, msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status))
+    std::printf("| %s | %s | | crashed (signal %d) |||||||||||||||||\n", in.name.c_str(), method,
+                WIFSIGNALED(status) ? WTERMSIG(status) : -1);
+}
+
+void print_header() {
+  std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_load | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+}
+
+std::vector<Input> generated_inputs() {
+  std::vector<Input> in;
+  auto add = [&](const std::string& name, TriMesh m) { in.push_back({name, to_poly(m)}); };
+  GeneratorOptions g;
+  for (auto& name : generator_names()) {
+    try {
+      add("gen:" + name, generate_shape(name, g));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench: generator %s failed: %s\n", name.c_str(), e.what());
+    }
+  }
+  return in;
+}
+
+std::vector<Input> shared_inputs(const fs::path& dir) {
+  std::vector<Input> in;
+  if (!fs::is_directory(dir)) {
+    std::printf("\n(skipping the real meshes: %s not found)\n", dir.string().c_str());
+    return in;
+  }
+  std::vector<fs::path> files;
+  for (auto& e : fs::directory_iterator(dir)) {
+    auto ext = e.path().extension().string();
+    if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (auto& f : files) {
+    try {
+      in.push_back({f.stem().string(), read_mesh(f.string())});
+    } catch (const std::exception& e) {
+      std::printf("| %s | read failed: %s |\n", f.stem().string().c_str(), e.what());
+    }
+  }
+  return in;
+}
+
+void scaling(const std::string& shape) {
+  std::printf("\n### Scaling (%s)\n\n", shape.c_str());
+  std::printf("| #tri | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_total | peak MB |\n|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<std::pair<double, double>> points;
+  for (int target : {2000, 5000, 20000, 50000, 100000, 200000}) {
+    GeneratorOptions g;
+    // Resolution for roughly `target` triangles (each generator documents #tri ≈ c·resolution²).
+    TriMesh probe = generate_shape(shape, g);
+    g.resolution = std::max(4, int(std::lround(g.resolution * std::sqrt(double(target) / probe.num_faces()))));
+    TriMesh m = generate_shape(shape, g);
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    std::fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+      close(fds[0]);
+      double total = -1;
+      char line[512] = "";
+      try {
+        PipelineOptions opt;
+        opt.compute_distance = false;
+        auto t0 = std::chrono::steady_clock::now();
+        PipelineResult r = run_pipeline(to_poly(m), opt);
+        total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f | %.3f | %ld |\n", m.num_faces(),
+                      stage_seconds(r, {"curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field", "param"}),
+                      stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}), total, peak_rss_mb());
+      } catch (const std::exception& e) {
+        std::snprintf(line, sizeof line, "| %d | failed: %.80s ||||||\n", m.num_faces(), e.what());
+      }
+      std::fputs(line, stdout);
+      std::fflush(stdout);
+      if (write(fds[1], &total, sizeof total) < 0) _exit(1);
+      _exit(0);
+    }
+    close(fds[1]);
+    double total = -1;
+    if (read(fds[0], &total, sizeof total) != sizeof total) total = -1;
+    close(fds[0]);
+    waitpid(pid, nullptr, 0);
+    if (total > 0) points.push_back({std::log(double(m.num_faces())), std::log(total)});
+  }
+  if (points.size() >= 2) {
+    double mx = 0, my = 0;
+    for (auto& [x, y] : points) mx += x / points.size(), my += y / points.size();
+    double sxy = 0, sxx = 0;
+    for (auto& [x, y] : points) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
+    std::printf("\nfitted growth: time ∝ n^%.2f\n", sxy / sxx);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
+  bool do_scaling = false, only_generated = false, only_real = false;
+  std::string scaling_shape = "roof";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
+    else if (!std::strcmp(argv[i], "--scaling")) do_scaling = true;
+    else if (!std::strcmp(argv[i], "--scaling-shape") && i + 1 < argc) scaling_shape = argv[++i], do_scaling = true;
+    else if (!std::strcmp(argv[i], "--generated")) only_generated = true;
+    else if (!std::strcmp(argv[i], "--real")) only_real = true;
+    else {
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--scaling] [--scaling-shape NAME]\n");
+      return 2;
+    }
+  }
+  std::vector<Input> inputs;
+  if (!only_real) inputs = generated_inputs();
+  if (!only_generated) {
+    auto real = shared_inputs(meshes);
+    inputs.insert(inputs.end(), real.begin(), real.end());
+  }
+  std::printf("\n### dupin vs. TPI (times in seconds, distances in %% of the bbox diagonal)\n\n");
+  print_header();
+  for (auto& in : inputs) {
+    PipelineOptions dupin_opt, tpi_opt;
+    tpi_opt.method = Method::Tpi;
+    run_row(in, dupin_opt, "dupin");
+    run_row(in, tpi_opt, "tpi");
+  }
+  if (do_scaling) scaling(scaling_shape);
+  return 0;
+}
