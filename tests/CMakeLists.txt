@@ -1,6 +1,6 @@
 # One executable per tests/<lib>_<what>_test.cpp; <lib> (the file name up to the first '_')
 # picks the stage library it links, plus the generators and measures every test uses.
-# "pipeline_*" and "server_*" tests link the whole driver.
+# "pipeline_*" tests link the driver; "api_*", "cli_*" and "server_*" the API layer on top.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -9,9 +9,9 @@ foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX MATCH "^[a-z]+" lib ${name})
   add_executable(${name} ${src})
-  if(lib STREQUAL "pipeline" OR lib STREQUAL "cli")
+  if(lib STREQUAL "pipeline")
     set(stage_lib dupin_pipeline)
-  elseif(lib STREQUAL "server")
+  elseif(lib STREQUAL "api" OR lib STREQUAL "cli" OR lib STREQUAL "server")
     if(NOT TARGET dupin_api)
       continue()
     endif()

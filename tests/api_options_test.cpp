@@ -1,0 +1,52 @@
+// The option table: defaults come from the structs, request parsing names the bad field.
+#include <gtest/gtest.h>
+
+#include "api.h"
+#include "core/errors.h"
+
+using namespace dupin;
+
+TEST(ApiOptions, DefaultsMatchTheStructs) {
+  PipelineOptions d;
+  auto info = api::describe_options();
+  EXPECT_EQ(info["a"]["default"].get<double>(), d.metric.a);
+  EXPECT_EQ(info["lambda"]["default"].get<double>(), d.metric.lambda);
+  EXPECT_EQ(info["delta_min"]["default"].get<double>(), d.curvature.delta_min);
+  EXPECT_EQ(info["method"]["default"].get<std::string>(), "dupin");
+  for (auto& s : api::option_specs()) EXPECT_FALSE(s.description.empty()) << s.name;
+}
+
+TEST(ApiOptions, ParsesTypedAndStringValues) {
+  auto o = api::options_from_json({{"a", "7.5"}, {"reshape", "false"}, {"method", "tpi"}, {"target_faces", 300}});
+  EXPECT_EQ(o.metric.a, 7.5);
+  EXPECT_FALSE(o.reshape.enabled);
+  EXPECT_EQ(o.method, Method::Tpi);
+  EXPECT_EQ(o.target_faces, 300);
+}
+
+TEST(ApiOptions, ErrorsNameTheField) {
+  auto field_of = [](const nlohmann::json& p) {
+    try {
+      api::options_from_json(p);
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(field_of({{"a", 1000}}), "params.a");
+  EXPECT_EQ(field_of({{"a", "abc"}}), "params.a");
+  EXPECT_EQ(field_of({{"nonsense", 1}}), "params.nonsense");
+  EXPECT_EQ(field_of({{"method", "magic"}}), "params.method");
+  EXPECT_EQ(field_of({{"target_faces", 2.5}}), "params.target_faces");
+  EXPECT_EQ(field_of({{"reshape", "maybe"}}), "params.reshape");
+  EXPECT_EQ(field_of(nlohmann::json::array()), "params");
+}
+
+TEST(ApiErrors, StatusMapping) {
+  EXPECT_EQ(api::http_status_for("invalid_input"), 400);
+  EXPECT_EQ(api::http_status_for("too_large"), 413);
+  EXPECT_EQ(api::http_status_for("topology"), 422);
+  EXPECT_EQ(api::http_status_for("cancelled"), 504);
+  auto e = api::error_json("invalid_input", "bad", "faces[3]");
+  EXPECT_EQ(e["error"]["field"], "faces[3]");
+}

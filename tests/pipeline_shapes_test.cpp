@@ -1,0 +1,116 @@
+// End to end (issue 6 "Done when"): on every generated shape the final PHex mesh is manifold,
+// watertight where the input is, every face below 1 % planarity, Hausdorff < 0.5 % of the bbox
+// diagonal, and the structure is hex-dominant.
+#include <gtest/gtest.h>
+
+#include "generate/generators.h"
+#include "pipeline.h"
+
+using namespace dupin;
+
+namespace {
+
+PolyMesh to_poly(const TriMesh& m) {
+  PolyMesh p;
+  p.V = m.V;
+  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
+  return p;
+}
+
+struct Shape {
+  const char* name;
+  TriMesh mesh;
+  int boundary_loops;
+  int euler;
+};
+
+class PipelineShapes : public ::testing::TestWithParam<const char*> {};
+
+TriMesh make(const std::string& name) {
+  GeneratorOptions g;
+  g.resolution = 24;
+  return generate_shape(name, g);
+}
+
+}  // namespace
+
+TEST_P(PipelineShapes, PlanarManifoldCloseHexDominant) {
+  TriMesh m = make(GetParam());
+  TriTopology t = build_topology(m);
+  PipelineOptions opt;
+  PipelineResult r = run_pipeline(to_poly(m), opt);
+  const auto& s = r.statistics;
+  EXPECT_TRUE(s.structure.manifold);
+  EXPECT_EQ(s.structure.boundary_loops, int(t.boundary_loops.size())) << "watertight where the input is";
+  EXPECT_EQ(s.structure.euler_characteristic, euler_characteristic(m, t));
+  EXPECT_LT(s.planarity_max, 1.0) << "every face below 1 % planarity";
+  EXPECT_LT(s.distance.max, 0.5) << "Hausdorff below 0.5 % of the bbox diagonal";
+  int hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+  EXPECT_GT(hex, 0.6 * s.structure.num_faces) << "hex-dominant";
+  ASSERT_EQ(r.planarity.size(), r.mesh.F.size());
+  ASSERT_EQ(r.face_type.size(), r.mesh.F.size());
+  ASSERT_EQ(r.planarity_before.size(), r.mesh.F.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Generated, PipelineShapes,
+                         ::testing::Values("sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid",
+                                           "roof", "canopy", "monkey_saddle", "schwarz_p"));
+
+TEST(Pipeline, TpiIsPlanarDual) {
+  TriMesh m = make("sphere");
+  PipelineOptions opt;
+  opt.method = Method::Tpi;
+  PipelineResult r = run_pipeline(to_poly(m), opt);
+  EXPECT_LT(r.statistics.planarity_max, 1e-6);
+  EXPECT_EQ(r.statistics.structure.euler_characteristic, 2);
+  EXPECT_EQ(r.mesh.num_faces(), m.num_vertices());
+}
+
+TEST(Pipeline, ModelUnitsAreRestored) {
+  TriMesh m = make("sphere");
+  for (auto& p : m.V) p = p * 250.0 + Vec3(1000, -20, 5);
+  PipelineOptions opt;
+  opt.method = Method::Tpi;
+  PipelineResult r = run_pipeline(to_poly(m), opt);
+  for (auto& p : r.mesh.V) EXPECT_NEAR((p - Vec3(1000, -20, 5)).norm(), 250.0, 2.5);
+}
+
+TEST(Pipeline, SeveralComponentsAreRemeshedAndMerged) {
+  TriMesh a = make("sphere"), b = make("sphere");
+  PolyMesh p = to_poly(a);
+  for (auto& v : b.V) p.V.push_back(v + Vec3(5, 0, 0));
+  for (auto& f : b.F) p.F.push_back({f[0] + a.num_vertices(), f[1] + a.num_vertices(), f[2] + a.num_vertices()});
+  PipelineOptions opt;
+  opt.method = Method::Tpi;
+  PipelineResult r = run_pipeline(p, opt);
+  EXPECT_EQ(r.validation.components, 2);
+  EXPECT_EQ(r.statistics.structure.euler_characteristic, 4);
+  EXPECT_EQ(r.mesh.num_faces(), 2 * a.num_vertices());
+}
+
+TEST(Pipeline, CancelTokenStopsTheRun) {
+  TriMesh m = make("torus");
+  CancelToken token;
+  token.cancel();
+  EXPECT_THROW(run_pipeline(to_poly(m), {}, {}, &token), Cancelled);
+}
+
+TEST(Pipeline, BadOptionNamesTheField) {
+  PipelineOptions opt;
+  opt.metric.a = -1;
+  try {
+    validate_options(opt);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.field(), "params.a");
+  }
+}
+
+TEST(Pipeline, Deterministic) {
+  TriMesh m = make("roof");
+  PipelineResult r1 = run_pipeline(to_poly(m), {});
+  PipelineResult r2 = run_pipeline(to_poly(m), {});
+  ASSERT_EQ(r1.mesh.V.size(), r2.mesh.V.size());
+  ASSERT_EQ(r1.mesh.F, r2.mesh.F);
+  for (size_t i = 0; i < r1.mesh.V.size(); ++i) EXPECT_EQ(r1.mesh.V[i], r2.mesh.V[i]);
+}
