@@ -137,3 +137,30 @@ TEST(Tpi, NoInteriorVertexThrows) {
   m.F = {{0, 1, 2}};
   EXPECT_THROW(compute_tpi(m, build_topology(m)), TopologyError);
 }
+
+// Every generated shape: faces that touch no degenerate triangle are planar to rounding, and the
+// dual of the interior keeps the surface's topology (χ and number of boundary loops).
+TEST(Tpi, AllShapesPlanarWhereWellConditioned) {
+  for (const auto& name : generator_names()) {
+    SCOPED_TRACE(name);
+    const TriMesh m = generate_shape(name, {.resolution = 32});
+    const auto t = build_topology(m);
+    const TpiResult r = compute_tpi(m, t);
+    std::vector<uint8_t> bad(m.num_faces(), 0);
+    for (int f : r.degenerate) bad[f] = 1;
+    const auto planarity = measure_planarity(r.mesh);
+    int checked = 0;
+    for (int f = 0; f < r.mesh.num_faces(); ++f) {
+      bool clean = true;
+      for (int k : r.mesh.F[f]) clean &= !bad[r.vertex_triangle[k]];
+      if (!clean) continue;
+      ++checked;
+      EXPECT_LT(planarity[f].max_percent, 1e-9) << "face " << f;
+    }
+    if (name != "cylinder") EXPECT_GT(checked, r.mesh.num_faces() / 2);  // developable: all degenerate
+    const auto s = measure_structure(r.mesh);
+    EXPECT_TRUE(s.manifold);
+    EXPECT_EQ(s.euler_characteristic, euler_characteristic(m, t));
+    EXPECT_EQ(s.boundary_loops, static_cast<int>(t.boundary_loops.size()));
+  }
+}

@@ -390,6 +390,9 @@ TriMesh make_genus2(int resolution) {
       }
   const int levels = std::clamp(static_cast<int>(std::lround(std::log2(std::max(resolution, 4) / 4.0))), 1, 6);
   for (int l = 0; l < levels; ++l) m = loop_subdivide(m);
+  // Loop keeps flat control regions flat (the slab's top, bottom and straight walls); bending by
+  // the volume-preserving shear z += 0.1·(x² + y²) curves them so no region has K ≡ 0.
+  for (auto& p : m.V) p.z() += 0.1 * (p.x() * p.x() + p.y() * p.y());
   return m;
 }
 

@@ -64,8 +64,8 @@ TriMesh make_schwarz_p(int n);
 TriMesh make_canopy(double half_width, int n);
 //! Closed genus-2 surface: hull of a 5×3×1 voxel slab with two holes (x ∈ [−2.5, 2.5],
 //! y ∈ [−1.5, 1.5], z ∈ [−0.5, 0.5] before smoothing), Loop-subdivided
-//! clamp(round(log2(resolution/4)), 1, 6) times (resolution 32 → 3 levels, 6656 faces). No
-//! closed-form curvature; outward normal, χ = −2.
+//! clamp(round(log2(resolution/4)), 1, 6) times (resolution 32 → 3 levels, 6400 faces), then bent
+//! by z += 0.1·(x² + y²) so no region is flat. No closed-form curvature; outward normal, χ = −2.
 TriMesh make_genus2(int resolution);
 
 }  // namespace dupin

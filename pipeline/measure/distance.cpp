@@ -42,13 +42,19 @@ struct Sided {
 
 // Samples `source` triangles (their corners, for the max, and area-weighted interior samples, for
 // mean and RMS) against the tree of the other surface.
-Sided sample_against(const std::vector<Triangle>& source, const std::vector<Vec3>& corners, const Tree& tree,
-                     int samples_per_face) {
-  const auto bary = barycentric_samples(samples_per_face);
+// `samples[i]` is the number of samples of source triangle i.
+Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>& samples,
+                     const std::vector<Vec3>& corners, const Tree& tree) {
+  std::vector<std::vector<Vec3>> bary_by_count;
   Sided s;
   double wsum = 0, dsum = 0, d2sum = 0, dmax = 0;
   for (const auto& p : corners) dmax = std::max(dmax, std::sqrt(tree.squared_distance(to_point(p))));
-  for (const auto& t : source) {
+  for (size_t i = 0; i < source.size(); ++i) {
+    const auto& t = source[i];
+    const int count = samples[i];
+    if (static_cast<int>(bary_by_count.size()) <= count) bary_by_count.resize(count + 1);
+    if (bary_by_count[count].empty()) bary_by_count[count] = barycentric_samples(count);
+    const auto& bary = bary_by_count[count];
     const double area = std::sqrt(t.squared_area());
     const double w = area / bary.size();
     for (const auto& b : bary) {
@@ -76,6 +82,7 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   if (output.num_faces() == 0) throw InvalidInput("measure: output mesh has no faces", "output");
   samples_per_face = std::max(samples_per_face, 1);
   std::vector<Triangle> ref, out;
+  std::vector<int> ref_samples, out_samples;  // per triangle
   ref.reserve(reference.num_faces());
   for (const auto& f : reference.F) ref.emplace_back(to_point(reference.V[f[0]]), to_point(reference.V[f[1]]), to_point(reference.V[f[2]]));
   // Polygons as fans around their vertex centroid: exact for planar convex faces, and a
@@ -92,8 +99,13 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
       c += output.V[v];
     }
     c /= static_cast<double>(F.size());
-    for (size_t i = 0; i < F.size(); ++i)
-      out.emplace_back(to_point(c), to_point(output.V[F[i]]), to_point(output.V[F[(i + 1) % F.size()]]));
+    // About samples_per_face per polygon, spread over its fan (at least one per fan triangle).
+    const int n = static_cast<int>(F.size());
+    const int per_fan = std::max(1, (samples_per_face + n - 1) / n);
+    for (int i = 0; i < n; ++i) {
+      out.emplace_back(to_point(c), to_point(output.V[F[i]]), to_point(output.V[F[(i + 1) % n]]));
+      out_samples.push_back(per_fan);
+    }
   }
   if (out.empty()) throw InvalidInput("measure: output mesh has no polygon with 3 or more vertices", "output");
   std::vector<uint8_t> used(output.num_vertices(), 0);
@@ -102,19 +114,24 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   for (int v = 0; v < output.num_vertices(); ++v)
     if (used[v]) out_corners.push_back(output.V[v]);
   // Degenerate triangles break CGAL's closest-point code; they add nothing to the surface.
-  auto drop_degenerate = [](std::vector<Triangle>& T) {
-    T.erase(std::remove_if(T.begin(), T.end(), [](const Triangle& t) { return t.is_degenerate(); }), T.end());
+  ref_samples.assign(ref.size(), samples_per_face);
+  auto drop_degenerate = [](std::vector<Triangle>& T, std::vector<int>& counts) {
+    size_t k = 0;
+    for (size_t i = 0; i < T.size(); ++i)
+      if (!T[i].is_degenerate()) T[k] = T[i], counts[k++] = counts[i];
+    T.resize(k);
+    counts.resize(k);
   };
-  drop_degenerate(ref);
-  drop_degenerate(out);
+  drop_degenerate(ref, ref_samples);
+  drop_degenerate(out, out_samples);
   if (ref.empty()) throw InvalidInput("measure: reference mesh has only degenerate faces", "reference");
   if (out.empty()) throw InvalidInput("measure: output mesh has only degenerate faces", "output");
 
   Tree ref_tree(ref.begin(), ref.end()), out_tree(out.begin(), out.end());
   ref_tree.accelerate_distance_queries();
   out_tree.accelerate_distance_queries();
-  const Sided o2i = sample_against(out, out_corners, ref_tree, samples_per_face);
-  const Sided i2o = sample_against(ref, reference.V, out_tree, samples_per_face);
+  const Sided o2i = sample_against(out, out_samples, out_corners, ref_tree);
+  const Sided i2o = sample_against(ref, ref_samples, reference.V, out_tree);
 
   const double pct = 100.0 / bbox_diagonal(reference.V);
   DistanceStats s;

@@ -22,9 +22,10 @@ std::vector<FacePlanarity> measure_planarity(const PolyMesh& m);
 
 //! Distance of a polygon mesh to a triangle surface, sampled both ways (CGAL AABB tree),
 //! in percent of the reference's bbox diagonal. Polygons are fanned around their vertex centroid.
-//! Each side samples every triangle of its surface at `samples_per_face` deterministic
-//! barycentric points (R2 low-discrepancy sequence, area-weighted for mean and RMS) plus every
-//! vertex (max only), and measures the distance to the other surface.
+//! Each side samples its surface at deterministic barycentric points (R2 low-discrepancy
+//! sequence; `samples_per_face` per reference triangle, about as many per output polygon spread
+//! over its fan, ≥ 1 per fan triangle; area-weighted for mean and RMS) plus every vertex (max
+//! only), and measures the distance to the other surface.
 struct DistanceStats {
   double mean = 0;  //!< average of the two one-sided means
   double rms = 0;   //!< sqrt of the average of the two one-sided mean squares
