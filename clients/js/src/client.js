@@ -1,0 +1,177 @@
+// HTTP client for the dupin service (fetch; Node >= 20 and browsers). Same surface as the Python
+// client: remesh from lists, remesh a mesh file's bytes, info, health; retries 502/503 and refused
+// connections with exponential backoff, never waiting less than Retry-After; gzip above a size.
+import { DupinError } from './errors.js';
+import { Result } from './result.js';
+
+export const MEDIA_TYPES = {
+  obj: 'model/obj', off: 'model/off', ply: 'model/ply', stl: 'model/stl', drc: 'model/draco', json: 'application/json',
+};
+
+const RETRY_STATUS = new Set([502, 503]);
+
+/** Retry-After: delta-seconds or an HTTP date; null when absent or unreadable. */
+export function retryAfterSeconds(value) {
+  if (!value) return null;
+  const s = Number(value.trim());
+  if (Number.isFinite(s)) return Math.max(0, s);
+  const t = Date.parse(value);
+  return Number.isNaN(t) ? null : Math.max(0, (t - Date.now()) / 1000);
+}
+
+function queryValue(v) {
+  if (Array.isArray(v)) return v.map((x) => String(Math.trunc(x))).join(',');
+  return String(v);
+}
+
+/** Params with JS-friendly names mapped to the wire's: hexSize → hex_size; undefined/null dropped. */
+export function wireParams(params = {}) {
+  const out = {};
+  for (const [k, v] of Object.entries(params)) {
+    if (v === undefined || v === null) continue;
+    out[k.replace(/[A-Z]/g, (c) => `_${c.toLowerCase()}`).replace(/-/g, '_')] = v;
+  }
+  return out;
+}
+
+async function gzip(bytes) {
+  const stream = new Blob([bytes]).stream().pipeThrough(new CompressionStream('gzip'));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+const sleep = (s) => new Promise((r) => setTimeout(r, s * 1000));
+
+export class Client {
+  /**
+   * @param {string} server base URL (default http://localhost:8080)
+   * @param {object} o timeout (s per attempt), retries, backoff (s, doubles), maxBackoff (s),
+   *   gzipMinBytes (request bodies at least this large are gzipped; null = never)
+   */
+  constructor(server = 'http://localhost:8080', o = {}) {
+    this.server = server.replace(/\/+$/, '');
+    this.timeout = o.timeout ?? 600;
+    this.retries = o.retries ?? 4;
+    this.backoff = o.backoff ?? 0.5;
+    this.maxBackoff = o.maxBackoff ?? 30;
+    this.gzipMinBytes = o.gzipMinBytes === undefined ? 1 << 20 : o.gzipMinBytes;
+    this.sleep = o.sleep ?? sleep;
+    this.lastAttempts = 0;
+    this.lastWaits = [];
+  }
+
+  url(path, query) {
+    let u = this.server + path;
+    if (query && Object.keys(query).length) {
+      u += '?' + new URLSearchParams(Object.entries(query).map(([k, v]) => [k, queryValue(v)])).toString();
+    }
+    return u;
+  }
+
+  /** One logical request with retries; resolves to the fetch Response (2xx) or throws DupinError. */
+  async request(method, path, { body, contentType, accept = 'application/json', query, retry = true } = {}) {
+    const headers = { Accept: accept };
+    if (body !== undefined && body !== null) {
+      if (typeof body === 'string') body = new TextEncoder().encode(body);
+      headers['Content-Type'] = contentType ?? 'application/octet-stream';
+      if (this.gzipMinBytes !== null && body.byteLength >= this.gzipMinBytes) {
+        body = await gzip(body);
+        headers['Content-Encoding'] = 'gzip';
+      }
+    }
+    const url = this.url(path, query);
+    const attempts = 1 + (retry ? this.retries : 0);
+    this.lastAttempts = 0;
+    this.lastWaits = [];
+    for (let attempt = 0; attempt < attempts; attempt++) {
+      this.lastAttempts = attempt + 1;
+      let res;
+      try {
+        res = await fetch(url, { method, headers, body, signal: AbortSignal.timeout(this.timeout * 1000) });
+      } catch (e) {
+        if (e.name === 'TimeoutError' || e.name === 'AbortError') {
+          throw new DupinError('timeout', `no answer from ${this.server} within ${this.timeout} s`);
+        }
+        if (attempt + 1 < attempts) {
+          await this.wait(attempt, null);
+          continue;
+        }
+        throw new DupinError('connection', `cannot reach ${this.server}: ${e.cause?.code ?? e.message}`);
+      }
+      if (res.ok) return res;
+      if (RETRY_STATUS.has(res.status) && attempt + 1 < attempts) {
+        await res.arrayBuffer().catch(() => {});
+        await this.wait(attempt, retryAfterSeconds(res.headers.get('Retry-After')));
+        continue;
+      }
+      throw await Client.error(res);
+    }
+    throw new DupinError('connection', 'no attempt made');
+  }
+
+  async wait(attempt, retryAfter) {
+    let delay = Math.min(this.maxBackoff, this.backoff * 2 ** attempt) * (0.5 + Math.random() / 2);
+    if (retryAfter !== null) delay = Math.max(delay, Math.min(retryAfter, this.maxBackoff));
+    this.lastWaits.push(delay);
+    await this.sleep(delay);
+  }
+
+  static async error(res) {
+    const text = await res.text().catch(() => '');
+    try {
+      const e = JSON.parse(text).error;
+      if (e && typeof e === 'object') return new DupinError(e.code ?? 'error', e.message ?? '', e.field ?? null, res.status);
+    } catch { /* not JSON */ }
+    return new DupinError('http_error', text.trim().slice(0, 300) || `HTTP ${res.status}`, null, res.status);
+  }
+
+  async json(method, path, opts) {
+    const res = await this.request(method, path, opts);
+    const text = await res.text();
+    try {
+      return JSON.parse(text);
+    } catch (e) {
+      throw new DupinError('bad_response', `server answered invalid JSON: ${e.message}`, null, res.status);
+    }
+  }
+
+  /** GET /v1/info: version, limits and the parameter table. */
+  info() { return this.json('GET', '/v1/info'); }
+
+  /** {live, ready} from /livez and /readyz (no retries). */
+  async health() {
+    const out = {};
+    for (const [key, path] of [['live', '/livez'], ['ready', '/readyz']]) {
+      try {
+        await (await this.request('GET', path, { accept: '*/*', retry: false })).arrayBuffer();
+        out[key] = true;
+      } catch (e) {
+        out[key] = false;
+        out[`${key}Error`] = String(e);
+      }
+    }
+    return out;
+  }
+
+  /** Remeshes vertex/face lists (0-based). params: hex_size / hexSize, method, ... → Result. */
+  async remesh(vertices, faces, params = {}) {
+    const body = JSON.stringify({ mesh: { vertices, faces }, params: wireParams(params) });
+    return new Result(await this.json('POST', '/v1/remesh', { body, contentType: 'application/json' }));
+  }
+
+  /**
+   * Remeshes a mesh file's contents (string or bytes), sent as-is with params in the query string.
+   * format: "obj" | "off" | "ply" | "stl" | "drc". accept: "json" → Result, "obj" → OBJ text.
+   */
+  async remeshMesh(data, params = {}, { format = 'obj', accept = 'json' } = {}) {
+    const contentType = MEDIA_TYPES[format];
+    if (!contentType) throw new DupinError('unsupported_media_type', `unknown mesh format '${format}'`, 'format');
+    const query = wireParams(params);
+    if (accept === 'obj') {
+      return (await this.request('POST', '/v1/remesh', { body: data, contentType, accept: 'model/obj', query })).text();
+    }
+    return new Result(await this.json('POST', '/v1/remesh', { body: data, contentType, query }));
+  }
+
+  /** Same as remeshMesh for OBJ text. */
+  remeshObj(text, params = {}, opts = {}) { return this.remeshMesh(text, params, { ...opts, format: 'obj' }); }
+}
