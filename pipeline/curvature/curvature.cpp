@@ -136,14 +136,21 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     deg[d.b + 1]++;
   }
   for (int v = 0; v < nv; ++v) deg[v + 1] += deg[v];
+  // The edge data is stored inline in each endpoint's adjacency list (twice in all) so that the
+  // sweep reads it sequentially per vertex instead of jumping to random edge ids: the ball
+  // gather is memory-bound and this halves its time on meshes with scattered edge order.
   std::vector<int> adj_v(deg[nv]), adj_e(deg[nv]);
+  std::vector<EdgeData> adj_d(deg[nv]);
   {
     std::vector<int> fill(deg.begin(), deg.end() - 1);
     for (int e = 0; e < ne; ++e) {
-      adj_v[fill[E[e].a]] = E[e].b;
-      adj_e[fill[E[e].a]++] = e;
-      adj_v[fill[E[e].b]] = E[e].a;
-      adj_e[fill[E[e].b]++] = e;
+      for (int side = 0; side < 2; ++side) {
+        const int from = side ? E[e].b : E[e].a, to = side ? E[e].a : E[e].b;
+        const int k = fill[from]++;
+        adj_v[k] = to;
+        adj_e[k] = e;
+        adj_d[k] = E[e];
+      }
     }
   }
 
@@ -181,7 +188,7 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
         }
         if (estamp[e] == v) continue;
         estamp[e] = v;
-        const EdgeData& d = E[e];
+        const EdgeData& d = adj_d[k];
         // u is inside; the edge is whole when w is inside too (ball is convex).
         const double frac = w_in ? 1.0 : inside_fraction(m.V[u], m.V[w], c, R2);
         if (frac <= 0) continue;
