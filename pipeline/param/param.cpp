@@ -1,7 +1,539 @@
-// TEMPORARY placeholder so the whole pipeline links while this stage is written; replace wholesale.
+// Stage 5: seamless hexagonal parametrization in lattice coordinates as a mixed-integer Poisson
+// problem (Nieser et al. 2012; Bommes et al. 2009 MIQ), on the abstract curvature shape
+// (design notes "Hexagonal lattice", "Abstract metric").
+//
+// Unknowns: one base value per vertex (continuous) and, as integers, the translation of each cut
+// chain and the position of each singular vertex; every wedge is an integer-affine function of
+// those (cut_graph.h), so the transitions are exact by construction. The integer closure
+// constraints are eliminated exactly (rounding.h); the continuous part is eliminated by one
+// sparse factorisation (Schur complement onto the few integer unknowns), then greedy rounding.
 #include "param/param.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
 #include "core/errors.h"
+#include "param/cut_graph.h"
+#include "param/rounding.h"
+
 namespace dupin {
-Mat2i lattice_rotation(int k) { k = ((k % 6) + 6) % 6; Mat2i R; R << 0, -1, 1, 1; Mat2i M = Mat2i::Identity(); for (int i = 0; i < k; ++i) M = R * M; return M; }
-ParamResult compute_seamless_param(const TriMesh&, const TriTopology&, const MetricResult&, const CurvatureShape&, const FieldResult&, const ParamOptions&, const CancelToken*) { throw SolverError("param: not implemented yet"); }
+
+Mat2i lattice_rotation(int k) {
+  k = ((k % 6) + 6) % 6;
+  Mat2i R;
+  R << 0, -1, 1, 1;
+  Mat2i M = Mat2i::Identity();
+  for (int i = 0; i < k; ++i) M = R * M;
+  return M;
 }
+
+namespace {
+
+using namespace param_detail;
+using SpMat = Eigen::SparseMatrix<double>;
+constexpr double kPi = 3.14159265358979323846;
+const double kSqrt3 = std::sqrt(3.0);
+
+struct Coef {
+  int col;
+  Vec2 v;
+};
+
+// Per-face data of the Poisson energy.
+struct FaceGeom {
+  std::array<Vec2, 3> grad;  // ∇φ_c in the q-frame
+  Eigen::Matrix2d J;         // target Jacobian (q → (a, b))
+  double area;
+};
+
+// Singular values of a 2×2 matrix and the sign of its determinant.
+void sv2(const Eigen::Matrix2d& M, double* s1, double* s2) {
+  const double a = M(0, 0), b = M(0, 1), c = M(1, 0), d = M(1, 1);
+  const double e = 0.5 * (a + d), f = 0.5 * (a - d), g = 0.5 * (c + b), hh = 0.5 * (c - b);
+  const double q = std::hypot(e, hh), r = std::hypot(f, g);
+  *s1 = q + r;
+  *s2 = q - r;  // negative when det < 0
+}
+
+class Problem {
+ public:
+  Problem(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape, const CutLayout& L,
+          const IntegerSpace& Z, const std::vector<int>& sing_index, const std::vector<int>& xcol,
+          int nx, double h)
+      : m_(m), t_(t), L_(L), nx_(nx), ny_(Z.num_free()) {
+    const int nf = m.num_faces();
+    geom_.resize(nf);
+    Eigen::Matrix2d Binv;
+    Binv << 1.0, -1.0 / kSqrt3, 0.0, 2.0 / kSqrt3;
+    Binv /= h;
+    for (int f = 0; f < nf; ++f) {
+      FaceGeom& g = geom_[f];
+      const auto& q = shape.q[f];
+      g.area = shape.area[f];
+      for (int c = 0; c < 3; ++c) {
+        const Vec2 e = q[(c + 2) % 3] - q[(c + 1) % 3];
+        g.grad[c] = Vec2(-e.y(), e.x()) / (2 * g.area);
+      }
+      const double phi = L.combed_angle[f];
+      Eigen::Matrix2d Rm;
+      Rm << std::cos(phi), std::sin(phi), -std::sin(phi), std::cos(phi);
+      g.J = Binv * Rm;
+    }
+    // Wedge forms as linear combinations of the columns [x | y].
+    const int nC = static_cast<int>(L.chains.size());
+    wcoef_.resize(L.wedges.size());
+    for (size_t w = 0; w < L.wedges.size(); ++w) {
+      const WedgeForm& wf = L.wedges[w];
+      std::map<int, Vec2> acc;
+      const Mat2i RK = lattice_rotation(wf.K);
+      auto add_int = [&](int unknown, const Vec2& vec) {
+        for (const auto& [y, c] : Z.expression(unknown)) {
+          auto [it, ins] = acc.emplace(nx_ + y, Vec2::Zero());
+          it->second += double(c) * vec;
+        }
+      };
+      const int v = wf.vertex;
+      for (int j = 0; j < 2; ++j) {
+        const Vec2 col = RK.col(j).cast<double>();
+        if (sing_index[v] >= 0) add_int(2 * nC + 2 * sing_index[v] + j, col);
+        else if (xcol[v] >= 0) {
+          auto [it, ins] = acc.emplace(xcol[v] + j, Vec2::Zero());
+          it->second += col;
+        }
+      }
+      for (const auto& [ch, M] : wf.terms)
+        for (int j = 0; j < 2; ++j) add_int(2 * ch + j, M.col(j).cast<double>());
+      for (const auto& [col, vec] : acc)
+        if (vec != Vec2::Zero()) wcoef_[w].push_back({col, vec});
+    }
+    weight_.assign(nf, 1.0);
+  }
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  std::vector<double>& weights() { return weight_; }
+
+  // Assembles A_xx (sparse), A_xy (sparse, nx × ny), A_yy (dense), b_x, b_y.
+  void assemble() {
+    std::vector<Eigen::Triplet<double>> txx, txy;
+    txx.reserve(m_.num_faces() * 40);
+    Ayy_ = Eigen::MatrixXd::Zero(ny_, ny_);
+    bx_ = Eigen::VectorXd::Zero(nx_);
+    by_ = Eigen::VectorXd::Zero(ny_);
+    std::vector<int> cols;
+    std::vector<std::array<Vec2, 2>> D;  // per local col: D_0[:,k], D_1[:,k]
+    for (int f = 0; f < m_.num_faces(); ++f) {
+      const FaceGeom& g = geom_[f];
+      cols.clear();
+      for (int c = 0; c < 3; ++c)
+        for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) cols.push_back(k.col);
+      std::sort(cols.begin(), cols.end());
+      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+      const int nc = static_cast<int>(cols.size());
+      D.assign(nc, {Vec2::Zero(), Vec2::Zero()});
+      for (int c = 0; c < 3; ++c)
+        for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) {
+          const int li = static_cast<int>(std::lower_bound(cols.begin(), cols.end(), k.col) - cols.begin());
+          D[li][0] += k.v.x() * g.grad[c];
+          D[li][1] += k.v.y() * g.grad[c];
+        }
+      const double w = weight_[f] * g.area;
+      for (int i = 0; i < nc; ++i) {
+        const double bi = w * (D[i][0].dot(g.J.row(0).transpose()) + D[i][1].dot(g.J.row(1).transpose()));
+        if (cols[i] < nx_) bx_[cols[i]] += bi;
+        else by_[cols[i] - nx_] += bi;
+        for (int j = 0; j < nc; ++j) {
+          const double a = w * (D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]));
+          const int ci = cols[i], cj = cols[j];
+          if (ci < nx_ && cj < nx_) {
+            if (cj <= ci) txx.emplace_back(ci, cj, a);
+          } else if (ci < nx_) {
+            txy.emplace_back(ci, cj - nx_, a);
+          } else if (cj >= nx_) {
+            Ayy_(ci - nx_, cj - nx_) += a;
+          }
+        }
+      }
+    }
+    Axx_.resize(nx_, nx_);
+    Axx_.setFromTriplets(txx.begin(), txx.end());
+    Axy_.resize(nx_, ny_);
+    Axy_.setFromTriplets(txy.begin(), txy.end());
+  }
+
+  void factorize() {
+    if (!analyzed_) {
+      solver_.analyzePattern(Axx_);
+      analyzed_ = true;
+    }
+    solver_.factorize(Axx_);
+    if (solver_.info() != Eigen::Success)
+      throw SolverError("param: factorisation of the Poisson system failed (" +
+                        std::to_string(nx_) + " unknowns)");
+  }
+
+  Eigen::VectorXd solve_x(const Eigen::VectorXd& y) const {
+    if (nx_ == 0) return Eigen::VectorXd();
+    Eigen::VectorXd rhs = bx_;
+    if (ny_ > 0) rhs -= Axy_ * y;
+    Eigen::VectorXd x = solver_.solve(rhs);
+    return x;
+  }
+
+  // Reduced problem on y: min yᵀSy − 2rᵀy.
+  void schur(Eigen::MatrixXd* S, Eigen::VectorXd* r, const CancelToken* cancel) const {
+    *S = Ayy_;
+    *r = by_;
+    if (ny_ == 0 || nx_ == 0) return;
+    const Eigen::VectorXd u = solver_.solve(bx_);
+    *r -= Axy_.transpose() * u;
+    const int block = 128;
+    for (int j0 = 0; j0 < ny_; j0 += block) {
+      const int nb = std::min(block, ny_ - j0);
+      Eigen::MatrixXd rhs = Eigen::MatrixXd(Axy_.middleCols(j0, nb));
+      Eigen::MatrixXd X = solver_.solve(rhs);
+      S->middleCols(j0, nb) -= Axy_.transpose() * X;
+      check_cancel(cancel, "param");
+    }
+    *S = 0.5 * (*S + S->transpose());
+  }
+
+  // Wedge values for z = [x; y].
+  std::vector<Vec2> wedge_values(const Eigen::VectorXd& x, const Eigen::VectorXd& y) const {
+    std::vector<Vec2> out(wcoef_.size(), Vec2::Zero());
+    for (size_t w = 0; w < wcoef_.size(); ++w)
+      for (const Coef& k : wcoef_[w]) out[w] += k.v * (k.col < nx_ ? x[k.col] : y[k.col - nx_]);
+    return out;
+  }
+
+  double energy(const std::vector<Vec2>& wv) const {
+    double e = 0;
+    for (int f = 0; f < m_.num_faces(); ++f) {
+      const Eigen::Matrix2d G = jacobian(wv, f);
+      e += geom_[f].area * (G - geom_[f].J).squaredNorm();
+    }
+    return e;
+  }
+
+  Eigen::Matrix2d jacobian(const std::vector<Vec2>& wv, int f) const {
+    Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
+    for (int c = 0; c < 3; ++c) {
+      const Vec2& val = wv[L_.corner_wedge[3 * f + c]];
+      G.row(0) += val.x() * geom_[f].grad[c].transpose();
+      G.row(1) += val.y() * geom_[f].grad[c].transpose();
+    }
+    return G;
+  }
+
+  // B·J per face (q → plane), which is a rotation for a perfect map.
+  Eigen::Matrix2d plane_jacobian(const std::vector<Vec2>& wv, int f, double h) const {
+    Eigen::Matrix2d B;
+    B << 1.0, 0.5, 0.0, kSqrt3 / 2;
+    return h * B * jacobian(wv, f);
+  }
+
+ private:
+  const TriMesh& m_;
+  const TriTopology& t_;
+  const CutLayout& L_;
+  int nx_, ny_;
+  std::vector<FaceGeom> geom_;
+  std::vector<std::vector<Coef>> wcoef_;
+  std::vector<double> weight_;
+  SpMat Axx_, Axy_;
+  Eigen::MatrixXd Ayy_;
+  Eigen::VectorXd bx_, by_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> solver_;
+  bool analyzed_ = false;
+};
+
+int count_flips(const TriMesh& m, const std::vector<std::array<Vec2, 3>>& uv) {
+  int n = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec2 a = uv[f][1] - uv[f][0], b = uv[f][2] - uv[f][0];
+    if (!(a.x() * b.y() - a.y() * b.x() > 0)) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
+                                   const MetricResult& metric, const CurvatureShape& shape,
+                                   const FieldResult& field, const ParamOptions& opt,
+                                   const CancelToken* cancel) {
+  const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
+  if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
+    throw InvalidInput("param: curvature shape has " + std::to_string(shape.q.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  if (!(opt.hex_size >= 0)) throw InvalidInput("param: hex_size must be ≥ 0", "param.hex_size");
+  if (opt.target_faces < 0) throw InvalidInput("param: target_faces must be ≥ 0", "param.target_faces");
+  if (!(opt.snap > 0) || std::exp2(std::round(std::log2(opt.snap))) != opt.snap || opt.snap > 1)
+    throw InvalidInput("param: snap must be a power of two ≤ 1", "param.snap");
+  ParamResult res;
+  res.rotation.assign(3 * nf, 0);
+  res.translation.assign(3 * nf, Vec2i::Zero());
+  res.is_cut.assign(ne, 0);
+  res.uv.assign(nf, {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
+  if (nf == 0) return res;
+
+  // Lattice spacing h (center to center) in q-units.
+  double qarea = 0;
+  for (int f = 0; f < nf; ++f) qarea += shape.area[f];
+  double h;
+  if (opt.hex_size > 0) {
+    h = opt.hex_size * kSqrt3 / 2;
+  } else {
+    const double n = opt.target_faces > 0 ? opt.target_faces : std::max(1.0, 0.4 * nf);
+    h = std::sqrt(qarea / (n * kSqrt3 / 2));
+  }
+  if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
+  res.report.h = h;
+
+  const CutLayout L = compute_cut_layout(m, t, field);
+  check_cancel(cancel, "param");
+  const int nC = static_cast<int>(L.chains.size());
+
+  // Singular vertices (sorted by id) and their integer unknowns.
+  std::vector<int> sing_index(nv, -1), singular;
+  for (int v = 0; v < nv; ++v)
+    if (L.singular[v]) {
+      sing_index[v] = static_cast<int>(singular.size());
+      singular.push_back(v);
+      res.singularities.push_back({v, L.index_sixths[v]});
+    }
+  const int nS = static_cast<int>(singular.size());
+  auto t_unknown = [&](int c, int j) { return 2 * c + j; };
+  auto s_unknown = [&](int v, int j) { return 2 * nC + 2 * sing_index[v] + j; };
+  IntegerSpace Z(2 * nC + 2 * nS);
+
+  // Closure constraints, leaves first along a spanning forest of the chain graph rooted at
+  // nodes that absorb their constraint (boundary nodes; singular nodes whose I − R^K is
+  // unimodular): pivoting on the chain towards the root keeps every pivot ±1.
+  std::vector<std::vector<int>> node_chains(nv);
+  for (int c = 0; c < nC; ++c) {
+    node_chains[L.chains[c].v0].push_back(c);
+    if (L.chains[c].v1 != L.chains[c].v0) node_chains[L.chains[c].v1].push_back(c);
+  }
+  std::vector<int> closure_of(nv, -1);
+  for (size_t i = 0; i < L.closures.size(); ++i) closure_of[L.closures[i].vertex] = static_cast<int>(i);
+  std::vector<int> order, parent_chain(nv, -1);
+  std::vector<uint8_t> seen(nv, 0);
+  auto bfs = [&](std::vector<int> roots) {
+    size_t qi = order.size();
+    for (int r : roots) seen[r] = 1, order.push_back(r);
+    for (; qi < order.size(); ++qi) {
+      const int v = order[qi];
+      for (int c : node_chains[v]) {
+        const int w = L.chains[c].v0 == v ? L.chains[c].v1 : L.chains[c].v0;
+        if (seen[w]) continue;
+        seen[w] = 1;
+        parent_chain[w] = c;
+        order.push_back(w);
+      }
+    }
+  };
+  {
+    std::vector<int> roots;
+    for (int v = 0; v < nv; ++v) {
+      if (node_chains[v].empty()) continue;
+      const int K = closure_of[v] >= 0 ? L.closures[closure_of[v]].K : 0;
+      if (t.is_boundary_vertex[v] || (L.singular[v] && (K == 1 || K == 5))) roots.push_back(v);
+    }
+    bfs(roots);
+    for (int v = 0; v < nv; ++v)
+      if (!node_chains[v].empty() && !seen[v]) bfs({v});
+  }
+  auto add_closure = [&](const Closure& cl, const std::vector<int>& preferred) {
+    const Mat2i IK = Mat2i::Identity() - lattice_rotation(cl.K);
+    for (int i = 0; i < 2; ++i) {
+      IntRow row;
+      if (L.singular[cl.vertex])
+        for (int j = 0; j < 2; ++j)
+          if (IK(i, j)) row.emplace_back(s_unknown(cl.vertex, j), IK(i, j));
+      for (const auto& [c, M] : cl.terms)
+        for (int j = 0; j < 2; ++j)
+          if (M(i, j)) row.emplace_back(t_unknown(c, j), -M(i, j));
+      std::sort(row.begin(), row.end());
+      Z.add_constraint(row, preferred);
+    }
+  };
+  std::vector<uint8_t> closure_done(L.closures.size(), 0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const int v = *it;
+    if (closure_of[v] < 0) continue;
+    std::vector<int> pref;
+    if (parent_chain[v] >= 0) pref = {t_unknown(parent_chain[v], 0), t_unknown(parent_chain[v], 1)};
+    else if (L.singular[v]) pref = {s_unknown(v, 0), s_unknown(v, 1)};
+    add_closure(L.closures[closure_of[v]], pref);
+    closure_done[closure_of[v]] = 1;
+  }
+  for (size_t i = 0; i < L.closures.size(); ++i)  // vertices inside chains: rows are empty
+    if (!closure_done[i] && (!L.closures[i].terms.empty() || L.singular[L.closures[i].vertex]))
+      add_closure(L.closures[i], {});
+
+  // Gauge: remove the translation symmetry without over-constraining the integers.
+  std::vector<int> comp_of_vertex(nv, -1);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) comp_of_vertex[m.F[f][i]] = L.face_component[f];
+  std::vector<int> comp_sing(L.num_components, -1), comp_rot_chain(L.num_components, -1),
+      comp_vertex(L.num_components, -1);
+  for (int v : singular)
+    if (comp_sing[comp_of_vertex[v]] < 0) comp_sing[comp_of_vertex[v]] = v;
+  for (int c = 0; c < nC; ++c) {
+    const int cp = comp_of_vertex[L.chains[c].v0];
+    if (L.chains[c].k != 0 && comp_rot_chain[cp] < 0) comp_rot_chain[cp] = c;
+  }
+  for (int v = 0; v < nv; ++v)
+    if (comp_of_vertex[v] >= 0 && !L.singular[v] && comp_vertex[comp_of_vertex[v]] < 0)
+      comp_vertex[comp_of_vertex[v]] = v;
+  std::vector<uint8_t> pinned(nv, 0);
+  for (int c = 0; c < L.num_components; ++c) {
+    if (comp_sing[c] >= 0) {
+      for (int j = 0; j < 2; ++j) Z.add_constraint({{s_unknown(comp_sing[c], j), 1}});
+    } else if (comp_rot_chain[c] >= 0) {
+      for (int j = 0; j < 2; ++j) Z.add_constraint({{t_unknown(comp_rot_chain[c], j), 1}});
+    } else if (comp_vertex[c] >= 0) {
+      pinned[comp_vertex[c]] = 1;
+    }
+  }
+  Z.finalize();
+  const int ny = Z.num_free();
+
+  std::vector<int> xcol(nv, -1);
+  int nx = 0;
+  for (int v = 0; v < nv; ++v)
+    if (t.vertex_halfedge[v] >= 0 && !L.singular[v] && !pinned[v]) xcol[v] = nx, nx += 2;
+
+  Problem P(m, t, shape, L, Z, sing_index, xcol, nx, h);
+  P.assemble();
+  P.factorize();
+  check_cancel(cancel, "param");
+  Eigen::MatrixXd S;
+  Eigen::VectorXd r;
+  P.schur(&S, &r, cancel);
+
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(ny);
+  if (ny > 0) {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+    const Eigen::VectorXd y_relaxed = ldlt.solve(r);
+    res.report.energy_relaxed = P.energy(P.wedge_values(P.solve_x(y_relaxed), y_relaxed));
+    int steps = 0;
+    const std::vector<long long> yi = greedy_round(S, r, opt.max_rounding_steps, &steps);
+    for (int i = 0; i < ny; ++i) y[i] = double(yi[i]);
+    res.report.rounding_iterations = steps;
+  }
+  res.report.num_integer_unknowns = ny;
+  check_cancel(cancel, "param");
+  Eigen::VectorXd x = P.solve_x(y);
+  std::vector<Vec2> wv = P.wedge_values(x, y);
+  if (ny == 0) res.report.energy_relaxed = P.energy(wv);
+  res.report.energy_rounded = P.energy(wv);
+
+  // Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part.
+  auto flips_of = [&](const std::vector<Vec2>& vals) {
+    int n = 0;
+    for (int f = 0; f < nf; ++f) {
+      const Vec2 a = vals[L.corner_wedge[3 * f + 1]] - vals[L.corner_wedge[3 * f]];
+      const Vec2 b = vals[L.corner_wedge[3 * f + 2]] - vals[L.corner_wedge[3 * f]];
+      if (!(a.x() * b.y() - a.y() * b.x() > 0)) ++n;
+    }
+    return n;
+  };
+  int flips = flips_of(wv);
+  if (opt.stiffening && flips > 0 && nx > 0) {
+    std::vector<double>& w = P.weights();
+    for (int it = 0; it < opt.stiffening_iterations && flips > 0; ++it) {
+      for (int f = 0; f < nf; ++f) {
+        double s1, s2;
+        sv2(P.plane_jacobian(wv, f, h), &s1, &s2);
+        const double d = s2 <= 0 ? 5.0 : std::min(5.0, std::abs(s1 - 1) + std::abs(s2 - 1));
+        w[f] += d;
+      }
+      P.assemble();
+      P.factorize();
+      const Eigen::VectorXd x2 = P.solve_x(y);
+      std::vector<Vec2> wv2 = P.wedge_values(x2, y);
+      const int f2 = flips_of(wv2);
+      res.report.stiffening_iterations = it + 1;
+      if (f2 < flips) x = x2, wv = std::move(wv2), flips = f2;
+      check_cancel(cancel, "param");
+    }
+  }
+
+  // Exactly seamless output: snap the base values to the dyadic grid, then evaluate every wedge
+  // through its integer-affine form (exact in double precision).
+  const double inv = 1.0 / opt.snap;
+  auto snap = [&](double a) { return std::round(a * inv) * opt.snap; };
+  auto int_value = [&](int unknown) {
+    long long s = 0;
+    for (const auto& [yy, c] : Z.expression(unknown)) s += c * static_cast<long long>(y[yy]);
+    return s;
+  };
+  std::vector<Vec2> tchain(nC);
+  for (int c = 0; c < nC; ++c)
+    tchain[c] = Vec2(double(int_value(t_unknown(c, 0))), double(int_value(t_unknown(c, 1))));
+  std::vector<Vec2> base(nv, Vec2::Zero());
+  for (int v = 0; v < nv; ++v) {
+    if (L.singular[v]) base[v] = Vec2(double(int_value(s_unknown(v, 0))), double(int_value(s_unknown(v, 1))));
+    else if (xcol[v] >= 0) base[v] = Vec2(snap(x[xcol[v]]), snap(x[xcol[v] + 1]));
+    if (std::abs(base[v].x()) > 1e9 || std::abs(base[v].y()) > 1e9)
+      throw SolverError("param: vertex " + std::to_string(v) + " maps far outside the lattice range");
+  }
+  std::vector<Vec2> exact(L.wedges.size());
+  for (size_t wi = 0; wi < L.wedges.size(); ++wi) {
+    const WedgeForm& wf = L.wedges[wi];
+    Vec2 val = lattice_rotation(wf.K).cast<double>() * base[wf.vertex];
+    for (const auto& [c, M] : wf.terms) val += M.cast<double>() * tchain[c];
+    exact[wi] = val;
+  }
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) res.uv[f][i] = exact[L.corner_wedge[3 * f + i]];
+
+  // Transitions for both half-edges of every cut edge.
+  for (int e = 0; e < ne; ++e) res.is_cut[e] = L.is_cut[e];
+  double seam = 0;
+  for (int hh = 0; hh < 3 * nf; ++hh) {
+    const int o = t.opposite[hh];
+    if (o < 0 || !L.is_cut[t.edge_of[hh]]) continue;
+    int k;
+    Mat2i Sm;
+    halfedge_transition(L, hh, &k, &Sm);
+    const Vec2 tv = Sm.cast<double>() * tchain[L.edge_chain_of_halfedge[hh]];
+    if (std::abs(tv.x()) > 2e9 || std::abs(tv.y()) > 2e9)
+      throw SolverError("param: translation out of range at half-edge " + std::to_string(hh));
+    res.rotation[hh] = k;
+    res.translation[hh] = Vec2i(int(tv.x()), int(tv.y()));
+    const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+    const int f = face_of(hh), g = face_of(o), i = corner_of(hh), j = corner_of(o);
+    seam = std::max(seam, (R * res.uv[f][i] + tv - res.uv[g][(j + 1) % 3]).norm());
+    seam = std::max(seam, (R * res.uv[f][(i + 1) % 3] + tv - res.uv[g][j]).norm());
+  }
+  res.report.seam_residual = seam;
+  for (int e = 0; e < ne; ++e) res.report.num_cut_edges += L.is_cut[e];
+  res.report.num_chains = nC;
+  res.report.num_singularities = nS;
+
+  // Flips and distortion of the final (exact) map.
+  res.report.flipped_triangles = count_flips(m, res.uv);
+  double dsum = 0, asum = 0;
+  for (int f = 0; f < nf; ++f) {
+    double s1, s2;
+    sv2(P.plane_jacobian(exact, f, h), &s1, &s2);
+    if (!(s2 > 0)) continue;
+    const double d = s1 / s2;
+    res.report.max_distortion = std::max(res.report.max_distortion, d);
+    dsum += d * shape.area[f];
+    asum += shape.area[f];
+  }
+  res.report.mean_distortion = asum > 0 ? dsum / asum : 0;
+  (void)metric;
+  return res;
+}
+
+}  // namespace dupin

@@ -4,6 +4,22 @@
 // Lattice coordinates (a, b): plane point B·(a, b), B = [[1, ½], [0, √3/2]]·h. A 60° rotation
 // is R = [[0, −1], [1, 1]]. Hex centers are integer points; hex vertices are (a+⅓, b+⅓) and
 // (a+⅔, b+⅔) (+ integers).
+//
+// Conventions fixed here (extraction relies on them):
+// - Chart of face f: the map (q-plane of f) → (a, b) has Jacobian ≈ B⁻¹·Rot(−φ_f), φ_f the
+//   combed field angle (FieldResult::angle + branch·π/3): the lattice a-axis (a center-to-center
+//   direction) follows the field's representative direction u, so hex edges (30°, 90°, 150°)
+//   run along G_u. Orientation preserving: a non-flipped triangle has (a, b) signed area > 0.
+// - rotation/translation are stored for EVERY half-edge (both sides of an edge). For a cut edge
+//   with half-edges h (face f) and h' (face g): uv_g = R^{k}·uv_f + t with (k, t) =
+//   (rotation[h], translation[h]), and (rotation[h'], translation[h']) is the exact inverse:
+//   R^{k'} = R^{−k}, t' = −R^{−k}·t. Neither twin is privileged. Uncut interior edges and
+//   boundary half-edges store (0, (0, 0)), and there uv_g = uv_f exactly.
+// - All uv are dyadic rationals (multiples of 2⁻²⁰ plus integers), so R^k·uv + t evaluated in
+//   double precision is exact, and the two sides of every edge agree bit for bit.
+// - Singular vertices (index ≠ 0) have integer (a, b) in every chart of their corners.
+// - Cut chains end at singular vertices, boundary vertices or branch points of the cut graph;
+//   boundary vertices are never singular.
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -20,12 +36,14 @@ using Vec2i = Eigen::Vector2i;
 Mat2i lattice_rotation(int k);
 
 struct ParamOptions {
-  double hex_size = 0;      //!< hex diameter (vertex to vertex) where the surface is flat, in
-                            //!< normalised units; 0 → use target_faces
-  int target_faces = 0;     //!< wanted number of hexagons; used when hex_size = 0
+  double hex_size = 0;      //!< hex diameter D (vertex to vertex) where the surface is flat, in
+                            //!< normalised units (= q-units there): h = D·√3/2; 0 → target_faces
+  int target_faces = 0;     //!< wanted number of hexagons: h = sqrt(q-area / (N·√3/2)); used when
+                            //!< hex_size = 0; both 0 → N = 0.4·#triangles
   int max_rounding_steps = -1;  //!< cap on greedy rounding iterations (-1 = all integer unknowns)
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
   int stiffening_iterations = 5;
+  double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
 };
 
 struct ParamReport {
@@ -33,8 +51,13 @@ struct ParamReport {
   int rounding_iterations = 0;
   int num_integer_unknowns = 0;
   int flipped_triangles = 0;      //!< negative Jacobian after rounding
-  double max_distortion = 0, mean_distortion = 0;  //!< metric distortion of the map per face
+  //! Metric distortion per face: σ₁/σ₂ of B·J (J the (q → (a, b)) Jacobian), 1 = similarity;
+  //! mean is area-weighted over non-flipped faces.
+  double max_distortion = 0, mean_distortion = 0;
   double seam_residual = 0;       //!< max over cut edges of |uv_g − (R^k uv_f + t)|; exactly 0
+  int num_cut_edges = 0, num_chains = 0, num_singularities = 0;
+  int stiffening_iterations = 0;  //!< re-solves spent removing flips
+  double energy_relaxed = 0, energy_rounded = 0;  //!< Σ_f A_f |∇(a,b) − target|², before/after rounding
 };
 
 struct ParamResult {
@@ -42,7 +65,8 @@ struct ParamResult {
   std::vector<std::array<Vec2, 3>> uv;
   //! #3F per half-edge h (face f) with twin h' (face g): for the two shared vertices
   //! uv_g = R^k · uv_f + t with k = rotation[h] ∈ [0,6), t = translation[h] ∈ ℤ².
-  //! Identity (0, (0,0)) on uncut interior edges and on boundary half-edges.
+  //! Identity (0, (0,0)) on uncut interior edges and on boundary half-edges; the twin stores the
+  //! inverse transition (see the conventions above).
   std::vector<int> rotation;
   std::vector<Vec2i> translation;
   std::vector<uint8_t> is_cut;        //!< #E 1 on cut-graph edges
