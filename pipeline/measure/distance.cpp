@@ -84,6 +84,10 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   std::vector<Triangle> ref, out;
   std::vector<int> ref_samples, out_samples;  // per triangle
   ref.reserve(reference.num_faces());
+  for (const auto& f : reference.F)
+    for (int v : f)
+      if (v < 0 || v >= reference.num_vertices())
+        throw InvalidInput("measure: reference face has vertex index " + std::to_string(v) + " out of range", "reference");
   for (const auto& f : reference.F) ref.emplace_back(to_point(reference.V[f[0]]), to_point(reference.V[f[1]]), to_point(reference.V[f[2]]));
   // Polygons as fans around their vertex centroid: exact for planar convex faces, and a
   // reasonable surface for slightly non-planar ones.
@@ -131,7 +135,13 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   ref_tree.accelerate_distance_queries();
   out_tree.accelerate_distance_queries();
   const Sided o2i = sample_against(out, out_samples, out_corners, ref_tree);
-  const Sided i2o = sample_against(ref, ref_samples, reference.V, out_tree);
+  std::vector<uint8_t> ref_used(reference.num_vertices(), 0);
+  std::vector<Vec3> ref_corners;  // unreferenced vertices are not part of the surface
+  for (const auto& f : reference.F)
+    for (int v : f) ref_used[v] = 1;
+  for (int v = 0; v < reference.num_vertices(); ++v)
+    if (ref_used[v]) ref_corners.push_back(reference.V[v]);
+  const Sided i2o = sample_against(ref, ref_samples, ref_corners, out_tree);
 
   const double pct = 100.0 / bbox_diagonal(reference.V);
   DistanceStats s;
