@@ -103,6 +103,8 @@ RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& 
     std::ostringstream m;
     m << "request: malformed JSON at byte " << e.byte << " (" << e.what() << ")";
     throw InvalidInput(m.str(), "body");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number literal that overflows a double
+    throw InvalidInput(std::string("request: malformed JSON (") + e.what() + ")", "body");
   }
   if (!j.is_object()) throw InvalidInput("request: the body must be a JSON object {\"mesh\": ..., \"params\": ...}", "body");
   // {"vertices", "faces"} at the top level is accepted as a mesh without params.

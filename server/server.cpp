@@ -289,9 +289,15 @@ struct Server::Impl {
       return Failure{415, "unsupported_media_type", "request: use Content-Encoding: gzip", "Content-Encoding", false, true};
     if (req.has_header("Content-Length")) {
       const auto len = std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
-      if (len > max_body())
+      if (len > max_body()) {
+        // A client that does not wait for 100 Continue is already sending: if the excess is
+        // moderate, read and drop it so the answer reaches the client (closing on unread data
+        // resets the connection before the client reads); otherwise close.
+        const bool drain = len <= 4 * max_body() + (16u << 20);
+        if (drain) reader([](const char*, size_t) { return true; });
         return Failure{413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
-                                             std::to_string(max_body()) + " bytes", "body", false, true};
+                                             std::to_string(max_body()) + " bytes", "body", false, !drain};
+      }
     }
     const size_t limit = compressed ? max_inflated() : max_body();
     bool over = false;

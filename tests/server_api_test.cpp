@@ -271,13 +271,20 @@ TEST_F(ServerTest, NanVertexIs400NamingVertex) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 400) << r->body;
   expect_error(json::parse(r->body), "invalid_input", "vertices[2]");
-  // JSON cannot spell NaN; an overflowing literal is infinite.
+  // JSON cannot spell NaN; an overflowing literal is malformed JSON.
   auto r2 = c.Post("/v1/remesh",
                    R"({"mesh": {"vertices": [[0,0,0],[1,0,0],[0,1e999,0],[0,0,1]], "faces": [[0,1,2],[0,1,3],[1,2,3],[0,2,3]]}, "params": {"method": "tpi"}})",
                    "application/json");
   ASSERT_TRUE(r2);
   EXPECT_EQ(r2->status, 400) << r2->body;
-  expect_error(json::parse(r2->body), "invalid_input", "vertices[2]");
+  expect_error(json::parse(r2->body), "invalid_input", "body");
+  // A vertex that is not a number is named.
+  auto r3 = c.Post("/v1/remesh",
+                   R"({"mesh": {"vertices": [[0,0,0],[1,0,0],[0,null,0],[0,0,1]], "faces": [[0,1,2],[0,1,3],[1,2,3],[0,2,3]]}, "params": {"method": "tpi"}})",
+                   "application/json");
+  ASSERT_TRUE(r3);
+  EXPECT_EQ(r3->status, 400) << r3->body;
+  expect_error(json::parse(r3->body), "invalid_input", "vertices[2]");
 }
 
 TEST_F(ServerTest, UnknownPathAndMethodAreJsonErrors) {
@@ -545,14 +552,10 @@ TEST_F(ServerTest, ServerMatchesOpenApi) {
   for (auto p = spec["paths"].begin(); p != spec["paths"].end(); ++p) {
     for (auto op = p.value().begin(); op != p.value().end(); ++op) {
       const std::string path = p.key(), method = op.key();
-      httplib::Result r;
-      if (method == "get") {
-        r = c.Get(path.c_str());
-      } else if (path == "/v1/remesh") {
-        r = c.Post(path.c_str(), remesh_body(m, {{"method", "tpi"}}).dump(), "application/json");
-      } else {
-        r = c.Post(path.c_str(), hops_body(m, false, "remesh").dump(), "application/json");
-      }
+      httplib::Result r = method == "get" ? c.Get(path.c_str())
+                          : path == "/v1/remesh"
+                              ? c.Post(path.c_str(), remesh_body(m, {{"method", "tpi"}}).dump(), "application/json")
+                              : c.Post(path.c_str(), hops_body(m, false, "remesh").dump(), "application/json");
       ASSERT_TRUE(r) << method << " " << path;
       const json& responses = op.value()["responses"];
       const std::string status = std::to_string(r->status);
