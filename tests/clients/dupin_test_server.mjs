@@ -36,6 +36,9 @@ export async function startServer(env = {}) {
   const e = { ...process.env, DUPIN_HOST: '127.0.0.1', DUPIN_PORT: String(port), DUPIN_LOG_FORMAT: 'text' };
   for (const [k, v] of Object.entries(env)) e[`DUPIN_${k.toUpperCase()}`] = String(v);
   const proc = spawn(bin, [], { env: e, stdio: ['ignore', 'pipe', 'pipe'] });
+  // Never outlive the test process, even when it dies before its after() hooks.
+  const reap = () => { if (proc.exitCode === null) proc.kill('SIGKILL'); };
+  process.once('exit', reap);
   let log = '';
   proc.stdout.on('data', (d) => { log += d; });
   proc.stderr.on('data', (d) => { log += d; });

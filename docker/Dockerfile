@@ -1,0 +1,50 @@
+# syntax=docker/dockerfile:1
+# dupin-server image (issue 9). From the repository root:
+#   docker build -f docker/Dockerfile -t dupin-server .
+#   docker run --rm -p 8080:8080 dupin-server
+# Build stage: the same package script as README and CI (scripts/install-deps.sh build), then
+# CMake/Ninja. Runtime stage: only the shared libraries dupin-server links (checked against
+# `ldd` by tests/deploy/test_dockerfile.sh), a non-root user, a /livez health check.
+
+FROM debian:bookworm AS build
+WORKDIR /src
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN bash scripts/install-deps.sh build && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN --mount=type=cache,target=/root/.cache/ccache \
+    CCACHE_DIR=/root/.cache/ccache cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DDUPIN_BUILD_TESTS=OFF \
+ && cmake --build /build --target dupin-server -j"$(nproc)" \
+ && strip /build/server/dupin-server
+
+FROM debian:bookworm-slim AS runtime
+# One package per shared library of dupin-server (ldd + dpkg -S); nothing else.
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libc6 libgcc-s1 libstdc++6 libgmp10 zlib1g libssl3 libbrotli1 libdraco7 libcpp-httplib0.11 \
+ && rm -rf /var/lib/apt/lists/*
+RUN groupadd --system --gid 10001 dupin \
+ && useradd --system --uid 10001 --gid dupin --no-create-home --shell /usr/sbin/nologin dupin
+COPY --from=build /build/server/dupin-server /usr/local/bin/dupin-server
+
+# Every setting is an environment variable (README "Deployment" lists them with defaults).
+ENV DUPIN_HOST=0.0.0.0 \
+    DUPIN_PORT=8080 \
+    DUPIN_WORKERS=0 \
+    DUPIN_QUEUE=16 \
+    DUPIN_HTTP_THREADS=0 \
+    DUPIN_MAX_BODY_MB=64 \
+    DUPIN_MAX_DECOMPRESSED_MB=512 \
+    DUPIN_MAX_FACES=2000000 \
+    DUPIN_TIMEOUT_S=300 \
+    DUPIN_RETRY_AFTER_S=2 \
+    DUPIN_DRAIN_TIMEOUT_S=0 \
+    DUPIN_LOG_FORMAT=json
+
+USER 10001:10001
+EXPOSE 8080
+# A probe without curl: bash's /dev/tcp, one HTTP/1.0 GET of /livez, success on status 200.
+HEALTHCHECK --interval=15s --timeout=3s --start-period=5s --retries=3 \
+  CMD ["bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/${DUPIN_PORT:-8080} && printf 'GET /livez HTTP/1.0\\r\\nHost: localhost\\r\\n\\r\\n' >&3 && head -n 1 <&3 | grep -q ' 200 '"]
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["/usr/local/bin/dupin-server"]

@@ -1,0 +1,20 @@
+# Client tests (issue 8): each starts its own dupin-server on a loopback port, so they need the
+# server target; the binary's path reaches them through DUPIN_SERVER_BIN.
+if(NOT TARGET dupin-server)
+  return()
+endif()
+find_program(DUPIN_PYTHON3 NAMES python3 REQUIRED)
+find_program(DUPIN_BASH NAMES bash REQUIRED)
+set(_env "DUPIN_SERVER_BIN=$<TARGET_FILE:dupin-server>" "PYTHONDONTWRITEBYTECODE=1")
+
+add_test(NAME clients_python
+  COMMAND ${DUPIN_PYTHON3} -m unittest -v test_python_client
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME clients_grasshopper
+  COMMAND ${DUPIN_PYTHON3} -m unittest -v test_grasshopper
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME clients_js COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_js_tests.sh)
+add_test(NAME clients_curl COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/test_curl_scripts.sh)
+add_test(NAME clients_viewer COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh)
+set_tests_properties(clients_python clients_grasshopper clients_js clients_curl clients_viewer PROPERTIES
+  ENVIRONMENT "${_env}" TIMEOUT 300)
