@@ -1,0 +1,241 @@
+#! python3
+# env: C:/dupin/clients/python
+# ^ Rhino 8 script editor: put the path of your dupin checkout's clients/python folder above
+#   (it adds the folder to sys.path), or set the environment variable DUPIN_CLIENT_PATH.
+"""dupin remesh: a Rhino 8 Grasshopper Python 3 script component (clients/grasshopper/README.md).
+
+Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces (int),
+                      params (str: extra parameters, JSON or name=value lines), server (str), run (bool)
+Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
+                      face), colors (per face), panels (one coloured mesh per face, for preview),
+                      types (per face), stats (text), log (text)
+
+Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
+outside Rhino with a stand-in module (tests/clients/test_grasshopper.py)."""
+import json
+import os
+import sys
+
+
+def _import_client():
+    try:
+        import dupin_client  # noqa: F401
+    except ImportError:
+        for p in (os.environ.get("DUPIN_CLIENT_PATH"),
+                  os.path.join(os.path.dirname(os.path.abspath(globals().get("__file__", "."))), "..", "python")):
+            if p and os.path.isdir(p) and p not in sys.path:
+                sys.path.append(p)
+        import dupin_client  # noqa: F401
+    return sys.modules["dupin_client"]
+
+
+# ---- plain Python ---------------------------------------------------------------------------
+PLANARITY_LIMIT = 1.0  # percent: the accepted limit for glass panels (paper §7)
+
+
+def parse_params(text):
+    """Extra parameters from a panel: a JSON object, or one name=value per line/semicolon."""
+    if not text:
+        return {}
+    text = str(text).strip()
+    if text.startswith("{"):
+        return json.loads(text)
+    out = {}
+    for item in text.replace(";", "\n").splitlines():
+        item = item.strip()
+        if not item or item.startswith("#"):
+            continue
+        if "=" not in item:
+            raise ValueError("params: expected name=value, got '{}'".format(item))
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()  # the server converts strings to the declared types
+    return out
+
+
+def collect_params(hex_size=None, method=None, target_faces=None, params=None):
+    """The request's parameters: the component's typed inputs win over the params panel."""
+    p = parse_params(params)
+    if hex_size:
+        p["hex_size"] = float(hex_size)
+    if method:
+        p["method"] = str(method)
+    if target_faces:
+        p["target_faces"] = int(target_faces)
+    return p
+
+
+def planarity_rgb(p, limit=PLANARITY_LIMIT):
+    """Green (0) → yellow (limit/2) → red (≥ limit): a face is red when it is not flat enough."""
+    t = max(0.0, min(1.0, float(p) / limit)) if limit > 0 else 1.0
+    if t < 0.5:
+        return (int(round(510 * t)), 200, 60)
+    return (255, int(round(200 * (2 - 2 * t))), 60)
+
+
+def _newell(points):
+    nx = ny = nz = 0.0
+    for i, a in enumerate(points):
+        b = points[(i + 1) % len(points)]
+        nx += (a[1] - b[1]) * (a[2] + b[2])
+        ny += (a[2] - b[2]) * (a[0] + b[0])
+        nz += (a[0] - b[0]) * (a[1] + b[1])
+    return nx, ny, nz
+
+
+def triangulate(vertices, face):
+    """Ear clipping of one polygon in the plane of its Newell normal (concave hexagons too):
+    triangles as vertex-index triples, same orientation as the face."""
+    face = list(face)
+    if len(face) < 3:
+        return []
+    if len(face) == 3:
+        return [tuple(face)]
+    pts = [vertices[i] for i in face]
+    n = _newell(pts)
+    k = max(range(3), key=lambda i: abs(n[i]))
+    u, v = (k + 1) % 3, (k + 2) % 3
+    s = 1.0 if n[k] >= 0 else -1.0
+    p2 = [(p[u], s * p[v]) for p in pts]
+
+    def cross(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    idx = list(range(len(face)))
+    tris = []
+    guard = 0
+    while len(idx) > 3 and guard < 10 * len(face):
+        guard += 1
+        for j in range(len(idx)):
+            i0, i1, i2 = idx[j - 1], idx[j], idx[(j + 1) % len(idx)]
+            a, b, c = p2[i0], p2[i1], p2[i2]
+            if cross(a, b, c) <= 0:
+                continue
+            if any(cross(a, b, p2[m]) >= 0 and cross(b, c, p2[m]) >= 0 and cross(c, a, p2[m]) >= 0
+                   for m in idx if m not in (i0, i1, i2)):
+                continue
+            tris.append((face[i0], face[i1], face[i2]))
+            idx.pop(j)
+            break
+        else:
+            break  # degenerate: fan over the rest
+    for j in range(1, len(idx) - 1):
+        tris.append((face[idx[0]], face[idx[j]], face[idx[j + 1]]))
+    return tris
+
+
+def summarize(result):
+    counts = result.face_type_counts()
+    lines = ["{} faces, max planarity {:.3g} % (limit {} %)".format(
+        result.num_faces, result.max_planarity, PLANARITY_LIMIT)]
+    lines += ["  {}: {}".format(t, n) for t, n in sorted(counts.items())]
+    st = result.statistics
+    for key in ("num_non_hex", "singularities"):
+        if key in st:
+            lines.append("  {}: {}".format(key, st[key]))
+    if "total" in result.times:
+        lines.append("time: {:.2f} s".format(result.times["total"]))
+    lines += ["warning: " + w for w in result.warnings]
+    return "\n".join(lines)
+
+
+def remesh_lists(vertices, faces, params, server=None, client=None):
+    """One request; raises dupin_client.DupinError with the server's message."""
+    dc = _import_client()
+    c = client or dc.Client(server or None, timeout=600, retries=3)
+    return c.remesh(vertices, faces, **params)
+
+
+# ---- RhinoCommon conversions (the only Rhino-specific code) ---------------------------------
+def mesh_to_lists(mesh):
+    """Rhino Mesh → ([[x,y,z]...], [[a,b,c(,d)]...])."""
+    vertices = [[float(p.X), float(p.Y), float(p.Z)] for p in mesh.Vertices]
+    faces = []
+    for f in mesh.Faces:
+        faces.append([f.A, f.B, f.C, f.D] if f.IsQuad else [f.A, f.B, f.C])
+    return vertices, faces
+
+
+def _rg():
+    import Rhino.Geometry as rg
+    return rg
+
+
+def _net_int_list(xs):
+    try:
+        from System.Collections.Generic import List
+        out = List[int]()
+        for x in xs:
+            out.Add(int(x))
+        return out
+    except ImportError:
+        return [int(x) for x in xs]
+
+
+def to_color(rgb):
+    from System.Drawing import Color
+    return Color.FromArgb(255, rgb[0], rgb[1], rgb[2])
+
+
+def polyline_curve(vertices, face):
+    rg = _rg()
+    pts = [rg.Point3d(*vertices[i]) for i in face]
+    pts.append(rg.Point3d(*vertices[face[0]]))
+    return rg.PolylineCurve(pts)
+
+
+def ngon_mesh(vertices, faces):
+    """Rhino Mesh with one n-gon per PHex face (its triangles underneath)."""
+    rg = _rg()
+    m = rg.Mesh()
+    for v in vertices:
+        m.Vertices.Add(v[0], v[1], v[2])
+    for f in faces:
+        ids = [m.Faces.AddFace(a, b, c) for a, b, c in triangulate(vertices, f)]
+        if len(f) > 3:
+            m.Ngons.AddNgon(rg.MeshNgon.Create(_net_int_list(f), _net_int_list(ids)))
+    m.Normals.ComputeNormals()
+    return m
+
+
+def face_panel(vertices, face, color):
+    """One face as its own small mesh coloured `color` (Custom Preview shows per-face colours)."""
+    m = ngon_mesh([vertices[i] for i in face], [list(range(len(face)))])
+    m.VertexColors.CreateMonotoneMesh(color)
+    return m
+
+
+# ---- the component --------------------------------------------------------------------------
+def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None):
+    out = {"polylines": [], "phex": None, "planarity": [], "colors": [], "panels": [], "types": [],
+           "stats": "", "log": ""}
+    if not run:
+        out["log"] = "set run to True to remesh"
+        return out
+    if mesh is None:
+        out["log"] = "no input mesh"
+        return out
+    dc = _import_client()
+    vertices, faces = mesh_to_lists(mesh)
+    try:
+        result = remesh_lists(vertices, faces, collect_params(hex_size, method, target_faces, params), server, client)
+    except dc.DupinError as e:
+        out["log"] = "dupin: " + str(e)
+        return out
+    rgb = [planarity_rgb(p) for p in result.planarity]
+    out["polylines"] = [polyline_curve(result.vertices, f) for f in result.faces]
+    out["phex"] = ngon_mesh(result.vertices, result.faces)
+    out["planarity"] = list(result.planarity)
+    out["colors"] = [to_color(c) for c in rgb]
+    out["panels"] = [face_panel(result.vertices, f, c) for f, c in zip(result.faces, out["colors"])]
+    out["types"] = list(result.face_types)
+    out["stats"] = summarize(result)
+    out["log"] = "ok: " + out["stats"].splitlines()[0]
+    return out
+
+
+if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are assigned back
+    _g = globals()
+    _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
+                       _g.get("params"), _g.get("server"), _g.get("run", True))
+    polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
+    panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]

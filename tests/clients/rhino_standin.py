@@ -1,0 +1,117 @@
+"""A stand-in for the few RhinoCommon / System calls clients/grasshopper/dupin_gh.py uses, so that
+its logic runs (and is tested) outside Rhino. install() puts Rhino, Rhino.Geometry, System and
+System.Drawing into sys.modules. Only the members the script calls exist: a new call fails loudly."""
+import sys
+import types
+
+
+class Point3d:
+    def __init__(self, x, y, z):
+        self.X, self.Y, self.Z = float(x), float(y), float(z)
+
+    def __eq__(self, o):
+        return (self.X, self.Y, self.Z) == (o.X, o.Y, o.Z)
+
+
+class PolylineCurve:
+    def __init__(self, points):
+        self.points = list(points)
+
+    @property
+    def IsClosed(self):
+        return len(self.points) > 3 and self.points[0] == self.points[-1]
+
+    @property
+    def PointCount(self):
+        return len(self.points)
+
+
+class MeshFace:
+    def __init__(self, a, b, c, d=None):
+        self.A, self.B, self.C = a, b, c
+        self.D = c if d is None else d
+
+    @property
+    def IsQuad(self):
+        return self.C != self.D
+
+
+class _Vertices(list):
+    def Add(self, x, y, z):
+        self.append(Point3d(x, y, z))
+        return len(self) - 1
+
+
+class _Faces(list):
+    def AddFace(self, a, b, c, d=None):
+        self.append(MeshFace(a, b, c, d))
+        return len(self) - 1
+
+
+class _Ngons(list):
+    def AddNgon(self, ngon):
+        self.append(ngon)
+        return len(self) - 1
+
+
+class MeshNgon:
+    def __init__(self, vertex_indices, face_indices):
+        self.vertices, self.faces = list(vertex_indices), list(face_indices)
+
+    @staticmethod
+    def Create(vertex_indices, face_indices):
+        return MeshNgon(vertex_indices, face_indices)
+
+
+class _Normals:
+    def __init__(self):
+        self.computed = False
+
+    def ComputeNormals(self):
+        self.computed = True
+        return True
+
+
+class _VertexColors(list):
+    def __init__(self, mesh):
+        super().__init__()
+        self.mesh = mesh
+
+    def CreateMonotoneMesh(self, color):
+        self[:] = [color] * len(self.mesh.Vertices)
+        return True
+
+
+class Mesh:
+    def __init__(self):
+        self.Vertices = _Vertices()
+        self.Faces = _Faces()
+        self.Ngons = _Ngons()
+        self.Normals = _Normals()
+        self.VertexColors = _VertexColors(self)
+
+
+class Color:
+    def __init__(self, a, r, g, b):
+        self.A, self.R, self.G, self.B = a, r, g, b
+
+    @staticmethod
+    def FromArgb(a, r, g, b):
+        for c in (a, r, g, b):
+            if not (isinstance(c, int) and 0 <= c <= 255):
+                raise ValueError("Color.FromArgb: component {} out of 0..255".format(c))
+        return Color(a, r, g, b)
+
+
+def install():
+    rhino = types.ModuleType("Rhino")
+    geometry = types.ModuleType("Rhino.Geometry")
+    for cls in (Point3d, PolylineCurve, Mesh, MeshNgon, MeshFace):
+        setattr(geometry, cls.__name__, cls)
+    rhino.Geometry = geometry
+    system = types.ModuleType("System")
+    drawing = types.ModuleType("System.Drawing")
+    drawing.Color = Color
+    system.Drawing = drawing
+    sys.modules.update({"Rhino": rhino, "Rhino.Geometry": geometry, "System": system, "System.Drawing": drawing})
+    return geometry
