@@ -99,6 +99,9 @@ TEST(Generators, NamesMatchExpectations) {
   for (const auto& e : expectations()) expected.insert(e.name);
   EXPECT_EQ(names, expected);
   EXPECT_THROW(generate_shape("teapot"), InvalidInput);
+  EXPECT_THROW(generate_shape("sphere", {.resolution = 0}), InvalidInput);
+  EXPECT_THROW(generate_shape("sphere", {.radius = -1}), InvalidInput);
+  EXPECT_THROW(generate_shape("torus", {.radius = 3, .major_radius = 2}), InvalidInput);
 }
 
 TEST(Generators, TopologyOrientationAndSurface) {

@@ -52,6 +52,12 @@ TEST(Tpi, SpherePlanarClosedDual) {
   EXPECT_EQ(s.boundary_loops, 0);
   EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{5, 12}, {6, m.num_vertices() - 12}}));
   EXPECT_EQ(s.convex_hex, m.num_vertices() - 12);
+  // Faces run CCW seen from outside: the fan-triangulated dual has positive signed volume.
+  double volume = 0;
+  for (const auto& F : r.mesh.F)
+    for (size_t i = 1; i + 1 < F.size(); ++i)
+      volume += r.mesh.V[F[0]].dot(r.mesh.V[F[i]].cross(r.mesh.V[F[i + 1]])) / 6;
+  EXPECT_GT(volume, 4.0);  // ≈ 4π/3: faces lie on near-radial tangent planes of the unit sphere
   // The dual of a convex polyhedron's tangent planes circumscribes it: every dual vertex is
   // outside the unit sphere, and close to it for a fine mesh.
   for (const auto& p : r.mesh.V) {

@@ -403,6 +403,17 @@ std::vector<std::string> generator_names() {
 
 TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   if (o.resolution < 1) throw InvalidInput("generate: resolution must be >= 1", "resolution");
+  if (o.resolution > 4096) throw InvalidInput("generate: resolution must be <= 4096", "resolution");
+  auto positive = [](double v, const char* field) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw InvalidInput(std::string("generate: ") + field + " must be a positive number", field);
+  };
+  positive(o.radius, "radius");
+  positive(o.major_radius, "major_radius");
+  positive(o.height, "height");
+  positive(o.scale, "scale");
+  if (name == "torus" && !(o.radius < o.major_radius))
+    throw InvalidInput("generate: torus needs radius < major_radius (else it self-intersects)", "radius");
   const int n = o.resolution;
   // Rows of an interlocked ring lattice are equilateral when their spacing is √3/2 of the step.
   const double row = std::sqrt(3.0) / 2.0;

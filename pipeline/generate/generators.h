@@ -17,7 +17,8 @@ struct GeneratorOptions {
 };
 
 //! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
-//! schwarz_p, canopy, genus2. Throws InvalidInput for an unknown name. How the options map:
+//! schwarz_p, canopy, genus2. Throws InvalidInput for an unknown name, resolution outside
+//! [1, 4096], a non-positive size, or a torus with radius ≥ major_radius. How the options map:
 //!   sphere     make_sphere(radius, resolution)
 //!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
 //!   torus      make_torus(major_radius, radius, resolution, round(resolution·r/(R·√3/2)))
