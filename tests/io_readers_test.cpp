@@ -3,6 +3,7 @@
 // fuzz: readers must return or throw dupin::Error on any bytes, never crash or throw anything else.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -246,7 +247,9 @@ TEST(IoFuzz, ReadersNeverCrashOnMutatedInput) {
   const char* interesting[] = {"-", "0", "9999999999", "nan", "inf", "\n", " ", "/", "#", "1e400", "-2147483648", "\xff"};
   int ok = 0, errors = 0;
   for (const auto& [fmt, seed] : seeds) {
-    for (int iter = 0; iter < 1500; ++iter) {
+    // DUPIN_FUZZ_ITERS raises the count for a long sanitizer run.
+    const int iters = std::getenv("DUPIN_FUZZ_ITERS") ? std::atoi(std::getenv("DUPIN_FUZZ_ITERS")) : 1500;
+    for (int iter = 0; iter < iters; ++iter) {
       std::string s = seed;
       int edits = 1 + rng() % 4;
       for (int k = 0; k < edits && !s.empty(); ++k) {

@@ -417,3 +417,36 @@ TEST(IoValidate, LoadAndValidate200kTrianglesIsFast) {
     EXPECT_LT(cpu_s, 3.0);  // loose guard against accidental quadratic behaviour (CPU: the machine is shared)
   }
 }
+
+TEST(IoValidate, PinchedFaceAfterWeldIsSplit) {
+  // A hexagon whose corners 0 and 3 coincide (split vertex): two triangles touching at a point.
+  PolyMesh m;
+  m.V = {Vec3(0, 0, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(1e-12, 0, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)};
+  m.F = {{0, 1, 2, 3, 4, 5}};
+  auto v = validate_mesh(m, {.split_nonmanifold_vertices = true});
+  EXPECT_EQ(v.mesh.num_faces(), 2);
+  ASSERT_NE(find_repair(v.report, "split_pinched_face"), nullptr);
+  EXPECT_EQ(v.report.components, 2);
+  // Without splitting the pinch point is a bow-tie.
+  EXPECT_EQ(expect_error<TopologyError>([&] { validate_mesh(m); }).field(), "vertices[0]");
+}
+
+TEST(IoValidate, HugePolygons) {
+  const int n = 3000;
+  PolyMesh convex, star;
+  std::vector<int> f;
+  for (int i = 0; i < n; ++i) {
+    double t = 2 * M_PI * i / n, r = i % 2 ? 0.5 : 1.0;
+    convex.V.emplace_back(std::cos(t), std::sin(t), 0);
+    star.V.emplace_back(r * std::cos(t), r * std::sin(t), 0);
+    f.push_back(i);
+  }
+  convex.F = {f};
+  star.F = {f};
+  auto v = validate_mesh(convex);
+  EXPECT_EQ(v.mesh.num_faces(), n - 2);
+  EXPECT_EQ(v.report.euler_characteristic, 1);
+  auto e = expect_error<InvalidInput>([&] { validate_mesh(star); });
+  EXPECT_EQ(e.field(), "faces[0]");
+  EXPECT_TRUE(contains(e.what(), "non-convex")) << e.what();
+}

@@ -30,6 +30,10 @@ void triangulate_polygon(const std::vector<Vec3>& V, const int* poly, int n,
     out.push_back({poly[0], poly[1], poly[2]});
     return;
   }
+  if (n > kMaxEarClipCorners) {
+    for (int i = 1; i + 1 < n; ++i) out.push_back({poly[0], poly[i], poly[i + 1]});
+    return;
+  }
   // Newell normal: robust plane normal of a non-planar polygon, its sign gives the orientation.
   Vec3 nrm = Vec3::Zero(), centroid = Vec3::Zero();
   for (int i = 0; i < n; ++i) {
@@ -103,6 +107,23 @@ void triangulate_polygon(const std::vector<Vec3>& V, const int* poly, int n,
     --remaining;
   }
   out.push_back({poly[prv[start]], poly[start], poly[nxt[start]]});
+}
+
+bool polygon_is_convex(const std::vector<Vec3>& V, const int* poly, int n) {
+  Vec3 nrm = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = V[poly[i]];
+    const Vec3& q = V[poly[(i + 1) % n]];
+    nrm += Vec3((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()),
+                (p.x() - q.x()) * (p.y() + q.y()));
+  }
+  for (int i = 0; i < n; ++i) {
+    const Vec3& a = V[poly[(i + n - 1) % n]];
+    const Vec3& b = V[poly[i]];
+    const Vec3& c = V[poly[(i + 1) % n]];
+    if ((b - a).cross(c - b).dot(nrm) < 0) return false;
+  }
+  return true;
 }
 
 }  // namespace dupin

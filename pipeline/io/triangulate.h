@@ -13,7 +13,14 @@ namespace dupin {
 //! the plane of the Newell normal; among the valid ears the one with the best shape is taken
 //! (for n <= 64), so concave hexagons and T-junction vertices never yield overlapping or
 //! zero-area triangles. Self-intersecting polygons still give n - 2 triangles (forced ears).
+//! Polygons with more corners than this are fanned (ear clipping is quadratic or worse);
+//! validation accepts them only when convex (polygon_is_convex).
+constexpr int kMaxEarClipCorners = 1000;
+
 void triangulate_polygon(const std::vector<Vec3>& V, const int* poly, int n,
                          std::vector<std::array<int, 3>>& out);
+
+//! True when every corner turns the same way (or is straight) about the Newell normal.
+bool polygon_is_convex(const std::vector<Vec3>& V, const int* poly, int n);
 
 }  // namespace dupin

@@ -148,18 +148,24 @@ bool find_repeat(const std::vector<int>& f, int& first, int& second) {
 // Splits a polygon that visits a vertex twice (a "figure eight" created by welding) into
 // simple loops; loops with fewer than 3 corners are dropped.
 void split_pinched(std::vector<int> f, std::vector<std::vector<int>>& out) {
-  int i, j;
-  collapse_consecutive(f);
-  if (f.size() < 3) return;
-  if (!find_repeat(f, i, j)) {
-    out.push_back(std::move(f));
-    return;
+  std::vector<std::vector<int>> todo;  // explicit stack: a long polygon must not recurse deeply
+  todo.push_back(std::move(f));
+  while (!todo.empty()) {
+    std::vector<int> g = std::move(todo.back());
+    todo.pop_back();
+    collapse_consecutive(g);
+    if (g.size() < 3) continue;
+    int i, j;
+    if (!find_repeat(g, i, j)) {
+      out.push_back(std::move(g));
+      continue;
+    }
+    std::vector<int> a(g.begin() + i, g.begin() + j);
+    std::vector<int> b(g.begin(), g.begin() + i);
+    b.insert(b.end(), g.begin() + j, g.end());
+    todo.push_back(std::move(a));
+    todo.push_back(std::move(b));
   }
-  std::vector<int> a(f.begin() + i, f.begin() + j);
-  std::vector<int> b(f.begin(), f.begin() + i);
-  b.insert(b.end(), f.begin() + j, f.end());
-  split_pinched(std::move(a), out);
-  split_pinched(std::move(b), out);
 }
 
 }  // namespace
@@ -214,6 +220,12 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
     if (face.size() >= 3 && find_repeat(face, a, b))
       throw InvalidInput("validate: " + fname(f) + " uses vertex " + std::to_string(face[a]) +
                              " twice (a face must not repeat a vertex)",
+                         fname(f));
+    if (static_cast<int>(face.size()) > kMaxEarClipCorners &&
+        !polygon_is_convex(raw.V, face.data(), static_cast<int>(face.size())))
+      throw InvalidInput("validate: " + fname(f) + " is a non-convex polygon with " +
+                             std::to_string(face.size()) + " corners; at most " +
+                             std::to_string(kMaxEarClipCorners) + " are supported (triangulate it first)",
                          fname(f));
     triangles += std::max<long long>(0, static_cast<long long>(face.size()) - 2);
   }
