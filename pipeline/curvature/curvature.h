@@ -33,21 +33,34 @@ struct CurvatureOptions {
 };
 
 struct CurvatureResult {
-  // Per vertex (#V): 3×3 symmetric shape operator restricted to the tangent plane.
+  //! #V 3×3 symmetric shape operator in ambient coordinates, zero along the vertex normal:
+  //! eigenvalues k_min, k_max (and 0), eigenvectors the principal directions. Sign: positive
+  //! where the surface bends away from the normal (sphere with outward normals: +1/r).
   std::vector<Eigen::Matrix3d> vertex_shape_operator;
-  std::vector<Vec3> vertex_normal;          //!< #V unit normals
+  std::vector<Vec3> vertex_normal;          //!< #V unit, angle-weighted face normals
   // Per face (#F), k_min ≤ k_max, directions unit and tangent to the face, d_min ⟂ d_max.
   std::vector<double> k_min, k_max;
   std::vector<Vec3> d_min, d_max;
   std::vector<CurvatureClass> face_class;   //!< #F
-  std::vector<uint8_t> highly_curved;       //!< #F 1 if in the top δ_max by ρ
+  std::vector<uint8_t> highly_curved;       //!< #F 1 if highly curved (see CurvatureOptions); never planar
   std::vector<double> rho;                  //!< #F ρ = sqrt(k_min² + k_max²)
-  double rho_planar_threshold = 0;          //!< ρ below which a face is planar
-  double rho_curved_threshold = 0;          //!< ρ above which a face is highly curved
+  double rho_planar_threshold = 0;          //!< planar ⇔ ρ ≤ this (−1: no planar faces)
+  double rho_curved_threshold = 0;          //!< highly curved needs ρ ≥ this (and ρ > 0)
   double ball_radius = 0;                   //!< absolute radius of the estimator's ball (mesh units)
 };
 
 //! Curvature of a manifold, normalised (unit bbox diagonal) triangle mesh.
+//!
+//! Per vertex v, over the ball B of radius `radius` × mean edge length around v (vertices
+//! gathered by BFS over edges while inside B, edges clipped to B exactly):
+//!   T = Σ_e β(e) |e ∩ B| ū ūᵀ / Σ_e A_e |e ∩ B|/|e|,
+//! β the signed dihedral angle (0 on boundary edges), A_e the edge's third of its faces' area,
+//! ū the edge direction carried into v's tangent plane by the minimal rotation from the edge
+//! normal to v's normal (projecting instead would drop the tilted edges' weight). The normal
+//! cycle has the principal directions swapped; S = [n]× T [n]×ᵀ swaps them back. Faces average
+//! their corners' S, restricted to the face plane. At open edges the ball is cut by the boundary
+//! and normalised by the area it covers (boundary edges bring area, no curvature).
+//! Throws InvalidInput for radius ≤ 0 or zero mean edge length, Cancelled via `cancel`.
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                   const CurvatureOptions& opt = {},
                                   const CancelToken* cancel = nullptr);

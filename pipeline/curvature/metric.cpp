@@ -251,7 +251,7 @@ CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
   const int nf = m.num_faces(), nv = m.num_vertices();
   if (static_cast<int>(metric.sqrt_tensor.size()) != nf ||
       static_cast<int>(metric.frame.size()) != nf)
-    throw InvalidInput("metric: metric has " + std::to_string(metric.sqrt_tensor.size()) +
+    throw InvalidInput("curvature_shape: metric has " + std::to_string(metric.sqrt_tensor.size()) +
                        " faces, mesh has " + std::to_string(nf));
   CurvatureShape s;
   s.q.resize(nf);
@@ -270,7 +270,7 @@ CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
     const Vec2 a = s.q[f][1] - s.q[f][0], b = s.q[f][2] - s.q[f][0];
     s.area[f] = 0.5 * (a.x() * b.y() - a.y() * b.x());
     if (!(s.area[f] > 0))
-      throw TopologyError("metric: face " + std::to_string(f) +
+      throw TopologyError("curvature_shape: face " + std::to_string(f) +
                               " is degenerate (q-triangle area " + std::to_string(s.area[f]) + ")",
                           "faces[" + std::to_string(f) + "]");
     for (int i = 0; i < 3; ++i) {
@@ -308,7 +308,7 @@ std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& t,
   std::vector<Vec3> X = m.V;
   if (nf == 0) return X;
   if (static_cast<int>(shape.q.size()) != nf)
-    throw InvalidInput("metric: curvature shape has " + std::to_string(shape.q.size()) +
+    throw InvalidInput("curvature_shape: curvature shape has " + std::to_string(shape.q.size()) +
                        " faces, mesh has " + std::to_string(nf));
   const double eps = 1e-4;
   std::vector<Eigen::Triplet<double>> trip;
@@ -325,7 +325,7 @@ std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& t,
   A.setFromTriplets(trip.begin(), trip.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
   if (solver.info() != Eigen::Success)
-    throw SolverError("metric: factorisation for the curvature-shape embedding failed");
+    throw SolverError("curvature_shape: factorisation for the embedding failed");
   std::vector<Eigen::Matrix<double, 3, 2>> Rf(nf);
   Eigen::MatrixXd rhs(nv, 3);
   for (int it = 0; it < 8; ++it) {

@@ -28,12 +28,19 @@ FaceFrame face_frame(const TriMesh& m, int f);
 
 struct MetricResult {
   std::vector<FaceFrame> frame;        //!< #F; e1 along the face's first edge
-  std::vector<Eigen::Matrix2d> tensor; //!< #F II+ in (e1, e2) coordinates, SPD
+  //! #F II+ in (e1, e2) coordinates, SPD, eigenvalues in [1, 1 + a·max|k|/κ]. Non-planar faces:
+  //! U diag(f(|k_min|), f(|k_max|)) Uᵀ. Planar faces: exp of the harmonic interpolation (dual
+  //! graph, uniform weights) of the neighbours' log-tensors, taken as ambient 3×3 tensors so
+  //! that no frame transport is needed, projected back to the face plane; identity where a
+  //! planar region touches no non-planar face (e.g. an all-planar mesh).
+  std::vector<Eigen::Matrix2d> tensor;
   std::vector<Eigen::Matrix2d> sqrt_tensor;  //!< #F II+^{1/2}
   double kappa = 0;                    //!< κ used in f
   bool guide_is_dmax = true;           //!< the parabolic vote: G_u follows d_max (else d_min)
   double vote_dmax = 0, vote_dmin = 0; //!< Σ|H| of parabolic faces whose curved direction is d_max / d_min
-  std::vector<Vec3> guide;             //!< #F G_u on the surface (unit, tangent)
+  //! #F G_u on the surface (unit, tangent; sign arbitrary): d_max or d_min by the vote; on planar
+  //! faces the harmonically interpolated line field d dᵀ of the neighbours (weight 0 there).
+  std::vector<Vec3> guide;
   std::vector<Vec2> guide_q;           //!< #F G_u pulled back to the q-frame: normalise(II+^{1/2} d)
   std::vector<double> alignment_weight;//!< #F λ_f (4λ/2λ/λ by class, 0 planar, hard_weight if highly curved)
   std::vector<uint8_t> hard;           //!< #F 1 where alignment is a hard constraint
@@ -57,7 +64,9 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
 CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
                                        const MetricResult& metric);
 
-//! Optional embedded curvature shape for display (least-squares fit of the q-triangles), #V.
+//! Optional embedded curvature shape for display, #V positions: a local/global (ARAP-style) fit
+//! of 3D triangles to the q-triangles starting from the input (8 iterations, uniform edge
+//! weights). Not used by later stages: they work on the abstract q-triangles.
 std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& t,
                                         const CurvatureShape& shape);
 
