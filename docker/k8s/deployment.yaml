@@ -33,7 +33,7 @@ spec:
             - {name: DUPIN_WORKERS, value: "2"}       # = CPU limit: one pipeline per core
             - {name: DUPIN_QUEUE, value: "4"}         # small: let the Service spread load, 503 early
             - {name: DUPIN_MAX_BODY_MB, value: "64"}
-            - {name: DUPIN_MAX_FACES, value: "2000000"}
+            - {name: DUPIN_MAX_FACES, value: "1000000"}  # 2 workers x 4 kB/triangle within 8Gi (README.md)
             - {name: DUPIN_TIMEOUT_S, value: "300"}
             - {name: DUPIN_LOG_FORMAT, value: "json"}
           resources:

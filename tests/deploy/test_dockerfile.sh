@@ -14,7 +14,7 @@ command -v dpkg >/dev/null || { echo "FAIL: dpkg not found (Debian required)" >&
 libs="$(mktemp)"
 srv_pid=""
 cleanup() {
-  rm -f "$libs"
+  rm -f "$libs" "$libs.hc" "$libs.help"
   [ -n "$srv_pid" ] && kill "$srv_pid" 2>/dev/null && wait "$srv_pid" 2>/dev/null
   return 0
 }
@@ -24,6 +24,7 @@ ldd "$BIN" | awk '/=>/ { print $1, $3 }' | while read -r name path; do
   pkg="$(dpkg -S "$path" 2>/dev/null || dpkg -S "$(readlink -f "$path")" 2>/dev/null || dpkg -S "/usr$path" 2>/dev/null || true)"
   echo "$name ${pkg%%:*}"
 done >"$libs"
+"$BIN" --help >"$libs.help" 2>&1 || true
 
 python3 - "$REPO" "$libs" <<'PY'
 import re, sys
@@ -87,6 +88,9 @@ dep = dep.split("\n## ", 1)[0]
 for n in names:
     check(n in dep and re.search(re.escape(n) + r"[^\n]*`?" + re.escape(defaults[n]) + r"\b", dep) is not None,
           "%s documented with its default %s in README ## Deployment" % (n, defaults[n]))
+# Every variable the server reads (its --help lists them) is documented in the README.
+for n in sorted(set(re.findall(r"DUPIN_[A-Z_]+", open(libs_file + ".help").read()))):
+    check(n in dep, "%s (from dupin-server --help) documented in README ## Deployment" % n)
 for n in ("DUPIN_PORT", "DUPIN_WORKERS", "DUPIN_QUEUE", "DUPIN_MAX_BODY_MB", "DUPIN_TIMEOUT_S", "DUPIN_LOG_FORMAT"):
     check(n in names, "Dockerfile sets " + n)
 # The service's limits and the load balancer's agree.
@@ -111,7 +115,7 @@ if failures:
 PY
 
 # The HEALTHCHECK command itself, run against a real server and against a closed port.
-probe="$(cat "$libs.hc")"; rm -f "$libs.hc"
+probe="$(cat "$libs.hc")"; rm -f "$libs.hc" "$libs.help"
 port="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
 DUPIN_HOST=127.0.0.1 DUPIN_PORT="$port" DUPIN_LOG_FORMAT=none "$BIN" >/dev/null 2>&1 &
 srv_pid=$!
