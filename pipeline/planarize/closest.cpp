@@ -10,6 +10,7 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <vector>
 
@@ -28,9 +29,32 @@ using SegTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_primitiv
 
 Point to_point(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
 Vec3 to_vec(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+
+//! Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5).
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
 }  // namespace
 
 struct SurfaceProjector::Impl {
+  std::vector<std::array<Vec3, 3>> corners;       // per usable triangle
+  std::vector<int> ring_begin, ring;              // CSR: triangles sharing a vertex with each one
   std::vector<Triangle> triangles;
   std::vector<Segment> segments;
   TriTree tri_tree;
@@ -40,6 +64,7 @@ struct SurfaceProjector::Impl {
 SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.triangles.reserve(m.F.size());
+  std::vector<std::vector<int>> vertex_triangles(m.V.size());
   for (int f = 0; f < m.num_faces(); ++f) {
     const auto& t = m.F[f];
     for (int i = 0; i < 3; ++i)
@@ -49,7 +74,22 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Im
                            "reference.faces[" + std::to_string(f) + "]");
     // Degenerate triangles break CGAL's projection and carry no surface anyway.
     if (face_area(m, f) <= 0) continue;
+    for (int i = 0; i < 3; ++i) vertex_triangles[t[i]].push_back(int(I.triangles.size()));
+    I.corners.push_back({m.V[t[0]], m.V[t[1]], m.V[t[2]]});
     I.triangles.emplace_back(to_point(m.V[t[0]]), to_point(m.V[t[1]]), to_point(m.V[t[2]]));
+  }
+  I.ring_begin.push_back(0);
+  for (int f = 0, k = 0; f < m.num_faces(); ++f) {
+    if (face_area(m, f) <= 0) continue;
+    std::vector<int> r;
+    for (int i = 0; i < 3; ++i)
+      for (int g : vertex_triangles[m.F[f][i]])
+        if (g != k) r.push_back(g);
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    I.ring.insert(I.ring.end(), r.begin(), r.end());
+    I.ring_begin.push_back(int(I.ring.size()));
+    ++k;
   }
   if (I.triangles.empty())
     throw InvalidInput("planarize: the reference surface has no non-degenerate triangle", "reference");
@@ -78,8 +118,34 @@ SurfaceProjector::~SurfaceProjector() = default;
 
 bool SurfaceProjector::has_boundary() const { return !impl_->segments.empty(); }
 
-Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint) const {
+Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool exact) const {
   const auto& I = *impl_;
+  if (!exact && hint.primitive >= 0) {
+    // Warm start: walk from the previous triangle to the best one among the triangles sharing a
+    // vertex with it until none is better. Between iterations a vertex moves by a fraction of an
+    // edge, so this is the exact answer except near the medial axis, far from where planar
+    // faces sit; exact queries (the AABB tree) run at the start and for the reported distances.
+    int t = hint.primitive;
+    const auto& c0 = I.corners[t];
+    Vec3 best = closest_on_triangle(p, c0[0], c0[1], c0[2]);
+    double best_d = (p - best).squaredNorm();
+    for (int step = 0; step < 8; ++step) {
+      int next = -1;
+      for (int k = I.ring_begin[t]; k < I.ring_begin[t + 1]; ++k) {
+        const auto& c = I.corners[I.ring[k]];
+        Vec3 q = closest_on_triangle(p, c[0], c[1], c[2]);
+        double d = (p - q).squaredNorm();
+        if (d < best_d) best_d = d, best = q, next = I.ring[k];
+      }
+      if (next < 0) {
+        hint.point = best;
+        hint.primitive = t;
+        return best;
+      }
+      t = next;
+    }
+    // Still moving after several rings: the vertex jumped, ask the tree.
+  }
   TriTree::Point_and_primitive_id r;
   if (hint.primitive >= 0)
     r = I.tri_tree.closest_point_and_primitive(

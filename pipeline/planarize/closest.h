@@ -24,7 +24,9 @@ class SurfaceProjector {
   SurfaceProjector& operator=(const SurfaceProjector&) = delete;
 
   bool has_boundary() const;
-  Vec3 closest_on_surface(const Vec3& p, ClosestHint& hint) const;
+  //! Closest point on the surface. With `exact` false and a hint, a local walk over neighbouring
+  //! triangles from the hint's triangle (fast, exact unless p jumped far); else the AABB tree.
+  Vec3 closest_on_surface(const Vec3& p, ClosestHint& hint, bool exact = false) const;
   Vec3 closest_on_boundary(const Vec3& p, ClosestHint& hint) const;  //!< requires has_boundary()
 
  private:

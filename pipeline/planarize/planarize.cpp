@@ -10,8 +10,6 @@
 #include <ctime>
 #include <cmath>
 #include <map>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "core/errors.h"
@@ -136,7 +134,9 @@ class Solver {
       }
     SpMat Aff(num_free_, num_free_);
     Aff.setFromTriplets(tf.begin(), tf.end());
-    ldlt_.compute(Aff);
+    // The sparsity pattern is the same in every phase: order and analyse it once.
+    if (!analysed_) ldlt_.analyzePattern(Aff), analysed_ = true;
+    ldlt_.factorize(Aff);
     if (ldlt_.info() != Eigen::Success)
       throw SolverError("planarize: factorisation of the " + std::to_string(num_free_) +
                         "-vertex system failed (is w_closeness zero with nothing fixed?)");
@@ -234,7 +234,7 @@ class Solver {
     surface = boundary = 0;
     for (int v = 0; v < n_; ++v) {
       Vec3 x = X_.row(v).transpose();
-      surface = std::max(surface, (x - projector_.closest_on_surface(x, surface_hint_[v])).norm());
+      surface = std::max(surface, (x - projector_.closest_on_surface(x, surface_hint_[v], true)).norm());
       if (use_boundary_ && is_boundary_[v])
         boundary = std::max(boundary, (x - projector_.closest_on_boundary(x, boundary_hint_[v])).norm());
     }
@@ -325,6 +325,7 @@ class Solver {
   SurfaceProjector projector_;
   int n_ = 0, num_free_ = 0, num_boundary_ = 0;
   bool use_boundary_ = false;
+  bool analysed_ = false;
   double scale_ = 1;
   int factorizations_ = 0;
   std::vector<Group> groups_;
@@ -476,11 +477,15 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
 
   PlanarityStats cur = before;
   Anderson anderson(opt.anderson_depth);
+  // Boundary vertices are projected onto the input boundary after every step (a hard
+  // constraint by projection); the w_b term in the matrix only damps their motion across it.
+  if (opt.snap_boundary) solver.snap_boundary();
   EnergyTerms e = solver.local_step();
   rep.energy_before = solver.soft_energy(e);
   double energy = solver.phase_energy(e);
+  std::vector<double> energies{energy};  // phase energy after each step of the current phase
   for (;;) {
-    if (rep.iterations > 0) cur = measure(solver.positions(), mesh.F, nullptr);
+    cur = measure(solver.positions(), mesh.F, nullptr);
     history.push_back(cur);
     rep.max_history.push_back(cur.max);
     rep.mean_history.push_back(cur.mean);
@@ -496,7 +501,12 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
       history.assign(1, cur);
       anderson.reset();
       energy = solver.phase_energy(e);
-    } else if ((strict || !opt.strict_phase) && full_window && progress_over(w) < opt.stagnation * w) {
+      energies.assign(1, energy);
+    } else if ((strict || !opt.strict_phase) && int(energies.size()) > w &&
+               energies[energies.size() - 1 - w] - energies.back() <
+                   opt.stagnation * w * energies[energies.size() - 1 - w]) {
+      // Stagnation is judged on the energy the phase minimises: planarity alone can plateau for
+      // a few accelerated steps and then drop again.
       break;
     }
 
@@ -505,21 +515,22 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
     ++rep.iterations;
     if (strict) ++rep.strict_iterations;
     solver.set_free_positions(anderson.step(x, g));
+    if (opt.snap_boundary) solver.snap_boundary();
     e = solver.local_step();
     double next = solver.phase_energy(e);
     if (opt.anderson_depth > 0 && next > energy) {
       // The extrapolation overshot: fall back to the plain step, which never raises the energy.
       solver.set_free_positions(g);
+      if (opt.snap_boundary) solver.snap_boundary();
       e = solver.local_step();
       next = solver.phase_energy(e);
       anderson.reset();
       ++rep.anderson_rejections;
     }
     energy = next;
-    if (getenv("PLANAR_DEBUG")) fprintf(stderr, "it %d E %g plan %g close %g fair %g bnd %g\n", rep.iterations, energy, e.planarity, e.closeness, e.fairness, e.boundary);
+    energies.push_back(energy);
   }
 
-  if (opt.snap_boundary) solver.snap_boundary();
   res.mesh.V = solver.positions();
   const PlanarityStats after = measure(res.mesh.V, res.mesh.F, &res.planarity_after);
   rep.energy = solver.soft_energy(solver.local_step());

@@ -30,7 +30,7 @@ struct PlanarizeOptions {
   double target_planarity = 1.0;  //!< stop when every face's paper planarity (%) is below this
   double target_mean_planarity = 0.1;  //!< ... and the mean over faces (%) is below this
   int max_iterations = 200;       //!< hard cap on local/global iterations (all phases together)
-  double stagnation = 1e-4;       //!< stop when the max planarity improves by less than this fraction per iteration
+  double stagnation = 1e-4;       //!< stop when the energy falls by less than this fraction per iteration
   double w_planarity = 1.0;       //!< weight of the planarity projection
   double w_closeness = 0.1;       //!< weight of attraction to the closest point on the input surface
   double w_fairness = 0.01;       //!< weight of the Laplacian fairness term
@@ -40,7 +40,7 @@ struct PlanarizeOptions {
   int soft_window = 4;            //!< soft phase ends when max planarity fell by < soft_progress over this many iterations
   double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
   int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
-  bool snap_boundary = true;      //!< finally put boundary vertices exactly on the input boundary polyline
+  bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
 };
 

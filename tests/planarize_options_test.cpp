@@ -1,0 +1,132 @@
+// Planarization (stage 8): fixed vertices, already-planar input, input validation, cancellation,
+// boundary warnings.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/errors.h"
+#include "planarize/planarize.h"
+#include "planarize_test_util.h"
+
+using namespace dupin;
+using namespace dupin::planarize_test;
+
+namespace {
+const Shape& sphere() {
+  static const Shape s = test_shapes()[0];
+  return s;
+}
+const Shape& cylinder() {
+  static const Shape s = test_shapes()[2];
+  return s;
+}
+}  // namespace
+
+TEST(PlanarizeOptions, FixedVerticesDoNotMove) {
+  for (const Shape* s : {&sphere(), &cylinder()}) {
+    PlanarizeOptions opt;
+    // Every 11th vertex, including boundary ones on the cylinder (fixed wins over the
+    // boundary projection).
+    for (int v = 0; v < s->dual.num_vertices(); v += 11) opt.fixed_vertices.push_back(v);
+    auto r = planarize(s->dual, s->reference, opt);
+    for (int v : opt.fixed_vertices) {
+      EXPECT_EQ(r.mesh.V[v].x(), s->dual.V[v].x()) << s->name << " vertex " << v;
+      EXPECT_EQ(r.mesh.V[v].y(), s->dual.V[v].y());
+      EXPECT_EQ(r.mesh.V[v].z(), s->dual.V[v].z());
+    }
+    EXPECT_TRUE(r.report.reached_target) << s->name << " max " << r.report.max_planarity_after;
+    int moved = 0;
+    for (int v = 0; v < s->dual.num_vertices(); ++v) moved += r.mesh.V[v] != s->dual.V[v];
+    EXPECT_EQ(moved, s->dual.num_vertices() - int(opt.fixed_vertices.size()));
+  }
+}
+
+TEST(PlanarizeOptions, AllFixedIsIdentity) {
+  PlanarizeOptions opt;
+  for (int v = 0; v < sphere().dual.num_vertices(); ++v) opt.fixed_vertices.push_back(v);
+  auto r = planarize(sphere().dual, sphere().reference, opt);
+  EXPECT_EQ(r.mesh.V, sphere().dual.V);
+  EXPECT_EQ(r.report.iterations, 0);
+  EXPECT_FALSE(r.report.reached_target);
+  EXPECT_EQ(r.planarity_before, r.planarity_after);
+}
+
+// A planar mesh already meets the target: no iteration, nothing moves.
+TEST(PlanarizeOptions, PlanarInputUnchanged) {
+  auto first = planarize(sphere().dual, sphere().reference);
+  ASSERT_TRUE(first.report.reached_target);
+  auto again = planarize(first.mesh, sphere().reference);
+  EXPECT_EQ(again.report.iterations, 0);
+  EXPECT_EQ(again.mesh.V, first.mesh.V);
+  EXPECT_TRUE(again.report.reached_target);
+  EXPECT_DOUBLE_EQ(again.report.max_planarity_before, again.report.max_planarity_after);
+}
+
+TEST(PlanarizeOptions, ZeroIterationsReportsInput) {
+  PlanarizeOptions opt;
+  opt.max_iterations = 0;
+  auto r = planarize(sphere().dual, sphere().reference, opt);
+  EXPECT_EQ(r.mesh.V, sphere().dual.V);
+  EXPECT_EQ(r.planarity_before, r.planarity_after);
+  EXPECT_GT(r.report.max_planarity_before, 1.0);
+  EXPECT_FALSE(r.report.reached_target);
+}
+
+TEST(PlanarizeOptions, RejectsBadInput) {
+  const auto& s = sphere();
+  {
+    PlanarizeOptions opt;
+    opt.fixed_vertices = {s.dual.num_vertices()};
+    try {
+      planarize(s.dual, s.reference, opt);
+      FAIL() << "no exception";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "planarize.fixed_vertices[0]");
+      EXPECT_EQ(std::string(e.what()).rfind("planarize:", 0), 0u) << e.what();
+    }
+  }
+  {
+    PlanarizeOptions opt;
+    opt.target_planarity = 0;
+    EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+    opt = {};
+    opt.w_closeness = -1;
+    EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+    opt = {};
+    opt.w_closeness = 0;  // singular without fixed vertices
+    EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+  }
+  {
+    PolyMesh bad = s.dual;
+    bad.V[5].x() = std::numeric_limits<double>::quiet_NaN();
+    try {
+      planarize(bad, s.reference);
+      FAIL() << "no exception";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "vertices[5]");
+    }
+    bad = s.dual;
+    bad.F[3].push_back(bad.num_vertices());
+    EXPECT_THROW(planarize(bad, s.reference), InvalidInput);
+    bad = s.dual;
+    bad.F[3].resize(2);
+    EXPECT_THROW(planarize(bad, s.reference), InvalidInput);
+  }
+  EXPECT_THROW(planarize(s.dual, TriMesh{}), InvalidInput);
+}
+
+TEST(PlanarizeOptions, Cancelled) {
+  CancelToken token;
+  token.cancel();
+  EXPECT_THROW(planarize(sphere().dual, sphere().reference, {}, &token), Cancelled);
+}
+
+// A mesh with a hole over a closed reference: its boundary cannot be matched, say so.
+TEST(PlanarizeOptions, WarnsWhenReferenceHasNoBoundary) {
+  PolyMesh holed = sphere().dual;
+  holed.F.erase(holed.F.begin() + 10);
+  auto r = planarize(holed, sphere().reference);
+  ASSERT_EQ(r.report.warnings.size(), 1u);
+  EXPECT_NE(r.report.warnings[0].find("closed"), std::string::npos);
+  EXPECT_TRUE(r.report.reached_target);
+}
