@@ -1,0 +1,296 @@
+// dupin web viewer: input mesh and PHex result in three.js, faces coloured by planarity (or
+// curvature class / face type), legend, singularity markers, statistics, OBJ download.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+import { PLYLoader } from 'three/addons/loaders/PLYLoader.js';
+import { STLLoader } from 'three/addons/loaders/STLLoader.js';
+import { Client, DupinError, triangulateFace } from '../client/index.js';
+
+const $ = (id) => document.getElementById(id);
+const server = new URLSearchParams(location.search).get('server') || location.origin;
+const client = new Client(server, { retries: 3, timeout: 900 });
+
+const PLANARITY_LIMIT = 1; // percent
+const CLASS_COLORS = { planar: '#bebebe', elliptic: '#dc3c32', parabolic: '#3cb44b', hyperbolic: '#325adc' };
+const TYPE_COLORS = {
+  hex_convex: '#4e79a7', hex_rectangular: '#59a14f', hex_concave: '#e15759', pentagon: '#f28e2b',
+  heptagon: '#b07aa1', polygon: '#9c755f', boundary_cell: '#bab0ac',
+};
+
+// ---- scene ---------------------------------------------------------------------------------
+const canvas = $('view');
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color('#f4f5f7');
+const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+const controls = new OrbitControls(camera, canvas);
+scene.add(new THREE.HemisphereLight('#ffffff', '#8899aa', 2.2));
+const sun = new THREE.DirectionalLight('#ffffff', 1.2);
+sun.position.set(1, 2, 3);
+scene.add(sun);
+const inputGroup = new THREE.Group();
+const resultGroup = new THREE.Group();
+const singGroup = new THREE.Group();
+scene.add(inputGroup, resultGroup, singGroup);
+
+function resize() {
+  const r = canvas.parentElement.getBoundingClientRect();
+  renderer.setSize(r.width, r.height, false);
+  camera.aspect = r.width / Math.max(1, r.height);
+  camera.updateProjectionMatrix();
+}
+window.addEventListener('resize', resize);
+resize();
+renderer.setAnimationLoop(() => { controls.update(); renderer.render(scene, camera); });
+
+function clear(group) {
+  for (const c of [...group.children]) {
+    group.remove(c);
+    c.geometry?.dispose();
+    c.material?.dispose();
+  }
+}
+
+function frame(object) {
+  const box = new THREE.Box3().setFromObject(object);
+  if (box.isEmpty()) return;
+  const c = box.getCenter(new THREE.Vector3());
+  const d = box.getSize(new THREE.Vector3()).length() || 1;
+  controls.target.copy(c);
+  camera.position.copy(c).add(new THREE.Vector3(0.6, -0.9, 0.8).multiplyScalar(d));
+  camera.near = d / 1000;
+  camera.far = d * 100;
+  camera.up.set(0, 0, 1);
+  camera.updateProjectionMatrix();
+}
+
+// ---- input ---------------------------------------------------------------------------------
+let input = null; // { name, format, bytes, geometry }
+
+function loadGeometry(format, bytes) {
+  if (format === 'stl') return new STLLoader().parse(bytes.buffer);
+  if (format === 'ply') return new PLYLoader().parse(bytes.buffer);
+  const obj = new OBJLoader().parse(new TextDecoder().decode(bytes));
+  const geoms = [];
+  obj.traverse((o) => { if (o.isMesh) geoms.push(o.geometry); });
+  if (!geoms.length) throw new Error('no faces in the OBJ file');
+  return geoms[0];
+}
+
+async function setFile(file) {
+  showError(null);
+  const format = file.name.split('.').pop().toLowerCase();
+  if (!['obj', 'ply', 'stl'].includes(format)) return showError(`unsupported file type .${format} (OBJ, PLY or STL)`);
+  const bytes = new Uint8Array(await file.arrayBuffer());
+  let geometry;
+  try {
+    geometry = loadGeometry(format, bytes);
+  } catch (e) {
+    return showError(`cannot read ${file.name}: ${e.message}`);
+  }
+  input = { name: file.name, format, bytes, geometry };
+  clear(inputGroup); clear(resultGroup); clear(singGroup);
+  result = null;
+  geometry.computeVertexNormals();
+  inputGroup.add(new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({
+    color: '#c8ccd2', transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false })));
+  inputGroup.add(new THREE.LineSegments(new THREE.WireframeGeometry(geometry),
+    new THREE.LineBasicMaterial({ color: '#8a9099', transparent: true, opacity: 0.35 })));
+  frame(inputGroup);
+  $('filename').textContent = `${file.name} (${(bytes.length / 1024).toFixed(1)} kB, ${geometry.attributes.position.count / (geometry.index ? 1 : 3) | 0} triangles)`;
+  $('remesh').disabled = false;
+  $('download').disabled = true;
+  $('stats').tBodies[0].replaceChildren();
+  setStatus('');
+  updateLegend();
+}
+
+const drop = $('drop');
+drop.addEventListener('click', () => $('file').click());
+drop.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') $('file').click(); });
+$('file').addEventListener('change', (e) => e.target.files[0] && setFile(e.target.files[0]));
+drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
+drop.addEventListener('dragleave', () => drop.classList.remove('over'));
+drop.addEventListener('drop', (e) => {
+  e.preventDefault();
+  drop.classList.remove('over');
+  if (e.dataTransfer.files[0]) setFile(e.dataTransfer.files[0]);
+});
+
+// ---- remesh --------------------------------------------------------------------------------
+let result = null;
+
+function params() {
+  const p = { method: $('method').value, reshape: $('reshape').checked };
+  for (const k of ['hex_size', 'target_faces', 'a', 'planarity_target']) {
+    const v = $(k).value.trim();
+    if (v !== '') p[k] = Number(v);
+  }
+  if (!p.hex_size) delete p.hex_size;
+  if (!p.target_faces) delete p.target_faces;
+  return p;
+}
+
+function setStatus(t) { $('status').textContent = t; }
+
+function showError(e) {
+  const box = $('error');
+  if (!e) { box.style.display = 'none'; box.textContent = ''; return; }
+  let text;
+  if (e instanceof DupinError) {
+    const what = {
+      400: 'The request was not accepted', 413: 'The mesh is too large for this server',
+      415: 'The server cannot read this file type', 422: 'This mesh cannot be remeshed',
+      503: 'The server is busy; try again in a moment', 504: 'The server ran out of time for this mesh',
+    }[e.status] ?? (e.status ? `The server failed (HTTP ${e.status})` : 'The server could not be reached');
+    text = `${what}: ${e.message}${e.field ? `\n(at ${e.field})` : ''}`;
+  } else {
+    text = String(e.message ?? e);
+  }
+  box.textContent = text;
+  box.style.display = 'block';
+}
+
+$('remesh').addEventListener('click', async () => {
+  if (!input) return;
+  showError(null);
+  $('remesh').disabled = true;
+  setStatus('remeshing…');
+  const t0 = performance.now();
+  try {
+    result = await client.remeshMesh(input.bytes, params(), { format: input.format });
+    setStatus(`done in ${((performance.now() - t0) / 1000).toFixed(2)} s`);
+    showResult();
+    $('download').disabled = false;
+  } catch (e) {
+    setStatus('');
+    showError(e);
+  } finally {
+    $('remesh').disabled = false;
+  }
+});
+
+$('download').addEventListener('click', () => {
+  if (!result) return;
+  const url = URL.createObjectURL(new Blob([result.toObj()], { type: 'model/obj' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = (input?.name ?? 'mesh').replace(/\.[^.]+$/, '') + '_phex.obj';
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+});
+
+// ---- result display ------------------------------------------------------------------------
+export function planarityColor(p, limit = PLANARITY_LIMIT) {
+  const t = Math.max(0, Math.min(1, p / limit));
+  // Same ramp as the Grasshopper component (sRGB): green → yellow → red at the limit.
+  const [r, g] = t < 0.5 ? [2 * t, 0.78] : [1, 0.78 * (2 - 2 * t)];
+  return new THREE.Color().setRGB(r, g, 0.24, THREE.SRGBColorSpace);
+}
+
+function faceColor(i) {
+  const by = $('color_by').value;
+  if (by === 'curvature') return new THREE.Color(CLASS_COLORS[result.curvature[i]] ?? '#777');
+  if (by === 'type') return new THREE.Color(TYPE_COLORS[result.faceTypes[i]] ?? '#777');
+  return planarityColor(result.planarity[i] ?? 0);
+}
+
+function showResult() {
+  clear(resultGroup);
+  clear(singGroup);
+  if (!result) return;
+  const V = result.vertices;
+  const pos = [], col = [], edges = [];
+  result.faces.forEach((f, i) => {
+    const c = faceColor(i);
+    for (const tri of triangulateFace(V, f)) {
+      for (const vi of tri) { pos.push(...V[vi]); col.push(c.r, c.g, c.b); }
+    }
+    for (let k = 0; k < f.length; k++) edges.push(...V[f[k]], ...V[f[(k + 1) % f.length]]);
+  });
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
+  g.setAttribute('color', new THREE.Float32BufferAttribute(col, 3));
+  g.computeVertexNormals();
+  resultGroup.add(new THREE.Mesh(g, new THREE.MeshStandardMaterial({
+    vertexColors: true, side: THREE.DoubleSide, flatShading: true, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 })));
+  const eg = new THREE.BufferGeometry();
+  eg.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
+  resultGroup.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ color: '#1d232b' })));
+  // Singularities: the non-hexagonal interior cells (paper's #Sing), marked at their centroids.
+  const box = new THREE.Box3().setFromBufferAttribute(g.attributes.position);
+  const r = box.getSize(new THREE.Vector3()).length() / 120;
+  result.faces.forEach((f, i) => {
+    const t = result.faceTypes[i];
+    if (t !== 'pentagon' && t !== 'heptagon') return;
+    const c = new THREE.Vector3();
+    for (const vi of f) c.add(new THREE.Vector3(...V[vi]));
+    c.divideScalar(f.length);
+    const m = new THREE.Mesh(new THREE.SphereGeometry(r, 12, 8), new THREE.MeshBasicMaterial({ color: t === 'pentagon' ? '#f28e2b' : '#7a3ea1' }));
+    m.position.copy(c);
+    singGroup.add(m);
+  });
+  applyVisibility();
+  if (!inputGroup.children.length) frame(resultGroup);
+  updateLegend();
+  fillStats();
+}
+
+function applyVisibility() {
+  inputGroup.visible = $('show_input').checked;
+  resultGroup.visible = $('show_result').checked;
+  singGroup.visible = $('show_sing').checked;
+}
+for (const id of ['show_input', 'show_result', 'show_sing']) $(id).addEventListener('change', applyVisibility);
+$('color_by').addEventListener('change', showResult);
+
+function updateLegend() {
+  const el = $('legend');
+  const by = $('color_by').value;
+  if (by === 'planarity') {
+    const stops = [0, 0.25, 0.5, 0.75, 1].map((t) => `#${planarityColor(t * PLANARITY_LIMIT).getHexString()} ${t * 100}%`);
+    el.innerHTML = `<b>planarity</b> (percent)<div class="bar" style="background:linear-gradient(to right, ${stops.join(',')})"></div>`
+      + `<div class="row" style="justify-content:space-between"><span>0</span><span>${PLANARITY_LIMIT / 2}</span><span>≥ ${PLANARITY_LIMIT}</span></div>`;
+  } else {
+    const table = by === 'curvature' ? CLASS_COLORS : TYPE_COLORS;
+    el.innerHTML = `<b>${by === 'curvature' ? 'curvature class' : 'face type'}</b>`
+      + Object.entries(table).map(([k, c]) => `<div class="row"><span class="sw" style="background:${c}"></span>${k}</div>`).join('');
+  }
+}
+updateLegend();
+
+function flatten(obj, prefix = '', out = []) {
+  for (const [k, v] of Object.entries(obj ?? {})) {
+    const key = prefix ? `${prefix}.${k}` : k;
+    if (v && typeof v === 'object' && !Array.isArray(v)) flatten(v, key, out);
+    else out.push([key, v]);
+  }
+  return out;
+}
+
+function fmt(v) {
+  if (typeof v === 'number') return Number.isInteger(v) ? String(v) : v.toPrecision(4);
+  return Array.isArray(v) ? v.join(', ') : String(v);
+}
+
+function fillStats() {
+  const rows = [
+    ['faces', result.numFaces],
+    ['vertices', result.vertices.length],
+    ['max planarity %', result.maxPlanarity],
+    ...Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => [`faces: ${t}`, n]),
+    ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces'),
+    ['time total s', result.times.total ?? 0],
+    ...result.warnings.map((w, i) => [`warning ${i + 1}`, w]),
+  ];
+  $('stats').tBodies[0].replaceChildren(...rows.map(([k, v]) => {
+    const tr = document.createElement('tr');
+    tr.dataset.key = k;
+    tr.innerHTML = '<td></td><td></td>';
+    tr.cells[0].textContent = k;
+    tr.cells[1].textContent = fmt(v);
+    return tr;
+  }));
+}

@@ -1,0 +1,142 @@
+// End-to-end test of the web viewer (clients/viewer/dist) in headless Debian Chromium driven by
+// playwright-core: the page is served at /viewer/ on the same origin as a real dupin-server
+// (a small Node proxy stands in for the route until the server serves /viewer itself); it loads
+// a generated OBJ through the file picker, remeshes with method=tpi, and checks the statistics
+// table against the server's own answer, that the canvas is not blank, that a server error is
+// shown in words; it saves a screenshot ($DUPIN_VIEWER_SCREENSHOT or ./viewer-e2e.png).
+import { test, after, before } from 'node:test';
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { extname, join, normalize } from 'node:path';
+import { REPO, freePort, heightField, startServer } from './dupin_test_server.mjs';
+import { Client, objText } from '../../clients/js/src/index.js';
+
+const DIST = join(REPO, 'clients', 'viewer', 'dist');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const SHOT = process.env.DUPIN_VIEWER_SCREENSHOT || join(process.cwd(), 'viewer-e2e.png');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css' };
+
+let srv, front, browser, tmp, frontUrl;
+
+function serveFront(upstream) {
+  return http.createServer((req, res) => {
+    const url = new URL(req.url, 'http://x');
+    if (url.pathname === '/viewer') { res.writeHead(301, { Location: '/viewer/' }); return res.end(); }
+    if (url.pathname.startsWith('/viewer/')) {
+      const rel = normalize(url.pathname.slice('/viewer/'.length) || 'index.html');
+      const file = join(DIST, rel);
+      if (rel.startsWith('..') || !existsSync(file)) { res.writeHead(404); return res.end(); }
+      res.writeHead(200, { 'Content-Type': TYPES[extname(file)] ?? 'application/octet-stream' });
+      return res.end(readFileSync(file));
+    }
+    const up = new URL(upstream);
+    const p = http.request({ host: up.hostname, port: up.port, path: req.url, method: req.method, headers: req.headers }, (r) => {
+      res.writeHead(r.statusCode, r.headers);
+      r.pipe(res);
+    });
+    p.on('error', () => { res.writeHead(502); res.end(); });
+    req.pipe(p);
+  });
+}
+
+before(async () => {
+  assert.ok(existsSync(join(DIST, 'index.html')), `viewer not built: ${DIST}/index.html missing (npm run build in clients/viewer)`);
+  assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
+  srv = await startServer({ workers: 2, queue: 4 });
+  const port = await freePort();
+  front = serveFront(srv.url);
+  await new Promise((r) => front.listen(port, '127.0.0.1', r));
+  frontUrl = `http://127.0.0.1:${port}`;
+  tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-'));
+  const { chromium } = await import(join(REPO, 'clients', 'viewer', 'node_modules', 'playwright-core', 'index.mjs'));
+  browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  await new Promise((r) => (front ? front.close(r) : r()));
+  await srv?.stop();
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+async function canvasInk(page) {
+  // Fraction of canvas pixels that differ from the background colour (#f4f5f7).
+  return page.evaluate(() => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - 244) + Math.abs(d[i + 1] - 245) + Math.abs(d[i + 2] - 247) > 30) ink++;
+    }
+    return ink / (d.length / 4);
+  });
+}
+
+test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () => {
+  const { vertices, faces } = heightField(12, 10, 'saddle');
+  const obj = join(tmp, 'saddle.obj');
+  writeFileSync(obj, objText(vertices, faces));
+  const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), { method: 'tpi' });
+
+  const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+  const consoleErrors = [];
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.goto(`${frontUrl}/viewer`);
+  await page.setInputFiles('#file', obj);
+  await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+  assert.match(await page.textContent('#filename'), /saddle\.obj.*288 triangles/);
+  await page.selectOption('#method', 'tpi');
+  await page.click('#remesh');
+  await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+  const cell = async (key) => page.textContent(`#stats tr[data-key="${key}"] td:last-child`);
+  assert.equal(Number(await cell('faces')), expected.numFaces);
+  assert.equal(Number(await cell('vertices')), expected.vertices.length);
+  assert.equal(Number(await cell('structure.num_non_hex')), expected.statistics.structure.num_non_hex);
+  for (const [t, n] of Object.entries(expected.faceTypeCounts())) assert.equal(Number(await cell(`faces: ${t}`)), n);
+  assert.match(await page.textContent('#legend'), /planarity/);
+  await page.waitForTimeout(300);  // a few animation frames
+  const inkResult = await canvasInk(page);
+  assert.ok(inkResult > 0.05, `canvas looks blank (${(100 * inkResult).toFixed(2)} % drawn)`);
+  await page.screenshot({ path: SHOT });
+  console.log(`viewer screenshot: ${SHOT} (${(100 * inkResult).toFixed(1)} % of the canvas drawn)`);
+
+  // Toggles: hiding both meshes leaves the canvas (nearly) empty; colour modes swap the legend.
+  await page.uncheck('#show_input');
+  await page.uncheck('#show_result');
+  await page.waitForTimeout(200);
+  assert.ok((await canvasInk(page)) < inkResult / 4, 'hiding input and result did not clear the view');
+  await page.check('#show_result');
+  await page.selectOption('#color_by', 'curvature');
+  assert.match(await page.textContent('#legend'), /curvature class.*planar.*elliptic/s);
+  await page.selectOption('#color_by', 'type');
+  assert.match(await page.textContent('#legend'), /hex_convex/);
+  await page.check('#show_sing');
+
+  // Download gives the OBJ of the result.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+  const saved = join(tmp, 'dl.obj');
+  await download.saveAs(saved);
+  const lines = readFileSync(saved, 'utf8').split('\n');
+  assert.equal(lines.filter((l) => l.startsWith('f ')).length, expected.numFaces);
+
+  // A server error is shown in words, with the field.
+  await page.fill('#a', '1000');
+  await page.click('#remesh');
+  await page.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+  const err = await page.textContent('#error');
+  assert.match(err, /not accepted.*a must be in/s);
+  assert.match(err, /params\.a/);
+  assert.deepEqual(consoleErrors, []);
+  await page.close();
+});
