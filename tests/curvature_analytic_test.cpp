@@ -324,6 +324,18 @@ TEST(CurvatureClasses, FlatMeshIsAllPlanar) {
   }
 }
 
+TEST(CurvatureClasses, NearlyFlatMeshIsAllPlanar) {
+  // Numerical noise on a flat sheet (normalised units): curvature radius ≫ 100 bbox diagonals.
+  TriMesh m = make_hyperbolic_paraboloid(0.5, 32);
+  for (auto& p : m.V) p.z() = 1e-7 * std::sin(37 * p.x()) * std::cos(23 * p.y());
+  const CurvatureResult c = compute_curvature(m, build_topology(m));
+  EXPECT_EQ(count_class(c, CurvatureClass::Planar), m.num_faces());
+  EXPECT_EQ(std::count(c.highly_curved.begin(), c.highly_curved.end(), 1), 0);
+  // Without the absolute floor only the paper's δ_min fraction would be planar.
+  const CurvatureResult q = compute_curvature(m, build_topology(m), {.planar_absolute = 0});
+  EXPECT_LE(count_class(q, CurvatureClass::Planar), 0.2 * m.num_faces() + 2);
+}
+
 TEST(CurvatureClasses, QuantileRuleOnVaryingCurvature) {
   // Where curvature varies (roof: domes, bowls, saddles, flat-ish transitions) the paper's
   // quantile rule decides: at most δ_min planar, at most δ_max highly curved, and every planar

@@ -246,6 +246,9 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
   res.rho_planar_threshold =
       opt.delta_min > 0 ? std::min(quantile(res.rho, opt.delta_min), opt.planar_relative * rho_ref)
                         : -1.0;
+  // Strict "<" for the absolute floor: planar_absolute = 0 disables it.
+  const bool abs_floor_wins = opt.planar_absolute > 0 && opt.planar_absolute > res.rho_planar_threshold;
+  if (abs_floor_wins) res.rho_planar_threshold = std::nextafter(opt.planar_absolute, 0.0);
   res.rho_curved_threshold =
       opt.delta_max > 0
           ? std::max(quantile(res.rho, 1.0 - opt.delta_max), opt.curved_relative * rho_med)

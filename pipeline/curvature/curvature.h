@@ -15,13 +15,16 @@ namespace dupin {
 enum class CurvatureClass : uint8_t { Planar = 0, Elliptic = 1, Parabolic = 2, Hyperbolic = 3 };
 const char* to_string(CurvatureClass c);
 
-//! Classification rule (paper §6 with a guard for shapes of near-constant curvature): with ρ_ref
+//! Classification rule (paper §6 with guards for shapes of near-constant curvature): with ρ_ref
 //! the `rho_ref_quantile` quantile of ρ (a robust maximum),
-//!  - planar         ⇔ ρ ≤ quantile_{δ_min}(ρ)   and ρ < planar_relative · ρ_ref,
-//!  - highly curved  ⇔ ρ ≥ quantile_{1−δ_max}(ρ) and ρ > curved_relative · median(ρ).
+//!  - planar         ⇔ (ρ ≤ quantile_{δ_min}(ρ) and ρ < planar_relative · ρ_ref)
+//!                     or ρ < planar_absolute,
+//!  - highly curved  ⇔ ρ ≥ quantile_{1−δ_max}(ρ) and ρ > curved_relative · median(ρ), not planar.
 //! The relative guards keep a sphere, cylinder or torus (ρ nearly constant) free of spurious
 //! planar / highly-curved faces that the pure quantile rule would create; on shapes whose
-//! curvature really varies they are inactive and the paper's quantile rule decides.
+//! curvature really varies they are inactive and the paper's quantile rule decides. The
+//! absolute floor makes a flat mesh (ρ ~ 1e-5 of numerical noise) planar everywhere instead of
+//! 80 % noise-classified faces with random directions and a noise-driven κ.
 struct CurvatureOptions {
   double radius = 3.0;      //!< neighbourhood radius of the normal-cycle estimator, in mean edge lengths
   double delta_min = 0.2;   //!< δ_min: bottom fraction of faces by ρ = sqrt(k_min²+k_max²) → planar
@@ -30,6 +33,8 @@ struct CurvatureOptions {
   double rho_ref_quantile = 0.98;  //!< quantile of ρ used as robust maximum ρ_ref
   double planar_relative = 0.2;    //!< planar only if also ρ < this · ρ_ref
   double curved_relative = 1.5;    //!< highly curved only if also ρ > this · median ρ
+  double planar_absolute = 0.01;   //!< planar whenever ρ < this (normalised units: 1/bbox diagonal,
+                                   //!< i.e. curvature radius > 100 bbox diagonals)
 };
 
 struct CurvatureResult {
