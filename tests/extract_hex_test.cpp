@@ -207,6 +207,122 @@ TEST(ExtractHex, AlternativesLieAlongHexEdges) {
   EXPECT_GT(checked, 100);
 }
 
+// Sorted output vertex positions, to compare meshes independent of numbering.
+std::vector<std::array<double, 3>> sorted_positions(const PolyMesh& pm) {
+  std::vector<std::array<double, 3>> p;
+  for (const auto& v : pm.V) p.push_back({v[0], v[1], v[2]});
+  std::sort(p.begin(), p.end());
+  return p;
+}
+
+TEST(ExtractHex, PerFaceRandomChartsGiveTheSameMesh) {
+  // Re-chart every triangle by its own random R^k·+t: every interior edge becomes a cut with a
+  // rotation; stitching through the transitions must give exactly the uncut result.
+  const TriMesh m = make_square(20, 0.3, 9);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = planar_param(m, t, 0.17, 0.7, Vec2(0.31, -0.42));
+  const HexMesh ref = run(m, t, p);
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    auto uv = p.uv;
+    for (auto& P : uv) {
+      const Eigen::Matrix2d R = lattice_rotation(int(rng() % 6)).cast<double>();
+      const Vec2 tr(int(rng() % 21) - 10, int(rng() % 21) - 10);
+      for (auto& x : P) x = R * x + tr;
+    }
+    const ParamResult q = param_from_corners(m, t, uv);
+    int cuts = 0;
+    for (auto c : q.is_cut) cuts += c;
+    ASSERT_GT(cuts, t.num_edges() / 2);
+    const HexMesh hm = run(m, t, q);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << c.why;
+    EXPECT_EQ(hm.mesh.num_faces(), ref.mesh.num_faces());
+    EXPECT_EQ(hm.mesh.num_vertices(), ref.mesh.num_vertices());
+    const auto a = sorted_positions(hm.mesh), b = sorted_positions(ref.mesh);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i)
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(a[i][d], b[i][d], 1e-9);
+  }
+}
+
+TEST(ExtractHex, MirroredParamIsAccepted) {
+  const TriMesh m = make_square(16, 0.3, 2);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = planar_param(m, t, 0.2, 0.3, Vec2(0.1, 0.2));
+  auto uv = p.uv;
+  for (auto& P : uv)
+    for (auto& x : P) x = Vec2(x[1], x[0]);
+  const HexMesh a = run(m, t, p), b = run(m, t, param_from_corners(m, t, uv));
+  const PolyCheck c = check_polymesh(b.mesh);
+  ASSERT_TRUE(c.ok) << c.why;
+  EXPECT_EQ(a.mesh.num_faces(), b.mesh.num_faces());
+  // Same orientation as the input: faces counter-clockwise seen from +z.
+  for (const auto& F : b.mesh.F) {
+    double area = 0;
+    for (size_t i = 0; i < F.size(); ++i) {
+      const Vec3& x = b.mesh.V[F[i]];
+      const Vec3& y = b.mesh.V[F[(i + 1) % F.size()]];
+      area += x[0] * y[1] - x[1] * y[0];
+    }
+    EXPECT_GT(area, 0);
+  }
+}
+
+TEST(ExtractHex, NoDuplicatedVertices) {
+  for (double jitter : {0.0, 0.3}) {
+    const TriMesh m = make_square(16, jitter, 4);
+    const TriTopology t = build_topology(m);
+    const ParamResult p = jitter == 0 ? planar_param(m, t, 0.25, 0.0, Vec2(0, 0))
+                                      : planar_param(m, t, 0.13, 1.1, Vec2(0.5, 0.25));
+    const HexMesh hm = run(m, t, p);
+    const auto v = sorted_positions(hm.mesh);
+    for (size_t i = 1; i < v.size(); ++i) {
+      const double d = std::hypot(v[i][0] - v[i - 1][0], v[i][1] - v[i - 1][1], v[i][2] - v[i - 1][2]);
+      EXPECT_GT(d, 1e-9) << "jitter " << jitter;
+    }
+  }
+}
+
+TEST(ExtractHex, BoundarySliversAreMerged) {
+  const TriMesh m = make_square(20, 0.3, 6);
+  const TriTopology t = build_topology(m);
+  const double h = 0.3;
+  const double cell_area = h * h * std::sqrt(3.0) / 2;  // fundamental domain of the lattice
+  auto min_face_area = [](const PolyMesh& pm) {
+    double lo = 1e30;
+    for (const auto& F : pm.F) {
+      double a = 0;
+      for (size_t i = 0; i < F.size(); ++i) {
+        const Vec3& x = pm.V[F[i]];
+        const Vec3& y = pm.V[F[(i + 1) % F.size()]];
+        a += 0.5 * (x[0] * y[1] - x[1] * y[0]);
+      }
+      lo = std::min(lo, a);
+    }
+    return lo;
+  };
+  int merged_total = 0;
+  double smallest_kept = 1e30;
+  for (int seed = 0; seed < 10; ++seed) {
+    const ParamResult p = planar_param(m, t, h, 0.37 * seed, Vec2(0.11 * seed, 0.23 * seed));
+    const HexMesh keep = run(m, t, p, {.sliver_fraction = 0});
+    const HexMesh merged = run(m, t, p, {.sliver_fraction = 0.2});
+    const PolyCheck c = check_polymesh(merged.mesh);
+    ASSERT_TRUE(c.ok) << c.why;
+    EXPECT_EQ(c.euler, 1);
+    EXPECT_EQ(c.boundary_loops, 1);
+    EXPECT_EQ(keep.mesh.num_faces() - merged.mesh.num_faces(), merged.report.merged_slivers);
+    // Dropping the hex vertex a merged sliver leaves behind (now between two cells) straightens
+    // the neighbour's border, so the polygon may lose a little of the cell's area: allow half.
+    EXPECT_GE(min_face_area(merged.mesh), 0.1 * cell_area) << "seed " << seed;
+    smallest_kept = std::min(smallest_kept, min_face_area(keep.mesh));
+    merged_total += merged.report.merged_slivers;
+  }
+  EXPECT_GT(merged_total, 0);
+  EXPECT_LT(smallest_kept, 0.05 * cell_area);  // without merging there are real slivers
+}
+
 TEST(ExtractHex, BenchmarkTenThousandTriangles) {
   const TriMesh m = make_torus(3.0, 1.0, 100, 50);  // 10,000 triangles
   const TriTopology t = build_topology(m);

@@ -223,14 +223,14 @@ struct Clipper {
           out.push_back(poly[k]);
           osup.push_back(S);
           if (sb < 0) {
-            out.push_back(cross(poly[k], S, l));
+            out.push_back(cross(S, l));
             osup.push_back(int8_t(3 + l));
           }
         } else if (sa == 0) {
           out.push_back(poly[k]);
           osup.push_back(sb < 0 ? int8_t(3 + l) : S);
         } else if (sb > 0) {
-          out.push_back(cross(poly[k], S, l));
+          out.push_back(cross(S, l));
           osup.push_back(S);
         }
       }
@@ -239,7 +239,7 @@ struct Clipper {
     }
     return poly.size() >= 3;
   }
-  PVert cross(const PVert& a, int8_t S, int l) const {
+  PVert cross(int8_t S, int l) const {
     PVert r{};
     if (S < 3) {
       r.kind = 1;
@@ -249,7 +249,6 @@ struct Clipper {
       r.kind = 2;
       bisector_intersection(S - 3, l, r.H0, r.H1);
     }
-    (void)a;
     return r;
   }
 };
@@ -330,6 +329,27 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
                        " faces, mesh has " + std::to_string(nf));
   if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
     throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
+
+  // A globally mirrored map (every triangle clockwise) is as good as a direct one: the swap
+  // (a, b) ↦ (b, a) preserves the lattice and the hex tiling and conjugates R^k into R^−k.
+  {
+    int negative = 0, dummy = 0;
+    for (int f = 0; f < nf; ++f) negative += orientation(param.uv[f], &dummy) < 0;
+    if (nf > 0 && negative == nf) {
+      ParamResult sw = param;
+      for (auto& P : sw.uv)
+        for (auto& p : P) std::swap(p[0], p[1]);
+      for (int h = 0; h < 3 * nf; ++h) {
+        sw.rotation[h] = (6 - param.rotation[h]) % 6;
+        std::swap(sw.translation[h][0], sw.translation[h][1]);
+      }
+      HexMesh r = extract_hex_mesh(m, t, curvature, sw, opt, cancel);
+      for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
+      for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
+      // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
+      return r;
+    }
+  }
 
   HexMesh out;
   int fallbacks = 0;
@@ -538,40 +558,45 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     return seg_support[s] < 3 && t.opposite[3 * pieces[seg_piece[s]].face + seg_support[s]] < 0;
   };
 
-  // ---- 3. Merge boundary slivers into the neighbour sharing the longest border.
-  {
+  // ---- 3. Merge boundary slivers into the neighbour sharing the longest border. Repeated with
+  // fresh areas, so two slivers that only touch each other end up in a real cell.
+  for (int pass = 0; pass < 8; ++pass) {
     std::vector<double> area(np, 0.0);
-    std::vector<uint8_t> bnd(np, 0);
+    std::vector<uint8_t> bnd(np, 0), touched(np, 0);
     for (int p = 0; p < np; ++p) area[uf.find(p)] += pieces[p].area;
     for (int s = 0; s < ns; ++s)
       if (remain[s] && on_input_boundary(s)) bnd[uf.find(seg_piece[s])] = 1;
     std::vector<int> slivers;
     for (int p = 0; p < np; ++p)
       if (uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction) slivers.push_back(p);
+    if (slivers.empty()) break;
     std::stable_sort(slivers.begin(), slivers.end(), [&](int a, int b) { return area[a] < area[b]; });
-    if (!slivers.empty()) {
-      std::unordered_map<uint64_t, double> shared;
-      for (int s = 0; s < ns; ++s) {
-        const int r = reverse[s];
-        if (!remain[s] || r < 0) continue;
-        const int A = uf.find(seg_piece[s]), B = uf.find(seg_piece[r]);
-        shared[pair_key(A, B)] += (pts[seg_end(s)].pos - pts[seg_point[s]].pos).norm();
-      }
-      std::vector<std::vector<std::pair<int, double>>> nbrs(np);
-      for (const auto& [k, len] : shared) nbrs[int(k >> 32)].push_back({int(k & 0xffffffffu), len});
-      for (int A : slivers) {
-        int best = -1;
-        double best_len = -1;
-        auto cand = nbrs[A];
-        std::sort(cand.begin(), cand.end());
-        for (auto [B, len] : cand)
-          if (uf.find(B) != uf.find(A) && len > best_len) best = B, best_len = len;
-        if (best < 0) continue;
-        uf.unite(A, best);
-        ++out.report.merged_slivers;
-      }
-      compute_remaining();
+    std::unordered_map<uint64_t, double> shared;
+    for (int s = 0; s < ns; ++s) {
+      const int r = reverse[s];
+      if (!remain[s] || r < 0) continue;
+      const int A = uf.find(seg_piece[s]), B = uf.find(seg_piece[r]);
+      shared[pair_key(A, B)] += (pts[seg_end(s)].pos - pts[seg_point[s]].pos).norm();
     }
+    std::vector<std::vector<std::pair<int, double>>> nbrs(np);
+    for (const auto& [k, len] : shared) nbrs[int(k >> 32)].push_back({int(k & 0xffffffffu), len});
+    int merged = 0;
+    for (int A : slivers) {
+      if (touched[A]) continue;
+      auto cand = nbrs[A];
+      std::sort(cand.begin(), cand.end());
+      int best = -1;
+      double best_len = -1;
+      for (auto [B, len] : cand)
+        if (B != A && !touched[B] && len > best_len) best = B, best_len = len;
+      if (best < 0) continue;
+      touched[A] = touched[best] = 1;
+      uf.unite(A, best);
+      ++merged;
+    }
+    out.report.merged_slivers += merged;
+    compute_remaining();
+    if (merged == 0) break;
   }
 
   // ---- 4. Cells: compact ids, loops of remaining segments.
