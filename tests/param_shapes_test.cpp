@@ -73,15 +73,15 @@ TEST(Param, LatticeRotation) {
 
 TEST(Param, TorusAlignedNoSingularitiesNoFlipsExactSeams) {
   auto in = make_isotropic_input(make_torus(3.0, 1.0, 60, 20), torus_phi_direction);
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = cpu_ms();
   auto fr = run_field(in);
-  const double ms_field = ms_since(t0);
+  const double ms_field = (cpu_ms() - t0);
   ASSERT_TRUE(fr.singularities.empty());
   ParamOptions opt;
   opt.target_faces = 300;
-  t0 = std::chrono::steady_clock::now();
+  t0 = cpu_ms();
   auto p = run_param(in, fr, opt);
-  print_report("torus (isotropic)", in, fr, p, ms_field, ms_since(t0));
+  print_report("torus (isotropic)", in, fr, p, ms_field, (cpu_ms() - t0));
   expect_exact(in, fr, p);
   EXPECT_EQ(p.report.flipped_triangles, 0);
   EXPECT_GT(p.report.num_cut_edges, 0);  // the two loops of the torus
@@ -174,12 +174,12 @@ TEST(Param, Deterministic) {
 TEST(Param, TenThousandTrianglesUnderOneSecond) {
   auto in = make_real_input(make_torus(3.0, 1.0, 125, 40));
   ASSERT_GE(in.mesh.num_faces(), 10000);
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = cpu_ms();
   auto fr = run_field(in);
-  const double ms_field = ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  const double ms_field = (cpu_ms() - t0);
+  t0 = cpu_ms();
   auto p = run_param(in, fr);
-  const double ms_param = ms_since(t0);
+  const double ms_param = (cpu_ms() - t0);
   print_report("torus 10k (real)", in, fr, p, ms_field, ms_param);
   expect_exact(in, fr, p);
   EXPECT_LT(ms_field + ms_param, 1000.0);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -158,8 +159,11 @@ inline int count_seam_violations(const TriMesh& m, const TriTopology& t, const P
   return bad;
 }
 
-inline double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+//! Thread CPU time in ms: timings stay meaningful on a loaded machine (the stages are serial).
+inline double cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 //! Torus (R + r cos θ) around z: the φ-direction (around the z axis) at p.

@@ -38,6 +38,9 @@ using namespace param_detail;
 using SpMat = Eigen::SparseMatrix<double>;
 constexpr double kPi = 3.14159265358979323846;
 const double kSqrt3 = std::sqrt(3.0);
+// Near-degenerate images have unbounded σ₁/σ₂; the mean caps them so a few faces at a
+// singularity do not hide the typical distortion (the max reports them).
+constexpr double kDistortionCap = 10.0;
 
 struct Coef {
   int col;
@@ -149,6 +152,7 @@ class Problem {
         else by_[cols[i] - nx_] += bi;
         for (int j = 0; j < nc; ++j) {
           const double a = w * (D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]));
+          if (a == 0) continue;  // a and b decouple away from the cuts: keep the pattern sparse
           const int ci = cols[i], cj = cols[j];
           if (ci < nx_ && cj < nx_) {
             if (cj <= ci) txx.emplace_back(ci, cj, a);
@@ -448,6 +452,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   int flips = flips_of(wv);
   if (opt.stiffening && flips > 0 && nx > 0) {
     std::vector<double>& w = P.weights();
+    int stale = 0;
     for (int it = 0; it < opt.stiffening_iterations && flips > 0; ++it) {
       for (int f = 0; f < nf; ++f) {
         double s1, s2;
@@ -461,7 +466,11 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
       std::vector<Vec2> wv2 = P.wedge_values(x2, y);
       const int f2 = flips_of(wv2);
       res.report.stiffening_iterations = it + 1;
-      if (f2 < flips) x = x2, wv = std::move(wv2), flips = f2;
+      if (f2 < flips) {
+        x = x2, wv = std::move(wv2), flips = f2, stale = 0;
+      } else if (++stale >= 2) {
+        break;  // the remaining flips sit at pinned singularities: weights do not move them
+      }
       check_cancel(cancel, "param");
     }
   }
@@ -528,7 +537,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
     if (!(s2 > 0)) continue;
     const double d = s1 / s2;
     res.report.max_distortion = std::max(res.report.max_distortion, d);
-    dsum += d * shape.area[f];
+    dsum += std::min(d, kDistortionCap) * shape.area[f];
     asum += shape.area[f];
   }
   res.report.mean_distortion = asum > 0 ? dsum / asum : 0;

@@ -52,7 +52,7 @@ struct ParamReport {
   int num_integer_unknowns = 0;
   int flipped_triangles = 0;      //!< negative Jacobian after rounding
   //! Metric distortion per face: σ₁/σ₂ of B·J (J the (q → (a, b)) Jacobian), 1 = similarity;
-  //! mean is area-weighted over non-flipped faces.
+  //! mean is area-weighted over non-flipped faces with each face capped at 10.
   double max_distortion = 0, mean_distortion = 0;
   double seam_residual = 0;       //!< max over cut edges of |uv_g − (R^k uv_f + t)|; exactly 0
   int num_cut_edges = 0, num_chains = 0, num_singularities = 0;
