@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <string>
 
 #include "core/errors.h"
@@ -68,6 +69,12 @@ TpiResult compute_tpi(const TriMesh& m, const TriTopology& t, const TpiOptions& 
     }
     r.mesh.F.push_back(std::move(face));
     r.face_vertex.push_back(v);
+  }
+  const double edge = mean_edge_length(m);
+  for (int k = 0; k < r.mesh.num_vertices(); ++k) {
+    const auto& F = m.F[r.vertex_triangle[k]];
+    const Vec3 c = (m.V[F[0]] + m.V[F[1]] + m.V[F[2]]) / 3.0;
+    if (edge > 0) r.max_offset = std::max(r.max_offset, (r.mesh.V[k] - c).norm() / edge);
   }
   if (r.mesh.F.empty())
     throw TopologyError("tpi: the mesh has no interior vertex, so its dual has no face");

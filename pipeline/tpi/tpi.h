@@ -28,6 +28,9 @@ struct TpiResult {
   std::vector<int> vertex_triangle;  //!< #V input triangle each dual vertex belongs to
   std::vector<int> degenerate;     //!< input triangles whose planes were near-parallel (ascending)
   std::vector<Vec3> vertex_normals;  //!< #V(input) unit tangent-plane normals
+  double max_offset = 0;  //!< max |dual vertex − its triangle's centroid| / mean edge length over
+                          //!< used dual vertices: TPI's instability (≈ 0.08 on a sphere, several edge
+                          //!< lengths near parabolic lines and on hyperbolic patches)
 };
 
 //! Throws TopologyError if the mesh has no interior vertex (the dual would be empty).
