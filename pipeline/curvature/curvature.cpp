@@ -137,8 +137,7 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
   }
   for (int v = 0; v < nv; ++v) deg[v + 1] += deg[v];
   // The edge data is stored inline in each endpoint's adjacency list (twice in all) so that the
-  // sweep reads it sequentially per vertex instead of jumping to random edge ids: the ball
-  // gather is memory-bound and this halves its time on meshes with scattered edge order.
+  // sweep reads it sequentially per vertex instead of jumping to random edge ids.
   std::vector<int> adj_v(deg[nv]), adj_e(deg[nv]);
   std::vector<EdgeData> adj_d(deg[nv]);
   {
@@ -197,9 +196,9 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
         // (a whole-sphere ball would keep only 2/3 of the trace), rotation keeps |ē| = 1.
         const double cth = d.n.dot(nv_v);
         if (cth <= -0.5) continue;  // the ball wrapped around to a back side: not this sheet
+        // Rodrigues with axis·sin = n_e × n_v: R u = cos·u + (ax × u) + ax (ax·u) / (1 + cos).
         const Vec3 ax = d.n.cross(nv_v);
-        const Vec3 axu = ax.cross(d.u);
-        const Vec3 ut = d.u + axu + ax.cross(axu) / (1.0 + cth);
+        const Vec3 ut = cth * d.u + ax.cross(d.u) + (ax.dot(d.u) / (1.0 + cth)) * ax;
         const double s = frac * d.s;
         acc[0] += s * ut.x() * ut.x();
         acc[1] += s * ut.x() * ut.y();
