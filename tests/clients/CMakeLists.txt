@@ -18,3 +18,5 @@ add_test(NAME clients_curl COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_test(NAME clients_viewer COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh)
 set_tests_properties(clients_python clients_grasshopper clients_js clients_curl clients_viewer PROPERTIES
   ENVIRONMENT "${_env}" TIMEOUT 300)
+set_property(TEST clients_viewer APPEND PROPERTY ENVIRONMENT
+  "DUPIN_VIEWER_SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/viewer-e2e.png")
