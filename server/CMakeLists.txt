@@ -16,6 +16,14 @@ target_link_libraries(dupin-server PRIVATE dupin_server_lib)
 target_compile_options(dupin-server PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 if(DUPIN_BUILD_TESTS)
+  enable_testing()  # the top level enables testing only after adding server/
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    # The real binary: saturation, deadline, disconnect, SIGTERM with requests in flight.
+    add_test(NAME server_integration
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/server_integration_test.py $<TARGET_FILE:dupin-server>)
+    set_tests_properties(server_integration PROPERTIES TIMEOUT 180)
+  endif()
   find_program(CURL_PROGRAM curl)
   if(CURL_PROGRAM)
     add_test(NAME server_smoke
