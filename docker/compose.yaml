@@ -1,6 +1,7 @@
 # N dupin-server replicas behind nginx. From the repository root:
 #   docker compose -f docker/compose.yaml up --build -d --scale dupin=3
-# then POST to http://localhost:8080/v1/remesh. `docker compose -f docker/compose.yaml down` stops it.
+# then POST to http://localhost:8080/v1/remesh, or open http://localhost:8080/viewer/.
+# `docker compose -f docker/compose.yaml down` stops it.
 name: dupin
 
 services:
@@ -31,6 +32,9 @@ services:
     image: nginx:1.22
     volumes:
       - ./nginx.conf:/etc/nginx/nginx.conf:ro
+      # the web viewer at http://localhost:8080/viewer/ (build it first:
+      # cd clients/viewer && npm ci && npm run build)
+      - ../clients/viewer/dist:/usr/share/dupin/viewer:ro
     ports:
       - "8080:8080"
     depends_on:

@@ -55,6 +55,7 @@ sed -e "s|^\( *\)server dupin:8080 \(.*\);.*# @UPSTREAMS@|\1server 127.0.0.1:$PA
     -e "s|^\( *\)access_log \([^ ]*\) \(.*\);.*# @ACCESS_LOG@|\1access_log $tmp/access.log \3;|" \
     -e "s|^\( *\)client_body_temp_path .*# @BODY_TEMP@|\1client_body_temp_path $tmp/body;|" \
     -e "s|^\( *\)proxy_temp_path .*# @PROXY_TEMP@|\1proxy_temp_path $tmp/proxy;|" \
+    -e "s|^\( *\)alias .*# @VIEWER@|\1alias $REPO/clients/viewer/dist/;|" \
     "$REPO/docker/nginx.conf" >"$tmp/nginx.conf"
 for marker in "127.0.0.1:$PA" "127.0.0.1:$PB" "listen 127.0.0.1:$PL" "pid $tmp/nginx.pid" "$tmp/access.log" "$tmp/body" "$tmp/proxy"; do
   grep -qF "$marker" "$tmp/nginx.conf" || fail "templating docker/nginx.conf: '$marker' missing (were the @MARKERS@ changed?)"
