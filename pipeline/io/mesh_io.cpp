@@ -468,7 +468,8 @@ RawMesh read_ply(Sv s, FaceAttributes* attr) {
         double v;
         if (pr.is_list) {
           if (!read_value(pr.count_type, v)) throw truncated();
-          if (!(v >= 0) || v != std::floor(v)) throw truncated();
+          // A list cannot be longer than the bytes left (also keeps the cast below defined).
+          if (!(v >= 0) || v != std::floor(v) || v > static_cast<double>(s.size())) throw truncated();
           long long n = static_cast<long long>(v);
           // A list longer than the remaining bytes cannot be genuine: stop before allocating.
           if (format != 0 && n * ply_size(pr.type) > b.e - b.p) throw truncated();
@@ -476,7 +477,7 @@ RawMesh read_ply(Sv s, FaceAttributes* attr) {
           for (long long j = 0; j < n; ++j) {
             if (!read_value(pr.type, v)) throw truncated();
             if (k == ifc) {
-              if (v != std::floor(v) || !std::isfinite(v)) throw truncated();
+              if (v != std::floor(v) || !(std::abs(v) < 9e18)) throw truncated();
               face.push_back(checked_index(static_cast<long long>(v), "ply face " + std::to_string(i)));
             }
           }
@@ -497,7 +498,7 @@ RawMesh read_ply(Sv s, FaceAttributes* attr) {
         if (want_plan) attr->planarity.push_back(plan);
         if (want_col) {
           std::array<uint8_t, 3> c;
-          for (int q = 0; q < 3; ++q) c[q] = static_cast<uint8_t>(std::clamp(rgb[q], 0.0, 255.0));
+          for (int q = 0; q < 3; ++q) c[q] = rgb[q] >= 0 ? static_cast<uint8_t>(std::min(rgb[q], 255.0)) : 0;
           attr->color.push_back(c);
         }
       }
@@ -939,6 +940,8 @@ const char* to_string(MeshFormat f) {
   }
 }
 
+static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr);
+
 RawMesh read_mesh(const std::string& path) {
   std::string bytes = read_file(path);
   MeshFormat f = format_from_extension(path);
@@ -956,6 +959,18 @@ RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceA
     if (sniffed != MeshFormat::Unknown && sniffed != MeshFormat::Obj) format = sniffed;
   }
   if (attr) *attr = {};
+  try {
+    return read_by_format(bytes, format, attr);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw IOError(std::string("io: ") + to_string(format) + ": out of memory while reading (the input declares more data than it holds?)");
+  } catch (const std::length_error&) {
+    throw IOError(std::string("io: ") + to_string(format) + ": the input declares an impossible size");
+  }
+}
+
+static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr) {
   switch (format) {
     case MeshFormat::Obj: return read_obj(bytes);
     case MeshFormat::Off: return read_off(bytes);
