@@ -2,6 +2,7 @@
 // boundary warnings.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <limits>
 
 #include "core/errors.h"
@@ -129,4 +130,30 @@ TEST(PlanarizeOptions, WarnsWhenReferenceHasNoBoundary) {
   ASSERT_EQ(r.report.warnings.size(), 1u);
   EXPECT_NE(r.report.warnings[0].find("closed"), std::string::npos);
   EXPECT_TRUE(r.report.reached_target);
+}
+
+// Faces that do not fit the local curvature (convex hexagons with axial edges on a cylinder,
+// convex hexagons on a saddle) can only be made planar far from the surface: the solver stops
+// before any vertex leaves the distance limit, and says so.
+TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
+  std::vector<std::pair<std::string, TriMesh>> inputs = {
+      {"cylinder", make_cylinder(1.0, 3.0, 32, 16)},
+      {"hyperbolic_paraboloid", make_hyperbolic_paraboloid(1.0, 24)}};
+  for (auto& [name, ref] : inputs) {
+    normalize(ref);
+    PolyMesh dual = centroid_dual(ref);
+    add_noise(dual, 0.05);
+    PlanarizeOptions opt;
+    auto r = planarize(dual, ref, opt);
+    EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
+    double max_d = 0;
+    for (const auto& v : r.mesh.V) max_d = std::max(max_d, distance_to_surface(ref, v));
+    EXPECT_LE(max_d, opt.max_surface_distance + 1e-12) << name;
+    if (r.report.stopped_by_distance) {
+      EXPECT_FALSE(r.report.warnings.empty()) << name;
+    }
+    std::cout << name << " convex dual: max " << r.report.max_planarity_before << " -> "
+              << r.report.max_planarity_after << " %, mean " << r.report.mean_planarity_after
+              << " %, stopped by distance " << r.report.stopped_by_distance << ", distance " << max_d << "\n";
+  }
 }

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "core/errors.h"
+#include "measure/measure.h"
 #include "planarize/planarize.h"
 #include "planarize_test_util.h"
 
@@ -28,7 +29,7 @@ void check_result(const Shape& s, const PlanarizeResult& r, const PlanarizeOptio
   EXPECT_EQ(rep.factorizations, rep.strict_iterations > 0 ? 2 : 1);
   double max_p = 0, mean_p = 0;
   for (int f = 0; f < r.mesh.num_faces(); ++f) {
-    double p = face_planarity(r.mesh, f);
+    double p = measure_face_planarity(r.mesh, f).mean_percent;
     EXPECT_NEAR(p, r.planarity_after[f], 1e-9);
     EXPECT_LT(p, 1.0) << s.name << " face " << f;
     max_p = std::max(max_p, p);

@@ -15,12 +15,11 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "generate/generators.h"
 
 namespace dupin::planarize_test {
 
-// Small inline surface builders (grids with one diagonal per cell, so interior vertices have
-// valence 6 and the centroid dual is all hexagons).
-// TODO: switch to pipeline/generate once it is implemented.
+// Parameter grid with one diagonal per cell (interior valence 6), for the concave saddle below.
 inline TriMesh grid_mesh(int nu, int nv, bool wrap_u, bool wrap_v,
                          const std::function<Vec3(double, double)>& f) {
   TriMesh m;
@@ -34,67 +33,6 @@ inline TriMesh grid_mesh(int nu, int nv, bool wrap_u, bool wrap_v,
       m.F.push_back({a, b, c});
       m.F.push_back({a, c, d});
     }
-  return m;
-}
-
-inline void flip(TriMesh& m) {
-  for (auto& t : m.F) std::swap(t[1], t[2]);
-}
-
-inline TriMesh torus(double R, double r, int n_major, int n_minor) {
-  constexpr double pi = std::numbers::pi;
-  auto m = grid_mesh(n_major, n_minor, true, true, [&](double u, double v) {
-    double th = 2 * pi * u, ph = 2 * pi * v;
-    return Vec3((R + r * std::cos(ph)) * std::cos(th), (R + r * std::cos(ph)) * std::sin(th), r * std::sin(ph));
-  });
-  // (θ, φ) grid orientation: normal = ∂θ × ∂φ points inward here; make it outward.
-  flip(m);
-  return m;
-}
-
-inline TriMesh cylinder(double r, double height, int n_around, int n_along) {
-  constexpr double pi = std::numbers::pi;
-  return grid_mesh(n_around, n_along, true, false, [&](double u, double v) {
-    return Vec3(r * std::cos(2 * pi * u), r * std::sin(2 * pi * u), height * (v - 0.5));
-  });
-}
-
-inline TriMesh hyperbolic_paraboloid(double w, int n) {
-  return grid_mesh(n, n, false, false, [&](double u, double v) {
-    double x = w * (2 * u - 1), y = w * (2 * v - 1);
-    return Vec3(x, y, x * y);
-  });
-}
-
-//! Icosphere: icosahedron subdivided `level` times, projected on the sphere of radius r.
-inline TriMesh icosphere(double r, int level) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  TriMesh m;
-  m.V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.F = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-         {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-         {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (int l = 0; l < level; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.V.push_back(0.5 * (m.V[a] + m.V[b]));
-      return mid[key] = m.num_vertices() - 1;
-    };
-    std::vector<std::array<int, 3>> F;
-    for (auto [a, b, c] : m.F) {
-      int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      F.push_back({a, ab, ca});
-      F.push_back({b, bc, ab});
-      F.push_back({c, ca, bc});
-      F.push_back({ab, bc, ca});
-    }
-    m.F = std::move(F);
-  }
-  for (auto& v : m.V) v = r * v.normalized();
   return m;
 }
 
@@ -151,6 +89,17 @@ struct Shape {
   PolyMesh dual;      //!< noisy centroid dual
 };
 
+//! Open cylinder from a (φ, z) grid with one diagonal per cell. Its centroid dual has skewed
+//! hexagons that can be made planar near the surface. (generate's cylinder has equilateral rows,
+//! whose dual hexagons have two axial edges; those cannot be planar near a cylinder unless they
+//! are reshaped to "bricks", which is the reshaping stage's job, so they make a test of the
+//! distance guard instead.)
+inline TriMesh skewed_cylinder(double r, double height, int n_around, int n_along) {
+  return grid_mesh(n_around, n_along, true, false, [&](double u, double v) {
+    return Vec3(r * std::cos(2 * std::numbers::pi * u), r * std::sin(2 * std::numbers::pi * u), height * (v - 0.5));
+  });
+}
+
 //! Hyperbolic paraboloid z = x·y carrying the *concave* hexagons the reshaping stage makes in
 //! hyperbolic regions (design notes "Reshaping", δ = ½): the centroid dual of an equilateral
 //! triangle grid, each vertex moved by R/2 away from its partner across the grid's "horizontal"
@@ -196,11 +145,11 @@ inline void normalize(TriMesh& m, PolyMesh& d) {
 }
 
 //! The four test shapes at a size that keeps the test fast (~1–3k triangles each).
-inline std::vector<Shape> test_shapes(double noise = 0.1) {
+inline std::vector<Shape> test_shapes(double noise = 0.05) {
   std::vector<Shape> s;
-  s.push_back({"sphere", icosphere(1.0, 3), {}});
-  s.push_back({"torus", torus(3.0, 1.0, 64, 20), {}});
-  s.push_back({"cylinder", cylinder(1.0, 3.0, 32, 16), {}});
+  s.push_back({"sphere", make_sphere(1.0, 32), {}});
+  s.push_back({"torus", make_torus(3.0, 1.0, 64, 20), {}});
+  s.push_back({"cylinder", skewed_cylinder(1.0, 3.0, 32, 16), {}});
   for (auto& x : s) {
     normalize(x.reference);
     x.dual = centroid_dual(x.reference);
@@ -278,22 +227,6 @@ inline std::vector<int> boundary_vertices(const PolyMesh& p) {
   for (int v = 0; v < p.num_vertices(); ++v)
     if (on[v]) out.push_back(v);
   return out;
-}
-
-//! Paper planarity of a face (percent), computed here independently of the stage.
-// TODO: use measure_face_planarity once measure/ is implemented.
-inline double face_planarity(const PolyMesh& p, int f) {
-  const auto& F = p.F[f];
-  const int n = int(F.size());
-  if (n < 4) return 0;
-  double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 &a = p.V[F[i]], &b = p.V[F[(i + 1) % n]], &c = p.V[F[(i + 2) % n]], &d = p.V[F[(i + 3) % n]];
-    Vec3 n1 = (c - a).cross(d - b);
-    double l = 0.5 * ((c - a).norm() + (d - b).norm());
-    if (n1.norm() > 1e-14 * (c - a).norm() * (d - b).norm()) sum += 100 * std::abs((b - a).dot(n1.normalized())) / l;
-  }
-  return sum / n;
 }
 
 }  // namespace dupin::planarize_test

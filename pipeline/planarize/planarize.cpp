@@ -10,9 +10,11 @@
 #include <ctime>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "core/errors.h"
+#include "measure/measure.h"
 #include "planarize/closest.h"
 
 namespace dupin {
@@ -23,42 +25,23 @@ using SpMat = Eigen::SparseMatrix<double>;
 using Triplet = Eigen::Triplet<double>;
 using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
-// Paper planarity of one 4-run: distance between the diagonal lines (a,c) and (b,d) over the mean
-// diagonal length, in percent. Parallel diagonals span a plane, so such a run is planar.
-// TEMPORARY private copy until measure/measure_face_planarity lands; then this goes.
-double run_planarity(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const Vec3 d1 = c - a, d2 = d - b;
-  const double l1 = d1.norm(), l2 = d2.norm();
-  const Vec3 n = d1.cross(d2);
-  const double nn = n.norm();
-  if (l1 + l2 <= 0 || nn <= 1e-14 * l1 * l2) return 0;
-  return 100.0 * std::abs((b - a).dot(n)) / nn / (0.5 * (l1 + l2));
-}
-
-double face_planarity(const std::vector<Vec3>& V, const std::vector<int>& f) {
-  const int n = int(f.size());
-  if (n < 4) return 0;
-  double sum = 0;
-  for (int i = 0; i < n; ++i)
-    sum += run_planarity(V[f[i]], V[f[(i + 1) % n]], V[f[(i + 2) % n]], V[f[(i + 3) % n]]);
-  return sum / n;
-}
-
 struct PlanarityStats {
   double max = 0, mean = 0;
 };
 
-PlanarityStats measure(const std::vector<Vec3>& V, const std::vector<std::vector<int>>& F,
-                       std::vector<double>* per_face) {
+// The paper's per-face planarity (measure stage, so the reported and the optimised figures are
+// the same function) aggregated over faces.
+PlanarityStats measure(const PolyMesh& m, std::vector<double>* per_face) {
   PlanarityStats s;
-  if (per_face) per_face->assign(F.size(), 0.0);
-  for (size_t f = 0; f < F.size(); ++f) {
-    double p = face_planarity(V, F[f]);
+  if (per_face) per_face->assign(m.F.size(), 0.0);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    if (m.F[f].size() < 4) continue;
+    const double p = measure_face_planarity(m, f).mean_percent;
     if (per_face) (*per_face)[f] = p;
     s.max = std::max(s.max, p);
     s.mean += p;
   }
-  if (!F.empty()) s.mean /= double(F.size());
+  if (!m.F.empty()) s.mean /= double(m.F.size());
   return s;
 }
 
@@ -71,6 +54,7 @@ struct Group {
 
 struct EnergyTerms {
   double planarity = 0, closeness = 0, fairness = 0, boundary = 0;
+  double max_distance = 0;  //!< max vertex distance to the surface (normalised units)
 };
 
 class Solver {
@@ -171,7 +155,9 @@ class Solver {
       Vec3 x = X_.row(v).transpose();
       Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v]);
       C_.row(v) = cp.transpose();
-      e.closeness += (x - cp).squaredNorm();
+      const double d2 = (x - cp).squaredNorm();
+      e.closeness += d2;
+      e.max_distance = std::max(e.max_distance, d2);
       if (use_boundary_ && is_boundary_[v]) {
         Vec3 bp = projector_.closest_on_boundary(x, boundary_hint_[v]);
         B_.row(v) = bp.transpose();
@@ -179,6 +165,7 @@ class Solver {
       }
     }
     if (opt_.w_fairness > 0) e.fairness = ((L_ * X_) - (L_ * X0_)).squaredNorm();
+    e.max_distance = std::sqrt(e.max_distance);
     return e;
   }
 
@@ -407,6 +394,7 @@ void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOpt
   require(opt.strict_factor >= 1, "strict_factor", "must be >= 1");
   require(opt.soft_window >= 1, "soft_window", "must be >= 1");
   require(opt.soft_progress >= 0, "soft_progress", "must be >= 0");
+  require(opt.max_surface_distance > 0, "max_surface_distance", "must be > 0");
   require(opt.anderson_depth >= 0, "anderson_depth", "must be >= 0");
   require(opt.w_closeness > 0 || !opt.fixed_vertices.empty(), "w_closeness",
           "must be > 0 when no vertex is fixed (the system would be singular)");
@@ -457,7 +445,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
                            "closed; boundary vertices are only kept close to the surface");
   check_cancel(cancel, "planarize");
 
-  const PlanarityStats before = measure(mesh.V, mesh.F, &res.planarity_before);
+  const PlanarityStats before = measure(mesh, &res.planarity_before);
   rep.max_planarity_before = before.max;
   rep.mean_planarity_before = before.mean;
 
@@ -483,9 +471,12 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   EnergyTerms e = solver.local_step();
   rep.energy_before = solver.soft_energy(e);
   double energy = solver.phase_energy(e);
+  // A noisy input may start farther than the limit; never let it get worse than it came.
+  const double distance_limit = std::max(opt.max_surface_distance, e.max_distance);
   std::vector<double> energies{energy};  // phase energy after each step of the current phase
   for (;;) {
-    cur = measure(solver.positions(), mesh.F, nullptr);
+    res.mesh.V = solver.positions();
+    cur = measure(res.mesh, nullptr);
     history.push_back(cur);
     rep.max_history.push_back(cur.max);
     rep.mean_history.push_back(cur.mean);
@@ -527,12 +518,26 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
       anderson.reset();
       ++rep.anderson_rejections;
     }
+    if (e.max_distance > distance_limit) {
+      // Planar faces only far from the surface: the input's faces do not fit the local
+      // curvature (convex hexagons on a saddle, say). Keep the last iterate within the limit.
+      solver.set_free_positions(x);
+      e = solver.local_step();
+      --rep.iterations;
+      if (strict) --rep.strict_iterations;
+      rep.stopped_by_distance = true;
+      std::ostringstream w;
+      w << "planarize: stopped at max planarity " << cur.max << " % because going on would move vertices "
+        << "farther than " << distance_limit << " from the input surface";
+      rep.warnings.push_back(w.str());
+      break;
+    }
     energy = next;
     energies.push_back(energy);
   }
 
   res.mesh.V = solver.positions();
-  const PlanarityStats after = measure(res.mesh.V, res.mesh.F, &res.planarity_after);
+  const PlanarityStats after = measure(res.mesh, &res.planarity_after);
   rep.energy = solver.soft_energy(solver.local_step());
   rep.max_planarity_after = after.max;
   rep.mean_planarity_after = after.mean;

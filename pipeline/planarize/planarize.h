@@ -39,6 +39,8 @@ struct PlanarizeOptions {
   double strict_factor = 100.0;   //!< planarity/boundary weight multiplier of the strict phase
   int soft_window = 4;            //!< soft phase ends when max planarity fell by < soft_progress over this many iterations
   double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
+  double max_surface_distance = 0.005;  //!< stop (keeping the last iterate) before any vertex gets farther
+                                        //!< than this from the input surface (normalised units: 0.5 % of the diagonal)
   int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
   bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
@@ -58,6 +60,7 @@ struct PlanarizeReport {
   double seconds = 0;                //!< wall time of the whole stage
   double cpu_seconds = 0;            //!< CPU time of the calling thread (robust on a loaded machine)
   bool reached_target = false;       //!< every face below target_planarity (the mean target is a wish)
+  bool stopped_by_distance = false;  //!< stopped because max_surface_distance would have been exceeded
   std::vector<double> max_history, mean_history;  //!< planarity (%) at the start and after each iteration
   std::vector<std::string> warnings;
 };
