@@ -6,6 +6,7 @@
 #include <ctime>
 #include <cmath>
 #include <numeric>
+#include <random>
 
 #include "generate/generators.h"
 #include "io/mesh_io.h"
@@ -449,4 +450,53 @@ TEST(IoValidate, HugePolygons) {
   auto e = expect_error<InvalidInput>([&] { validate_mesh(star); });
   EXPECT_EQ(e.field(), "faces[0]");
   EXPECT_TRUE(contains(e.what(), "non-convex")) << e.what();
+}
+
+// Property test: random polygon soups (coincident points, repeated, flipped and fin faces) either
+// fail with a dupin::Error or come out as a clean oriented manifold that maps back to the input.
+TEST(IoValidate, RandomSoupsComeOutCleanOrFailCleanly) {
+  std::mt19937 rng(7);
+  int ok = 0, rejected = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    PolyMesh m;
+    int nv = 4 + rng() % 12;
+    for (int i = 0; i < nv; ++i)  // on a coarse lattice so that points coincide and align
+      m.V.emplace_back(rng() % 3, rng() % 3, rng() % 2 * 0.5);
+    int nf = 1 + rng() % 8;
+    for (int f = 0; f < nf; ++f) {
+      int n = 3 + rng() % 3;
+      std::vector<int> face;
+      for (int k = 0; k < n; ++k) face.push_back(rng() % nv);
+      m.F.push_back(face);
+    }
+    ValidateOptions o;
+    o.split_nonmanifold_vertices = rng() % 2;
+    try {
+      auto v = validate_mesh(m, o);
+      ++ok;
+      ASSERT_EQ(v.source_face.size(), v.mesh.F.size());
+      ASSERT_EQ(v.source_vertex.size(), v.mesh.V.size());
+      ASSERT_EQ(v.component.size(), v.mesh.F.size());
+      for (int i = 0; i < v.mesh.num_vertices(); ++i) EXPECT_EQ(v.mesh.V[i], m.V[v.source_vertex[i]]);
+      for (int f = 0; f < v.mesh.num_faces(); ++f) {
+        const auto& t = v.mesh.F[f];
+        for (int k = 0; k < 3; ++k) ASSERT_TRUE(t[k] >= 0 && t[k] < v.mesh.num_vertices());
+        EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+        EXPECT_GT(face_area(v.mesh, f), 0);
+        EXPECT_TRUE(v.component[f] >= 0 && v.component[f] < v.report.components);
+        // Every triangle's corners are (welded) corners of its source face.
+        for (int k = 0; k < 3; ++k) {
+          bool found = false;
+          for (int s : m.F[v.source_face[f]]) found |= (m.V[s] - v.mesh.V[t[k]]).norm() < 1e-6;
+          EXPECT_TRUE(found);
+        }
+      }
+      auto topo = build_topology(v.mesh);  // oriented manifold, or this throws
+      EXPECT_EQ(v.report.euler_characteristic, euler_characteristic(v.mesh, topo));
+    } catch (const Error&) {
+      ++rejected;
+    }
+  }
+  EXPECT_GT(ok, 100);
+  EXPECT_GT(rejected, 100);
 }
