@@ -184,8 +184,29 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
       throw SolverError("field: vertex " + std::to_string(v) +
                         ": connection holonomy does not match the angle defect (off by " +
                         std::to_string(mv - mi) + " turns)");
-    const int idx = static_cast<int>(-sum_p - 6 * mi);
-    res.vertex_index_sixths[v] = idx;
+    res.vertex_index_sixths[v] = static_cast<int>(-sum_p - 6 * mi);
+  }
+  // Dipoles: a +1/6 and a −1/6 on the two ends of one edge are an artefact at the scale of a
+  // single edge (noisy guide); they would be pinned to integer points at distance ≤ 1 and collapse
+  // triangles. Re-matching the edge by one branch cancels both (p_h += d moves d sixths from the
+  // head of h to its tail) without touching the field.
+  if (opt.cancel_dipoles) {
+    std::vector<int>& idx = res.vertex_index_sixths;
+    for (int e = 0; e < t.num_edges(); ++e) {
+      const int h = t.edge_halfedges[e][0], o = t.edge_halfedges[e][1];
+      if (o < 0) continue;
+      const int v = tail_vertex(m, h), w = head_vertex(m, h);
+      if (t.is_boundary_vertex[v] || t.is_boundary_vertex[w]) continue;
+      if (std::abs(idx[v]) != 1 || idx[w] != -idx[v]) continue;
+      const int d = -idx[v];
+      res.period_jump[h] += d;
+      res.period_jump[o] -= d;
+      idx[v] = idx[w] = 0;
+      ++rep.cancelled_dipoles;
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    const int idx = res.vertex_index_sixths[v];
     rep.index_sum_sixths += idx;
     if (idx != 0) {
       res.singularities.push_back({v, idx});

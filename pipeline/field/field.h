@@ -32,6 +32,7 @@ struct FieldOptions {
                                //!< false they get the mean weight of the other aligned faces
   double alignment_scale = 1.0;  //!< multiplies every λ_f (1 = the metric's weights as given)
   int eigen_iterations = 30;     //!< inverse-power iterations for components without alignment
+  bool cancel_dipoles = true;    //!< re-match edges joining a +1/6 and a −1/6 so both vanish
 };
 
 struct Singularity {
@@ -52,6 +53,7 @@ struct FieldReport {
   double mean_alignment_error_hard_deg = 0, max_alignment_error_hard_deg = 0;
   int num_aligned_faces = 0, num_hard_faces = 0;
   int eigen_components = 0;  //!< components solved as an eigenproblem (no alignment at all)
+  int cancelled_dipoles = 0; //!< adjacent ±1/6 pairs removed by re-matching their edge
 };
 
 struct FieldResult {
@@ -61,7 +63,8 @@ struct FieldResult {
   //! hex *edges* (30°, 90°, 150° in the lattice) run along G_u (design notes "Reshaping").
   std::vector<double> angle;
   //! #3F per half-edge h (face f, twin h' in face g): the integer p with
-  //! angle[g] ≈ angle[f] + connection[h] + p·π/3 (closest branch); p[h'] = −p[h]; 0 at boundary.
+  //! angle[g] ≈ angle[f] + connection[h] + p·π/3 (closest branch, except ±1 on the edges of
+  //! cancelled dipoles); p[h'] = −p[h]; 0 at boundary.
   std::vector<int> period_jump;
   std::vector<Singularity> singularities;  //!< interior vertices with index ≠ 0, by vertex id
   std::vector<int> vertex_index_sixths;    //!< #V index per vertex (0 on boundary vertices)
