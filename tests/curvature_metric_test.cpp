@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "curvature/curvature.h"
@@ -44,11 +45,7 @@ TEST(CurvatureMetric, TensorIsSpdWithDocumentedSpectrumOnEveryShape) {
     const int nf = a.m.num_faces();
     ASSERT_EQ(static_cast<int>(a.g.tensor.size()), nf) << name;
     EXPECT_GT(a.g.kappa, 0) << name;
-    double fmax = 1;  // largest data eigenvalue, bounds the interpolated ones
-    for (int f = 0; f < nf; ++f)
-      if (a.c.face_class[f] != CurvatureClass::Planar)
-        fmax = std::max(fmax, 1 + mo.a * std::max(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f])) /
-                                      a.g.kappa);
+    const double fmax = 1 + mo.a;  // f saturates at κ; interpolation stays inside the data range
     for (int f = 0; f < nf; ++f) {
       const Eigen::Matrix2d& T = a.g.tensor[f];
       EXPECT_NEAR(T(0, 1), T(1, 0), 1e-12) << name << " face " << f;
@@ -57,7 +54,7 @@ TEST(CurvatureMetric, TensorIsSpdWithDocumentedSpectrumOnEveryShape) {
       EXPECT_GE(ev[0], 1.0 - 1e-9) << name << " face " << f;
       if (a.c.face_class[f] != CurvatureClass::Planar) {
         const double kmax = std::max(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f]));
-        EXPECT_NEAR(ev[1], 1.0 + mo.a * kmax / a.g.kappa, 1e-9) << name << " face " << f;
+        EXPECT_NEAR(ev[1], 1.0 + mo.a * std::min(kmax, a.g.kappa) / a.g.kappa, 1e-9) << name << " face " << f;
       } else {
         EXPECT_LE(ev[1], fmax + 1e-9) << name << " face " << f;
       }
@@ -73,7 +70,7 @@ TEST(CurvatureMetric, TensorIsSpdWithDocumentedSpectrumOnEveryShape) {
 
 TEST(CurvatureMetric, PrincipalAxesOfTheTensorFollowCurvature) {
   // On the cylinder II+ stretches the curved direction d_max by f(1/r) ≈ 1 + a and leaves the
-  // axis at f(0) = 1.
+  // axis at f(0) ≈ 1.
   GeneratorOptions go;
   go.radius = 1.0;
   go.resolution = 32;
@@ -82,8 +79,9 @@ TEST(CurvatureMetric, PrincipalAxesOfTheTensorFollowCurvature) {
     const FaceFrame& fr = a.g.frame[f];
     const Eigen::Vector2d dmax(a.c.d_max[f].dot(fr.e1), a.c.d_max[f].dot(fr.e2));
     const Eigen::Vector2d dmin(a.c.d_min[f].dot(fr.e1), a.c.d_min[f].dot(fr.e2));
-    EXPECT_NEAR(dmax.dot(a.g.tensor[f] * dmax), 1 + 5.0 * a.c.k_max[f] / a.g.kappa, 1e-9);
-    EXPECT_NEAR(dmin.dot(a.g.tensor[f] * dmin), 1 + 5.0 * std::abs(a.c.k_min[f]) / a.g.kappa, 1e-9);
+    const double k = a.g.kappa;
+    EXPECT_NEAR(dmax.dot(a.g.tensor[f] * dmax), 1 + 5.0 * std::min(a.c.k_max[f], k) / k, 1e-9);
+    EXPECT_NEAR(dmin.dot(a.g.tensor[f] * dmin), 1 + 5.0 * std::min(std::abs(a.c.k_min[f]), k) / k, 1e-9);
     EXPECT_NEAR(dmin.dot(a.g.tensor[f] * dmax), 0.0, 1e-9);
   }
 }
@@ -128,6 +126,29 @@ TEST(CurvatureMetric, PlanarFacesAreHarmonicallyInterpolated) {
   // Neighbour tensors are re-projected here, so the identity holds up to the small tilt
   // between neighbouring faces.
   EXPECT_LT(worst, 0.05 * scale);
+}
+
+TEST(CurvatureMetric, KappaComesFromTheCurvedPartOfAMostlyFlatMesh) {
+  // A flat sheet with one small bump: most faces are planar; κ must be the bump's curvature
+  // (not the planar noise), so the bump gets the full anisotropy range [1, 1 + a].
+  TriMesh m = make_hyperbolic_paraboloid(1.0, 64);
+  for (auto& p : m.V) p.z() = 0.02 * std::exp(-(p.x() * p.x() + p.y() * p.y()) / 0.02);
+  const MetricOptions mo;
+  const Analysed a = analyse(m, mo);
+  int planar = 0;
+  double top = 0;
+  std::vector<double> kabs;
+  for (int f = 0; f < a.m.num_faces(); ++f) {
+    planar += a.c.face_class[f] == CurvatureClass::Planar;
+    top = std::max(top, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(a.g.tensor[f]).eigenvalues()[1]);
+    if (a.c.face_class[f] != CurvatureClass::Planar)
+      kabs.push_back(std::max(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f])));
+  }
+  EXPECT_GT(planar, a.m.num_faces() / 2);
+  std::sort(kabs.begin(), kabs.end());
+  const size_t k = static_cast<size_t>(mo.kappa_quantile * (kabs.size() - 1) + 0.5);
+  EXPECT_EQ(a.g.kappa, kabs[k]);
+  EXPECT_NEAR(top, 1 + mo.a, 1e-9);
 }
 
 TEST(CurvatureMetric, AllPlanarMeshGetsIdentity) {

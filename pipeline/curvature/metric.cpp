@@ -88,13 +88,16 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
   res.hard.assign(nf, 0);
   if (nf == 0) return res;
 
-  // κ: a high quantile of the per-face max |k| instead of the maximum, so that a handful of
-  // noisy or crease faces do not flatten the anisotropy of the whole mesh.
-  std::vector<double> kabs(nf);
-  for (int f = 0; f < nf; ++f) kabs[f] = std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f]));
+  // κ over the non-planar faces only: planar faces' |k| is noise (and may be 98 % of a mostly
+  // flat roof, which would make κ tiny and every real curvature saturate).
+  std::vector<double> kabs;
+  kabs.reserve(nf);
+  for (int f = 0; f < nf; ++f)
+    if (c.face_class[f] != CurvatureClass::Planar)
+      kabs.push_back(std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f])));
   res.kappa = quantile(kabs, opt.kappa_quantile);
   const double scale = res.kappa > 0 ? opt.a / res.kappa : 0.0;
-  auto f_of = [&](double x) { return 1.0 + scale * std::abs(x); };
+  auto f_of = [&](double x) { return 1.0 + scale * std::min(std::abs(x), res.kappa); };
 
   // Guiding direction vote (paper §6): each parabolic face adds |H| to the side of its curved
   // direction; per triangle as in the paper (not area-weighted).

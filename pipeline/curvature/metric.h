@@ -12,7 +12,10 @@ namespace dupin {
 
 struct MetricOptions {
   double a = 5.0;               //!< a in f(x) = 1 + a·x/κ (paper: 0.1 isotropic … 50 strongly anisotropic)
-  double kappa_quantile = 0.98; //!< κ = this quantile of per-face max |k| (robust max, ignores outliers)
+  //! κ = this quantile of max(|k_min|, |k_max|) over the non-planar faces (a robust maximum:
+  //! a few crease or noise faces do not flatten everyone's anisotropy); |k| beyond κ saturates,
+  //! so f maps [0, κ] onto [1, 1 + a] as in the paper and never exceeds 1 + a.
+  double kappa_quantile = 0.98;
   double lambda = 0.1;          //!< λ: alignment weight; parabolic 4λ, hyperbolic 2λ, elliptic λ
   double hard_weight = 1e4;     //!< weight standing in for a hard constraint in highly curved faces
 };
@@ -28,7 +31,7 @@ FaceFrame face_frame(const TriMesh& m, int f);
 
 struct MetricResult {
   std::vector<FaceFrame> frame;        //!< #F; e1 along the face's first edge
-  //! #F II+ in (e1, e2) coordinates, SPD, eigenvalues in [1, 1 + a·max|k|/κ]. Non-planar faces:
+  //! #F II+ in (e1, e2) coordinates, SPD, eigenvalues in [1, 1 + a]. Non-planar faces:
   //! U diag(f(|k_min|), f(|k_max|)) Uᵀ. Planar faces: exp of the harmonic interpolation (dual
   //! graph, uniform weights) of the neighbours' log-tensors, taken as ambient 3×3 tensors so
   //! that no frame transport is needed, projected back to the face plane; identity where a
