@@ -31,6 +31,11 @@ void expect_closed_sum(const StageInput& in, const FieldResult& fr) {
   EXPECT_EQ(sum, 6 * chi);
   for (int h = 0; h < 3 * in.mesh.num_faces(); ++h)
     if (in.topo.opposite[h] >= 0) EXPECT_EQ(fr.period_jump[h], -fr.period_jump[in.topo.opposite[h]]);
+  // No dipole survives (cancel_dipoles is on by default).
+  for (int h = 0; h < 3 * in.mesh.num_faces(); ++h) {
+    const int a = fr.vertex_index_sixths[tail_vertex(in.mesh, h)], b = fr.vertex_index_sixths[head_vertex(in.mesh, h)];
+    EXPECT_FALSE(std::abs(a) == 1 && b == -a) << "dipole at half-edge " << h;
+  }
 }
 
 }  // namespace
@@ -150,4 +155,25 @@ TEST(Field, Deterministic) {
   ASSERT_EQ(a.power.size(), b.power.size());
   for (size_t f = 0; f < a.power.size(); ++f) EXPECT_EQ(a.power[f], b.power[f]);
   EXPECT_EQ(a.period_jump, b.period_jump);
+}
+
+TEST(Field, DipoleCancellationKeepsTheIndexSum) {
+  auto in = make_real_input(make_genus2(24));
+  FieldOptions keep;
+  keep.cancel_dipoles = false;
+  auto raw = run_field(in, keep), fr = run_field(in);
+  EXPECT_EQ(raw.report.index_sum_sixths, fr.report.index_sum_sixths);
+  EXPECT_EQ(raw.singularities.size(), fr.singularities.size() + 2 * fr.report.cancelled_dipoles);
+  EXPECT_EQ(raw.power, fr.power);  // the field itself is untouched
+}
+
+TEST(Field, SoftConstraintsInCurvedFaces) {
+  auto in = make_real_input(make_hyperbolic_paraboloid(1.0, 24));
+  FieldOptions soft;
+  soft.hard_in_curved = false;
+  auto hard = run_field(in), fr = run_field(in, soft);
+  ASSERT_GT(hard.report.num_hard_faces, 0);
+  // With hard constraints the curved faces follow the guide more tightly.
+  EXPECT_LE(hard.report.mean_alignment_error_hard_deg, fr.report.mean_alignment_error_hard_deg + 1e-9);
+  EXPECT_LT(hard.report.mean_alignment_error_hard_deg, 0.5);
 }

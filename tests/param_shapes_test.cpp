@@ -184,3 +184,56 @@ TEST(Param, TenThousandTrianglesUnderOneSecond) {
   expect_exact(in, fr, p);
   EXPECT_LT(ms_field + ms_param, 1000.0);
 }
+
+TEST(Param, DiskWithInteriorSingularities) {
+  // Flat disk, guide with a vortex: interior singularities, cut chains end on the boundary.
+  TriMesh disk = make_hyperbolic_paraboloid(1.0, 24);
+  for (auto& v : disk.V) v.z() = 0;
+  auto in = make_isotropic_input(disk, [](const Vec3& p, const Vec3&) {
+    return Vec3(-p.y() + 0.013, p.x() - 0.007, 0.0);
+  }, 1.0);
+  auto fr = run_field(in);
+  ASSERT_FALSE(fr.singularities.empty());
+  ParamOptions opt;
+  opt.target_faces = 150;
+  auto p = run_param(in, fr, opt);
+  print_report("vortex disk", in, fr, p, 0, 0);
+  expect_exact(in, fr, p);
+  for (const auto& s : p.singularities) EXPECT_FALSE(in.topo.is_boundary_vertex[s.vertex]);
+  // No cut edge is a boundary edge; every cut chain reaches a singularity or the boundary.
+  for (int e = 0; e < in.topo.num_edges(); ++e)
+    if (p.is_cut[e]) EXPECT_GE(in.topo.edge_halfedges[e][1], 0);
+}
+
+TEST(Param, TwoComponentsAreGaugedSeparately) {
+  TriMesh a = make_torus(3.0, 1.0, 40, 12), b = make_torus(3.0, 1.0, 40, 12);
+  TriMesh both = a;
+  const int off = both.num_vertices();
+  for (auto p : b.V) both.V.push_back(p + Vec3(10, 0, 0));
+  for (auto f : b.F) both.F.push_back({f[0] + off, f[1] + off, f[2] + off});
+  auto in = make_isotropic_input(both, [](const Vec3& p, const Vec3&) {
+    const double x = p.x() > 5 ? p.x() - 10 : p.x();
+    return Vec3(-p.y(), x, 0.0);
+  });
+  auto fr = run_field(in);
+  ASSERT_TRUE(fr.singularities.empty());
+  ParamOptions opt;
+  opt.target_faces = 300;
+  auto p = run_param(in, fr, opt);
+  expect_exact(in, fr, p);
+  EXPECT_EQ(p.report.flipped_triangles, 0);
+  EXPECT_EQ(p.report.num_chains, 4);
+}
+
+TEST(Param, RoundingCapStillExact) {
+  auto in = make_real_input(make_ellipsoid(1.5, 1.0, 0.7, 32));
+  auto fr = run_field(in);
+  ParamOptions opt;
+  opt.max_rounding_steps = 3;
+  auto p = run_param(in, fr, opt);
+  EXPECT_EQ(p.report.rounding_iterations, std::min(3, p.report.num_integer_unknowns));
+  expect_exact(in, fr, p);
+  // The uncapped greedy rounding is at least as good in energy.
+  auto full = run_param(in, fr);
+  EXPECT_LE(full.report.energy_rounded, p.report.energy_rounded * (1 + 1e-9));
+}

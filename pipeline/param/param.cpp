@@ -171,6 +171,7 @@ class Problem {
   }
 
   void factorize() {
+    if (nx_ == 0) return;
     if (!analyzed_) {
       solver_.analyzePattern(Axx_);
       analyzed_ = true;
