@@ -77,12 +77,15 @@ class Solver {
     P_.setZero(n_, 3);
   }
 
+  //! Closeness weight of the current phase.
+  double wc() const { return opt_.w_closeness * closeness_scale_; }
   bool has_boundary_vertices() const { return num_boundary_ > 0; }
   bool reference_has_boundary() const { return projector_.has_boundary(); }
 
   //! Factorises the free-vertex block of A for the given planarity/boundary multiplier.
-  void factorize(double scale) {
+  void factorize(double scale, double closeness_scale) {
     scale_ = scale;
+    closeness_scale_ = closeness_scale;
     std::vector<Triplet> t;
     t.reserve(size_t(group_vertices_.size()) * 6 + size_t(n_) * 2);
     const double wp = opt_.w_planarity * scale;
@@ -95,7 +98,7 @@ class Solver {
         }
     }
     for (int v = 0; v < n_; ++v) {
-      double d = opt_.w_closeness;
+      double d = wc();
       if (use_boundary_ && is_boundary_[v]) d += opt_.w_boundary * scale;
       t.emplace_back(v, v, d);
     }
@@ -175,7 +178,7 @@ class Solver {
   }
   //! The energy the current phase minimises (monotone under plain local/global steps).
   double phase_energy(const EnergyTerms& e) const {
-    return scale_ * opt_.w_planarity * e.planarity + opt_.w_closeness * e.closeness +
+    return scale_ * opt_.w_planarity * e.planarity + wc() * e.closeness +
            opt_.w_fairness * e.fairness + scale_ * opt_.w_boundary * e.boundary;
   }
 
@@ -187,7 +190,7 @@ class Solver {
     for (int v = 0; v < n_; ++v) {
       int i = free_index_[v];
       if (i < 0) continue;
-      rhs.row(i) += wp * P_.row(v) + opt_.w_closeness * C_.row(v);
+      rhs.row(i) += wp * P_.row(v) + wc() * C_.row(v);
       if (opt_.w_fairness > 0) rhs.row(i) += opt_.w_fairness * fair_rhs_.row(v);
       if (use_boundary_ && is_boundary_[v]) rhs.row(i) += wb * B_.row(v);
     }
@@ -313,7 +316,7 @@ class Solver {
   int n_ = 0, num_free_ = 0, num_boundary_ = 0;
   bool use_boundary_ = false;
   bool analysed_ = false;
-  double scale_ = 1;
+  double scale_ = 1, closeness_scale_ = 1;
   int factorizations_ = 0;
   std::vector<Group> groups_;
   std::vector<int> group_vertices_;
@@ -392,6 +395,7 @@ void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOpt
   require(opt.w_fairness >= 0, "w_fairness", "must be >= 0");
   require(opt.w_boundary >= 0, "w_boundary", "must be >= 0");
   require(opt.strict_factor >= 1, "strict_factor", "must be >= 1");
+  require(opt.strict_closeness_factor > 0, "strict_closeness_factor", "must be > 0");
   require(opt.soft_window >= 1, "soft_window", "must be >= 1");
   require(opt.soft_progress >= 0, "soft_progress", "must be >= 0");
   require(opt.max_surface_distance > 0, "max_surface_distance", "must be > 0");
@@ -449,7 +453,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.max_planarity_before = before.max;
   rep.mean_planarity_before = before.mean;
 
-  solver.factorize(1.0);
+  solver.factorize(1.0, 1.0);
   bool strict = false;
   // Max and mean planarity after each global step of the current phase (index 0: phase start).
   std::vector<PlanarityStats> history;
@@ -488,7 +492,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
     if (opt.strict_phase && !strict && full_window && progress_over(w) < opt.soft_progress) {
       // The soft weights have found their compromise above the target: let planarity win.
       strict = true;
-      solver.factorize(opt.strict_factor);
+      solver.factorize(opt.strict_factor, opt.strict_closeness_factor);
       history.assign(1, cur);
       anderson.reset();
       energy = solver.phase_energy(e);

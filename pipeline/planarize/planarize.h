@@ -13,7 +13,8 @@
 // Fixed vertices are eliminated (hard). The fairness target L X₀ keeps each vertex where it sat
 // relative to its neighbours, so it neither shrinks the mesh nor distorts regular hexagons.
 // If the soft phase stalls above the target, a "strict" phase multiplies w_p and w_b by
-// `strict_factor` (one more factorisation) so the planar faces win over closeness and fairness.
+// `strict_factor` and w_c by `strict_closeness_factor` (one more factorisation, same pattern) so
+// planar faces win over fairness while closeness still holds the vertices on the surface.
 #pragma once
 #include <string>
 #include <vector>
@@ -37,6 +38,8 @@ struct PlanarizeOptions {
   double w_boundary = 1.0;        //!< weight keeping boundary vertices on the input boundary polyline
   bool strict_phase = true;       //!< if the soft phase stalls above target, refactorise with w_p, w_b × strict_factor
   double strict_factor = 100.0;   //!< planarity/boundary weight multiplier of the strict phase
+  double strict_closeness_factor = 30.0;  //!< closeness multiplier of the strict phase: mostly the
+                                          //!< fairness gives way, closeness stays strong so vertices do not drift
   int soft_window = 4;            //!< soft phase ends when max planarity fell by < soft_progress over this many iterations
   double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
   double max_surface_distance = 0.005;  //!< stop (keeping the last iterate) before any vertex gets farther
