@@ -18,8 +18,24 @@
 // - All uv are dyadic rationals (multiples of 2⁻²⁰ plus integers), so R^k·uv + t evaluated in
 //   double precision is exact, and the two sides of every edge agree bit for bit.
 // - Singular vertices (index ≠ 0) have integer (a, b) in every chart of their corners.
+// - uv[f][i] belongs to corner i of face f, i.e. vertex F[f][i]. Half-edge h = 3f+i runs from
+//   corner i to corner i+1; its twin o = 3g+j runs from corner j (= corner i+1 of f) to j+1.
+//   So the check is uv[g][(j+1)%3] == R^k uv[f][i] + t and uv[g][j] == R^k uv[f][(i+1)%3] + t
+//   (tests/param_test_util.h: count_seam_violations does exactly this).
 // - Cut chains end at singular vertices, boundary vertices or branch points of the cut graph;
-//   boundary vertices are never singular.
+//   boundary vertices are never singular; boundary edges are never cut (is_cut = 0).
+// - Where the field cancelled a ±1/6 dipole (FieldReport::cancelled_dipoles) the combed field has
+//   a one-branch twist across that edge; the map stays continuous there (no cut).
+//
+// Method (param.cpp, cut_graph.cpp, rounding.cpp): dual BFS spanning tree per component, combing
+// along it (jumps ≡ 0 mod 6 on tree edges), remaining interior edges pruned from the non-singular
+// leaves (the boundary acts as the root). Unknowns: one (a, b) per vertex; each wedge (vertex ×
+// side of the cut) is R^K·(vertex value) + Σ M·t_chain with integer matrices; singular vertex
+// values and chain translations t are the integer unknowns. Closure around every interior vertex
+// gives homogeneous integer constraints, eliminated exactly with ±1 pivots (Euclid otherwise).
+// Energy Σ_f A_f |∇(a,b) − B⁻¹Rot(−φ_f)|² on the q-triangles; the continuous unknowns are
+// eliminated by one sparse LDLᵀ (Schur complement onto the integers), greedy MIQ rounding on the
+// small dense system, one back-substitution, optional stiffening, dyadic snap.
 #pragma once
 #include <Eigen/Core>
 #include <array>
