@@ -15,6 +15,11 @@
 // If the soft phase stalls above the target, a "strict" phase multiplies w_p and w_b by
 // `strict_factor` and w_c by `strict_closeness_factor` (one more factorisation, same pattern) so
 // planar faces win over fairness while closeness still holds the vertices on the surface.
+// Per iteration: local step (PCA planes, closest points), one back-substitution for all three
+// coordinates, Anderson extrapolation (undone when it raises the energy), projection of the
+// boundary vertices onto the boundary polyline (hard by projection; w_b damps motion across it).
+// Faces that do not fit the local curvature (convex hexagons on a saddle) only become planar far
+// from the surface; the max_surface_distance guard stops before that and warns.
 #pragma once
 #include <string>
 #include <vector>
