@@ -101,6 +101,7 @@ struct RequestLog {
   bool started = false;
   Clock::time_point start;
   int faces_in = -1, faces_out = -1;
+  double queue_s = -1, pipeline_s = -1;  //!< waiting for a worker; run_pipeline itself
   std::string error_code, error_id;
 };
 thread_local RequestLog t_log;
@@ -140,6 +141,10 @@ struct Failure {
   bool retry_after = false;
   bool close = false;  //!< the body was not read completely: close the connection
 };
+
+// Messages and logged paths may carry the client's bytes (invalid UTF-8): nlohmann's dump()
+// would throw (a 500, or std::terminate in the access logger); replace them with U+FFFD instead.
+std::string safe_dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 Failure failure_from(const Error& e) {
   return {api::http_status_for(e.code()), e.code(), e.what(), e.field()};
@@ -208,6 +213,7 @@ struct Job {
   bool done = false;
   std::optional<PipelineResult> result;
   std::exception_ptr error;
+  Clock::time_point submitted = Clock::now(), started, finished;
 };
 
 }  // namespace
@@ -247,7 +253,7 @@ struct Server::Impl {
 
   void send_json(httplib::Response& res, int status, const nlohmann::json& j) {
     res.status = status;
-    res.set_content(j.dump(), "application/json");
+    res.set_content(safe_dump(j), "application/json");
   }
 
   void send_failure(httplib::Response& res, const Failure& f) {
@@ -270,7 +276,7 @@ struct Server::Impl {
     if (cfg.log_format == "none") return;
     std::lock_guard<std::mutex> lock(log_mutex);
     if (cfg.log_format == "json")
-      std::cerr << nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}.dump() << "\n";
+      std::cerr << safe_dump(nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}) << "\n";
     else
       std::cerr << iso_now() << " ERROR id=" << t_log.error_id << " " << what << "\n";
   }
@@ -283,6 +289,11 @@ struct Server::Impl {
   std::optional<Failure> read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body) {
     const std::string enc = api::media_type(req.get_header_value("Content-Encoding"));
     const bool compressed = !enc.empty() && enc != "identity";
+    // httplib's ContentReader needs a multipart receiver for multipart bodies (a plain one throws
+    // std::bad_function_call): refuse them before reading.
+    if (req.is_multipart_form_data())
+      return Failure{415, "unsupported_media_type", "request: multipart/form-data is not supported; send the mesh itself as the body",
+                     "Content-Type", false, true};
     if (compressed && enc != "gzip" && enc != "deflate" && enc != "br" && enc != "x-gzip")
       return Failure{415, "unsupported_media_type", "request: Content-Encoding '" + enc + "' is not supported (use gzip)", "Content-Encoding", false, true};
     if (enc == "x-gzip")
@@ -355,6 +366,16 @@ struct Server::Impl {
       const auto& v = request.request_params["_test_sleep_ms"];
       sleep_ms = v.is_number() ? v.get<double>() : std::atof(v.is_string() ? v.get<std::string>().c_str() : "0");
     }
+    // _test_fail_stage=<stage> (test hooks only): the pipeline throws a plain std::runtime_error
+    // when that stage starts, as a bug in a stage would (reliability tests: 500 with an id).
+    ProgressCallback progress;
+    if (cfg.test_hooks && request.request_params.contains("_test_fail_stage")) {
+      const auto& v = request.request_params["_test_fail_stage"];
+      std::string stage = v.is_string() ? v.get<std::string>() : v.dump();
+      progress = [stage](const std::string& name, double) {
+        if (name == stage) throw std::runtime_error("test hook: failure injected into stage " + name);
+      };
+    }
     std::function<void(const CancelToken&)> hook;
     {
       std::lock_guard<std::mutex> lock(hook_mutex);
@@ -362,7 +383,8 @@ struct Server::Impl {
     }
     auto job = std::make_shared<Job>();
     job->request = std::move(request);
-    const bool accepted = pool.try_submit([job, hook, sleep_ms] {
+    const bool accepted = pool.try_submit([job, hook, sleep_ms, progress] {
+      job->started = Clock::now();
       try {
         check_cancel(&job->token, "server");
         if (hook) hook(job->token);
@@ -371,7 +393,7 @@ struct Server::Impl {
           check_cancel(&job->token, "server");
           std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        auto r = run_pipeline(job->request.mesh, job->request.options, {}, &job->token);
+        auto r = run_pipeline(job->request.mesh, job->request.options, progress, &job->token);
         std::lock_guard<std::mutex> lock(job->mutex);
         job->result = std::move(r);
       } catch (...) {
@@ -379,6 +401,7 @@ struct Server::Impl {
         job->error = std::current_exception();
       }
       std::lock_guard<std::mutex> lock(job->mutex);
+      job->finished = Clock::now();
       job->done = true;
       job->cv.notify_all();
     });
@@ -418,6 +441,8 @@ struct Server::Impl {
       out.result = std::move(job->result);
       for (auto& t : out.result->times) metrics.stage(t.stage, t.seconds);
       t_log.faces_out = out.result->mesh.num_faces();
+      t_log.queue_s = std::chrono::duration<double>(job->started - job->submitted).count();
+      t_log.pipeline_s = std::chrono::duration<double>(job->finished - job->started).count();
       return out;
     }
     try {
@@ -487,6 +512,11 @@ struct Server::Impl {
     body.shrink_to_fit();
     if (!out.result) return send_failure(res, out.failure);
     const PipelineResult& r = *out.result;
+    {
+      char timing[96];
+      std::snprintf(timing, sizeof timing, "queue;dur=%.1f, pipeline;dur=%.1f", t_log.queue_s * 1e3, t_log.pipeline_s * 1e3);
+      res.set_header("Server-Timing", timing);
+    }
     try {
       if (want.kind == api::ResponseKind::Json) {
         send_json(res, 200, api::result_to_json(r));
@@ -648,7 +678,7 @@ struct Server::Impl {
       std::string msg = s == 404 ? "no such endpoint (GET /v1/info lists them)"
                       : s == 413 ? "request body too large" : "request rejected with HTTP status " + std::to_string(s);
       t_log.error_code = code;
-      res.set_content(api::error_json(code, msg, s == 413 ? "body" : "").dump(), "application/json");
+      res.set_content(safe_dump(api::error_json(code, msg, s == 413 ? "body" : "")), "application/json");
       return httplib::Server::HandlerResponse::Handled;
     }));
     http.set_exception_handler([this](const Request&, Response& res, std::exception_ptr ep) {
@@ -685,9 +715,13 @@ struct Server::Impl {
                             {"ms", std::round(seconds * 1e4) / 10}, {"remote", req.remote_addr}};
         if (t_log.faces_in >= 0) j["faces_in"] = t_log.faces_in;
         if (t_log.faces_out >= 0) j["faces"] = t_log.faces_out;
+        if (t_log.pipeline_s >= 0) {
+          j["queue_ms"] = std::round(t_log.queue_s * 1e4) / 10;
+          j["pipeline_ms"] = std::round(t_log.pipeline_s * 1e4) / 10;
+        }
         if (!t_log.error_code.empty()) j["error"] = t_log.error_code;
         if (!t_log.error_id.empty()) j["id"] = t_log.error_id;
-        line = j.dump();
+        line = safe_dump(j);
       } else {
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.1fms", seconds * 1e3);
@@ -695,6 +729,8 @@ struct Server::Impl {
         s << iso_now() << " " << req.method << " " << req.path << " " << res.status << " " << buf;
         if (t_log.faces_in >= 0) s << " faces_in=" << t_log.faces_in;
         if (t_log.faces_out >= 0) s << " faces=" << t_log.faces_out;
+        if (t_log.pipeline_s >= 0) s << " queue_ms=" << std::round(t_log.queue_s * 1e4) / 10
+                                     << " pipeline_ms=" << std::round(t_log.pipeline_s * 1e4) / 10;
         if (!t_log.error_code.empty()) s << " error=" << t_log.error_code;
         if (!t_log.error_id.empty()) s << " id=" << t_log.error_id;
         line = s.str();
