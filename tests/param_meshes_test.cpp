@@ -25,8 +25,8 @@ TEST(ParamMeshes, DataMeshesAreExactlySeamless) {
   }
   std::sort(files.begin(), files.end());
   ASSERT_FALSE(files.empty());
-  std::printf("| mesh | F | χ | field ms | param ms | #sing (+/−) | ints | rounds | #flips | dist mean | cut edges |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| mesh | F | χ | field ms | param ms | #sing (+/−) | ints | rounds | #flips | dist mean | cut edges | align° ell/par/hyp/hard |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& path : files) {
     SCOPED_TRACE(path.filename().string());
     ValidatedMesh v = validate_mesh(read_mesh(path.string()));
@@ -38,11 +38,14 @@ TEST(ParamMeshes, DataMeshesAreExactlySeamless) {
     t0 = cpu_ms();
     ParamResult p = compute_seamless_param(in.mesh, in.topo, in.metric, in.shape, fr, {});
     const double ms_param = (cpu_ms() - t0);
-    std::printf("| %s | %d | %d | %.0f | %.0f | %zu (%d/%d) | %d | %d | %d | %.3f | %d |\n",
+    const auto& rep = fr.report;
+    std::printf("| %s | %d | %d | %.0f | %.0f | %zu (%d/%d) | %d | %d | %d | %.3f | %d | %.1f/%.1f/%.1f/%.1f |\n",
                 path.filename().string().c_str(), in.mesh.num_faces(), chi, ms_field, ms_param,
                 fr.singularities.size(), fr.report.num_positive, fr.report.num_negative,
                 p.report.num_integer_unknowns, p.report.rounding_iterations,
-                p.report.flipped_triangles, p.report.mean_distortion, p.report.num_cut_edges);
+                p.report.flipped_triangles, p.report.mean_distortion, p.report.num_cut_edges,
+                rep.mean_alignment_error_deg[1], rep.mean_alignment_error_deg[2],
+                rep.mean_alignment_error_deg[3], rep.mean_alignment_error_hard_deg);
     std::fflush(stdout);
     if (in.topo.boundary_loops.empty()) EXPECT_EQ(fr.report.index_sum_sixths, 6 * chi);
     std::string first;

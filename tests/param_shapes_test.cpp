@@ -94,7 +94,8 @@ TEST(Param, RealTorus) {
   auto p = run_param(in, fr);
   print_report("torus (real metric)", in, fr, p, 0, 0);
   expect_exact(in, fr, p);
-  if (fr.singularities.empty()) EXPECT_EQ(p.report.flipped_triangles, 0);
+  EXPECT_TRUE(fr.singularities.empty());  // guide = a principal direction: no obstruction
+  EXPECT_EQ(p.report.flipped_triangles, 0);
 }
 
 TEST(Param, SphereSingularitiesOnIntegerPoints) {
