@@ -149,7 +149,7 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
   // The sweep is memory-bound, and file vertex orders are often scattered: renumber vertices
   // and edges in BFS order and store positions, normals and the edge data inline in CSR
   // adjacency (each edge twice), so consecutive balls read mostly the same, contiguous memory
-  // (≈1.8× faster on scanned meshes than the input order).
+  // (≈1.4× faster than the input order on scanned meshes such as eight.off, fertility.off).
   std::vector<int> order, newid(nv, -1);
   order.reserve(nv);
   for (int s0 = 0; s0 < nv; ++s0) {
