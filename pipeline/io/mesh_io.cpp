@@ -631,16 +631,32 @@ RawMesh read_draco(Sv s) {
   if (!pos || pos->num_components() < 3) throw IOError("io: draco: mesh has no 3D POSITION attribute");
   RawMesh m;
   // Vertices are the distinct position values; points (corners with other attributes) map onto them.
+  // Decoded positions are float (quantized ones are dequantized by the decoder). GetValue
+  // bounds-checks against the buffer, unlike ConvertValue on a corrupt attribute.
+  const auto dt = pos->data_type();
+  if (dt != draco::DT_FLOAT32 && dt != draco::DT_FLOAT64)
+    throw IOError("io: draco: POSITION attribute must be float32 or float64");
   m.V.resize(pos->size());
   for (uint32_t i = 0; i < pos->size(); ++i) {
-    double c[3];
-    if (!pos->ConvertValue<double>(draco::AttributeValueIndex(i), 3, c))
-      throw IOError("io: draco: cannot read position " + std::to_string(i));
-    m.V[i] = Vec3(c[0], c[1], c[2]);
+    bool ok;
+    if (dt == draco::DT_FLOAT32) {
+      std::array<float, 3> c;
+      ok = pos->GetValue<float, 3>(draco::AttributeValueIndex(i), &c);
+      m.V[i] = Vec3(c[0], c[1], c[2]);
+    } else {
+      std::array<double, 3> c;
+      ok = pos->GetValue<double, 3>(draco::AttributeValueIndex(i), &c);
+      m.V[i] = Vec3(c[0], c[1], c[2]);
+    }
+    if (!ok) throw IOError("io: draco: position " + std::to_string(i) + " lies outside the attribute buffer");
   }
   m.F.resize(dm.num_faces());
   for (uint32_t f = 0; f < dm.num_faces(); ++f) {
     const auto& face = dm.face(draco::FaceIndex(f));
+    for (int k = 0; k < 3; ++k)
+      if (face[k].value() >= dm.num_points())
+        throw IOError("io: draco: face " + std::to_string(f) + " refers to point " +
+                      std::to_string(face[k].value()) + " of " + std::to_string(dm.num_points()));
     m.F[f] = {static_cast<int>(pos->mapped_index(face[0]).value()),
               static_cast<int>(pos->mapped_index(face[1]).value()),
               static_cast<int>(pos->mapped_index(face[2]).value())};
