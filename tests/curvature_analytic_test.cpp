@@ -158,6 +158,45 @@ TEST(CurvatureCylinder, PrincipalValuesDirectionsAndClasses) {
   EXPECT_LT(angle / n, 2 * M_PI / 180);
 }
 
+TEST(CurvatureCylinder, JitteredVerticesStillGiveTheAxisDirections) {
+  // Vertices moved along the surface (on the exact cylinder) by up to 20 % of an edge, so
+  // the triangulation's symmetry no longer hands out the right directions for free.
+  const double r = 1.0;
+  GeneratorOptions go;
+  go.radius = r;
+  go.height = 4 * r;
+  go.resolution = 48;
+  TriMesh m = generate_shape("cylinder", go);
+  const double step = mean_edge_length(m);
+  uint32_t seed = 12345;
+  auto rnd = [&] {  // deterministic LCG in [−1, 1]
+    seed = seed * 1664525u + 1013904223u;
+    return (seed >> 8) / double(1 << 23) - 1.0;
+  };
+  for (auto& p : m.V) {
+    const double phi = std::atan2(p.y(), p.x()) + 0.2 * step / r * rnd();
+    const double z = std::abs(std::abs(p.z()) - 2 * r) < 1e-9 ? p.z() : p.z() + 0.2 * step * rnd();
+    p = Vec3(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  const TriTopology t = build_topology(m);
+  const CurvatureResult c = compute_curvature(m, t);
+  expect_well_formed(m, c);
+  double angle = 0, e_max = 0, e_min = 0;
+  int n = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    if (touches_boundary(m, t, f)) continue;
+    ++n;
+    angle += std::asin(std::min(1.0, std::abs(c.d_max[f].z())));
+    e_max += std::abs(c.k_max[f] * r - 1.0);
+    e_min += std::abs(c.k_min[f] * r);
+    EXPECT_EQ(c.face_class[f], CurvatureClass::Parabolic) << "interior face " << f;
+  }
+  EXPECT_GT(angle / n, 1e-4);  // the jitter does perturb the estimate ...
+  EXPECT_LT(angle / n, 2 * M_PI / 180);  // ... but not beyond 2° on average
+  EXPECT_LT(e_max / n, 0.03);
+  EXPECT_LT(e_min / n, 0.03);
+}
+
 TEST(CurvatureCylinder, BoundaryFacesAgreeWithNeighbours) {
   const double r = 1.0;
   const TiltedCylinder cyl = tilted_cylinder(r, 32);
