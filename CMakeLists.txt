@@ -42,3 +42,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+# libFuzzer targets (issue 10): clang only; see fuzz/CMakeLists.txt, CMakePresets.json "fuzz", scripts/fuzz.sh.
+option(DUPIN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(DUPIN_FUZZ)
+  add_subdirectory(fuzz)
+endif()

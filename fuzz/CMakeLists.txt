@@ -1,0 +1,24 @@
+# libFuzzer targets (issue 10). Configure with clang and DUPIN_FUZZ=ON (CMakePresets.json "fuzz",
+# scripts/fuzz.sh): the preset compiles everything with -fsanitize=fuzzer-no-link,address,undefined
+# so the libraries are coverage-instrumented; only these executables link the libFuzzer main.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "DUPIN_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                      "or the \"fuzz\" preset")
+endif()
+
+set(fuzz_targets fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline)
+foreach(t ${fuzz_targets})
+  add_executable(${t} ${t}.cpp)
+  # The reader targets need only stage 0 (quick to build); the others the API and all stages.
+  if(t STREQUAL "fuzz_mesh_readers" OR t STREQUAL "fuzz_draco")
+    target_link_libraries(${t} PRIVATE dupin_io)
+  elseif(t STREQUAL "fuzz_pipeline")
+    target_link_libraries(${t} PRIVATE dupin_pipeline)
+  else()
+    target_link_libraries(${t} PRIVATE dupin_api)
+  endif()
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
+add_custom_target(fuzz_all DEPENDS ${fuzz_targets})

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Bounded libFuzzer run (issue 10): builds the fuzz/ targets with clang (ASan + UBSan, libFuzzer)
+# into build-fuzz, makes the seed corpus (fuzz/make_seeds.py), runs each target for FUZZ_SECONDS.
+# Exit 1 when any target found a crash; the reproducers are in $BUILD/artifacts/.
+#
+# env: FUZZ_SECONDS (per target, default 60), FUZZ_TARGETS (space separated, default all),
+#      DUPIN_FUZZ_BUILD_DIR (default ./build-fuzz), FUZZ_JOBS (parallel targets, default 1)
+# usage: scripts/fuzz.sh [extra libFuzzer flags]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SRC=$PWD
+BUILD=${DUPIN_FUZZ_BUILD_DIR:-$SRC/build-fuzz}
+SECONDS_PER=${FUZZ_SECONDS:-60}
+TARGETS=${FUZZ_TARGETS:-fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline}
+JOBS=${FUZZ_JOBS:-1}
+
+# Same settings as the "fuzz" preset, with an overridable build dir.
+cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+  -DDUPIN_FUZZ=ON -DDUPIN_BUILD_TESTS=OFF -DDUPIN_BUILD_SERVER=OFF >/dev/null
+# shellcheck disable=SC2086
+cmake --build "$BUILD" --target $TARGETS
+
+python3 "$SRC/fuzz/make_seeds.py" "$BUILD/seeds" >/dev/null
+mkdir -p "$BUILD/corpus" "$BUILD/artifacts" "$BUILD/logs"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+run_one() {
+  local t=$1 timeout=10 maxlen=65536
+  case $t in
+    fuzz_pipeline) timeout=60 maxlen=2048 ;;
+    fuzz_draco) maxlen=16384 ;;
+  esac
+  mkdir -p "$BUILD/corpus/$t"
+  local start=$SECONDS rc=0
+  "$BUILD/fuzz/$t" -max_total_time="$SECONDS_PER" -timeout="$timeout" -max_len="$maxlen" -rss_limit_mb=2560 \
+    -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" "${@:2}" \
+    "$BUILD/corpus/$t" "$BUILD/seeds/$t" >"$BUILD/logs/$t.log" 2>&1 || rc=$?
+  local execs
+  execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/logs/$t.log" | grep -o '[0-9]*$' || echo '?')
+  if [ "$rc" -eq 0 ]; then
+    echo "fuzz: $t ok ($execs inputs in $((SECONDS - start)) s, corpus $(ls "$BUILD/corpus/$t" | wc -l))"
+  else
+    echo "fuzz: $t FAILED (exit $rc after $((SECONDS - start)) s): see $BUILD/logs/$t.log"
+    grep -m3 -E 'ERROR: |SUMMARY: |runtime error|uncaught exception|deadly signal|Test unit written' "$BUILD/logs/$t.log" | sed 's/^/  /'
+  fi
+  return "$rc"
+}
+
+failed=0
+if [ "$JOBS" -gt 1 ]; then
+  pids=()
+  for t in $TARGETS; do run_one "$t" "$@" & pids+=($!); done
+  for p in "${pids[@]}"; do wait "$p" || failed=1; done
+else
+  for t in $TARGETS; do run_one "$t" "$@" || failed=1; done
+fi
+exit $failed
