@@ -58,17 +58,6 @@ struct Key {
     return t == o.t && a == o.a && b == o.b && c == o.c && d == o.d;
   }
 };
-struct KeyHash {
-  size_t operator()(const Key& k) const {
-    uint64_t h = 1469598103934665603ull;
-    for (int32_t v : {k.t, k.a, k.b, k.c, k.d}) {
-      h ^= uint32_t(v);
-      h *= 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return h;
-  }
-};
 
 // A vertex of a clipped polygon, symbolically.
 struct PVert {
@@ -121,23 +110,29 @@ struct Clipper {
   int8_t s[6][3];  // 2 = not yet known
   int* fallbacks;
 
+  uint8_t ready = 0;  // bit l: forms of bisector l evaluated at the corners
+
   void set_cell(const Vec2i& cell) {
     c = cell;
-    for (int l = 0; l < 6; ++l) {
-      K[l] = 1 + int64_t(kW[l][0]) * c[0] + int64_t(kW[l][1]) * c[1];
-      for (int i = 0; i < 3; ++i) {
-        const double t0 = kW[l][0] * P[i][0], t1 = kW[l][1] * P[i][1];  // exact (×1, ×2)
-        const double r = (double(K[l]) - t0) - t1;
-        v[l][i] = r;
-        e[l][i] = 2 * kEps * (std::abs(double(K[l])) + std::abs(t0) + std::abs(t1));
-        s[l][i] = 2;
-      }
+    ready = 0;
+  }
+  // Evaluated on first use: most candidate cells are rejected by their first bisector.
+  void prepare(int l) {
+    if (ready >> l & 1) return;
+    ready |= uint8_t(1u << l);
+    K[l] = 1 + int64_t(kW[l][0]) * c[0] + int64_t(kW[l][1]) * c[1];
+    for (int i = 0; i < 3; ++i) {
+      const double t0 = kW[l][0] * P[i][0], t1 = kW[l][1] * P[i][1];  // exact (×1, ×2)
+      v[l][i] = (double(K[l]) - t0) - t1;
+      e[l][i] = 2 * kEps * (std::abs(double(K[l])) + std::abs(t0) + std::abs(t1));
+      s[l][i] = 2;
     }
   }
   Q exact_value(int l, int i) const {
     return Q(double(K[l])) - Q(kW[l][0]) * Q(P[i][0]) - Q(kW[l][1]) * Q(P[i][1]);
   }
   int corner_sign(int l, int i) {
+    prepare(l);
     if (s[l][i] != 2) return s[l][i];
     const double r = v[l][i];
     if (std::abs(r) > e[l][i]) return s[l][i] = r > 0 ? 1 : -1;
@@ -149,6 +144,8 @@ struct Clipper {
   int crossing_sign(int i, int lp, int l) {
     const int j = (i + 1) % 3;
     if (l == lp) return 0;
+    prepare(l);
+    prepare(lp);
     const double a = v[lp][i], ea = e[lp][i], b = v[l][j], eb = e[l][j];
     const double cc = v[l][i], ec = e[l][i], d = v[lp][j], ed = e[lp][j];
     const double det = a * b - cc * d;
@@ -169,6 +166,7 @@ struct Clipper {
       case 0: return corner_sign(l, p.i);
       case 1: return crossing_sign(p.i, p.l, l);
       default: {
+        prepare(l);
         const int64_t r = 3 * K[l] - kW[l][0] * p.H0 - kW[l][1] * p.H1;
         return (r > 0) - (r < 0);
       }
@@ -374,8 +372,30 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
 
   // ---- 1. Pieces: every (triangle ∩ cell) with interior, with symbolic vertices.
   std::vector<GPoint> pts;
-  std::unordered_map<Key, int, KeyHash> point_of;
-  point_of.reserve(4 * nf);
+  // Point lookup by key, without a global hash table (cache misses dominated): corners by
+  // vertex, edge points in a short list per edge, face hex vertices only ever come from their
+  // own face, so a list per face that is cleared after it.
+  std::vector<int> corner_point(m.num_vertices(), -1);
+  std::vector<std::vector<std::pair<Key, int>>> edge_points(t.num_edges());
+  std::vector<std::pair<Key, int>> face_points;
+  auto find_or_add = [&](const Key& key, GPoint& gp, int f) -> int {
+    int* slot = nullptr;
+    std::vector<std::pair<Key, int>>* list = nullptr;
+    if (key.t == kCorner) {
+      slot = &corner_point[key.a];
+      if (*slot >= 0) return *slot;
+    } else {
+      list = key.t == kFaceHex ? &face_points : &edge_points[key.a];
+      for (const auto& [k, id] : *list)
+        if (k == key) return id;
+    }
+    const int id = static_cast<int>(pts.size());
+    gp.pos = lift(m, f, gp.bary);
+    pts.push_back(gp);
+    if (slot) *slot = id;
+    else list->push_back({key, id});
+    return id;
+  };
   std::vector<Piece> pieces;
   std::vector<int> seg_point;      // flat: start point of each piece segment
   std::vector<int8_t> seg_support;  // 0..2 triangle edge, 3+l bisector l
@@ -391,6 +411,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   for (int f = 0; f < nf; ++f) {
     if ((f & 1023) == 0) check_cancel(cancel, "extract");
     cl.P = param.uv[f];
+    face_points.clear();
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(cl.P[i][0]) || !std::isfinite(cl.P[i][1]))
         throw InvalidInput("extract: face " + std::to_string(f) + " has non-finite lattice coordinates",
@@ -409,8 +430,23 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     // A cell reaches at most ⅔ from its center in a and in b.
     const int a0 = static_cast<int>(std::floor(lo[0] - 0.67)), a1 = static_cast<int>(std::ceil(hi[0] + 0.67));
     const int b0 = static_cast<int>(std::floor(lo[1] - 0.67)), b1 = static_cast<int>(std::ceil(hi[1] + 0.67));
+    // Separating-axis prefilter on the hexagon's own normals w = (2,1), (1,2), (1,−1): cell c
+    // spans w·c ± 1 along each. Conservative (a superset); the exact clip decides.
+    double wlo[3], whi[3];
+    for (int q = 0; q < 3; ++q) {
+      const int l = q == 2 ? 5 : q;
+      wlo[q] = std::numeric_limits<double>::infinity(), whi[q] = -wlo[q];
+      for (int i = 0; i < 3; ++i) {
+        const double x = kW[l][0] * cl.P[i][0] + kW[l][1] * cl.P[i][1];
+        wlo[q] = std::min(wlo[q], x), whi[q] = std::max(whi[q], x);
+      }
+      const double slack = 1 + 1e-9 * (1 + std::abs(wlo[q]) + std::abs(whi[q]));
+      wlo[q] -= slack, whi[q] += slack;
+    }
     for (int ca = a0; ca <= a1; ++ca)
       for (int cb = b0; cb <= b1; ++cb) {
+        const double w0 = 2.0 * ca + cb, w1 = ca + 2.0 * cb, w2 = double(ca) - cb;
+        if (w0 < wlo[0] || w0 > whi[0] || w1 < wlo[1] || w1 > whi[1] || w2 < wlo[2] || w2 > whi[2]) continue;
         cl.set_cell(Vec2i(ca, cb));
         if (!cl.clip(poly, sup, spare, spare_sup)) continue;
         Piece pc{f, Vec2i(ca, cb), static_cast<int>(seg_point.size()), 0, 0.0};
@@ -472,17 +508,13 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
             gp.bary = barycentric(cl.P, gp.uv);
             key = {kFaceHex, f, gp.H[0], gp.H[1], 0};
           }
-          auto [it, inserted] = point_of.emplace(key, static_cast<int>(pts.size()));
-          if (inserted) {
-            gp.pos = lift(m, f, gp.bary);
-            pts.push_back(gp);
-          }
+          const int id = find_or_add(key, gp, f);
           // Symbolic keys are exact, so a repeated key is a true zero-length side: skip it.
-          if (static_cast<int>(seg_point.size()) > pc.begin && seg_point.back() == it->second) {
+          if (static_cast<int>(seg_point.size()) > pc.begin && seg_point.back() == id) {
             seg_support.back() = sup[k];
             continue;
           }
-          seg_point.push_back(it->second);
+          seg_point.push_back(id);
           seg_support.push_back(sup[k]);
           seg_uv.push_back(loc[k]);
           seg_piece.push_back(static_cast<int>(pieces.size()));
@@ -516,20 +548,30 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   auto pair_key = [](int p, int q) { return (uint64_t(uint32_t(p)) << 32) | uint32_t(q); };
 
   // ---- 2. Stitch pieces of one cell across triangle edges (and cuts).
-  std::unordered_map<uint64_t, int> seg_of;
-  seg_of.reserve(2 * ns);
-  for (int s = 0; s < ns; ++s) {
-    auto [it, inserted] = seg_of.emplace(pair_key(seg_point[s], seg_end(s)), s);
-    if (!inserted)
-      throw SolverError("extract: segment between points " + std::to_string(seg_point[s]) + " and " +
-                        std::to_string(seg_end(s)) + " is used twice in one direction (faces " +
-                        std::to_string(pieces[seg_piece[it->second]].face) + ", " +
-                        std::to_string(pieces[seg_piece[s]].face) + "): the parametrization overlaps itself");
+  // Segments by start point (CSR): reverse and successor lookups scan a handful of entries.
+  const int npt0 = static_cast<int>(pts.size());
+  std::vector<int> out_begin(npt0 + 1, 0), out_seg(ns);
+  for (int s = 0; s < ns; ++s) out_begin[seg_point[s] + 1]++;
+  for (int p = 0; p < npt0; ++p) out_begin[p + 1] += out_begin[p];
+  {
+    std::vector<int> fill(out_begin.begin(), out_begin.end() - 1);
+    for (int s = 0; s < ns; ++s) out_seg[fill[seg_point[s]]++] = s;
   }
+  std::vector<int> seg_to(ns);
+  for (int s = 0; s < ns; ++s) seg_to[s] = seg_end(s);
   std::vector<int> reverse(ns, -1);
   for (int s = 0; s < ns; ++s) {
-    auto it = seg_of.find(pair_key(seg_end(s), seg_point[s]));
-    if (it != seg_of.end()) reverse[s] = it->second;
+    const int p = seg_point[s], q = seg_to[s];
+    for (int k = out_begin[p]; k < out_begin[p + 1]; ++k) {
+      const int o = out_seg[k];
+      if (o != s && seg_to[o] == q)
+        throw SolverError("extract: segment between points " + std::to_string(p) + " and " +
+                          std::to_string(q) + " is used twice in one direction (faces " +
+                          std::to_string(pieces[seg_piece[o]].face) + ", " +
+                          std::to_string(pieces[seg_piece[s]].face) + "): the parametrization overlaps itself");
+    }
+    for (int k = out_begin[q]; k < out_begin[q + 1]; ++k)
+      if (seg_to[out_seg[k]] == p) reverse[s] = out_seg[k];
   }
   UnionFind uf(np);
   for (int s = 0; s < ns; ++s) {
@@ -614,15 +656,20 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   }
   auto cell_of_seg = [&](int s) { return cell_of_root[uf.find(seg_piece[s])]; };
 
-  // Successor of every remaining segment inside its cell.
-  std::unordered_map<uint64_t, int> start_in_cell;
-  start_in_cell.reserve(ns);
+  // Successor of every remaining segment inside its cell: the remaining segment of the same
+  // cell leaving its end point (exactly one, or the cell is pinched there).
+  std::vector<int> succ(ns, -1);
   for (int s = 0; s < ns; ++s) {
     if (!remain[s]) continue;
-    auto [it, inserted] = start_in_cell.emplace(pair_key(cell_of_seg(s), seg_point[s]), s);
-    if (!inserted)
-      throw SolverError("extract: lattice cell of face " + std::to_string(pieces[seg_piece[s]].face) +
-                        " touches itself at a point (pinched cell); the hex size is too coarse for this mesh");
+    const int c = cell_of_seg(s), q = seg_to[s];
+    for (int k = out_begin[q]; k < out_begin[q + 1]; ++k) {
+      const int o = out_seg[k];
+      if (!remain[o] || cell_of_seg(o) != c) continue;
+      if (succ[s] >= 0)
+        throw SolverError("extract: lattice cell of face " + std::to_string(pieces[seg_piece[s]].face) +
+                          " touches itself at a point (pinched cell); the hex size is too coarse for this mesh");
+      succ[s] = o;
+    }
   }
   std::vector<std::vector<int>> loops(nc);  // segment ids, in order
   std::vector<uint8_t> used(ns, 0);
@@ -639,11 +686,10 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     while (!used[s]) {
       used[s] = 1;
       loops[c].push_back(s);
-      auto it = start_in_cell.find(pair_key(c, seg_end(s)));
-      if (it == start_in_cell.end())
+      if (succ[s] < 0)
         throw SolverError("extract: boundary of a lattice cell of face " +
                           std::to_string(pieces[seg_piece[s]].face) + " is open");
-      s = it->second;
+      s = succ[s];
     }
   }
 
