@@ -8,7 +8,9 @@
 // report a bad index with its line. Our readers keep every face as written, resolve OBJ's
 // relative (negative) indices, accept `v/vt/vn` corners, never trust a count in a header to
 // allocate memory, and throw IOError naming the line / what is missing on truncated input.
-// OpenMesh stays the reference the tests compare the readers against.
+// OpenMesh stays the independent reference: the tests read our files back with it (it welds
+// STL corners on read; we leave that to validation's weld). Not supported: OBJ line
+// continuation (trailing backslash), binary OFF, nOFF.
 #pragma once
 #include <nlohmann/json_fwd.hpp>
 #include <array>
@@ -33,7 +35,8 @@ struct FaceAttributes;
 
 //! Format from the extension (sniffed from the bytes when the extension is unknown); throws IOError.
 RawMesh read_mesh(const std::string& path);
-//! `format` Unknown → sniffed. Throws IOError on syntax errors and truncation (message names the
+//! `format` Unknown → sniffed; the guessed mappings (Draco from application/octet-stream, OBJ
+//! from text/plain) yield to an unmistakable signature in the bytes. Throws IOError on syntax errors and truncation (message names the
 //! line or element and what is missing), InvalidInput for JSON meshes with bad elements.
 //! PLY face properties "planarity" and "red/green/blue" are returned in `attr` when given.
 RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format,
@@ -52,8 +55,9 @@ struct WriteOptions {
 };
 
 //! OBJ, OFF, PLY and JSON keep n-gon faces and write coordinates with round-trip precision
-//! (shortest decimal that reads back to the same double). STL and Draco are triangle-only:
-//! n-gons are ear-clipped (triangulate.h), and they store float32 positions.
+//! (shortest decimal that reads back to the same double; binary PLY stores doubles). STL and
+//! Draco are triangle-only: n-gons are ear-clipped (triangulate.h); binary STL and Draco store
+//! float32 positions, ascii STL full precision.
 void write_mesh(const std::string& path, const PolyMesh& m, const FaceAttributes& attr = {},
                 const WriteOptions& wo = {});
 std::string write_mesh_to_memory(const PolyMesh& m, MeshFormat format,
