@@ -197,14 +197,13 @@ class Problem {
     if (ny_ == 0 || nx_ == 0) return;
     const Eigen::VectorXd u = solver_.solve(bx_);
     *r -= Axy_.transpose() * u;
-    const int block = 128;
-    for (int j0 = 0; j0 < ny_; j0 += block) {
-      const int nb = std::min(block, ny_ - j0);
-      Eigen::MatrixXd rhs = Eigen::MatrixXd(Axy_.middleCols(j0, nb));
-      Eigen::MatrixXd X = solver_.solve(rhs);
-      S->middleCols(j0, nb) -= Axy_.transpose() * X;
-      check_cancel(cancel, "param");
-    }
+    // S −= A_yx A_xx⁻¹ A_xy = Wᵀ D⁻¹ W with W = L⁻¹ P A_xy: a sparse forward solve (each chain's
+    // column only reaches its elimination-tree path), far cheaper than dense back-substitutions.
+    SpMat W = solver_.permutationP() * Axy_;
+    solver_.matrixL().solveInPlace(W);
+    const SpMat DW = solver_.vectorD().cwiseInverse().asDiagonal() * W;
+    *S -= Eigen::MatrixXd(SpMat(W.transpose() * DW));
+    check_cancel(cancel, "param");
     *S = 0.5 * (*S + S->transpose());
   }
 
