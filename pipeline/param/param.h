@@ -58,7 +58,7 @@ struct ParamOptions {
                             //!< hex_size = 0; both 0 → N = 0.4·#triangles
   int max_rounding_steps = -1;  //!< cap on greedy rounding iterations (-1 = all integer unknowns)
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
-  int stiffening_iterations = 5;
+  int stiffening_iterations = 5;  //!< at most this many re-solves (stops after 2 without progress)
   double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
 };
 
@@ -66,7 +66,7 @@ struct ParamReport {
   double h = 0;                   //!< lattice spacing in q-units (center to center)
   int rounding_iterations = 0;
   int num_integer_unknowns = 0;
-  int flipped_triangles = 0;      //!< negative Jacobian after rounding
+  int flipped_triangles = 0;      //!< final uv triangles with signed area ≤ 0 (flipped or collapsed)
   //! Metric distortion per face: σ₁/σ₂ of B·J (J the (q → (a, b)) Jacobian), 1 = similarity;
   //! mean is area-weighted over non-flipped faces with each face capped at 10.
   double max_distortion = 0, mean_distortion = 0;
