@@ -68,6 +68,10 @@ paths:
               description: statistics as one-line JSON (mesh answers)
               schema:
                 type: string
+            Server-Timing:
+              description: "queue;dur=<ms waiting for a worker>, pipeline;dur=<ms in run_pipeline>"
+              schema:
+                type: string
           content:
             application/json:
               schema:
