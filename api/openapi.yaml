@@ -13,7 +13,7 @@ paths:
   /v1/remesh:
     post:
       summary: Remesh a triangle mesh into a planar hex-dominant mesh
-      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers."
+      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped)."
       parameters:
         - name: method
           in: query
