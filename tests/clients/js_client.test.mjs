@@ -54,6 +54,15 @@ describe('against a server', () => {
     assert.ok(r.maxPlanarity < 1, `tpi faces are planar by construction, got ${r.maxPlanarity}`);
   });
 
+  test('remesh with the default method (the full pipeline)', async () => {
+    const { vertices, faces } = heightField(12, 10, 'dome');
+    const r = await client.remesh(vertices, faces, { planarityTarget: 1 });
+    checkMesh(r);
+    assert.ok(r.faceTypes.some((t) => t.startsWith('hex_')), JSON.stringify(r.faceTypeCounts()));
+    for (const p of r.planarity) assert.ok(p >= 0 && p < 100, String(p));
+    assert.ok('structure' in r.statistics);
+  });
+
   test('camelCase params, OBJ in, JSON and OBJ out', async () => {
     const { vertices, faces } = heightField(9, 10, 'dome');
     const text = objText(vertices, faces);
@@ -143,16 +152,16 @@ describe('busy server', () => {
   after(async () => { await srv?.stop(); });
 
   // Occupies the only worker: retries until it gets it, returns once /readyz shows it busy.
+  const busy = async () => (await (await fetch(`${srv.url}/readyz`)).json().catch(() => ({}))).workers_busy ?? 0;
   async function hold(ms) {
     const { vertices, faces } = heightField(4);
+    for (const end = Date.now() + 5000; Date.now() < end && (await busy()) > 0;) await new Promise((res) => setTimeout(res, 20));
     const p = new Client(srv.url, { retries: 20, backoff: 0.02, maxBackoff: 0.05 })
       .remesh(vertices, faces, { method: 'tpi', _test_sleep_ms: ms });
     p.catch(() => {});  // awaited by the caller
     const deadline = Date.now() + 5000;
     while (Date.now() < deadline) {
-      const r = await fetch(`${srv.url}/readyz`);
-      const j = await r.json().catch(() => ({}));
-      if (j.workers_busy >= 1) return p;
+      if ((await busy()) >= 1) return { done: p };  // wrapped: returning p itself would wait for it
       await new Promise((res) => setTimeout(res, 20));
     }
     throw new Error('the held request never took the worker');
@@ -160,14 +169,14 @@ describe('busy server', () => {
 
   test('503 without retry, then retry honouring Retry-After', async () => {
     const { vertices, faces } = heightField(4);
-    let held = hold(1500);
+    let held = await hold(1500);
     await assert.rejects(new Client(srv.url, { retries: 0 }).remesh(vertices, faces, { method: 'tpi' }),
       (e) => e.status === 503 && e.code === 'busy');
-    await held;
-    held = hold(1500);
+    await held.done;
+    held = await hold(1500);
     const c = new Client(srv.url, { retries: 6, backoff: 0.05, maxBackoff: 5 });
     const r = await c.remesh(vertices, faces, { method: 'tpi' });
-    await held;
+    await held.done;
     checkMesh(r);
     assert.ok(c.lastAttempts >= 2);
     assert.ok(c.lastWaits[0] >= 1, `waited ${c.lastWaits[0]} s, Retry-After was 1`);

@@ -78,6 +78,18 @@ class RemeshTest(unittest.TestCase):
         self.assertIsInstance(r.statistics, dict)
         self.assertIsInstance(r.warnings, list)
 
+    def test_remesh_default_method(self):
+        # The paper's full pipeline (method "dupin", the default) through the client.
+        v, f = height_field(12, kind="dome")
+        r = self.client.remesh(v, f, planarity_target=1.0)
+        check_mesh(self, r)
+        self.assertEqual(r.raw.get("warnings"), r.warnings)
+        hexes = sum(1 for t in r.face_types if t.startswith("hex_"))
+        self.assertGreater(hexes, 0, r.face_type_counts())
+        for p in r.planarity:
+            self.assertTrue(0 <= p < 100, p)
+        self.assertIn("structure", r.statistics)
+
     def test_remesh_with_options_object(self):
         v, f = height_field(8, kind="dome")
         r1 = self.client.remesh(v, f, Options(method="tpi"))
@@ -196,6 +208,9 @@ class BusyServerTest(unittest.TestCase):
                 out["result"] = c.remesh(v, f, method="tpi", _test_sleep_ms=ms)
             except DupinError as e:
                 out["error"] = e
+        deadline = time.time() + 5
+        while time.time() < deadline and _readyz(self.server.url).get("workers_busy", 0) > 0:
+            time.sleep(0.02)  # the previous held request must be gone first
         t = threading.Thread(target=run)
         t.start()
         deadline = time.time() + 5
