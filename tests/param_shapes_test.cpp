@@ -238,3 +238,25 @@ TEST(Param, RoundingCapStillExact) {
   auto full = run_param(in, fr);
   EXPECT_LE(full.report.energy_rounded, p.report.energy_rounded * (1 + 1e-9));
 }
+
+TEST(Param, NoisyFieldStressStaysExact) {
+  // A guide that is pure noise, followed closely, without dipole cancellation: hundreds of
+  // singularities, adjacent pairs, branch nodes everywhere. Seams must still be exact and every
+  // singular vertex integral (flips are expected here and not checked).
+  auto noise = [](const Vec3& p, const Vec3&) {
+    const double s = std::sin(p.x() * 12.9898 + p.y() * 78.233 + p.z() * 37.719) * 43758.5453;
+    const double a = 2 * kPi * (s - std::floor(s));
+    return Vec3(std::cos(a), std::sin(a), std::sin(3 * a));
+  };
+  for (const TriMesh& mesh : {make_sphere(1.0, 32), make_genus2(16)}) {
+    auto in = make_isotropic_input(mesh, noise, 5.0);
+    FieldOptions fo;
+    fo.cancel_dipoles = false;
+    auto fr = run_field(in, fo);
+    EXPECT_EQ(fr.report.index_sum_sixths, 6 * euler_characteristic(in.mesh, in.topo));
+    ASSERT_GT(fr.singularities.size(), 30u);
+    auto p = run_param(in, fr);
+    print_report("noisy stress", in, fr, p, 0, 0);
+    expect_exact(in, fr, p);
+  }
+}
