@@ -317,58 +317,20 @@ Located walk(const TriMesh& m, const TriTopology& t, const ParamResult& param, i
 
 }  // namespace
 
-HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
-                         const ParamResult& param, const ExtractOptions& opt,
-                         const CancelToken* cancel) {
+namespace {
+
+constexpr int8_t kFillSupport = 9;          // reversed region-boundary segment of a fill face
+constexpr int8_t kFillBoundarySupport = 10;  // input-boundary edge of an unusable triangle
+
+// The extraction proper. Triangles marked `unusable` (flipped or degenerate in the map, and a
+// ring around them) produce no pieces; each connected region of them becomes one "fill" face
+// bounded by the clipped cells around it (or is absorbed by its only neighbour cell).
+HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
+                     const ParamResult& param, const ExtractOptions& opt, const CancelToken* cancel,
+                     const std::vector<uint8_t>& unusable) {
   const int nf = m.num_faces();
-  if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
-      static_cast<int>(param.translation.size()) != 3 * nf)
-    throw InvalidInput("extract: parametrization has " + std::to_string(param.uv.size()) +
-                       " faces, mesh has " + std::to_string(nf));
-  if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
-    throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
-
-  // A globally mirrored map (every triangle clockwise) is as good as a direct one: the swap
-  // (a, b) ↦ (b, a) preserves the lattice and the hex tiling and conjugates R^k into R^−k.
-  {
-    int negative = 0, dummy = 0;
-    for (int f = 0; f < nf; ++f) negative += orientation(param.uv[f], &dummy) < 0;
-    if (nf > 0 && negative == nf) {
-      ParamResult sw = param;
-      for (auto& P : sw.uv)
-        for (auto& p : P) std::swap(p[0], p[1]);
-      for (int h = 0; h < 3 * nf; ++h) {
-        sw.rotation[h] = (6 - param.rotation[h]) % 6;
-        std::swap(sw.translation[h][0], sw.translation[h][1]);
-      }
-      HexMesh r = extract_hex_mesh(m, t, curvature, sw, opt, cancel);
-      for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
-      for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
-      // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
-      return r;
-    }
-  }
-
   HexMesh out;
   int fallbacks = 0;
-
-  // Seamlessness is what makes the two sides of an edge agree; check it exactly up front.
-  for (int h = 0; h < 3 * nf; ++h) {
-    const int o = t.opposite[h];
-    if (o < 0) continue;
-    const int k = param.rotation[h];
-    const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
-    const Vec2 tr = param.translation[h].cast<double>();
-    const int f = h / 3, g = o / 3;
-    // Tail of h is the head of o.
-    const Vec2 a_f = param.uv[f][h % 3], b_f = param.uv[f][(h % 3 + 1) % 3];
-    const Vec2 a_g = param.uv[g][(o % 3 + 1) % 3], b_g = param.uv[g][o % 3];
-    if (R * a_f + tr != a_g || R * b_f + tr != b_g)
-      throw SolverError("extract: the parametrization is not exactly seamless across edge " +
-                            std::to_string(t.edge_of[h]) + " (faces " + std::to_string(f) + ", " +
-                            std::to_string(g) + ")",
-                        "edges[" + std::to_string(t.edge_of[h]) + "]");
-  }
 
   // ---- 1. Pieces: every (triangle ∩ cell) with interior, with symbolic vertices.
   std::vector<GPoint> pts;
@@ -416,6 +378,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
       if (!std::isfinite(cl.P[i][0]) || !std::isfinite(cl.P[i][1]))
         throw InvalidInput("extract: face " + std::to_string(f) + " has non-finite lattice coordinates",
                            "faces[" + std::to_string(f) + "]");
+    if (unusable[f]) continue;
     const int orient = orientation(cl.P, &fallbacks);
     if (orient <= 0)
       throw SolverError("extract: face " + std::to_string(f) +
@@ -538,14 +501,73 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
         pieces.push_back(pc);
       }
   }
-  const int ns = static_cast<int>(seg_point.size()), np = static_cast<int>(pieces.size());
-  out.report.num_pieces = np;
+  const int ns_real = static_cast<int>(seg_point.size());
+  out.report.num_pieces = static_cast<int>(pieces.size());
   auto seg_next = [&](int s) {
     const Piece& pc = pieces[seg_piece[s]];
     return s + 1 == pc.end ? pc.begin : s + 1;
   };
-  auto seg_end = [&](int s) { return seg_point[seg_next(s)]; };
+  std::vector<int> seg_to(ns_real);
+  for (int s = 0; s < ns_real; ++s) seg_to[s] = seg_point[seg_next(s)];
   auto pair_key = [](int p, int q) { return (uint64_t(uint32_t(p)) << 32) | uint32_t(q); };
+
+  // Fill faces over the unusable regions: the reversed borders of the clipped cells around
+  // them, plus the input-boundary edges of unusable triangles.
+  std::vector<uint8_t> is_fill(pieces.size(), 0);
+  {
+    std::vector<int> region(nf, -1), region_piece;
+    for (int f0 = 0; f0 < nf; ++f0) {
+      if (!unusable[f0] || region[f0] >= 0) continue;
+      const int r = static_cast<int>(region_piece.size());
+      region_piece.push_back(static_cast<int>(pieces.size()));
+      pieces.push_back(Piece{f0, Vec2i(0, 0), -1, -1, 0.0});
+      is_fill.push_back(1);
+      std::vector<int> stack{f0};
+      region[f0] = r;
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (int i = 0; i < 3; ++i) {
+          const int o = t.opposite[3 * f + i];
+          if (o >= 0 && unusable[o / 3] && region[o / 3] < 0) region[o / 3] = r, stack.push_back(o / 3);
+        }
+      }
+    }
+    auto add_segment = [&](int p, int q, int8_t sup, int piece) {
+      seg_point.push_back(p);
+      seg_to.push_back(q);
+      seg_support.push_back(sup);
+      seg_uv.push_back(Vec2::Zero());
+      seg_piece.push_back(piece);
+    };
+    for (int s = 0; s < ns_real; ++s) {
+      if (seg_support[s] >= 3) continue;
+      const int o = t.opposite[3 * pieces[seg_piece[s]].face + seg_support[s]];
+      if (o >= 0 && unusable[o / 3]) add_segment(seg_to[s], seg_point[s], kFillSupport, region_piece[region[o / 3]]);
+    }
+    for (int f = 0; f < nf; ++f) {
+      if (!unusable[f]) continue;
+      for (int i = 0; i < 3; ++i) {
+        if (t.opposite[3 * f + i] >= 0) continue;
+        int ids[2];
+        for (int e = 0; e < 2; ++e) {
+          const int c = (i + e) % 3;
+          GPoint gp;
+          gp.kind = kCorner;
+          gp.face = f;
+          gp.vertex = m.F[f][c];
+          gp.bary = Vec3::Zero();
+          gp.bary[c] = 1;
+          gp.uv = param.uv[f][c];
+          gp.boundary = true;
+          ids[e] = find_or_add(Key{kCorner, gp.vertex, 0, 0, 0}, gp, f);
+        }
+        add_segment(ids[0], ids[1], kFillBoundarySupport, region_piece[region[f]]);
+      }
+    }
+    out.report.filled_regions = static_cast<int>(region_piece.size());
+  }
+  const int ns = static_cast<int>(seg_point.size()), np = static_cast<int>(pieces.size());
 
   // ---- 2. Stitch pieces of one cell across triangle edges (and cuts).
   // Segments by start point (CSR): reverse and successor lookups scan a handful of entries.
@@ -557,8 +579,6 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     std::vector<int> fill(out_begin.begin(), out_begin.end() - 1);
     for (int s = 0; s < ns; ++s) out_seg[fill[seg_point[s]]++] = s;
   }
-  std::vector<int> seg_to(ns);
-  for (int s = 0; s < ns; ++s) seg_to[s] = seg_end(s);
   std::vector<int> reverse(ns, -1);
   for (int s = 0; s < ns; ++s) {
     const int p = seg_point[s], q = seg_to[s];
@@ -597,8 +617,33 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   };
   compute_remaining();
   auto on_input_boundary = [&](int s) {
+    if (seg_support[s] == kFillBoundarySupport) return true;
     return seg_support[s] < 3 && t.opposite[3 * pieces[seg_piece[s]].face + seg_support[s]] < 0;
   };
+
+  // A fill face touching fewer than three cells would have fewer than three corners (or leave a
+  // cell with a hole): the neighbour with the longest border absorbs it.
+  if (out.report.filled_regions > 0) {
+    std::unordered_map<uint64_t, double> shared;
+    for (int s = 0; s < ns; ++s) {
+      const int r = reverse[s];
+      if (!remain[s] || r < 0 || !is_fill[seg_piece[s]]) continue;
+      shared[pair_key(seg_piece[s], uf.find(seg_piece[r]))] += (pts[seg_to[s]].pos - pts[seg_point[s]].pos).norm();
+    }
+    std::vector<std::vector<std::pair<int, double>>> nbrs(np);
+    for (const auto& [k, len] : shared) nbrs[int(k >> 32)].push_back({int(k & 0xffffffffu), len});
+    for (int p = 0; p < np; ++p) {
+      if (!is_fill[p] || nbrs[p].empty() || nbrs[p].size() >= 3) continue;
+      std::sort(nbrs[p].begin(), nbrs[p].end());
+      int best = -1;
+      double best_len = -1;
+      for (auto [B, len] : nbrs[p])
+        if (len > best_len) best = B, best_len = len;
+      uf.unite(p, best);
+      ++out.report.absorbed_regions;
+    }
+    compute_remaining();
+  }
 
   // ---- 3. Merge boundary slivers into the neighbour sharing the longest border. Repeated with
   // fresh areas, so two slivers that only touch each other end up in a real cell.
@@ -610,7 +655,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
       if (remain[s] && on_input_boundary(s)) bnd[uf.find(seg_piece[s])] = 1;
     std::vector<int> slivers;
     for (int p = 0; p < np; ++p)
-      if (uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction) slivers.push_back(p);
+      if (uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction && !is_fill[p]) slivers.push_back(p);
     if (slivers.empty()) break;
     std::stable_sort(slivers.begin(), slivers.end(), [&](int a, int b) { return area[a] < area[b]; });
     std::unordered_map<uint64_t, double> shared;
@@ -618,7 +663,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
       const int r = reverse[s];
       if (!remain[s] || r < 0) continue;
       const int A = uf.find(seg_piece[s]), B = uf.find(seg_piece[r]);
-      shared[pair_key(A, B)] += (pts[seg_end(s)].pos - pts[seg_point[s]].pos).norm();
+      shared[pair_key(A, B)] += (pts[seg_to[s]].pos - pts[seg_point[s]].pos).norm();
     }
     std::vector<std::vector<std::pair<int, double>>> nbrs(np);
     for (const auto& [k, len] : shared) nbrs[int(k >> 32)].push_back({int(k & 0xffffffffu), len});
@@ -630,7 +675,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
       int best = -1;
       double best_len = -1;
       for (auto [B, len] : cand)
-        if (B != A && !touched[B] && len > best_len) best = B, best_len = len;
+        if (B != A && !touched[B] && !is_fill[B] && len > best_len) best = B, best_len = len;
       if (best < 0) continue;
       touched[A] = touched[best] = 1;
       uf.unite(A, best);
@@ -796,7 +841,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     }
   for (int c = 0; c < nc; ++c) {
     HexFace& hf = out.face_info[c];
-    if (!hf.boundary && pm.F[c].size() != 6) hf.singular = true;
+    if (is_fill[cell_piece[c]] || (!hf.boundary && pm.F[c].size() != 6)) hf.singular = true;
     out.report.num_singular_faces += hf.singular;
     out.report.num_boundary_faces += hf.boundary;
   }
@@ -814,6 +859,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   }
   // Direction (in the home chart of u) of the first segment from u toward its output neighbour.
   auto home_direction = [&](int u_point, int s, bool forward) -> Vec2 {
+    if (seg_support[s] >= kFillSupport) return Vec2::Zero();
     const int sn = seg_next(s);
     Vec2 d = forward ? Vec2(seg_uv[sn] - seg_uv[s]) : Vec2(seg_uv[s] - seg_uv[sn]);
     const GPoint& g = pts[u_point];
@@ -894,6 +940,90 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   }
   out.report.exact_fallbacks = fallbacks;
   return out;
+}
+
+}  // namespace
+
+HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
+                         const ParamResult& param, const ExtractOptions& opt,
+                         const CancelToken* cancel) {
+  const int nf = m.num_faces();
+  if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
+      static_cast<int>(param.translation.size()) != 3 * nf)
+    throw InvalidInput("extract: parametrization has " + std::to_string(param.uv.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
+    throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
+
+  // A globally mirrored map (every triangle clockwise) is as good as a direct one: the swap
+  // (a, b) ↦ (b, a) preserves the lattice and the hex tiling and conjugates R^k into R^−k.
+  {
+    int negative = 0, dummy = 0;
+    for (int f = 0; f < nf; ++f) negative += orientation(param.uv[f], &dummy) < 0;
+    if (nf > 0 && negative == nf) {
+      ParamResult sw = param;
+      for (auto& P : sw.uv)
+        for (auto& p : P) std::swap(p[0], p[1]);
+      for (int h = 0; h < 3 * nf; ++h) {
+        sw.rotation[h] = (6 - param.rotation[h]) % 6;
+        std::swap(sw.translation[h][0], sw.translation[h][1]);
+      }
+      HexMesh r = extract_hex_mesh(m, t, curvature, sw, opt, cancel);
+      for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
+      for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
+      // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
+      return r;
+    }
+  }
+
+  // Seamlessness is what makes the two sides of an edge agree; check it exactly up front.
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int o = t.opposite[h];
+    if (o < 0) continue;
+    const int k = param.rotation[h];
+    const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+    const Vec2 tr = param.translation[h].cast<double>();
+    const int f = h / 3, g = o / 3;
+    // Tail of h is the head of o.
+    const Vec2 a_f = param.uv[f][h % 3], b_f = param.uv[f][(h % 3 + 1) % 3];
+    const Vec2 a_g = param.uv[g][(o % 3 + 1) % 3], b_g = param.uv[g][o % 3];
+    if (R * a_f + tr != a_g || R * b_f + tr != b_g)
+      throw SolverError("extract: the parametrization is not exactly seamless across edge " +
+                            std::to_string(t.edge_of[h]) + " (faces " + std::to_string(f) + ", " +
+                            std::to_string(g) + ")",
+                        "edges[" + std::to_string(t.edge_of[h]) + "]");
+  }
+
+  // Flipped or degenerate triangles cannot be overlaid consistently; they and a ring around
+  // them become fill faces. If the stitching still fails there, widen the ring and retry.
+  std::vector<uint8_t> bad(nf, 0);
+  int nbad = 0, dummy = 0;
+  for (int f = 0; f < nf; ++f) {
+    bad[f] = orientation(param.uv[f], &dummy) <= 0;
+    nbad += bad[f];
+  }
+  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad);
+  std::vector<uint8_t> mask = bad;
+  for (int attempt = 0;; ++attempt) {
+    // One more ring of triangles (sharing a vertex) around the current mask.
+    std::vector<uint8_t> vmark(m.num_vertices(), 0);
+    for (int f = 0; f < nf; ++f)
+      if (mask[f])
+        for (int v : m.F[f]) vmark[v] = 1;
+    for (int f = 0; f < nf; ++f)
+      if (vmark[m.F[f][0]] || vmark[m.F[f][1]] || vmark[m.F[f][2]]) mask[f] = 1;
+    try {
+      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask);
+      r.report.unusable_triangles = nbad;
+      return r;
+    } catch (const SolverError& e) {
+      if (attempt >= 3)
+        throw SolverError(std::string(e.what()) + " (after excluding " + std::to_string(nbad) +
+                              " flipped or degenerate triangles and " + std::to_string(attempt + 1) +
+                              " rings around them)",
+                          e.field());
+    }
+  }
 }
 
 }  // namespace dupin

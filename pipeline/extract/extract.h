@@ -40,7 +40,8 @@ struct HexFace {
   Eigen::Vector2i cell{0, 0};  //!< lattice cell (integer hex center) in the chart of `source_face`
   int source_face = -1;        //!< input triangle containing the cell center (or most of the cell)
   CurvatureClass curvature = CurvatureClass::Planar;
-  bool singular = false;       //!< a singular (non-hex) cell around a ±1/6 singularity
+  bool singular = false;       //!< a singular (non-hex) cell around a ±1/6 singularity, or a
+                               //!< fill face over flipped/degenerate triangles of the map
   bool boundary = false;       //!< clipped by the input boundary
 };
 
@@ -50,6 +51,9 @@ struct ExtractReport {
   int euler_characteristic = 0;
   int num_pieces = 0;           //!< (triangle ∩ cell) polygons before stitching
   int exact_fallbacks = 0;      //!< sign tests the floating-point filter could not decide (ties)
+  int unusable_triangles = 0;   //!< flipped or degenerate in the map; covered by fill faces
+  int filled_regions = 0;       //!< regions of unusable triangles (with a ring around them)
+  int absorbed_regions = 0;     //!< of those, merged into their only neighbouring cell(s)
 };
 
 struct HexMesh {
