@@ -36,6 +36,12 @@ TEST(IoObj, CornerSyntaxAndRelativeIndices) {
   // Relative indices count from the vertices defined so far, not from the end of the file.
   auto e = obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 -2 -1\n");
   EXPECT_EQ(e.F, (std::vector<std::vector<int>>{{0, 1, 2}, {3, 4, 5}}));
+  // Backslash continuation joins lines.
+  auto f = obj(kQuad + "f 1 2 \\\r\n 3 \\\n4\nv 9 \\\n 8 7\n");
+  EXPECT_EQ(f.F, (std::vector<std::vector<int>>{{0, 1, 2, 3}}));
+  EXPECT_EQ(f.V.back(), Vec3(9, 8, 7));
+  auto g = expect_error<IOError>([] { obj("v 0 0 \\\n0\nv 1 \\\n 0 0\nf 1 2 0\n"); });
+  EXPECT_EQ(g.field(), "line 5");  // physical line numbers survive continuations
 }
 
 TEST(IoObj, ErrorsNameTheLine) {

@@ -147,18 +147,39 @@ RawMesh read_obj(Sv s) {
   m.F.reserve(s.size() / 40);
   const char* p = s.data();
   const char* const end = p + s.size();
-  int line = 0;
+  int line = 0, stmt_line = 0;  // errors name the statement's first line
   std::vector<int> face;
   auto fail = [&](const std::string& why) {
-    throw IOError("io: obj line " + std::to_string(line) + ": " + why,
-                  "line " + std::to_string(line));
+    throw IOError("io: obj line " + std::to_string(stmt_line) + ": " + why,
+                  "line " + std::to_string(stmt_line));
   };
+  std::string joined;  // a statement continued over several lines with a trailing backslash
   while (p < end) {
-    ++line;
+    stmt_line = ++line;
     const char* nl = static_cast<const char*>(std::memchr(p, '\n', end - p));
     const char* le = nl ? nl : end;
     const char* q = p;
     p = nl ? nl + 1 : end;
+    auto continued = [](const char* a, const char* b) {
+      while (b > a && (b[-1] == '\r' || b[-1] == ' ' || b[-1] == '\t')) --b;
+      return b > a && b[-1] == '\\' ? b - 1 : nullptr;
+    };
+    if (const char* bs = continued(q, le)) {
+      joined.assign(q, bs);
+      while (p < end) {
+        ++line;
+        const char* nl2 = static_cast<const char*>(std::memchr(p, '\n', end - p));
+        const char* le2 = nl2 ? nl2 : end;
+        const char* q2 = p;
+        p = nl2 ? nl2 + 1 : end;
+        const char* bs2 = continued(q2, le2);
+        joined += ' ';
+        joined.append(q2, bs2 ? bs2 : le2);
+        if (!bs2) break;
+      }
+      q = joined.data();
+      le = q + joined.size();
+    }
     while (q < le && is_space(*q)) ++q;
     if (q >= le || *q == '#') continue;
     const char* kw = q;
@@ -190,7 +211,7 @@ RawMesh read_obj(Sv s) {
         if (abs_idx < 0)
           fail("relative index " + std::to_string(idx) + " refers before the first vertex (" +
                std::to_string(m.V.size()) + " defined so far)");
-        face.push_back(checked_index(abs_idx, "obj line " + std::to_string(line)));
+        face.push_back(checked_index(abs_idx, "obj line " + std::to_string(stmt_line)));
       }
       m.F.push_back(face);  // < 3 corners: kept, validation names the face
     }

@@ -6,11 +6,11 @@
 // half-edge mesh while reading and silently drops every face it cannot add ("complex edge",
 // "complex vertex"), which would hide exactly the defects validation must name; it also cannot
 // report a bad index with its line. Our readers keep every face as written, resolve OBJ's
-// relative (negative) indices, accept `v/vt/vn` corners, never trust a count in a header to
-// allocate memory, and throw IOError naming the line / what is missing on truncated input.
+// relative (negative) indices, accept `v/vt/vn` corners and backslash line continuation, never
+// trust a count in a header to allocate memory, and throw IOError naming the line / what is
+// missing on truncated input.
 // OpenMesh stays the independent reference: the tests read our files back with it (it welds
-// STL corners on read; we leave that to validation's weld). Not supported: OBJ line
-// continuation (trailing backslash), binary OFF, nOFF.
+// STL corners on read; we leave that to validation's weld). Not supported: binary OFF, nOFF.
 #pragma once
 #include <nlohmann/json_fwd.hpp>
 #include <array>
