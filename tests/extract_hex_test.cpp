@@ -323,6 +323,47 @@ TEST(ExtractHex, BoundarySliversAreMerged) {
   EXPECT_LT(smallest_kept, 0.05 * cell_area);  // without merging there are real slivers
 }
 
+TEST(ExtractHex, FlippedAndDegenerateTrianglesBecomeFillFaces) {
+  const TriMesh m = make_square(20, 0.2, 8);
+  const TriTopology t = build_topology(m);
+  const ParamResult base = planar_param(m, t, 0.2, 0.3, Vec2(0.2, 0.1));
+  // Vertex near the middle, and one of its neighbours.
+  int v = -1, w = -1;
+  double best = 1e9;
+  for (int i = 0; i < m.num_vertices(); ++i)
+    if (m.V[i].head<2>().norm() < best) best = m.V[i].head<2>().norm(), v = i;
+  for (const auto& F : m.F)
+    for (int c = 0; c < 3; ++c)
+      if (F[c] == v) w = F[(c + 1) % 3];
+  for (int mode = 0; mode < 2; ++mode) {
+    ParamResult p = base;
+    Vec2 target;
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int c = 0; c < 3; ++c)
+        if (m.F[f][c] == w) target = p.uv[f][c];
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int c = 0; c < 3; ++c)
+        if (m.F[f][c] == v) {
+          // mode 0: fold v over its neighbour w (flips), mode 1: onto w (two zero-area triangles).
+          Vec2& x = p.uv[f][c];
+          x = mode == 0 ? Vec2(snap(x + 2.0 * (target - x))) : target;
+        }
+    int nonpositive = 0;
+    for (const auto& P : p.uv) {
+      const Vec2 e1 = P[1] - P[0], e2 = P[2] - P[0];
+      nonpositive += e1[0] * e2[1] - e1[1] * e2[0] <= 0;
+    }
+    ASSERT_GT(nonpositive, 0);
+    const HexMesh hm = run(m, t, p);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << "mode " << mode << ": " << c.why;
+    EXPECT_EQ(c.euler, 1);
+    EXPECT_EQ(c.boundary_loops, 1);
+    EXPECT_EQ(hm.report.unusable_triangles, nonpositive);
+    EXPECT_EQ(hm.report.filled_regions, 1);
+  }
+}
+
 TEST(ExtractHex, BenchmarkTenThousandTriangles) {
   const TriMesh m = make_torus(3.0, 1.0, 100, 50);  // 10,000 triangles
   const TriTopology t = build_topology(m);

@@ -1,6 +1,12 @@
 // Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", design notes "Extraction"):
-// the hexagonal tiling overlaid on every triangle's (a, b) image with CGAL Arrangement_2 over an
-// exact kernel, lifted by barycentric interpolation, stitched across edges and cuts.
+// the hexagonal tiling overlaid on every triangle's (a, b) image — the faces of the paper's
+// exact Arrangement_2, computed as (triangle ∩ cell) clips whose every topological decision is an
+// exact sign (filtered doubles, CGAL::Gmpq on ties) — lifted by barycentric interpolation,
+// stitched across edges and cuts through the integer transitions.
+//
+// Input conventions: ParamResult as in param/param.h, exactly seamless (checked; SolverError
+// otherwise). Flipped or zero-area triangles of the map (and a ring around them) are covered by
+// one non-hex "fill" face per region (flagged singular) instead of failing.
 #pragma once
 #include <array>
 #include <vector>
