@@ -194,10 +194,35 @@ class Solver {
       if (opt_.w_fairness > 0) rhs.row(i) += opt_.w_fairness * fair_rhs_.row(v);
       if (use_boundary_ && is_boundary_[v]) rhs.row(i) += wb * B_.row(v);
     }
-    MatX3 sol = ldlt_.solve(rhs);
+    MatX3 sol = solve3(rhs);
     if (!sol.allFinite())
       throw SolverError("planarize: the global step produced non-finite positions");
     return sol;
+  }
+
+  //! x = A⁻¹ b for the three coordinates in one sweep over the factor per triangular solve
+  //! (Eigen's solve sweeps the factor once per right-hand-side column; the factor is the
+  //! largest array here, so touching it twice instead of six times is what counts).
+  MatX3 solve3(const MatX3& b) const {
+    using RowX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    const auto& L = ldlt_.matrixL().nestedExpression();  // strictly lower, unit diagonal implied
+    const auto& D = ldlt_.vectorD();
+    RowX3 y = ldlt_.permutationP() * b;
+    const int n = int(L.outerSize());
+    const auto* outer = L.outerIndexPtr();
+    const auto* inner = L.innerIndexPtr();
+    const double* val = L.valuePtr();
+    for (int j = 0; j < n; ++j) {
+      const Eigen::RowVector3d yj = y.row(j);
+      for (auto p = outer[j]; p < outer[j + 1]; ++p) y.row(inner[p]) -= val[p] * yj;
+    }
+    for (int j = 0; j < n; ++j) y.row(j) /= D(j);
+    for (int j = n - 1; j >= 0; --j) {
+      Eigen::RowVector3d acc = y.row(j);
+      for (auto p = outer[j]; p < outer[j + 1]; ++p) acc -= val[p] * y.row(inner[p]);
+      y.row(j) = acc;
+    }
+    return ldlt_.permutationPinv() * y;
   }
 
   MatX3 free_positions() const {
