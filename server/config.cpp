@@ -137,7 +137,7 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
   --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5)
   --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
-  --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms param (tests only)
+  --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms and _test_fail_stage params (tests only)
 )";
 }
 

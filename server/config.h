@@ -18,7 +18,7 @@ struct ServerConfig {
   double retry_after_s = 2;      //!< --retry-after-s, DUPIN_RETRY_AFTER_S: Retry-After on 503
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
   std::string log_format = "json";  //!< --log-format, DUPIN_LOG_FORMAT: json | text | none
-  bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms (tests only)
+  bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms, _test_fail_stage (tests only)
 
   int effective_workers() const;
   int effective_http_threads() const;
