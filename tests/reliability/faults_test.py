@@ -115,7 +115,7 @@ class Sigterm(unittest.TestCase):
 
         def one(k):
             try:
-                p = {"method": "tpi", "_test_sleep_ms": 600} if k % 2 else {"method": "dupin", "target_faces": 30}
+                p = {"method": "tpi" if k % 2 else "dupin", "target_faces": 30, "_test_sleep_ms": 600}
                 st, _, b = s.request("POST", "/v1/remesh", body(SMALL, **p), JSON, timeout=60)
                 ok = st != 200 or bool(check_result(b))
             except Exception as e:
@@ -128,20 +128,28 @@ class Sigterm(unittest.TestCase):
             for t in threads:
                 t.start()
             busy = s.wait_metric("dupin_workers_busy", lambda v: v >= 2)
+            # all six accepted (2 running, 4 queued) before the signal: those must all be answered
+            in_flight = s.wait_metric("dupin_in_flight_requests", lambda v: v >= 6)
             s.proc.send_signal(signal.SIGTERM)
+            time.sleep(0.1)
+            try:  # new work after SIGTERM: 503, or refused once the listener is closed
+                late, _, _ = s.request("POST", "/v1/remesh", body(SMALL, method="tpi"), JSON, timeout=30)
+            except ConnectionError:
+                late = "refused"
             for t in threads:
                 t.join(60)
             rc = s.proc.wait(60)
         finally:
             s.stop()
         self.assertGreaterEqual(busy, 2, results)
+        self.assertGreaterEqual(in_flight, 6, results)
+        self.assertIn(late, (503, "refused"))
         self.assertEqual(rc, 0)
         self.assertEqual(len(results), 6)
         statuses = [r[0] for r in results]
         self.assertNotIn(-1, statuses, results)  # nothing lost or reset
-        self.assertGreaterEqual(statuses.count(200), 2, results)  # the running ones finished
+        self.assertEqual(statuses.count(200), 6, results)  # running and queued ones finished
         for st, ok, b in results:
-            self.assertIn(st, (200, 503), b)
             self.assertTrue(ok, b)
 
 
