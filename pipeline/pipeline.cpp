@@ -109,7 +109,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto curvature = stage("curvature", [&] { return compute_curvature(m, t, opt.curvature, cancel); });
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
-  auto field = stage("field", [&] { return compute_rosy_field(m, t, metric, shape, opt.field, cancel); });
+  auto field = stage("field", [&] { return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel); });
   auto param = stage("param", [&] { return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel); });
   if (param.report.flipped_triangles > 0)
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +

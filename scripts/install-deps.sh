@@ -11,7 +11,7 @@ BUILD_PACKAGES=(
   libcpp-httplib-dev nlohmann-json3-dev zlib1g-dev libbrotli-dev libssl-dev
   libgtest-dev libgmock-dev
 )
-TEST_PACKAGES=(curl python3 nginx-light)
+TEST_PACKAGES=(curl python3 nginx-light chromium)
 
 want=("${BUILD_PACKAGES[@]}")
 case "${1:-all}" in
@@ -24,6 +24,11 @@ missing=()
 for p in "${want[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The JS client tests need Node >= 20 and npm; machines of this kind ship them outside dpkg's
+# view (nodesource), so only ask apt when the commands are absent.
+if [ "${1:-all}" = all ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#want[@]} packages present"
   exit 0

@@ -28,7 +28,7 @@ class PipelineShapes : public ::testing::TestWithParam<const char*> {};
 
 TriMesh make(const std::string& name) {
   GeneratorOptions g;
-  g.resolution = 24;
+  g.resolution = 48;  // 1.7k–7k triangles: fine enough for 0.5 % Hausdorff at the default hex count
   return generate_shape(name, g);
 }
 
