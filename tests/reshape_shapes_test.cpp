@@ -153,7 +153,11 @@ TEST(ReshapeShapes, BenchmarkExtractPlusReshapeTenThousandTriangles) {
   const TriTopology t = build_topology(m);
   const ParamResult p = torus_param(m, t, 3.0, Vec2i(30, 0), Vec2i(-8, 16), Vec2(0.3, 0.6));
   const CurvatureResult c = uniform_curvature(m, CurvatureClass::Parabolic);
-  const MetricResult g = guide_metric(m, [](const Vec3& x) { return Vec3(-x[1], x[0], 0); });
+  // The lattice's "vertical" hex edges run along v2 = θ (around the tube): guide along θ.
+  const MetricResult g = guide_metric(m, [](const Vec3& x) {
+    const double rho = std::hypot(x[0], x[1]), th = std::atan2(x[2], rho - 3.0);
+    return Vec3(-std::sin(th) * x[0] / rho, -std::sin(th) * x[1] / rho, std::cos(th));
+  });
   const auto t0 = std::chrono::steady_clock::now();
   const HexMesh hm = extract_hex_mesh(m, t, c, p);
   const auto t1 = std::chrono::steady_clock::now();
@@ -164,6 +168,7 @@ TEST(ReshapeShapes, BenchmarkExtractPlusReshapeTenThousandTriangles) {
   std::printf("10000 triangles: extract %.1f ms, reshape %.1f ms, %d faces (%d rectangular)\n", me, mr,
               hm.mesh.num_faces(), r.report.rectangular);
   EXPECT_EQ(hm.mesh.num_faces(), 30 * 16);
+  EXPECT_GT(r.report.rectangular, 0.9 * hm.mesh.num_faces());
   EXPECT_LT(me + mr, 3000);  // target 1 s on an idle core; generous for a loaded CI machine
 }
 

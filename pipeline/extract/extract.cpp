@@ -284,8 +284,11 @@ struct Located {
 // triangle edges through their transitions; stops on the input boundary.
 Located walk(const TriMesh& m, const TriTopology& t, const ParamResult& param, int f, Vec2 s,
              Vec2 p) {
+  Located last{f, barycentric(param.uv[f], s)};
   for (int step = 0; step < 256; ++step) {
     const auto& P = param.uv[f];
+    const Vec2 e1 = P[1] - P[0], e2 = P[2] - P[0];
+    if (!(e1[0] * e2[1] - e1[1] * e2[0] > 0)) return last;  // flipped/degenerate: stop before it
     const Vec3 bp = barycentric(P, p);
     if (bp.minCoeff() >= -1e-12) return {f, bp};
     const Vec3 bs = barycentric(P, s);
@@ -307,6 +310,10 @@ Located walk(const TriMesh& m, const TriTopology& t, const ParamResult& param, i
     }
     const Eigen::Matrix2d R = lattice_rotation(param.rotation[h]).cast<double>();
     const Vec2 tr = param.translation[h].cast<double>();
+    {
+      Vec3 b = barycentric(P, x).cwiseMax(0.0);
+      last = {f, b / b.sum()};
+    }
     s = R * x + tr;
     p = R * p + tr;
     f = o / 3;
@@ -919,7 +926,8 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
       for (int a = 0; a < 2; ++a) {
         const double delta = a == 0 ? 0.25 : 0.5;
         const Located loc = walk(m, t, param, g.face, h, h - delta * e);
-        hv.alternative[j][a] = lift(m, loc.face, loc.bary);
+        const Vec3 x = lift(m, loc.face, loc.bary);
+        hv.alternative[j][a] = x.allFinite() ? x : pos;
         hv.alternative_face[j][a] = loc.face;
       }
       const Vec3 d = hv.alternative[j][1] - pos;
@@ -954,6 +962,8 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
                        " faces, mesh has " + std::to_string(nf));
   if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
     throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
+  if (!(opt.boundary_corner_angle_deg >= 0 && opt.boundary_corner_angle_deg <= 180))
+    throw InvalidInput("extract: boundary_corner_angle_deg must be in [0, 180]", "boundary_corner_angle_deg");
 
   // A globally mirrored map (every triangle clockwise) is as good as a direct one: the swap
   // (a, b) ↦ (b, a) preserves the lattice and the hex tiling and conjugates R^k into R^−k.

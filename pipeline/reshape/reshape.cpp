@@ -107,6 +107,8 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
     throw InvalidInput("reshape: hex mesh has " + std::to_string(nv) + " vertices but " +
                        std::to_string(hex.vertex_info.size()) + " vertex records");
   if (opt.blend_rings < 0) throw InvalidInput("reshape: blend_rings must be >= 0", "blend_rings");
+  if (!(opt.min_alignment >= 0 && opt.min_alignment <= 1))
+    throw InvalidInput("reshape: min_alignment must be in [0, 1]", "min_alignment");
   ReshapeResult r;
   r.mesh = pm;
   r.vertex_delta.assign(nv, 0.0);
@@ -152,6 +154,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
     };
     for (int v = 0; v < nv; ++v) {
       if (!eligible[v]) continue;
+      if (score[v][preferred[v]] < opt.min_alignment) continue;
       const int w = hex.vertex_info[v].neighbor[preferred[v]];
       if (!eligible[w]) continue;
       const int jw = index_of(w, v);

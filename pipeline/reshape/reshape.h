@@ -15,6 +15,8 @@ struct ReshapeOptions {
   bool enabled = true;        //!< off → keep the convex hexagons
   bool smooth_blend = true;   //!< blend δ over the vertex's neighbourhood (Fig. 11) instead of a hard vote
   int blend_rings = 1;        //!< rings of neighbouring vertices averaged when blending
+  double min_alignment = 0.0; //!< |cos| between the chosen line and G_u below which a vertex
+                              //!< stays put (0 = always move, as the paper does)
 };
 
 struct ReshapeReport {
