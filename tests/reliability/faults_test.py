@@ -115,7 +115,7 @@ class Sigterm(unittest.TestCase):
 
         def one(k):
             try:
-                p = {"method": "tpi" if k % 2 else "dupin", "target_faces": 30, "_test_sleep_ms": 600}
+                p = {"method": "tpi" if k % 2 else "dupin", "target_faces": 30, "_test_sleep_ms": 1500}
                 st, _, b = s.request("POST", "/v1/remesh", body(SMALL, **p), JSON, timeout=60)
                 ok = st != 200 or bool(check_result(b))
             except Exception as e:
