@@ -128,6 +128,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   }
   if (opt.stop_after == StopAfter::Done) {
     auto planar = stage("planarize", [&] { return planarize(shaped, m, opt.planarize, cancel); });
+    warnings.insert(warnings.end(), planar.report.warnings.begin(), planar.report.warnings.end());
     if (!planar.report.reached_target) {
       std::ostringstream w;
       w << "planarize: target " << opt.planarize.target_planarity << " % not reached (max "

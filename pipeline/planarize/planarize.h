@@ -35,7 +35,7 @@ struct PlanarizeOptions {
   PlanarizeMethod method = PlanarizeMethod::Plane;  //!< per-face best-fit plane (default) or Liu 2006 4-runs
   double target_planarity = 1.0;  //!< stop when every face's paper planarity (%) is below this
   double target_mean_planarity = 0.1;  //!< ... and the mean over faces (%) is below this
-  int max_iterations = 200;       //!< hard cap on local/global iterations (all phases together)
+  int max_iterations = 1000;      //!< cap on local/global iterations (all phases); stagnation usually stops far earlier
   double stagnation = 1e-4;       //!< stop when the energy falls by less than this fraction per iteration
   double w_planarity = 1.0;       //!< weight of the planarity projection
   double w_closeness = 0.1;       //!< weight of attraction to the closest point on the input surface
