@@ -95,6 +95,72 @@ void run_row(const Input& in, const PipelineOptions& opt, const char* method) {
                 WIFSIGNALED(status) ? WTERMSIG(status) : -1);
 }
 
+
+template <class F>
+auto timed(double& ms, F&& f) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto r = f();
+  ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+// Per-stage table: each stage called directly, with the numbers its issue asks for.
+void run_stage_row(const Input& in) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      PipelineOptions opt;
+      auto v = validate_mesh(in.mesh, opt.validate);
+      TriMesh m = v.mesh;
+      auto norm = compute_normalization(m.V);
+      for (auto& p : m.V) p = norm.to_unit(p);
+      const TriTopology& t = v.topology;
+      int ncomp = 0;
+      face_components(m, t, &ncomp);
+      if (ncomp != 1) throw InvalidInput("stage table needs one component (" + std::to_string(ncomp) + ")");
+      double ms_c, ms_m, ms_s, ms_f, ms_p, ms_e, ms_r, ms_pl, ms_q;
+      auto c = timed(ms_c, [&] { return compute_curvature(m, t, opt.curvature); });
+      auto metric = timed(ms_m, [&] { return compute_metric(m, t, c, opt.metric); });
+      auto shape = timed(ms_s, [&] { return compute_curvature_shape(m, t, metric); });
+      int cls[4] = {0, 0, 0, 0};
+      for (auto k : c.face_class) cls[int(k)]++;
+      auto field = timed(ms_f, [&] { return compute_rosy_field(m, t, metric, shape, opt.field); });
+      ParamOptions po = opt.param;
+      po.target_faces = std::max(1, int(std::lround(0.4 * m.num_faces())));
+      auto param = timed(ms_p, [&] { return compute_seamless_param(m, t, metric, shape, field, po); });
+      auto hex = timed(ms_e, [&] { return extract_hex_mesh(m, t, c, param, opt.extract); });
+      auto shaped = timed(ms_r, [&] { return reshape_hexes(m, hex, c, metric, opt.reshape); });
+      auto plane = timed(ms_pl, [&] { return planarize(shaped.mesh, m, opt.planarize); });
+      PlanarizeOptions qo = opt.planarize;
+      qo.method = PlanarizeMethod::QuadRuns;
+      auto quad = timed(ms_q, [&] { return planarize(shaped.mesh, m, qo); });
+      const double n = std::max(1, m.num_faces()) / 100.0;
+      std::printf("| %s | %d | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f/%.0f | %.1f | %.1f | %d | %d | %d | %.1f | %.1f | %d/%d/%d | %.0f | %d | %.3f | %.0f | %d | %.3f |\n",
+                  in.name.c_str(), m.num_faces(), ms_c, ms_m, ms_s, cls[0] / n, cls[1] / n, cls[2] / n, cls[3] / n,
+                  ms_f, ms_p, param.report.rounding_iterations, int(param.singularities.size()),
+                  param.report.flipped_triangles, ms_e, ms_r, shaped.report.convex, shaped.report.rectangular,
+                  shaped.report.concave, ms_pl, plane.report.iterations, plane.report.max_planarity_after, ms_q,
+                  quad.report.iterations, quad.report.max_planarity_after);
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | failed: %.90s ||||||||||||||||||||\n", in.name.c_str(), msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | crashed ||||||||||||||||||||\n", in.name.c_str());
+}
+
+void print_stage_header() {
+  std::printf("\n### Stages (ms; classes planar/elliptic/parabolic/hyperbolic %%; planarization: best-fit plane vs. Liu quad runs)\n\n");
+  std::printf("| mesh | #tri | curvature | metric | shape | classes %% | field | param | rounding its | #sing | #flips | extract | reshape | convex/rect/concave | planarize | its | max %% | quad-runs | its | max %% |\n");
+  std::printf("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
+}
+
 void print_header() {
   std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_load | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -191,7 +257,7 @@ void scaling(const std::string& shape) {
 
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
-  bool do_scaling = false, only_generated = false, only_real = false;
+  bool do_scaling = false, only_generated = false, only_real = false, stages = true;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -199,8 +265,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--scaling-shape") && i + 1 < argc) scaling_shape = argv[++i], do_scaling = true;
     else if (!std::strcmp(argv[i], "--generated")) only_generated = true;
     else if (!std::strcmp(argv[i], "--real")) only_real = true;
+    else if (!std::strcmp(argv[i], "--no-stages")) stages = false;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
   }
@@ -217,6 +284,10 @@ int main(int argc, char** argv) {
     tpi_opt.method = Method::Tpi;
     run_row(in, dupin_opt, "dupin");
     run_row(in, tpi_opt, "tpi");
+  }
+  if (stages) {
+    print_stage_header();
+    for (auto& in : inputs) run_stage_row(in);
   }
   if (do_scaling) scaling(scaling_shape);
   return 0;
