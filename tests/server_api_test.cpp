@@ -491,7 +491,13 @@ TEST_F(ServerTest, MetricsCountRequestsAndStages) {
   for (int k = 0; k < 3; ++k) c.Get("/livez");
   EXPECT_EQ(test::prom_value(metrics_text(), series), before + 3);
   post_json("/v1/remesh", remesh_body(sphere(8), {{"method", "tpi"}}), 200);
+  // The request counter is updated after the response is written: poll briefly.
+  const std::string remesh_series = "dupin_http_requests_total{route=\"/v1/remesh\",method=\"POST\",status=\"200\"}";
   std::string mt = metrics_text();
+  for (int w = 0; w < 200 && test::prom_value(mt, remesh_series) < 1; ++w) {
+    std::this_thread::sleep_for(5ms);
+    mt = metrics_text();
+  }
   EXPECT_GE(test::prom_value(mt, "dupin_stage_duration_seconds_count{stage=\"tpi\"}"), 1);
   EXPECT_GE(test::prom_value(mt, "dupin_http_requests_total{route=\"/v1/remesh\",method=\"POST\",status=\"200\"}"), 1);
   EXPECT_GE(test::prom_value(mt, "dupin_http_request_duration_seconds_count{route=\"/v1/remesh\"}"), 1);
