@@ -4,7 +4,8 @@
 # Exit 1 when any target found a crash; the reproducers are in $BUILD/artifacts/.
 #
 # env: FUZZ_SECONDS (per target, default 60), FUZZ_TARGETS (space separated, default all),
-#      DUPIN_FUZZ_BUILD_DIR (default ./build-fuzz), FUZZ_JOBS (parallel targets, default 1)
+#      DUPIN_FUZZ_BUILD_DIR (default ./build-fuzz), FUZZ_JOBS (parallel targets, default 1),
+#      FUZZ_KEEP_GOING=1 (libFuzzer -fork=1 -ignore_crashes=1: collect every crash, not only the first)
 # usage: scripts/fuzz.sh [extra libFuzzer flags]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,16 +35,21 @@ run_one() {
     fuzz_draco) maxlen=16384 ;;
   esac
   mkdir -p "$BUILD/corpus/$t"
-  local start=$SECONDS rc=0
+  rm -f "$BUILD/artifacts/$t-"*  # this run's findings only
+  local start=$SECONDS rc=0 extra=()
+  [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && extra=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   "$BUILD/fuzz/$t" -max_total_time="$SECONDS_PER" -timeout="$timeout" -max_len="$maxlen" -rss_limit_mb=2560 \
-    -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" "${@:2}" \
+    -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" "${extra[@]}" "${@:2}" \
     "$BUILD/corpus/$t" "$BUILD/seeds/$t" >"$BUILD/logs/$t.log" 2>&1 || rc=$?
   local execs
   execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/logs/$t.log" | grep -o '[0-9]*$' || echo '?')
+  local crashes
+  crashes=$(ls "$BUILD/artifacts" | grep -c "^$t-" || true)
+  if [ "$crashes" -gt 0 ] && [ "$rc" -eq 0 ]; then rc=1; fi
   if [ "$rc" -eq 0 ]; then
     echo "fuzz: $t ok ($execs inputs in $((SECONDS - start)) s, corpus $(ls "$BUILD/corpus/$t" | wc -l))"
   else
-    echo "fuzz: $t FAILED (exit $rc after $((SECONDS - start)) s): see $BUILD/logs/$t.log"
+    echo "fuzz: $t FAILED (exit $rc after $((SECONDS - start)) s, $crashes reproducers in $BUILD/artifacts): see $BUILD/logs/$t.log"
     grep -m3 -E 'ERROR: |SUMMARY: |runtime error|uncaught exception|deadly signal|Test unit written' "$BUILD/logs/$t.log" | sed 's/^/  /'
   fi
   return "$rc"
