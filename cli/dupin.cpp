@@ -194,6 +194,15 @@ TriMesh read_triangles(const std::string& path, ValidatedMesh* keep = nullptr) {
   return m;
 }
 
+// Reads, validates and normalises to unit bbox diagonal, as the pipeline does.
+TriMesh read_unit_mesh(const std::string& path, ValidatedMesh& v, Normalization& norm) {
+  read_triangles(path, &v);
+  norm = compute_normalization(v.mesh.V);
+  TriMesh unit = v.mesh;
+  for (auto& p : unit.V) p = norm.to_unit(p);
+  return unit;
+}
+
 int cmd_measure(const Args& a) {
   if (a.positional.size() != 2) throw UsageError("measure: expected INPUT_TRI OUTPUT_POLY");
   TriMesh in = read_triangles(a.positional[0]);
@@ -218,10 +227,8 @@ int cmd_analyze(const Args& a) {
   const std::string out = require_output(a);
   PipelineOptions opt = options_from_flags(a, {"output", "directions"});
   ValidatedMesh v;
-  read_triangles(a.positional[0], &v);
-  auto norm = compute_normalization(v.mesh.V);
-  TriMesh unit = v.mesh;
-  for (auto& p : unit.V) p = norm.to_unit(p);
+  Normalization norm;
+  TriMesh unit = read_unit_mesh(a.positional[0], v, norm);
   auto c = compute_curvature(unit, v.topology, opt.curvature);
   auto metric = compute_metric(unit, v.topology, c, opt.metric);
   PolyMesh p;
@@ -257,14 +264,12 @@ int cmd_param(const Args& a) {
   const std::string out = require_output(a);
   PipelineOptions opt = options_from_flags(a, {"output"});
   ValidatedMesh v;
-  read_triangles(a.positional[0], &v);
-  auto norm = compute_normalization(v.mesh.V);
-  TriMesh unit = v.mesh;
-  for (auto& p : unit.V) p = norm.to_unit(p);
+  Normalization norm;
+  TriMesh unit = read_unit_mesh(a.positional[0], v, norm);
   auto c = compute_curvature(unit, v.topology, opt.curvature);
   auto metric = compute_metric(unit, v.topology, c, opt.metric);
   auto shape = compute_curvature_shape(unit, v.topology, metric);
-  auto field = compute_rosy_field(unit, v.topology, metric, shape, opt.field);
+  auto field = compute_rosy_field(unit, v.topology, metric, shape, c.face_class, opt.field);
   ParamOptions po = opt.param;
   po.hex_size = opt.hex_size / norm.scale;
   po.target_faces = opt.target_faces > 0 ? opt.target_faces : std::max(1, int(0.4 * unit.num_faces()));

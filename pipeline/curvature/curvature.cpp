@@ -1,6 +1,7 @@
 // Stage 1: normal-cycle shape operator (Cohen-Steiner & Morvan 2003), principal curvatures and
 // directions per face, curvature classes (paper §6 "Curvature computation and classification").
 #include "curvature/curvature.h"
+#include "core/algorithms.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -53,13 +54,6 @@ inline Eigen::Matrix3d cross_matrix(const Vec3& n) {
   return K;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  q = std::clamp(q, 0.0, 1.0);
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 }  // namespace
 

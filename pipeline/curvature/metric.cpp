@@ -1,6 +1,7 @@
 // Stages 2–3: anisotropy metric II+ (paper §5.1, §6 "Anisotropic metric"), guiding direction
 // and alignment weights (§6), abstract curvature shape (design notes "Abstract metric").
 #include "curvature/metric.h"
+#include "core/algorithms.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -17,13 +18,6 @@ namespace dupin {
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  q = std::clamp(q, 0.0, 1.0);
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 double wrap_angle(double a) {  // to (−π, π]
   a = std::remainder(a, 2 * M_PI);

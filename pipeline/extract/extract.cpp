@@ -18,6 +18,7 @@
 // output face. Points where fewer than three cells meet (two on the input boundary) are dropped,
 // which removes the triangle vertices and edges.
 #include "extract/extract.h"
+#include "core/algorithms.h"
 
 #include <CGAL/Gmpq.h>
 
@@ -87,18 +88,6 @@ struct Piece {
   double area;     // lattice area (a full cell has area 1)
 };
 
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) p[std::max(a, b)] = std::min(a, b);  // smallest id as root: deterministic
-  }
-};
 
 // Everything about the triangle being clipped: its corners and, for the current cell, the six
 // bisector forms at the corners with error bounds and lazily computed exact signs.

@@ -1,6 +1,7 @@
 // Stage 0 validation and repair (design table, stage 0; issue 2 "Validation with a report"):
 // raw polygon soup → manifold, consistently oriented TriMesh, in linear time.
 #include "io/validate.h"
+#include "core/algorithms.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -36,18 +37,6 @@ void add_repair(ValidationReport& r, std::string kind, std::string msg, int coun
   if (count > 0) r.repairs.push_back({std::move(kind), std::move(msg), count});
 }
 
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) p[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // Greedy weld on a uniform hash grid: each vertex joins the first earlier representative within
 // eps, else becomes one. Cells are 16·eps wide, so a query touches 1.4 cells on average (at most
