@@ -190,6 +190,45 @@ class Problem {
     return x;
   }
 
+  // L⁻¹·B for the factor's unit-lower L and a sparse B, column by column with one dense work
+  // vector; only columns of L that meet a non-zero are visited. (Eigen 3.4's sparse-sparse
+  // triangular solve overran its buffers on a fuzzed input: see tests/fuzz_regressions/.)
+  SpMat unit_lower_solve(const SpMat& B) const {
+    const auto& L = solver_.matrixL().nestedExpression();
+    const int n = int(B.rows());
+    std::vector<Eigen::Triplet<double>> out;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    std::vector<uint8_t> touched(n, 0);
+    std::vector<int> rows;
+    for (int j = 0; j < B.cols(); ++j) {
+      rows.clear();
+      int first = n;
+      for (SpMat::InnerIterator it(B, j); it; ++it) {
+        x[it.row()] += it.value();
+        if (!touched[it.row()]) touched[it.row()] = 1, rows.push_back(int(it.row()));
+        first = std::min(first, int(it.row()));
+      }
+      for (int k = first; k < n; ++k) {
+        if (!touched[k] || x[k] == 0.0) continue;
+        const double xk = x[k];
+        for (typename std::decay_t<decltype(L)>::InnerIterator it(L, k); it; ++it) {
+          const int i = int(it.row());
+          if (i <= k) continue;  // unit diagonal (not stored by SimplicialLDLT; skip if it is)
+          x[i] -= it.value() * xk;
+          if (!touched[i]) touched[i] = 1, rows.push_back(i);
+        }
+      }
+      for (int i : rows) {
+        if (x[i] != 0.0) out.emplace_back(i, j, x[i]);
+        x[i] = 0.0;
+        touched[i] = 0;
+      }
+    }
+    SpMat W(n, B.cols());
+    W.setFromTriplets(out.begin(), out.end());
+    return W;
+  }
+
   // Reduced problem on y: min yᵀSy − 2rᵀy.
   void schur(Eigen::MatrixXd* S, Eigen::VectorXd* r, const CancelToken* cancel) const {
     *S = Ayy_;
@@ -199,8 +238,7 @@ class Problem {
     *r -= Axy_.transpose() * u;
     // S −= A_yx A_xx⁻¹ A_xy = Wᵀ D⁻¹ W with W = L⁻¹ P A_xy: a sparse forward solve (each chain's
     // column only reaches its elimination-tree path), far cheaper than dense back-substitutions.
-    SpMat W = solver_.permutationP() * Axy_;
-    solver_.matrixL().solveInPlace(W);
+    const SpMat W = unit_lower_solve(solver_.permutationP() * Axy_);
     const SpMat DW = solver_.vectorD().cwiseInverse().asDiagonal() * W;
     *S -= Eigen::MatrixXd(SpMat(W.transpose() * DW));
     check_cancel(cancel, "param");
