@@ -8,7 +8,8 @@ find_package(ZLIB REQUIRED)
 add_library(dupin_server_lib STATIC server.cpp config.cpp metrics.cpp worker_pool.cpp)
 target_include_directories(dupin_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_server_lib PUBLIC dupin_api PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
-target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}"
+  DUPIN_DEFAULT_VIEWER_DIR="${PROJECT_SOURCE_DIR}/clients/viewer/dist")
 target_compile_options(dupin_server_lib PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 add_executable(dupin-server main.cpp)
@@ -27,7 +28,7 @@ if(DUPIN_BUILD_TESTS)
   find_program(CURL_PROGRAM curl)
   if(CURL_PROGRAM)
     add_test(NAME server_smoke
-             COMMAND ${PROJECT_SOURCE_DIR}/scripts/smoke-test.sh $<TARGET_FILE:dupin-server> $<TARGET_FILE:dupin>)
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/smoke/smoke-test.sh $<TARGET_FILE:dupin-server> $<TARGET_FILE:dupin>)
     set_tests_properties(server_smoke PROPERTIES TIMEOUT 120)
   endif()
 endif()

@@ -58,6 +58,7 @@ const std::vector<Setting>& settings() {
          if (v != "json" && v != "text" && v != "none") throw std::invalid_argument(n + " must be json, text or none (got '" + v + "')");
          c.log_format = v;
        }},
+      {"viewer-dir", {"DUPIN_VIEWER_DIR"}, [](ServerConfig& c, const std::string& v, const std::string&) { c.viewer_dir = v; }},
       {"test-hooks", {"DUPIN_TEST_HOOKS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.test_hooks = to_bool(v, n); }},
   };
   return s;
@@ -120,6 +121,8 @@ ServerConfig parse_config(int argc, const char* const* argv, bool* help) {
   return c;
 }
 
+std::string default_viewer_dir() { return DUPIN_DEFAULT_VIEWER_DIR; }
+
 std::string usage() {
   return R"(dupin-server: the dupin REST service (POST /v1/remesh, GET /v1/info, Hops at /remesh)
 
@@ -137,6 +140,7 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
   --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5)
   --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
+  --viewer-dir DIR       DUPIN_VIEWER_DIR      web viewer files served at /viewer/ (default: the source tree's clients/viewer/dist; "" = off)
   --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms and _test_fail_stage params (tests only)
 )";
 }

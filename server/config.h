@@ -5,6 +5,9 @@
 
 namespace dupin::server {
 
+//! The source tree's clients/viewer/dist (where scripts/build.sh builds the viewer).
+std::string default_viewer_dir();
+
 struct ServerConfig {
   std::string host = "0.0.0.0";  //!< --bind / --host, DUPIN_BIND / DUPIN_HOST
   int port = 8080;               //!< --port, DUPIN_PORT; 0 = any free port
@@ -18,6 +21,7 @@ struct ServerConfig {
   double retry_after_s = 2;      //!< --retry-after-s, DUPIN_RETRY_AFTER_S: Retry-After on 503
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
   std::string log_format = "json";  //!< --log-format, DUPIN_LOG_FORMAT: json | text | none
+  std::string viewer_dir = default_viewer_dir();  //!< --viewer-dir, DUPIN_VIEWER_DIR: built web viewer served at /viewer/ ("" = off)
   bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms, _test_fail_stage (tests only)
 
   int effective_workers() const;

@@ -2,6 +2,7 @@
 // (DESIGN.md "Service", issue 7).
 #include "server.h"
 
+#include <filesystem>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -637,6 +638,19 @@ struct Server::Impl {
       return httplib::Server::HandlerResponse::Unhandled;
     });
     http.Get("/livez", [this](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
+    // The web viewer (clients/viewer, built by scripts/build.sh) as static files under /viewer/.
+    const bool viewer = !cfg.viewer_dir.empty() && std::filesystem::is_directory(cfg.viewer_dir);
+    if (viewer) {
+      http.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+      http.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+      http.set_mount_point("/viewer/", cfg.viewer_dir);
+    }
+    http.Get("/viewer", [this, viewer](const Request&, Response& res) {
+      if (!viewer)
+        return send_json(res, 404, api::error_json("not_found", "the web viewer is not built here: run scripts/build.sh "
+                                                   "(needs npm) or set --viewer-dir", "viewer_dir"));
+      res.set_redirect("/viewer/");
+    });
     http.Get("/readyz", [this](const Request&, Response& res) {
       nlohmann::json j = {{"workers", pool.workers()}, {"workers_busy", pool.busy()}, {"queue_depth", pool.queued()},
                           {"queue_capacity", pool.capacity()}};

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Smoke test of a freshly started dupin-server (issue 7): health, info, a remesh of a generated
 # OBJ (JSON and OBJ answers, gzip), one Hops call, one error of each kind, SIGTERM.
-# usage: scripts/smoke-test.sh [path/to/dupin-server] [path/to/dupin]   (ctest runs it)
+# usage: tests/smoke/smoke-test.sh [path/to/dupin-server] [path/to/dupin]   (ctest runs it)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 server="${1:-$here/build/server/dupin-server}"
@@ -66,6 +66,13 @@ gzip -c "$mesh" >"$work/mesh.obj.gz"
 expect 200 -X POST -H 'Content-Type: model/obj' -H 'Content-Encoding: gzip' -H 'Accept: model/obj' --compressed \
   --data-binary @"$work/mesh.obj.gz" "$base/v1/remesh?method=tpi"
 grep -q '^f ' "$work/body" || fail "Accept: model/obj did not return an OBJ"
+# The web viewer: served under /viewer/ when built (scripts/build.sh), else a JSON 404.
+code="$(curl -sS -o "$work/body" -w '%{http_code}' "$base/viewer/")"
+case "$code" in
+  200) grep -qi '<html' "$work/body" || fail "/viewer/ is not a page" ; echo "ok 200  viewer" ;;
+  404) grep -q '"error"' "$work/body" || fail "/viewer/ 404 is not a JSON error" ; echo "ok 404  viewer not built" ;;
+  *) fail "/viewer/ answered $code" ;;
+esac
 # Hops metadata.
 expect 200 "$base/remesh"
 grep -q '"Inputs"' "$work/body" || fail "Hops metadata has no Inputs"
