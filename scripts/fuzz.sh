@@ -42,7 +42,8 @@ run_one() {
     -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" "${extra[@]}" "${@:2}" \
     "$BUILD/corpus/$t" "$BUILD/seeds/$t" >"$BUILD/logs/$t.log" 2>&1 || rc=$?
   local execs
-  execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/logs/$t.log" | grep -o '[0-9]*$' || echo '?')
+  execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/logs/$t.log" | grep -o '[0-9]*$' ||
+          grep -o '^#[0-9]*' "$BUILD/logs/$t.log" | tail -1 | tr -d '#' || echo '?')
   local crashes
   crashes=$(ls "$BUILD/artifacts" | grep -c "^$t-" || true)
   if [ "$crashes" -gt 0 ] && [ "$rc" -eq 0 ]; then rc=1; fi
