@@ -15,6 +15,7 @@ where `expect` is
 The test (tests/reliability/bad_inputs_test.py) sends each and checks it; it also builds the
 Draco cases at run time from the server's own Draco output (no Draco encoder in the stdlib).
 """
+import gzip
 import json
 import math
 import os
@@ -345,6 +346,11 @@ def cases():
                                                                        "unknown", "supported", "line", "obj"])
     add("draco_magic_garbage", b"DRACO" + bytes(range(200)), "drc", "4xx", ["draco", "decode"])
     add("gzip_claimed_not_gzip", obj(sV, sF), "obj", "4xx", ["gzip", "body", "compress"],
+        headers={"Content-Encoding": "gzip"})
+    # a gzip bomb: 64 MiB of zeros in ~64 KB (the test server allows 32 MB once inflated)
+    add("gzip_bomb_64M", gzip.compress(b"\0" * (64 << 20), 9), "obj", "4xx", ["decompress", "limit", "exceed"],
+        headers={"Content-Encoding": "gzip"})
+    add("gzip_truncated", gzip.compress(obj(sV, sF))[:200], "obj", "4xx", ["gzip", "body", "cut", "compress", "line"],
         headers={"Content-Encoding": "gzip"})
     add("unknown_content_encoding", obj(sV, sF), "obj", "4xx", ["encoding", "br", "supported"],
         headers={"Content-Encoding": "br"})

@@ -78,7 +78,8 @@ def main():
     tmp = tempfile.mkdtemp(prefix="dupin-bad-inputs-")
     subprocess.run([sys.executable, CORPUS, tmp], check=True)
     cases = json.load(open(os.path.join(tmp, "cases.json")))
-    s = Server(binary, "--workers", "2", "--queue", "4", "--max-faces", str(MAX_FACES), "--timeout-s", str(TIMEOUT))
+    s = Server(binary, "--workers", "2", "--queue", "4", "--max-faces", str(MAX_FACES), "--timeout-s", str(TIMEOUT),
+               "--max-decompressed-mb", "32")
     failures = []
     t_all = time.time()
     try:
@@ -125,7 +126,7 @@ def main():
                 failures.append((case["name"], problem))
             if not s.alive():
                 s = Server(binary, "--workers", "2", "--queue", "4", "--max-faces", str(MAX_FACES),
-                           "--timeout-s", str(TIMEOUT))
+                           "--timeout-s", str(TIMEOUT), "--max-decompressed-mb", "32")
                 continue
             try:
                 lst, _, _ = s.request("GET", "/livez", timeout=10)
