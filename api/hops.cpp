@@ -182,6 +182,7 @@ bool pointer_is_remesh(const std::string& pointer) {
 }
 
 RemeshRequest parse_solve(const nlohmann::json& body) {
+  check_json_depth(body, kMaxJsonDepth, "body");  // before anything copies it (recursive)
   if (!body.is_object()) throw InvalidInput("hops: the solve body must be a JSON object", "body");
   if (!body.contains("values") || !body["values"].is_array())
     throw InvalidInput("hops: the solve body needs \"values\": a list of {\"ParamName\", \"InnerTree\"}", "values");

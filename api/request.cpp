@@ -95,6 +95,19 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params) {
   }
 }
 
+void check_json_depth(const nlohmann::json& j, int max_depth, const std::string& field) {
+  std::vector<std::pair<const nlohmann::json*, int>> stack{{&j, 1}};
+  while (!stack.empty()) {
+    auto [v, d] = stack.back();
+    stack.pop_back();
+    if (!v->is_structured()) continue;
+    if (d > max_depth)
+      throw InvalidInput("request: JSON nested deeper than " + std::to_string(max_depth) + " levels", field);
+    for (const auto& c : *v)
+      if (c.is_structured()) stack.emplace_back(&c, d + 1);
+  }
+}
+
 RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params) {
   nlohmann::json j;
   try {
@@ -106,6 +119,7 @@ RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& 
   } catch (const nlohmann::json::exception& e) {  // e.g. a number literal that overflows a double
     throw InvalidInput(std::string("request: malformed JSON (") + e.what() + ")", "body");
   }
+  check_json_depth(j, kMaxJsonDepth, "body");
   if (!j.is_object()) throw InvalidInput("request: the body must be a JSON object {\"mesh\": ..., \"params\": ...}", "body");
   // {"vertices", "faces"} at the top level is accepted as a mesh without params.
   nlohmann::json mesh_json;

@@ -28,6 +28,12 @@ struct RemeshRequest {
 //! InvalidInput naming "params.<key>".
 nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query);
 
+//! Throws InvalidInput (field `field`) when `j` nests arrays/objects deeper than `max_depth`.
+//! Iterative: nlohmann's copy, dump and compare recurse, so a 2 MB body of 1M '[' would
+//! overflow a handler thread's stack (it crashed the server) once the value is copied.
+void check_json_depth(const nlohmann::json& j, int max_depth, const std::string& field);
+constexpr int kMaxJsonDepth = 64;
+
 //! Parses a JSON body: {"mesh": {"vertices", "faces"}, "params": {...}}. `query_params` (from
 //! params_from_query) are defaults that the body's params override. Throws InvalidInput with
 //! field "body" for malformed JSON, "mesh"/"params" for missing or mistyped members, and the
