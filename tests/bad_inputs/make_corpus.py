@@ -382,6 +382,12 @@ def cases():
     add("json_nested_in_params_100k", b'{"mesh": {"vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,2]]}, '
                                       b'"params": {"method": ' + b"[" * deep + b"]" * deep + b"}}", "json", "4xx",
         ["method", "params", "depth", "nest", "string"])
+    big = 1_000_000  # 2 MB: recursive copies of this overflowed a handler thread's stack
+    add("json_nested_in_params_1M", b'{"mesh": {"vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,2]]}, '
+                                    b'"params": {"method": ' + b"[" * big + b"]" * big + b"}}", "json", "4xx",
+        ["depth", "nest", "deeper"])
+    add("hops_nested_in_values_1M", b'{"pointer": "remesh", "values": [{"ParamName": "Vertices", "InnerTree": ' +
+        b"[" * big + b"]" * big + b"}]}", "json", "hops_error", ["depth", "nest", "deeper"], path="/solve", query="")
     add("json_nested_unclosed_100k", b"[" * deep, "json", "4xx", ["json", "body", "parse", "depth", "nest", "end"])
     add("json_nested_in_vertices", b'{"mesh": {"vertices": [[[[[[[[[[0]]]]]]]]]], "faces": []}}', "json", "4xx",
         ["vertices[0]", "vertices", "number", "coordinate"])
