@@ -1,6 +1,5 @@
 # Reliability tests (issue 10) against the real dupin-server binary: bad-input corpus, faults,
-# a bounded load run; plus opt-in CI parts (fuzzing, the ASan ctest run) that report "skipped"
-# unless their environment variable is set (see ci_opt_in.sh).
+# a bounded load run.
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND OR NOT TARGET dupin-server)
   return()
@@ -13,8 +12,6 @@ add_test(NAME reliability_load COMMAND ${Python3_EXECUTABLE} ${here}/load_test.p
 set_tests_properties(reliability_bad_inputs reliability_faults PROPERTIES TIMEOUT 600)
 set_tests_properties(reliability_load PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
-# Opt-in: DUPIN_CI_FUZZ_SECONDS=N runs scripts/fuzz.sh (N s per target) in <build>-fuzz;
-# DUPIN_CI_ASAN=1 runs scripts/sanitize.sh in <build>-asan. Exit 77 = skipped.
-add_test(NAME reliability_fuzz COMMAND bash ${here}/ci_opt_in.sh fuzz ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}-fuzz)
-add_test(NAME reliability_asan COMMAND bash ${here}/ci_opt_in.sh asan ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}-asan)
-set_tests_properties(reliability_fuzz reliability_asan PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600 RUN_SERIAL TRUE)
+# Fuzzing (scripts/fuzz.sh) and the ASan + UBSan suite (scripts/sanitize.sh) need their own
+# clang / sanitizer builds (~20 min each from scratch here): they are separate commands, not ctest
+# entries; tests/reliability/ci_opt_in.sh runs them with the CI bounds (see README "Reliability").
