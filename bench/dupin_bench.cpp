@@ -28,6 +28,7 @@ namespace {
 struct Input {
   std::string name;
   PolyMesh mesh;
+  double read_seconds = 0;  //!< parsing the file (0 for generated shapes)
 };
 
 PolyMesh to_poly(const TriMesh& m) {
@@ -72,11 +73,11 @@ void run_row(const Input& in, const PipelineOptions& opt, const char* method) {
         interior += n;
         if (d == 3) deg3 += n;
       }
-      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.3f | %.1f | %.1f | %.1f | %.4f | %.4f | %ld |\n",
+      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.3f | %.1f | %.1f | %.1f | %.4f | %.4f | %ld |\n",
                   in.name.c_str(), method, ntri, s.structure.num_faces, hex, s.structure.num_non_hex,
-                  stage_seconds(r, {"validate"}), stage_seconds(r, {"curvature", "metric", "curvature_shape"}),
+                  in.read_seconds, stage_seconds(r, {"validate"}), stage_seconds(r, {"curvature", "metric", "curvature_shape"}),
                   stage_seconds(r, {"field", "param"}), stage_seconds(r, {"extract", "reshape", "tpi"}),
-                  stage_seconds(r, {"planarize"}), total, s.planarity_mean, s.planarity_max,
+                  stage_seconds(r, {"planarize"}), stage_seconds(r, {"measure"}), total, s.planarity_mean, s.planarity_max,
                   100.0 * s.fraction_planar, 100.0 * hex / std::max(1, s.structure.num_faces),
                   100.0 * deg3 / std::max(1, interior), s.distance.max, s.distance.mean, peak_rss_mb());
     } catch (const std::exception& e) {
@@ -162,8 +163,8 @@ void print_stage_header() {
 }
 
 void print_header() {
-  std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_load | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_read | t_validate | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_measure | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
 std::vector<Input> generated_inputs() {
@@ -194,7 +195,10 @@ std::vector<Input> shared_inputs(const fs::path& dir) {
   std::sort(files.begin(), files.end());
   for (auto& f : files) {
     try {
-      in.push_back({f.stem().string(), read_mesh(f.string())});
+      auto t0 = std::chrono::steady_clock::now();
+      PolyMesh m = read_mesh(f.string());
+      double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      in.push_back({f.stem().string(), std::move(m), t});
     } catch (const std::exception& e) {
       std::printf("| %s | read failed: %s |\n", f.stem().string().c_str(), e.what());
     }
