@@ -30,8 +30,9 @@ nlohmann::json describe_options();
 PipelineOptions options_from_json(const nlohmann::json& params);
 
 //! JSON response body: mesh (vertices, faces), per-face planarity/type/class, statistics,
-//! validation repairs, per-stage times, warnings.
-nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true);
+//! validation repairs, per-stage times, warnings; with include_analysis also the input's
+//! per-triangle curvature class, principal curvatures and directions ("analysis").
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false);
 
 //! {"error": {"code", "message", "field"}}
 nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field = {});

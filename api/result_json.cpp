@@ -4,7 +4,7 @@
 
 namespace dupin::api {
 
-nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh) {
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool include_analysis) {
   nlohmann::json j;
   if (include_mesh) j["mesh"] = mesh_to_json(r.mesh);
   nlohmann::json faces = nlohmann::json::array();
@@ -37,6 +37,21 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh) {
   times["total"] = total;
   j["times"] = times;
   j["warnings"] = r.warnings;
+  if (include_analysis && !r.analysis.face_class.empty()) {
+    const auto& a = r.analysis;
+    nlohmann::json cls = nlohmann::json::array(), curved = nlohmann::json::array(), kmin = nlohmann::json::array(),
+                   kmax = nlohmann::json::array(), dmin = nlohmann::json::array(), dmax = nlohmann::json::array();
+    for (size_t f = 0; f < a.face_class.size(); ++f) {
+      cls.push_back(to_string(a.face_class[f]));
+      curved.push_back(bool(a.highly_curved[f]));
+      kmin.push_back(a.k_min[f]);
+      kmax.push_back(a.k_max[f]);
+      dmin.push_back({a.d_min[f].x(), a.d_min[f].y(), a.d_min[f].z()});
+      dmax.push_back({a.d_max[f].x(), a.d_max[f].y(), a.d_max[f].z()});
+    }
+    j["analysis"] = {{"face_class", cls}, {"highly_curved", curved}, {"k_min", kmin}, {"k_max", kmax},
+                     {"d_min", dmin}, {"d_max", dmax}};
+  }
   return j;
 }
 

@@ -180,7 +180,7 @@ int cmd_remesh(const Args& a) {
   write_mesh(out, r.mesh, attr);
   if (a.has("report")) {
     std::ofstream rep(a.get("report"));
-    rep << api::result_to_json(r, false).dump(2) << "\n";
+    rep << api::result_to_json(r, false, true).dump(2) << "\n";
     if (!rep) throw IOError("cannot write report " + a.get("report"));
   }
   print_statistics(r);

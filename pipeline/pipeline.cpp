@@ -70,6 +70,7 @@ struct ComponentOutput {
   std::vector<FaceType> face_type;
   std::vector<CurvatureClass> face_class;
   int singularities = 0;
+  CurvatureResult curvature;  //!< of the component's triangles (dupin only)
 };
 
 FaceType type_from_degree(int degree, bool boundary, HexShape shape) {
@@ -118,6 +119,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
 
   ComponentOutput out;
   out.singularities = int(param.singularities.size());
+  out.curvature = curvature;
   PolyMesh shaped;
   std::vector<HexShape> shapes;
   if (opt.stop_after == StopAfter::Extract) {
@@ -235,6 +237,29 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     result.face_type.insert(result.face_type.end(), out.face_type.begin(), out.face_type.end());
     result.face_class.insert(result.face_class.end(), out.face_class.begin(), out.face_class.end());
     result.num_singularities += out.singularities;
+    if (!out.curvature.face_class.empty()) {
+      auto& a = result.analysis;
+      const int nf = unit.num_faces();
+      if (a.face_class.empty()) {
+        a.face_class.assign(nf, CurvatureClass::Planar);
+        a.highly_curved.assign(nf, 0);
+        a.k_min.assign(nf, 0.0);
+        a.k_max.assign(nf, 0.0);
+        a.d_min.assign(nf, Vec3::Zero());
+        a.d_max.assign(nf, Vec3::Zero());
+      }
+      // component_mesh keeps the input's face order within a component
+      for (int f = 0, k = 0; f < nf; ++f) {
+        if (num_components > 1 && input.component[f] != c) continue;
+        a.face_class[f] = out.curvature.face_class[k];
+        a.highly_curved[f] = out.curvature.highly_curved[k];
+        a.k_min[f] = out.curvature.k_min[k] / norm.scale;
+        a.k_max[f] = out.curvature.k_max[k] / norm.scale;
+        a.d_min[f] = out.curvature.d_min[k];
+        a.d_max[f] = out.curvature.d_max[k];
+        ++k;
+      }
+    }
   }
   if (merged.num_faces() == 0)
     throw TopologyError("pipeline: no output faces (input too small for the requested hex size?)");

@@ -61,6 +61,14 @@ struct PipelineResult {
   std::vector<StageTime> times;
   std::vector<std::string> warnings;
   int num_singularities = 0;
+  //! Curvature analysis of the input (stage 1), per validated input triangle, model units;
+  //! empty for method tpi. Same data as `dupin analyze`.
+  struct Analysis {
+    std::vector<CurvatureClass> face_class;
+    std::vector<uint8_t> highly_curved;
+    std::vector<double> k_min, k_max;  //!< 1 / model length
+    std::vector<Vec3> d_min, d_max;    //!< unit, tangent
+  } analysis;
 };
 
 //! Throws InvalidInput naming the option ("params.a must be in [0.01, 100]") before any work.

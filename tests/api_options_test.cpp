@@ -50,3 +50,17 @@ TEST(ApiErrors, StatusMapping) {
   auto e = api::error_json("invalid_input", "bad", "faces[3]");
   EXPECT_EQ(e["error"]["field"], "faces[3]");
 }
+
+TEST(ApiResult, AnalysisOnlyWhenAsked) {
+  PipelineResult r;
+  r.analysis.face_class = {CurvatureClass::Elliptic};
+  r.analysis.highly_curved = {0};
+  r.analysis.k_min = {1};
+  r.analysis.k_max = {2};
+  r.analysis.d_min = {Vec3(1, 0, 0)};
+  r.analysis.d_max = {Vec3(0, 1, 0)};
+  EXPECT_FALSE(api::result_to_json(r, false).contains("analysis"));
+  auto j = api::result_to_json(r, false, true);
+  EXPECT_EQ(j["analysis"]["face_class"][0], "elliptic");
+  EXPECT_EQ(j["analysis"]["d_max"][0][1], 1.0);
+}

@@ -114,3 +114,23 @@ TEST(Pipeline, Deterministic) {
   ASSERT_EQ(r1.mesh.F, r2.mesh.F);
   for (size_t i = 0; i < r1.mesh.V.size(); ++i) EXPECT_EQ(r1.mesh.V[i], r2.mesh.V[i]);
 }
+
+// Issue 3: the remesh report carries the input's curvature analysis (what `dupin analyze` shows).
+TEST(Pipeline, ReportsInputCurvatureAnalysis) {
+  GeneratorOptions g;
+  g.resolution = 48;
+  g.radius = 2.0;
+  TriMesh m = generate_shape("cylinder", g);
+  PipelineResult r = run_pipeline(to_poly(m), {});
+  const auto& a = r.analysis;
+  ASSERT_EQ(int(a.face_class.size()), m.num_faces());
+  ASSERT_EQ(int(a.d_max.size()), m.num_faces());
+  int parabolic = 0;
+  double kmax = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    parabolic += a.face_class[f] == CurvatureClass::Parabolic;
+    kmax += a.k_max[f] / m.num_faces();
+  }
+  EXPECT_GT(parabolic, 0.9 * m.num_faces());
+  EXPECT_NEAR(kmax, 1.0 / g.radius, 0.05 / g.radius) << "curvature in model units";
+}
