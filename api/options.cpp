@@ -194,7 +194,11 @@ PipelineOptions options_from_json(const nlohmann::json& params) {
     for (auto& x : entries())
       if (x.spec.name == it.key()) e = &x;
     std::string field = "params." + it.key();
-    if (!e) throw InvalidInput("params: unknown parameter '" + it.key() + "' (GET /v1/info lists them)", field);
+    if (!e) {
+      std::string known;
+      for (auto& x : entries()) known += (known.empty() ? "" : ", ") + x.spec.name;
+      throw InvalidInput("params: unknown parameter '" + it.key() + "'; known: " + known, field);
+    }
     e->set(o, coerce(e->spec, it.value(), field));
   }
   validate_options(o);

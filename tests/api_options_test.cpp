@@ -42,6 +42,16 @@ TEST(ApiOptions, ErrorsNameTheField) {
   EXPECT_EQ(field_of(nlohmann::json::array()), "params");
 }
 
+TEST(ApiOptions, UnknownParameterListsTheKnownOnes) {
+  try {
+    api::options_from_json({{"hexsize", 1}});
+    FAIL();
+  } catch (const InvalidInput& e) {
+    const std::string msg = e.what();
+    for (auto& s : api::option_specs()) EXPECT_NE(msg.find(s.name), std::string::npos) << s.name;
+  }
+}
+
 TEST(ApiErrors, StatusMapping) {
   EXPECT_EQ(api::http_status_for("invalid_input"), 400);
   EXPECT_EQ(api::http_status_for("too_large"), 413);
