@@ -94,6 +94,14 @@ const std::vector<Entry>& entries() {
                   "output vertex indices kept fixed by planarization (integers)"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.planarize.fixed_vertices); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.planarize.fixed_vertices = v.get<std::vector<int>>(); }});
+    t.push_back({{"extract_overlay", "string", {}, 0, 0, {"arrangement", "clipping"},
+                  "extraction overlay: arrangement = CGAL Arrangement_2 per triangle (paper); clipping = same faces by exact clipping, faster"},
+                 [](const PipelineOptions& o) {
+                   return nlohmann::json(o.extract.overlay == ExtractOverlay::Clipping ? "clipping" : "arrangement");
+                 },
+                 [](PipelineOptions& o, const nlohmann::json& v) {
+                   o.extract.overlay = v.get<std::string>() == "clipping" ? ExtractOverlay::Clipping : ExtractOverlay::Arrangement;
+                 }});
     t.push_back(number("weld_tolerance", 0, 0.1, "weld input vertices closer than this fraction of the bbox diagonal", &P::validate, &ValidateOptions::weld_tolerance));
     t.push_back(integer("max_faces", 1, 1e8, "largest accepted input (triangles after triangulation)", &P::validate, &ValidateOptions::max_faces));
     PipelineOptions defaults;

@@ -131,35 +131,39 @@ void run_stage_row(const Input& in) {
       po.target_faces = std::max(1, int(std::lround(0.4 * m.num_faces())));
       auto param = timed(ms_p, [&] { return compute_seamless_param(m, t, metric, shape, field, po); });
       auto hex = timed(ms_e, [&] { return extract_hex_mesh(m, t, c, param, opt.extract); });
+      ExtractOptions clip_opt = opt.extract;  // the same faces by exact clipping, for comparison
+      clip_opt.overlay = ExtractOverlay::Clipping;
+      double ms_ec;
+      timed(ms_ec, [&] { return extract_hex_mesh(m, t, c, param, clip_opt); });
       auto shaped = timed(ms_r, [&] { return reshape_hexes(m, hex, c, metric, opt.reshape); });
       auto plane = timed(ms_pl, [&] { return planarize(shaped.mesh, m, opt.planarize); });
       PlanarizeOptions qo = opt.planarize;
       qo.method = PlanarizeMethod::QuadRuns;
       auto quad = timed(ms_q, [&] { return planarize(shaped.mesh, m, qo); });
       const double n = std::max(1, m.num_faces()) / 100.0;
-      std::printf("| %s | %d | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f/%.0f | %.1f | %.1f | %d | %d | %d | %.1f | %.1f | %d/%d/%d | %.0f | %d | %.3f | %.0f | %d | %.3f |\n",
+      std::printf("| %s | %d | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f/%.0f | %.1f | %.1f | %d | %d | %d | %.1f | %.1f | %.1f | %d/%d/%d | %.0f | %d | %.3f | %.0f | %d | %.3f |\n",
                   in.name.c_str(), m.num_faces(), ms_c, ms_m, ms_s, cls[0] / n, cls[1] / n, cls[2] / n, cls[3] / n,
                   ms_f, ms_p, param.report.rounding_iterations, int(param.singularities.size()),
-                  param.report.flipped_triangles, ms_e, ms_r, shaped.report.convex, shaped.report.rectangular,
+                  param.report.flipped_triangles, ms_e, ms_ec, ms_r, shaped.report.convex, shaped.report.rectangular,
                   shaped.report.concave, ms_pl, plane.report.iterations, plane.report.max_planarity_after, ms_q,
                   quad.report.iterations, quad.report.max_planarity_after);
     } catch (const std::exception& e) {
       std::string msg = e.what();
       std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | failed: %.90s ||||||||||||||||||||\n", in.name.c_str(), msg.c_str());
+      std::printf("| %s | failed: %.90s |||||||||||||||||||||\n", in.name.c_str(), msg.c_str());
     }
     std::fflush(stdout);
     _exit(0);
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | crashed ||||||||||||||||||||\n", in.name.c_str());
+  if (!WIFEXITED(status)) std::printf("| %s | crashed |||||||||||||||||||||\n", in.name.c_str());
 }
 
 void print_stage_header() {
   std::printf("\n### Stages (ms; classes planar/elliptic/parabolic/hyperbolic %%; planarization: best-fit plane vs. Liu quad runs)\n\n");
-  std::printf("| mesh | #tri | curvature | metric | shape | classes %% | field | param | rounding its | #sing | #flips | extract | reshape | convex/rect/concave | planarize | its | max %% | quad-runs | its | max %% |\n");
-  std::printf("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | #tri | curvature | metric | shape | classes %% | field | param | rounding its | #sing | #flips | extract (Arrangement_2) | extract (clipping) | reshape | convex/rect/concave | planarize | its | max %% | quad-runs | its | max %% |\n");
+  std::printf("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
 }
 
 void print_header() {

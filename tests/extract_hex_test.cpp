@@ -2,7 +2,9 @@
 // exactly seamless parametrizations with known answers.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <algorithm>
+#include <random>
+#include <string>
 
 #include "extract/extract.h"
 #include "extract_test_util.h"
@@ -364,17 +366,85 @@ TEST(ExtractHex, FlippedAndDegenerateTrianglesBecomeFillFaces) {
   }
 }
 
-TEST(ExtractHex, BenchmarkTenThousandTriangles) {
+TEST(ExtractHex, TenThousandTrianglesBothOverlays) {
+  // Timing lives in bench/ (dupin-bench); here only the result.
   const TriMesh m = make_torus(3.0, 1.0, 100, 50);  // 10,000 triangles
   const TriTopology t = build_topology(m);
   const ParamResult p = torus_param(m, t, 3.0, Vec2i(24, 0), Vec2i(-6, 12), Vec2(0.3, 0.6));
-  const auto t0 = std::chrono::steady_clock::now();
-  const HexMesh hm = run(m, t, p);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("extract: %d triangles -> %d hexes in %.1f ms (%d exact fallbacks)\n", m.num_faces(),
-              hm.mesh.num_faces(), ms, hm.report.exact_fallbacks);
-  EXPECT_EQ(hm.mesh.num_faces(), 24 * 12);
-  EXPECT_LT(ms, 2000);
+  for (ExtractOverlay ov : {ExtractOverlay::Arrangement, ExtractOverlay::Clipping}) {
+    const HexMesh hm = run(m, t, p, {.overlay = ov});
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << c.why;
+    EXPECT_EQ(hm.mesh.num_faces(), 24 * 12);
+    EXPECT_EQ(c.euler, 0);
+  }
+}
+
+// The two overlays compute the same arrangement faces: identical meshes, also in the degenerate
+// alignments (mesh vertices on bisectors, hex edges along triangle edges, hex vertices on edges).
+void expect_same_mesh(const HexMesh& a, const HexMesh& b, const std::string& what) {
+  ASSERT_EQ(a.mesh.num_faces(), b.mesh.num_faces()) << what;
+  ASSERT_EQ(a.mesh.num_vertices(), b.mesh.num_vertices()) << what;
+  EXPECT_EQ(a.report.num_pieces, b.report.num_pieces) << what;
+  EXPECT_EQ(a.report.num_singular_faces, b.report.num_singular_faces) << what;
+  EXPECT_EQ(a.report.num_boundary_faces, b.report.num_boundary_faces) << what;
+  EXPECT_EQ(a.report.euler_characteristic, b.report.euler_characteristic) << what;
+  const auto pa = sorted_positions(a.mesh), pb = sorted_positions(b.mesh);
+  for (size_t i = 0; i < pa.size(); ++i)
+    for (int d = 0; d < 3; ++d) ASSERT_NEAR(pa[i][d], pb[i][d], 1e-9) << what << " vertex " << i;
+  std::vector<size_t> da, db;
+  for (const auto& f : a.mesh.F) da.push_back(f.size());
+  for (const auto& f : b.mesh.F) db.push_back(f.size());
+  std::sort(da.begin(), da.end());
+  std::sort(db.begin(), db.end());
+  EXPECT_EQ(da, db) << what;
+}
+
+TEST(ExtractHex, DefaultOverlayIsTheArrangement) {
+  EXPECT_EQ(ExtractOptions{}.overlay, ExtractOverlay::Arrangement);
+}
+
+TEST(ExtractHex, ArrangementAndClippingAgree) {
+  const TriMesh m = make_square(24, 0.3, 7);
+  const TriTopology t = build_topology(m);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int seed = 0; seed < 20; ++seed) {
+    const ParamResult p = planar_param(m, t, 0.12 + 0.1 * U(rng), 2 * kPi * U(rng),
+                                       Vec2(4 * U(rng) - 2, 4 * U(rng) - 2), seed % 6);
+    expect_same_mesh(run(m, t, p, {.overlay = ExtractOverlay::Arrangement}),
+                     run(m, t, p, {.overlay = ExtractOverlay::Clipping}), "seed " + std::to_string(seed));
+  }
+  const TriMesh g = make_square(16, 0.0);
+  const TriTopology tg = build_topology(g);
+  for (int k = 0; k < 6; ++k)
+    for (double off : {0.0, 0.5, 1.0 / 3.0}) {
+      std::vector<std::array<Vec2, 3>> uv(g.num_faces());
+      const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+      for (int f = 0; f < g.num_faces(); ++f)
+        for (int i = 0; i < 3; ++i) {
+          const Vec3& q = g.V[g.F[f][i]];
+          uv[f][i] = R * snap(Vec2(q[0] * 4 + off, q[1] * 4 + off));
+        }
+      const ParamResult p = param_from_corners(g, tg, uv);
+      expect_same_mesh(run(g, tg, p, {.overlay = ExtractOverlay::Arrangement}),
+                       run(g, tg, p, {.overlay = ExtractOverlay::Clipping}),
+                       "degenerate k " + std::to_string(k) + " off " + std::to_string(off));
+    }
+  // Full-precision (not dyadic) coordinates: 3·(a, b) is inexact in double, so the arrangement
+  // takes its exact lazy corners.
+  for (int k = 0; k < 6; ++k) {
+    std::vector<std::array<Vec2, 3>> uv(m.num_faces());
+    const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const Vec3& q = m.V[m.F[f][i]];
+        uv[f][i] = R * Vec2(q[0] * 3.7 + 1.0 / 3.0, q[1] * 3.7 + 1.0 / 7.0 + q[0] / 11.0);
+      }
+    expect_same_mesh(run(m, t, param_from_corners(m, t, uv), {.overlay = ExtractOverlay::Arrangement}),
+                     run(m, t, param_from_corners(m, t, uv), {.overlay = ExtractOverlay::Clipping}),
+                     "full precision k " + std::to_string(k));
+  }
 }
 
 }  // namespace

@@ -1,17 +1,18 @@
 // Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", design notes "Extraction").
 //
-// The paper overlays the hexagonal tiling on every triangle's (a, b) image with a CGAL
-// Arrangement_2 over exact rationals. We compute the same overlay faces directly: every face of
-// that arrangement is (triangle ∩ hex cell), a convex polygon, so each triangle is clipped against
-// the six bisector half-planes of every cell near it (Sutherland–Hodgman). Every topological
-// decision is an exact sign: the bisectors have small integer coefficients, so the signs needed
-// are of (i) an affine form at a corner (doubles), (ii) a 2×2 determinant of such forms at an
-// edge crossing, (iii) an integer at a hex vertex. A floating-point filter with a proven error
-// bound decides almost all of them; ties fall back to CGAL::Gmpq. No intersection point is ever
-// constructed for topology, and every point gets a symbolic, chart-independent key (mesh vertex;
-// mesh edge + hex edge or hex vertex in the edge's owner chart; face + hex vertex), so crossings
-// seen from the two sides of an edge (also across cuts, through R^k·+t in integers) coincide.
-// This is the arrangement's result at a fraction of its cost (no DCEL, no point location).
+// Overlay: every triangle's (a, b) image with the hexagonal tiling. By default the paper's CGAL
+// Arrangement_2 over an exact kernel (arrangement.cpp), whose faces inside the triangle are the
+// (triangle ∩ cell) pieces. The Clipper below computes the same faces without an arrangement
+// (ExtractOverlay::Clipping, ~10x faster; tests check both agree): each triangle is clipped
+// against the six bisector half-planes of every cell near it (Sutherland–Hodgman). Every
+// topological decision is an exact sign: the bisectors have small integer coefficients, so the
+// signs needed are of (i) an affine form at a corner (doubles), (ii) a 2×2 determinant of such
+// forms at an edge crossing, (iii) an integer at a hex vertex. A floating-point filter with a
+// proven error bound decides almost all of them; ties fall back to CGAL::Gmpq.
+//
+// Either way every polygon vertex gets a symbolic, chart-independent key (mesh vertex; mesh
+// edge + hex edge or hex vertex in the edge's owner chart; face + hex vertex), so crossings seen
+// from the two sides of an edge (also across cuts, through R^k·+t in integers) coincide.
 //
 // Stitching: pieces of one lattice cell are united across triangle edges where they share a
 // segment; the union's boundary (segments whose reverse lies in the same cell cancel) is the
@@ -28,20 +29,22 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "extract/overlay.h"
 
 namespace dupin {
 namespace {
 
+using extract_detail::kD;
+using extract_detail::kW;
+using extract_detail::PVert;
+
 using Q = CGAL::Gmpq;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Cell neighbour directions in CCW order and the integer normals w = 2·M·d of their bisectors,
-// M = [[1, ½], [½, 1]] the lattice metric. Cell c is {p : ℓ_l(p) = 1 + w_l·c − w_l·p ≥ 0, l < 6}.
-constexpr int kD[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}};
-constexpr int kW[6][2] = {{2, 1}, {1, 2}, {-1, 1}, {-2, -1}, {-1, -2}, {1, -1}};
 // Hex edges at an "up" vertex (a+⅓, b+⅓), times 3; a "down" vertex has the negatives.
 constexpr int kE[3][2] = {{1, -2}, {-2, 1}, {1, 1}};
 
@@ -58,13 +61,6 @@ struct Key {
   bool operator==(const Key& o) const {
     return t == o.t && a == o.a && b == o.b && c == o.c && d == o.d;
   }
-};
-
-// A vertex of a clipped polygon, symbolically.
-struct PVert {
-  uint8_t kind;  // 0 corner i, 1 crossing of triangle edge i with bisector l, 2 bisector ∩ bisector (H = 3p)
-  int8_t i = 0, l = 0;
-  int64_t H0 = 0, H1 = 0;
 };
 
 enum PointKind : uint8_t { kCorner = 0, kEdgeCross = 1, kEdgeHex = 2, kFaceHex = 3 };
@@ -240,6 +236,17 @@ struct Clipper {
   }
 };
 
+// Rotates a piece to start at its least vertex (symbolic order), so the output numbering does
+// not depend on where an overlay happened to start the polygon.
+void canonical_start(std::vector<PVert>& poly, std::vector<int8_t>& sup) {
+  auto key = [](const PVert& v) { return std::tuple(v.kind, v.i, v.l, v.H0, v.H1); };
+  size_t best = 0;
+  for (size_t k = 1; k < poly.size(); ++k)
+    if (key(poly[k]) < key(poly[best])) best = k;
+  std::rotate(poly.begin(), poly.begin() + best, poly.end());
+  std::rotate(sup.begin(), sup.begin() + best, sup.end());
+}
+
 // Orientation of a uv triangle, exactly (Shewchuk's orient2d bound, then rationals).
 int orientation(const std::array<Vec2, 3>& P, int* fallbacks) {
   const double l = (P[1][0] - P[0][0]) * (P[2][1] - P[0][1]);
@@ -365,6 +372,9 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
   cl.fallbacks = &fallbacks;
   std::vector<PVert> poly, spare;
   std::vector<int8_t> sup, spare_sup;
+  std::vector<Vec2i> cells;  // candidate cells of the current triangle
+  std::vector<extract_detail::OverlayFace> overlay_faces;
+  const bool use_arrangement = opt.overlay == ExtractOverlay::Arrangement;
 
   for (int f = 0; f < nf; ++f) {
     if ((f & 1023) == 0) check_cancel(cancel, "extract");
@@ -402,12 +412,34 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
       const double slack = 1 + 1e-9 * (1 + std::abs(wlo[q]) + std::abs(whi[q]));
       wlo[q] -= slack, whi[q] += slack;
     }
+    cells.clear();
     for (int ca = a0; ca <= a1; ++ca)
       for (int cb = b0; cb <= b1; ++cb) {
         const double w0 = 2.0 * ca + cb, w1 = ca + 2.0 * cb, w2 = double(ca) - cb;
         if (w0 < wlo[0] || w0 > whi[0] || w1 < wlo[1] || w1 > whi[1] || w2 < wlo[2] || w2 > whi[2]) continue;
-        cl.set_cell(Vec2i(ca, cb));
-        if (!cl.clip(poly, sup, spare, spare_sup)) continue;
+        cells.push_back(Vec2i(ca, cb));
+      }
+    if (use_arrangement) {
+      extract_detail::arrangement_overlay(cl.P, cells, overlay_faces);
+      // In the clipper's order (cells as enumerated), so both overlays number the output alike.
+      std::sort(overlay_faces.begin(), overlay_faces.end(), [](const auto& x, const auto& y) {
+        return std::pair(x.cell[0], x.cell[1]) < std::pair(y.cell[0], y.cell[1]);
+      });
+    }
+    const int num_candidates = static_cast<int>(use_arrangement ? overlay_faces.size() : cells.size());
+    for (int q = 0; q < num_candidates; ++q) {
+        if (use_arrangement) {
+          const auto& of = overlay_faces[q];
+          cl.set_cell(of.cell);
+          for (int l = 0; l < 6; ++l) cl.prepare(l);
+          poly = of.vertex;
+          sup = of.support;
+        } else {
+          cl.set_cell(cells[q]);
+          if (!cl.clip(poly, sup, spare, spare_sup)) continue;
+        }
+        canonical_start(poly, sup);
+        const int ca = cl.c[0], cb = cl.c[1];
         Piece pc{f, Vec2i(ca, cb), static_cast<int>(seg_point.size()), 0, 0.0};
         const int n = static_cast<int>(poly.size());
         std::vector<Vec2> loc(n);

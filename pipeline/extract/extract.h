@@ -1,8 +1,8 @@
 // Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", design notes "Extraction"):
-// the hexagonal tiling overlaid on every triangle's (a, b) image — the faces of the paper's
-// exact Arrangement_2, computed as (triangle ∩ cell) clips whose every topological decision is an
-// exact sign (filtered doubles, CGAL::Gmpq on ties) — lifted by barycentric interpolation,
-// stitched across edges and cuts through the integer transitions.
+// the hexagonal tiling overlaid on every triangle's (a, b) image with a CGAL Arrangement_2 over
+// an exact kernel (extract/arrangement.cpp; or, as an option, the same faces by exact clipping),
+// lifted by barycentric interpolation, stitched across edges and cuts through the integer
+// transitions.
 //
 // Input conventions: ParamResult as in param/param.h, exactly seamless (checked; SolverError
 // otherwise). Flipped or zero-area triangles of the map (and a ring around them) are covered by
@@ -16,7 +16,14 @@
 
 namespace dupin {
 
+//! How each triangle is overlaid with the hex tiling; both give the same faces, exactly.
+enum class ExtractOverlay {
+  Arrangement,  //!< CGAL Arrangement_2 of the triangle and hex edges, exact kernel (paper §6)
+  Clipping,     //!< the triangle clipped by each nearby cell's six bisectors (exact signs); faster
+};
+
 struct ExtractOptions {
+  ExtractOverlay overlay = ExtractOverlay::Arrangement;
   double sliver_fraction = 0.05;  //!< boundary cells with less than this fraction of a full cell's
                                   //!< (q-)area are merged into a neighbour
   double boundary_corner_angle_deg = 30;  //!< input boundary vertices turning by more than this

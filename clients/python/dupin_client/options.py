@@ -29,6 +29,7 @@ class Options:
     fairness_weight: Optional[float] = None
     planarize_method: Optional[str] = None   # "plane" | "quad_runs"
     fixed_vertices: Optional[List[int]] = None
+    extract_overlay: Optional[str] = None    # "arrangement" (CGAL Arrangement_2) | "clipping" (faster)
     weld_tolerance: Optional[float] = None
     max_faces: Optional[int] = None
     timeout_s: Optional[float] = None        # per-request deadline (server caps it)
