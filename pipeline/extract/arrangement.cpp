@@ -36,7 +36,36 @@ using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using FT = Kernel::FT;
 using Point = Kernel::Point_2;
 using Segment = Kernel::Segment_2;
-using Traits = CGAL::Arr_curve_data_traits_2<CGAL::Arr_segment_traits_2<Kernel>, Lines, MergeLines>;
+// Segment traits that answer "where do two segments sharing an endpoint meet" with the stored
+// endpoint (when they are not collinear) instead of intersecting their lines: the sweep then
+// compares exact input points, which the filter decides, instead of freshly built lazy copies,
+// each of which would need an exact rational evaluation to be found equal.
+struct SegmentTraits : CGAL::Arr_segment_traits_2<Kernel> {
+  using Base = CGAL::Arr_segment_traits_2<Kernel>;
+  class Intersect_2 {
+   public:
+    explicit Intersect_2(const SegmentTraits& traits) : traits_(traits) {}
+    template <class OutputIterator>
+    OutputIterator operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b, OutputIterator oi) const {
+      using Result = boost::variant<std::pair<Point_2, Multiplicity>, X_monotone_curve_2>;
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+          const Point_2& p = i ? a.right() : a.left();
+          if (CGAL::compare_xy(p, j ? b.right() : b.left()) != CGAL::EQUAL) continue;
+          if (CGAL::orientation(p, i ? a.left() : a.right(), j ? b.left() : b.right()) == CGAL::COLLINEAR)
+            return traits_.Base::intersect_2_object()(a, b, oi);
+          *oi++ = Result(std::make_pair(p, Multiplicity(1)));
+          return oi;
+        }
+      return traits_.Base::intersect_2_object()(a, b, oi);
+    }
+
+   private:
+    const SegmentTraits& traits_;
+  };
+  Intersect_2 intersect_2_object() const { return Intersect_2(*this); }
+};
+using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, Lines, MergeLines>;
 using Arrangement = CGAL::Arrangement_2<Traits>;
 
 // A hex edge: bisector l ∈ {0, 1, 5} of cell c, from hex vertex A to B (3× coordinates), CCW
