@@ -78,6 +78,7 @@ const std::vector<Entry>& entries() {
     t.push_back(number("tau", 0, 1, "tau: a face is parabolic when min|k| < tau * max|k|", &P::curvature, &CurvatureOptions::tau));
     t.push_back(number("a", 0.01, 100, "a in f(x) = 1 + a x / kappa: anisotropy of the metric (0.1 isotropic, 50 strongly anisotropic)", &P::metric, &MetricOptions::a));
     t.push_back(number("lambda", 0, 100, "lambda: alignment weight of the field (4 lambda parabolic, 2 lambda hyperbolic, lambda elliptic)", &P::metric, &MetricOptions::lambda));
+    t.push_back(number("umbilic_anisotropy", 0, 1, "elliptic faces less anisotropic than this get a proportionally smaller alignment weight and are never hard (0 = paper)", &P::metric, &MetricOptions::umbilic_anisotropy));
     t.push_back(boolean("reshape", "reshape hexagons to convex / rectangular / concave by curvature (paper 5.3)", &P::reshape, &ReshapeOptions::enabled));
     t.push_back(boolean("smooth_blend", "blend hexagon shapes smoothly across curvature regions", &P::reshape, &ReshapeOptions::smooth_blend));
     t.push_back(number("planarity_target", 0.001, 100, "stop planarization when every face's planarity (percent) is below this", &P::planarize, &PlanarizeOptions::target_planarity));

@@ -21,7 +21,7 @@ FROM debian:bookworm-slim AS runtime
 # One package per shared library of dupin-server (ldd + dpkg -S); nothing else.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libc6 libgcc-s1 libstdc++6 libgmp10 zlib1g libssl3 libbrotli1 libdraco7 libcpp-httplib0.11 \
+      libc6 libgcc-s1 libstdc++6 libgmp10 libmpfr6 zlib1g libssl3 libbrotli1 libdraco7 libcpp-httplib0.11 \
  && rm -rf /var/lib/apt/lists/*
 RUN groupadd --system --gid 10001 dupin \
  && useradd --system --uid 10001 --gid dupin --no-create-home --shell /usr/sbin/nologin dupin

@@ -194,7 +194,8 @@ TEST(CurvatureMetric, GuideVoteFollowsTheCurvedDirection) {
 }
 
 TEST(CurvatureMetric, AlignmentWeightsByClass) {
-  const MetricOptions mo{.lambda = 0.3, .hard_weight = 1e5};
+  // The paper's rule (umbilic_anisotropy = 0); the near-umbilic guard is pinned below.
+  const MetricOptions mo{.lambda = 0.3, .hard_weight = 1e5, .umbilic_anisotropy = 0};
   for (const char* name : {"roof", "torus", "canopy"}) {
     const Analysed a = analyse(shape(name, 32), mo);
     int hard = 0;
@@ -215,6 +216,28 @@ TEST(CurvatureMetric, AlignmentWeightsByClass) {
       EXPECT_EQ(a.g.hard[f], a.c.highly_curved[f]) << name << " face " << f;
     }
     if (std::string(name) != "torus") EXPECT_GT(hard, 0) << name;
+  }
+}
+
+TEST(CurvatureMetric, NearUmbilicEllipticFacesAreDamped) {
+  const MetricOptions mo{.lambda = 0.3, .hard_weight = 1e5, .umbilic_anisotropy = 0.2};
+  for (const char* name : {"sphere", "ellipsoid", "roof"}) {
+    const Analysed a = analyse(shape(name, 32), mo);
+    int damped = 0;
+    for (int f = 0; f < a.m.num_faces(); ++f) {
+      if (a.c.face_class[f] != CurvatureClass::Elliptic) continue;
+      const double lo = std::min(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f]));
+      const double hi = std::max(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f]));
+      const double alpha = (hi - lo) / (hi + lo);
+      if (alpha < 0.2) {
+        EXPECT_NEAR(a.g.alignment_weight[f], mo.lambda * alpha / 0.2, 1e-12) << name << " face " << f;
+        EXPECT_EQ(a.g.hard[f], 0) << name << " face " << f;
+        ++damped;
+      } else {
+        EXPECT_EQ(a.g.alignment_weight[f], a.c.highly_curved[f] ? mo.hard_weight : mo.lambda) << name << " face " << f;
+      }
+    }
+    if (std::string(name) == "sphere") EXPECT_GT(damped, a.m.num_faces() / 2) << "a sphere is umbilic everywhere";
   }
 }
 

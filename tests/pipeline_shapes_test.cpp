@@ -56,6 +56,21 @@ INSTANTIATE_TEST_SUITE_P(Generated, PipelineShapes,
                          ::testing::Values("sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid",
                                            "roof", "canopy", "monkey_saddle", "schwarz_p"));
 
+TEST(Pipeline, FineSphereHasTheTopologicalMinimumOfSingularities) {
+  // A sphere is umbilic everywhere: its principal directions are noise. With the near-umbilic
+  // guard the field is free there and takes the minimum, 12 pentagons (+1/6 each, χ = 2);
+  // aligning to the noise (the paper's rule, umbilic_anisotropy = 0) scatters many more.
+  const TriMesh m = make_sphere(1.0, 100);  // 12,500 triangles
+  PipelineOptions opt;
+  const PipelineResult r = run_pipeline(to_poly(m), opt);
+  EXPECT_EQ(r.num_singularities, 12);
+  EXPECT_EQ(r.statistics.structure.faces_by_degree.count(5) ? r.statistics.structure.faces_by_degree.at(5) : 0, 12);
+  EXPECT_LT(r.statistics.planarity_max, 1.0);
+  opt.metric.umbilic_anisotropy = 0;
+  const PipelineResult paper = run_pipeline(to_poly(m), opt);
+  EXPECT_GT(paper.num_singularities, 24);
+}
+
 TEST(Pipeline, TpiIsPlanarDual) {
   TriMesh m = make("sphere");
   PipelineOptions opt;

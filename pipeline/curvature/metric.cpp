@@ -234,7 +234,17 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
       case CurvatureClass::Hyperbolic: res.alignment_weight[f] = 2 * opt.lambda; break;
       case CurvatureClass::Elliptic: res.alignment_weight[f] = opt.lambda; break;
     }
-    if (c.face_class[f] != CurvatureClass::Planar && f < static_cast<int>(c.highly_curved.size()) &&
+    bool umbilic = false;
+    if (c.face_class[f] == CurvatureClass::Elliptic && opt.umbilic_anisotropy > 0) {
+      const double lo = std::min(std::abs(c.k_min[f]), std::abs(c.k_max[f]));
+      const double hi = std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f]));
+      const double alpha = hi > 0 ? (hi - lo) / (hi + lo) : 0.0;
+      if (alpha < opt.umbilic_anisotropy) {
+        umbilic = true;
+        res.alignment_weight[f] *= alpha / opt.umbilic_anisotropy;
+      }
+    }
+    if (!umbilic && c.face_class[f] != CurvatureClass::Planar && f < static_cast<int>(c.highly_curved.size()) &&
         c.highly_curved[f]) {
       res.alignment_weight[f] = opt.hard_weight;
       res.hard[f] = 1;

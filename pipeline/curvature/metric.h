@@ -18,6 +18,10 @@ struct MetricOptions {
   double kappa_quantile = 0.98;
   double lambda = 0.1;          //!< λ: alignment weight; parabolic 4λ, hyperbolic 2λ, elliptic λ
   double hard_weight = 1e4;     //!< weight standing in for a hard constraint in highly curved faces
+  //! Near umbilics principal directions are noise: an elliptic face with anisotropy
+  //! α = (max|k| − min|k|) / (max|k| + min|k|) below this gets weight λ·α/this and is never hard
+  //! (beyond the paper, which aligns every elliptic face; 0 = the paper's rule).
+  double umbilic_anisotropy = 0.2;
 };
 
 //! Per-face orthonormal frame: e1, e2 span the face plane, n = e1 × e2 the face normal.
@@ -45,7 +49,8 @@ struct MetricResult {
   //! faces the harmonically interpolated line field d dᵀ of the neighbours (weight 0 there).
   std::vector<Vec3> guide;
   std::vector<Vec2> guide_q;           //!< #F G_u pulled back to the q-frame: normalise(II+^{1/2} d)
-  std::vector<double> alignment_weight;//!< #F λ_f (4λ/2λ/λ by class, 0 planar, hard_weight if highly curved)
+  std::vector<double> alignment_weight;//!< #F λ_f (4λ/2λ/λ by class, 0 planar, hard_weight if highly
+                                       //!< curved; elliptic near-umbilic faces scaled, see options)
   std::vector<uint8_t> hard;           //!< #F 1 where alignment is a hard constraint
 };
 

@@ -21,6 +21,7 @@ class Options:
     delta_max: Optional[float] = None        # fraction aligned as hard constraints (0.1)
     tau: Optional[float] = None              # parabolic when min|k| < tau max|k|
     a: Optional[float] = None                # metric anisotropy a in f(x) = 1 + a x / kappa (5)
+    umbilic_anisotropy: Optional[float] = None  # damp alignment of near-umbilic elliptic faces (0.2)
     reshape: Optional[bool] = None           # convex / rectangular / concave hexagons (true)
     smooth_blend: Optional[bool] = None      # smooth shape blend across regions
     planarity_target: Optional[float] = None # stop planarization below this planarity (percent)
