@@ -95,6 +95,7 @@ const std::vector<Entry>& entries() {
                   "output vertex indices kept fixed by planarization (integers)"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.planarize.fixed_vertices); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.planarize.fixed_vertices = v.get<std::vector<int>>(); }});
+    t.push_back(number("sliver_fraction", 0, 0.99, "boundary cells smaller than this fraction of a full cell are merged into a neighbour", &P::extract, &ExtractOptions::sliver_fraction));
     t.push_back({{"extract_overlay", "string", {}, 0, 0, {"arrangement", "clipping"},
                   "extraction overlay: arrangement = CGAL Arrangement_2 per triangle (paper); clipping = same faces by exact clipping, faster"},
                  [](const PipelineOptions& o) {

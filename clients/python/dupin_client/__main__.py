@@ -13,7 +13,7 @@ from .options import Options
 _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "delta_min": float,
           "delta_max": float, "tau": float, "a": float, "umbilic_anisotropy": float, "lambda": float, "planarity_target": float,
           "planarize_iterations": int, "closeness_weight": float, "fairness_weight": float,
-          "weld_tolerance": float, "max_faces": int, "timeout_s": float}
+          "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float}
 _BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend")
 
 
