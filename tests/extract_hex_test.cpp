@@ -400,6 +400,41 @@ void expect_same_mesh(const HexMesh& a, const HexMesh& b, const std::string& wha
   EXPECT_EQ(da, db) << what;
 }
 
+TEST(ExtractHex, FoldedParametrizationsGiveManifoldMeshes) {
+  // Random folds (vertices pushed past a neighbour: flipped triangles) leave fill faces, and next
+  // to them cells with fewer than three corners, which are merged into a neighbour.
+  const TriMesh m = make_square(20, 0.2, 8);
+  const TriTopology t = build_topology(m);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0, 1);
+  int with_thin_cells = 0, with_flips = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ParamResult p = planar_param(m, t, 0.1 + 0.15 * U(rng), 2 * kPi * U(rng), Vec2(U(rng), U(rng)));
+    for (int q = 0; q <= trial % 3; ++q) {
+      const int f0 = int(rng() % m.num_faces());
+      const int v = m.F[f0][0], w = m.F[f0][1];
+      const double k = 1.2 + 1.5 * U(rng);
+      if (t.is_boundary_vertex[v]) continue;
+      Vec2 target = Vec2::Zero();
+      for (int f = 0; f < m.num_faces(); ++f)
+        for (int c = 0; c < 3; ++c)
+          if (m.F[f][c] == w) target = p.uv[f][c];
+      for (int f = 0; f < m.num_faces(); ++f)
+        for (int c = 0; c < 3; ++c)
+          if (m.F[f][c] == v) p.uv[f][c] = snap(Vec2(p.uv[f][c] + k * (target - p.uv[f][c])));
+    }
+    const HexMesh hm = run(m, t, p);
+    const PolyCheck c = check_polymesh(hm.mesh);
+    ASSERT_TRUE(c.ok) << "trial " << trial << ": " << c.why;
+    EXPECT_EQ(c.euler, 1) << "trial " << trial;
+    EXPECT_EQ(c.boundary_loops, 1) << "trial " << trial;
+    with_flips += hm.report.unusable_triangles > 0;
+    with_thin_cells += hm.report.merged_thin_cells > 0;
+  }
+  EXPECT_GT(with_flips, 30);
+  EXPECT_GT(with_thin_cells, 3);
+}
+
 TEST(ExtractHex, DefaultOverlayIsTheArrangement) {
   EXPECT_EQ(ExtractOptions{}.overlay, ExtractOverlay::Arrangement);
 }
@@ -449,3 +484,4 @@ TEST(ExtractHex, ArrangementAndClippingAgree) {
 
 }  // namespace
 }  // namespace dupin
+

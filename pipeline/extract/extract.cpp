@@ -715,70 +715,14 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
   }
 
   // ---- 4. Cells: compact ids, loops of remaining segments.
-  std::vector<int> cell_of_root(np, -1);
+  std::vector<int> cell_of_root;
   std::vector<int> cell_piece;  // representative (largest) piece per cell
   int nc = 0;
-  for (int p = 0; p < np; ++p) {
-    const int r = uf.find(p);
-    if (cell_of_root[r] < 0) {
-      cell_of_root[r] = nc++;
-      cell_piece.push_back(p);
-    }
-    int& rep = cell_piece[cell_of_root[r]];
-    if (pieces[p].area > pieces[rep].area) rep = p;
-  }
   auto cell_of_seg = [&](int s) { return cell_of_root[uf.find(seg_piece[s])]; };
-
-  // Successor of every remaining segment inside its cell: the remaining segment of the same
-  // cell leaving its end point (exactly one, or the cell is pinched there).
-  std::vector<int> succ(ns, -1);
-  for (int s = 0; s < ns; ++s) {
-    if (!remain[s]) continue;
-    const int c = cell_of_seg(s), q = seg_to[s];
-    for (int k = out_begin[q]; k < out_begin[q + 1]; ++k) {
-      const int o = out_seg[k];
-      if (!remain[o] || cell_of_seg(o) != c) continue;
-      if (succ[s] >= 0)
-        throw SolverError("extract: lattice cell of face " + std::to_string(pieces[seg_piece[s]].face) +
-                          " touches itself at a point (pinched cell); the hex size is too coarse for this mesh");
-      succ[s] = o;
-    }
-  }
-  std::vector<std::vector<int>> loops(nc);  // segment ids, in order
-  std::vector<uint8_t> used(ns, 0);
-  for (int s0 = 0; s0 < ns; ++s0) {
-    if (!remain[s0] || used[s0]) continue;
-    const int c = cell_of_seg(s0);
-    if (!loops[c].empty())
-      throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
-                            std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
-                            std::to_string(pieces[cell_piece[c]].face) +
-                            " is not a disk (several boundary loops); the hex size is too coarse for this mesh",
-                        "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
-    int s = s0;
-    while (!used[s]) {
-      used[s] = 1;
-      loops[c].push_back(s);
-      if (succ[s] < 0)
-        throw SolverError("extract: boundary of a lattice cell of face " +
-                          std::to_string(pieces[seg_piece[s]].face) + " is open");
-      s = succ[s];
-    }
-  }
-
-  // ---- 5. Which points survive: ≥ 3 cells meet (≥ 2 on the input boundary), or a boundary corner.
+  std::vector<std::vector<int>> loops;  // per cell: segment ids, in order
   const int npt = static_cast<int>(pts.size());
-  std::vector<int> ncells(npt, 0), last_cell(npt, -1);
-  {
-    std::vector<std::pair<int, int>> pc;
-    pc.reserve(ns);
-    for (int c = 0; c < nc; ++c)
-      for (int s : loops[c]) pc.push_back({seg_point[s], c});
-    std::sort(pc.begin(), pc.end());
-    pc.erase(std::unique(pc.begin(), pc.end()), pc.end());
-    for (auto [p, c] : pc) ncells[p]++;
-  }
-  std::vector<uint8_t> keep(npt, 0);
+  std::vector<uint8_t> keep;
+  std::vector<std::vector<int>> face_raw;  // per cell: indices into loops[c] of kept points
   const double cos_corner = std::cos(opt.boundary_corner_angle_deg * M_PI / 180.0);
   std::vector<int> bnext(m.num_vertices(), -1), bprev(m.num_vertices(), -1);
   for (const auto& loop : t.boundary_loops)
@@ -786,46 +730,148 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
       bnext[tail_vertex(m, h)] = head_vertex(m, h);
       bprev[head_vertex(m, h)] = tail_vertex(m, h);
     }
-  for (int p = 0; p < npt; ++p) {
-    const GPoint& g = pts[p];
-    if (!g.boundary) {
-      keep[p] = ncells[p] >= 3;
-      continue;
+  // A cell left with fewer than three corners (a digon between two cells, typically at a fill
+  // region) is merged into the neighbour it shares the longest border with, and the cells are
+  // rebuilt; a few rounds settle it.
+  for (int round = 0;; ++round) {
+    cell_of_root.assign(np, -1);
+    cell_piece.clear();
+    nc = 0;
+    for (int p = 0; p < np; ++p) {
+      const int r = uf.find(p);
+      if (cell_of_root[r] < 0) {
+        cell_of_root[r] = nc++;
+        cell_piece.push_back(p);
+      }
+      int& rep = cell_piece[cell_of_root[r]];
+      if (pieces[p].area > pieces[rep].area) rep = p;
     }
-    keep[p] = ncells[p] >= 2;
-    if (!keep[p] && g.kind == kCorner && bnext[g.vertex] >= 0 && bprev[g.vertex] >= 0) {
-      const Vec3 a = (m.V[g.vertex] - m.V[bprev[g.vertex]]).normalized();
-      const Vec3 b = (m.V[bnext[g.vertex]] - m.V[g.vertex]).normalized();
-      keep[p] = a.dot(b) < cos_corner;
+
+    // Successor of every remaining segment inside its cell: the remaining segment of the same
+    // cell leaving its end point (exactly one, or the cell is pinched there).
+    std::vector<int> succ(ns, -1);
+    for (int s = 0; s < ns; ++s) {
+      if (!remain[s]) continue;
+      const int c = cell_of_seg(s), q = seg_to[s];
+      for (int k = out_begin[q]; k < out_begin[q + 1]; ++k) {
+        const int o = out_seg[k];
+        if (!remain[o] || cell_of_seg(o) != c) continue;
+        if (succ[s] >= 0)
+          throw SolverError("extract: lattice cell of face " + std::to_string(pieces[seg_piece[s]].face) +
+                            " touches itself at a point (pinched cell); the hex size is too coarse for this mesh");
+        succ[s] = o;
+      }
     }
-  }
-  // A boundary cell left with fewer than three corners keeps its boundary points.
-  std::vector<std::vector<int>> face_raw(nc);  // indices into loops[c] of kept points
-  for (int c = 0; c < nc; ++c) {
-    auto collect = [&] {
+    loops.assign(nc, {});
+    std::vector<uint8_t> used(ns, 0);
+    for (int s0 = 0; s0 < ns; ++s0) {
+      if (!remain[s0] || used[s0]) continue;
+      const int c = cell_of_seg(s0);
+      if (!loops[c].empty())
+        throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
+                              std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
+                              std::to_string(pieces[cell_piece[c]].face) +
+                              " is not a disk (several boundary loops); the hex size is too coarse for this mesh",
+                          "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
+      int s = s0;
+      while (!used[s]) {
+        used[s] = 1;
+        loops[c].push_back(s);
+        if (succ[s] < 0)
+          throw SolverError("extract: boundary of a lattice cell of face " +
+                            std::to_string(pieces[seg_piece[s]].face) + " is open");
+        s = succ[s];
+      }
+    }
+
+    // ---- 5. Which points survive: ≥ 3 cells meet (≥ 2 on the input boundary), or a boundary corner.
+    std::vector<int> ncells(npt, 0);
+    {
+      std::vector<std::pair<int, int>> pc;
+      pc.reserve(ns);
+      for (int c = 0; c < nc; ++c)
+        for (int s : loops[c]) pc.push_back({seg_point[s], c});
+      std::sort(pc.begin(), pc.end());
+      pc.erase(std::unique(pc.begin(), pc.end()), pc.end());
+      for (auto [p, c] : pc) ncells[p]++;
+    }
+    keep.assign(npt, 0);
+    for (int p = 0; p < npt; ++p) {
+      const GPoint& g = pts[p];
+      if (!g.boundary) {
+        keep[p] = ncells[p] >= 3;
+        continue;
+      }
+      keep[p] = ncells[p] >= 2;
+      if (!keep[p] && g.kind == kCorner && bnext[g.vertex] >= 0 && bprev[g.vertex] >= 0) {
+        const Vec3 a = (m.V[g.vertex] - m.V[bprev[g.vertex]]).normalized();
+        const Vec3 b = (m.V[bnext[g.vertex]] - m.V[g.vertex]).normalized();
+        keep[p] = a.dot(b) < cos_corner;
+      }
+    }
+    // A boundary cell left with fewer than three corners keeps its boundary points.
+    face_raw.assign(nc, {});
+    std::vector<int> thin;  // cells with fewer than three corners
+    for (int c = 0; c < nc; ++c) {
+      auto collect = [&] {
+        face_raw[c].clear();
+        for (int k = 0; k < static_cast<int>(loops[c].size()); ++k)
+          if (keep[seg_point[loops[c][k]]]) face_raw[c].push_back(k);
+      };
+      collect();
+      if (face_raw[c].size() < 3) {
+        for (int s : loops[c])
+          if (pts[seg_point[s]].boundary) keep[seg_point[s]] = 1;
+        collect();
+      }
+      if (face_raw[c].size() < 3) thin.push_back(c);
+    }
+    if (!thin.empty()) {
+      const int c = thin.front();
+      if (round >= 8)
+        throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
+                              std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
+                              std::to_string(pieces[cell_piece[c]].face) + " has only " +
+                              std::to_string(face_raw[c].size()) +
+                              " corners; the parametrization is too distorted there",
+                          "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
+      std::vector<int> root_of_cell(nc);
+      for (int p = 0; p < np; ++p) root_of_cell[cell_of_root[uf.find(p)]] = uf.find(p);
+      std::vector<uint8_t> is_thin(nc, 0);
+      for (int x : thin) is_thin[x] = 1;
+      std::unordered_map<uint64_t, double> shared;  // (thin cell, neighbour cell) → border length
+      for (int s = 0; s < ns; ++s) {
+        const int r = reverse[s];
+        if (!remain[s] || r < 0 || !is_thin[cell_of_seg(s)]) continue;
+        shared[pair_key(cell_of_seg(s), cell_of_seg(r))] += (pts[seg_to[s]].pos - pts[seg_point[s]].pos).norm();
+      }
+      std::vector<std::pair<double, int>> best(nc, {-1.0, -1});
+      for (const auto& [k, len] : shared) {
+        const int A = int(k >> 32), B = int(k & 0xffffffffu);
+        if (A != B && (len > best[A].first || (len == best[A].first && B < best[A].second))) best[A] = {len, B};
+      }
+      int merged = 0;
+      for (int x : thin)
+        if (best[x].second >= 0 && uf.find(root_of_cell[x]) != uf.find(root_of_cell[best[x].second])) {
+          uf.unite(root_of_cell[x], root_of_cell[best[x].second]);
+          ++merged;
+        }
+      out.report.merged_thin_cells += merged;
+      compute_remaining();
+      if (merged > 0) continue;
+      throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
+                            std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
+                            std::to_string(pieces[cell_piece[c]].face) +
+                            " has fewer than three corners and no neighbour to merge with",
+                        "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
+    }
+    // A point kept late (above) may sit on a neighbour's loop: recollect everything once.
+    for (int c = 0; c < nc; ++c) {
       face_raw[c].clear();
       for (int k = 0; k < static_cast<int>(loops[c].size()); ++k)
         if (keep[seg_point[loops[c][k]]]) face_raw[c].push_back(k);
-    };
-    collect();
-    if (face_raw[c].size() < 3) {
-      for (int s : loops[c])
-        if (pts[seg_point[s]].boundary) keep[seg_point[s]] = 1;
-      collect();
     }
-    if (face_raw[c].size() < 3)
-      throw SolverError("extract: lattice cell (" + std::to_string(pieces[cell_piece[c]].cell[0]) + ", " +
-                            std::to_string(pieces[cell_piece[c]].cell[1]) + ") of face " +
-                            std::to_string(pieces[cell_piece[c]].face) + " has only " +
-                            std::to_string(face_raw[c].size()) +
-                            " corners; the parametrization is too distorted there",
-                        "faces[" + std::to_string(pieces[cell_piece[c]].face) + "]");
-  }
-  // A point kept late (above) may sit on a neighbour's loop: recollect everything once.
-  for (int c = 0; c < nc; ++c) {
-    face_raw[c].clear();
-    for (int k = 0; k < static_cast<int>(loops[c].size()); ++k)
-      if (keep[seg_point[loops[c][k]]]) face_raw[c].push_back(k);
+    break;
   }
 
   // ---- 6. Output mesh.

@@ -61,6 +61,7 @@ struct HexFace {
 struct ExtractReport {
   int num_faces = 0, num_vertices = 0, num_singular_faces = 0, num_boundary_faces = 0;
   int merged_slivers = 0;
+  int merged_thin_cells = 0;    //!< cells left with < 3 corners, merged into a neighbour
   int euler_characteristic = 0;
   int num_pieces = 0;           //!< (triangle ∩ cell) polygons before stitching
   int exact_fallbacks = 0;      //!< sign tests the floating-point filter could not decide (ties)
