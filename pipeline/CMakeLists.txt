@@ -24,7 +24,7 @@ dupin_stage(curvature DEPS dupin_core)
 dupin_stage(field DEPS dupin_curvature)
 dupin_stage(param DEPS dupin_field)
 dupin_stage(extract DEPS dupin_param CGAL::CGAL)
-dupin_stage(reshape DEPS dupin_extract)
+dupin_stage(reshape DEPS dupin_extract dupin_measure)
 dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL)
 
 add_library(dupin_pipeline STATIC pipeline.cpp)

@@ -82,6 +82,21 @@ TEST(IoValidate, NonFiniteCoordinates) {
   EXPECT_THROW(validate_mesh(big), InvalidInput);
 }
 
+// One stray vertex at 1e12 stretches the bounding box so the weld merges the rest (issue 10): the
+// error names that vertex, not only "no faces left"; a mesh that is merely far from the origin
+// or large has no outlier.
+TEST(IoValidate, FarOutlierVertexIsNamed) {
+  auto m = quad_grid(8);
+  m.V[17] = Vec3(1e12, 1e12, 1e12);
+  auto e = expect_error<TopologyError>([&] { validate_mesh(m); });
+  EXPECT_EQ(e.field(), "vertices[17]");
+  EXPECT_TRUE(contains(e.what(), "vertices[17] at (1e+12, 1e+12, 1e+12)") && contains(e.what(), "outlier")) << e.what();
+  auto far = quad_grid(8);
+  for (auto& v : far.V) v = v * 1e9 + Vec3(1e12, 0, 0);
+  auto r = validate_mesh(far);
+  for (const auto& x : r.report.repairs) EXPECT_FALSE(contains(x.message, "outlier")) << x.message;
+}
+
 TEST(IoValidate, IndexOutOfRangeAndNegative) {
   auto m = triangle_pair();
   m.F[1][2] = 4;
@@ -394,7 +409,8 @@ TEST(IoValidate, CleanGeneratedShapesNeedNoRepair) {
 
 // ----------------------------------------------------------------------------------- speed
 
-TEST(IoValidate, LoadAndValidate200kTrianglesIsFast) {
+TEST(IoValidate, LoadAndValidate200kTriangles) {
+  // Correctness at size; the speed is a bench/ column (t_read, t_validate), not asserted here.
   // Torus with 200k triangles as OBJ text, and as a binary STL soup (3 corners per triangle).
   auto torus = make_torus(3.0, 1.0, 500, 200);
   ASSERT_EQ(torus.num_faces(), 200000);
@@ -415,7 +431,6 @@ TEST(IoValidate, LoadAndValidate200kTrianglesIsFast) {
     EXPECT_EQ(v.mesh.num_vertices(), torus.num_vertices());
     EXPECT_EQ(v.report.euler_characteristic, 0);
     EXPECT_EQ(v.report.components, 1);
-    EXPECT_LT(cpu_s, 3.0);  // loose guard against accidental quadratic behaviour (CPU: the machine is shared)
   }
 }
 

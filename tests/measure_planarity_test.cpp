@@ -169,6 +169,14 @@ TEST(Structure, HexagonShapes) {
   auto concave = shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {1, 1}, {0, 2}});
   EXPECT_EQ(concave.concave_hex, 1);
   EXPECT_EQ(concave.convex_hex + concave.rectangular_hex, 0);
+  // A brick whose straight angles bend a little past 180° (5°) is still a brick; at 15° reflex
+  // it is concave.
+  for (double deg : {5.0, 15.0}) {
+    const double h = std::tan(0.5 * deg * M_PI / 180.0);  // middle angles become 180° + deg
+    auto bent = shape({{0, 0}, {1, h}, {2, 0}, {2, 1}, {1, 1 - h}, {0, 1}});
+    EXPECT_EQ(bent.rectangular_hex, deg < 10 ? 1 : 0) << deg;
+    EXPECT_EQ(bent.concave_hex, deg < 10 ? 0 : 1) << deg;
+  }
 }
 
 TEST(Structure, ClosedTriangleMeshEuler) {

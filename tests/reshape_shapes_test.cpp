@@ -2,7 +2,6 @@
 // vertices by the curvature vote, and the closed-form geometry of the three tilings.
 #include <gtest/gtest.h>
 
-#include <chrono>
 
 #include "extract_test_util.h"
 #include "reshape/reshape.h"
@@ -148,7 +147,8 @@ TEST(ReshapeShapes, VotesAndBlending) {
   EXPECT_EQ(reshape_hexes(m, hm, uniform_curvature(m, CurvatureClass::Parabolic), g).report.split_votes, 0);
 }
 
-TEST(ReshapeShapes, BenchmarkExtractPlusReshapeTenThousandTriangles) {
+TEST(ReshapeShapes, TenThousandTriangleTorusBecomesBricks) {
+  // Extraction + reshaping time per mesh is measured by bench/ (dupin-bench), not here.
   const TriMesh m = make_torus(3.0, 1.0, 100, 50);  // 10,000 triangles
   const TriTopology t = build_topology(m);
   const ParamResult p = torus_param(m, t, 3.0, Vec2i(30, 0), Vec2i(-8, 16), Vec2(0.3, 0.6));
@@ -158,18 +158,10 @@ TEST(ReshapeShapes, BenchmarkExtractPlusReshapeTenThousandTriangles) {
     const double rho = std::hypot(x[0], x[1]), th = std::atan2(x[2], rho - 3.0);
     return Vec3(-std::sin(th) * x[0] / rho, -std::sin(th) * x[1] / rho, std::cos(th));
   });
-  const auto t0 = std::chrono::steady_clock::now();
   const HexMesh hm = extract_hex_mesh(m, t, c, p);
-  const auto t1 = std::chrono::steady_clock::now();
   const ReshapeResult r = reshape_hexes(m, hm, c, g);
-  const auto t2 = std::chrono::steady_clock::now();
-  const double me = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  const double mr = std::chrono::duration<double, std::milli>(t2 - t1).count();
-  std::printf("10000 triangles: extract %.1f ms, reshape %.1f ms, %d faces (%d rectangular)\n", me, mr,
-              hm.mesh.num_faces(), r.report.rectangular);
   EXPECT_EQ(hm.mesh.num_faces(), 30 * 16);
   EXPECT_GT(r.report.rectangular, 0.9 * hm.mesh.num_faces());
-  EXPECT_LT(me + mr, 3000);  // target 1 s on an idle core; generous for a loaded CI machine
 }
 
 }  // namespace

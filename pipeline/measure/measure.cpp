@@ -17,8 +17,10 @@ namespace dupin {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kReflexTolerance = 1.0 * kPi / 180;       // an angle > 181° is reflex
-constexpr double kStraightTolerance = 10.0 * kPi / 180;    // within 10° of 180° counts as straight
+// Within 10° of 180° counts as straight (a lifted "brick" angle wobbles around 180°); beyond
+// 190° an angle is reflex.
+constexpr double kStraightTolerance = 10.0 * kPi / 180;
+constexpr double kReflexTolerance = kStraightTolerance;
 
 // Distance between the infinite lines a + s·u and b + t·w (falls back to point–line distance
 // when they are parallel, where the common normal is undefined).
@@ -54,10 +56,8 @@ std::vector<Vec3> face_points(const PolyMesh& m, int f) {
   return P;
 }
 
-enum class HexKind { convex, rectangular, concave };
-
 // Interior angles of the polygon in its best-fit plane, CCW about its own normal.
-HexKind classify_polygon(const std::vector<Vec3>& P) {
+HexShape classify_polygon(const std::vector<Vec3>& P) {
   Vec3 c, n, e1, e2;
   fit_plane(P, c, n, e1, e2);
   const size_t k = P.size();
@@ -73,12 +73,26 @@ HexKind classify_polygon(const std::vector<Vec3>& P) {
     if (interior > kPi + kReflexTolerance) reflex = true;
     if (std::abs(interior - kPi) <= kStraightTolerance) ++straight;
   }
-  if (reflex) return HexKind::concave;
-  if (straight >= 2) return HexKind::rectangular;
-  return HexKind::convex;
+  if (reflex) return HexShape::Concave;
+  if (straight >= 2) return HexShape::Rectangular;
+  return HexShape::Convex;
 }
 
 }  // namespace
+
+const char* to_string(HexShape s) {
+  switch (s) {
+    case HexShape::Convex: return "convex";
+    case HexShape::Rectangular: return "rectangular";
+    case HexShape::Concave: return "concave";
+    default: return "non_hex";
+  }
+}
+
+HexShape classify_hex_shape(const PolyMesh& m, int face) {
+  if (m.F.at(face).size() != 6) return HexShape::NonHex;
+  return classify_polygon(face_points(m, face));
+}
 
 FacePlanarity measure_face_planarity(const PolyMesh& m, int face) {
   if (face < 0 || face >= m.num_faces())
@@ -149,9 +163,10 @@ StructureStats measure_structure(const PolyMesh& m) {
     }
     if (n == 6) {
       switch (classify_polygon(face_points(m, f))) {
-        case HexKind::convex: ++s.convex_hex; break;
-        case HexKind::rectangular: ++s.rectangular_hex; break;
-        case HexKind::concave: ++s.concave_hex; break;
+        case HexShape::Convex: ++s.convex_hex; break;
+        case HexShape::Rectangular: ++s.rectangular_hex; break;
+        case HexShape::Concave: ++s.concave_hex; break;
+        default: break;
       }
     }
   }

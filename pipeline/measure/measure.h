@@ -1,6 +1,7 @@
 // Stage 9: measures every result is judged by (paper §7; design notes "Measures").
 #pragma once
 #include <nlohmann/json_fwd.hpp>
+#include <cstdint>
 #include <map>
 #include <vector>
 
@@ -35,10 +36,16 @@ struct DistanceStats {
 DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8);
 
 //! Combinatorics of a polygon mesh. Hexagons are classified in their best-fit plane: concave if
-//! an interior angle exceeds 181°, else rectangular ("brick") if at least two angles are within
+//! an interior angle exceeds 190°, else rectangular ("brick") if at least two angles are within
 //! 10° of 180°, else convex. `manifold`: no face with < 3 vertices or a repeated consecutive
 //! vertex, and no directed edge used twice (so every edge is in ≤ 2 faces, oppositely oriented).
 //! Vertex degree = number of incident edges; "interior" = not on a boundary edge.
+enum class HexShape : uint8_t { Convex = 0, Rectangular = 1, Concave = 2, NonHex = 3 };
+const char* to_string(HexShape s);
+//! The shape rule above for one face (NonHex unless it has six vertices); reshaping reports and
+//! the per-face types use it too, so every count of shapes agrees.
+HexShape classify_hex_shape(const PolyMesh& m, int face);
+
 struct StructureStats {
   std::map<int, int> faces_by_degree;            //!< degree → count
   std::map<int, int> interior_vertices_by_degree;

@@ -13,16 +13,6 @@
 #include "core/errors.h"
 
 namespace dupin {
-
-const char* to_string(HexShape s) {
-  switch (s) {
-    case HexShape::Convex: return "convex";
-    case HexShape::Rectangular: return "rectangular";
-    case HexShape::Concave: return "concave";
-    default: return "non_hex";
-  }
-}
-
 namespace {
 
 // δ voted by the classes of the input faces holding the three candidate positions (paper §6:
@@ -60,44 +50,6 @@ Vec3 position_at(const Vec3& x, const std::array<Vec3, 2>& alt, double delta) {
 }
 
 }  // namespace
-
-HexShape classify_hex_shape(const PolyMesh& mesh, int face) {
-  const auto& F = mesh.F.at(face);
-  if (F.size() != 6) return HexShape::NonHex;
-  const int n = 6;
-  Vec3 c = Vec3::Zero();
-  for (int v : F) c += mesh.V[v];
-  c /= n;
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  Vec3 newell = Vec3::Zero();
-  for (int i = 0; i < n; ++i) {
-    const Vec3 d = mesh.V[F[i]] - c;
-    C += d * d.transpose();
-    newell += (mesh.V[F[i]] - c).cross(mesh.V[F[(i + 1) % n]] - c);
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  Vec3 normal = es.eigenvectors().col(0);
-  if (normal.dot(newell) < 0) normal = -normal;  // so the face runs counter-clockwise in the plane
-  const Vec3 e1 = es.eigenvectors().col(2);
-  const Vec3 e2 = normal.cross(e1);
-  std::array<Vec2, 6> p;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 d = mesh.V[F[i]] - c;
-    p[i] = Vec2(d.dot(e1), d.dot(e2));
-  }
-  constexpr double kStraight = 10.0 * M_PI / 180.0;  // "within ~10° of 180°"
-  int straight = 0;
-  bool reflex = false;
-  for (int i = 0; i < n; ++i) {
-    const Vec2 a = p[i] - p[(i + n - 1) % n], b = p[(i + 1) % n] - p[i];
-    const double turn = std::atan2(a[0] * b[1] - a[1] * b[0], a.dot(b));  // exterior angle, CCW > 0
-    if (std::abs(turn) < kStraight) ++straight;
-    else if (turn < 0) reflex = true;
-  }
-  if (reflex) return HexShape::Concave;
-  if (straight >= 2) return HexShape::Rectangular;
-  return HexShape::Convex;
-}
 
 ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const CurvatureResult& curvature,
                             const MetricResult& metric, const ReshapeOptions& opt) {

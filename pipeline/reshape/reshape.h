@@ -5,11 +5,9 @@
 #include <vector>
 
 #include "extract/extract.h"
+#include "measure/measure.h"  // HexShape, classify_hex_shape
 
 namespace dupin {
-
-enum class HexShape : uint8_t { Convex = 0, Rectangular = 1, Concave = 2, NonHex = 3 };
-const char* to_string(HexShape s);
 
 struct ReshapeOptions {
   bool enabled = true;        //!< off → keep the convex hexagons
@@ -29,14 +27,11 @@ struct ReshapeResult {
   PolyMesh mesh;                       //!< same connectivity as the input HexMesh
   std::vector<double> vertex_delta;    //!< #V δ applied
   std::vector<int> vertex_line;        //!< #V chosen line of motion (0..2, -1 none)
-  std::vector<HexShape> face_shape;    //!< #F measured shape
+  std::vector<HexShape> face_shape;    //!< #F measured shape (classify_hex_shape)
   ReshapeReport report;
 };
 
 ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const CurvatureResult& curvature,
                             const MetricResult& metric, const ReshapeOptions& opt = {});
-
-//! Measured shape of a planar-ish hexagon: convex / rectangular (two straight angles) / concave.
-HexShape classify_hex_shape(const PolyMesh& mesh, int face);
 
 }  // namespace dupin
