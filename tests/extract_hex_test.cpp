@@ -92,6 +92,18 @@ TEST(ExtractHex, PlanarSquareRandomLatticeTransforms) {
   }
 }
 
+// (x, y) ↦ R^k·4(x, y) + off on an unjittered grid: lattice coordinates in 0.5 steps.
+ParamResult grid_param(const TriMesh& m, const TriTopology& t, int k, double off) {
+  std::vector<std::array<Vec2, 3>> uv(m.num_faces());
+  const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& q = m.V[m.F[f][i]];
+      uv[f][i] = R * snap(Vec2(q[0] * 4 + off, q[1] * 4 + off));
+    }
+  return param_from_corners(m, t, uv);
+}
+
 TEST(ExtractHex, DegenerateAlignmentsAreExact) {
   // Unjittered grid with lattice coordinates on half-integers: mesh vertices on bisectors,
   // diagonals along hex edges (a = b), hex vertices on triangle edges.
@@ -99,15 +111,7 @@ TEST(ExtractHex, DegenerateAlignmentsAreExact) {
   const TriTopology t = build_topology(m);
   for (int k = 0; k < 6; ++k)
     for (double off : {0.0, 0.5, 1.0 / 3.0}) {
-      std::vector<std::array<Vec2, 3>> uv(m.num_faces());
-      const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
-      for (int f = 0; f < m.num_faces(); ++f)
-        for (int i = 0; i < 3; ++i) {
-          const Vec3& q = m.V[m.F[f][i]];
-          uv[f][i] = R * snap(Vec2(q[0] * 4 + off, q[1] * 4 + off));  // (x, y) ↦ 4(x, y): 0.5 steps
-        }
-      const ParamResult p = param_from_corners(m, t, uv);
-      const HexMesh hm = run(m, t, p);
+      const HexMesh hm = run(m, t, grid_param(m, t, k, off));
       const PolyCheck c = check_polymesh(hm.mesh);
       ASSERT_TRUE(c.ok) << "k " << k << " off " << off << ": " << c.why;
       EXPECT_EQ(c.boundary_loops, 1);
@@ -454,14 +458,7 @@ TEST(ExtractHex, ArrangementAndClippingAgree) {
   const TriTopology tg = build_topology(g);
   for (int k = 0; k < 6; ++k)
     for (double off : {0.0, 0.5, 1.0 / 3.0}) {
-      std::vector<std::array<Vec2, 3>> uv(g.num_faces());
-      const Eigen::Matrix2d R = lattice_rotation(k).cast<double>();
-      for (int f = 0; f < g.num_faces(); ++f)
-        for (int i = 0; i < 3; ++i) {
-          const Vec3& q = g.V[g.F[f][i]];
-          uv[f][i] = R * snap(Vec2(q[0] * 4 + off, q[1] * 4 + off));
-        }
-      const ParamResult p = param_from_corners(g, tg, uv);
+      const ParamResult p = grid_param(g, tg, k, off);
       expect_same_mesh(run(g, tg, p, {.overlay = ExtractOverlay::Arrangement}),
                        run(g, tg, p, {.overlay = ExtractOverlay::Clipping}),
                        "degenerate k " + std::to_string(k) + " off " + std::to_string(off));
