@@ -33,6 +33,38 @@ std::string examples(const std::vector<int>& ids, std::string (*name)(int), size
   return s;
 }
 
+// Far outliers (issue 10): vertices farther from the coordinate-wise median vertex than 1e4 x the
+// radius holding 90 % of the vertices. One stray vertex at 1e12 stretches the bounding box, and
+// the weld tolerance (relative to its diagonal) then merges the rest of the mesh; errors that
+// follow name the outlier instead of only the faces that collapsed.
+std::vector<int> far_outliers(const std::vector<Vec3>& V) {
+  std::vector<int> out;
+  if (V.size() < 4) return out;
+  Vec3 med;
+  std::vector<double> c(V.size());
+  for (int a = 0; a < 3; ++a) {
+    for (size_t v = 0; v < V.size(); ++v) c[v] = V[v][a];
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    med[a] = c[c.size() / 2];
+  }
+  std::vector<double> d(V.size());
+  for (size_t v = 0; v < V.size(); ++v) d[v] = (V[v] - med).norm();
+  const double r90 = quantile(d, 0.9);
+  if (!(r90 > 0)) return out;
+  for (size_t v = 0; v < V.size(); ++v)
+    if (d[v] > 1e4 * r90) out.push_back(static_cast<int>(v));
+  return out;
+}
+
+std::string outlier_hint(const std::vector<Vec3>& V, const std::vector<int>& far) {
+  if (far.empty()) return "";
+  const Vec3& p = V[far[0]];
+  return "; " + vname(far[0]) + " at (" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ")" +
+         (far.size() > 1 ? " and " + std::to_string(far.size() - 1) + " more vertices (" + examples(far, vname) + ")" : "") +
+         " lie more than 1e4 x farther from the median vertex than 90 % of the vertices: such far outliers stretch "
+         "the bounding box, so the weld tolerance merges the rest of the mesh; remove them";
+}
+
 void add_repair(ValidationReport& r, std::string kind, std::string msg, int count) {
   if (count > 0) r.repairs.push_back({std::move(kind), std::move(msg), count});
 }
@@ -233,6 +265,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
     throw InvalidInput("validate: coordinates are too large (the bounding box diagonal overflows)", "vertices");
   const double eps = std::max(0.0, opt.weld_tolerance) * diag;
   std::vector<int> weld = weld_vertices(raw.V, eps);
+  std::vector<int> far;  // far outliers, looked for only when the weld merged most vertices
   {
     int merged = 0, ex_from = -1;
     for (int v = 0; v < nv; ++v)
@@ -240,10 +273,12 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
         if (ex_from < 0) ex_from = v;
         ++merged;
       }
+    if (2 * merged > nv) far = far_outliers(raw.V);
     add_repair(rep, "weld",
                "welded " + std::to_string(merged) + " vertices onto others closer than " +
                    fmt(opt.weld_tolerance) + " x bbox diagonal (" + fmt(eps) + " model units)" +
-                   (ex_from >= 0 ? ", e.g. " + vname(ex_from) + " onto " + vname(weld[ex_from]) : ""),
+                   (ex_from >= 0 ? ", e.g. " + vname(ex_from) + " onto " + vname(weld[ex_from]) : "") +
+                   outlier_hint(raw.V, far),
                merged);
   }
 
@@ -366,7 +401,9 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
   }
   const int nt = static_cast<int>(T.size());
   if (nt == 0)
-    throw TopologyError("validate: no faces left after dropping degenerate, zero-area and duplicate faces", "faces");
+    throw TopologyError("validate: no faces left after dropping degenerate, zero-area and duplicate faces" +
+                            outlier_hint(raw.V, far),
+                        far.empty() ? "faces" : vname(far[0]));
 
   // --- edges: bucket half-edges by their lower vertex (counting sort, linear) -----------------
   auto tail = [&](int h) { return T[h / 3][h % 3]; };
