@@ -230,7 +230,8 @@ TEST(CurvatureMetric, NearUmbilicEllipticFacesAreDamped) {
       const double hi = std::max(std::abs(a.c.k_min[f]), std::abs(a.c.k_max[f]));
       const double alpha = (hi - lo) / (hi + lo);
       if (alpha < 0.2) {
-        EXPECT_NEAR(a.g.alignment_weight[f], mo.lambda * alpha / 0.2, 1e-12) << name << " face " << f;
+        EXPECT_NEAR(a.g.alignment_weight[f], mo.lambda * std::clamp(2 * alpha / 0.2 - 1, 0.0, 1.0), 1e-12)
+            << name << " face " << f;
         EXPECT_EQ(a.g.hard[f], 0) << name << " face " << f;
         ++damped;
       } else {

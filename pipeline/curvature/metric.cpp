@@ -240,8 +240,10 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
       const double hi = std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f]));
       const double alpha = hi > 0 ? (hi - lo) / (hi + lo) : 0.0;
       if (alpha < opt.umbilic_anisotropy) {
+        // Zero below half the threshold (a whole umbilic region then takes the smoothest field,
+        // the eigenvector), ramping to full weight at the threshold.
         umbilic = true;
-        res.alignment_weight[f] *= alpha / opt.umbilic_anisotropy;
+        res.alignment_weight[f] *= std::clamp(2 * alpha / opt.umbilic_anisotropy - 1, 0.0, 1.0);
       }
     }
     if (!umbilic && c.face_class[f] != CurvatureClass::Planar && f < static_cast<int>(c.highly_curved.size()) &&

@@ -19,8 +19,9 @@ struct MetricOptions {
   double lambda = 0.1;          //!< λ: alignment weight; parabolic 4λ, hyperbolic 2λ, elliptic λ
   double hard_weight = 1e4;     //!< weight standing in for a hard constraint in highly curved faces
   //! Near umbilics principal directions are noise: an elliptic face with anisotropy
-  //! α = (max|k| − min|k|) / (max|k| + min|k|) below this gets weight λ·α/this and is never hard
-  //! (beyond the paper, which aligns every elliptic face; 0 = the paper's rule).
+  //! α = (max|k| − min|k|) / (max|k| + min|k|) below this (u) is never hard and gets weight
+  //! λ·clamp(2α/u − 1, 0, 1): none below u/2, full at u (beyond the paper, which aligns every
+  //! elliptic face; 0 = the paper's rule).
   double umbilic_anisotropy = 0.2;
 };
 
