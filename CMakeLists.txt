@@ -16,10 +16,31 @@ endif()
 option(DUPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUPIN_BUILD_SERVER "Build dupin-server" ON)
 option(DUPIN_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
-if(DUPIN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# libFuzzer targets (issue 10): clang only; see fuzz/CMakeLists.txt, CMakePresets.json "asan",
+# scripts/sanitize.sh. One sanitized build serves both the tests and the fuzzers: everything is
+# compiled with -fsanitize=fuzzer-no-link (coverage hooks; without libFuzzer linked, the ASan
+# runtime's no-op defaults answer them), only the fuzz/ executables link the libFuzzer main.
+option(DUPIN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies DUPIN_SANITIZE)" OFF)
+if(DUPIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DUPIN_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "or the \"asan\" preset")
+  endif()
+  set(DUPIN_SANITIZE ON CACHE BOOL "Build with AddressSanitizer + UBSan" FORCE)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+if(DUPIN_SANITIZE)
+  # -fno-sanitize-recover: a UBSan finding aborts the test (or fuzz input) that caused it.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # Third-party code UBSan flags that dupin cannot change (each entry says why).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/reliability/ubsan_ignorelist.txt)
+  else()
+    add_compile_options(-fno-sanitize=vptr)  # GCC has no ignore list: the CGAL reason in that file
+  endif()
+endif()
+option(DUPIN_BUILD_BENCH "Build dupin-bench" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CGAL's own FindOpenMesh.cmake shadows OpenMesh's config and fails: ask for CONFIG explicitly.
@@ -39,11 +60,9 @@ if(DUPIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(DUPIN_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
-# libFuzzer targets (issue 10): clang only; see fuzz/CMakeLists.txt, CMakePresets.json "fuzz", scripts/fuzz.sh.
-option(DUPIN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(DUPIN_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -1,11 +1,8 @@
-# libFuzzer targets (issue 10). Configure with clang and DUPIN_FUZZ=ON (CMakePresets.json "fuzz",
-# scripts/fuzz.sh): the preset compiles everything with -fsanitize=fuzzer-no-link,address,undefined
-# so the libraries are coverage-instrumented; only these executables link the libFuzzer main.
-if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "DUPIN_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
-                      "or the \"fuzz\" preset")
-endif()
-
+# libFuzzer targets (issue 10). Configured by DUPIN_FUZZ=ON with clang (CMakePresets.json "asan",
+# scripts/sanitize.sh, scripts/fuzz.sh): the top-level CMakeLists.txt then compiles everything with
+# -fsanitize=fuzzer-no-link,address,undefined, so the libraries are coverage-instrumented; only
+# these executables link the libFuzzer main (-fsanitize=fuzzer). The tests in the same build dir
+# link normally and so run under ASan + UBSan.
 set(fuzz_targets fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline)
 foreach(t ${fuzz_targets})
   add_executable(${t} ${t}.cpp)
@@ -18,7 +15,7 @@ foreach(t ${fuzz_targets})
     target_link_libraries(${t} PRIVATE dupin_api)
   endif()
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-  target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_custom_target(fuzz_all DEPENDS ${fuzz_targets})

@@ -1,27 +1,26 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer run (issue 10): builds the fuzz/ targets with clang (ASan + UBSan, libFuzzer)
-# into build-fuzz, makes the seed corpus (fuzz/make_seeds.py), runs each target for FUZZ_SECONDS.
-# Exit 1 when any target found a crash; the reproducers are in $BUILD/artifacts/.
+# Bounded libFuzzer run (issue 10; scripts/test.sh runs it in CI): builds the fuzz/ targets in the
+# one sanitized build (scripts/sanitized-build.sh, the "asan" preset: clang, ASan + UBSan,
+# libFuzzer; the same build dir as scripts/sanitize.sh), makes the seed corpus
+# (fuzz/make_seeds.py), runs each target for FUZZ_SECONDS, FUZZ_JOBS targets at a time.
+# Exit 1 when any target found a crash, leak, UBSan finding or timeout; the reproducers are in
+# $BUILD/artifacts/ (copy them to tests/fuzz_regressions/<target>/, see its README).
 #
 # env: FUZZ_SECONDS (per target, default 60), FUZZ_TARGETS (space separated, default all),
-#      DUPIN_FUZZ_BUILD_DIR (default ./build-fuzz), FUZZ_JOBS (parallel targets, default 1),
+#      DUPIN_ASAN_BUILD_DIR (default ./build-asan; DUPIN_FUZZ_BUILD_DIR is accepted too),
+#      FUZZ_JOBS (targets run at once, default 1),
 #      FUZZ_KEEP_GOING=1 (libFuzzer -fork=1 -ignore_crashes=1: collect every crash, not only the first)
 # usage: scripts/fuzz.sh [extra libFuzzer flags]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SRC=$PWD
-BUILD=${DUPIN_FUZZ_BUILD_DIR:-$SRC/build-fuzz}
+BUILD=${DUPIN_ASAN_BUILD_DIR:-${DUPIN_FUZZ_BUILD_DIR:-$SRC/build-asan}}
 SECONDS_PER=${FUZZ_SECONDS:-60}
 TARGETS=${FUZZ_TARGETS:-fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline}
 JOBS=${FUZZ_JOBS:-1}
 
-# Same settings as the "fuzz" preset, with an overridable build dir.
-cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
-  -DDUPIN_FUZZ=ON -DDUPIN_BUILD_TESTS=OFF -DDUPIN_BUILD_SERVER=OFF >/dev/null
 # shellcheck disable=SC2086
-cmake --build "$BUILD" --target $TARGETS
+DUPIN_ASAN_BUILD_DIR=$BUILD bash "$SRC/scripts/sanitized-build.sh" $TARGETS
 
 python3 "$SRC/fuzz/make_seeds.py" "$BUILD/seeds" >/dev/null
 mkdir -p "$BUILD/corpus" "$BUILD/artifacts" "$BUILD/logs"
@@ -56,12 +55,17 @@ run_one() {
   return "$rc"
 }
 
-failed=0
-if [ "$JOBS" -gt 1 ]; then
-  pids=()
-  for t in $TARGETS; do run_one "$t" "$@" & pids+=($!); done
-  for p in "${pids[@]}"; do wait "$p" || failed=1; done
-else
-  for t in $TARGETS; do run_one "$t" "$@" || failed=1; done
-fi
+failed=0 running=0
+for t in $TARGETS; do
+  if [ "$running" -ge "$JOBS" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  run_one "$t" "$@" &
+  running=$((running + 1))
+done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
 exit $failed

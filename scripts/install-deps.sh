@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages dupin needs (build, tests, server smoke tests).
+# Installs the Debian 12 packages dupin needs (build, tests incl. sanitizers and fuzzing, server smoke tests).
 # Idempotent: runs `apt-get update` at most once and installs only what is missing.
 # Used by README.md, .ci/run and docker/Dockerfile (one list of packages).
 set -euo pipefail
@@ -11,7 +11,9 @@ BUILD_PACKAGES=(
   libcpp-httplib-dev nlohmann-json3-dev zlib1g-dev libbrotli-dev libssl-dev
   libgtest-dev libgmock-dev
 )
-TEST_PACKAGES=(curl python3 nginx-light chromium)
+# clang + libclang-rt-14-dev (libclang_rt.{asan,ubsan_standalone,fuzzer}; clang only recommends it,
+# and recommends are not installed): the ASan + UBSan tests and libFuzzer run of scripts/test.sh.
+TEST_PACKAGES=(curl python3 nginx-light chromium clang libclang-rt-14-dev)
 
 want=("${BUILD_PACKAGES[@]}")
 case "${1:-all}" in

@@ -132,7 +132,7 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --bind ADDR            DUPIN_BIND/DUPIN_HOST  listen address (default 0.0.0.0)
   --workers N            DUPIN_WORKERS         pipeline worker threads (default: number of cores)
   --queue N              DUPIN_QUEUE           jobs waiting for a worker before 503 (default 16)
-  --http-threads N       DUPIN_HTTP_THREADS    connection threads (default 2*(workers+queue)+8)
+  --http-threads N       DUPIN_HTTP_THREADS    connection threads kept ready (default 2*(workers+queue)+8; up to max(8x, 128) under slow clients)
   --max-body-mb X        DUPIN_MAX_BODY_MB     largest request body (default 64; 413 above)
   --max-decompressed-mb X DUPIN_MAX_DECOMPRESSED_MB  largest gzip body once inflated (default 512)
   --max-faces N          DUPIN_MAX_FACES       largest mesh in triangles (default 2000000; 413 above)

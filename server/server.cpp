@@ -30,6 +30,7 @@
 #include <dirent.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include "http_pool.h"
 #include <poll.h>
 #include <sys/socket.h>
 #include <zlib.h>
@@ -91,6 +92,63 @@ std::string gzip_decompress(const std::string& data, size_t max_bytes) {
   inflateEnd(&z);
   return out;
 }
+
+// Streaming gzip / zlib inflater for request bodies (issue 10). httplib 0.11 inflates bodies
+// itself but never checks that the stream reached its end, so a body cut short arrives as a
+// silently shortened mesh ("bad OBJ line"); this one sees the raw bytes and tells the two apart.
+class BodyInflater {
+ public:
+  BodyInflater() { ok_ = inflateInit2(&z_, 15 + 32) == Z_OK; }  // gzip or zlib header
+  ~BodyInflater() { inflateEnd(&z_); }
+  BodyInflater(const BodyInflater&) = delete;
+  BodyInflater& operator=(const BodyInflater&) = delete;
+
+  //! Inflates `n` more raw bytes into `out`; false on corrupt data or when `out` would exceed
+  //! `limit` (then over() is true). Concatenated gzip members (RFC 1952) are read in turn.
+  bool feed(const char* data, size_t n, std::string& out, size_t limit) {
+    if (!ok_) return fail("zlib could not be initialised");
+    raw_ += n;
+    z_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data));
+    z_.avail_in = static_cast<uInt>(n);
+    char buf[16384];
+    // Also loop while the output buffer came back full: zlib may hold more output for it.
+    do {
+      if (ended_ && z_.avail_in > 0) {  // another member after a complete one, or trailing bytes
+        if (inflateReset(&z_) != Z_OK) return fail("zlib reset failed");
+        ended_ = false;
+      }
+      z_.next_out = reinterpret_cast<Bytef*>(buf);
+      z_.avail_out = sizeof(buf);
+      const int rc = inflate(&z_, Z_NO_FLUSH);
+      if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
+        return fail(z_.msg ? z_.msg : "inflate error " + std::to_string(rc));
+      const size_t got = sizeof(buf) - z_.avail_out;
+      if (out.size() + got > limit) {
+        over_ = true;
+        return false;
+      }
+      out.append(buf, got);
+      if (rc == Z_STREAM_END) ended_ = true;
+      if (rc == Z_BUF_ERROR) break;  // no progress possible: needs more input
+    } while (z_.avail_in > 0 || z_.avail_out == 0);
+    return true;
+  }
+  //! Whether the last member reached its end marker (and checksum) exactly at the last byte.
+  bool complete() const { return ended_; }
+  bool over() const { return over_; }
+  size_t raw_bytes() const { return raw_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool fail(std::string why) {
+    error_ = std::move(why);
+    return false;
+  }
+  z_stream z_{};
+  bool ok_ = false, ended_ = false, over_ = false;
+  size_t raw_ = 0;
+  std::string error_;
+};
 
 namespace {
 
@@ -239,7 +297,10 @@ struct Server::Impl {
 
   explicit Impl(ServerConfig c) : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue) {
     const int threads = cfg.effective_http_threads();
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    // Elastic (http_pool.h): slow clients hold only their own threads, up to 8x the core count.
+    http.new_task_queue = [threads] {
+      return new ElasticThreadPool(static_cast<size_t>(threads), static_cast<size_t>(std::max(8 * threads, 128)));
+    };
     http.set_keep_alive_max_count(100);
     http.set_read_timeout(30, 0);
     http.set_write_timeout(30, 0);
@@ -249,6 +310,8 @@ struct Server::Impl {
 
   size_t max_body() const { return static_cast<size_t>(cfg.max_body_mb * 1024 * 1024); }
   size_t max_inflated() const { return static_cast<size_t>(cfg.max_decompressed_mb * 1024 * 1024); }
+  //! Raw bytes read and dropped after a body went over its limit, so the 413 reaches the client.
+  size_t drain_cap() const { return 4 * max_body() + (16u << 20); }
 
   // -- responses ------------------------------------------------------------------------------
 
@@ -305,18 +368,54 @@ struct Server::Impl {
         // A client that does not wait for 100 Continue is already sending: if the excess is
         // moderate, read and drop it so the answer reaches the client (closing on unread data
         // resets the connection before the client reads); otherwise close.
-        const bool drain = len <= 4 * max_body() + (16u << 20);
+        const bool drain = len <= drain_cap();
         if (drain) reader([](const char*, size_t) { return true; });
         return Failure{413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
                                              std::to_string(max_body()) + " bytes", "body", false, !drain};
       }
     }
     const size_t limit = compressed ? max_inflated() : max_body();
+    if (enc == "gzip" || enc == "deflate") {
+      // Inflate here, not in httplib (see BodyInflater): httplib decides whether to inflate when
+      // the reader runs, from the request's headers, so without the header it hands us the raw
+      // bytes. The request object is the server's own (non-const) one.
+      const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
+      BodyInflater inf;
+      size_t seen = 0;
+      bool stop = false;  // corrupt or over the limit: the rest is read and dropped, as below
+      const bool ok = reader([&](const char* data, size_t n) {
+        seen += n;
+        if (stop) return seen <= drain_cap();
+        if (inf.feed(data, n, body, limit)) return true;
+        stop = true;
+        std::string().swap(body);
+        return seen <= drain_cap();
+      });
+      if (inf.over())
+        return Failure{413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed",
+                       "body", false, true};
+      if (!inf.error().empty())
+        return Failure{400, "invalid_input", "request: the body is not valid " + enc + " data (zlib: " + inf.error() + ")",
+                       "body", false, true};
+      if (!ok) return Failure{400, "invalid_input", "request: could not read the body (cut short?)", "body", false, true};
+      if (!inf.complete())
+        return Failure{400, "invalid_input", "request: " + enc + " body cut short: the compressed stream stops after " +
+                                                 std::to_string(inf.raw_bytes()) + " bytes without its end marker (" +
+                                                 std::to_string(body.size()) + " bytes inflated so far)", "body", false, true};
+      return std::nullopt;
+    }
+    // Past the limit the rest is read and dropped (up to drain_cap()), as for a declared length
+    // above: a chunked upload cut off mid-stream resets the connection before the client reads
+    // the 413 (seen as a flaky ServerTest.BodyTooLargeIs413 under ASan).
     bool over = false;
+    size_t seen = 0;
     const bool ok = reader([&](const char* data, size_t n) {
+      seen += n;
+      if (over) return seen <= drain_cap();
       if (body.size() + n > limit) {
         over = true;
-        return false;
+        std::string().swap(body);
+        return seen <= drain_cap();
       }
       body.append(data, n);
       return true;

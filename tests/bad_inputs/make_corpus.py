@@ -287,7 +287,8 @@ def cases():
         add(tag + "_sphere_ply_binary", ply_binary(V, sF), "ply", "ok")
     V = [list(v) for v in gV]
     V[0] = [1e12, 1e12, 1e12]
-    add("huge_outlier_vertex", obj(V, gF), "obj", "4xx_or_ok", ["faces[", "area", "degenerate", "weld", "vertex"])
+    # the stray vertex stretches the bounding box so the weld merges the grid: the error names it
+    add("huge_outlier_vertex", obj(V, gF), "obj", "4xx", ["vertices[0] at (1e+12"], why="one far outlier vertex")
     V = [[c + 1e12 for c in v] for v in sV]
     add("far_from_origin_sphere", obj(V, sF), "obj", "4xx_or_ok", ["faces[", "area", "degenerate", "weld", "precision"])
     add("denormal_coordinates", obj([[c * 1e-310 for c in v] for v in sV], sF), "obj", "4xx_or_ok",
@@ -350,8 +351,18 @@ def cases():
     # a gzip bomb: 64 MiB of zeros in ~64 KB (the test server allows 32 MB once inflated)
     add("gzip_bomb_64M", gzip.compress(b"\0" * (64 << 20), 9), "obj", "4xx", ["decompress", "limit", "exceed"],
         headers={"Content-Encoding": "gzip"})
-    add("gzip_truncated", gzip.compress(obj(sV, sF))[:200], "obj", "4xx", ["gzip", "body", "cut", "compress", "line"],
+    # gzip bodies cut short must be named as such, not as the bad OBJ line the shortened text ends
+    # in (httplib's own inflater does not notice the missing end; the server's does)
+    gz = gzip.compress(obj(sV, sF))
+    for cut, tag in ((200, ""), (len(gz) // 2, "_half"), (len(gz) - 4, "_no_size_trailer")):
+        add("gzip_truncated" + tag, gz[:cut], "obj", "4xx", ["gzip body cut short"],
+            why="gzip stream without its end", headers={"Content-Encoding": "gzip"})
+    bad_crc = bytearray(gz)
+    bad_crc[-6] ^= 0xFF  # CRC-32 trailer
+    add("gzip_bad_checksum", bytes(bad_crc), "obj", "4xx", ["not valid gzip data"],
         headers={"Content-Encoding": "gzip"})
+    add("gzip_two_members", gzip.compress(obj(sV, sF)[:40]) + gzip.compress(obj(sV, sF)[40:]), "obj", "ok",
+        why="concatenated gzip members are one body (RFC 1952)", headers={"Content-Encoding": "gzip"})
     add("unknown_content_encoding", obj(sV, sF), "obj", "4xx", ["encoding", "br", "supported"],
         headers={"Content-Encoding": "br"})
 

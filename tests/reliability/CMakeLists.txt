@@ -12,6 +12,6 @@ add_test(NAME reliability_load COMMAND ${Python3_EXECUTABLE} ${here}/load_test.p
 set_tests_properties(reliability_bad_inputs reliability_faults PROPERTIES TIMEOUT 600)
 set_tests_properties(reliability_load PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
-# Fuzzing (scripts/fuzz.sh) and the ASan + UBSan suite (scripts/sanitize.sh) need their own
-# clang / sanitizer builds (~20 min each from scratch here): they are separate commands, not ctest
-# entries; tests/reliability/ci_opt_in.sh runs them with the CI bounds (see README "Reliability").
+# Fuzzing (scripts/fuzz.sh) and the ASan + UBSan run of this ctest (scripts/sanitize.sh) use their
+# own clang build (build-asan): scripts/test.sh (CI) runs them after this ctest; see README
+# "Reliability".

@@ -6,7 +6,8 @@
   (the stages honour the cancel token);
 - client disconnect mid-request → the job is cancelled (dupin_cancelled_jobs_total{reason=
   "disconnect"}) and the worker is freed;
-- SIGTERM under load → every accepted in-flight request is answered, the process exits 0.
+- SIGTERM under load → every accepted in-flight request is answered, the process exits 0;
+- 60 slow clients sending their headers a byte at a time → /livez and a remesh are still answered.
 
 usage: faults_test.py path/to/dupin-server [unittest args]
 env: DUPIN_FAULT_FREE_S (bound for a cancelled worker to be free again, default 10)
@@ -105,6 +106,51 @@ class Faults(unittest.TestCase):
         free = self.assert_workers_free()
         print("\ndisconnect: cancelled, worker free %.2f s after the close" % (time.time() - t0), file=sys.stderr)
         self.assertLess(free, FREE_S)
+
+
+class SlowClients(unittest.TestCase):
+    """Slowloris: 60 connections dribbling their headers a byte at a time (more than the 16
+    connection threads --workers 2 --queue 2 gives) must not starve /livez or real requests."""
+
+    def test_byte_at_a_time_headers_do_not_starve_livez(self):
+        s = Server(SERVER, "--workers", "2", "--queue", "2")
+        stop = threading.Event()
+        socks = []
+        try:
+            for _ in range(60):
+                socks.append(socket.create_connection(("127.0.0.1", s.port), timeout=5))
+            head = b"POST /v1/remesh HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nX-Pad: " + b"a" * 400
+
+            def dribble():
+                k = 0
+                while not stop.is_set() and k < len(head):
+                    for c in socks:
+                        try:
+                            c.send(head[k:k + 1])
+                        except OSError:
+                            pass
+                    k += 1
+                    stop.wait(0.25)
+
+            t = threading.Thread(target=dribble, daemon=True)
+            t.start()
+            time.sleep(1.0)  # every slow connection has a thread by now
+            worst = 0.0
+            for _ in range(5):
+                t0 = time.time()
+                st, _, b = s.request("GET", "/livez", timeout=5)
+                worst = max(worst, time.time() - t0)
+                self.assertEqual(st, 200, b[:200])
+                time.sleep(0.5)
+            st, _, b = s.request("POST", "/v1/remesh", body(SMALL, method="tpi"), JSON, timeout=30)
+            self.assertEqual(st, 200, b[:300])
+            self.assertTrue(t.is_alive(), "the slow connections finished their headers too early")
+            print("\nslowloris: 60 slow connections, /livez answered in <= %.2f s" % worst, file=sys.stderr)
+        finally:
+            stop.set()
+            for c in socks:
+                c.close()
+            s.stop()
 
 
 class Sigterm(unittest.TestCase):
