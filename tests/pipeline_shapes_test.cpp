@@ -60,15 +60,18 @@ TEST(Pipeline, FineSphereHasTheTopologicalMinimumOfSingularities) {
   // A sphere is umbilic everywhere: its principal directions are noise. With the near-umbilic
   // guard the field is free there and takes the minimum, 12 pentagons (+1/6 each, χ = 2);
   // aligning to the noise (the paper's rule, umbilic_anisotropy = 0) scatters many more.
-  const TriMesh m = make_sphere(1.0, 100);  // 12,500 triangles
-  PipelineOptions opt;
-  const PipelineResult r = run_pipeline(to_poly(m), opt);
-  EXPECT_EQ(r.num_singularities, 12);
-  EXPECT_EQ(r.statistics.structure.faces_by_degree.count(5) ? r.statistics.structure.faces_by_degree.at(5) : 0, 12);
-  EXPECT_LT(r.statistics.planarity_max, 1.0);
-  opt.metric.umbilic_anisotropy = 0;
-  const PipelineResult paper = run_pipeline(to_poly(m), opt);
-  EXPECT_GT(paper.num_singularities, 24);
+  for (int resolution : {64, 100}) {  // 5,120 (icosphere) and 12,500 triangles
+    const TriMesh m = make_sphere(1.0, resolution);
+    PipelineOptions opt;
+    const PipelineResult r = run_pipeline(to_poly(m), opt);
+    const auto& deg = r.statistics.structure.faces_by_degree;
+    EXPECT_EQ(r.num_singularities, 12) << resolution;
+    EXPECT_EQ(deg.count(5) ? deg.at(5) : 0, 12) << resolution;
+    EXPECT_LT(r.statistics.planarity_max, 1.0) << resolution;
+    opt.metric.umbilic_anisotropy = 0;
+    const PipelineResult paper = run_pipeline(to_poly(m), opt);
+    EXPECT_GT(paper.num_singularities, 24) << resolution;
+  }
 }
 
 TEST(Pipeline, TpiIsPlanarDual) {
