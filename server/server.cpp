@@ -340,9 +340,9 @@ struct Server::Impl {
     if (cfg.log_format == "none") return;
     std::lock_guard<std::mutex> lock(log_mutex);
     if (cfg.log_format == "json")
-      std::cerr << safe_dump(nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}) << "\n";
+      std::cerr << safe_dump(nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}) + "\n";
     else
-      std::cerr << iso_now() << " ERROR id=" << t_log.error_id << " " << what << "\n";
+      std::cerr << iso_now() + " ERROR id=" + t_log.error_id + " " + what + "\n";
   }
 
   // -- body -------------------------------------------------------------------------------------
@@ -848,8 +848,11 @@ struct Server::Impl {
         if (!t_log.error_id.empty()) s << " id=" << t_log.error_id;
         line = s.str();
       }
+      // One write per line (std::cerr is unbuffered): main.cpp's own messages cannot land
+      // between the line and its newline (seen as two records on one line under ASan).
+      line += '\n';
       std::lock_guard<std::mutex> lock(log_mutex);
-      std::cerr << line << "\n";
+      std::cerr << line << std::flush;
     }
     t_log = RequestLog{};
   }

@@ -489,7 +489,14 @@ TEST_F(ServerTest, MetricsCountRequestsAndStages) {
   const double before = test::prom_value(metrics_text(), series);
   ASSERT_GE(before, 1);
   for (int k = 0; k < 3; ++k) c.Get("/livez");
-  EXPECT_EQ(test::prom_value(metrics_text(), series), before + 3);
+  // Counted by the access logger, after the response is written: the last /livez may still be
+  // uncounted when /metrics answers on another connection (seen under ASan): poll briefly.
+  double after = test::prom_value(metrics_text(), series);
+  for (int w = 0; w < 200 && after < before + 3; ++w) {
+    std::this_thread::sleep_for(5ms);
+    after = test::prom_value(metrics_text(), series);
+  }
+  EXPECT_EQ(after, before + 3);
   post_json("/v1/remesh", remesh_body(sphere(8), {{"method", "tpi"}}), 200);
   // The request counter is updated after the response is written: poll briefly.
   const std::string remesh_series = "dupin_http_requests_total{route=\"/v1/remesh\",method=\"POST\",status=\"200\"}";
