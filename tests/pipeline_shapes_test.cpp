@@ -74,6 +74,25 @@ TEST(Pipeline, FineSphereHasTheTopologicalMinimumOfSingularities) {
   }
 }
 
+TEST(Pipeline, BigPanelsBecomePlanar) {
+  // 53 hexagons on an 864-triangle canopy and 96 on a Schwarz P cell: a planar panel this big
+  // stands off the surface by more than the absolute 0.5 % distance limit; the limit's share of
+  // the edge length gives it room (and the distance is reported).
+  for (const char* name : {"canopy", "schwarz_p"}) {
+    GeneratorOptions g;
+    g.resolution = 24;
+    const TriMesh m = generate_shape(name, g);
+    PipelineOptions opt;
+    opt.target_faces = std::string(name) == "canopy" ? 53 : 96;
+    const PipelineResult r = run_pipeline(to_poly(m), opt);
+    EXPECT_LT(r.statistics.planarity_max, 1.0) << name;
+    EXPECT_LT(r.statistics.distance.max, 2.0) << name << ": Hausdorff, % of the diagonal";
+    opt.planarize.max_surface_distance_edge_fraction = 0;
+    const PipelineResult absolute = run_pipeline(to_poly(m), opt);
+    EXPECT_GT(absolute.statistics.planarity_max, 1.0) << name;
+  }
+}
+
 TEST(Pipeline, TpiIsPlanarDual) {
   TriMesh m = make("sphere");
   PipelineOptions opt;

@@ -144,6 +144,7 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
     PolyMesh dual = centroid_dual(ref);
     add_noise(dual, 0.05);
     PlanarizeOptions opt;
+    opt.max_surface_distance_edge_fraction = 0;  // the absolute limit alone (its room for big panels: below)
     auto r = planarize(dual, ref, opt);
     EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
     double max_d = 0;
@@ -157,3 +158,4 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
               << " %, stopped by distance " << r.report.stopped_by_distance << ", distance " << max_d << "\n";
   }
 }
+

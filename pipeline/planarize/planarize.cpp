@@ -424,6 +424,7 @@ void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOpt
   require(opt.soft_window >= 1, "soft_window", "must be >= 1");
   require(opt.soft_progress >= 0, "soft_progress", "must be >= 0");
   require(opt.max_surface_distance > 0, "max_surface_distance", "must be > 0");
+  require(opt.max_surface_distance_edge_fraction >= 0, "max_surface_distance_edge_fraction", "must be >= 0");
   require(opt.anderson_depth >= 0, "anderson_depth", "must be >= 0");
   require(opt.w_closeness > 0 || !opt.fixed_vertices.empty(), "w_closeness",
           "must be > 0 when no vertex is fixed (the system would be singular)");
@@ -501,7 +502,15 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.energy_before = solver.soft_energy(e);
   double energy = solver.phase_energy(e);
   // A noisy input may start farther than the limit; never let it get worse than it came.
-  const double distance_limit = std::max(opt.max_surface_distance, e.max_distance);
+  double mean_edge = 0;
+  {
+    long edges = 0;
+    for (const auto& F : mesh.F)
+      for (size_t i = 0; i < F.size(); ++i, ++edges) mean_edge += (mesh.V[F[i]] - mesh.V[F[(i + 1) % F.size()]]).norm();
+    if (edges > 0) mean_edge /= double(edges);
+  }
+  const double distance_limit =
+      std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge, e.max_distance});
   std::vector<double> energies{energy};  // phase energy after each step of the current phase
   for (;;) {
     res.mesh.V = solver.positions();

@@ -49,6 +49,9 @@ struct PlanarizeOptions {
   double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
   double max_surface_distance = 0.005;  //!< stop (keeping the last iterate) before any vertex gets farther
                                         //!< than this from the input surface (normalised units: 0.5 % of the diagonal)
+  //! ... or than this fraction of the mean edge length, if larger: a planar panel on a curved
+  //! surface stands off it by about edge²·κ/2, so big panels need room to become flat.
+  double max_surface_distance_edge_fraction = 0.15;
   int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
   bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
