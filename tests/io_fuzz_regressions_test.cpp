@@ -27,6 +27,8 @@ TEST(FuzzRegressions, HostileReaderInputs) {
                                       "property float x\nproperty float y\nproperty float z\nelement face 1\n"
                                       "property list uint int vertex_indices\nend_header\n" + std::string(36, '\0') +
                                       std::string("\xff\xff\xff\xff", 4)),
+          make("ply_propertyless_element_1e13", std::string(1, 2) + "ply\nformat ascii 1.0\nelement junk 10000000000000\n"
+                                                "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n"),
           make("stl_10M", std::string(1, 3) + stl_claim),
           make("obj_relative_overflow", std::string(1, 0) + "v 0 0 0\nf -9223372036854775808 1 1\n"),
           make("obj_nan_inf", std::string(1, 0) + "v nan inf -inf\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n"),

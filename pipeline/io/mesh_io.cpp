@@ -472,6 +472,9 @@ RawMesh read_ply(Sv s, FaceAttributes* attr) {
       throw IOError("io: ply: element 'vertex' lacks property " +
                     std::string(ix < 0 ? "x" : iy < 0 ? "y" : "z"));
     if (is_face && ifc < 0) throw IOError("io: ply: element 'face' lacks a 'vertex_indices' list");
+    // An element without properties occupies no bytes: nothing to read, however large its count
+    // (looping over a claimed 10^13 of them would hang the reader).
+    if (el.props.empty()) continue;
     if (is_vertex) m.V.reserve(safe_reserve(el.count, body, 3));
     if (is_face) m.F.reserve(safe_reserve(el.count, body, 4));
     const bool want_plan = attr && iplan >= 0, want_col = attr && ir >= 0 && ig >= 0 && ib >= 0;
