@@ -9,7 +9,8 @@
 # env: FUZZ_SECONDS (per target, default 60), FUZZ_TARGETS (space separated, default all),
 #      DUPIN_ASAN_BUILD_DIR (default ./build-asan; DUPIN_FUZZ_BUILD_DIR is accepted too),
 #      FUZZ_JOBS (targets run at once, default 1),
-#      FUZZ_KEEP_GOING=1 (libFuzzer -fork=1 -ignore_crashes=1: collect every crash, not only the first)
+#      FUZZ_KEEP_GOING=1 (libFuzzer -fork=1 -ignore_crashes=1: collect every crash, not only the first),
+#      FUZZ_SEED (libFuzzer -seed; scripts/test.sh fixes it so a CI run is reproducible)
 # usage: scripts/fuzz.sh [extra libFuzzer flags]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,6 +38,7 @@ run_one() {
   rm -f "$BUILD/artifacts/$t-"*  # this run's findings only
   local start=$SECONDS rc=0 extra=()
   [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && extra=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  [ -n "${FUZZ_SEED:-}" ] && extra+=(-seed="$FUZZ_SEED")
   "$BUILD/fuzz/$t" -max_total_time="$SECONDS_PER" -timeout="$timeout" -max_len="$maxlen" -rss_limit_mb=2560 \
     -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" "${extra[@]}" "${@:2}" \
     "$BUILD/corpus/$t" "$BUILD/seeds/$t" >"$BUILD/logs/$t.log" 2>&1 || rc=$?

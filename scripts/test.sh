@@ -19,5 +19,6 @@ bash scripts/sanitize.sh
 echo "test.sh: ASan + UBSan build + ctest passed in $((SECONDS - t1)) s"
 
 t2=$SECONDS
-FUZZ_SECONDS=${FUZZ_SECONDS:-45} FUZZ_JOBS=${FUZZ_JOBS:-$(nproc)} bash scripts/fuzz.sh
+# A fixed libFuzzer seed: the same commit fuzzes the same inputs (vary FUZZ_SEED to explore).
+FUZZ_SEED=${FUZZ_SEED:-1} FUZZ_SECONDS=${FUZZ_SECONDS:-45} FUZZ_JOBS=${FUZZ_JOBS:-$(nproc)} bash scripts/fuzz.sh
 echo "test.sh: fuzzing passed in $((SECONDS - t2)) s; total $((SECONDS - t0)) s"
