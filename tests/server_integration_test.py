@@ -17,6 +17,9 @@ import threading
 import time
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "reliability"))
+import dupin_proc  # noqa: E402  (the shared server process helper)
+
 SERVER = None  # set from argv
 
 OCTAHEDRON = {
@@ -31,28 +34,12 @@ def body(**params):
     return json.dumps({"mesh": OCTAHEDRON, "params": p})
 
 
-class Server:
-    """A dupin-server process on a port the kernel picks (--port 0; the port is read from its
-    first stderr line)."""
+class Server(dupin_proc.Server):
+    """A dupin-server process on a port the kernel picks (dupin_proc.Server); requests default to
+    a JSON body type and keep the headers' case."""
 
     def __init__(self, *flags, env=None):
-        e = dict(os.environ)
-        e.update(env or {})
-        self.proc = subprocess.Popen([SERVER, "--bind", "127.0.0.1", "--port", "0", "--log-format", "json", *flags],
-                                     stderr=subprocess.PIPE, text=True, env=e)
-        line = self.proc.stderr.readline()
-        m = re.search(r"listening on [^:]+:(\d+)", line)
-        if not m:
-            self.proc.kill()
-            raise RuntimeError("dupin-server did not start: " + line + self.proc.stderr.read())
-        self.port = int(m.group(1))
-        self.log = []
-        self._reader = threading.Thread(target=self._drain, daemon=True)
-        self._reader.start()
-
-    def _drain(self):
-        for line in self.proc.stderr:
-            self.log.append(line)
+        super().__init__(SERVER, *flags, env=env)
 
     def request(self, method, path, data=None, headers=None, timeout=60):
         c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
@@ -82,13 +69,7 @@ class Server:
         return self.metric(series)
 
     def stop(self):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(20)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        super().stop(20)
         self._reader.join(5)
         self.proc.stderr.close()
 
