@@ -165,6 +165,14 @@ double mean_edge_length(const TriMesh& m) {
   return m.F.empty() ? 0.0 : sum / (3.0 * m.F.size());
 }
 
+double mean_edge_length(const PolyMesh& m) {
+  double sum = 0;
+  long sides = 0;
+  for (const auto& f : m.F)
+    for (size_t i = 0; i < f.size(); ++i, ++sides) sum += (m.V[f[(i + 1) % f.size()]] - m.V[f[i]]).norm();
+  return sides > 0 ? sum / double(sides) : 0.0;
+}
+
 Normalization compute_normalization(const std::vector<Vec3>& V) {
   Normalization n;
   if (V.empty()) return n;

@@ -72,6 +72,7 @@ Vec3 face_normal(const TriMesh& m, int f);  //!< unit normal (zero vector if deg
 double face_area(const TriMesh& m, int f);
 double bbox_diagonal(const std::vector<Vec3>& V);
 double mean_edge_length(const TriMesh& m);
+double mean_edge_length(const PolyMesh& m);  //!< mean over face sides (0 without faces)
 
 //! Similarity that maps a mesh to unit bounding-box diagonal centred at the origin; every
 //! stage works in these units and the driver maps results back with `to_model`.

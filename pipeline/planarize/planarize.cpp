@@ -502,15 +502,8 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.energy_before = solver.soft_energy(e);
   double energy = solver.phase_energy(e);
   // A noisy input may start farther than the limit; never let it get worse than it came.
-  double mean_edge = 0;
-  {
-    long edges = 0;
-    for (const auto& F : mesh.F)
-      for (size_t i = 0; i < F.size(); ++i, ++edges) mean_edge += (mesh.V[F[i]] - mesh.V[F[(i + 1) % F.size()]]).norm();
-    if (edges > 0) mean_edge /= double(edges);
-  }
-  const double distance_limit =
-      std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge, e.max_distance});
+  const double distance_limit = std::max(
+      {opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(mesh), e.max_distance});
   std::vector<double> energies{energy};  // phase energy after each step of the current phase
   for (;;) {
     res.mesh.V = solver.positions();
