@@ -149,11 +149,12 @@ RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& 
   return r;
 }
 
-RemeshRequest parse_mesh_request(const std::string& body, MeshFormat format, const nlohmann::json& query_params) {
+RemeshRequest parse_mesh_request(const std::string& body, MeshFormat format, const nlohmann::json& query_params,
+                                 long long max_faces) {
   RemeshRequest r;
   apply_params(r, query_params);
   if (body.empty()) throw InvalidInput("request: empty body (send a mesh)", "body");
-  r.mesh = read_mesh_from_memory(body, format);
+  r.mesh = read_mesh_from_memory(body, format, nullptr, std::min<long long>(max_faces, r.options.validate.max_faces));
   return r;
 }
 

@@ -40,9 +40,11 @@ constexpr int kMaxJsonDepth = 64;
 //! mesh reader's field ("vertices[3]") for bad elements.
 RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params = nlohmann::json::object());
 
-//! Parses a raw mesh body of the given format with params from the query string.
+//! Parses a raw mesh body of the given format with params from the query string. A Draco body
+//! claiming more faces than the request's max_faces or `max_faces` throws TooLarge unread.
 RemeshRequest parse_mesh_request(const std::string& body, MeshFormat format,
-                                 const nlohmann::json& query_params = nlohmann::json::object());
+                                 const nlohmann::json& query_params = nlohmann::json::object(),
+                                 long long max_faces = kMaxReadFaces);
 
 //! Splits params into pipeline and request params and fills `r` (options, timeout_s). Exposed for
 //! the Hops endpoint, which builds its mesh itself.

@@ -606,7 +606,7 @@ struct Server::Impl {
         throw Error("unsupported_media_type",
                     "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
                     "model/ply, model/off, model/stl, application/octet-stream for Draco)", "Content-Type");
-      return api::parse_mesh_request(body, fmt, qp);
+      return api::parse_mesh_request(body, fmt, qp, cfg.max_faces);
     });
     body.clear();
     body.shrink_to_fit();

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -173,6 +174,63 @@ TEST(IoDraco, GarbageAndTruncation) {
   EXPECT_THROW(read_mesh_from_memory("DRACO garbage garbage", MeshFormat::Draco), IOError);
   EXPECT_THROW(read_mesh_from_memory(s.substr(0, s.size() / 2), MeshFormat::Draco), IOError);
   EXPECT_THROW(read_mesh_from_memory("", MeshFormat::Draco), IOError);
+}
+
+namespace {
+// Draco varints: 7 bits a byte, low first.
+size_t skip_varint(const std::string& s, size_t pos) {
+  while (static_cast<unsigned char>(s.at(pos)) & 0x80) ++pos;
+  return pos + 1;
+}
+std::string varint(uint64_t v) {
+  std::string r;
+  do {
+    r += static_cast<char>((v & 0x7f) | (v > 0x7f ? 0x80 : 0));
+    v >>= 7;
+  } while (v);
+  return r;
+}
+}  // namespace
+
+// libdraco reserves and fills tables for the header's face count before reading connectivity:
+// a 1.2e9-face claim in a few hundred bytes made it allocate 5 GB (CI fuzz finding). The claim
+// is refused first, naming the count; a claim over the caller's limit is TooLarge.
+TEST(IoDraco, FaceClaimIsCheckedBeforeDecoding) {
+  const std::string real = write_mesh_to_memory(mixed_mesh(), MeshFormat::Draco);
+  ASSERT_EQ(real.compare(0, 5, "DRACO"), 0);
+  ASSERT_EQ(real[8], 1) << "write_draco uses edgebreaker";  // header: DRACO, 2 version bytes, type, method
+  // Edgebreaker after the 11-byte header: traversal type, num_encoded_vertices, num_faces.
+  const size_t faces_at = skip_varint(real, 12), faces_end = skip_varint(real, faces_at);
+  const std::string edgebreaker = real.substr(0, faces_at) + varint(1'200'000'000) + real.substr(faces_end);
+  auto e = expect_error<IOError>([&] { read_mesh_from_memory(edgebreaker, MeshFormat::Draco); });
+  EXPECT_TRUE(contains(e.what(), "claims 1200000000 faces")) << e.what();
+  // Sequential method: the face count follows the header directly.
+  const std::string sequential = std::string("DRACO\x02\x02\x01\x00\x00\x00", 11) + varint(900'000'000) + varint(3) +
+                                 std::string(64, '\0');
+  e = expect_error<IOError>([&] { read_mesh_from_memory(sequential, MeshFormat::Draco); });
+  EXPECT_TRUE(contains(e.what(), "claims 900000000 faces")) << e.what();
+  // Under the byte bound but over the caller's limit.
+  auto big = expect_error<TooLarge>([&] { read_mesh_from_memory(real, MeshFormat::Draco, nullptr, 2); });
+  EXPECT_TRUE(contains(big.what(), "over the limit of 2")) << big.what();
+  EXPECT_EQ(read_mesh_from_memory(real, MeshFormat::Draco, nullptr, 15).num_faces(), 15);  // 15 triangles
+}
+
+// The byte bound leaves room for the best-compressing genuine file: a flat regular grid,
+// quantized, whose positions all predict exactly.
+TEST(IoDraco, HighlyCompressedGridPassesTheClaimCheck) {
+  PolyMesh grid;
+  const int n = 120;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) grid.V.push_back(Vec3(i, j, 0));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      int a = j * (n + 1) + i;
+      grid.F.push_back({a, a + 1, a + n + 2});
+      grid.F.push_back({a, a + n + 2, a + n + 1});
+    }
+  const std::string s = write_mesh_to_memory(grid, MeshFormat::Draco, {}, {.draco_quantization_bits = 8});
+  std::cout << "grid: " << grid.num_faces() << " faces in " << s.size() << " bytes\n";
+  EXPECT_EQ(read_mesh_from_memory(s, MeshFormat::Draco).num_faces(), grid.num_faces());
 }
 
 TEST(IoJson, ErrorsNameTheElement) {

@@ -17,9 +17,14 @@
 #include <sstream>
 #include <string_view>
 
+#include <draco/compression/config/compression_shared.h>
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
+#include <draco/compression/point_cloud/point_cloud_decoder.h>
+#include <draco/core/varint_decoding.h>
 #include <draco/mesh/mesh.h>
+#include <draco/metadata/geometry_metadata.h>
+#include <draco/metadata/metadata_decoder.h>
 
 #include "core/errors.h"
 #include "io/triangulate.h"
@@ -640,7 +645,53 @@ RawMesh read_stl(Sv s) {
 
 // -------------------------------------------------------------------------------------- Draco
 
-RawMesh read_draco(Sv s) {
+// libdraco sizes its tables from the face count in the connectivity header before it reads any
+// connectivity (edgebreaker reserves and fills 3 x num_faces corners): a 30-byte body claiming
+// 1.2e9 faces made it allocate 5 GB (found by CI's fuzz run). The count is read here first, the
+// way Draco 1.5 reads it, and refused when over `max_faces` or more than the bytes could hold.
+// Edgebreaker needs about 2 bits a face and a regular grid's positions predict to almost nothing,
+// so 64 faces a byte leaves a margin over any genuine file.
+constexpr long long kDracoMaxFacesPerByte = 64;
+
+void check_draco_face_claim(Sv s, long long max_faces) {
+  draco::DecoderBuffer b;
+  b.Init(s.data(), s.size());
+  draco::DracoHeader h;
+  if (!draco::PointCloudDecoder::DecodeHeader(&b, &h).ok() || h.encoder_type != draco::TRIANGULAR_MESH)
+    return;  // the decoder itself names what is wrong
+  const uint16_t version = DRACO_BITSTREAM_VERSION(h.version_major, h.version_minor);
+  b.set_bitstream_version(version);
+  if (version >= DRACO_BITSTREAM_VERSION(1, 3) && (h.flags & METADATA_FLAG_MASK)) {
+    draco::GeometryMetadata metadata;
+    if (!draco::MetadataDecoder().DecodeGeometryMetadata(&b, &metadata)) return;
+  }
+  // Counts are varints from bitstream 2.0 on (2.2 for the sequential method), uint32 before.
+  auto read_count = [&](uint16_t varint_from, uint32_t& v) {
+    return version < varint_from ? b.Decode(&v) : draco::DecodeVarint(&v, &b);
+  };
+  uint32_t faces = 0, ignored = 0;
+  if (h.encoder_method == draco::MESH_SEQUENTIAL_ENCODING) {
+    if (!read_count(DRACO_BITSTREAM_VERSION(2, 2), faces)) return;
+  } else if (h.encoder_method == draco::MESH_EDGEBREAKER_ENCODING) {
+    uint8_t traversal;
+    if (!b.Decode(&traversal)) return;
+    if (version < DRACO_BITSTREAM_VERSION(2, 2) && !read_count(DRACO_BITSTREAM_VERSION(2, 0), ignored))
+      return;  // num_new_vertices
+    if (!read_count(DRACO_BITSTREAM_VERSION(2, 0), ignored)) return;  // num_encoded_vertices
+    if (!read_count(DRACO_BITSTREAM_VERSION(2, 0), faces)) return;
+  } else {
+    return;
+  }
+  if (static_cast<long long>(faces) > kDracoMaxFacesPerByte * static_cast<long long>(s.size()) + 1024)
+    throw IOError("io: draco: the header claims " + std::to_string(faces) + " faces, more than " +
+                  std::to_string(s.size()) + " bytes can encode (corrupt or truncated)");
+  if (faces > max_faces)
+    throw TooLarge("io: draco: the mesh claims " + std::to_string(faces) + " faces, over the limit of " +
+                       std::to_string(max_faces), "body");
+}
+
+RawMesh read_draco(Sv s, long long max_faces) {
+  check_draco_face_claim(s, max_faces);
   draco::DecoderBuffer buf;
   buf.Init(s.data(), s.size());
   auto type = draco::Decoder::GetEncodedGeometryType(&buf);
@@ -980,7 +1031,8 @@ const char* to_string(MeshFormat f) {
   }
 }
 
-static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr);
+static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr,
+                              long long max_faces);
 
 RawMesh read_mesh(const std::string& path) {
   std::string bytes = read_file(path);
@@ -988,7 +1040,8 @@ RawMesh read_mesh(const std::string& path) {
   return read_mesh_from_memory(bytes, f);
 }
 
-RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceAttributes* attr) {
+RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceAttributes* attr,
+                              long long max_faces) {
   // application/octet-stream → Draco and text/plain → OBJ are guesses: let unmistakable
   // content (a PLY/OFF/STL/JSON/Draco signature) override them.
   if (format == MeshFormat::Unknown) {
@@ -1000,7 +1053,7 @@ RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceA
   }
   if (attr) *attr = {};
   try {
-    return read_by_format(bytes, format, attr);
+    return read_by_format(bytes, format, attr, max_faces);
   } catch (const Error&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -1010,13 +1063,14 @@ RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format, FaceA
   }
 }
 
-static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr) {
+static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceAttributes* attr,
+                              long long max_faces) {
   switch (format) {
     case MeshFormat::Obj: return read_obj(bytes);
     case MeshFormat::Off: return read_off(bytes);
     case MeshFormat::Ply: return read_ply(bytes, attr);
     case MeshFormat::Stl: return read_stl(bytes);
-    case MeshFormat::Draco: return read_draco(bytes);
+    case MeshFormat::Draco: return read_draco(bytes, max_faces);
     case MeshFormat::Json: {
       nlohmann::json j;
       try {

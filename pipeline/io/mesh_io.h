@@ -31,6 +31,9 @@ const char* to_string(MeshFormat f);
 //! Polygon soup as read; faces may be n-gons, indices are not checked.
 using RawMesh = PolyMesh;
 
+//! Largest face count any reader accepts (the API's ceiling for max_faces).
+constexpr long long kMaxReadFaces = 100'000'000;
+
 struct FaceAttributes;
 
 //! Format from the extension (sniffed from the bytes when the extension is unknown); throws IOError.
@@ -39,8 +42,10 @@ RawMesh read_mesh(const std::string& path);
 //! from text/plain) yield to an unmistakable signature in the bytes. Throws IOError on syntax errors and truncation (message names the
 //! line or element and what is missing), InvalidInput for JSON meshes with bad elements.
 //! PLY face properties "planarity" and "red/green/blue" are returned in `attr` when given.
+//! A Draco body whose header claims more than `max_faces` faces throws TooLarge before libdraco
+//! allocates for them (the other readers never allocate by a claim; callers check the result).
 RawMesh read_mesh_from_memory(const std::string& bytes, MeshFormat format,
-                              FaceAttributes* attr = nullptr);
+                              FaceAttributes* attr = nullptr, long long max_faces = kMaxReadFaces);
 RawMesh mesh_from_json(const nlohmann::json& j);  //!< throws InvalidInput naming "vertices[i]" etc.
 
 //! Per-face scalar and colour data written where the format supports it (PLY face properties).

@@ -25,6 +25,16 @@ import sys
 # -- base meshes ------------------------------------------------------------------------------
 
 
+def draco_varint(v):
+    """Draco's unsigned varint: 7 bits a byte, low bits first."""
+    out = b""
+    while True:
+        out += bytes([(v & 0x7F) | (0x80 if v > 0x7F else 0)])
+        v >>= 7
+        if not v:
+            return out
+
+
 def grid(n=8, m=8, z=lambda x, y: 0.0, offset=(0.0, 0.0, 0.0)):
     """Flat (or height-field) n×m grid of the unit square, two triangles per cell."""
     V = [[i / n + offset[0], j / m + offset[1], z(i / n, j / m) + offset[2]] for j in range(m + 1) for i in range(n + 1)]
@@ -313,6 +323,12 @@ def cases():
     add("ply_binary_list_count_255", ply_binary(sV, sF)[:-4] + b"\xff" + b"\0" * 8, "ply", "4xx",
         ["face", "truncat", "missing", "end", "short"])
     add("too_many_faces_for_limit", off(sV, bigF), "off", "4xx", ["limit", "exceed", "faces", "duplicate"])
+    # Draco (sequential method): the face count is a varint right after the 11-byte header;
+    # libdraco would allocate for it before reading anything else.
+    def draco_sequential_claim(nf, tail):
+        return b"DRACO\x02\x02\x01\x00\x00\x00" + draco_varint(nf) + b"\x03" + b"\0" * tail
+    add("draco_900M_face_claim", draco_sequential_claim(900_000_000, 64), "drc", "4xx", ["claims 900000000 faces"])
+    add("draco_face_claim_over_limit", draco_sequential_claim(3000, 100), "drc", "4xx", ["over the limit"])
     add("obj_huge_polygon", obj(gV, [list(range(len(gV)))]), "obj", "4xx_or_ok",
         ["face", "polygon", "triangulat", "manifold", "limit"])
 

@@ -18,9 +18,23 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from dupin_proc import Server, check_result, error_of  # noqa: E402
 
+sys.path.insert(0, os.path.join(HERE, "..", "bad_inputs"))
+from make_corpus import draco_varint  # noqa: E402
+
 CORPUS = os.path.join(HERE, "..", "bad_inputs", "make_corpus.py")
 TIMEOUT = float(os.environ.get("DUPIN_BAD_INPUT_TIMEOUT_S", "60"))
 MAX_FACES = 2000
+
+
+def edgebreaker_face_claim(drc, faces):
+    """`drc` (edgebreaker, as the server writes it) with its face count replaced: after the 11-byte
+    header come the traversal type and the varints num_encoded_vertices and num_faces."""
+    def varint_end(pos):
+        while drc[pos] & 0x80:
+            pos += 1
+        return pos + 1
+    at = varint_end(12)
+    return drc[:at] + draco_varint(faces) + drc[varint_end(at):]
 
 
 def judge(case, status, headers, body):
@@ -95,7 +109,8 @@ def main():
                                        ("draco_truncated_header", drc[:12], "4xx"),
                                        ("draco_bitflip_header", drc[:8] + bytes([drc[8] ^ 0xFF]) + drc[9:], "4xx_or_ok"),
                                        ("draco_zeroed_tail", drc[: len(drc) // 3] + b"\0" * (len(drc) - len(drc) // 3),
-                                        "4xx_or_ok")):
+                                        "4xx_or_ok"),
+                                       ("draco_1200M_face_claim", edgebreaker_face_claim(drc, 1_200_000_000), "4xx")):
                 with open(os.path.join(tmp, name + ".body"), "wb") as f:
                     f.write(data)
                 cases.append({"name": name, "file": name + ".body", "path": "/v1/remesh", "query": "method=tpi",
