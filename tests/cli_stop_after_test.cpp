@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 
 #include <unistd.h>
@@ -63,6 +64,12 @@ double max_planarity(const PolyMesh& m) {
   return mx;
 }
 
+double mean_planarity(const PolyMesh& m) {
+  double sum = 0;
+  for (const auto& f : measure_planarity(m)) sum += f.mean_percent;
+  return m.num_faces() ? sum / m.num_faces() : 0.0;
+}
+
 double max_vertex_move(const PolyMesh& a, const PolyMesh& b) {
   double mx = 0;
   for (int v = 0; v < a.num_vertices(); ++v) mx = std::max(mx, (a.V[v] - b.V[v]).norm());
@@ -81,11 +88,13 @@ TEST_F(CliStopAfter, ReshapeWritesTheUnplanarizedMesh) {
   EXPECT_EQ(r.F, d.F);
   EXPECT_EQ(e.F, d.F);
 
-  // The reshaped mesh is not yet planar; the finished one is (the 1 % default target).
-  const double pr = max_planarity(r), pd = max_planarity(d);
-  EXPECT_GT(pr, 1.0);
+  // The reshaped mesh is not yet planar; the finished one is (the 1 % max and 0.1 % mean targets).
+  const double pr = max_planarity(r), pd = max_planarity(d), mr = mean_planarity(r), md = mean_planarity(d);
+  std::cout << "planarity max/mean %: reshaped " << pr << " / " << mr << ", done " << pd << " / " << md << "\n";
   EXPECT_LE(pd, 1.0 + 1e-6);
-  EXPECT_GT(pr, 2 * pd);
+  EXPECT_LE(md, 0.1 + 1e-6);
+  EXPECT_GT(pr, pd);
+  EXPECT_GT(mr, 2 * md);
   // The surface spans [-1, 1]²: moves are relative to that size.
   EXPECT_GT(max_vertex_move(r, d), 1e-3) << "planarization moved nothing";
   EXPECT_GT(max_vertex_move(e, r), 1e-3) << "reshaping moved nothing";

@@ -103,6 +103,29 @@ TEST(Planarity, SymmetricTwistedQuadClosedForm) {
   EXPECT_NEAR(p.plane_distance, h / std::sqrt(1 + 4 * h * h), 1e-12);
 }
 
+// A concave hexagon whose run (0,0) (2,0) (3,1) (5,1) turns left then right: its diagonals
+// (3,1) and (3,1) are parallel. Planar, it scores 0 on every run (the parallel-line fallback gave
+// the in-plane offset, 20 %). Lifting a vertex by ε keeps the score proportional to ε, where the
+// unguarded line distance divides by sin θ of the diagonals and blows up as they align.
+TEST(Planarity, NearlyParallelDiagonalsAreNotAmplified) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Vec3(3, -1, 2).normalized()).toRotationMatrix();
+  std::vector<Vec3> V = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(3, 1, 0), Vec3(5, 1, 0), Vec3(5, 3, 0), Vec3(0, 3, 0)};
+  for (auto& v : V) v = R * v;
+  EXPECT_NEAR(measure_face_planarity(one_face(V), 0).max_percent, 0, 1e-12);
+  for (double tilt : {1e-2, 1e-3, 1e-4}) {  // diagonals nearly parallel, not exactly
+    for (double eps : {1e-4, 1e-3}) {
+      auto W = V;
+      W[3] = R * Vec3(5, 1 + tilt, eps);  // (5,1) nudged in plane (tilt) and out of it (ε)
+      const auto p = measure_face_planarity(one_face(W), 0);
+      // ε out of plane on runs with diagonals ~3 long: a well-conditioned run would score
+      // about 100·ε/3; the guard allows at most 1/sin 15° ≈ 4 times more, never 1/sin θ.
+      EXPECT_LT(p.max_percent, 4 * 100 * eps * 1.1) << "tilt " << tilt << " eps " << eps;
+      EXPECT_GT(p.max_percent, 0);
+      EXPECT_LT(p.plane_distance, eps);
+    }
+  }
+}
+
 // A hexagon with runs of different planarity: mean, RMS and max differ and are consistent.
 TEST(Planarity, RunsAggregate) {
   auto V = regular_hexagon(Eigen::Matrix3d::Identity(), Vec3::Zero());

@@ -22,14 +22,20 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kStraightTolerance = 10.0 * kPi / 180;
 constexpr double kReflexTolerance = kStraightTolerance;
 
-// Distance between the infinite lines a + s·u and b + t·w (falls back to point–line distance
-// when they are parallel, where the common normal is undefined).
+// Distance between the diagonal lines a + s·u and b + t·w, measured along their common normal.
+// Runs through a reflex vertex (S-shaped runs of concave hexagons and clipped boundary cells) can
+// have nearly parallel diagonals; there the common normal swings into the face's plane and the
+// line distance measures an in-plane offset, amplified by 1/sin θ (a boundary cell flat to 0.06 %
+// of its edge scored 54 %; exactly parallel diagonals of a planar run scored their offset). Below
+// kMinDiagonalAngle the divisor is held at sin(kMinDiagonalAngle)·|u||w|: continuous, equal to the
+// paper's figure for every run whose diagonals meet at 15° or more, zero for coplanar points.
+constexpr double kMinDiagonalAngle = 15.0 * kPi / 180;
+
 double line_distance(const Vec3& a, const Vec3& u, const Vec3& b, const Vec3& w) {
   const Vec3 n = u.cross(w);
-  const double nn = n.norm(), scale = u.norm() * w.norm();
-  if (nn > 1e-12 * scale) return std::abs((b - a).dot(n)) / nn;
-  const double ul = u.norm();
-  return ul > 0 ? (b - a).cross(u).norm() / ul : (b - a).norm();
+  const double floor = std::sin(kMinDiagonalAngle) * u.norm() * w.norm();
+  if (!(floor > 0)) return 0.0;  // a diagonal of zero length: the run has three distinct points
+  return std::abs((b - a).dot(n)) / std::max(n.norm(), floor);
 }
 
 // Best-fit plane (PCA) of a point set: centroid and unit normal (smallest covariance direction),

@@ -11,7 +11,9 @@ namespace dupin {
 
 //! Paper planarity of one face: mean over its runs of four consecutive vertices (i..i+3 for every
 //! i, cyclically) of distance between the diagonals (i,i+2) and (i+1,i+3) / mean diagonal length,
-//! in percent. Triangles are 0.
+//! in percent. Triangles are 0. Where a run's diagonals are within 15° of parallel (runs through a
+//! reflex vertex) the line distance is ill-conditioned: it is divided by sin 15°·|u||w| instead of
+//! |u × w|, which is continuous, conservative, and zero for coplanar points (measure.cpp).
 struct FacePlanarity {
   double mean_percent = 0;       //!< the paper's figure
   double rms_percent = 0;        //!< RMS over runs
