@@ -73,18 +73,20 @@ void run_row(const Input& in, const PipelineOptions& opt, const char* method) {
         interior += n;
         if (d == 3) deg3 += n;
       }
-      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.3f | %.1f | %.1f | %.1f | %.4f | %.4f | %ld |\n",
+      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.3f | %.1f | %.1f | %.1f | %.1f | %.4f | %.4f | %ld |\n",
                   in.name.c_str(), method, ntri, s.structure.num_faces, hex, s.structure.num_non_hex,
                   in.read_seconds, stage_seconds(r, {"validate"}), stage_seconds(r, {"curvature", "metric", "curvature_shape"}),
                   stage_seconds(r, {"field", "param"}), stage_seconds(r, {"extract", "reshape", "tpi"}),
                   stage_seconds(r, {"planarize"}), stage_seconds(r, {"measure"}), total, s.planarity_mean, s.planarity_max,
                   100.0 * s.fraction_planar, 100.0 * hex / std::max(1, s.structure.num_faces),
+                  100.0 * (s.structure.num_interior_faces - s.structure.num_interior_non_hex) /
+                      std::max(1, s.structure.num_interior_faces),
                   100.0 * deg3 / std::max(1, interior), s.distance.max, s.distance.mean, peak_rss_mb());
     } catch (const std::exception& e) {
       std::string msg = e.what();
       std::replace(msg.begin(), msg.end(), '|', '/');
       if (msg.size() > 90) msg = msg.substr(0, 90) + "...";
-      std::printf("| %s | %s | %d | failed: %s |||||||||||||||||\n", in.name.c_str(), method, ntri, msg.c_str());
+      std::printf("| %s | %s | %d | failed: %s ||||||||||||||||||\n", in.name.c_str(), method, ntri, msg.c_str());
     }
     std::fflush(stdout);
     _exit(0);
@@ -92,7 +94,7 @@ void run_row(const Input& in, const PipelineOptions& opt, const char* method) {
   int status = 0;
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status))
-    std::printf("| %s | %s | | crashed (signal %d) |||||||||||||||||\n", in.name.c_str(), method,
+    std::printf("| %s | %s | | crashed (signal %d) ||||||||||||||||||\n", in.name.c_str(), method,
                 WIFSIGNALED(status) ? WTERMSIG(status) : -1);
 }
 
@@ -167,8 +169,8 @@ void print_stage_header() {
 }
 
 void print_header() {
-  std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_read | t_validate | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_measure | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | method | #tri | #faces | #hex | #non-hex | t_read | t_validate | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_measure | t_total | planarity mean %% | planarity max %% | faces ≤1 %% | hex %% | interior hex %% | deg-3 %% | Hausdorff %% | mean dist %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
 std::vector<Input> generated_inputs() {

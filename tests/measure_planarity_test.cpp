@@ -157,6 +157,8 @@ TEST(Structure, HexFlower) {
   EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{6, 7}}));
   EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{3, 6}}));
   EXPECT_EQ(s.num_non_hex, 0);
+  EXPECT_EQ(s.num_interior_faces, 1);  // the centre: each of the ring has two boundary edges
+  EXPECT_EQ(s.num_interior_non_hex, 0);
   EXPECT_EQ(s.convex_hex, 7);
   EXPECT_EQ(s.euler_characteristic, 24 - 30 + 7);
   EXPECT_EQ(s.boundary_loops, 1);
@@ -172,6 +174,8 @@ TEST(Structure, MixedDegreesAndFlip) {
   EXPECT_TRUE(s.manifold);
   EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{4, 2}, {6, 6}}));
   EXPECT_EQ(s.num_non_hex, 2);
+  EXPECT_EQ(s.num_interior_faces, 2);  // the two halves of the centre
+  EXPECT_EQ(s.num_interior_non_hex, 2);
   EXPECT_EQ(s.euler_characteristic, 1);
   EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{3, 4}, {4, 2}}));
   // Flipping one outer hexagon makes its shared edges run the same way twice.

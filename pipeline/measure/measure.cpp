@@ -195,6 +195,14 @@ StructureStats measure_structure(const PolyMesh& m) {
       on_boundary[a] = on_boundary[b] = 1;
     }
   }
+  for (const auto& F : m.F) {
+    bool interior = true;
+    for (size_t i = 0; i < F.size() && interior; ++i)
+      interior = directed.count(key(F[(i + 1) % F.size()], F[i])) > 0;
+    if (!interior) continue;
+    ++s.num_interior_faces;
+    if (F.size() != 6) ++s.num_interior_non_hex;
+  }
   s.euler_characteristic = s.num_vertices - edges + s.num_faces;
   for (int v = 0; v < m.num_vertices(); ++v)
     if (used[v] && !on_boundary[v]) s.interior_vertices_by_degree[degree[v]]++;
@@ -252,6 +260,8 @@ nlohmann::json to_json(const MeshStatistics& s, bool per_face) {
         {"num_faces", st.num_faces},
         {"num_vertices", st.num_vertices},
         {"num_non_hex", st.num_non_hex},
+        {"num_interior_faces", st.num_interior_faces},
+        {"num_interior_non_hex", st.num_interior_non_hex},
         {"convex_hex", st.convex_hex},
         {"rectangular_hex", st.rectangular_hex},
         {"concave_hex", st.concave_hex},

@@ -52,6 +52,9 @@ struct StructureStats {
   std::map<int, int> faces_by_degree;            //!< degree → count
   std::map<int, int> interior_vertices_by_degree;
   int num_faces = 0, num_vertices = 0, num_non_hex = 0;
+  //! Faces with no boundary edge, and how many of them are not hexagons: away from the boundary
+  //! (where cells are clipped) every non-hex face should be a singularity.
+  int num_interior_faces = 0, num_interior_non_hex = 0;
   int convex_hex = 0, rectangular_hex = 0, concave_hex = 0;
   int euler_characteristic = 0, boundary_loops = 0;
   bool manifold = true;
