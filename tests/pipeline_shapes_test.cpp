@@ -76,8 +76,9 @@ TEST(Pipeline, FineSphereHasTheTopologicalMinimumOfSingularities) {
 
 TEST(Pipeline, BigPanelsBecomePlanar) {
   // 53 hexagons on an 864-triangle canopy and 96 on a Schwarz P cell: a planar panel this big
-  // stands off the surface by more than the absolute 0.5 % distance limit; the limit's share of
-  // the edge length gives it room (and the distance is reported).
+  // stands off the surface by more than the absolute 0.5 % distance limit. Two things give it
+  // room: the limit's share of the edge length, and holding the vertices that reach the limit
+  // on it while the others go on flattening. With neither, the panels stay bent.
   for (const char* name : {"canopy", "schwarz_p"}) {
     GeneratorOptions g;
     g.resolution = 24;
@@ -88,6 +89,9 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
     EXPECT_LT(r.statistics.planarity_max, 1.0) << name;
     EXPECT_LT(r.statistics.distance.max, 2.0) << name << ": Hausdorff, % of the diagonal";
     opt.planarize.max_surface_distance_edge_fraction = 0;
+    const PipelineResult held = run_pipeline(to_poly(m), opt);
+    EXPECT_LT(held.statistics.planarity_max, 1.0) << name;
+    opt.planarize.hold_at_distance_limit = false;
     const PipelineResult absolute = run_pipeline(to_poly(m), opt);
     EXPECT_GT(absolute.statistics.planarity_max, 1.0) << name;
   }

@@ -133,8 +133,9 @@ TEST(PlanarizeOptions, WarnsWhenReferenceHasNoBoundary) {
 }
 
 // Faces that do not fit the local curvature (convex hexagons with axial edges on a cylinder,
-// convex hexagons on a saddle) can only be made planar far from the surface: the solver stops
-// before any vertex leaves the distance limit, and says so.
+// convex hexagons on a saddle) can only be made planar far from the surface. No vertex ever
+// leaves the distance limit: by default the vertices that reach it are held on it while the
+// others go on (the target is reached here); without holding the solver stops and says so.
 TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
   std::vector<std::pair<std::string, TriMesh>> inputs = {
       {"cylinder", make_cylinder(1.0, 3.0, 32, 16)},
@@ -143,19 +144,25 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
     normalize(ref);
     PolyMesh dual = centroid_dual(ref);
     add_noise(dual, 0.05);
-    PlanarizeOptions opt;
-    opt.max_surface_distance_edge_fraction = 0;  // the absolute limit alone (its room for big panels: below)
-    auto r = planarize(dual, ref, opt);
-    EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
-    double max_d = 0;
-    for (const auto& v : r.mesh.V) max_d = std::max(max_d, distance_to_surface(ref, v));
-    EXPECT_LE(max_d, opt.max_surface_distance + 1e-12) << name;
-    if (r.report.stopped_by_distance) {
-      EXPECT_FALSE(r.report.warnings.empty()) << name;
+    for (bool hold : {true, false}) {
+      PlanarizeOptions opt;
+      opt.max_surface_distance_edge_fraction = 0;  // the absolute limit alone (its room for big panels: below)
+      opt.hold_at_distance_limit = hold;
+      auto r = planarize(dual, ref, opt);
+      EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
+      double max_d = 0;
+      for (const auto& v : r.mesh.V) max_d = std::max(max_d, distance_to_surface(ref, v));
+      EXPECT_LE(max_d, opt.max_surface_distance + 1e-12) << name;
+      if (hold) {
+        EXPECT_TRUE(r.report.reached_target) << name;
+      } else if (r.report.stopped_by_distance) {
+        EXPECT_FALSE(r.report.warnings.empty()) << name;
+      }
+      std::cout << name << " convex dual, hold " << hold << ": max " << r.report.max_planarity_before << " -> "
+                << r.report.max_planarity_after << " %, mean " << r.report.mean_planarity_after
+                << " %, stopped by distance " << r.report.stopped_by_distance << ", held "
+                << r.report.held_vertices << ", distance " << max_d << "\n";
     }
-    std::cout << name << " convex dual: max " << r.report.max_planarity_before << " -> "
-              << r.report.max_planarity_after << " %, mean " << r.report.mean_planarity_after
-              << " %, stopped by distance " << r.report.stopped_by_distance << ", distance " << max_d << "\n";
   }
 }
 

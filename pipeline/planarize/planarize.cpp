@@ -245,6 +245,22 @@ class Solver {
         X_.row(v) = projector_.closest_on_boundary(X_.row(v).transpose(), boundary_hint_[v]).transpose();
   }
 
+  //! Pulls every free vertex farther than `limit` from the input surface back onto that offset
+  //! (along the line to its closest point); returns how many moved.
+  int hold_within(double limit) {
+    int held = 0;
+    for (int v = 0; v < n_; ++v) {
+      if (free_index_[v] < 0) continue;
+      const Vec3 x = X_.row(v).transpose();
+      const Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v], true);
+      const double d = (x - cp).norm();
+      if (d <= limit) continue;
+      X_.row(v) = (cp + (x - cp) * (limit / d)).transpose();
+      ++held;
+    }
+    return held;
+  }
+
   void distances(double& surface, double& boundary) {
     surface = boundary = 0;
     for (int v = 0; v < n_; ++v) {
@@ -549,7 +565,15 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
       anderson.reset();
       ++rep.anderson_rejections;
     }
-    if (e.max_distance > distance_limit) {
+    if (opt.hold_at_distance_limit && e.max_distance > distance_limit) {
+      // Vertices that would leave the limit are held on it; the others go on flattening.
+      rep.held_vertices = std::max(rep.held_vertices, solver.hold_within(distance_limit));
+      if (opt.snap_boundary) solver.snap_boundary();
+      e = solver.local_step();
+      next = solver.phase_energy(e);
+      rep.stopped_by_distance = true;
+    }
+    if (e.max_distance > distance_limit * (1 + 1e-9)) {
       // Planar faces only far from the surface: the input's faces do not fit the local
       // curvature (convex hexagons on a saddle, say). Keep the last iterate within the limit.
       solver.set_free_positions(x);

@@ -52,6 +52,9 @@ struct PlanarizeOptions {
   //! ... or than this fraction of the mean edge length, if larger: a planar panel on a curved
   //! surface stands off it by about edge²·κ/2, so big panels need room to become flat.
   double max_surface_distance_edge_fraction = 0.15;
+  //! A vertex a step would take beyond the distance limit is pulled back onto it (a projection,
+  //! like the boundary snap) while the others go on; false: stop at the last iterate within it.
+  bool hold_at_distance_limit = true;
   int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
   bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
@@ -71,7 +74,8 @@ struct PlanarizeReport {
   double seconds = 0;                //!< wall time of the whole stage
   double cpu_seconds = 0;            //!< CPU time of the calling thread (robust on a loaded machine)
   bool reached_target = false;       //!< every face below target_planarity (the mean target is a wish)
-  bool stopped_by_distance = false;  //!< stopped because max_surface_distance would have been exceeded
+  bool stopped_by_distance = false;  //!< the distance limit held vertices back or stopped the solver
+  int held_vertices = 0;             //!< most vertices held on the distance limit in one step
   std::vector<double> max_history, mean_history;  //!< planarity (%) at the start and after each iteration
   std::vector<std::string> warnings;
 };
