@@ -85,6 +85,8 @@ const std::vector<Entry>& entries() {
     t.push_back(integer("planarize_iterations", 0, 100000, "maximum planarization iterations", &P::planarize, &PlanarizeOptions::max_iterations));
     t.push_back(number("closeness_weight", 0, 1e6, "planarization: attraction to the input surface", &P::planarize, &PlanarizeOptions::w_closeness));
     t.push_back(number("fairness_weight", 0, 1e6, "planarization: fairness (regular hexagons)", &P::planarize, &PlanarizeOptions::w_fairness));
+    t.push_back(number("surface_distance_limit", 1e-6, 1, "planarization: no vertex moves farther than this from the input surface (fraction of the bbox diagonal; grows to 0.15 x the mean edge length for big panels)", &P::planarize, &PlanarizeOptions::max_surface_distance));
+    t.push_back(boolean("hold_at_distance_limit", "planarization: vertices reaching the distance limit are held on it while the rest flatten (false: stop there)", &P::planarize, &PlanarizeOptions::hold_at_distance_limit));
     t.push_back({{"planarize_method", "string", {}, 0, 0, {"plane", "quad_runs"},
                   "plane: best-fit plane per face; quad_runs: planarity of consecutive 4-vertex runs (Liu 2006)"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.planarize.method == PlanarizeMethod::Plane ? "plane" : "quad_runs"); },

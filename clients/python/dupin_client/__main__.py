@@ -13,8 +13,9 @@ from .options import Options
 _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "delta_min": float,
           "delta_max": float, "tau": float, "a": float, "umbilic_anisotropy": float, "lambda": float, "planarity_target": float,
           "planarize_iterations": int, "closeness_weight": float, "fairness_weight": float,
+          "surface_distance_limit": float,
           "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float}
-_BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend")
+_BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend", "hold_at_distance_limit")
 
 
 def _bool(s):

@@ -28,6 +28,8 @@ class Options:
     planarize_iterations: Optional[int] = None
     closeness_weight: Optional[float] = None
     fairness_weight: Optional[float] = None
+    surface_distance_limit: Optional[float] = None  # max vertex distance to the input, fraction of the diagonal (0.005)
+    hold_at_distance_limit: Optional[bool] = None   # hold vertices at that limit and go on (true) or stop
     planarize_method: Optional[str] = None   # "plane" | "quad_runs"
     fixed_vertices: Optional[List[int]] = None
     sliver_fraction: Optional[float] = None  # merge boundary cells below this fraction of a cell (0.05)
