@@ -10,7 +10,7 @@
 #      DUPIN_ASAN_BUILD_DIR (default ./build-asan; DUPIN_FUZZ_BUILD_DIR is accepted too),
 #      FUZZ_JOBS (targets run at once, default 1),
 #      FUZZ_KEEP_GOING=1 (libFuzzer -fork=1 -ignore_crashes=1: collect every crash, not only the first),
-#      FUZZ_SEED (libFuzzer -seed; scripts/test.sh fixes it so a CI run is reproducible)
+#      FUZZ_SEED (libFuzzer -seed; scripts/test.sh fixes it: same mutations, not the same coverage path)
 # usage: scripts/fuzz.sh [extra libFuzzer flags]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -19,6 +19,8 @@ bash scripts/sanitize.sh
 echo "test.sh: ASan + UBSan build + ctest passed in $((SECONDS - t1)) s"
 
 t2=$SECONDS
-# A fixed libFuzzer seed: the same commit fuzzes the same inputs (vary FUZZ_SEED to explore).
+# A fixed libFuzzer seed fixes the mutation sequence, but the run is bounded in time and coverage
+# feedback varies between runs, so what a run reaches still varies (vary FUZZ_SEED to explore;
+# run scripts/fuzz.sh longer with FUZZ_KEEP_GOING=1 before a release).
 FUZZ_SEED=${FUZZ_SEED:-1} FUZZ_SECONDS=${FUZZ_SECONDS:-45} FUZZ_JOBS=${FUZZ_JOBS:-$(nproc)} bash scripts/fuzz.sh
 echo "test.sh: fuzzing passed in $((SECONDS - t2)) s; total $((SECONDS - t0)) s"
