@@ -452,13 +452,10 @@ struct Server::Impl {
     t_log.faces_in = static_cast<int>(r.mesh.F.size());
   }
 
+  // No draining check here: the handlers refuse new requests on arrival, and one that arrived
+  // before SIGTERM is in flight (drain waits for it) even while its body is still being parsed.
   Outcome run(const httplib::Request& req, api::RemeshRequest&& request) {
     Outcome out;
-    if (draining) {
-      metrics.rejected("draining");
-      out.failure = {503, "busy", "server: shutting down, retry on another instance", "", true};
-      return out;
-    }
     apply_limits(request);
     const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg.timeout_s) : cfg.timeout_s;
     double sleep_ms = 0;
