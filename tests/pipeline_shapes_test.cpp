@@ -3,6 +3,8 @@
 // diagonal, and the structure is hex-dominant.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "generate/generators.h"
 #include "pipeline.h"
 
@@ -47,6 +49,13 @@ TEST_P(PipelineShapes, PlanarManifoldCloseHexDominant) {
   EXPECT_LT(s.distance.max, 0.5) << "Hausdorff below 0.5 % of the bbox diagonal";
   int hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
   EXPECT_GT(hex, 0.6 * s.structure.num_faces) << "hex-dominant";
+  // Away from the boundary every non-hexagon is a singular cell (a cone of the field), unless
+  // the map flipped somewhere: fill faces cover those triangles (monkey saddle at this size).
+  const bool flipped = std::any_of(r.warnings.begin(), r.warnings.end(),
+                                   [](const std::string& w) { return w.find("flipped") != std::string::npos; });
+  if (!flipped)
+    EXPECT_EQ(s.structure.num_interior_non_hex, r.num_singularities)
+        << s.structure.num_interior_faces << " interior faces";
   ASSERT_EQ(r.planarity.size(), r.mesh.F.size());
   ASSERT_EQ(r.face_type.size(), r.mesh.F.size());
   ASSERT_EQ(r.planarity_before.size(), r.mesh.F.size());
