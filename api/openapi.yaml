@@ -251,6 +251,9 @@ components:
           description: paper planarity in percent after planarization
         planarity_before:
           type: number
+        distance:
+          type: number
+          description: the face's max distance to the input surface in percent of the input's bbox diagonal (absent when compute_distance is false)
         type:
           type: string
           enum: [hex_convex, hex_rectangular, hex_concave, pentagon, heptagon, polygon, boundary_cell]

@@ -13,6 +13,7 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
                      {"planarity_before", f < r.planarity_before.size() ? r.planarity_before[f] : 0.0},
                      {"type", to_string(r.face_type[f])},
                      {"curvature", to_string(r.face_class[f])}});
+    if (f < r.surface_distance.size()) faces.back()["distance"] = r.surface_distance[f];
   }
   j["faces"] = std::move(faces);
   j["statistics"] = to_json(r.statistics, false);

@@ -283,6 +283,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     return s;
   });
   for (auto& fp : result.statistics.face_planarity) result.planarity.push_back(fp.mean_percent);
+  result.surface_distance = result.statistics.distance.face_max;
   if (result.planarity_before.size() != result.planarity.size()) result.planarity_before = result.planarity;
 
   result.mesh = std::move(merged);

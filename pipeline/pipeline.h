@@ -54,6 +54,9 @@ struct PipelineResult {
   PolyMesh mesh;                          //!< in model units
   std::vector<double> planarity_before;   //!< #F paper planarity (%) before planarization
   std::vector<double> planarity;          //!< #F after
+  //! #F each face's max distance to the input surface, % of its bbox diagonal (empty when
+  //! compute_distance is off)
+  std::vector<double> surface_distance;
   std::vector<FaceType> face_type;        //!< #F
   std::vector<CurvatureClass> face_class; //!< #F curvature class at the face's cell
   MeshStatistics statistics;              //!< measured against the validated input

@@ -74,3 +74,16 @@ TEST(ApiResult, AnalysisOnlyWhenAsked) {
   EXPECT_EQ(j["analysis"]["face_class"][0], "elliptic");
   EXPECT_EQ(j["analysis"]["d_max"][0][1], 1.0);
 }
+
+// Each face carries its distance to the input surface when it was measured, and only then.
+TEST(ApiResult, PerFaceDistanceWhenMeasured) {
+  PipelineResult r;
+  r.face_type = {FaceType::HexConvex, FaceType::Pentagon};
+  r.face_class = {CurvatureClass::Elliptic, CurvatureClass::Elliptic};
+  r.planarity = {0.1, 0.2};
+  EXPECT_FALSE(api::result_to_json(r, false)["faces"][0].contains("distance"));
+  r.surface_distance = {0.03, 0.25};
+  auto j = api::result_to_json(r, false);
+  EXPECT_EQ(j["faces"][0]["distance"], 0.03);
+  EXPECT_EQ(j["faces"][1]["distance"], 0.25);
+}

@@ -1,6 +1,8 @@
 // Measures: two-sided surface distance on known offsets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -60,6 +62,28 @@ TEST(Distance, FlatPatchOffsetIsExact) {
   EXPECT_NEAR(s.rms, expected, 1e-9);
   EXPECT_NEAR(s.max, expected, 1e-9);
   EXPECT_NEAR(s.max_in_to_out, expected, 1e-9);
+  ASSERT_EQ(s.face_max.size(), lifted.F.size());
+  for (double d : s.face_max) EXPECT_NEAR(d, expected, 1e-9);
+}
+
+// Per face: lifting one vertex of a flat patch moves only the faces around it, and the farthest
+// face is the one-sided max.
+TEST(Distance, PerFaceMaxIsLocal) {
+  TriMesh ref = make_roof(1.0, 16);
+  for (auto& p : ref.V) p.z() = 0;
+  PolyMesh out = to_poly(ref);
+  const int lifted = 100;
+  out.V[lifted].z() = 0.05;
+  const auto s = measure_distance(ref, out, 5);
+  ASSERT_EQ(s.face_max.size(), out.F.size());
+  double mx = 0;
+  for (int f = 0; f < out.num_faces(); ++f) {
+    const bool around = std::find(out.F[f].begin(), out.F[f].end(), lifted) != out.F[f].end();
+    if (around) EXPECT_NEAR(s.face_max[f], 0.05 * 100 / bbox_diagonal(ref.V), 1e-9) << f;
+    else EXPECT_NEAR(s.face_max[f], 0, 1e-12) << f;
+    mx = std::max(mx, s.face_max[f]);
+  }
+  EXPECT_NEAR(mx, s.max_out_to_in, 1e-12);
 }
 
 // A smaller output covering part of the reference: out → in is 0, in → out sees the uncovered part.

@@ -59,6 +59,9 @@ TEST_P(PipelineShapes, PlanarManifoldCloseHexDominant) {
   ASSERT_EQ(r.planarity.size(), r.mesh.F.size());
   ASSERT_EQ(r.face_type.size(), r.mesh.F.size());
   ASSERT_EQ(r.planarity_before.size(), r.mesh.F.size());
+  ASSERT_EQ(r.surface_distance.size(), r.mesh.F.size());
+  EXPECT_NEAR(*std::max_element(r.surface_distance.begin(), r.surface_distance.end()), s.distance.max_out_to_in, 1e-12)
+      << "the farthest panel is the one-sided Hausdorff distance";
 }
 
 INSTANTIATE_TEST_SUITE_P(Generated, PipelineShapes,

@@ -42,9 +42,11 @@ struct Sided {
 
 // Samples `source` triangles (their corners, for the max, and area-weighted interior samples, for
 // mean and RMS) against the tree of the other surface.
-// `samples[i]` is the number of samples of source triangle i.
+// `samples[i]` is the number of samples of source triangle i. With `owner`, the max over each
+// triangle's samples also goes to (*owner_max)[owner[i]].
 Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>& samples,
-                     const std::vector<Vec3>& corners, const Tree& tree) {
+                     const std::vector<Vec3>& corners, const Tree& tree,
+                     const std::vector<int>* owner = nullptr, std::vector<double>* owner_max = nullptr) {
   std::vector<std::vector<Vec3>> bary_by_count;
   Sided s;
   double wsum = 0, dsum = 0, d2sum = 0, dmax = 0;
@@ -65,6 +67,7 @@ Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>
       dsum += w * d;
       d2sum += w * d2;
       dmax = std::max(dmax, d);
+      if (owner) (*owner_max)[(*owner)[i]] = std::max((*owner_max)[(*owner)[i]], d);
     }
   }
   if (wsum > 0) {
@@ -82,7 +85,7 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   if (output.num_faces() == 0) throw InvalidInput("measure: output mesh has no faces", "output");
   samples_per_face = std::max(samples_per_face, 1);
   std::vector<Triangle> ref, out;
-  std::vector<int> ref_samples, out_samples;  // per triangle
+  std::vector<int> ref_samples, out_samples, out_owner;  // per triangle; out_owner: its output face
   ref.reserve(reference.num_faces());
   for (const auto& f : reference.F)
     for (int v : f)
@@ -109,6 +112,7 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
     for (int i = 0; i < n; ++i) {
       out.emplace_back(to_point(c), to_point(output.V[F[i]]), to_point(output.V[F[(i + 1) % n]]));
       out_samples.push_back(per_fan);
+      out_owner.push_back(f);
     }
   }
   if (out.empty()) throw InvalidInput("measure: output mesh has no polygon with 3 or more vertices", "output");
@@ -119,22 +123,32 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
     if (used[v]) out_corners.push_back(output.V[v]);
   // Degenerate triangles break CGAL's closest-point code; they add nothing to the surface.
   ref_samples.assign(ref.size(), samples_per_face);
-  auto drop_degenerate = [](std::vector<Triangle>& T, std::vector<int>& counts) {
+  auto drop_degenerate = [](std::vector<Triangle>& T, std::vector<int>& counts, std::vector<int>* owner) {
     size_t k = 0;
     for (size_t i = 0; i < T.size(); ++i)
-      if (!T[i].is_degenerate()) T[k] = T[i], counts[k++] = counts[i];
+      if (!T[i].is_degenerate()) {
+        T[k] = T[i];
+        counts[k] = counts[i];
+        if (owner) (*owner)[k] = (*owner)[i];
+        ++k;
+      }
     T.resize(k);
     counts.resize(k);
+    if (owner) owner->resize(k);
   };
-  drop_degenerate(ref, ref_samples);
-  drop_degenerate(out, out_samples);
+  drop_degenerate(ref, ref_samples, nullptr);
+  drop_degenerate(out, out_samples, &out_owner);
   if (ref.empty()) throw InvalidInput("measure: reference mesh has only degenerate faces", "reference");
   if (out.empty()) throw InvalidInput("measure: output mesh has only degenerate faces", "output");
 
   Tree ref_tree(ref.begin(), ref.end()), out_tree(out.begin(), out.end());
   ref_tree.accelerate_distance_queries();
   out_tree.accelerate_distance_queries();
-  const Sided o2i = sample_against(out, out_samples, out_corners, ref_tree);
+  std::vector<double> face_max(output.num_faces(), 0.0);
+  const Sided o2i = sample_against(out, out_samples, out_corners, ref_tree, &out_owner, &face_max);
+  for (int f = 0; f < output.num_faces(); ++f)
+    if (output.F[f].size() >= 3)
+      for (int v : output.F[f]) face_max[f] = std::max(face_max[f], std::sqrt(ref_tree.squared_distance(to_point(output.V[v]))));
   std::vector<uint8_t> ref_used(reference.num_vertices(), 0);
   std::vector<Vec3> ref_corners;  // unreferenced vertices are not part of the surface
   for (const auto& f : reference.F)
@@ -152,6 +166,8 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   s.mean = 0.5 * (o2i.mean + i2o.mean) * pct;
   s.rms = std::sqrt(0.5 * (o2i.rms * o2i.rms + i2o.rms * i2o.rms)) * pct;
   s.max = std::max(o2i.max, i2o.max) * pct;
+  for (double& d : face_max) d *= pct;
+  s.face_max = std::move(face_max);
   return s;
 }
 

@@ -34,6 +34,9 @@ struct DistanceStats {
   double rms = 0;   //!< sqrt of the average of the two one-sided mean squares
   double max = 0;   //!< max of both sides: the (sampled) Hausdorff distance
   double mean_out_to_in = 0, max_out_to_in = 0, mean_in_to_out = 0, max_in_to_out = 0;
+  //! #F of the output: each face's farthest sample or corner from the reference (a panel's
+  //! stand-off from the design surface); 0 for faces with fewer than 3 vertices.
+  std::vector<double> face_max;
 };
 DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8);
 

@@ -89,6 +89,9 @@ class RemeshTest(unittest.TestCase):
         for p in r.planarity:
             self.assertTrue(0 <= p < 100, p)
         self.assertIn("structure", r.statistics)
+        # Every face's distance to the input; the farthest is the one-sided Hausdorff distance.
+        self.assertEqual(len(r.distance), r.num_faces)
+        self.assertAlmostEqual(max(r.distance), r.statistics["distance"]["max_out_to_in"], places=9)
 
     def test_remesh_with_options_object(self):
         v, f = height_field(8, kind="dome")

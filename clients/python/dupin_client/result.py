@@ -4,7 +4,8 @@ from .obj import obj_text, write_obj
 
 class Result:
     """vertices [[x,y,z]...], faces [[i,j,k,...]...] (0-based), per-face planarity (percent, the
-    paper's diagonal-distance measure), planarity_before, face_types ("hex_convex", ...),
+    paper's diagonal-distance measure), planarity_before, distance (per face, % of the input's
+    bbox diagonal), face_types ("hex_convex", ...),
     curvature (per-face class), statistics, validation, times (seconds per stage), warnings,
     and raw (the whole JSON answer)."""
 
@@ -16,6 +17,8 @@ class Result:
         per_face = data.get("faces", [])
         self.planarity = [f.get("planarity", 0.0) for f in per_face]
         self.planarity_before = [f.get("planarity_before", 0.0) for f in per_face]
+        # per face: max distance to the input surface, % of its bbox diagonal (None if not measured)
+        self.distance = [f.get("distance") for f in per_face]
         self.face_types = [f.get("type") for f in per_face]
         self.curvature = [f.get("curvature") for f in per_face]
         self.statistics = data.get("statistics", {})
