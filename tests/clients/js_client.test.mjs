@@ -61,6 +61,8 @@ describe('against a server', () => {
     assert.ok(r.faceTypes.some((t) => t.startsWith('hex_')), JSON.stringify(r.faceTypeCounts()));
     for (const p of r.planarity) assert.ok(p >= 0 && p < 100, String(p));
     assert.ok('structure' in r.statistics);
+    assert.equal(r.distance.length, r.faces.length);
+    assert.ok(Math.abs(Math.max(...r.distance) - r.statistics.distance.max_out_to_in) < 1e-9);
   });
 
   test('camelCase params, OBJ in, JSON and OBJ out', async () => {

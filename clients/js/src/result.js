@@ -10,6 +10,7 @@ export class Result {
     const perFace = data.faces ?? [];
     this.planarity = perFace.map((f) => f.planarity ?? 0);          // percent, paper measure
     this.planarityBefore = perFace.map((f) => f.planarity_before ?? 0);
+    this.distance = perFace.map((f) => f.distance ?? null);         // to the input, % of its diagonal
     this.faceTypes = perFace.map((f) => f.type);                    // "hex_convex", ...
     this.curvature = perFace.map((f) => f.curvature);               // per-face curvature class
     this.statistics = data.statistics ?? {};
