@@ -7,7 +7,8 @@
 Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces (int),
                       params (str: extra parameters, JSON or name=value lines), server (str), run (bool)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
-                      face), colors (per face), panels (one coloured mesh per face, for preview),
+                      face), distance (per face, to the input surface, % of its bbox diagonal),
+                      colors (per face), panels (one coloured mesh per face, for preview),
                       types (per face), stats (text), log (text)
 
 Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
@@ -132,6 +133,8 @@ def summarize(result):
     for key in ("num_non_hex", "singularities"):
         if key in st:
             lines.append("  {}: {}".format(key, st[key]))
+    if "distance" in st:
+        lines.append("  max distance to the input: {:.3g} % of its diagonal".format(st["distance"].get("max", 0.0)))
     if "total" in result.times:
         lines.append("time: {:.2f} s".format(result.times["total"]))
     lines += ["warning: " + w for w in result.warnings]
@@ -206,7 +209,7 @@ def face_panel(vertices, face, color):
 
 # ---- the component --------------------------------------------------------------------------
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None):
-    out = {"polylines": [], "phex": None, "planarity": [], "colors": [], "panels": [], "types": [],
+    out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "colors": [], "panels": [], "types": [],
            "stats": "", "log": ""}
     if not run:
         out["log"] = "set run to True to remesh"
@@ -225,6 +228,7 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     out["polylines"] = [polyline_curve(result.vertices, f) for f in result.faces]
     out["phex"] = ngon_mesh(result.vertices, result.faces)
     out["planarity"] = list(result.planarity)
+    out["distance"] = [d if d is not None else 0.0 for d in result.distance]
     out["colors"] = [to_color(c) for c in rgb]
     out["panels"] = [face_panel(result.vertices, f, c) for f, c in zip(result.faces, out["colors"])]
     out["types"] = list(result.face_types)
@@ -239,3 +243,4 @@ if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are 
                        _g.get("params"), _g.get("server"), _g.get("run", True))
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
+    distance = _o["distance"]

@@ -96,6 +96,8 @@ class ComponentTest(unittest.TestCase):
         self.assertEqual(len(out["colors"]), n)
         self.assertEqual(len(out["panels"]), n)
         self.assertEqual(len(out["types"]), n)
+        self.assertEqual(len(out["distance"]), n)
+        self.assertTrue(all(d >= 0 for d in out["distance"]))
         for c in out["polylines"]:
             self.assertTrue(c.IsClosed)
         phex = out["phex"]
