@@ -139,6 +139,7 @@ describe('against a server', () => {
         curves++;
         assert.ok(g.isClosed);
         assert.ok(Number.isFinite(Number(o.attributes().getUserString('dupin.planarity_percent'))));
+        assert.ok(Number.isFinite(Number(o.attributes().getUserString('dupin.distance_percent'))));
       }
     }
     assert.equal(meshes, 2);

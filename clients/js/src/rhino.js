@@ -80,6 +80,7 @@ export async function write3dm(path, items) {
       fa.name = `${name} face ${i}`;
       fa.layerIndex = faceLayer;
       fa.setUserString('dupin.planarity_percent', String(result.planarity[i] ?? 0));
+      if (result.distance[i] != null) fa.setUserString('dupin.distance_percent', String(result.distance[i]));
       fa.setUserString('dupin.type', String(result.faceTypes[i] ?? ''));
       doc.objects().add(pl.toPolylineCurve(), fa);
     });
