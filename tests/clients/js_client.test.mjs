@@ -156,9 +156,13 @@ describe('busy server', () => {
 
   // Occupies the only worker: retries until it gets it, returns once /readyz shows it busy.
   const busy = async () => (await (await fetch(`${srv.url}/readyz`)).json().catch(() => ({}))).workers_busy ?? 0;
+  // The worker is freed a little after its answer is sent (much later under the sanitizers).
+  async function idle() {
+    for (const end = Date.now() + 5000; Date.now() < end && (await busy()) > 0;) await new Promise((res) => setTimeout(res, 20));
+  }
   async function hold(ms) {
     const { vertices, faces } = heightField(4);
-    for (const end = Date.now() + 5000; Date.now() < end && (await busy()) > 0;) await new Promise((res) => setTimeout(res, 20));
+    await idle();
     const p = new Client(srv.url, { retries: 20, backoff: 0.02, maxBackoff: 0.05 })
       .remesh(vertices, faces, { method: 'tpi', _test_sleep_ms: ms });
     p.catch(() => {});  // awaited by the caller
@@ -187,6 +191,7 @@ describe('busy server', () => {
 
   test('timeout', async () => {
     const { vertices, faces } = heightField(4);
+    await idle();
     await assert.rejects(new Client(srv.url, { timeout: 0.5, retries: 0 }).remesh(vertices, faces, { method: 'tpi', _test_sleep_ms: 2000 }),
       (e) => e.code === 'timeout');
     await new Promise((r) => setTimeout(r, 2000));

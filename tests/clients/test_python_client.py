@@ -211,9 +211,7 @@ class BusyServerTest(unittest.TestCase):
                 out["result"] = c.remesh(v, f, method="tpi", _test_sleep_ms=ms)
             except DupinError as e:
                 out["error"] = e
-        deadline = time.time() + 5
-        while time.time() < deadline and _readyz(self.server.url).get("workers_busy", 0) > 0:
-            time.sleep(0.02)  # the previous held request must be gone first
+        self._wait_idle()
         t = threading.Thread(target=run)
         t.start()
         deadline = time.time() + 5
@@ -224,6 +222,13 @@ class BusyServerTest(unittest.TestCase):
             time.sleep(0.02)
         t.join()
         self.fail("the held request never took the worker")
+
+    def _wait_idle(self):
+        # The previous test's request must be gone first: the worker is freed a little after its
+        # answer is sent (much later under the sanitizers).
+        deadline = time.time() + 5
+        while time.time() < deadline and _readyz(self.server.url).get("workers_busy", 0) > 0:
+            time.sleep(0.02)
 
     def test_503_without_retry(self):
         t, out = self._hold(1500)
@@ -258,6 +263,7 @@ class BusyServerTest(unittest.TestCase):
 
     def test_timeout(self):
         v, f = height_field(4)
+        self._wait_idle()
         c = Client(self.server.url, timeout=0.5, retries=0)
         with self.assertRaises(DupinError) as e:
             c.remesh(v, f, method="tpi", _test_sleep_ms=2000)
