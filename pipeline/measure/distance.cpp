@@ -94,7 +94,6 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   for (const auto& f : reference.F) ref.emplace_back(to_point(reference.V[f[0]]), to_point(reference.V[f[1]]), to_point(reference.V[f[2]]));
   // Polygons as fans around their vertex centroid: exact for planar convex faces, and a
   // reasonable surface for slightly non-planar ones.
-  std::vector<Vec3> out_corners;
   for (int f = 0; f < output.num_faces(); ++f) {
     const auto& F = output.F[f];
     if (F.size() < 3) continue;
@@ -119,8 +118,6 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   std::vector<uint8_t> used(output.num_vertices(), 0);
   for (const auto& F : output.F)
     for (int v : F) used[v] = 1;
-  for (int v = 0; v < output.num_vertices(); ++v)
-    if (used[v]) out_corners.push_back(output.V[v]);
   // Degenerate triangles break CGAL's closest-point code; they add nothing to the surface.
   ref_samples.assign(ref.size(), samples_per_face);
   auto drop_degenerate = [](std::vector<Triangle>& T, std::vector<int>& counts, std::vector<int>* owner) {
@@ -144,11 +141,14 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   Tree ref_tree(ref.begin(), ref.end()), out_tree(out.begin(), out.end());
   ref_tree.accelerate_distance_queries();
   out_tree.accelerate_distance_queries();
-  std::vector<double> face_max(output.num_faces(), 0.0);
-  const Sided o2i = sample_against(out, out_samples, out_corners, ref_tree, &out_owner, &face_max);
+  // Output corners count for the max, once each: the one-sided max and every face's max.
+  std::vector<double> face_max(output.num_faces(), 0.0), corner(output.num_vertices(), 0.0);
+  Sided o2i = sample_against(out, out_samples, {}, ref_tree, &out_owner, &face_max);
+  for (int v = 0; v < output.num_vertices(); ++v)
+    if (used[v]) o2i.max = std::max(o2i.max, corner[v] = std::sqrt(ref_tree.squared_distance(to_point(output.V[v]))));
   for (int f = 0; f < output.num_faces(); ++f)
     if (output.F[f].size() >= 3)
-      for (int v : output.F[f]) face_max[f] = std::max(face_max[f], std::sqrt(ref_tree.squared_distance(to_point(output.V[v]))));
+      for (int v : output.F[f]) face_max[f] = std::max(face_max[f], corner[v]);
   std::vector<uint8_t> ref_used(reference.num_vertices(), 0);
   std::vector<Vec3> ref_corners;  // unreferenced vertices are not part of the surface
   for (const auto& f : reference.F)

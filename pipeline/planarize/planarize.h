@@ -19,7 +19,8 @@
 // coordinates, Anderson extrapolation (undone when it raises the energy), projection of the
 // boundary vertices onto the boundary polyline (hard by projection; w_b damps motion across it).
 // Faces that do not fit the local curvature (convex hexagons on a saddle) only become planar far
-// from the surface; the max_surface_distance guard stops before that and warns.
+// from the surface; the max_surface_distance limit holds their vertices on it (or, with
+// hold_at_distance_limit off, stops the solver there and warns).
 #pragma once
 #include <string>
 #include <vector>
@@ -47,8 +48,8 @@ struct PlanarizeOptions {
                                           //!< fairness gives way, closeness stays strong so vertices do not drift
   int soft_window = 4;            //!< soft phase ends when max planarity fell by < soft_progress over this many iterations
   double soft_progress = 0.05;    //!< relative progress over `soft_window` iterations below which the soft phase ends
-  double max_surface_distance = 0.005;  //!< stop (keeping the last iterate) before any vertex gets farther
-                                        //!< than this from the input surface (normalised units: 0.5 % of the diagonal)
+  double max_surface_distance = 0.005;  //!< no vertex ends farther than this from the input surface
+                                        //!< (normalised units: 0.5 % of the diagonal)
   //! ... or than this fraction of the mean edge length, if larger: a planar panel on a curved
   //! surface stands off it by about edge²·κ/2, so big panels need room to become flat.
   double max_surface_distance_edge_fraction = 0.15;
