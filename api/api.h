@@ -40,4 +40,11 @@ nlohmann::json error_json(const std::string& code, const std::string& message, c
 //! HTTP status for an error code of the dupin::Error hierarchy.
 int http_status_for(const std::string& code);
 
+//! Strict decimal number: optional '-', digits, optional fraction and exponent, nothing else (no
+//! hex "0x10", no "inf", no spaces; strtod alone accepts all of those). False when malformed or
+//! not finite.
+bool parse_decimal(const std::string& s, double* out);
+//! Strict decimal integer: optional '-', digits only; false when malformed or outside long long.
+bool parse_integer(const std::string& s, long long* out);
+
 }  // namespace dupin::api

@@ -10,6 +10,7 @@
 
 #include "api.h"
 #include "core/errors.h"
+#include "io/json_stream.h"
 
 namespace dupin::api::hops {
 namespace {
@@ -64,22 +65,16 @@ nlohmann::json decode_data(const nlohmann::json& item, const std::string& field)
     throw InvalidInput("hops: " + field + " must be an object {\"type\", \"data\"}", field);
   const auto& d = item["data"];
   if (!d.is_string()) return d;
-  const auto& s = d.get_ref<const std::string&>();
-  try {
-    return nlohmann::json::parse(s);
-  } catch (const nlohmann::json::parse_error&) {
-    return d;  // an unquoted string ("dupin")
-  }
+  // Depth-bounded as the body is: the decoded value is copied and dumped (both recursive).
+  bool malformed = false;
+  nlohmann::json v = parse_json_bounded(d.get_ref<const std::string&>(), "hops", field, kMaxJsonDepth, -1, &malformed);
+  return malformed ? d : v;  // malformed: an unquoted string ("dupin")
 }
 
 double as_number(const nlohmann::json& v, const std::string& field) {
   if (v.is_number()) return v.get<double>();
-  if (v.is_string()) {
-    const auto& s = v.get_ref<const std::string&>();
-    char* end = nullptr;
-    double x = std::strtod(s.c_str(), &end);
-    if (!s.empty() && end == s.c_str() + s.size()) return x;
-  }
+  double x = 0;
+  if (v.is_string() && parse_decimal(v.get_ref<const std::string&>(), &x)) return x;
   throw InvalidInput("hops: " + field + " must be a number", field);
 }
 
@@ -113,9 +108,8 @@ std::vector<int> parse_path(const std::string& key, const std::string& field) {
   std::stringstream ss(s);
   std::string part;
   while (std::getline(ss, part, ';')) {
-    char* end = nullptr;
-    long v = std::strtol(part.c_str(), &end, 10);
-    if (part.empty() || end != part.c_str() + part.size() || v < 0)
+    long long v = -1;
+    if (!parse_integer(part, &v) || v < 0 || v > 2147483647LL)
       throw InvalidInput("hops: bad tree path '" + key + "'", field);
     out.push_back(static_cast<int>(v));
   }

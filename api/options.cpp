@@ -108,6 +108,10 @@ const std::vector<Entry>& entries() {
                  }});
     t.push_back(number("weld_tolerance", 0, 0.1, "weld input vertices closer than this fraction of the bbox diagonal", &P::validate, &ValidateOptions::weld_tolerance));
     t.push_back(integer("max_faces", 1, 1e8, "largest accepted input (triangles after triangulation)", &P::validate, &ValidateOptions::max_faces));
+    t.push_back({{"max_output_faces", "integer", {}, 1, 1e8, {},
+                  "refuse (422, naming the smallest hex_size allowed) when the estimated output has more faces; capped by the server"},
+                 [](const PipelineOptions& o) { return nlohmann::json(o.max_output_faces); },
+                 [](PipelineOptions& o, const nlohmann::json& v) { o.max_output_faces = v.get<int>(); }});
     PipelineOptions defaults;
     for (auto& e : t) e.spec.default_value = e.get(defaults);
     return t;
@@ -136,8 +140,11 @@ nlohmann::json coerce(const OptionSpec& s, const nlohmann::json& v, const std::s
   }
   if (s.type == "array") {
     if (!v.is_array()) throw bad("must be an array of integers");
+    // Unsigned above 2^63 would read back negative, and anything above 2^31 - 1 wrap in get<int>.
     for (auto& x : v)
-      if (!x.is_number_integer() || x.get<long long>() < 0) throw bad("must contain non-negative integers");
+      if (!x.is_number_integer() || (x.is_number_unsigned() ? x.get<uint64_t>() > 2147483647u
+                                                             : x.get<long long>() < 0 || x.get<long long>() > 2147483647LL))
+        throw bad("must contain integers in [0, 2147483647]");
     return v;
   }
   if (s.type == "boolean") {
@@ -147,17 +154,22 @@ nlohmann::json coerce(const OptionSpec& s, const nlohmann::json& v, const std::s
       if (str == "true" || str == "1") return true;
       if (str == "false" || str == "0") return false;
     }
-    if (v.is_number_integer() && (v.get<int>() == 0 || v.get<int>() == 1)) return v.get<int>() == 1;
+    // Compared as 64-bit: get<int>() would wrap 4294967296 to 0 (false).
+    if (v.is_number_unsigned() && v.get<uint64_t>() <= 1) return v.get<uint64_t>() == 1;
+    if (v.is_number_integer() && !v.is_number_unsigned() && (v.get<long long>() == 0 || v.get<long long>() == 1))
+      return v.get<long long>() == 1;
     throw bad("must be a boolean");
   }
   double x;
   if (v.is_number()) {
     x = v.get<double>();
   } else if (v.is_string()) {
+    // Decimal only: strtod alone would read "0x10" as 16 and " 5" as 5.
     const auto& str = v.get_ref<const std::string&>();
-    char* end = nullptr;
-    x = std::strtod(str.c_str(), &end);
-    if (str.empty() || end != str.c_str() + str.size()) throw bad("must be a number (got '" + str + "')");
+    long long i = 0;
+    if (s.type == "integer" ? !parse_integer(str, &i) : !parse_decimal(str, &x))
+      throw bad("must be a decimal " + s.type + " (got '" + str + "')");
+    if (s.type == "integer") x = static_cast<double>(i);
   } else {
     throw bad("must be a " + s.type);
   }
@@ -227,7 +239,7 @@ int http_status_for(const std::string& code) {
   if (code == "invalid_input" || code == "io") return 400;
   if (code == "too_large") return 413;
   if (code == "unsupported_media_type") return 415;
-  if (code == "topology" || code == "solver") return 422;
+  if (code == "topology" || code == "solver" || code == "output_too_large") return 422;
   if (code == "busy") return 503;
   if (code == "cancelled" || code == "timeout") return 504;
   return 500;

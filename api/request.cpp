@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <sstream>
 
 #include "api.h"
 #include "core/errors.h"
+#include "io/json_stream.h"
 
 namespace dupin::api {
 namespace {
@@ -33,6 +35,49 @@ const OptionSpec* find_spec(const std::string& name) {
 
 }  // namespace
 
+bool parse_decimal(const std::string& s, double* out) {
+  size_t i = 0;
+  const size_t n = s.size();
+  auto digits = [&] {
+    const size_t b = i;
+    while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+    return i > b;
+  };
+  if (i < n && (s[i] == '-' || s[i] == '+')) ++i;
+  const bool whole = digits();
+  bool frac = false;
+  if (i < n && s[i] == '.') {
+    ++i;
+    frac = digits();
+  }
+  if (!whole && !frac) return false;
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < n && (s[i] == '-' || s[i] == '+')) ++i;
+    if (!digits()) return false;
+  }
+  if (i != n) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + n || !std::isfinite(x)) return false;
+  *out = x;
+  return true;
+}
+
+bool parse_integer(const std::string& s, long long* out) {
+  size_t i = s.empty() || (s[0] != '-' && s[0] != '+') ? 0 : 1;
+  if (i == s.size()) return false;
+  for (size_t k = i; k < s.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(s[k]))) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (errno == ERANGE || end != s.c_str() + s.size()) return false;
+  *out = v;
+  return true;
+}
+
 bool is_request_param(const std::string& name) { return name == "timeout_s" || name.rfind("_test_", 0) == 0; }
 
 nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query) {
@@ -48,9 +93,8 @@ nlohmann::json params_from_query(const std::multimap<std::string, std::string>& 
       while (std::getline(ss, item, ',')) {
         item = trim(item);
         if (item.empty()) continue;
-        char* end = nullptr;
-        long long v = std::strtoll(item.c_str(), &end, 10);
-        if (end != item.c_str() + item.size() || v < 0 || v > 2147483647LL)
+        long long v = -1;
+        if (!parse_integer(item, &v) || v < 0 || v > 2147483647LL)
           throw InvalidInput("params: " + key + " must be a comma-separated list of vertex indices (got '" + item + "')",
                              "params." + key);
         arr.push_back(v);
@@ -82,10 +126,7 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params) {
     if (v.is_number()) {
       t = v.get<double>();
     } else if (v.is_string()) {
-      const auto& s = v.get_ref<const std::string&>();
-      char* end = nullptr;
-      t = std::strtod(s.c_str(), &end);
-      ok = !s.empty() && end == s.c_str() + s.size();
+      ok = parse_decimal(v.get_ref<const std::string&>(), &t);
     } else {
       ok = false;
     }
@@ -108,34 +149,27 @@ void check_json_depth(const nlohmann::json& j, int max_depth, const std::string&
   }
 }
 
-RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
-    std::ostringstream m;
-    m << "request: malformed JSON at byte " << e.byte << " (" << e.what() << ")";
-    throw InvalidInput(m.str(), "body");
-  } catch (const nlohmann::json::exception& e) {  // e.g. a number literal that overflows a double
-    throw InvalidInput(std::string("request: malformed JSON (") + e.what() + ")", "body");
-  }
-  check_json_depth(j, kMaxJsonDepth, "body");
+RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params, long long max_faces) {
+  // The mesh arrays stream into the mesh without a DOM; depth and size are bounded while parsing.
+  StreamedJson s = parse_json_streaming(body, {.max_faces = max_faces}, "request");
+  const nlohmann::json& j = s.doc;
   if (!j.is_object()) throw InvalidInput("request: the body must be a JSON object {\"mesh\": ..., \"params\": ...}", "body");
   // {"vertices", "faces"} at the top level is accepted as a mesh without params.
-  nlohmann::json mesh_json;
   nlohmann::json params = query_params.is_object() ? query_params : nlohmann::json::object();
-  const bool bare = !j.contains("mesh") && (j.contains("vertices") || j.contains("faces"));
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const auto& k = it.key();
-    if (bare ? (k == "vertices" || k == "faces" || k == "params") : (k == "mesh" || k == "params")) continue;
+  const bool bare = !j.contains("mesh") && (s.top.has_vertices || s.top.has_faces);
+  // The first unknown member in name order (as a DOM would list them; the streamed ones included).
+  std::vector<std::string> unknown;
+  if (!bare && s.top.has_vertices) unknown.push_back("vertices");
+  if (!bare && s.top.has_faces) unknown.push_back("faces");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "params" && (bare || it.key() != "mesh")) unknown.push_back(it.key());
+  if (!unknown.empty()) {
+    const std::string k = *std::min_element(unknown.begin(), unknown.end());
     throw InvalidInput("request: unknown member '" + k + "' (expected \"mesh\" and \"params\")", k);
   }
-  if (bare) {
-    mesh_json = {{"vertices", j.value("vertices", nlohmann::json())}, {"faces", j.value("faces", nlohmann::json())}};
-  } else {
+  if (!bare) {
     if (!j.contains("mesh")) throw InvalidInput("request: missing \"mesh\": {\"vertices\": [[x,y,z],...], \"faces\": [[i,j,k],...]}", "mesh");
-    mesh_json = j["mesh"];
-    if (!mesh_json.is_object()) throw InvalidInput("request: \"mesh\" must be an object with \"vertices\" and \"faces\"", "mesh");
+    if (!j["mesh"].is_object()) throw InvalidInput("request: \"mesh\" must be an object with \"vertices\" and \"faces\"", "mesh");
   }
   if (j.contains("params")) {
     const auto& p = j["params"];
@@ -144,8 +178,12 @@ RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& 
       for (auto it = p.begin(); it != p.end(); ++it) params[it.key()] = it.value();
   }
   RemeshRequest r;
-  apply_params(r, params);  // options first: a bad param is reported before a big mesh is read
-  r.mesh = mesh_from_json(mesh_json);
+  apply_params(r, params);  // options first: a bad param is reported before a bad mesh element
+  StreamedMesh& m = bare ? s.top : s.nested;
+  if (!m.vertices_array) throw InvalidInput("io: JSON mesh needs \"vertices\": an array of [x, y, z]", "vertices");
+  if (!m.faces_array) throw InvalidInput("io: JSON mesh needs \"faces\": an array of vertex index arrays", "faces");
+  m.throw_if_bad();
+  r.mesh = std::move(m.mesh);
   return r;
 }
 

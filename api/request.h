@@ -32,13 +32,16 @@ nlohmann::json params_from_query(const std::multimap<std::string, std::string>& 
 //! Iterative: nlohmann's copy, dump and compare recurse, so a 2 MB body of 1M '[' would
 //! overflow a handler thread's stack (it crashed the server) once the value is copied.
 void check_json_depth(const nlohmann::json& j, int max_depth, const std::string& field);
-constexpr int kMaxJsonDepth = 64;
+constexpr int kMaxJsonDepth = 64;  //!< same as io/json_stream.h's dupin::kMaxJsonDepth
 
 //! Parses a JSON body: {"mesh": {"vertices", "faces"}, "params": {...}}. `query_params` (from
 //! params_from_query) are defaults that the body's params override. Throws InvalidInput with
-//! field "body" for malformed JSON, "mesh"/"params" for missing or mistyped members, and the
-//! mesh reader's field ("vertices[3]") for bad elements.
-RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params = nlohmann::json::object());
+//! field "body" for malformed JSON or nesting deeper than kMaxJsonDepth, "mesh"/"params" for
+//! missing or mistyped members, and the mesh reader's field ("vertices[3]") for bad elements.
+//! The mesh arrays are streamed (io/json_stream.h): no DOM for them, and TooLarge as soon as
+//! more than `max_faces` faces have been read.
+RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params = nlohmann::json::object(),
+                                 long long max_faces = kMaxReadFaces);
 
 //! Parses a raw mesh body of the given format with params from the query string. A Draco body
 //! claiming more faces than the request's max_faces or `max_faces` throws TooLarge unread.

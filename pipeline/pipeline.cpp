@@ -187,6 +187,7 @@ void validate_options(const PipelineOptions& o) {
   require(o.planarize.max_iterations >= 0, "planarize_iterations", "must be >= 0");
   require(o.planarize.w_closeness >= 0 && o.planarize.w_fairness >= 0, "closeness_weight", "weights must be >= 0");
   require(o.validate.max_faces >= 1, "max_faces", "must be >= 1");
+  require(o.max_output_faces >= 1, "max_output_faces", "must be >= 1");
   require(o.validate.weld_tolerance >= 0 && o.validate.weld_tolerance <= 0.1, "weld_tolerance", "must be in [0, 0.1]");
 }
 
@@ -210,6 +211,8 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     TriTopology topo = num_components == 1 ? input.topology : build_topology(part);
     ParamOptions param_opt = opt.param;
     param_opt.hex_size = opt.hex_size / norm.scale;
+    param_opt.max_cells = std::max<long long>(1, opt.max_output_faces - merged.num_faces());
+    param_opt.model_scale = norm.scale;
     const int auto_target = std::max(1, int(std::lround(0.4 * unit.num_faces())));
     const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
     param_opt.target_faces = std::max(1, int(std::lround(double(total_target) * part.num_faces() / unit.num_faces())));

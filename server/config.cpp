@@ -51,6 +51,10 @@ const std::vector<Setting>& settings() {
       {"max-body-mb", {"DUPIN_MAX_BODY_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_body_mb = to_double(v, n, 0); }},
       {"max-decompressed-mb", {"DUPIN_MAX_DECOMPRESSED_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_decompressed_mb = to_double(v, n, 0); }},
       {"max-faces", {"DUPIN_MAX_FACES"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_faces = to_int(v, n, 1, 100'000'000); }},
+      {"max-output-faces", {"DUPIN_MAX_OUTPUT_FACES"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_output_faces = to_int(v, n, 1, 100'000'000); }},
+      {"max-headers", {"DUPIN_MAX_HEADERS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_headers = to_int(v, n, 1, 100000); }},
+      {"max-header-kb", {"DUPIN_MAX_HEADER_KB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_header_kb = to_int(v, n, 1, 1 << 20); }},
+      {"max-client-connections", {"DUPIN_MAX_CLIENT_CONNECTIONS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_client_connections = to_int(v, n, 0, 1 << 20); }},
       {"timeout-s", {"DUPIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.timeout_s = to_double(v, n, 0.001); }},
       {"retry-after-s", {"DUPIN_RETRY_AFTER_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.retry_after_s = to_double(v, n, 0); }},
       {"drain-timeout-s", {"DUPIN_DRAIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.drain_timeout_s = to_double(v, n, 0); }},
@@ -136,9 +140,14 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --max-body-mb X        DUPIN_MAX_BODY_MB     largest request body (default 64; 413 above)
   --max-decompressed-mb X DUPIN_MAX_DECOMPRESSED_MB  largest gzip body once inflated (default 512)
   --max-faces N          DUPIN_MAX_FACES       largest mesh in triangles (default 2000000; 413 above)
+  --max-output-faces N   DUPIN_MAX_OUTPUT_FACES  largest estimated output in faces (default 2000000; 422 naming the smallest hex_size)
+  --max-headers N        DUPIN_MAX_HEADERS     header lines per request (default 100; 431 above)
+  --max-header-kb N      DUPIN_MAX_HEADER_KB   request line + headers in KiB (default 64; 431 above)
+  --max-client-connections N DUPIN_MAX_CLIENT_CONNECTIONS  open connections per client address (default 64; 503 above,
+                         /livez and /readyz exempt; 0 = no cap; behind a proxy every request comes from its address)
   --timeout-s X          DUPIN_TIMEOUT_S       default and maximum time per request (default 300; 504)
   --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
-  --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5)
+  --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5), then cancel it and exit within 1 s more
   --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
   --viewer-dir DIR       DUPIN_VIEWER_DIR      web viewer files served at /viewer/ (default: the source tree's clients/viewer/dist; "" = off)
   --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms and _test_fail_stage params (tests only)

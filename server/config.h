@@ -17,6 +17,10 @@ struct ServerConfig {
   double max_body_mb = 64;       //!< --max-body-mb, DUPIN_MAX_BODY_MB: request body as sent (413 above)
   double max_decompressed_mb = 512;  //!< --max-decompressed-mb, DUPIN_MAX_DECOMPRESSED_MB: gzip body once inflated
   int max_faces = 2'000'000;     //!< --max-faces, DUPIN_MAX_FACES: triangles after triangulation (413 above)
+  int max_output_faces = 2'000'000;  //!< --max-output-faces, DUPIN_MAX_OUTPUT_FACES: estimated output faces (422 above)
+  int max_headers = 100;         //!< --max-headers, DUPIN_MAX_HEADERS: header lines per request (431 above)
+  int max_header_kb = 64;        //!< --max-header-kb, DUPIN_MAX_HEADER_KB: request line + headers in KiB (431 above)
+  int max_client_connections = 64;  //!< --max-client-connections, DUPIN_MAX_CLIENT_CONNECTIONS: per client address (503 above; 0 = no cap)
   double timeout_s = 300;        //!< --timeout-s, DUPIN_TIMEOUT_S: default and maximum per-request deadline (504)
   double retry_after_s = 2;      //!< --retry-after-s, DUPIN_RETRY_AFTER_S: Retry-After on 503
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5

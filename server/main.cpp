@@ -1,5 +1,7 @@
 // dupin-server entry point: configuration, signals (SIGTERM/SIGINT → graceful drain), serve.
+#include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <pthread.h>
@@ -37,16 +39,24 @@ int main(int argc, char** argv) {
                  "dupin-server listening on %s:%d (%d workers, queue %d)\n"
                  "  try: curl -s http://127.0.0.1:%d/v1/info\n",
                  cfg.host.c_str(), port, cfg.effective_workers(), cfg.queue, port);
-    std::thread signals([&server, set] {
+    std::atomic<bool> clean{true};
+    std::thread signals([&server, &clean, set] {
       int sig = 0;
       sigwait(&set, &sig);
       std::fprintf(stderr, "dupin-server: signal %d, draining\n", sig);
-      server.drain_and_stop();
+      clean = server.drain_and_stop();
     });
     server.listen();
     // listen() returns after drain_and_stop(); if it ended for another reason, wake the waiter.
     if (!server.draining()) pthread_kill(signals.native_handle(), SIGTERM);
     signals.join();
+    if (!clean && server.busy_workers() > 0) {
+      // Joining the workers would wait for a stage that ignores its cancel token: the drain
+      // timeout bounds the exit, so leave without them.
+      std::fprintf(stderr, "dupin-server: stopped (%d jobs abandoned at the drain timeout)\n", server.busy_workers());
+      std::fflush(stderr);
+      std::_Exit(0);
+    }
     std::fprintf(stderr, "dupin-server: stopped\n");
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";

@@ -13,12 +13,14 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "api.h"
 #include "core/errors.h"
 #include "hops.h"
+#include "io/json_stream.h"
 #include "io/mesh_io.h"
 #include "metrics.h"
 #include "pipeline.h"
@@ -30,6 +32,7 @@
 #include <dirent.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include "connection.h"
 #include "http_pool.h"
 #include <poll.h>
 #include <sys/socket.h>
@@ -172,6 +175,40 @@ std::string route_of(const std::string& path) {
   return "other";
 }
 
+// The methods each endpoint answers (for 405 and its Allow header); empty for unknown paths.
+std::string allowed_methods(const std::string& path) {
+  if (path == "/v1/remesh" || path == "/solve") return "POST";
+  if (path == "/remesh") return "GET, POST";
+  if (path == "/v1/info" || path == "/livez" || path == "/readyz" || path == "/metrics" || path == "/" || path == "/viewer")
+    return "GET";
+  return {};
+}
+
+// A static-file path the viewer may serve: httplib decodes %00 into a NUL that the file system
+// call then truncates at ("index.html\0.png" opened index.html), so the decoded path is checked
+// before it reaches the file handler: no control bytes, no backslash, no "." or ".." segment, and
+// the resolved file (symlinks followed) inside the folder.
+bool static_path_ok(const std::string& path, const std::string& prefix, const std::string& dir) {
+  for (unsigned char c : path)
+    if (c < 0x20 || c == 0x7f || c == '\\') return false;
+  std::string rest = path.substr(prefix.size());
+  size_t start = 0;
+  while (start <= rest.size()) {
+    size_t end = rest.find('/', start);
+    if (end == std::string::npos) end = rest.size();
+    const std::string seg = rest.substr(start, end - start);
+    if (seg == "." || seg == "..") return false;
+    start = end + 1;
+  }
+  std::error_code ec;
+  const auto root = std::filesystem::weakly_canonical(dir, ec);
+  if (ec) return false;
+  const auto file = std::filesystem::weakly_canonical(root / rest, ec);
+  if (ec) return false;
+  const auto rel = file.lexically_relative(root);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
 std::string new_error_id() {
   static std::atomic<unsigned> counter{0};
   static const unsigned seed = std::random_device{}();
@@ -283,19 +320,35 @@ struct Server::Impl {
   ServerConfig cfg;
   WorkerPool pool;
   Metrics metrics;
-  httplib::Server http;
+  HttpServer http;
   std::thread thread;
   int port = -1;
   std::atomic<bool> draining{false};
   std::atomic<int> in_flight{0};
   std::mutex hook_mutex;
   std::function<void(const CancelToken&)> test_hook;
+  // Tokens of every job submitted and not finished, so the drain can cancel them at its deadline.
+  std::mutex jobs_mutex;
+  std::set<CancelToken*> job_tokens;
   std::mutex log_mutex;
   std::mutex listen_mutex;
   std::condition_variable listen_cv;
   bool listening = false;
 
-  explicit Impl(ServerConfig c) : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue) {
+  static ConnectionLimits connection_limits(const ServerConfig& c) {
+    ConnectionLimits l;
+    l.max_headers = c.max_headers;
+    l.max_head_bytes = static_cast<size_t>(c.max_header_kb) * 1024;
+    l.max_client_connections = c.max_client_connections;
+    return l;
+  }
+
+  explicit Impl(ServerConfig c)
+      : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue), http(connection_limits(cfg)) {
+    http.on_refused = [this](int status, const std::string& code) {
+      metrics.error(code);
+      if (status == 503) metrics.rejected("client_connections");
+    };
     const int threads = cfg.effective_http_threads();
     // Elastic (http_pool.h): slow clients hold only their own threads, up to 8x the core count.
     http.new_task_queue = [threads] {
@@ -480,7 +533,12 @@ struct Server::Impl {
     }
     auto job = std::make_shared<Job>();
     job->request = std::move(request);
-    const bool accepted = pool.try_submit([job, hook, sleep_ms, progress] {
+    job->request.options.max_output_faces = std::min(job->request.options.max_output_faces, cfg.max_output_faces);
+    {
+      std::lock_guard<std::mutex> lock(jobs_mutex);
+      job_tokens.insert(&job->token);
+    }
+    const bool accepted = pool.try_submit([this, job, hook, sleep_ms, progress] {
       job->started = Clock::now();
       try {
         check_cancel(&job->token, "server");
@@ -497,12 +555,20 @@ struct Server::Impl {
         std::lock_guard<std::mutex> lock(job->mutex);
         job->error = std::current_exception();
       }
+      {
+        std::lock_guard<std::mutex> lock(jobs_mutex);
+        job_tokens.erase(&job->token);
+      }
       std::lock_guard<std::mutex> lock(job->mutex);
       job->finished = Clock::now();
       job->done = true;
       job->cv.notify_all();
     });
     if (!accepted) {
+      {
+        std::lock_guard<std::mutex> lock(jobs_mutex);
+        job_tokens.erase(&job->token);
+      }
       metrics.rejected("queue_full");
       out.failure = {503, "busy", "server: all " + std::to_string(pool.workers()) + " workers busy and " +
                                       std::to_string(pool.capacity()) + " jobs queued; retry later", "", true};
@@ -598,7 +664,7 @@ struct Server::Impl {
     Outcome out = parse_and_run(req, [&] {
       nlohmann::json qp = api::params_from_query(query);
       MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
-      if (fmt == MeshFormat::Json) return api::parse_json_request(body, qp);
+      if (fmt == MeshFormat::Json) return api::parse_json_request(body, qp, cfg.max_faces);
       if (fmt == MeshFormat::Unknown)
         throw Error("unsupported_media_type",
                     "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
@@ -683,12 +749,8 @@ struct Server::Impl {
     std::string body;
     if (auto f = read_body(req, reader, body)) return hops_failure(res, *f);
     Outcome out = parse_and_run(req, [&] {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(body);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InvalidInput(std::string("hops: malformed JSON (") + e.what() + ")", "body");
-      }
+      // Depth-bounded while parsing: a deep value would overflow the stack when copied.
+      nlohmann::json j = parse_json_bounded(body, "hops", "body");
       if (check_pointer) {
         std::string pointer = j.is_object() && j.contains("pointer") && j["pointer"].is_string() ? j["pointer"].get<std::string>() : "";
         if (!api::hops::pointer_is_remesh(pointer))
@@ -712,6 +774,13 @@ struct Server::Impl {
             {"limits", {{"max_body_bytes", max_body()},
                         {"max_decompressed_bytes", max_inflated()},
                         {"max_faces", cfg.max_faces},
+                        {"max_output_faces", cfg.max_output_faces},
+                        {"max_json_depth", kMaxJsonDepth},
+                        {"max_json_values_outside_mesh", kMaxJsonDomValues},
+                        {"drain_timeout_s", cfg.effective_drain_timeout()},
+                        {"max_headers", cfg.max_headers},
+                        {"max_header_bytes", cfg.max_header_kb * 1024},
+                        {"max_client_connections", cfg.max_client_connections},
                         {"timeout_s", cfg.timeout_s},
                         {"workers", pool.workers()},
                         {"queue", pool.capacity()}}},
@@ -727,15 +796,25 @@ struct Server::Impl {
   void routes() {
     using httplib::Request;
     using httplib::Response;
-    http.set_pre_routing_handler([](const Request&, Response&) {
+    const bool viewer = !cfg.viewer_dir.empty() && std::filesystem::is_directory(cfg.viewer_dir);
+    http.set_pre_routing_handler([this, viewer](const Request& req, Response& res) {
       t_log = RequestLog{};
       t_log.started = true;
       t_log.start = Clock::now();
+      // Decoded paths with a NUL or control byte name no resource (and would be truncated).
+      for (unsigned char c : req.path)
+        if (c < 0x20 || c == 0x7f) {
+          send_failure(res, {400, "invalid_input", "request: the path holds a control character", "path"});
+          return httplib::Server::HandlerResponse::Handled;
+        }
+      if (viewer && req.path.rfind("/viewer/", 0) == 0 && !static_path_ok(req.path, "/viewer/", cfg.viewer_dir)) {
+        send_failure(res, {404, "not_found", "no such file under /viewer/", "path"});
+        return httplib::Server::HandlerResponse::Handled;
+      }
       return httplib::Server::HandlerResponse::Unhandled;
     });
     http.Get("/livez", [this](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
     // The web viewer (clients/viewer, built by scripts/build.sh) as static files under /viewer/.
-    const bool viewer = !cfg.viewer_dir.empty() && std::filesystem::is_directory(cfg.viewer_dir);
     if (viewer) {
       http.set_file_extension_and_mimetype_mapping("js", "text/javascript");
       http.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
@@ -780,8 +859,14 @@ struct Server::Impl {
 
     // Statuses httplib sets by itself (404, 400 on a bad request line, 413 from the
     // expect-100 check, ...) get the JSON error body too.
-    http.set_error_handler(httplib::Server::HandlerWithResponse([this](const Request&, Response& res) {
+    http.set_error_handler(httplib::Server::HandlerWithResponse([this](const Request& req, Response& res) {
       if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+      // A known endpoint asked with a method it does not answer: 405 naming the ones it does.
+      if (const std::string allow = allowed_methods(req.path); res.status == 404 && !allow.empty()) {
+        res.set_header("Allow", allow);
+        send_failure(res, {405, "method_not_allowed", req.method + " is not allowed on " + req.path + " (use " + allow + ")", "method"});
+        return httplib::Server::HandlerResponse::Handled;
+      }
       const int s = res.status;
       std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 415 ? "unsupported_media_type"
                        : s == 405 ? "method_not_allowed" : s < 500 ? "invalid_input" : "internal";
@@ -874,6 +959,7 @@ int Server::bind() {
       throw std::runtime_error("dupin-server: cannot bind " + i.cfg.host + ":" + std::to_string(i.cfg.port));
     i.port = i.cfg.port;
   }
+  i.http.raise_backlog(1024);
   return i.port;
 }
 
@@ -897,13 +983,25 @@ int Server::start() {
   return p;
 }
 
-void Server::drain_and_stop() {
+bool Server::drain_and_stop() {
   auto& i = *impl_;
   i.draining = true;
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i.cfg.effective_drain_timeout()));
-  while (Clock::now() < until && (i.in_flight > 0 || i.pool.busy() > 0 || i.pool.queued() > 0))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto idle = [&] { return i.in_flight == 0 && i.pool.busy() == 0 && i.pool.queued() == 0; };
+  const auto wait_until = [&](Clock::time_point until) {
+    while (Clock::now() < until && !idle()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  };
+  wait_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i.cfg.effective_drain_timeout())));
+  if (!idle()) {
+    // The deadline is a bound on exit: cancel what is left and give the stages a second to notice.
+    {
+      std::lock_guard<std::mutex> lock(i.jobs_mutex);
+      for (CancelToken* t : i.job_tokens) t->cancel();
+    }
+    wait_until(Clock::now() + std::chrono::seconds(1));
+  }
+  const bool clean = i.pool.busy() == 0 && i.pool.queued() == 0;
   i.http.stop();
+  return clean;
 }
 
 void Server::stop() {
@@ -912,6 +1010,7 @@ void Server::stop() {
 
 int Server::port() const { return impl_->port; }
 bool Server::draining() const { return impl_->draining; }
+int Server::busy_workers() const { return impl_->pool.busy() + impl_->pool.queued(); }
 const ServerConfig& Server::config() const { return impl_->cfg; }
 Metrics& Server::metrics() { return impl_->metrics; }
 

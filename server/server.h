@@ -31,14 +31,17 @@ class Server {
   int start();
 
   //! Graceful stop (SIGTERM): /readyz answers 503 and new work 503, in-flight requests finish
-  //! (at most config.effective_drain_timeout() seconds), then the listener closes and listen()
-  //! returns. Safe to call from any thread, once.
-  void drain_and_stop();
+  //! (at most config.effective_drain_timeout() seconds; then every job is cancelled and given
+  //! one more second), then the listener closes and listen() returns. Safe to call from any
+  //! thread, once. Returns whether every job ended; if not, the caller should exit without
+  //! joining the workers (a stage that ignores its cancel token must not hold the process).
+  bool drain_and_stop();
   //! Immediate stop: closes the listener; requests in handlers still finish.
   void stop();
 
   int port() const;
   bool draining() const;
+  int busy_workers() const;  //!< pipelines running now
   const ServerConfig& config() const;
   Metrics& metrics();
 

@@ -40,6 +40,11 @@ struct SolverError : Error {
   explicit SolverError(const std::string& msg, std::string field = {})
       : Error("solver", msg, std::move(field)) {}
 };
+//! Well-formed request whose output would exceed a configured limit (max_output_faces) (HTTP 422).
+struct OutputTooLarge : Error {
+  explicit OutputTooLarge(const std::string& msg, std::string field = {})
+      : Error("output_too_large", msg, std::move(field)) {}
+};
 //! The cancel token fired (client gone, deadline) (HTTP 504 / 499).
 struct Cancelled : Error {
   explicit Cancelled(const std::string& msg = "cancelled") : Error("cancelled", msg) {}

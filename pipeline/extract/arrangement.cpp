@@ -90,7 +90,7 @@ FT times3(double x) {
 }  // namespace
 
 void arrangement_overlay(const std::array<Vec2, 3>& P, const std::vector<Eigen::Vector2i>& cells,
-                         std::vector<OverlayFace>& faces) {
+                         std::vector<OverlayFace>& faces, const CancelToken* cancel) {
   faces.clear();
   std::array<Point, 3> T;
   for (int i = 0; i < 3; ++i) T[i] = Point(times3(P[i][0]), times3(P[i][1]));
@@ -102,7 +102,8 @@ void arrangement_overlay(const std::array<Vec2, 3>& P, const std::vector<Eigen::
   // meets the closed triangle.
   std::vector<std::pair<Eigen::Vector2i, int>> seen;
   std::vector<HexEdge> hexes;
-  for (const auto& c0 : cells)
+  for (const auto& c0 : cells) {
+    check_cancel(cancel, "extract");
     for (int l0 = 0; l0 < 6; ++l0) {
       Eigen::Vector2i c = c0;
       int l = l0;
@@ -117,9 +118,11 @@ void arrangement_overlay(const std::array<Vec2, 3>& P, const std::vector<Eigen::
       curves.emplace_back(s, Lines{-1, static_cast<int>(hexes.size())});
       hexes.push_back(h);
     }
+  }
 
   // The cell containing a point strictly inside it (3ℓ_l > 0 for all six bisectors).
   auto cell_containing = [&](const Point& g) {
+    check_cancel(cancel, "extract");
     for (const auto& c : cells) {
       bool in = true;
       for (int l = 0; l < 6 && in; ++l)
@@ -156,6 +159,7 @@ void arrangement_overlay(const std::array<Vec2, 3>& P, const std::vector<Eigen::
 
   std::vector<Arrangement::Halfedge_const_handle> sides;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    check_cancel(cancel, "extract");
     if (f->is_unbounded()) continue;
     sides.clear();
     auto he = f->outer_ccb();

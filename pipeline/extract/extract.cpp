@@ -377,7 +377,8 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
   const bool use_arrangement = opt.overlay == ExtractOverlay::Arrangement;
 
   for (int f = 0; f < nf; ++f) {
-    if ((f & 1023) == 0) check_cancel(cancel, "extract");
+    // Every triangle: one triangle can hold thousands of cells when the hex size is small.
+    check_cancel(cancel, "extract");
     cl.P = param.uv[f];
     face_points.clear();
     for (int i = 0; i < 3; ++i)
@@ -413,14 +414,22 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
       wlo[q] -= slack, whi[q] += slack;
     }
     cells.clear();
-    for (int ca = a0; ca <= a1; ++ca)
-      for (int cb = b0; cb <= b1; ++cb) {
+    for (int ca = a0; ca <= a1; ++ca) {
+      check_cancel(cancel, "extract");
+      // The b range the three prefilter slabs allow in this column (widened by one: the test below
+      // decides), so a long thin triangle costs its cells, not its bounding box.
+      const double blo = std::max({wlo[0] - 2.0 * ca, (wlo[1] - ca) / 2, ca - whi[2]});
+      const double bhi = std::min({whi[0] - 2.0 * ca, (whi[1] - ca) / 2, ca - wlo[2]});
+      const int cb0 = static_cast<int>(std::clamp(std::floor(blo) - 1, double(b0), double(b1) + 1));
+      const int cb1 = static_cast<int>(std::clamp(std::ceil(bhi) + 1, double(b0) - 1, double(b1)));
+      for (int cb = cb0; cb <= cb1; ++cb) {
         const double w0 = 2.0 * ca + cb, w1 = ca + 2.0 * cb, w2 = double(ca) - cb;
         if (w0 < wlo[0] || w0 > whi[0] || w1 < wlo[1] || w1 > whi[1] || w2 < wlo[2] || w2 > whi[2]) continue;
         cells.push_back(Vec2i(ca, cb));
       }
+    }
     if (use_arrangement) {
-      extract_detail::arrangement_overlay(cl.P, cells, overlay_faces);
+      extract_detail::arrangement_overlay(cl.P, cells, overlay_faces, cancel);
       // In the clipper's order (cells as enumerated), so both overlays number the output alike.
       std::sort(overlay_faces.begin(), overlay_faces.end(), [](const auto& x, const auto& y) {
         return std::pair(x.cell[0], x.cell[1]) < std::pair(y.cell[0], y.cell[1]);
@@ -428,6 +437,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     }
     const int num_candidates = static_cast<int>(use_arrangement ? overlay_faces.size() : cells.size());
     for (int q = 0; q < num_candidates; ++q) {
+        if ((q & 63) == 63) check_cancel(cancel, "extract");
         if (use_arrangement) {
           const auto& of = overlay_faces[q];
           cl.set_cell(of.cell);
@@ -597,6 +607,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
   }
   const int ns = static_cast<int>(seg_point.size()), np = static_cast<int>(pieces.size());
 
+  check_cancel(cancel, "extract");  // each phase is one linear pass over the pieces
   // ---- 2. Stitch pieces of one cell across triangle edges (and cuts).
   // Segments by start point (CSR): reverse and successor lookups scan a handful of entries.
   const int npt0 = static_cast<int>(pts.size());
@@ -673,6 +684,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     compute_remaining();
   }
 
+  check_cancel(cancel, "extract");  // each phase is one linear pass over the pieces
   // ---- 3. Merge boundary slivers into the neighbour sharing the longest border. Repeated with
   // fresh areas, so two slivers that only touch each other end up in a real cell.
   for (int pass = 0; pass < 8; ++pass) {
@@ -714,6 +726,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     if (merged == 0) break;
   }
 
+  check_cancel(cancel, "extract");  // each phase is one linear pass over the pieces
   // ---- 4. Cells: compact ids, loops of remaining segments.
   std::vector<int> cell_of_root;
   std::vector<int> cell_piece;  // representative (largest) piece per cell
@@ -874,6 +887,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     break;
   }
 
+  check_cancel(cancel, "extract");  // each phase is one linear pass over the pieces
   // ---- 6. Output mesh.
   std::vector<int> vid(npt, -1);
   PolyMesh& pm = out.mesh;
@@ -920,6 +934,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     out.report.num_boundary_faces += hf.boundary;
   }
 
+  check_cancel(cancel, "extract");  // each phase is one linear pass over the pieces
   // ---- 7. Vertex info: lines of motion and alternative positions (paper §6 "Reshaping").
   out.vertex_info.resize(nv);
   for (int v = 0; v < nv; ++v) {

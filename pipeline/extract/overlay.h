@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/mesh.h"
 
 namespace dupin::extract_detail {
@@ -34,8 +35,9 @@ struct OverlayFace {
 
 //! The faces of the CGAL Arrangement_2 (exact rational kernel) of triangle P's edges and the
 //! hex edges of `cells` that meet it, each tagged with the cell it lies in. P must be CCW.
-//! Every decision (incidence, order, which cell, which line) is exact.
+//! Every decision (incidence, order, which cell, which line) is exact. Checks `cancel` per cell
+//! and per face (a small hex size puts many cells in one triangle).
 void arrangement_overlay(const std::array<Vec2, 3>& P, const std::vector<Eigen::Vector2i>& cells,
-                         std::vector<OverlayFace>& faces);
+                         std::vector<OverlayFace>& faces, const CancelToken* cancel = nullptr);
 
 }  // namespace dupin::extract_detail

@@ -27,6 +27,7 @@
 #include <draco/metadata/metadata_decoder.h>
 
 #include "core/errors.h"
+#include "io/json_stream.h"
 #include "io/triangulate.h"
 
 namespace dupin {
@@ -1071,15 +1072,7 @@ static RawMesh read_by_format(const std::string& bytes, MeshFormat format, FaceA
     case MeshFormat::Ply: return read_ply(bytes, attr);
     case MeshFormat::Stl: return read_stl(bytes);
     case MeshFormat::Draco: return read_draco(bytes, max_faces);
-    case MeshFormat::Json: {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(bytes);
-      } catch (const nlohmann::json::exception& e) {
-        throw IOError(std::string("io: json: ") + e.what());
-      }
-      return mesh_from_json(j);
-    }
+    case MeshFormat::Json: return read_json_mesh(bytes, max_faces);  // streamed, no DOM
     default: throw IOError("io: cannot tell the mesh format from the content (expected OBJ, OFF, PLY, STL, Draco or JSON)");
   }
 }

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "core/errors.h"
@@ -303,6 +304,27 @@ int count_flips(const TriMesh& m, const std::vector<std::array<Vec2, 3>>& uv) {
   return n;
 }
 
+// One lattice cell covers h²·√3/2 of q-area, so the output has about q-area / that many faces
+// (boundary cells are clipped, never added). Checked before the solve, in O(1).
+void check_output_size(double qarea, double h, const ParamOptions& opt) {
+  const double cell = h * h * kSqrt3 / 2;
+  const double estimate = qarea / cell;
+  if (opt.max_cells <= 0 || estimate <= double(opt.max_cells)) return;
+  std::ostringstream m;
+  m.precision(3);
+  if (opt.hex_size > 0) {
+    // D = 2h/√3 with h·h·√3/2 = q-area / max_cells; 0.1 % up so the suggestion itself passes.
+    const double d_min = 1.001 * 2 / kSqrt3 * std::sqrt(qarea / (double(opt.max_cells) * kSqrt3 / 2)) * opt.model_scale;
+    m << "param: hex_size " << opt.hex_size * opt.model_scale << " would make about " << std::llround(estimate)
+      << " faces, more than max_output_faces " << opt.max_cells << "; the smallest hex_size allowed for this mesh is "
+      << d_min;
+    throw OutputTooLarge(m.str(), "params.hex_size");
+  }
+  m << "param: target_faces " << std::llround(estimate) << " is more than max_output_faces " << opt.max_cells
+    << "; use target_faces <= " << opt.max_cells;
+  throw OutputTooLarge(m.str(), "params.target_faces");
+}
+
 }  // namespace
 
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
@@ -336,6 +358,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   }
   if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
   res.report.h = h;
+  check_output_size(qarea, h, opt);
 
   const CutLayout L = compute_cut_layout(m, t, field);
   check_cancel(cancel, "param");

@@ -56,6 +56,10 @@ struct ParamOptions {
                             //!< normalised units (= q-units there): h = D·√3/2; 0 → target_faces
   int target_faces = 0;     //!< wanted number of hexagons: h = sqrt(q-area / (N·√3/2)); used when
                             //!< hex_size = 0; both 0 → N = 0.4·#triangles
+  //! Refuse (OutputTooLarge) when the lattice would hold more cells than this over the q-area,
+  //! before any work: extraction time and memory grow with the output, not the input. 0 = no bound.
+  long long max_cells = 0;
+  double model_scale = 1;   //!< model units per normalised unit (the refusal names hex_size in model units)
   int max_rounding_steps = -1;  //!< cap on greedy rounding iterations (-1 = all integer unknowns)
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
   int stiffening_iterations = 5;  //!< at most this many re-solves (stops after 2 without progress)
