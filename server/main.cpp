@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <malloc.h>
 #include <pthread.h>
 #include <thread>
 
@@ -24,6 +25,9 @@ int main(int argc, char** argv) {
     std::cerr << "dupin-server: " << e.what() << "\n";
     return 2;
   }
+  // Fewer malloc arenas than glibc's 8 per core: connections run on up to hundreds of threads,
+  // and every arena keeps its own freed memory (see the malloc_trim after big requests).
+  if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 4);
   // Block the signals in every thread (the pool threads inherit the mask); one thread waits for them.
   sigset_t set;
   sigemptyset(&set);

@@ -34,6 +34,7 @@
 #include <netinet/in.h>
 #include "connection.h"
 #include "http_pool.h"
+#include <malloc.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <zlib.h>
@@ -163,10 +164,13 @@ struct RequestLog {
   bool started = false;
   Clock::time_point start;
   int faces_in = -1, faces_out = -1;
+  size_t body_bytes = 0;  //!< as read (inflated)
   double queue_s = -1, pipeline_s = -1;  //!< waiting for a worker; run_pipeline itself
   std::string error_code, error_id;
 };
 thread_local RequestLog t_log;
+constexpr size_t kTrimAfterBytes = 1 << 20;
+constexpr int kTrimAfterFaces = 100'000;
 
 std::string route_of(const std::string& path) {
   static const char* known[] = {"/v1/remesh", "/v1/info", "/livez", "/readyz", "/metrics", "/", "/remesh", "/solve"};
@@ -444,6 +448,7 @@ struct Server::Impl {
         std::string().swap(body);
         return seen <= drain_cap();
       });
+      t_log.body_bytes = inf.over() ? limit : std::max(seen, body.size());
       if (inf.over())
         return Failure{413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed",
                        "body", false, true};
@@ -473,6 +478,7 @@ struct Server::Impl {
       body.append(data, n);
       return true;
     });
+    t_log.body_bytes = over ? limit : seen;
     if (over)
       return Failure{413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
                                            (compressed ? " bytes once decompressed" : " bytes"), "body", false, true};
@@ -936,6 +942,11 @@ struct Server::Impl {
       std::lock_guard<std::mutex> lock(log_mutex);
       std::cerr << line << std::flush;
     }
+    // After a big request (the response is sent): glibc keeps freed memory in each thread's arena,
+    // and connections run on many threads, so RSS ratcheted up by each big request's peak
+    // (2,000,001-face 413s: +76 MB each). malloc_trim returns the free pages of every arena.
+    if (t_log.body_bytes >= kTrimAfterBytes || t_log.faces_in >= kTrimAfterFaces || t_log.faces_out >= kTrimAfterFaces)
+      malloc_trim(0);
     t_log = RequestLog{};
   }
 };

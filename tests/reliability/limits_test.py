@@ -409,6 +409,23 @@ class HalfOpen(unittest.TestCase):
             resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
 
 
+class Memory(unittest.TestCase):
+    def test_rss_does_not_ratchet_after_big_413s(self):
+        s = Server(SERVER, "--workers", "2")
+        try:
+            b = ('{"mesh":{"vertices":[[0,0,0],[1,0,0],[0,1,0]],"faces":[' + ",".join(["[0,1,2]"] * 2000001) + "]}}").encode()
+            after = []
+            for _ in range(4):
+                st, _, out = s.request("POST", "/v1/remesh", b, JSON, timeout=120)
+                self.assertEqual(st, 413, out[:200])
+                self.assertEqual(error_of(out)["field"], "faces")
+                time.sleep(0.2)
+                after.append(s.rss_kb())
+            self.assertLessEqual(after[-1], 1.2 * after[0] + 4096, "RSS after each 413 (KB): %r" % after)
+        finally:
+            s.stop()
+
+
 if __name__ == "__main__":
     SERVER = sys.argv.pop(1)
     unittest.main()
