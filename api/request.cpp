@@ -149,9 +149,10 @@ void check_json_depth(const nlohmann::json& j, int max_depth, const std::string&
   }
 }
 
-RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params, long long max_faces) {
+RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params, long long max_faces,
+                                 const std::function<void(size_t)>& on_memory) {
   // The mesh arrays stream into the mesh without a DOM; depth and size are bounded while parsing.
-  StreamedJson s = parse_json_streaming(body, {.max_faces = max_faces}, "request");
+  StreamedJson s = parse_json_streaming(body, {.max_faces = max_faces, .on_memory = on_memory}, "request");
   const nlohmann::json& j = s.doc;
   if (!j.is_object()) throw InvalidInput("request: the body must be a JSON object {\"mesh\": ..., \"params\": ...}", "body");
   // {"vertices", "faces"} at the top level is accepted as a mesh without params.

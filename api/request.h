@@ -2,6 +2,7 @@
 // params in the query string, turned into the pipeline's types. HTTP-agnostic (no httplib here).
 #pragma once
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -40,8 +41,10 @@ constexpr int kMaxJsonDepth = 64;  //!< same as io/json_stream.h's dupin::kMaxJs
 //! missing or mistyped members, and the mesh reader's field ("vertices[3]") for bad elements.
 //! The mesh arrays are streamed (io/json_stream.h): no DOM for them, and TooLarge as soon as
 //! more than `max_faces` faces have been read.
+//! `on_memory` (may throw) hears the bytes the mesh holds as it grows, every 65,536 elements.
 RemeshRequest parse_json_request(const std::string& body, const nlohmann::json& query_params = nlohmann::json::object(),
-                                 long long max_faces = kMaxReadFaces);
+                                 long long max_faces = kMaxReadFaces,
+                                 const std::function<void(size_t)>& on_memory = {});
 
 //! Parses a raw mesh body of the given format with params from the query string. A Draco body
 //! claiming more faces than the request's max_faces or `max_faces` throws TooLarge unread.

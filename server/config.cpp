@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <thread>
@@ -55,6 +56,7 @@ const std::vector<Setting>& settings() {
       {"max-headers", {"DUPIN_MAX_HEADERS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_headers = to_int(v, n, 1, 100000); }},
       {"max-header-kb", {"DUPIN_MAX_HEADER_KB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_header_kb = to_int(v, n, 1, 1 << 20); }},
       {"max-client-connections", {"DUPIN_MAX_CLIENT_CONNECTIONS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_client_connections = to_int(v, n, 0, 1 << 20); }},
+      {"memory-mb", {"DUPIN_MEMORY_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.memory_mb = to_double(v, n, 0); }},
       {"timeout-s", {"DUPIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.timeout_s = to_double(v, n, 0.001); }},
       {"retry-after-s", {"DUPIN_RETRY_AFTER_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.retry_after_s = to_double(v, n, 0); }},
       {"drain-timeout-s", {"DUPIN_DRAIN_TIMEOUT_S"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.drain_timeout_s = to_double(v, n, 0); }},
@@ -80,6 +82,36 @@ int ServerConfig::effective_http_threads() const {
   // Every queued or running job holds a connection thread while it waits; the rest answer
   // health checks, metrics and 503s at once.
   return 2 * (effective_workers() + queue) + 8;
+}
+
+// The cgroup's memory limit (v2, then v1), else the machine's RAM; 0 when neither can be read.
+static size_t memory_limit_bytes() {
+  size_t limit = 0;
+  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream f(path);
+    unsigned long long v = 0;
+    if (f >> v && v > 0 && v < (1ull << 50)) {
+      limit = static_cast<size_t>(v);
+      break;
+    }
+  }
+  std::ifstream mem("/proc/meminfo");
+  std::string key;
+  unsigned long long kb = 0;
+  while (mem >> key >> kb) {
+    if (key == "MemTotal:") {
+      const size_t ram = static_cast<size_t>(kb) * 1024;
+      if (limit == 0 || ram < limit) limit = ram;
+      break;
+    }
+    mem.ignore(256, '\n');
+  }
+  return limit;
+}
+
+size_t ServerConfig::memory_budget_bytes() const {
+  if (memory_mb > 0) return static_cast<size_t>(memory_mb * 1024 * 1024);
+  return memory_limit_bytes() / 5 * 4;
 }
 
 double ServerConfig::effective_drain_timeout() const { return drain_timeout_s > 0 ? drain_timeout_s : timeout_s + 5; }
@@ -145,6 +177,8 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --max-header-kb N      DUPIN_MAX_HEADER_KB   request line + headers in KiB (default 64; 431 above)
   --max-client-connections N DUPIN_MAX_CLIENT_CONNECTIONS  open connections per client address (default 64; 503 above,
                          /livez and /readyz exempt; 0 = no cap; behind a proxy every request comes from its address)
+  --memory-mb X          DUPIN_MEMORY_MB       memory budget for all requests together (default 80% of the cgroup limit or RAM);
+                         a request whose estimate does not fit gets 503 (413 if it alone exceeds the budget)
   --timeout-s X          DUPIN_TIMEOUT_S       default and maximum time per request (default 300; 504)
   --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
   --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5), then cancel it and exit within 1 s more

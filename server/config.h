@@ -21,6 +21,7 @@ struct ServerConfig {
   int max_headers = 100;         //!< --max-headers, DUPIN_MAX_HEADERS: header lines per request (431 above)
   int max_header_kb = 64;        //!< --max-header-kb, DUPIN_MAX_HEADER_KB: request line + headers in KiB (431 above)
   int max_client_connections = 64;  //!< --max-client-connections, DUPIN_MAX_CLIENT_CONNECTIONS: per client address (503 above; 0 = no cap)
+  double memory_mb = 0;          //!< --memory-mb, DUPIN_MEMORY_MB: memory budget for all requests; 0 = 80 % of the cgroup limit or RAM
   double timeout_s = 300;        //!< --timeout-s, DUPIN_TIMEOUT_S: default and maximum per-request deadline (504)
   double retry_after_s = 2;      //!< --retry-after-s, DUPIN_RETRY_AFTER_S: Retry-After on 503
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
@@ -31,6 +32,7 @@ struct ServerConfig {
   int effective_workers() const;
   int effective_http_threads() const;
   double effective_drain_timeout() const;
+  size_t memory_budget_bytes() const;  //!< memory_mb, or 80 % of the container's limit (or of RAM)
 };
 
 //! Reads the environment, then the flags. Throws std::invalid_argument naming the flag or variable.

@@ -2,6 +2,7 @@
 // (DESIGN.md "Service", issue 7).
 #include "server.h"
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <atomic>
 #include <chrono>
@@ -25,6 +26,7 @@
 #include "metrics.h"
 #include "pipeline.h"
 #include "request.h"
+#include "memory_budget.h"
 #include "worker_pool.h"
 
 // After Eigen (via pipeline.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
@@ -247,7 +249,43 @@ struct Failure {
 std::string safe_dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 Failure failure_from(const Error& e) {
-  return {api::http_status_for(e.code()), e.code(), e.what(), e.field()};
+  return {api::http_status_for(e.code()), e.code(), e.what(), e.field(), e.code() == "busy"};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Memory estimates (upper bounds measured on the Release build; README "Reliability").
+
+constexpr size_t kMiB = size_t(1) << 20;
+//! A body held in a std::string that grows by doubling: up to 2 bytes per body byte.
+constexpr size_t kBodyFactor = 2;
+//! Parsed mesh from a non-JSON body: at most 8 bytes of mesh per body byte ("f 1 2 3" → a 56-byte
+//! face); the JSON reader reports its actual growth instead. A Hops body is a DOM: 10 per byte.
+constexpr size_t kMeshPerBodyByte = 8, kHopsDomPerBodyByte = 10;
+//! Pipeline peak: a base, per input triangle and per estimated output face.
+constexpr size_t kPipelineBase = 16 * kMiB, kPerTriangle = 5000, kPerTriangleTpi = 2500, kPerOutputFace = 8000;
+
+// The pipeline's peak for a parsed request: triangles after fan triangulation, and the output
+// faces from the hex size and the planar area (the parametrization's own check uses the
+// metric's area; this only sizes the reservation).
+size_t pipeline_estimate(const api::RemeshRequest& r) {
+  double tri = 0, area = 0;
+  const int n = static_cast<int>(r.mesh.V.size());
+  for (const auto& f : r.mesh.F) {
+    if (f.size() < 3) continue;
+    tri += double(f.size() - 2);
+    for (size_t k = 1; k + 1 < f.size(); ++k) {
+      const int a = f[0], b = f[k], c = f[k + 1];
+      if (a < 0 || b < 0 || c < 0 || a >= n || b >= n || c >= n) continue;
+      const double t = 0.5 * (r.mesh.V[b] - r.mesh.V[a]).cross(r.mesh.V[c] - r.mesh.V[a]).norm();
+      if (std::isfinite(t)) area += t;
+    }
+  }
+  const PipelineOptions& o = r.options;
+  if (o.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(tri * kPerTriangleTpi);
+  double out = o.hex_size > 0 ? area / (o.hex_size * o.hex_size * 3 * std::sqrt(3.0) / 8)
+                              : o.target_faces > 0 ? o.target_faces : 0.4 * tri;
+  out = std::min(out, double(o.max_output_faces));
+  return kPipelineBase + static_cast<size_t>(tri * kPerTriangle + out * kPerOutputFace);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -314,6 +352,7 @@ struct Job {
   std::optional<PipelineResult> result;
   std::exception_ptr error;
   Clock::time_point submitted = Clock::now(), started, finished;
+  std::unique_ptr<Reservation> memory;  //!< the pipeline's estimate, held until the job ends (not the answer)
 };
 
 }  // namespace
@@ -324,6 +363,7 @@ struct Server::Impl {
   ServerConfig cfg;
   WorkerPool pool;
   Metrics metrics;
+  MemoryBudget budget;
   HttpServer http;
   std::thread thread;
   int port = -1;
@@ -348,7 +388,8 @@ struct Server::Impl {
   }
 
   explicit Impl(ServerConfig c)
-      : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue), http(connection_limits(cfg)) {
+      : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue), budget(cfg.memory_budget_bytes()),
+        http(connection_limits(cfg)) {
     http.on_refused = [this](int status, const std::string& code) {
       metrics.error(code);
       if (status == 503) metrics.rejected("client_connections");
@@ -369,6 +410,24 @@ struct Server::Impl {
   size_t max_inflated() const { return static_cast<size_t>(cfg.max_decompressed_mb * 1024 * 1024); }
   //! Raw bytes read and dropped after a body went over its limit, so the 413 reaches the client.
   size_t drain_cap() const { return 4 * max_body() + (16u << 20); }
+
+  // -- memory budget ----------------------------------------------------------------------------
+
+  Failure over_budget(size_t wanted) const {
+    const auto mb = [](size_t b) { return std::to_string((b + kMiB - 1) / kMiB); };
+    if (budget.capacity() > 0 && wanted > budget.capacity())
+      return {413, "too_large", "request: needs about " + mb(wanted) + " MB, more than the server's memory budget of " +
+                                    mb(budget.capacity()) + " MB (DUPIN_MEMORY_MB)", "body", false, true};
+    return {503, "busy", "server: memory budget in use (" + mb(budget.used()) + " of " + mb(budget.capacity()) +
+                             " MB reserved); retry later", "", true, true};
+  }
+  //! Grows `mem` to `total` or throws the Error over_budget describes.
+  void reserve_or_throw(Reservation& mem, size_t total) const {
+    if (mem.resize(total)) return;
+    const Failure f = over_budget(total);
+    if (f.status == 413) throw TooLarge(f.message, f.field);
+    throw Error("busy", f.message);
+  }
 
   // -- responses ------------------------------------------------------------------------------
 
@@ -407,7 +466,8 @@ struct Server::Impl {
   // Reads the body under the limits: the declared length is checked before anything is read;
   // chunked bodies and inflated gzip bodies are counted as they arrive (httplib 0.11 bounds
   // neither). httplib inflates gzip/deflate/br bodies itself before they reach the receiver.
-  std::optional<Failure> read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body) {
+  std::optional<Failure> read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body,
+                                   Reservation& mem) {
     const std::string enc = api::media_type(req.get_header_value("Content-Encoding"));
     const bool compressed = !enc.empty() && enc != "identity";
     // httplib's ContentReader needs a multipart receiver for multipart bodies (a plain one throws
@@ -432,6 +492,7 @@ struct Server::Impl {
       }
     }
     const size_t limit = compressed ? max_inflated() : max_body();
+    size_t no_memory_at = 0;  // the reservation that did not fit
     if (enc == "gzip" || enc == "deflate") {
       // Inflate here, not in httplib (see BodyInflater): httplib decides whether to inflate when
       // the reader runs, from the request's headers, so without the header it hands us the raw
@@ -439,15 +500,20 @@ struct Server::Impl {
       const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
       BodyInflater inf;
       size_t seen = 0;
-      bool stop = false;  // corrupt or over the limit: the rest is read and dropped, as below
+      bool stop = false, no_memory = false;  // corrupt, over a limit: the rest is read and dropped, as below
       const bool ok = reader([&](const char* data, size_t n) {
         seen += n;
         if (stop) return seen <= drain_cap();
-        if (inf.feed(data, n, body, limit)) return true;
+        if (inf.feed(data, n, body, limit)) {
+          if (mem.resize(kBodyFactor * body.size())) return true;
+          no_memory = true;
+        }
         stop = true;
+        if (no_memory) no_memory_at = kBodyFactor * body.size();
         std::string().swap(body);
         return seen <= drain_cap();
       });
+      if (no_memory) return over_budget(no_memory_at);
       t_log.body_bytes = inf.over() ? limit : std::max(seen, body.size());
       if (inf.over())
         return Failure{413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed",
@@ -465,19 +531,26 @@ struct Server::Impl {
     // Past the limit the rest is read and dropped (up to drain_cap()), as for a declared length
     // above: a chunked upload cut off mid-stream resets the connection before the client reads
     // the 413 (seen as a flaky ServerTest.BodyTooLargeIs413 under ASan).
-    bool over = false;
+    bool over = false, no_memory = false;
     size_t seen = 0;
     const bool ok = reader([&](const char* data, size_t n) {
       seen += n;
-      if (over) return seen <= drain_cap();
+      if (over || no_memory) return seen <= drain_cap();
       if (body.size() + n > limit) {
         over = true;
+        std::string().swap(body);
+        return seen <= drain_cap();
+      }
+      if (!mem.resize(kBodyFactor * (body.size() + n))) {
+        no_memory = true;
+        no_memory_at = kBodyFactor * (body.size() + n);
         std::string().swap(body);
         return seen <= drain_cap();
       }
       body.append(data, n);
       return true;
     });
+    if (no_memory) return over_budget(no_memory_at);
     t_log.body_bytes = over ? limit : seen;
     if (over)
       return Failure{413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
@@ -513,7 +586,7 @@ struct Server::Impl {
 
   // No draining check here: the handlers refuse new requests on arrival, and one that arrived
   // before SIGTERM is in flight (drain waits for it) even while its body is still being parsed.
-  Outcome run(const httplib::Request& req, api::RemeshRequest&& request) {
+  Outcome run(const httplib::Request& req, api::RemeshRequest&& request, Reservation& parse_mem) {
     Outcome out;
     apply_limits(request);
     const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg.timeout_s) : cfg.timeout_s;
@@ -540,6 +613,16 @@ struct Server::Impl {
     auto job = std::make_shared<Job>();
     job->request = std::move(request);
     job->request.options.max_output_faces = std::min(job->request.options.max_output_faces, cfg.max_output_faces);
+    // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
+    // a 504: a cancelled stage still holds its memory until it notices.
+    parse_mem.resize(0);
+    job->memory = std::make_unique<Reservation>(budget);
+    if (const size_t est = pipeline_estimate(job->request); !job->memory->resize(est)) {
+      metrics.rejected("memory");
+      out.failure = over_budget(est);
+      out.failure.close = false;
+      return out;
+    }
     {
       std::lock_guard<std::mutex> lock(jobs_mutex);
       job_tokens.insert(&job->token);
@@ -565,6 +648,7 @@ struct Server::Impl {
         std::lock_guard<std::mutex> lock(jobs_mutex);
         job_tokens.erase(&job->token);
       }
+      job->memory.reset();
       std::lock_guard<std::mutex> lock(job->mutex);
       job->finished = Clock::now();
       job->done = true;
@@ -630,11 +714,11 @@ struct Server::Impl {
 
   // Parses with `parse`, runs, and turns every exception into a Failure.
   template <class Parse>
-  Outcome parse_and_run(const httplib::Request& req, Parse&& parse) {
+  Outcome parse_and_run(const httplib::Request& req, Reservation& mem, Parse&& parse) {
     Outcome out;
     try {
       api::RemeshRequest r = parse();
-      return run(req, std::move(r));
+      return run(req, std::move(r), mem);
     } catch (const Error& e) {
       out.failure = failure_from(e);
     } catch (const nlohmann::json::exception& e) {
@@ -662,23 +746,30 @@ struct Server::Impl {
       return send_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
     }
     std::string body;
-    if (auto f = read_body(req, reader, body)) return send_failure(res, *f);
+    Reservation mem(budget);
+    if (auto f = read_body(req, reader, body, mem)) return send_failure(res, *f);
     const std::string ct = api::media_type(req.get_header_value("Content-Type"));
     const api::ResponseFormat want = api::response_format(req.get_header_value("Accept"));
     std::multimap<std::string, std::string> query(req.params.begin(), req.params.end());
 
-    Outcome out = parse_and_run(req, [&] {
+    Outcome out = parse_and_run(req, mem, [&] {
       nlohmann::json qp = api::params_from_query(query);
       MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
-      if (fmt == MeshFormat::Json) return api::parse_json_request(body, qp, cfg.max_faces);
       if (fmt == MeshFormat::Unknown)
         throw Error("unsupported_media_type",
                     "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
                     "model/ply, model/off, model/stl, application/octet-stream for Draco)", "Content-Type");
-      return api::parse_mesh_request(body, fmt, qp, cfg.max_faces);
+      const size_t held = kBodyFactor * body.size();
+      api::RemeshRequest r;
+      if (fmt == MeshFormat::Json) {
+        r = api::parse_json_request(body, qp, cfg.max_faces, [&](size_t mesh) { reserve_or_throw(mem, held + mesh); });
+      } else {
+        reserve_or_throw(mem, held + kMeshPerBodyByte * body.size());
+        r = api::parse_mesh_request(body, fmt, qp, cfg.max_faces);
+      }
+      std::string().swap(body);  // not held while the pipeline runs
+      return r;
     });
-    body.clear();
-    body.shrink_to_fit();
     if (!out.result) return send_failure(res, out.failure);
     const PipelineResult& r = *out.result;
     {
@@ -753,10 +844,13 @@ struct Server::Impl {
       return hops_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
     }
     std::string body;
-    if (auto f = read_body(req, reader, body)) return hops_failure(res, *f);
-    Outcome out = parse_and_run(req, [&] {
+    Reservation mem(budget);
+    if (auto f = read_body(req, reader, body, mem)) return hops_failure(res, *f);
+    Outcome out = parse_and_run(req, mem, [&] {
+      reserve_or_throw(mem, (kBodyFactor + kHopsDomPerBodyByte) * body.size());
       // Depth-bounded while parsing: a deep value would overflow the stack when copied.
       nlohmann::json j = parse_json_bounded(body, "hops", "body");
+      std::string().swap(body);
       if (check_pointer) {
         std::string pointer = j.is_object() && j.contains("pointer") && j["pointer"].is_string() ? j["pointer"].get<std::string>() : "";
         if (!api::hops::pointer_is_remesh(pointer))
@@ -787,6 +881,14 @@ struct Server::Impl {
                         {"max_headers", cfg.max_headers},
                         {"max_header_bytes", cfg.max_header_kb * 1024},
                         {"max_client_connections", cfg.max_client_connections},
+                        {"memory_budget_bytes", budget.capacity()},
+                        {"memory_estimate", {{"bytes_per_body_byte", kBodyFactor},
+                                             {"bytes_per_body_byte_parsed_mesh", kMeshPerBodyByte},
+                                             {"bytes_per_body_byte_hops", kBodyFactor + kHopsDomPerBodyByte},
+                                             {"pipeline_base_bytes", kPipelineBase},
+                                             {"bytes_per_triangle", kPerTriangle},
+                                             {"bytes_per_triangle_tpi", kPerTriangleTpi},
+                                             {"bytes_per_output_face", kPerOutputFace}}},
                         {"timeout_s", cfg.timeout_s},
                         {"workers", pool.workers()},
                         {"queue", pool.capacity()}}},

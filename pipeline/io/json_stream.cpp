@@ -2,6 +2,7 @@
 // mesh arrays, refuses deep nesting as it opens, and streams "vertices"/"faces" into a RawMesh.
 #include "io/json_stream.h"
 
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -34,8 +35,10 @@ struct Capture {
 
 class BoundedSax {
  public:
-  BoundedSax(int max_depth, long long max_values, long long max_faces, StreamedJson* streamed)
-      : max_depth_(max_depth), max_values_(max_values), max_faces_(max_faces), out_(streamed) {}
+  BoundedSax(int max_depth, long long max_values, long long max_faces, StreamedJson* streamed,
+             std::function<void(size_t)> on_memory = {})
+      : max_depth_(max_depth), max_values_(max_values), max_faces_(max_faces), out_(streamed),
+        on_memory_(std::move(on_memory)) {}
 
   json root;
   Stop stop = Stop::None;
@@ -239,12 +242,23 @@ class BoundedSax {
     return true;
   }
 
+  // What both streamed meshes hold: the arrays' capacity and each face's own heap block (glibc:
+  // 8 bytes of header, 16-byte granules, 32 at least).
+  size_t mesh_bytes() const {
+    size_t b = face_heap_;
+    for (const StreamedMesh* s : {&out_->top, &out_->nested})
+      b += s->mesh.V.capacity() * sizeof(Vec3) + s->mesh.F.capacity() * sizeof(std::vector<int>);
+    return b;
+  }
+
   bool finish_element() {
     RawMesh& m = cap_.slot->mesh;
+    if (on_memory_ && (++elements_ & 0xffff) == 0) on_memory_(mesh_bytes());
     if (cap_.faces) {
       if (static_cast<long long>(m.F.size()) >= max_faces_)
         throw TooLarge("request: the mesh has more than " + std::to_string(max_faces_) + " faces (the limit)", "faces");
       m.F.push_back(cap_.face);
+      face_heap_ += std::max<size_t>(32, (4 * cap_.face.size() + 8 + 15) / 16 * 16);
     } else {
       if (cap_.count != 3) return element_error(), true;
       if (static_cast<long long>(m.V.size()) >= 3 * max_faces_ + 3)
@@ -258,6 +272,8 @@ class BoundedSax {
   const int max_depth_;
   const long long max_values_, max_faces_;
   StreamedJson* out_;
+  std::function<void(size_t)> on_memory_;
+  size_t elements_ = 0, face_heap_ = 0;
   int depth_ = 0;
   long long values_ = 0;
   std::vector<json*> stack_;
@@ -300,7 +316,7 @@ json parse_json_bounded(std::string_view text, const std::string& who, const std
 StreamedJson parse_json_streaming(std::string_view text, const JsonStreamLimits& limits, const std::string& who,
                                   const std::string& field) {
   StreamedJson out;
-  BoundedSax sax(limits.max_depth, limits.max_dom_values, limits.max_faces, &out);
+  BoundedSax sax(limits.max_depth, limits.max_dom_values, limits.max_faces, &out, limits.on_memory);
   if (!json::sax_parse(text.begin(), text.end(), &sax))
     throw_stop(sax, who, field, limits.max_depth, limits.max_dom_values);
   out.doc = std::move(sax.root);

@@ -7,6 +7,7 @@
 // costs about 50 bytes per number, so a 60 MB mesh body held as a DOM peaked at 2.2 GB.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -49,6 +50,9 @@ struct JsonStreamLimits {
   int max_depth = kMaxJsonDepth;
   long long max_faces = kMaxReadFaces;           //!< more faces in either mesh: TooLarge at once
   long long max_dom_values = kMaxJsonDomValues;  //!< values outside the mesh arrays
+  //! Called every 65,536 mesh elements with the bytes the streamed meshes hold (capacity
+  //! included); may throw to stop the parse (the server's memory budget).
+  std::function<void(size_t)> on_memory;
 };
 
 //! Parses a body whose mesh arrays are streamed (see StreamedJson). Throws InvalidInput for

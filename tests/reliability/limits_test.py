@@ -409,6 +409,80 @@ class HalfOpen(unittest.TestCase):
             resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
 
 
+def peak_rss_kb(server):
+    """The process's peak resident set (VmHWM) since it started."""
+    with open("/proc/%d/status" % server.proc.pid) as f:
+        for line in f:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    return -1
+
+
+def faces_json(n, vertices=3):
+    return b'{"mesh":{"vertices":[' + b"[0,0,0]," * (vertices - 1) + b'[0,1,0]],"faces":[' + b"[0,1,2]," * (n - 1) + b"[0,1,2]]}}"
+
+
+class MemoryBudget(unittest.TestCase):
+    """DUPIN_MEMORY_MB bounds the peak RSS whatever the request: gzip bombs, big raw bodies, several at once."""
+    MB = 300
+
+    def server(self, *flags):
+        return Server(SERVER, "--workers", "2", "--memory-mb", str(self.MB), *flags)
+
+    def test_gzip_amplification_is_refused_under_the_budget(self):
+        import gzip
+        s = self.server()
+        try:
+            gz = gzip.compress(faces_json(16 << 20), 9)  # 190 KB sent, 128 MB inflated
+            self.assertLess(len(gz), 400 << 10)
+            st, _, b = s.request("POST", "/v1/remesh", gz, {"Content-Type": "application/json", "Content-Encoding": "gzip"},
+                                 timeout=120)
+            self.assertIn(st, (413, 503), b[:300])
+            self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
+        finally:
+            s.stop()
+
+    def test_raw_bodies_at_once_stay_under_the_budget(self):
+        s = self.server()
+        try:
+            raw = b'{"mesh":{"vertices":[' + b"[0.123456789,0.123456789,0.123456789]," * 1500000 + b'[0,0,1]],"faces":[' + \
+                  b"[0,1,2]," * 500000 + b"[0,1,2]]}}"  # 60 MB
+            results = []
+
+            def one():
+                results.append(s.request("POST", "/v1/remesh", raw, JSON, timeout=120))
+
+            ts = [threading.Thread(target=one) for _ in range(3)]
+            for t in ts:
+                t.start()
+            for t in ts:
+                t.join()
+            for st, _, b in results:
+                self.assertIn(st, (413, 503), b[:300])
+            self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
+            # A small request still runs.
+            st, _, b = s.request("POST", "/v1/remesh", body(GRID, method="tpi"), JSON, timeout=60)
+            self.assertEqual(st, 200, b[:300])
+        finally:
+            s.stop()
+
+    def test_a_request_that_does_not_fit_now_is_503(self):
+        s = self.server("--test-hooks")
+        try:
+            # About 23k output faces: an estimate of ~200 MB, so two do not fit in 300 MB.
+            held = body(GRID, hex_size=0.0082, _test_sleep_ms=4000, stop_after="extract")
+            threading.Thread(target=lambda: s.request("POST", "/v1/remesh", held, JSON, timeout=120), daemon=True).start()
+            self.assertEqual(s.wait_metric("dupin_workers_busy", lambda v: v >= 1, timeout=20), 1)
+            st, h, b = s.request("POST", "/v1/remesh", held, JSON, timeout=60)
+            self.assertEqual(st, 503, b[:300])
+            self.assertIn("memory budget", error_of(b)["message"])
+            self.assertIn("retry-after", h)
+            _, _, info = s.request("GET", "/v1/info")
+            self.assertEqual(json.loads(info)["limits"]["memory_budget_bytes"], self.MB << 20)
+        finally:
+            s.stop()
+
+
 class Memory(unittest.TestCase):
     def test_rss_does_not_ratchet_after_big_413s(self):
         s = Server(SERVER, "--workers", "2")
