@@ -58,19 +58,6 @@ nlohmann::json input(const std::string& name, const std::string& nick, const std
           {"AtLeast", at_least}, {"AtMost", at_most}, {"TreeAccess", at_least < 0}};
 }
 
-// `data` is a JSON-encoded string; Hops sends "1.5", "true", "\"text\"" or a point object.
-// Some clients send the bare value instead: accept it too.
-nlohmann::json decode_data(const nlohmann::json& item, const std::string& field) {
-  if (!item.is_object() || !item.contains("data"))
-    throw InvalidInput("hops: " + field + " must be an object {\"type\", \"data\"}", field);
-  const auto& d = item["data"];
-  if (!d.is_string()) return d;
-  // Depth-bounded as the body is: the decoded value is copied and dumped (both recursive).
-  bool malformed = false;
-  nlohmann::json v = parse_json_bounded(d.get_ref<const std::string&>(), "hops", field, kMaxJsonDepth, -1, &malformed);
-  return malformed ? d : v;  // malformed: an unquoted string ("dupin")
-}
-
 double as_number(const nlohmann::json& v, const std::string& field) {
   if (v.is_number()) return v.get<double>();
   double x = 0;
@@ -97,6 +84,19 @@ std::string path_key(int i) { return "{" + std::to_string(i) + "}"; }
 nlohmann::json item(const char* type, const nlohmann::json& value) { return {{"type", type}, {"data", value.dump()}}; }
 
 }  // namespace
+
+// `data` is a JSON-encoded string; Hops sends "1.5", "true", "\"text\"" or a point object.
+// Some clients send the bare value instead: accept it too.
+nlohmann::json decode_item(const nlohmann::json& item, const std::string& field) {
+  if (!item.is_object() || !item.contains("data"))
+    throw InvalidInput("hops: " + field + " must be an object {\"type\", \"data\"}", field);
+  const auto& d = item["data"];
+  if (!d.is_string()) return d;
+  // Depth-bounded as the body is: the decoded value is copied and dumped (both recursive).
+  bool malformed = false;
+  nlohmann::json v = parse_json_bounded(d.get_ref<const std::string&>(), "hops", field, kMaxJsonDepth, -1, &malformed);
+  return malformed ? d : v;  // malformed: an unquoted string ("dupin")
+}
 
 std::vector<int> parse_path(const std::string& key, const std::string& field) {
   std::string s = key;
@@ -199,7 +199,7 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
   for (auto& [path, list] : branches(need("Vertices"), "Vertices")) {
     for (auto& it : *list) {
       std::string field = "Vertices[" + std::to_string(r.mesh.V.size()) + "]";
-      auto p = decode_data(it, field);
+      auto p = decode_item(it, field);
       if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
         throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
       r.mesh.V.emplace_back(as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field));
@@ -210,7 +210,7 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
     std::string field = "Faces{" + std::to_string(r.mesh.F.size()) + "}";
     std::vector<int> face;
     for (auto& it : *list) {
-      auto v = decode_data(it, field);
+      auto v = decode_item(it, field);
       double x = as_number(v, field);
       if (x != std::floor(x) || x < 0 || x > 2147483647.0)
         throw InvalidInput("hops: " + field + " must hold vertex indices", field);
@@ -226,7 +226,7 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
     if (it == trees.end()) continue;
     auto br = branches(*it->second, hops_name);
     if (br.empty() || br.front().second->empty()) continue;  // unconnected optional input
-    auto v = decode_data(br.front().second->front(), hops_name);
+    auto v = decode_item(br.front().second->front(), hops_name);
     const OptionSpec* s = spec_of(name);
     // Hops sends integers for Number inputs fed by integer sliders, and strings as text:
     // hand everything over as strings so options_from_json coerces by the declared type.

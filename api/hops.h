@@ -35,6 +35,11 @@ nlohmann::json solve_answer(const PipelineResult& r);
 nlohmann::json failure_answer(const std::vector<std::string>& errors,
                               const std::vector<std::string>& warnings = {});
 
+//! One item's value: its `data` decoded as JSON (nesting bounded as the body is; a string that is
+//! not JSON is taken as text), or a non-string `data` as it is. Throws InvalidInput naming `field`
+//! when the item is not an object with "data" or nests deeper than kMaxJsonDepth.
+nlohmann::json decode_item(const nlohmann::json& item, const std::string& field);
+
 //! Parses a Grasshopper path key "{0;1}", "{0}" or "0" / "0;1" into its indices; throws
 //! InvalidInput (field = `field`) when malformed.
 std::vector<int> parse_path(const std::string& key, const std::string& field);

@@ -83,10 +83,14 @@ paths:
           $ref: "#/components/responses/Error"
         "413":
           $ref: "#/components/responses/Error"
+        "405":
+          description: "another method than POST (the Allow header names the allowed ones); every endpoint answers so"
         "415":
           $ref: "#/components/responses/Error"
         "422":
           $ref: "#/components/responses/Error"
+        "431":
+          description: "more than limits.max_headers header lines or limits.max_header_bytes of request line and headers"
         "499":
           $ref: "#/components/responses/Error"
         "500":
@@ -345,6 +349,28 @@ components:
               type: integer
             queue:
               type: integer
+            max_output_faces:
+              type: integer
+              description: "estimated output faces above which a request is refused before the parametrization (422 output_too_large naming hex_size and the smallest allowed value)"
+            max_json_depth:
+              type: integer
+            max_json_values_outside_mesh:
+              type: integer
+            drain_timeout_s:
+              type: number
+            max_headers:
+              type: integer
+            max_header_bytes:
+              type: integer
+            max_client_connections:
+              type: integer
+              description: "open connections per client address; more get 503 (/livez, /readyz, /metrics exempt); 0 = no cap"
+            memory_budget_bytes:
+              type: integer
+              description: "memory all requests together may reserve; a request whose estimate does not fit gets 503 (413 when it alone exceeds it)"
+            memory_estimate:
+              type: object
+              description: "the reservation formula: bytes per body byte while reading and parsing, pipeline base, per input triangle and per estimated output face"
         formats:
           type: object
         endpoints:

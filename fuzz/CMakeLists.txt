@@ -3,11 +3,11 @@
 # -fsanitize=fuzzer-no-link,address,undefined, so the libraries are coverage-instrumented; only
 # these executables link the libFuzzer main (-fsanitize=fuzzer). The tests in the same build dir
 # link normally and so run under ASan + UBSan.
-set(fuzz_targets fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline)
+set(fuzz_targets fuzz_mesh_readers fuzz_draco fuzz_json_stream fuzz_json_request fuzz_hops fuzz_hops_data fuzz_pipeline)
 foreach(t ${fuzz_targets})
   add_executable(${t} ${t}.cpp)
   # The reader targets need only stage 0 (quick to build); the others the API and all stages.
-  if(t STREQUAL "fuzz_mesh_readers" OR t STREQUAL "fuzz_draco")
+  if(t STREQUAL "fuzz_mesh_readers" OR t STREQUAL "fuzz_draco" OR t STREQUAL "fuzz_json_stream")
     target_link_libraries(${t} PRIVATE dupin_io)
   elseif(t STREQUAL "fuzz_pipeline")
     target_link_libraries(${t} PRIVATE dupin_pipeline)

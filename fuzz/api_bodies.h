@@ -68,4 +68,27 @@ inline void hops(const uint8_t* data, size_t size) {
   return;
 }
 
+// libFuzzer target: the Hops `data` decoder on the input as one item's data string, then what
+// the solve does with such values: a whole solve whose HexSize and first vertex carry it (the
+// decoded value is dumped and copied, which recursed without bound on a deep one).
+inline void hops_data(const uint8_t* data, size_t size) {
+  const std::string s(reinterpret_cast<const char*>(data), size);
+  expect_clean([&] {
+    nlohmann::json v = dupin::api::hops::decode_item({{"type", "System.Double"}, {"data", s}}, "HexSize");
+    nlohmann::json copy = v;
+    (void)copy.dump();
+  });
+  expect_clean([&] {
+    nlohmann::json item = {{"type", "System.Double"}, {"data", s}};
+    nlohmann::json body = {
+        {"values",
+         {{{"ParamName", "Vertices"}, {"InnerTree", {{"{0}", {item, {{"data", "{\"X\":1,\"Y\":0,\"Z\":0}"}}, {{"data", "{\"X\":0,\"Y\":1,\"Z\":0}"}}}}}}},
+          {{"ParamName", "Faces"}, {"InnerTree", {{"{0}", {{{"data", "0"}}, {{"data", "1"}}, {{"data", "2"}}}}}}},
+          {{"ParamName", "HexSize"}, {"InnerTree", {{"{0}", {item}}}}},
+          {{"ParamName", "Method"}, {"InnerTree", {{"{0}", {item}}}}}}}};
+    dupin::api::RemeshRequest r = dupin::api::hops::parse_solve(body);
+    dupin::validate_options(r.options);
+  });
+}
+
 }  // namespace dupin::fuzz

@@ -6,7 +6,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <cstdlib>
+#include <vector>
+
 #include "fuzz_util.h"
+#include "io/json_stream.h"
 #include "io/mesh_io.h"
 #include "io/validate.h"
 
@@ -43,6 +47,46 @@ inline void draco(const uint8_t* data, size_t size) {
     dupin::validate_mesh(m, vo);
   });
   return;
+}
+
+// libFuzzer target: the streaming JSON reader (io/json_stream.h). Checked against the DOM
+// reader it replaces: wherever the document nests at most kMaxJsonDepth levels, read_json_mesh
+// and nlohmann's DOM + mesh_from_json must both fail or give the same mesh; the request-body
+// parse must respect its face and value limits.
+inline void json_stream(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  bool streamed_ok = false, dom_ok = false;
+  dupin::RawMesh streamed, dom;
+  try {
+    streamed = dupin::read_json_mesh(text);
+    streamed_ok = true;
+  } catch (const dupin::Error&) {
+  }
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_discarded()) {
+    std::vector<std::pair<const nlohmann::json*, int>> stack{{&j, 1}};  // iterative depth check
+    int depth = 0;
+    while (!stack.empty()) {
+      auto [v, d] = stack.back();
+      stack.pop_back();
+      if (!v->is_structured()) continue;
+      depth = std::max(depth, d);
+      for (const auto& c : *v) stack.emplace_back(&c, d + 1);
+    }
+    if (depth > dupin::kMaxJsonDepth) return;  // the streamed reader refuses it, by design
+    try {
+      dom = dupin::mesh_from_json(j);
+      dom_ok = true;
+    } catch (const dupin::Error&) {
+    }
+  }
+  if (streamed_ok != dom_ok) std::abort();  // one reader accepts what the other refuses
+  if (streamed_ok && (streamed.V != dom.V || streamed.F != dom.F)) std::abort();
+  expect_clean([&] {
+    dupin::StreamedJson s = dupin::parse_json_streaming(text, {.max_faces = 64, .max_dom_values = 256}, "fuzz");
+    for (const dupin::StreamedMesh* m : {&s.top, &s.nested})
+      if (m->mesh.F.size() > 64 || m->mesh.V.size() > 3 * 64 + 3) std::abort();
+  });
 }
 
 }  // namespace dupin::fuzz

@@ -54,9 +54,19 @@ def main():
             {"ParamName": "Vertices", "InnerTree": {"{0}": hv}}, {"ParamName": "Faces", "InnerTree": hf},
             {"ParamName": "HexSize", "InnerTree": {"{0}": [{"type": "System.Double", "data": "0.5"}]}}]}
         write(os.path.join(out, "fuzz_hops"), name + ".json", json.dumps(hops).encode())
+        write(os.path.join(out, "fuzz_json_stream"), name + ".json", json.dumps({"vertices": V, "faces": F}).encode())
+        write(os.path.join(out, "fuzz_json_stream"), name + ".req.json", mc.jmesh(V, F, {"method": "tpi"}))
+        write(os.path.join(out, "fuzz_hops_data"), name + ".point", json.dumps({"X": V[0][0], "Y": V[0][1], "Z": V[0][2]}).encode())
         for flags in (0, 1, 64 | 6):
             write(os.path.join(out, "fuzz_pipeline"), "%s_%d" % (name, flags), pipeline_seed(flags, V, F))
     write(os.path.join(out, "fuzz_json_request"), "query", b"method=dupin\ntarget_faces=30\nfixed_vertices=1,2,3\ntimeout_s=5")
+    for k, v in {"number": b"1.5", "int": b"3", "text": b"dupin", "quoted": b'"tpi"', "bool": b"true", "nested": b"[[[1]]]",
+                 "deep": b"[" * 70 + b"]" * 70, "object": b'{"X": 1, "Y": [2], "Z": {"a": null}}'}.items():
+        write(os.path.join(out, "fuzz_hops_data"), k, v)
+    for k, v in {"dup_keys": b'{"vertices": [[0,0,0]], "vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,2]]}',
+                 "bad_elements": b'{"vertices": [[0,0,0],[1,"x",0]], "faces": [[0,1.5,2],[0,[1],2]]}',
+                 "big_index": b'{"vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,4294967296]]}'}.items():
+        write(os.path.join(out, "fuzz_json_stream"), k, v)
     # the bad-input corpus (its request bodies) seeds the readers and the JSON parser too
     for c in mc.cases():
         b = c["body"]

@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 SRC=$PWD
 BUILD=${DUPIN_ASAN_BUILD_DIR:-${DUPIN_FUZZ_BUILD_DIR:-$SRC/build-asan}}
 SECONDS_PER=${FUZZ_SECONDS:-60}
-TARGETS=${FUZZ_TARGETS:-fuzz_mesh_readers fuzz_draco fuzz_json_request fuzz_hops fuzz_pipeline}
+TARGETS=${FUZZ_TARGETS:-fuzz_mesh_readers fuzz_draco fuzz_json_stream fuzz_json_request fuzz_hops fuzz_hops_data fuzz_pipeline}
 JOBS=${FUZZ_JOBS:-1}
 
 # shellcheck disable=SC2086

@@ -174,6 +174,16 @@ void write_error(httplib::Stream& s, int status, const char* reason, const std::
 
 }  // namespace
 
+// Set by the logger (called after each response is written, on the connection's thread).
+thread_local bool t_close_after = false;
+
+void HttpServer::set_logger(httplib::Logger logger) {
+  httplib::Server::set_logger([logger = std::move(logger)](const httplib::Request& req, const httplib::Response& res) {
+    t_close_after = res.get_header_value("Connection") == "close";
+    if (logger) logger(req, res);
+  });
+}
+
 void HttpServer::raise_backlog(int backlog) {
   const socket_t s = svr_sock_;
   if (s != INVALID_SOCKET) ::listen(s, backlog);  // on a listening socket: only the backlog changes
@@ -227,7 +237,8 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
     }
     bool closed = false;
     const bool last = n + 1 == keep_alive_max_count_;
-    if (!process_request(strm, last, closed, nullptr) || closed) break;
+    t_close_after = false;
+    if (!process_request(strm, last, closed, nullptr) || closed || t_close_after) break;
   }
   leave(client);
   ::shutdown(sock, SHUT_RDWR);

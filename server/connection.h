@@ -29,7 +29,11 @@ struct ConnectionLimits {
 
 class HttpServer : public httplib::Server {
  public:
-  explicit HttpServer(ConnectionLimits limits) : limits_(limits) {}
+  explicit HttpServer(ConnectionLimits limits) : limits_(limits) { set_logger({}); }
+
+  //! httplib's logger, wrapped: a response that says "Connection: close" (a handler that did not
+  //! read its body, a refusal) must end the connection, which httplib 0.11 leaves to its caller.
+  void set_logger(httplib::Logger logger);
 
   //! Called for every request refused here (431, 503 over the per-client cap): status and reason.
   std::function<void(int, const std::string&)> on_refused;

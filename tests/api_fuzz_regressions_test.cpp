@@ -11,6 +11,19 @@ using dupin::fuzz_test::saved_inputs;
 
 TEST(FuzzRegressions, SavedJsonRequestInputs) { replay(saved_inputs("json_request"), dupin::fuzz::json_request); }
 TEST(FuzzRegressions, SavedHopsInputs) { replay(saved_inputs("hops"), dupin::fuzz::hops); }
+TEST(FuzzRegressions, SavedHopsDataInputs) { replay(saved_inputs("hops_data"), dupin::fuzz::hops_data); }
+
+// A data string nested 100,000 deep crashed the server (stack overflow in dump).
+TEST(FuzzRegressions, HostileHopsDataInputs) {
+  replay({make("nested_arrays", std::string(100000, '[') + std::string(100000, ']')),
+          make("nested_objects", [] {
+            std::string s;
+            for (int i = 0; i < 100000; ++i) s += "{\"a\":";
+            return s + "1" + std::string(100000, '}');
+          }()),
+          make("invalid_utf8", "\"\xff\""), make("number_overflow", "1e400"), make("empty", "")},
+         dupin::fuzz::hops_data);
+}
 
 TEST(FuzzRegressions, HostileJsonInputs) {
   replay({make("nested", std::string(100000, '[') + std::string(100000, ']')),

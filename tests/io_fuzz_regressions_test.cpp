@@ -11,6 +11,23 @@ using dupin::fuzz_test::saved_inputs;
 
 TEST(FuzzRegressions, SavedMeshReaderInputs) { replay(saved_inputs("mesh_readers"), dupin::fuzz::mesh_readers); }
 TEST(FuzzRegressions, SavedDracoInputs) { replay(saved_inputs("draco"), dupin::fuzz::draco); }
+TEST(FuzzRegressions, SavedJsonStreamInputs) { replay(saved_inputs("json_stream"), dupin::fuzz::json_stream); }
+
+// The streaming JSON reader against the DOM reader on hand-made edge cases (the body aborts on a
+// disagreement).
+TEST(FuzzRegressions, HostileJsonStreamInputs) {
+  replay({make("nested", std::string(100000, '[') + std::string(100000, ']')),
+          make("dup_members", "{\"vertices\": [[0,0,0],[1]], \"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,2]]}"),
+          make("nested_in_face", "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,[1],2]]}"),
+          make("object_vertex", "{\"vertices\": [{\"x\": 1}], \"faces\": []}"),
+          make("vertices_object", "{\"vertices\": {\"a\": [1, 2]}, \"faces\": []}"),
+          make("float_index", "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,2.0]]}"),
+          make("huge_unsigned", "{\"vertices\": [[0,0,18446744073709551615]], \"faces\": [[0,0,18446744073709551615]]}"),
+          make("negative_index", "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[-1,1,2]]}"),
+          make("mesh_member", "{\"mesh\": {\"vertices\": [[0,0,0]], \"faces\": [[0]]}, \"vertices\": [], \"faces\": []}"),
+          make("top_array", "[[0,0,0]]"), make("overflow", "{\"vertices\": [[1e400,0,0]], \"faces\": []}")},
+         dupin::fuzz::json_stream);
+}
 
 // Count claims, truncation and odd numbers, each with the format byte of the fuzz body
 // (0 OBJ, 1 OFF, 2 PLY, 3 STL, 4 sniff).

@@ -31,6 +31,11 @@ import make_corpus as mc  # noqa: E402
 
 SERVER = None
 JSON = {"Content-Type": "application/json"}
+# Under ASan (scripts/sanitize.sh sets ASAN_OPTIONS) the allocator is ASan's: RSS says nothing
+# about the server's own memory and malloc_trim has nothing to return, so the RSS bounds are
+# checked in the Release run only; time bounds are 3x looser (-O1, instrumented).
+SANITIZED = "ASAN_OPTIONS" in os.environ
+SLOW = 3.0 if SANITIZED else 1.0
 GRID = mc.grid(5, 5)  # 50 triangles of the unit square
 
 
@@ -111,7 +116,7 @@ class OutputSize(unittest.TestCase):
     def test_tiny_hex_size_is_422_naming_the_smallest_allowed(self):
         t0 = time.time()
         st, _, b = self.s.request("POST", "/v1/remesh", body(GRID, hex_size=0.005), JSON)
-        self.assertLess(time.time() - t0, 5)
+        self.assertLess(time.time() - t0, 5 * SLOW)
         self.assertEqual(st, 422, b[:300])
         e = error_of(b)
         self.assertEqual((e["code"], e["field"]), ("output_too_large", "params.hex_size"))
@@ -163,12 +168,13 @@ class Cancellation(unittest.TestCase):
         st, _, b = self.s.request("POST", "/v1/remesh", self.runaway(), JSON, timeout=60)
         t504 = time.time()
         self.assertEqual(st, 504, b[:300])
-        v = self.s.wait_metric("dupin_workers_busy", lambda v: v == 0, timeout=1.0)
+        v = self.s.wait_metric("dupin_workers_busy", lambda v: v == 0, timeout=1.0 * SLOW)
         freed = time.time() - t504
         done.set()
         self.assertEqual(v, 0, "the worker is still busy %.2f s after the 504" % freed)
-        self.assertLess(freed, 1.0)
-        self.assertLess(peak[0], 1_500_000, "peak RSS %d MB" % (peak[0] // 1024))
+        self.assertLess(freed, 1.0 * SLOW)
+        if not SANITIZED:
+            self.assertLess(peak[0], 1_500_000, "peak RSS %d MB" % (peak[0] // 1024))
         # The next request is served at once.
         t0 = time.time()
         st, _, b = self.s.request("POST", "/v1/remesh", body(GRID, method="tpi"), JSON, timeout=30)
@@ -335,7 +341,13 @@ class Connections(unittest.TestCase):
         out = raw_exchange(self.s.port, req, wait=4.0)
         statuses = re.findall(rb"HTTP/1.1 (\d+)", out)
         self.assertEqual(statuses, [b"200", b"200", b"404"], out[:500])
-        self.assertLess(time.time() - t0, 2.0)
+        self.assertLess(time.time() - t0, 2.0 * SLOW)
+
+    def test_an_answer_with_connection_close_ends_the_connection(self):
+        # The 415 leaves its body unread: what follows must not be parsed as the next request.
+        out = raw_exchange(self.s.port, b"POST /v1/remesh HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; "
+                           b"boundary=z\r\nContent-Length: 100\r\n\r\n" + b"x" * 100 + b"GET /livez HTTP/1.1\r\nHost: x\r\n\r\n")
+        self.assertEqual(re.findall(rb"HTTP/1.1 (\d+)", out), [b"415"], out[:400])
 
     def test_header_count_is_431(self):
         head = b"GET /livez HTTP/1.1\r\nHost: x\r\n" + b"".join(b"X-H%d: v\r\n" % i for i in range(1000)) + b"\r\n"
@@ -366,7 +378,8 @@ class Connections(unittest.TestCase):
         self.assertLess(sent, 60 << 20, "the server read the whole 60 MB head")
         if out:
             self.assertTrue(out.startswith(b"HTTP/1.1 431"), out[:200])
-        self.assertLess(self.s.rss_kb() - rss0, 30 * 1024)
+        if not SANITIZED:
+            self.assertLess(self.s.rss_kb() - rss0, 30 * 1024)
         st, _, _ = self.s.request("GET", "/livez")
         self.assertEqual(st, 200)
 
@@ -395,7 +408,7 @@ class HalfOpen(unittest.TestCase):
                     st, _, b = s.request("GET", path, timeout=10)
                     worst = max(worst, time.time() - t0)
                     self.assertEqual(st, 200, b[:200])
-            self.assertLess(worst, 0.1, "a probe took %.0f ms" % (worst * 1000))
+            self.assertLess(worst, 0.1 * SLOW, "a probe took %.0f ms" % (worst * 1000))
             # Another client is served normally meanwhile.
             req = body(GRID, method="tpi").encode()
             out = raw_exchange(s.port, b"POST /v1/remesh HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
@@ -438,7 +451,8 @@ class MemoryBudget(unittest.TestCase):
             st, _, b = s.request("POST", "/v1/remesh", gz, {"Content-Type": "application/json", "Content-Encoding": "gzip"},
                                  timeout=120)
             self.assertIn(st, (413, 503), b[:300])
-            self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
+            if not SANITIZED:
+                self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
         finally:
             s.stop()
 
@@ -459,7 +473,8 @@ class MemoryBudget(unittest.TestCase):
                 t.join()
             for st, _, b in results:
                 self.assertIn(st, (413, 503), b[:300])
-            self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
+            if not SANITIZED:
+                self.assertLessEqual(peak_rss_kb(s), self.MB * 1024, "peak RSS %d MB" % (peak_rss_kb(s) // 1024))
             # A small request still runs.
             st, _, b = s.request("POST", "/v1/remesh", body(GRID, method="tpi"), JSON, timeout=60)
             self.assertEqual(st, 200, b[:300])
@@ -495,7 +510,8 @@ class Memory(unittest.TestCase):
                 self.assertEqual(error_of(out)["field"], "faces")
                 time.sleep(0.2)
                 after.append(s.rss_kb())
-            self.assertLessEqual(after[-1], 1.2 * after[0] + 4096, "RSS after each 413 (KB): %r" % after)
+            if not SANITIZED:
+                self.assertLessEqual(after[-1], 1.2 * after[0] + 4096, "RSS after each 413 (KB): %r" % after)
         finally:
             s.stop()
 
