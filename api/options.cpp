@@ -81,10 +81,24 @@ const std::vector<Entry>& entries() {
     t.push_back(number("umbilic_anisotropy", 0, 1, "elliptic faces less anisotropic than this get a proportionally smaller alignment weight and are never hard (0 = paper)", &P::metric, &MetricOptions::umbilic_anisotropy));
     t.push_back(boolean("reshape", "reshape hexagons to convex / rectangular / concave by curvature (paper 5.3)", &P::reshape, &ReshapeOptions::enabled));
     t.push_back(boolean("smooth_blend", "blend hexagon shapes smoothly across curvature regions", &P::reshape, &ReshapeOptions::smooth_blend));
-    t.push_back(number("planarity_target", 0.001, 100, "stop planarization when every face's planarity (percent) is below this", &P::planarize, &PlanarizeOptions::target_planarity));
-    t.push_back(integer("planarize_iterations", 0, 100000, "maximum planarization iterations", &P::planarize, &PlanarizeOptions::max_iterations));
-    t.push_back(number("closeness_weight", 0, 1e6, "planarization: attraction to the input surface", &P::planarize, &PlanarizeOptions::w_closeness));
-    t.push_back(number("fairness_weight", 0, 1e6, "planarization: fairness (regular hexagons)", &P::planarize, &PlanarizeOptions::w_fairness));
+    t.push_back(number("planarity_tolerance", 0, 1e12, "flatness tolerance in model units: the largest distance of a face's vertex from the face's plane (Rhino's IsPlanar(tol)); 0 = use planarity_tolerance_relative", &P::planarize, &PlanarizeOptions::tolerance));
+    t.push_back(number("planarity_tolerance_relative", 1e-12, 0.1, "flatness tolerance as a fraction of each face's diameter (1e-4: 0.1 mm on a 1 m panel); used when planarity_tolerance is 0", &P::planarize, &PlanarizeOptions::tolerance_relative));
+    t.push_back(boolean("exact_planes", "after planarization, put every vertex whose faces' planes meet well (normals apart by more than exact_min_angle) on their common point: those faces are flat to round-off", &P::planarize, &PlanarizeOptions::exact_planes));
+    t.push_back(number("exact_min_angle", 0.01, 45, "exact_planes: smallest spread (degrees) of a vertex's face normals for which it is moved to their planes' intersection", &P::planarize, &PlanarizeOptions::exact_min_angle));
+    t.push_back({{"planarize_solver", "string", {}, 0, 0, {"guided_projection", "local_global"},
+                  "guided_projection: flatness as a hard constraint, to the tolerance; local_global: the soft solver alone, stopped at planarity_target (paper measure)"},
+                 [](const PipelineOptions& o) {
+                   return nlohmann::json(o.planarize.solver == PlanarizeSolver::LocalGlobal ? "local_global" : "guided_projection");
+                 },
+                 [](PipelineOptions& o, const nlohmann::json& v) {
+                   o.planarize.solver = v.get<std::string>() == "local_global" ? PlanarizeSolver::LocalGlobal : PlanarizeSolver::GuidedProjection;
+                 }});
+    t.push_back(integer("projection_iterations", 0, 10000, "guided projection: most Gauss-Newton iterations", &P::planarize, &PlanarizeOptions::projection_iterations));
+    t.push_back(integer("warm_start_iterations", 0, 100000, "guided projection: local/global iterations before it (its warm start)", &P::planarize, &PlanarizeOptions::warm_start_iterations));
+    t.push_back(number("planarity_target", 0.001, 100, "local/global solver: stop when every face's paper planarity (percent) is below this", &P::planarize, &PlanarizeOptions::target_planarity));
+    t.push_back(integer("planarize_iterations", 0, 100000, "local/global solver: maximum iterations", &P::planarize, &PlanarizeOptions::max_iterations));
+    t.push_back(number("closeness_weight", 0, 1e6, "local/global solver: attraction to the input surface", &P::planarize, &PlanarizeOptions::w_closeness));
+    t.push_back(number("fairness_weight", 0, 1e6, "local/global solver: fairness (regular hexagons)", &P::planarize, &PlanarizeOptions::w_fairness));
     t.push_back(number("surface_distance_limit", 1e-6, 1, "planarization: no vertex moves farther than this from the input surface (fraction of the bbox diagonal; grows to 0.15 x the mean edge length for big panels)", &P::planarize, &PlanarizeOptions::max_surface_distance));
     t.push_back(boolean("hold_at_distance_limit", "planarization: vertices reaching the distance limit are held on it while the rest flatten (false: stop there)", &P::planarize, &PlanarizeOptions::hold_at_distance_limit));
     t.push_back({{"planarize_method", "string", {}, 0, 0, {"plane", "quad_runs"},

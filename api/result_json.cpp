@@ -14,10 +14,28 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
                      {"type", to_string(r.face_type[f])},
                      {"curvature", to_string(r.face_class[f])}});
     if (f < r.surface_distance.size()) faces.back()["distance"] = r.surface_distance[f];
+    if (f < r.plane_distance.size()) {
+      faces.back()["plane_distance"] = r.plane_distance[f];
+      faces.back()["plane_distance_relative"] = r.plane_distance_relative[f];
+      faces.back()["within_tolerance"] = bool(r.within_tolerance[f]);
+    }
   }
   j["faces"] = std::move(faces);
   j["statistics"] = to_json(r.statistics, false);
   j["statistics"]["singularities"] = r.num_singularities;
+  const auto& fl = r.flatness;
+  j["statistics"]["flatness"] = {{"tolerance", fl.tolerance},
+                                 {"tolerance_relative", fl.tolerance_relative},
+                                 {"max", fl.max},
+                                 {"mean", fl.mean},
+                                 {"max_relative", fl.max_relative},
+                                 {"mean_relative", fl.mean_relative},
+                                 {"faces_above_tolerance", fl.faces_above},
+                                 {"fraction_within_tolerance", fl.fraction_within},
+                                 {"projection_iterations", fl.projection_iterations},
+                                 {"exact_vertices", fl.exact_vertices},
+                                 {"exact_ill_conditioned", fl.exact_ill_conditioned},
+                                 {"exact_over_determined", fl.exact_over_determined}};
   nlohmann::json repairs = nlohmann::json::array();
   for (auto& rep : r.validation.repairs)
     repairs.push_back({{"kind", rep.kind}, {"message", rep.message}, {"count", rep.count}});

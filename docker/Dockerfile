@@ -22,6 +22,8 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libc6 libgcc-s1 libstdc++6 libgmp10 libmpfr6 zlib1g libssl3 libbrotli1 libdraco7 libcpp-httplib0.11 \
+      libcholmod3 libamd2 libcamd2 libcolamd2 libccolamd2 libsuitesparseconfig5 libmetis5 \
+      libopenblas0-serial libgomp1 libgfortran5 libquadmath0 \
  && rm -rf /var/lib/apt/lists/*
 RUN groupadd --system --gid 10001 dupin \
  && useradd --system --uid 10001 --gid dupin --no-create-home --shell /usr/sbin/nologin dupin

@@ -25,7 +25,12 @@ dupin_stage(field DEPS dupin_curvature)
 dupin_stage(param DEPS dupin_field)
 dupin_stage(extract DEPS dupin_param CGAL::CGAL)
 dupin_stage(reshape DEPS dupin_extract dupin_measure)
-dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL)
+# CHOLMOD (SuiteSparse, no CMake or pkg-config file on Debian 12): supernodal Cholesky for the
+# guided-projection normal equations.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL ${CHOLMOD_LIBRARY})
+target_include_directories(dupin_planarize PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_library(dupin_pipeline STATIC pipeline.cpp)
 target_include_directories(dupin_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

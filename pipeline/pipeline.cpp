@@ -71,6 +71,7 @@ struct ComponentOutput {
   std::vector<CurvatureClass> face_class;
   int singularities = 0;
   CurvatureResult curvature;  //!< of the component's triangles (dupin only)
+  PlanarizeReport planarize;  //!< empty unless the planarize stage ran
 };
 
 FaceType type_from_degree(int degree, bool boundary, HexShape shape) {
@@ -105,7 +106,7 @@ ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const Pipelin
 }
 
 ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
-                             const ParamOptions& param_opt, StageTimer& stage,
+                             const ParamOptions& param_opt, const PlanarizeOptions& planarize_opt, StageTimer& stage,
                              std::vector<std::string>& warnings, const CancelToken* cancel) {
   auto curvature = stage("curvature", [&] { return compute_curvature(m, t, opt.curvature, cancel); });
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
@@ -129,9 +130,9 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     shaped = std::move(reshaped.mesh);
   }
   if (opt.stop_after == StopAfter::Done) {
-    auto planar = stage("planarize", [&] { return planarize(shaped, m, opt.planarize, cancel); });
+    auto planar = stage("planarize", [&] { return planarize(shaped, m, planarize_opt, cancel); });
     warnings.insert(warnings.end(), planar.report.warnings.begin(), planar.report.warnings.end());
-    if (!planar.report.reached_target) {
+    if (planarize_opt.solver == PlanarizeSolver::LocalGlobal && !planar.report.reached_target) {
       std::ostringstream w;
       w << "planarize: target " << opt.planarize.target_planarity << " % not reached (max "
         << planar.report.max_planarity_after << " % after " << planar.report.iterations << " iterations)";
@@ -139,6 +140,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     }
     out.planarity_before = std::move(planar.planarity_before);
     out.mesh = std::move(planar.mesh);
+    out.planarize = std::move(planar.report);
   } else {
     out.mesh = std::move(shaped);
   }
@@ -171,6 +173,31 @@ TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c) {
   return out;
 }
 
+// Per-face plane distances in model units and the summary against the flatness tolerance.
+void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
+  auto& fl = r.flatness;
+  fl.tolerance = opt.tolerance;
+  fl.tolerance_relative = opt.tolerance_relative;
+  const auto& fp = r.statistics.face_planarity;
+  const size_t n = fp.size();
+  r.plane_distance.resize(n);
+  r.plane_distance_relative.resize(n);
+  r.within_tolerance.resize(n);
+  for (size_t f = 0; f < n; ++f) {
+    const double d = fp[f].plane_distance_abs * scale, diameter = fp[f].diameter * scale;
+    r.plane_distance[f] = d;
+    r.plane_distance_relative[f] = fp[f].plane_distance_relative;
+    const double tol = opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * diameter;
+    r.within_tolerance[f] = d <= tol;
+    fl.max = std::max(fl.max, d);
+    fl.mean += d / double(n);
+    fl.max_relative = std::max(fl.max_relative, fp[f].plane_distance_relative);
+    fl.mean_relative += fp[f].plane_distance_relative / double(n);
+    fl.faces_above += !r.within_tolerance[f];
+  }
+  fl.fraction_within = n ? 1.0 - double(fl.faces_above) / double(n) : 1.0;
+}
+
 }  // namespace
 
 void validate_options(const PipelineOptions& o) {
@@ -183,6 +210,11 @@ void validate_options(const PipelineOptions& o) {
   require(o.curvature.tau >= 0 && o.curvature.tau <= 1, "tau", "must be in [0, 1]");
   require(o.metric.a >= 0.01 && o.metric.a <= 100, "a", "must be in [0.01, 100]");
   require(o.metric.lambda >= 0 && o.metric.lambda <= 100, "lambda", "must be in [0, 100]");
+  require(std::isfinite(o.planarize.tolerance) && o.planarize.tolerance >= 0, "planarity_tolerance", "must be >= 0 (0 = use planarity_tolerance_relative)");
+  require(o.planarize.tolerance_relative >= 1e-12 && o.planarize.tolerance_relative <= 0.1, "planarity_tolerance_relative", "must be in [1e-12, 0.1]");
+  require(o.planarize.exact_min_angle >= 0.01 && o.planarize.exact_min_angle <= 45, "exact_min_angle", "must be in [0.01, 45]");
+  require(o.planarize.projection_iterations >= 0, "projection_iterations", "must be >= 0");
+  require(o.planarize.warm_start_iterations >= 0, "warm_start_iterations", "must be >= 0");
   require(o.planarize.target_planarity > 0, "planarity_target", "must be > 0");
   require(o.planarize.max_iterations >= 0, "planarize_iterations", "must be >= 0");
   require(o.planarize.w_closeness >= 0 && o.planarize.w_fairness >= 0, "closeness_weight", "weights must be >= 0");
@@ -216,12 +248,14 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     const int auto_target = std::max(1, int(std::lround(0.4 * unit.num_faces())));
     const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
     param_opt.target_faces = std::max(1, int(std::lround(double(total_target) * part.num_faces() / unit.num_faces())));
+    PlanarizeOptions planarize_opt = opt.planarize;
+    planarize_opt.tolerance = opt.planarize.tolerance / norm.scale;  // model units → working units
 
     ComponentOutput out;
     try {
       out = opt.method == Method::Tpi
                 ? remesh_tpi(part, topo, opt, stage, result.warnings)
-                : remesh_dupin(part, topo, opt, param_opt, stage, result.warnings, cancel);
+                : remesh_dupin(part, topo, opt, param_opt, planarize_opt, stage, result.warnings, cancel);
     } catch (const Cancelled&) {
       throw;
     } catch (const Error& e) {
@@ -240,6 +274,10 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     result.face_type.insert(result.face_type.end(), out.face_type.begin(), out.face_type.end());
     result.face_class.insert(result.face_class.end(), out.face_class.begin(), out.face_class.end());
     result.num_singularities += out.singularities;
+    result.flatness.projection_iterations += out.planarize.projection_iterations;
+    result.flatness.exact_vertices += out.planarize.exact_vertices;
+    result.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
+    result.flatness.exact_over_determined += out.planarize.exact_over_determined;
     if (!out.curvature.face_class.empty()) {
       auto& a = result.analysis;
       const int nf = unit.num_faces();
@@ -287,6 +325,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   });
   for (auto& fp : result.statistics.face_planarity) result.planarity.push_back(fp.mean_percent);
   result.surface_distance = result.statistics.distance.face_max;
+  measure_flatness(result, opt.planarize, norm.scale);
   if (result.planarity_before.size() != result.planarity.size()) result.planarity_before = result.planarity;
 
   result.mesh = std::move(merged);

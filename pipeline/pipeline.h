@@ -58,6 +58,22 @@ struct PipelineResult {
   //! #F each face's max distance to the input surface, % of its bbox diagonal (empty when
   //! compute_distance is off)
   std::vector<double> surface_distance;
+  //! #F largest distance of a face's vertex from its best-fit plane, model units (what Rhino's
+  //! IsPlanar(tol) compares with tol), and the same over the face's diameter
+  std::vector<double> plane_distance, plane_distance_relative;
+  std::vector<uint8_t> within_tolerance;  //!< #F 1 when plane_distance is within the flatness tolerance
+  //! Flatness summary against the requested tolerance (planarize stage), model units.
+  struct Flatness {
+    double tolerance = 0;           //!< absolute tolerance asked for (model units), 0: relative
+    double tolerance_relative = 0;  //!< relative tolerance (fraction of each face's diameter)
+    double max = 0, mean = 0;       //!< plane distance, model units
+    double max_relative = 0, mean_relative = 0;
+    int faces_above = 0;            //!< faces above their tolerance (listed in warnings)
+    double fraction_within = 0;     //!< of all faces
+    int projection_iterations = 0;  //!< guided-projection steps (summed over components)
+    //! exact_planes: vertices put on their planes' intersection, and those left in place
+    int exact_vertices = 0, exact_ill_conditioned = 0, exact_over_determined = 0;
+  } flatness;
   std::vector<FaceType> face_type;        //!< #F
   std::vector<CurvatureClass> face_class; //!< #F curvature class at the face's cell
   MeshStatistics statistics;              //!< measured against the validated input

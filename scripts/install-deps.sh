@@ -7,10 +7,12 @@ set -euo pipefail
 BUILD_PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libeigen3-dev libopenmesh-dev libdraco-dev libsuitesparse-dev
+  libeigen3-dev libopenmesh-dev libdraco-dev libsuitesparse-dev libopenblas0-serial
   libcpp-httplib-dev nlohmann-json3-dev zlib1g-dev libbrotli-dev libssl-dev
   libgtest-dev libgmock-dev
 )
+# libopenblas0-serial: CHOLMOD (planarization) runs its dense kernels through BLAS; the reference
+# BLAS is several times slower, and the serial build never starts threads behind the worker pool.
 # clang + libclang-rt-14-dev (libclang_rt.{asan,ubsan_standalone,fuzzer}; clang only recommends it,
 # and recommends are not installed): the ASan + UBSan tests and libFuzzer run of scripts/test.sh.
 TEST_PACKAGES=(curl python3 nginx-light chromium clang libclang-rt-14-dev)

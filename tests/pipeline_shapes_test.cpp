@@ -104,8 +104,14 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
     const PipelineResult held = run_pipeline(to_poly(m), opt);
     EXPECT_LT(held.statistics.planarity_max, 1.0) << name;
     opt.planarize.hold_at_distance_limit = false;
+    // Without holding, both solvers stop at the limit: guided projection starts from the soft
+    // solver's compromise there, never ends worse, and names the faces it could not flatten.
     const PipelineResult absolute = run_pipeline(to_poly(m), opt);
-    EXPECT_GT(absolute.statistics.planarity_max, 1.0) << name;
+    if (absolute.flatness.faces_above > 0) EXPECT_FALSE(absolute.warnings.empty()) << name;
+    opt.planarize.solver = PlanarizeSolver::LocalGlobal;
+    const PipelineResult soft = run_pipeline(to_poly(m), opt);
+    EXPECT_GT(soft.statistics.planarity_max, 1.0) << name;
+    EXPECT_LE(absolute.flatness.max_relative, soft.flatness.max_relative) << name;
   }
 }
 

@@ -65,7 +65,8 @@ TEST(PlanarizeOptions, PlanarInputUnchanged) {
 
 TEST(PlanarizeOptions, ZeroIterationsReportsInput) {
   PlanarizeOptions opt;
-  opt.max_iterations = 0;
+  opt.warm_start_iterations = 0;
+  opt.projection_iterations = 0;
   auto r = planarize(sphere().dual, sphere().reference, opt);
   EXPECT_EQ(r.mesh.V, sphere().dual.V);
   EXPECT_EQ(r.planarity_before, r.planarity_after);
@@ -149,7 +150,10 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
       opt.max_surface_distance_edge_fraction = 0;  // the absolute limit alone (its room for big panels: below)
       opt.hold_at_distance_limit = hold;
       auto r = planarize(dual, ref, opt);
-      EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
+      // The stage's own measure (plane distance over diameter) always improves; the paper's
+      // measure too when vertices are held and the solver goes on.
+      EXPECT_LT(r.report.max_relative_distance_after, r.report.max_relative_distance_before) << name;
+      if (hold) EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
       double max_d = 0;
       for (const auto& v : r.mesh.V) max_d = std::max(max_d, distance_to_surface(ref, v));
       EXPECT_LE(max_d, opt.max_surface_distance + 1e-12) << name;

@@ -127,16 +127,28 @@ FacePlanarity measure_face_planarity(const PolyMesh& m, int face) {
   r.mean_percent = sum / n;
   r.rms_percent = std::sqrt(sum2 / n);
   r.max_percent = mx;
-  const auto P = face_points(m, face);
-  Vec3 c, nrm, e1, e2;
-  fit_plane(P, c, nrm, e1, e2);
-  double edge = 0, dist = 0;
-  for (int i = 0; i < n; ++i) {
-    edge += (P[(i + 1) % n] - P[i]).norm();
-    dist = std::max(dist, std::abs((P[i] - c).dot(nrm)));
-  }
+  const FacePlaneFit fit = fit_face_plane(m, face);
+  double edge = 0;
+  for (int i = 0; i < n; ++i) edge += (m.V[F[(i + 1) % n]] - m.V[F[i]]).norm();
   edge /= n;
-  r.plane_distance = edge > 0 ? dist / edge : 0.0;
+  r.plane_distance = edge > 0 ? fit.max_distance / edge : 0.0;
+  r.plane_distance_abs = fit.max_distance;
+  r.diameter = fit.diameter;
+  r.plane_distance_relative = fit.diameter > 0 ? fit.max_distance / fit.diameter : 0.0;
+  return r;
+}
+
+FacePlaneFit fit_face_plane(const PolyMesh& m, int face) {
+  const auto P = face_points(m, face);
+  FacePlaneFit r;
+  const size_t n = P.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) r.diameter = std::max(r.diameter, (P[i] - P[j]).norm());
+  if (n < 3) return r;
+  Vec3 e1, e2;
+  fit_plane(P, r.centroid, r.normal, e1, e2);
+  if (n == 3) return r;
+  for (const auto& p : P) r.max_distance = std::max(r.max_distance, std::abs((p - r.centroid).dot(r.normal)));
   return r;
 }
 

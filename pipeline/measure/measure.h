@@ -19,7 +19,22 @@ struct FacePlanarity {
   double rms_percent = 0;        //!< RMS over runs
   double max_percent = 0;        //!< max over runs
   double plane_distance = 0;     //!< max vertex distance to the best-fit plane / mean edge length
+  //! Max vertex distance to the best-fit (least-squares) plane in the mesh's units: what Rhino's
+  //! IsPlanar(tol) compares with tol (conservative: the minimax plane is never farther).
+  double plane_distance_abs = 0;
+  double plane_distance_relative = 0;  //!< plane_distance_abs / the face's diameter
+  double diameter = 0;                 //!< largest distance between two of the face's vertices
 };
+
+//! Best-fit plane of a polygon: centroid, unit normal (oriented like the face), the largest
+//! vertex distance to it and the polygon's diameter. Triangles get distance 0.
+struct FacePlaneFit {
+  Vec3 centroid = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  double max_distance = 0;
+  double diameter = 0;
+};
+FacePlaneFit fit_face_plane(const PolyMesh& m, int face);
 FacePlanarity measure_face_planarity(const PolyMesh& m, int face);
 std::vector<FacePlanarity> measure_planarity(const PolyMesh& m);
 

@@ -9,6 +9,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <map>
@@ -168,6 +169,16 @@ Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) con
   hint.point = to_vec(r.first);
   hint.primitive = int(r.second - I.segments.cbegin());
   return hint.point;
+}
+
+Vec3 SurfaceProjector::surface_normal(const ClosestHint& hint) const {
+  const auto& c = impl_->corners.at(size_t(hint.primitive));
+  return (c[1] - c[0]).cross(c[2] - c[0]).normalized();
+}
+
+Vec3 SurfaceProjector::boundary_direction(const ClosestHint& hint) const {
+  const auto& s = impl_->segments.at(size_t(hint.primitive));
+  return (to_vec(s.target()) - to_vec(s.source())).normalized();
 }
 
 }  // namespace dupin::planarize_detail

@@ -28,6 +28,10 @@ class SurfaceProjector {
   //! triangles from the hint's triangle (fast, exact unless p jumped far); else the AABB tree.
   Vec3 closest_on_surface(const Vec3& p, ClosestHint& hint, bool exact = false) const;
   Vec3 closest_on_boundary(const Vec3& p, ClosestHint& hint) const;  //!< requires has_boundary()
+  //! Unit normal of the triangle a surface hint points at (its tangent plane there).
+  Vec3 surface_normal(const ClosestHint& hint) const;
+  //! Unit direction of the boundary segment a boundary hint points at.
+  Vec3 boundary_direction(const ClosestHint& hint) const;
 
  private:
   struct Impl;

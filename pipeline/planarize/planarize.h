@@ -1,26 +1,19 @@
-// Stage 8: fast planarization (design notes "Planarization"): local/global solver with a constant
-// system matrix factorised once (ShapeUp, Bouaziz 2012), closeness to the input surface via a
-// CGAL AABB tree, fairness, boundary vertices kept on the input boundary. Also Liu 2006's
-// quad-run planarity variant.
-//
-// Energy over the vertex positions X (#V by 3), all terms quadratic in X once the local step has
-// fixed its targets, so the global matrix never changes within a phase:
+// Stage 8: planarization (design notes "Planarization"). Flatness is a hard constraint: guided
+// projection (Tang et al. 2014; guided_projection.h) makes every face flat to a tolerance in the
+// user's terms, the largest vertex distance to the face's plane (what Rhino's IsPlanar(tol)
+// checks), while closeness to the input surface and fairness only choose among flat solutions.
+// A few iterations of the soft local/global solver (ShapeUp, Bouaziz 2012; local_global.h) are
+// its warm start; with solver = local_global that soft solver is the whole stage, as before:
 //   w_p Σ_groups Σ_{v∈g} |(x_v − x̄_g) − (p_v − p̄_g)|²   p: projection onto g's best-fit plane
 //   + w_c Σ_v |x_v − c_v|²                              c_v: closest point on the input surface
 //   + w_f Σ_v |(L X)_v − (L X₀)_v|²                     L: uniform Laplacian, X₀ the input
 //   + w_b Σ_{boundary v} |x_v − b_v|²                   b_v: closest point on the input boundary
-// Groups are the faces (Plane) or every run of 4 consecutive vertices of every face (QuadRuns).
-// Fixed vertices are eliminated (hard). The fairness target L X₀ keeps each vertex where it sat
-// relative to its neighbours, so it neither shrinks the mesh nor distorts regular hexagons.
-// If the soft phase stalls above the target, a "strict" phase multiplies w_p and w_b by
-// `strict_factor` and w_c by `strict_closeness_factor` (one more factorisation, same pattern) so
-// planar faces win over fairness while closeness still holds the vertices on the surface.
-// Per iteration: local step (PCA planes, closest points), one back-substitution for all three
-// coordinates, Anderson extrapolation (undone when it raises the energy), projection of the
-// boundary vertices onto the boundary polyline (hard by projection; w_b damps motion across it).
-// Faces that do not fit the local curvature (convex hexagons on a saddle) only become planar far
-// from the surface; the max_surface_distance limit holds their vertices on it (or, with
-// hold_at_distance_limit off, stops the solver there and warns).
+// (groups: the faces, or every run of 4 consecutive vertices with QuadRuns), stopped at the
+// paper's 1 % measure, with a strict phase when the soft weights stall above it.
+// Faces that do not fit the local curvature (convex hexagons on a saddle) only become flat far
+// from the surface; the distance limit holds their vertices on it, and any face still above the
+// tolerance is reported by index. `exact_planes` then puts every well-conditioned vertex on the
+// intersection of its faces' planes, so those faces are flat to round-off.
 #pragma once
 #include <string>
 #include <vector>
@@ -31,9 +24,24 @@
 namespace dupin {
 
 enum class PlanarizeMethod : uint8_t { Plane = 0, QuadRuns = 1 };
+enum class PlanarizeSolver : uint8_t { GuidedProjection = 0, LocalGlobal = 1 };
 
 struct PlanarizeOptions {
+  PlanarizeSolver solver = PlanarizeSolver::GuidedProjection;  //!< hard flatness, or the soft solver alone
+  //! Flatness tolerance: the largest distance of a face's vertex from the face's plane, in the
+  //! stage's working units (the driver converts model units). > 0 replaces the relative one.
+  double tolerance = 0;
+  double tolerance_relative = 1e-4;  //!< ... else this fraction of each face's diameter (0.1 mm on a 1 m panel)
+  bool exact_planes = false;  //!< after convergence, vertices onto the intersection of their faces' planes
+  //! exact_planes: a vertex is put on its planes' intersection only if the normals are well apart:
+  //! the smallest singular value of the stacked unit normals is at least sin(this), in degrees.
+  double exact_min_angle = 1.0;
+  int warm_start_iterations = 8;  //!< local/global steps before guided projection (0: none)
+  int projection_iterations = 60;  //!< cap on guided-projection (Gauss–Newton) iterations
+  double projection_closeness = 0.01;  //!< initial closeness weight of guided projection (constraints weigh 1)
+  double projection_fairness = 0.003;  //!< initial fairness weight; both halve every iteration to a floor
   PlanarizeMethod method = PlanarizeMethod::Plane;  //!< per-face best-fit plane (default) or Liu 2006 4-runs
+  // Soft (local/global) solver: its targets, weights and phases.
   double target_planarity = 1.0;  //!< stop when every face's paper planarity (%) is below this
   double target_mean_planarity = 0.1;  //!< ... and the mean over faces (%) is below this
   int max_iterations = 1000;      //!< cap on local/global iterations (all phases); stagnation usually stops far earlier
@@ -61,8 +69,31 @@ struct PlanarizeOptions {
   std::vector<int> fixed_vertices;  //!< vertices that must not move
 };
 
+//! A face above the flatness tolerance after the stage: index and plane distance (working units).
+struct FaceAboveTolerance {
+  int face = 0;
+  double distance = 0;
+  double tolerance = 0;
+};
+
 struct PlanarizeReport {
-  int iterations = 0;             //!< global steps (back-substitutions), all phases
+  PlanarizeSolver solver = PlanarizeSolver::GuidedProjection;
+  int projection_iterations = 0;  //!< guided-projection (Gauss–Newton) steps
+  int projection_factorizations = 0;  //!< sparse Cholesky factorisations (CHOLMOD) of those steps
+  int projection_cg_iterations = 0;   //!< conjugate-gradient iterations on an earlier factor instead
+  double seconds_linear_solve = 0;    //!< of seconds_projection: factorisations and solves
+  double max_relative_distance_before = 0;  //!< max over faces of plane distance / diameter
+  double max_relative_distance_after = 0;
+  std::vector<double> relative_distance_history;  //!< the same, after each guided-projection step
+  std::vector<FaceAboveTolerance> above_tolerance;  //!< faces the tolerance could not be met on
+  bool within_tolerance = false;  //!< every face within the flatness tolerance
+  //! exact_planes: vertices put on their planes' intersection; left where they were because
+  //! their faces' normals are too close (flat regions) or because they have more than three
+  //! faces (the planes need not meet in one point).
+  int exact_vertices = 0, exact_ill_conditioned = 0, exact_over_determined = 0;
+  double exact_max_move = 0;  //!< largest vertex move of that step (working units)
+  double seconds_warm_start = 0, seconds_projection = 0;
+  int iterations = 0;             //!< local/global global steps (back-substitutions), all phases
   int strict_iterations = 0;      //!< of which in the strict phase
   int factorizations = 0;         //!< 1, or 2 when the strict phase ran
   int anderson_rejections = 0;    //!< accelerated steps that raised the energy and were undone

@@ -24,7 +24,14 @@ class Options:
     umbilic_anisotropy: Optional[float] = None  # damp alignment of near-umbilic elliptic faces (0.2)
     reshape: Optional[bool] = None           # convex / rectangular / concave hexagons (true)
     smooth_blend: Optional[bool] = None      # smooth shape blend across regions
-    planarity_target: Optional[float] = None # stop planarization below this planarity (percent)
+    planarity_tolerance: Optional[float] = None  # flatness in model units: max vertex-to-plane distance (Rhino IsPlanar tol); 0 = relative
+    planarity_tolerance_relative: Optional[float] = None  # flatness as a fraction of each face's diameter (1e-4)
+    exact_planes: Optional[bool] = None      # vertices onto their faces' plane intersections: flat to round-off
+    exact_min_angle: Optional[float] = None  # exact_planes: least spread of a vertex's face normals (degrees, 1)
+    planarize_solver: Optional[str] = None   # "guided_projection" (hard flatness) | "local_global" (soft, paper measure)
+    projection_iterations: Optional[int] = None  # guided projection: most Gauss-Newton iterations (60)
+    warm_start_iterations: Optional[int] = None  # guided projection: local/global steps before it (8)
+    planarity_target: Optional[float] = None # local_global solver: stop below this paper planarity (percent)
     planarize_iterations: Optional[int] = None
     closeness_weight: Optional[float] = None
     fairness_weight: Optional[float] = None

@@ -5,7 +5,10 @@ from .obj import obj_text, write_obj
 class Result:
     """vertices [[x,y,z]...], faces [[i,j,k,...]...] (0-based), per-face planarity (percent, the
     paper's diagonal-distance measure), planarity_before, distance (per face, % of the input's
-    bbox diagonal), face_types ("hex_convex", ...),
+    bbox diagonal), plane_distance (per face, model units: the largest vertex distance to the
+    face's plane, what Rhino's IsPlanar(tol) checks), plane_distance_relative (the same over the
+    face's diameter), within_tolerance (per face, against the requested flatness tolerance),
+    flatness (the statistics' summary of those), face_types ("hex_convex", ...),
     curvature (per-face class), statistics, validation, times (seconds per stage), warnings,
     and raw (the whole JSON answer)."""
 
@@ -19,6 +22,9 @@ class Result:
         self.planarity_before = [f.get("planarity_before", 0.0) for f in per_face]
         # per face: max distance to the input surface, % of its bbox diagonal (None if not measured)
         self.distance = [f.get("distance") for f in per_face]
+        self.plane_distance = [f.get("plane_distance") for f in per_face]
+        self.plane_distance_relative = [f.get("plane_distance_relative") for f in per_face]
+        self.within_tolerance = [f.get("within_tolerance") for f in per_face]
         self.face_types = [f.get("type") for f in per_face]
         self.curvature = [f.get("curvature") for f in per_face]
         self.statistics = data.get("statistics", {})
@@ -34,6 +40,22 @@ class Result:
     def max_planarity(self):
         return max(self.planarity) if self.planarity else 0.0
 
+    @property
+    def flatness(self):
+        """{"tolerance", "tolerance_relative", "max", "mean", "max_relative", "mean_relative",
+        "faces_above_tolerance", "fraction_within_tolerance", ...} (model units)."""
+        return self.statistics.get("flatness", {})
+
+    @property
+    def max_plane_distance(self):
+        """The largest vertex-to-plane distance over all faces, model units."""
+        values = [d for d in self.plane_distance if d is not None]
+        return max(values) if values else 0.0
+
+    def faces_above_tolerance(self):
+        """Indices of the faces the server reports above the flatness tolerance."""
+        return [i for i, ok in enumerate(self.within_tolerance) if ok is False]
+
     def face_type_counts(self):
         counts = {}
         for t in self.face_types:
@@ -47,5 +69,5 @@ class Result:
         return write_obj(self, path)
 
     def __repr__(self):
-        return "<dupin Result: {} vertices, {} faces, max planarity {:.4g} %, {} warnings>".format(
-            len(self.vertices), len(self.faces), self.max_planarity, len(self.warnings))
+        return "<dupin Result: {} vertices, {} faces, max planarity {:.4g} %, max plane distance {:.3g}, {} warnings>".format(
+            len(self.vertices), len(self.faces), self.max_planarity, self.max_plane_distance, len(self.warnings))

@@ -1,0 +1,363 @@
+// Guided projection (Tang et al. 2014): Gauss–Newton on the linearised flatness constraints with
+// shrinking closeness and fairness regularisers; see guided_projection.h for the energy.
+#include "planarize/guided_projection.h"
+
+#include <memory>
+#include "planarize/normal_equations.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/errors.h"
+#include "measure/measure.h"
+
+namespace dupin::planarize_detail {
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+class GaussNewton {
+ public:
+  GaussNewton(PolyMesh& mesh, const SurfaceProjector& projector, const GuidedProjectionOptions& opt)
+      : mesh_(mesh), projector_(projector), opt_(opt) {
+    const int nv = mesh.num_vertices();
+    h_ = mean_edge_length(mesh);
+    if (!(h_ > 0)) h_ = 1;
+    col_of_vertex_.assign(nv, 0);
+    for (int v : opt.fixed_vertices) col_of_vertex_.at(size_t(v)) = -1;
+    int cols = 0;
+    for (int v = 0; v < nv; ++v)
+      if (col_of_vertex_[v] == 0) col_of_vertex_[v] = cols, cols += 3;
+    col_of_face_.assign(mesh.num_faces(), -1);
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      if (mesh.F[f].size() >= 4) col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
+    num_unknowns_ = cols;
+    equations_ = std::make_unique<NormalEquations>(cols);
+    build_edges_and_boundary();
+    start_ = mesh.V;
+    boost_.assign(nv, 1.0);
+    surface_hint_.assign(nv, {});
+    boundary_hint_.assign(nv, {});
+    normal_.assign(mesh.num_faces(), Vec3::UnitZ());
+    origin_.assign(mesh.num_faces(), Vec3::Zero());
+    offset_.assign(mesh.num_faces(), 0.0);
+    fit_planes();
+  }
+
+  bool has_unknowns() const { return num_unknowns_ > 0; }
+  const NormalEquationsStats& solver_stats() const { return equations_->stats(); }
+
+  //! One Gauss–Newton step with the given regulariser weights; updates vertices and planes.
+  void step(double wc, double wf, GuidedProjectionReport& rep) {
+    auto t0 = Clock::now();
+    query_closest();
+    rep.seconds_closest += seconds_since(t0);
+    t0 = Clock::now();
+    assemble(wc, wf);
+    rep.seconds_assemble += seconds_since(t0);
+    t0 = Clock::now();
+    const Eigen::VectorXd delta = equations_->solve(rows_, opt_.damping);
+    rep.seconds_factorize += seconds_since(t0);
+    if (!delta.allFinite()) throw SolverError("planarize: the guided-projection step is not finite");
+    apply(delta);
+  }
+
+  //! Boundary vertices back onto the input boundary polyline.
+  void snap_boundary() {
+    if (!use_boundary_) return;
+    for (int v = 0; v < mesh_.num_vertices(); ++v)
+      if (is_boundary_[v] && col_of_vertex_[v] >= 0)
+        mesh_.V[v] = projector_.closest_on_boundary(mesh_.V[v], boundary_hint_[v]);
+  }
+
+  //! Vertices beyond `limit` from the input go back onto that offset and weigh more from now on;
+  //! returns how many moved.
+  int hold_within(double limit) {
+    int held = 0;
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      if (col_of_vertex_[v] < 0) continue;
+      const Vec3 x = mesh_.V[v];
+      const Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v], true);
+      const double d = (x - cp).norm();
+      if (d <= limit) continue;
+      mesh_.V[v] = cp + (x - cp) * (limit / d);
+      boost_[v] = std::min(boost_[v] * 4.0, 1e4);
+      ++held;
+    }
+    return held;
+  }
+
+  //! Vertices beyond `limit` from the input weigh more from now on (they stay where they are);
+  //! returns how many there are.
+  int boost_beyond(double limit) {
+    int beyond = 0;
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      if (col_of_vertex_[v] < 0) continue;
+      const Vec3 cp = projector_.closest_on_surface(mesh_.V[v], surface_hint_[v], true);
+      if ((mesh_.V[v] - cp).norm() <= limit) continue;
+      boost_[v] = std::min(boost_[v] * 4.0, 1e4);
+      ++beyond;
+    }
+    return beyond;
+  }
+
+  //! Per face: largest vertex distance to its best-fit plane over its tolerance (≤ 1 passes).
+  double worst_ratio(double tol_abs, double tol_rel, std::vector<double>* ratio = nullptr) const {
+    double worst = 0;
+    if (ratio) ratio->assign(mesh_.num_faces(), 0.0);
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      if (mesh_.F[f].size() < 4) continue;
+      const FacePlaneFit fit = fit_face_plane(mesh_, f);
+      const double tol = tol_abs > 0 ? tol_abs : tol_rel * fit.diameter;
+      const double r = tol > 0 ? fit.max_distance / tol : (fit.max_distance > 0 ? 1e30 : 0.0);
+      if (ratio) (*ratio)[f] = r;
+      worst = std::max(worst, r);
+    }
+    return worst;
+  }
+
+  //! max over faces of plane distance / diameter.
+  double max_relative() const {
+    double worst = 0;
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      if (mesh_.F[f].size() < 4) continue;
+      const FacePlaneFit fit = fit_face_plane(mesh_, f);
+      if (fit.diameter > 0) worst = std::max(worst, fit.max_distance / fit.diameter);
+    }
+    return worst;
+  }
+
+  void planes(FacePlanes& out) const {
+    out.normal.assign(mesh_.num_faces(), Vec3::UnitZ());
+    out.offset.assign(mesh_.num_faces(), 0.0);
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      if (col_of_face_[f] >= 0) {
+        out.normal[f] = normal_[f];
+        out.offset[f] = offset_[f] + normal_[f].dot(origin_[f]);
+      } else {
+        const FacePlaneFit fit = fit_face_plane(mesh_, f);
+        out.normal[f] = fit.normal;
+        out.offset[f] = fit.normal.dot(fit.centroid);
+      }
+    }
+  }
+
+ private:
+  // Initial planes: each face's best-fit plane, about its centroid.
+  void fit_planes() {
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      if (col_of_face_[f] < 0) continue;
+      const FacePlaneFit fit = fit_face_plane(mesh_, f);
+      normal_[f] = fit.normal;
+      origin_[f] = fit.centroid;
+      offset_[f] = 0;
+    }
+  }
+
+  void build_edges_and_boundary() {
+    std::vector<std::pair<int, int>> directed;
+    for (const auto& face : mesh_.F)
+      for (size_t i = 0; i < face.size(); ++i) directed.emplace_back(face[i], face[(i + 1) % face.size()]);
+    std::vector<std::pair<int, int>> undirected;
+    undirected.reserve(directed.size());
+    for (auto [a, b] : directed) undirected.emplace_back(std::min(a, b), std::max(a, b));
+    std::sort(undirected.begin(), undirected.end());
+    is_boundary_.assign(mesh_.num_vertices(), 0);
+    for (size_t i = 0; i < undirected.size();) {
+      size_t j = i;
+      while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
+      if (j - i == 1) is_boundary_[undirected[i].first] = is_boundary_[undirected[i].second] = 1;
+      edges_.push_back(undirected[i]);
+      i = j;
+    }
+    const bool any = std::find(is_boundary_.begin(), is_boundary_.end(), 1) != is_boundary_.end();
+    use_boundary_ = opt_.use_boundary && any && projector_.has_boundary() && opt_.w_boundary > 0;
+  }
+
+  void query_closest() {
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      if (col_of_vertex_[v] < 0) continue;
+      projector_.closest_on_surface(mesh_.V[v], surface_hint_[v]);
+      if (use_boundary_ && is_boundary_[v]) projector_.closest_on_boundary(mesh_.V[v], boundary_hint_[v]);
+    }
+  }
+
+  // Rows in the scaled unknowns u_v = δx_v / h, δn_f, e_f = δd_f / h; right-hand sides in edge
+  // lengths, so every row is O(1) whatever the model's size.
+  void assemble(double wc, double wf) {
+    rows_.clear();
+    const double inv_h = 1.0 / h_;
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      const int cf = col_of_face_[f];
+      if (cf < 0) continue;
+      const Vec3& n = normal_[f];
+      for (int v : mesh_.F[f]) {
+        const Vec3 rel = mesh_.V[v] - origin_[f];
+        rows_.begin_row(-(n.dot(rel) - offset_[f]) * inv_h);
+        const int cv = col_of_vertex_[v];
+        if (cv >= 0)
+          for (int k = 0; k < 3; ++k) rows_.add(cv + k, n[k]);
+        for (int k = 0; k < 3; ++k) rows_.add(cf + k, rel[k] * inv_h);
+        rows_.add(cf + 3, -1.0);
+      }
+      rows_.begin_row(1.0 - n.squaredNorm());
+      for (int k = 0; k < 3; ++k) rows_.add(cf + k, 2.0 * n[k]);
+    }
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      const int cv = col_of_vertex_[v];
+      if (cv < 0) continue;
+      const Vec3& x = mesh_.V[v];
+      const Vec3 nu = projector_.surface_normal(surface_hint_[v]);
+      const double w = wc * boost_[v];
+      rows_.begin_row(-w * nu.dot(x - surface_hint_[v].point) * inv_h);
+      for (int k = 0; k < 3; ++k) rows_.add(cv + k, w * nu[k]);
+      if (use_boundary_ && is_boundary_[v]) {
+        const Vec3 t = projector_.boundary_direction(boundary_hint_[v]);
+        const Vec3 p1 = t.unitOrthogonal(), p2 = t.cross(p1);
+        const Vec3 off = x - boundary_hint_[v].point;
+        for (const Vec3& p : {p1, p2}) {
+          rows_.begin_row(-opt_.w_boundary * p.dot(off) * inv_h);
+          for (int k = 0; k < 3; ++k) rows_.add(cv + k, opt_.w_boundary * p[k]);
+        }
+      }
+    }
+    for (auto [a, b] : edges_) {
+      const int ca = col_of_vertex_[a], cb = col_of_vertex_[b];
+      if (ca < 0 && cb < 0) continue;
+      const Vec3 target = ((start_[a] - start_[b]) - (mesh_.V[a] - mesh_.V[b])) * inv_h;
+      for (int k = 0; k < 3; ++k) {
+        rows_.begin_row(wf * target[k]);
+        if (ca >= 0) rows_.add(ca + k, wf);
+        if (cb >= 0) rows_.add(cb + k, -wf);
+      }
+    }
+    rows_.finish();
+  }
+
+  void apply(const Eigen::VectorXd& delta) {
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      const int cv = col_of_vertex_[v];
+      if (cv >= 0) mesh_.V[v] += h_ * Vec3(delta[cv], delta[cv + 1], delta[cv + 2]);
+    }
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      const int cf = col_of_face_[f];
+      if (cf < 0) continue;
+      Vec3 n = normal_[f] + Vec3(delta[cf], delta[cf + 1], delta[cf + 2]);
+      double d = offset_[f] + h_ * delta[cf + 3];
+      const double len = n.norm();
+      if (!(len > 1e-12)) {  // a collapsed normal: restart this face from its best-fit plane
+        const FacePlaneFit fit = fit_face_plane(mesh_, f);
+        normal_[f] = fit.normal;
+        origin_[f] = fit.centroid;
+        offset_[f] = 0;
+        continue;
+      }
+      n /= len;
+      d /= len;
+      // Same plane, written about the face's new centroid.
+      Vec3 c = Vec3::Zero();
+      for (int v : mesh_.F[f]) c += mesh_.V[v];
+      c /= double(mesh_.F[f].size());
+      const double D = d + n.dot(origin_[f]);
+      normal_[f] = n;
+      origin_[f] = c;
+      offset_[f] = D - n.dot(c);
+    }
+  }
+
+  PolyMesh& mesh_;
+  const SurfaceProjector& projector_;
+  const GuidedProjectionOptions& opt_;
+  double h_ = 1;
+  int num_unknowns_ = 0;
+  std::vector<int> col_of_vertex_, col_of_face_;
+  std::vector<std::pair<int, int>> edges_;
+  std::vector<uint8_t> is_boundary_;
+  bool use_boundary_ = false;
+  std::vector<Vec3> start_;
+  std::vector<double> boost_;
+  std::vector<ClosestHint> surface_hint_, boundary_hint_;
+  std::vector<Vec3> normal_, origin_;
+  std::vector<double> offset_;
+  LeastSquaresRows rows_;
+  std::unique_ptr<NormalEquations> equations_;
+};
+
+}  // namespace
+
+GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
+                                         const GuidedProjectionOptions& opt, const CancelToken* cancel,
+                                         FacePlanes* planes) {
+  GuidedProjectionReport rep;
+  GaussNewton gn(mesh, projector, opt);
+  // Stop a little inside the tolerance, so that the conversion back to model units and a
+  // different plane fit (Rhino's) still pass.
+  constexpr double kMargin = 0.5;
+  double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative);
+  rep.max_relative_before = gn.max_relative();
+  rep.max_relative_history.push_back(rep.max_relative_before);
+  double wc = opt.w_closeness, wf = opt.w_fairness;
+  std::vector<double> worst_history{worst};
+  // Gauss–Newton is not monotone far from a solution: the stage returns the flattest iterate.
+  double best = worst;
+  std::vector<Vec3> best_positions = mesh.V;
+  FacePlanes best_planes;
+  if (planes) gn.planes(best_planes);
+  constexpr int kMaxRejectedSteps = 6;
+  int rejected_steps = 0;
+  while (gn.has_unknowns() && worst > kMargin && rep.iterations < opt.max_iterations) {
+    check_cancel(cancel, "planarize");
+    const std::vector<Vec3> previous = mesh.V;
+    gn.step(wc, wf, rep);
+    ++rep.iterations;
+    if (opt.snap_boundary) gn.snap_boundary();
+    if (opt.hold_at_distance_limit) {
+      const int held = gn.hold_within(opt.distance_limit);
+      if (held > 0) rep.stopped_by_distance = true;
+      rep.held_vertices = std::max(rep.held_vertices, held);
+    } else if (gn.boost_beyond(opt.distance_limit * (1 + 1e-9)) > 0) {
+      // The step left the limit: undo it and retry with those vertices weighing more; when that
+      // keeps happening the faces are flat only farther away than allowed: stop there.
+      mesh.V = previous;
+      rep.stopped_by_distance = true;
+      if (++rejected_steps > kMaxRejectedSteps) break;
+      continue;
+    }
+    worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative);
+    worst_history.push_back(worst);
+    if (worst < best) {
+      best = worst;
+      best_positions = mesh.V;
+      if (planes) gn.planes(best_planes);
+    }
+    rep.max_relative_history.push_back(gn.max_relative());
+    const bool at_floor = wc <= opt.w_closeness_min && wf <= opt.w_fairness_min;
+    wc = std::max(wc * opt.weight_decay, opt.w_closeness_min);
+    wf = std::max(wf * opt.weight_decay, opt.w_fairness_min);
+    // With the weights at their floors, a worst face that no longer improves will not: stop.
+    constexpr int kWindow = 4;
+    const size_t k = worst_history.size();
+    if (at_floor && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
+  }
+  if (best < worst) mesh.V = best_positions;
+  std::vector<double> ratio;
+  worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &ratio);
+  rep.faces_above_tolerance = int(std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1; }));
+  rep.converged = rep.faces_above_tolerance == 0;
+  rep.max_relative_after = gn.max_relative();
+  rep.factorizations = gn.solver_stats().factorizations;
+  rep.cg_iterations = gn.solver_stats().cg_iterations;
+  if (planes) *planes = std::move(best_planes);
+  return rep;
+}
+
+}  // namespace dupin::planarize_detail

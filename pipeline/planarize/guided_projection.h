@@ -1,0 +1,77 @@
+// Hard-constraint planarization by guided projection (Tang, Sun, Gomes, Wallner, Pottmann 2014,
+// "Form-finding with polyhedral meshes made simple"), the core of stage 8.
+//
+// Unknowns: every free vertex x_v and, per face f with four or more vertices, a plane (n_f, d_f)
+// written about a reference point o_f (the face's centroid at the iteration's start):
+//   c_fv = n_f·(x_v − o_f) − d_f = 0   for every vertex v of f     (flatness, bilinear)
+//   n_f·n_f − 1 = 0                                                (unit normal, quadratic)
+// Each iteration is one Gauss–Newton step on the constraints linearised at the current iterate,
+// regularised by soft terms that only choose among the constraints' solutions:
+//   closeness  w_c² Σ_v (ν_v·(x_v − c_v))²       c_v the closest point on the input, ν_v its normal
+//   fairness   w_f² Σ_edges |(x_v − x_w) − (x⁰_v − x⁰_w)|²   edges keep their start vectors
+//   boundary   w_b² Σ |P_t (x_v − b_v)|²          b_v on the input boundary, P_t ⊥ its tangent
+//   damping    ε² |X − X_k|²
+// Closeness and fairness weights shrink geometrically to a floor, so the constraint residual
+// goes to round-off (quadratic convergence near a solution); the closeness term is a tangent
+// plane, so vertices may slide along the surface to make their faces flat. All unknowns are
+// measured in mean edge lengths, which keeps the normal equations well scaled at any model size.
+// The normal-equation matrix has the same pattern in every iteration: analysed once, then
+// refactorised numerically.
+#pragma once
+#include <vector>
+
+#include "core/cancel.h"
+#include "core/mesh.h"
+#include "planarize/closest.h"
+
+namespace dupin::planarize_detail {
+
+struct GuidedProjectionOptions {
+  //! Per-face tolerance on the largest vertex distance to the best-fit plane: absolute (the
+  //! working units) when > 0, else `tolerance_relative` × the face's diameter.
+  double tolerance_absolute = 0;
+  double tolerance_relative = 1e-4;
+  int max_iterations = 60;
+  double w_closeness = 0.01;      //!< initial closeness weight (constraint rows weigh 1)
+  double w_fairness = 0.003;      //!< initial fairness weight
+  double weight_decay = 0.5;      //!< both weights × this after every iteration ...
+  double w_closeness_min = 1e-4;  //!< ... down to these floors
+  double w_fairness_min = 1e-5;
+  double w_boundary = 1.0;        //!< boundary vertices on the input boundary's tangent line
+  double damping = 1e-3;          //!< ε, Levenberg–Marquardt style
+  double distance_limit = 1e30;   //!< no vertex farther from the input (working units)
+  bool hold_at_distance_limit = true;  //!< pull such vertices back onto the limit and weigh them more
+  bool snap_boundary = true;           //!< boundary vertices onto the input boundary after each step
+  bool use_boundary = true;            //!< keep boundary vertices on the input boundary at all
+  std::vector<int> fixed_vertices;
+};
+
+struct GuidedProjectionReport {
+  int iterations = 0;
+  int factorizations = 0;
+  bool converged = false;            //!< every face within its tolerance
+  bool stopped_by_distance = false;  //!< some vertex was held on the distance limit
+  int held_vertices = 0;             //!< most vertices held in one iteration
+  double max_relative_before = 0;    //!< max over faces of plane distance / diameter
+  double max_relative_after = 0;
+  int faces_above_tolerance = 0;
+  std::vector<double> max_relative_history;  //!< after each iteration (index 0: start)
+  int cg_iterations = 0;  //!< conjugate-gradient iterations on stale factors, all steps
+  double seconds_factorize = 0, seconds_closest = 0, seconds_assemble = 0;
+};
+
+//! The planes the solver converged to (n·x = offset), one per face; unit normals. Faces with
+//! fewer than four vertices get the plane through their vertices.
+struct FacePlanes {
+  std::vector<Vec3> normal;
+  std::vector<double> offset;
+};
+
+//! Moves the vertices of `mesh` (in place) until every face is flat to its tolerance or no
+//! progress is made. `projector` is built on the input surface. Throws SolverError if the
+//! system cannot be factorised, Cancelled when `cancel` fires.
+GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
+                                         const GuidedProjectionOptions& opt, const CancelToken* cancel,
+                                         FacePlanes* planes = nullptr);
+
+}  // namespace dupin::planarize_detail

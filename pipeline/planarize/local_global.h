@@ -1,0 +1,15 @@
+// The soft local/global planarization solver (ShapeUp-style, constant matrix): stage 8's warm
+// start for guided projection, and the whole stage with solver = local_global.
+#pragma once
+#include "planarize/closest.h"
+#include "planarize/planarize.h"
+
+namespace dupin::planarize_detail {
+
+//! At most `max_iterations` global steps with `opt`'s weights and targets; fills the report's
+//! local/global fields (iterations, strict phase, energies, histories, distance limit).
+PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjector& projector,
+                                       const PlanarizeOptions& opt, int max_iterations,
+                                       const CancelToken* cancel);
+
+}  // namespace dupin::planarize_detail

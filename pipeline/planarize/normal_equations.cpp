@@ -1,0 +1,125 @@
+// Normal equations of guided projection: fixed-pattern assembly, CHOLMOD supernodal Cholesky,
+// stale-factor preconditioned conjugate gradients (see normal_equations.h).
+#include "planarize/normal_equations.h"
+
+#include <Eigen/CholmodSupport>
+#include <algorithm>
+#include <string>
+
+#include "core/errors.h"
+
+namespace dupin::planarize_detail {
+namespace {
+using SpMat = Eigen::SparseMatrix<double>;
+
+// A stale factor is a good preconditioner while the steps are small; past this many iterations
+// a fresh factorisation is cheaper than going on.
+constexpr int kMaxStaleIterations = 4;
+constexpr double kStaleTolerance = 1e-8;  //!< relative residual of the preconditioned CG
+}  // namespace
+
+struct NormalEquations::Factor {
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
+};
+
+NormalEquations::NormalEquations(int unknowns) : n_(unknowns), factor_(std::make_unique<Factor>()) {}
+NormalEquations::~NormalEquations() = default;
+
+void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int r = 0; r < rows.rows(); ++r)
+    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
+      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
+        if (rows.col[i] >= rows.col[j]) t.emplace_back(rows.col[i], rows.col[j], 0.0);
+  for (int c = 0; c < n_; ++c) t.emplace_back(c, c, 0.0);
+  A_.resize(n_, n_);
+  A_.setFromTriplets(t.begin(), t.end());
+  A_.makeCompressed();
+  auto slot = [&](int row, int col) {
+    const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[col];
+    const int* end = A_.innerIndexPtr() + A_.outerIndexPtr()[col + 1];
+    return int(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
+  };
+  pair_position_.clear();
+  for (int r = 0; r < rows.rows(); ++r)
+    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
+      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
+        if (rows.col[i] >= rows.col[j]) pair_position_.push_back(slot(rows.col[i], rows.col[j]));
+  diagonal_position_.resize(n_);
+  for (int c = 0; c < n_; ++c) diagonal_position_[c] = slot(c, c);
+  has_pattern_ = true;
+}
+
+void NormalEquations::assemble(const LeastSquaresRows& rows, double eps2) {
+  double* a = A_.valuePtr();
+  std::fill(a, a + A_.nonZeros(), 0.0);
+  size_t p = 0;
+  for (int r = 0; r < rows.rows(); ++r)
+    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
+      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
+        if (rows.col[i] >= rows.col[j]) a[pair_position_[p++]] += rows.val[i] * rows.val[j];
+  for (int c = 0; c < n_; ++c) a[diagonal_position_[c]] += eps2;
+}
+
+Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n_);
+  for (int r = 0; r < rows.rows(); ++r)
+    for (int k = rows.row_begin[r]; k < rows.row_begin[r + 1]; ++k) g[rows.col[k]] += rows.val[k] * rows.rhs[r];
+  return g;
+}
+
+void NormalEquations::factorize() {
+  auto& llt = factor_->llt;
+  if (!has_factor_) {
+    // Nested dissection (METIS) roughly halves the fill of AMD on surface meshes.
+    llt.cholmod().nmethods = 1;
+    llt.cholmod().method[0].ordering = CHOLMOD_METIS;
+    llt.analyzePattern(A_);
+  }
+  llt.factorize(A_);
+  if (llt.info() != Eigen::Success)
+    throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                      " unknowns) could not be factorised");
+  has_factor_ = true;
+  ++stats_.factorizations;
+  stats_.flops_per_factorization = llt.cholmod().fl;
+  stats_.factor_nonzeros = llt.cholmod().lnz;
+}
+
+bool NormalEquations::solve_with_stale_factor(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const auto& llt = factor_->llt;
+  const auto A = A_.selfadjointView<Eigen::Lower>();
+  const double bnorm = b.norm();
+  x = llt.solve(b);
+  Eigen::VectorXd r = b - A * x;
+  if (r.norm() <= kStaleTolerance * bnorm) return true;
+  Eigen::VectorXd z = llt.solve(r), p = z, Ap;
+  double rz = r.dot(z);
+  for (int it = 0; it < kMaxStaleIterations; ++it) {
+    Ap = A * p;
+    const double pAp = p.dot(Ap);
+    if (!(pAp > 0)) return false;
+    const double alpha = rz / pAp;
+    x += alpha * p;
+    r -= alpha * Ap;
+    ++stats_.cg_iterations;
+    if (r.norm() <= kStaleTolerance * bnorm) return true;
+    z = llt.solve(r);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return false;
+}
+
+Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damping) {
+  if (!has_pattern_) build_pattern(rows);
+  assemble(rows, damping * damping);
+  const Eigen::VectorXd b = gradient(rows);
+  Eigen::VectorXd x;
+  if (has_factor_ && solve_with_stale_factor(b, x)) return x;
+  factorize();
+  return factor_->llt.solve(b);
+}
+
+}  // namespace dupin::planarize_detail

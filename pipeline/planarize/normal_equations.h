@@ -1,0 +1,77 @@
+// The linear algebra of guided projection: the rows of a linearised least-squares problem and
+// its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
+// solved with CHOLMOD's supernodal Cholesky. Between Gauss–Newton steps the matrix changes
+// little, so an older factor preconditions conjugate gradients on the new matrix; a fresh
+// factorisation happens only when those stop converging quickly.
+#pragma once
+#include <Eigen/SparseCore>
+#include <memory>
+#include <vector>
+
+namespace dupin::planarize_detail {
+
+//! Rows of |J δ − b|², appended one at a time (compressed rows). The same sequence of rows and
+//! columns must be produced at every step: the matrix pattern is derived once from it.
+struct LeastSquaresRows {
+  std::vector<int> row_begin{0}, col;
+  std::vector<double> val, rhs;
+  void begin_row(double b) {
+    if (!rhs.empty()) row_begin.push_back(int(col.size()));
+    rhs.push_back(b);
+  }
+  void add(int c, double value) {
+    col.push_back(c);
+    val.push_back(value);
+  }
+  void finish() {
+    if (!rhs.empty()) row_begin.push_back(int(col.size()));
+  }
+  void clear() {
+    row_begin.assign(1, 0);
+    col.clear();
+    val.clear();
+    rhs.clear();
+  }
+  int rows() const { return int(rhs.size()); }
+};
+
+struct NormalEquationsStats {
+  int factorizations = 0;
+  int cg_iterations = 0;  //!< preconditioned conjugate-gradient iterations on stale factors
+  double flops_per_factorization = 0;
+  double factor_nonzeros = 0;
+};
+
+class NormalEquations {
+ public:
+  explicit NormalEquations(int unknowns);
+  ~NormalEquations();
+  NormalEquations(const NormalEquations&) = delete;
+  NormalEquations& operator=(const NormalEquations&) = delete;
+
+  //! δ minimising |J δ − b|² + ε²|δ|² for the given rows. Throws SolverError when the matrix
+  //! cannot be factorised.
+  Eigen::VectorXd solve(const LeastSquaresRows& rows, double damping);
+  const NormalEquationsStats& stats() const { return stats_; }
+
+ private:
+  void build_pattern(const LeastSquaresRows& rows);
+  void assemble(const LeastSquaresRows& rows, double eps2);
+  Eigen::VectorXd gradient(const LeastSquaresRows& rows) const;
+  void factorize();
+  //! Conjugate gradients on the current matrix, preconditioned by the last factor; false when
+  //! they need more than a handful of iterations (then the caller refactorises).
+  bool solve_with_stale_factor(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+
+  struct Factor;
+  int n_ = 0;
+  Eigen::SparseMatrix<double> A_;  //!< lower triangle of JᵀJ + ε²I
+  std::vector<int> pair_position_;  //!< per (row, entry i ≥ entry j) pair: its slot in A_'s values
+  std::vector<int> diagonal_position_;
+  bool has_pattern_ = false;
+  std::unique_ptr<Factor> factor_;
+  bool has_factor_ = false;
+  NormalEquationsStats stats_;
+};
+
+}  // namespace dupin::planarize_detail
