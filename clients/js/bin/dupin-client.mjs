@@ -7,9 +7,13 @@ import { remeshFile, writeObjFile } from '../src/node.js';
 const USAGE = `usage: dupin-client [--server URL] [--timeout S] [--retries N] COMMAND
   remesh IN.obj -o OUT.obj [--report R.json] [--NAME VALUE ...]   any server parameter, e.g.
                                                                   --hex-size 1.5 --method tpi
-  remesh-3dm IN.3dm -o OUT.3dm [--NAME VALUE ...]                 every mesh in a Rhino file
-  info                                                            GET /v1/info
+  remesh-3dm IN.3dm -o OUT.3dm [--NAME VALUE ...]                 every mesh in a Rhino file; the flatness
+                                                                  tolerance defaults to the file's absolute one
+  info                                                            GET /v1/info (every parameter)
   health                                                          /livez and /readyz (exit 0 when ready)
+flatness: --planarity-tolerance T (model units: the largest distance of a face's vertex from its
+  plane, Rhino's IsPlanar(T)) or --planarity-tolerance-relative R (of each face's diameter, default
+  1e-4); --exact-planes true; --planarize-solver guided_projection|local_global
 server: --server or $DUPIN_SERVER (default http://localhost:8080)`;
 
 function parse(argv) {
@@ -66,7 +70,11 @@ async function main() {
       if (!a.output) throw new Error('remesh-3dm needs -o OUT.3dm');
       const { remesh3dm } = await import('../src/rhino.js');
       const items = await remesh3dm(client, input, a.output, a.params);
-      for (const { name, result } of items) console.log(`${name}: ${result.numFaces} faces, max planarity ${result.maxPlanarity.toPrecision(4)} %`);
+      for (const { name, result } of items) {
+        console.log(`${name}: ${result.numFaces} faces, max planarity ${result.maxPlanarity.toPrecision(4)} %`);
+        console.log(`  ${result.flatnessSummary()}`);
+        for (const w of result.warnings) console.log(`  warning: ${w}`);
+      }
       return 0;
     }
     if (cmd !== 'remesh') {
@@ -81,6 +89,7 @@ async function main() {
     }
     const counts = Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => `${n} ${t}`).join(', ');
     console.log(`${result.numFaces} faces (${counts}), max planarity ${result.maxPlanarity.toPrecision(4)} %, ${(result.times.total ?? 0).toFixed(2)} s`);
+    console.log(result.flatnessSummary());
     for (const w of result.warnings) console.log(`warning: ${w}`);
     return 0;
   } catch (e) {

@@ -1,6 +1,14 @@
 // Result of a remesh: the PHex mesh plus per-face measures and the server's report.
 import { objText } from './obj.js';
 
+// Three significant digits; tolerances and plane distances are often 1e-4 or less, so those
+// print in exponent form rather than as a row of zeros.
+function fmt(x) {
+  if (x == null || !Number.isFinite(x)) return String(x);
+  if (x !== 0 && Math.abs(x) < 1e-3) return x.toExponential(2);
+  return String(Number(x.toPrecision(3)));
+}
+
 export class Result {
   constructor(data) {
     this.raw = data;
@@ -11,6 +19,11 @@ export class Result {
     this.planarity = perFace.map((f) => f.planarity ?? 0);          // percent, paper measure
     this.planarityBefore = perFace.map((f) => f.planarity_before ?? 0);
     this.distance = perFace.map((f) => f.distance ?? null);         // to the input, % of its diagonal
+    // Largest distance of a face's vertex from the face's plane (what Rhino's IsPlanar(tol)
+    // tests), in model units and over the face's diameter; null when the server did not measure.
+    this.planeDistance = perFace.map((f) => f.plane_distance ?? null);
+    this.planeDistanceRelative = perFace.map((f) => f.plane_distance_relative ?? null);
+    this.withinTolerance = perFace.map((f) => f.within_tolerance ?? null);  // against the requested tolerance
     this.faceTypes = perFace.map((f) => f.type);                    // "hex_convex", ...
     this.curvature = perFace.map((f) => f.curvature);               // per-face curvature class
     this.statistics = data.statistics ?? {};
@@ -23,6 +36,34 @@ export class Result {
 
   get maxPlanarity() { return this.planarity.length ? Math.max(...this.planarity) : 0; }
 
+  /** statistics.flatness: {tolerance (model units, 0 = relative), tolerance_relative, max, mean,
+   *  max_relative, mean_relative, faces_above_tolerance, fraction_within_tolerance, ...}. */
+  get flatness() { return this.statistics.flatness ?? {}; }
+
+  /** The largest vertex-to-plane distance over all faces, model units. */
+  get maxPlaneDistance() {
+    let m = 0;
+    for (const d of this.planeDistance) if (d != null && d > m) m = d;
+    return m;
+  }
+
+  /** Indices of the faces the server reports above the flatness tolerance. */
+  facesAboveTolerance() {
+    const out = [];
+    this.withinTolerance.forEach((ok, i) => { if (ok === false) out.push(i); });
+    return out;
+  }
+
+  /** One line: the tolerance asked for against the largest plane distance, and the faces above it. */
+  flatnessSummary() {
+    const fl = this.flatness;
+    if (fl.max === undefined) return 'flatness: not reported by the server';
+    const tol = fl.tolerance > 0 ? `${fmt(fl.tolerance)} model units` : `${fmt(fl.tolerance_relative)} of each face's diameter`;
+    const above = fl.faces_above_tolerance ?? this.facesAboveTolerance().length;
+    return `flatness: max plane distance ${fmt(fl.max)} (${fmt(fl.max_relative)} of its face's diameter), `
+      + `tolerance ${tol}; ${above} of ${this.numFaces} faces above tolerance`;
+  }
+
   faceTypeCounts() {
     const c = {};
     for (const t of this.faceTypes) c[t] = (c[t] ?? 0) + 1;
@@ -31,6 +72,6 @@ export class Result {
 
   toObj() {
     return objText(this.vertices, this.faces,
-      `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %`);
+      `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %, max plane distance ${fmt(this.maxPlaneDistance)}`);
   }
 }

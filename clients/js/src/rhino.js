@@ -4,6 +4,7 @@
 // best-fit plane, concave hexagons included) and, exactly, as a closed polyline on its own layer.
 import { readFile, writeFile } from 'node:fs/promises';
 import { triangulateFace } from './triangulate.js';
+import { wireParams } from './client.js';
 
 let rhinoPromise = null;
 export async function loadRhino() {
@@ -24,19 +25,26 @@ function meshToLists(rh, mesh) {
   return { vertices, faces };
 }
 
-/** Reads every mesh object of a .3dm file: [{name, id, vertices, faces}]. */
-export async function read3dmMeshes(path) {
+/** Reads a .3dm file: {meshes: [{name, vertices, faces}], settings: {absoluteTolerance, unitSystem}}
+ *  (the model's absolute tolerance and unit system, so the output can keep them). */
+export async function read3dm(path) {
   const rh = await loadRhino();
   const doc = rh.File3dm.fromByteArray(new Uint8Array(await readFile(path)));
   if (!doc) throw new Error(`${path}: not a readable .3dm file`);
-  const out = [];
+  const meshes = [];
   const objs = doc.objects();
   for (let i = 0; i < objs.count; i++) {
     const o = objs.get(i);
     const g = o.geometry();
-    if (g instanceof rh.Mesh) out.push({ name: o.attributes().name || `mesh ${i}`, ...meshToLists(rh, g) });
+    if (g instanceof rh.Mesh) meshes.push({ name: o.attributes().name || `mesh ${i}`, ...meshToLists(rh, g) });
   }
-  return out;
+  const s = doc.settings();
+  return { meshes, settings: { absoluteTolerance: s.modelAbsoluteTolerance, unitSystem: s.modelUnitSystem } };
+}
+
+/** Reads every mesh object of a .3dm file: [{name, vertices, faces}]. */
+export async function read3dmMeshes(path) {
+  return (await read3dm(path)).meshes;
 }
 
 /** Builds a rhino3dm Mesh from a polygon mesh (faces triangulated; quads kept). */
@@ -52,25 +60,48 @@ export function buildMesh(rh, vertices, faces) {
   return m;
 }
 
+const TOLERANCE_KEYS = ['planarity_tolerance', 'planarity_tolerance_relative'];
+
+/** True when params (wire or camelCase names) already say which flatness tolerance to use. */
+export function hasTolerance(params = {}) {
+  return Object.keys(wireParams(params)).some((k) => TOLERANCE_KEYS.includes(k));
+}
+
 /** Writes [{name, result}] (Result objects) as a new .3dm: per result a mesh on layer "dupin PHex"
- *  and one closed polyline per face on "dupin PHex faces" with its planarity as user text. */
-export async function write3dm(path, items) {
+ *  and one closed polyline per face on "dupin PHex faces" with its planarity, distance, plane
+ *  distance and within-tolerance flag as user text; faces above the flatness tolerance go on
+ *  "dupin PHex faces above tolerance" (red) instead, so they can be found and fixed in Rhino.
+ *  settings {absoluteTolerance, unitSystem} (from read3dm) carry over the input's model units. */
+export async function write3dm(path, items, { settings } = {}) {
   const rh = await loadRhino();
   const doc = new rh.File3dm();
+  if (settings?.unitSystem !== undefined) doc.settings().modelUnitSystem = settings.unitSystem;
+  if (settings?.absoluteTolerance > 0) doc.settings().modelAbsoluteTolerance = settings.absoluteTolerance;
+  const layers = new Map();
   const layer = (name, rgb) => {
-    const l = new rh.Layer();
-    l.name = name;
-    l.color = { r: rgb[0], g: rgb[1], b: rgb[2], a: 255 };
-    return doc.layers().add(l);
+    if (!layers.has(name)) {
+      const l = new rh.Layer();
+      l.name = name;
+      l.color = { r: rgb[0], g: rgb[1], b: rgb[2], a: 255 };
+      layers.set(name, doc.layers().add(l));
+    }
+    return layers.get(name);
   };
   const meshLayer = layer('dupin PHex', [70, 130, 180]);
   const faceLayer = layer('dupin PHex faces', [30, 30, 30]);
   for (const { name, result } of items) {
+    const fl = result.flatness;
     const attr = new rh.ObjectAttributes();
     attr.name = `${name} PHex`;
     attr.layerIndex = meshLayer;
     attr.setUserString('dupin.faces', String(result.numFaces));
     attr.setUserString('dupin.max_planarity_percent', String(result.maxPlanarity));
+    if (fl.max !== undefined) {
+      attr.setUserString('dupin.planarity_tolerance', String(fl.tolerance));
+      attr.setUserString('dupin.planarity_tolerance_relative', String(fl.tolerance_relative));
+      attr.setUserString('dupin.max_plane_distance', String(fl.max));
+      attr.setUserString('dupin.faces_above_tolerance', String(fl.faces_above_tolerance));
+    }
     doc.objects().add(buildMesh(rh, result.vertices, result.faces), attr);
     result.faces.forEach((f, i) => {
       const pl = new rh.Polyline(f.length + 1);
@@ -78,9 +109,15 @@ export async function write3dm(path, items) {
       pl.add(...result.vertices[f[0]]);
       const fa = new rh.ObjectAttributes();
       fa.name = `${name} face ${i}`;
-      fa.layerIndex = faceLayer;
+      const above = result.withinTolerance[i] === false;
+      fa.layerIndex = above ? layer('dupin PHex faces above tolerance', [220, 30, 30]) : faceLayer;
       fa.setUserString('dupin.planarity_percent', String(result.planarity[i] ?? 0));
       if (result.distance[i] != null) fa.setUserString('dupin.distance_percent', String(result.distance[i]));
+      if (result.planeDistance[i] != null) {
+        fa.setUserString('dupin.plane_distance', String(result.planeDistance[i]));
+        fa.setUserString('dupin.plane_distance_relative', String(result.planeDistanceRelative[i]));
+      }
+      if (result.withinTolerance[i] != null) fa.setUserString('dupin.within_tolerance', String(result.withinTolerance[i]));
       fa.setUserString('dupin.type', String(result.faceTypes[i] ?? ''));
       doc.objects().add(pl.toPolylineCurve(), fa);
     });
@@ -89,12 +126,16 @@ export async function write3dm(path, items) {
   return path;
 }
 
-/** Reads the meshes of `input`, remeshes each, writes `output`. Returns [{name, result}]. */
+/** Reads the meshes of `input`, remeshes each, writes `output`. Returns [{name, result}].
+ *  Without a tolerance in params the file's model absolute tolerance is the flatness tolerance:
+ *  Rhino tests planarity at that tolerance (Boundary Surfaces, IsPlanar), so faces meet it there. */
 export async function remesh3dm(client, input, output, params = {}) {
-  const meshes = await read3dmMeshes(input);
+  const { meshes, settings } = await read3dm(input);
   if (!meshes.length) throw new Error(`${input}: no mesh objects`);
+  const p = !hasTolerance(params) && settings.absoluteTolerance > 0
+    ? { ...params, planarity_tolerance: settings.absoluteTolerance } : params;
   const items = [];
-  for (const m of meshes) items.push({ name: m.name, result: await client.remesh(m.vertices, m.faces, params) });
-  await write3dm(output, items);
+  for (const m of meshes) items.push({ name: m.name, result: await client.remesh(m.vertices, m.faces, p) });
+  await write3dm(output, items, { settings });
   return items;
 }
