@@ -11,8 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/errors.h"
 #include "measure/measure.h"
@@ -42,7 +40,7 @@ class GaussNewton {
       if (mesh.F[f].size() >= 4) col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
     num_unknowns_ = cols;
     equations_ = std::make_unique<NormalEquations>(cols);
-    build_edges_and_boundary();
+    build_boundary();
     start_ = mesh.V;
     boost_.assign(nv, 1.0);
     surface_hint_.assign(nv, {});
@@ -163,7 +161,7 @@ class GaussNewton {
     }
   }
 
-  void build_edges_and_boundary() {
+  void build_boundary() {
     std::vector<std::pair<int, int>> directed;
     for (const auto& face : mesh_.F)
       for (size_t i = 0; i < face.size(); ++i) directed.emplace_back(face[i], face[(i + 1) % face.size()]);
@@ -176,7 +174,6 @@ class GaussNewton {
       size_t j = i;
       while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
       if (j - i == 1) is_boundary_[undirected[i].first] = is_boundary_[undirected[i].second] = 1;
-      edges_.push_back(undirected[i]);
       i = j;
     }
     const bool any = std::find(is_boundary_.begin(), is_boundary_.end(), 1) != is_boundary_.end();
@@ -230,14 +227,15 @@ class GaussNewton {
         }
       }
     }
-    for (auto [a, b] : edges_) {
-      const int ca = col_of_vertex_[a], cb = col_of_vertex_[b];
-      if (ca < 0 && cb < 0) continue;
-      const Vec3 target = ((start_[a] - start_[b]) - (mesh_.V[a] - mesh_.V[b])) * inv_h;
+    // Fairness: every vertex near where guided projection found it. (A coupling term, such as
+    // edge vectors kept, fills the factor three times more for the same closeness and flatness.)
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      const int cv = col_of_vertex_[v];
+      if (cv < 0) continue;
+      const Vec3 target = (start_[v] - mesh_.V[v]) * inv_h;
       for (int k = 0; k < 3; ++k) {
         rows_.begin_row(wf * target[k]);
-        if (ca >= 0) rows_.add(ca + k, wf);
-        if (cb >= 0) rows_.add(cb + k, -wf);
+        rows_.add(cv + k, wf);
       }
     }
     rows_.finish();
@@ -280,7 +278,6 @@ class GaussNewton {
   double h_ = 1;
   int num_unknowns_ = 0;
   std::vector<int> col_of_vertex_, col_of_face_;
-  std::vector<std::pair<int, int>> edges_;
   std::vector<uint8_t> is_boundary_;
   bool use_boundary_ = false;
   std::vector<Vec3> start_;

@@ -8,7 +8,7 @@
 // Each iteration is one Gauss–Newton step on the constraints linearised at the current iterate,
 // regularised by soft terms that only choose among the constraints' solutions:
 //   closeness  w_c² Σ_v (ν_v·(x_v − c_v))²       c_v the closest point on the input, ν_v its normal
-//   fairness   w_f² Σ_edges |(x_v − x_w) − (x⁰_v − x⁰_w)|²   edges keep their start vectors
+//   fairness   w_f² Σ_v |x_v − x⁰_v|²              x⁰ where guided projection started
 //   boundary   w_b² Σ |P_t (x_v − b_v)|²          b_v on the input boundary, P_t ⊥ its tangent
 //   damping    ε² |X − X_k|²
 // Closeness and fairness weights shrink geometrically to a floor, so the constraint residual

@@ -1,5 +1,6 @@
 // Normal equations of guided projection: fixed-pattern assembly, CHOLMOD supernodal Cholesky,
 // stale-factor preconditioned conjugate gradients (see normal_equations.h).
+
 #include "planarize/normal_equations.h"
 
 #include <Eigen/CholmodSupport>
@@ -19,7 +20,8 @@ constexpr double kStaleTolerance = 1e-8;  //!< relative residual of the precondi
 }  // namespace
 
 struct NormalEquations::Factor {
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
+  // CHOLMOD picks supernodal or simplicial by the factor's density.
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> llt;
 };
 
 NormalEquations::NormalEquations(int unknowns) : n_(unknowns), factor_(std::make_unique<Factor>()) {}
@@ -71,7 +73,7 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 void NormalEquations::factorize() {
   auto& llt = factor_->llt;
   if (!has_factor_) {
-    // Nested dissection (METIS) roughly halves the fill of AMD on surface meshes.
+    // Nested dissection (METIS): less fill than AMD on surface meshes.
     llt.cholmod().nmethods = 1;
     llt.cholmod().method[0].ordering = CHOLMOD_METIS;
     llt.analyzePattern(A_);
