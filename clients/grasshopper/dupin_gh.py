@@ -5,10 +5,14 @@
 """dupin remesh: a Rhino 8 Grasshopper Python 3 script component (clients/grasshopper/README.md).
 
 Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces (int),
-                      params (str: extra parameters, JSON or name=value lines), server (str), run (bool)
+                      params (str: extra parameters, JSON or name=value lines), server (str), run (bool),
+                      tolerance (float: flatness in model units; unwired = the Rhino document's
+                      absolute tolerance, 0 = relative to each face's diameter)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
                       face), distance (per face, to the input surface, % of its bbox diagonal),
-                      colors (per face), panels (one coloured mesh per face, for preview),
+                      plane_distance (per face, model units: its vertices' largest distance from its
+                      plane), within_tolerance (per face, bool), colors (per face, by plane distance
+                      over the tolerance), panels (one coloured mesh per face, for preview),
                       types (per face), stats (text), log (text)
 
 Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
@@ -32,6 +36,7 @@ def _import_client():
 
 # ---- plain Python ---------------------------------------------------------------------------
 PLANARITY_LIMIT = 1.0  # percent: the accepted limit for glass panels (paper §7)
+TOLERANCE_KEYS = ("planarity_tolerance", "planarity_tolerance_relative")
 
 
 def parse_params(text):
@@ -53,8 +58,10 @@ def parse_params(text):
     return out
 
 
-def collect_params(hex_size=None, method=None, target_faces=None, params=None):
-    """The request's parameters: the component's typed inputs win over the params panel."""
+def collect_params(hex_size=None, method=None, target_faces=None, params=None, tolerance=None, doc_tolerance=0.0):
+    """The request's parameters: the component's typed inputs win over the params panel. The
+    flatness tolerance is the tolerance input (0 = relative), else the panel's, else the
+    document's absolute tolerance (doc_tolerance; 0 = none: the server's relative default)."""
     p = parse_params(params)
     if hex_size:
         p["hex_size"] = float(hex_size)
@@ -62,7 +69,50 @@ def collect_params(hex_size=None, method=None, target_faces=None, params=None):
         p["method"] = str(method)
     if target_faces:
         p["target_faces"] = int(target_faces)
+    if tolerance is not None:
+        p["planarity_tolerance"] = float(tolerance)
+    elif not any(k in p for k in TOLERANCE_KEYS) and doc_tolerance and doc_tolerance > 0:
+        p["planarity_tolerance"] = float(doc_tolerance)
     return p
+
+
+def _diameter(points):
+    return max((sum((a[k] - b[k]) ** 2 for k in range(3)) ** 0.5 for a in points for b in points), default=0.0)
+
+
+def face_tolerances(result):
+    """Per face, the flatness tolerance in model units the server held it to: the absolute
+    tolerance, or the relative one times the face's diameter (the server's, plane_distance over
+    plane_distance_relative, where that is defined)."""
+    fl = result.flatness
+    tol = float(fl.get("tolerance") or 0.0)
+    rel = float(fl.get("tolerance_relative") or 0.0)
+    out = []
+    for i, f in enumerate(result.faces):
+        if tol > 0:
+            out.append(tol)
+            continue
+        d, dr = result.plane_distance[i], result.plane_distance_relative[i]
+        diameter = d / dr if d and dr else _diameter([result.vertices[v] for v in f])
+        out.append(rel * diameter)
+    return out
+
+
+def flag_within_tolerance(result, tolerances, rhino_ok=None):
+    """Per face: the server's flag (or plane_distance <= tolerance when it sent none), and, where
+    Rhino's own check ran (rhino_ok: bool per face, None = not run), that too: Rhino fits its
+    own plane, and a face it calls non-planar is dropped by Boundary Surfaces whatever the server
+    measured."""
+    out = []
+    for i, tol in enumerate(tolerances):
+        ok = result.within_tolerance[i]
+        if ok is None:
+            d = result.plane_distance[i]
+            ok = d is not None and d <= tol
+        if rhino_ok is not None and rhino_ok[i] is False:
+            ok = False
+        out.append(bool(ok))
+    return out
 
 
 def planarity_rgb(p, limit=PLANARITY_LIMIT):
@@ -124,10 +174,24 @@ def triangulate(vertices, face):
     return tris
 
 
-def summarize(result):
+def flatness_line(result, rhino_failures=None):
+    """Max plane distance against the tolerance, and the faces above it (one line)."""
+    fl = result.flatness
+    if "max" not in fl:
+        return "flatness: not reported by the server"
+    tol = "{:.3g}".format(fl["tolerance"]) if fl.get("tolerance") else \
+        "{:.3g} x face diameter".format(fl.get("tolerance_relative", 0.0))
+    line = "max plane distance {:.3g} vs tolerance {}: {} of {} faces above".format(
+        fl["max"], tol, fl.get("faces_above_tolerance", len(result.faces_above_tolerance())), result.num_faces)
+    if rhino_failures:
+        line += ", {} more fail Rhino's IsPlanar".format(rhino_failures)
+    return line
+
+
+def summarize(result, rhino_failures=None):
     counts = result.face_type_counts()
-    lines = ["{} faces, max planarity {:.3g} % (limit {} %)".format(
-        result.num_faces, result.max_planarity, PLANARITY_LIMIT)]
+    lines = [flatness_line(result, rhino_failures),
+             "{} faces, max planarity {:.3g} % (limit {} %)".format(result.num_faces, result.max_planarity, PLANARITY_LIMIT)]
     lines += ["  {}: {}".format(t, n) for t, n in sorted(counts.items())]
     st = result.statistics
     for key in ("num_non_hex", "singularities"):
@@ -135,6 +199,10 @@ def summarize(result):
             lines.append("  {}: {}".format(key, st[key]))
     if "distance" in st:
         lines.append("  max distance to the input: {:.3g} % of its diagonal".format(st["distance"].get("max", 0.0)))
+    fl = result.flatness
+    if "max_relative" in fl:
+        lines.append("  max plane distance over face diameter: {:.3g} (mean {:.3g})".format(
+            fl["max_relative"], fl.get("mean_relative", 0.0)))
     if "total" in result.times:
         lines.append("time: {:.2f} s".format(result.times["total"]))
     lines += ["warning: " + w for w in result.warnings]
@@ -161,6 +229,30 @@ def mesh_to_lists(mesh):
 def _rg():
     import Rhino.Geometry as rg
     return rg
+
+
+def document_tolerance():
+    """The active Rhino document's absolute tolerance (model units), 0 outside Rhino."""
+    try:
+        import Rhino
+        doc = Rhino.RhinoDoc.ActiveDoc
+        if doc is not None:
+            return float(doc.ModelAbsoluteTolerance)
+    except (ImportError, AttributeError):
+        pass
+    try:
+        import scriptcontext  # in Grasshopper scriptcontext.doc may be the GH document: no tolerance
+        return float(scriptcontext.doc.ModelAbsoluteTolerance)
+    except (ImportError, AttributeError):
+        return 0.0
+
+
+def rhino_planar(curves, tolerances):
+    """Rhino's own Curve.IsPlanar(tolerance) per face polyline; None where RhinoCommon has none."""
+    try:
+        return [bool(c.IsPlanar(t)) for c, t in zip(curves, tolerances)]
+    except AttributeError:
+        return None
 
 
 def _net_int_list(xs):
@@ -208,9 +300,10 @@ def face_panel(vertices, face, color):
 
 
 # ---- the component --------------------------------------------------------------------------
-def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None):
-    out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "colors": [], "panels": [], "types": [],
-           "stats": "", "log": ""}
+def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
+                  tolerance=None):
+    out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
+           "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": ""}
     if not run:
         out["log"] = "set run to True to remesh"
         return out
@@ -220,27 +313,51 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     dc = _import_client()
     vertices, faces = mesh_to_lists(mesh)
     try:
-        result = remesh_lists(vertices, faces, collect_params(hex_size, method, target_faces, params), server, client)
+        p = collect_params(hex_size, method, target_faces, params, tolerance, document_tolerance())
+        result = remesh_lists(vertices, faces, p, server, client)
     except dc.DupinError as e:
         out["log"] = "dupin: " + str(e)
+        out["message"] = "error"
         return out
-    rgb = [planarity_rgb(p) for p in result.planarity]
     out["polylines"] = [polyline_curve(result.vertices, f) for f in result.faces]
+    tols = face_tolerances(result)
+    planar = rhino_planar(out["polylines"], tols)
+    ok = flag_within_tolerance(result, tols, planar)
+    server_ok = flag_within_tolerance(result, tols)
+    rhino_failures = sum(1 for a, b in zip(server_ok, ok) if a and not b)
+    measured = all(d is not None for d in result.plane_distance) and result.num_faces > 0
+    if measured:  # green → red at the tolerance: the faces to fix stand out
+        rgb = [planarity_rgb(d, t) if good else planarity_rgb(1, 1)
+               for d, t, good in zip(result.plane_distance, tols, ok)]
+    else:  # an older server: the paper measure against its 1 % limit
+        rgb = [planarity_rgb(p) for p in result.planarity]
     out["phex"] = ngon_mesh(result.vertices, result.faces)
     out["planarity"] = list(result.planarity)
     out["distance"] = [d if d is not None else 0.0 for d in result.distance]
+    out["plane_distance"] = [d if d is not None else 0.0 for d in result.plane_distance]
+    out["within_tolerance"] = ok
     out["colors"] = [to_color(c) for c in rgb]
     out["panels"] = [face_panel(result.vertices, f, c) for f, c in zip(result.faces, out["colors"])]
     out["types"] = list(result.face_types)
-    out["stats"] = summarize(result)
+    out["stats"] = summarize(result, rhino_failures)
     out["log"] = "ok: " + out["stats"].splitlines()[0]
+    fl = result.flatness
+    if "max" in fl:
+        above = sum(1 for x in ok if not x)
+        out["message"] = "max {:.2g} / tol {}{}".format(
+            fl["max"], "{:.2g}".format(fl["tolerance"]) if fl.get("tolerance") else "rel {:.2g}".format(fl.get("tolerance_relative", 0.0)),
+            ", {} above".format(above) if above else "")
     return out
 
 
 if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are assigned back
     _g = globals()
     _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
-                       _g.get("params"), _g.get("server"), _g.get("run", True))
+                       _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"))
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
-    distance = _o["distance"]
+    distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]
+    try:  # the text under the component: flatness at a glance
+        ghenv.Component.Message = _o["message"]  # noqa: F821 (ghenv exists inside Grasshopper)
+    except AttributeError:
+        pass

@@ -1,6 +1,7 @@
 """A stand-in for the few RhinoCommon / System calls clients/grasshopper/dupin_gh.py uses, so that
-its logic runs (and is tested) outside Rhino. install() puts Rhino, Rhino.Geometry, System and
-System.Drawing into sys.modules. Only the members the script calls exist: a new call fails loudly."""
+its logic runs (and is tested) outside Rhino. install() puts Rhino (with RhinoDoc),
+Rhino.Geometry, System and System.Drawing into sys.modules. Only the members the script calls
+exist: a new call fails loudly."""
 import sys
 import types
 
@@ -24,6 +25,22 @@ class PolylineCurve:
     @property
     def PointCount(self):
         return len(self.points)
+
+    def IsPlanar(self, tolerance):
+        """Every point within tolerance of one plane: here the centroid's with the Newell normal
+        (Rhino fits its own plane; a face flat to the tolerance passes either way)."""
+        pts = [(p.X, p.Y, p.Z) for p in (self.points[:-1] if self.IsClosed else self.points)]
+        n = [0.0, 0.0, 0.0]
+        for i, a in enumerate(pts):
+            b = pts[(i + 1) % len(pts)]
+            n[0] += (a[1] - b[1]) * (a[2] + b[2])
+            n[1] += (a[2] - b[2]) * (a[0] + b[0])
+            n[2] += (a[0] - b[0]) * (a[1] + b[1])
+        length = sum(x * x for x in n) ** 0.5
+        if length == 0:
+            return True  # collinear points lie in many planes
+        c = [sum(p[k] for p in pts) / len(pts) for k in range(3)]
+        return all(abs(sum((p[k] - c[k]) * n[k] for k in range(3))) / length <= tolerance for p in pts)
 
 
 class MeshFace:
@@ -103,8 +120,18 @@ class Color:
         return Color(a, r, g, b)
 
 
+class RhinoDoc:
+    """Rhino.RhinoDoc: ActiveDoc is None (no document) unless a test sets one, e.g.
+    RhinoDoc.ActiveDoc = RhinoDoc(0.001)."""
+    ActiveDoc = None
+
+    def __init__(self, model_absolute_tolerance):
+        self.ModelAbsoluteTolerance = model_absolute_tolerance
+
+
 def install():
     rhino = types.ModuleType("Rhino")
+    rhino.RhinoDoc = RhinoDoc
     geometry = types.ModuleType("Rhino.Geometry")
     for cls in (Point3d, PolylineCurve, Mesh, MeshNgon, MeshFace):
         setattr(geometry, cls.__name__, cls)

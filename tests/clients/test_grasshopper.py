@@ -2,10 +2,15 @@
 run against a real dupin-server with a stand-in for the RhinoCommon calls (rhino_standin.py)."""
 import importlib.util
 import os
+import re
+import sys
 import unittest
 
 from dupin_test_server import REPO, TestServer, height_field
 import rhino_standin
+
+sys.path.insert(0, os.path.join(REPO, "clients", "python"))
+from dupin_client import Result  # noqa: E402
 
 rg = rhino_standin.install()
 spec = importlib.util.spec_from_file_location("dupin_gh", os.path.join(REPO, "clients", "grasshopper", "dupin_gh.py"))
@@ -22,6 +27,31 @@ def rhino_mesh(vertices, faces):
     return m
 
 
+RED = (255, 0, 60)
+
+
+def face_result(vertices, faces, plane_distance, within, tolerance=0.0, tolerance_relative=1e-4, diameters=None):
+    """A server answer for given faces (for the logic that runs on it, without a server)."""
+    per_face = []
+    for i, d in enumerate(plane_distance):
+        f = {"planarity": 0.0, "type": "hex_convex", "plane_distance": d, "within_tolerance": within[i]}
+        f["plane_distance_relative"] = d / diameters[i] if diameters else 0.0
+        per_face.append(f)
+    return Result({"mesh": {"vertices": vertices, "faces": faces}, "faces": per_face,
+                   "statistics": {"flatness": {"tolerance": tolerance, "tolerance_relative": tolerance_relative,
+                                               "max": max(plane_distance), "max_relative": 0.0,
+                                               "faces_above_tolerance": within.count(False)}}})
+
+
+class FakeClient:
+    def __init__(self, result):
+        self.result, self.params = result, None
+
+    def remesh(self, vertices, faces, **params):
+        self.params = params
+        return self.result
+
+
 def signed_area_2d(vertices, tri):
     a, b, c = (vertices[i] for i in tri)
     return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
@@ -35,6 +65,64 @@ class LogicTest(unittest.TestCase):
             gh.parse_params("a 2")
         self.assertEqual(gh.collect_params(1.5, "tpi", 0, "a=2; hex_size=9"),
                          {"a": "2", "hex_size": 1.5, "method": "tpi"})
+
+    def test_tolerance_params(self):
+        # The tolerance input wins; 0 is sent (relative to the face diameter), not dropped.
+        self.assertEqual(gh.collect_params(tolerance=0.002, params="planarity_tolerance=9", doc_tolerance=0.001),
+                         {"planarity_tolerance": 0.002})
+        self.assertEqual(gh.collect_params(tolerance=0, doc_tolerance=0.001), {"planarity_tolerance": 0.0})
+        # Unwired: the document's tolerance, unless the params panel names one.
+        self.assertEqual(gh.collect_params(doc_tolerance=0.001), {"planarity_tolerance": 0.001})
+        self.assertEqual(gh.collect_params(params="planarity_tolerance_relative=1e-5", doc_tolerance=0.001),
+                         {"planarity_tolerance_relative": "1e-5"})
+        self.assertEqual(gh.collect_params(doc_tolerance=0.0), {})
+
+    def test_document_tolerance(self):
+        self.assertEqual(gh.document_tolerance(), 0.0)
+        rhino_standin.RhinoDoc.ActiveDoc = rhino_standin.RhinoDoc(0.01)
+        try:
+            self.assertEqual(gh.document_tolerance(), 0.01)
+        finally:
+            rhino_standin.RhinoDoc.ActiveDoc = None
+
+    def test_face_tolerances_and_flags(self):
+        v = [[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0], [4, 0, 0], [4, 2, 0]]
+        faces = [[0, 1, 2, 3], [1, 4, 5, 2]]
+        # Relative: each face's tolerance is its diameter (from the server's two plane distances) times it.
+        r = face_result(v, faces, [2e-4, 0.0], [True, True], tolerance=0.0, tolerance_relative=1e-4, diameters=[2.5, 1.0])
+        t = gh.face_tolerances(r)
+        self.assertAlmostEqual(t[0], 2.5e-4)
+        self.assertAlmostEqual(t[1], 8 ** 0.5 * 1e-4)  # no plane distance: the face's own diameter
+        r = face_result(v, faces, [2e-4, 3e-3], [True, False], tolerance=1e-3)
+        self.assertEqual(gh.face_tolerances(r), [1e-3, 1e-3])
+        self.assertEqual(gh.flag_within_tolerance(r, [1e-3, 1e-3]), [True, False])
+        # Rhino's own check overrides a pass, never a failure.
+        self.assertEqual(gh.flag_within_tolerance(r, [1e-3, 1e-3], [False, True]), [False, False])
+        line = gh.flatness_line(r, 1)
+        self.assertIn("max plane distance 0.003 vs tolerance 0.001", line)
+        self.assertIn("1 of 2 faces above", line)
+        self.assertIn("1 more fail Rhino's IsPlanar", line)
+
+    def test_component_runs_rhinos_planarity_check(self):
+        # The server calls both faces flat, but one polyline is bent by 0.01: the component's own
+        # IsPlanar(tol) must catch it, flag it and colour it red.
+        v = [[0, 0, 0], [2, 0, 0], [2, 2, 0.01], [0, 2, 0], [4, 0, 0], [4, 2, 0], [2, 2, 0]]
+        r = face_result(v, [[0, 1, 2, 3], [1, 4, 5, 6]], [1e-4, 1e-4], [True, True], tolerance=1e-3)
+        fake = FakeClient(r)
+        out = gh.run_component(rhino_mesh(v[:3], [[0, 1, 2]]), client=fake, tolerance=1e-3)
+        self.assertEqual(fake.params, {"planarity_tolerance": 1e-3})
+        self.assertTrue(out["log"].startswith("ok"), out["log"])
+        self.assertEqual(out["within_tolerance"], [False, True])
+        self.assertEqual((out["colors"][0].R, out["colors"][0].G, out["colors"][0].B), RED)
+        self.assertNotEqual((out["colors"][1].R, out["colors"][1].G, out["colors"][1].B), RED)
+        self.assertIn("1 more fail Rhino's IsPlanar", out["stats"])
+        self.assertIn("1 above", out["message"])
+
+    def test_standin_is_planar(self):
+        # The stand-in's check must reject what it should, or the component tests prove nothing.
+        bent = gh.polyline_curve([[0, 0, 0], [1, 0, 0], [1, 1, 0.01], [0, 1, 0]], [0, 1, 2, 3])
+        self.assertFalse(bent.IsPlanar(0.001))
+        self.assertTrue(bent.IsPlanar(0.01))
 
     def test_colors(self):
         self.assertEqual(gh.planarity_rgb(0), (0, 200, 60))
@@ -106,11 +194,68 @@ class ComponentTest(unittest.TestCase):
         self.assertEqual(len(phex.Ngons), sum(1 for d in degrees if d > 3))
         for ngon, d in zip(phex.Ngons, [d for d in degrees if d > 3]):
             self.assertEqual(len(ngon.vertices), d)
-        for p, col in zip(out["planarity"], out["colors"]):
-            self.assertEqual((col.R, col.G, col.B), gh.planarity_rgb(p))
+        self.assertEqual(len(out["plane_distance"]), n)
+        self.assertEqual(len(out["within_tolerance"]), n)
+        # No tolerance wired and no document: the server's relative default, 1e-4 of the diameter.
+        self.assertIn("vs tolerance 0.0001 x face diameter", out["stats"])
+        for d, ok, col, c in zip(out["plane_distance"], out["within_tolerance"], out["colors"], out["polylines"]):
+            tol = 1e-4 * max(((a.X - b.X) ** 2 + (a.Y - b.Y) ** 2 + (a.Z - b.Z) ** 2) ** 0.5
+                             for a in c.points for b in c.points)
+            self.assertEqual(ok, d <= tol * (1 + 1e-9) and c.IsPlanar(tol), (d, tol))
+            self.assertEqual((col.R, col.G, col.B), gh.planarity_rgb(d, tol) if ok else RED)
         for panel, col in zip(out["panels"], out["colors"]):
             self.assertTrue(all(vc is col for vc in panel.VertexColors))
         self.assertIn("faces", out["stats"])
+
+    def test_component_tolerance_check(self):
+        # An explicit tolerance in model units, tighter than the default: every face's plane
+        # distance below it, every polyline planar at it, all flagged within and none red.
+        tol = 1e-5
+        v, f = height_field(12, kind="dome")
+        out = gh.run_component(rhino_mesh(v, f), None, None, None, None, self.server.url, tolerance=tol)
+        self.assertTrue(out["log"].startswith("ok"), out["log"])
+        n = len(out["polylines"])
+        self.assertGreater(n, 10)
+        self.assertEqual(len(out["plane_distance"]), n)
+        self.assertTrue(all(0 <= d <= tol for d in out["plane_distance"]), max(out["plane_distance"]))
+        self.assertEqual(out["within_tolerance"], [True] * n)
+        self.assertTrue(all(c.IsPlanar(tol) for c in out["polylines"]))
+        for d, col in zip(out["plane_distance"], out["colors"]):
+            self.assertEqual((col.R, col.G, col.B), gh.planarity_rgb(d, tol))
+        m = re.search(r"max plane distance (\S+) vs tolerance (\S+): 0 of (\d+) faces above", out["stats"])
+        self.assertIsNotNone(m, out["stats"])
+        self.assertAlmostEqual(float(m.group(1)), max(out["plane_distance"]), delta=0.01 * max(out["plane_distance"]))
+        self.assertEqual(float(m.group(2)), tol)
+        self.assertEqual(int(m.group(3)), n)
+        self.assertTrue(out["message"].startswith("max "), out["message"])
+        self.assertIn("tol 1e-05", out["message"])
+
+        # The soft solver at the same tolerance leaves faces above it: flagged, red, counted.
+        soft = gh.run_component(rhino_mesh(v, f), None, None, None, "planarize_solver=local_global", self.server.url,
+                                tolerance=tol)
+        bad = [i for i, ok in enumerate(soft["within_tolerance"]) if not ok]
+        self.assertGreater(len(bad), 0)
+        for i in bad:
+            col = soft["colors"][i]
+            self.assertEqual((col.R, col.G, col.B), RED)
+        for i, d in enumerate(soft["plane_distance"]):
+            if d > tol:
+                self.assertIn(i, bad)
+        self.assertRegex(soft["stats"], r"\d+ of {} faces above".format(len(soft["polylines"])))
+        self.assertIn("above", soft["message"])
+
+    def test_component_uses_document_tolerance(self):
+        rhino_standin.RhinoDoc.ActiveDoc = rhino_standin.RhinoDoc(2e-5)
+        try:
+            v, f = height_field(8, kind="dome")
+            out = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, self.server.url)
+        finally:
+            rhino_standin.RhinoDoc.ActiveDoc = None
+        self.assertTrue(out["log"].startswith("ok"), out["log"])
+        self.assertIn("vs tolerance 2e-05:", out["stats"])
+        for d, ok in zip(out["plane_distance"], out["within_tolerance"]):
+            if d > 2e-5:
+                self.assertFalse(ok)
 
     def test_component_reports_server_error(self):
         v, f = height_field(4)
