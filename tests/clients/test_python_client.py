@@ -170,6 +170,15 @@ class RemeshTest(unittest.TestCase):
             report = json.load(fh)
         self.assertEqual(len(of), len(report["faces"]))
         self.assertNotIn("mesh", report)
+        # The flatness options reach the server typed, and the summary reports against them.
+        p = run("remesh", src, "--planarity-tolerance", "1e-5", "--exact-planes", "true", "--report", rep)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(rep) as fh:
+            flat = json.load(fh)["statistics"]["flatness"]
+        self.assertEqual(flat["tolerance"], 1e-5)
+        self.assertGreater(flat["exact_vertices"], 0)
+        self.assertIn("tolerance 1e-05 model units; {} of ".format(flat["faces_above_tolerance"]), p.stdout)
+        self.assertIn("max plane distance {:.3g} ".format(flat["max"]), p.stdout)
         p = run("remesh", src, "--method", "tpi", "--a", "-1")
         self.assertEqual(p.returncode, 3)
         self.assertIn("params.a", p.stderr)

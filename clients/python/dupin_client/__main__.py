@@ -13,9 +13,10 @@ from .options import Options
 _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "delta_min": float,
           "delta_max": float, "tau": float, "a": float, "umbilic_anisotropy": float, "lambda": float, "planarity_target": float,
           "planarize_iterations": int, "closeness_weight": float, "fairness_weight": float,
-          "surface_distance_limit": float,
+          "surface_distance_limit": float, "planarity_tolerance": float, "planarity_tolerance_relative": float,
+          "exact_min_angle": float, "projection_iterations": int, "warm_start_iterations": int,
           "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float}
-_BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend", "hold_at_distance_limit")
+_BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend", "hold_at_distance_limit", "exact_planes")
 
 
 def _bool(s):
@@ -88,10 +89,18 @@ def main(argv=None):
             with open(args.report, "w", encoding="utf-8") as fh:
                 json.dump(report, fh, indent=1)
         counts = result.face_type_counts()
-        print("{} faces ({}), max planarity {:.4g} %, {:.2f} s{}".format(
+        print("{} faces ({}), max planarity {:.4g} %, {:.2f} s".format(
             result.num_faces, ", ".join("{} {}".format(n, t) for t, n in sorted(counts.items())),
-            result.max_planarity, result.times.get("total", 0.0),
-            "".join("\nwarning: " + w for w in result.warnings)))
+            result.max_planarity, result.times.get("total", 0.0)))
+        fl = result.flatness
+        if "max" in fl:
+            tol = "{:.3g} model units".format(fl["tolerance"]) if fl.get("tolerance") else \
+                "{:.3g} of each face's diameter".format(fl.get("tolerance_relative", 0.0))
+            print("flatness: max plane distance {:.3g} ({:.3g} of its face's diameter), tolerance {}; "
+                  "{} of {} faces above tolerance".format(fl["max"], fl.get("max_relative", 0.0), tol,
+                                                         fl.get("faces_above_tolerance", 0), result.num_faces))
+        for w in result.warnings:
+            print("warning: " + w)
         return 0
     except DupinError as e:
         print("dupin: " + str(e), file=sys.stderr)
