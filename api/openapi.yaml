@@ -258,6 +258,15 @@ components:
         distance:
           type: number
           description: the face's max distance to the input surface in percent of the input's bbox diagonal (absent when compute_distance is false)
+        plane_distance:
+          type: number
+          description: "largest distance of the face's vertices from its least-squares plane, model units (what Rhino's IsPlanar(tol) compares with tol)"
+        plane_distance_relative:
+          type: number
+          description: plane_distance over the face's diameter
+        within_tolerance:
+          type: boolean
+          description: "plane_distance is within the flatness tolerance (planarity_tolerance, or planarity_tolerance_relative x the face's diameter); faces above it are also named in warnings"
         type:
           type: string
           enum: [hex_convex, hex_rectangular, hex_concave, pentagon, heptagon, polygon, boundary_cell]
@@ -275,7 +284,7 @@ components:
             $ref: "#/components/schemas/FaceInfo"
         statistics:
           type: object
-          description: structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates
+          description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates; flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative, faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}"
         validation:
           type: object
           required: [input_vertices, input_faces, output_vertices, output_faces, repairs]

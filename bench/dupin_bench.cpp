@@ -140,14 +140,15 @@ void run_stage_row(const Input& in) {
       auto shaped = timed(ms_r, [&] { return reshape_hexes(m, hex, c, metric, opt.reshape); });
       auto plane = timed(ms_pl, [&] { return planarize(shaped.mesh, m, opt.planarize); });
       PlanarizeOptions qo = opt.planarize;
-      qo.method = PlanarizeMethod::QuadRuns;
+      qo.method = PlanarizeMethod::QuadRuns;  // Liu's 4-runs: a variant of the soft solver
+      qo.solver = PlanarizeSolver::LocalGlobal;
       auto quad = timed(ms_q, [&] { return planarize(shaped.mesh, m, qo); });
       const double n = std::max(1, m.num_faces()) / 100.0;
       std::printf("| %s | %d | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f/%.0f | %.1f | %.1f | %d | %d | %d | %.1f | %.1f | %.1f | %d/%d/%d | %.0f | %d | %.3f | %.0f | %d | %.3f |\n",
                   in.name.c_str(), m.num_faces(), ms_c, ms_m, ms_s, cls[0] / n, cls[1] / n, cls[2] / n, cls[3] / n,
                   ms_f, ms_p, param.report.rounding_iterations, int(param.singularities.size()),
                   param.report.flipped_triangles, ms_e, ms_ec, ms_r, shaped.report.convex, shaped.report.rectangular,
-                  shaped.report.concave, ms_pl, plane.report.iterations, plane.report.max_planarity_after, ms_q,
+                  shaped.report.concave, ms_pl, plane.report.projection_iterations, plane.report.max_planarity_after, ms_q,
                   quad.report.iterations, quad.report.max_planarity_after);
     } catch (const std::exception& e) {
       std::string msg = e.what();
@@ -162,9 +163,71 @@ void run_stage_row(const Input& in) {
   if (!WIFEXITED(status)) std::printf("| %s | crashed |||||||||||||||||||||\n", in.name.c_str());
 }
 
+// Planarization, old vs. new from one run: the soft local/global solver alone (stopped at the
+// paper's 1 % measure) and guided projection (flat to the default tolerance, 1e-4 of each face's
+// diameter), each as a whole pipeline in its own child process.
+void run_planarize_row(const Input& in, PlanarizeSolver solver) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    const char* name = solver == PlanarizeSolver::LocalGlobal ? "local/global (old)" : "guided projection (new)";
+    try {
+      PipelineOptions opt;
+      opt.planarize.solver = solver;
+      auto v = validate_mesh(in.mesh, opt.validate);
+      auto t0 = std::chrono::steady_clock::now();
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = r.statistics;
+      std::printf("| %s | %s | %d | %d | %d | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
+                  in.name.c_str(), name, v.mesh.num_faces(), s.structure.num_faces, r.flatness.projection_iterations,
+                  stage_seconds(r, {"planarize"}), total, s.planarity_max, s.planarity_mean, r.flatness.max_relative,
+                  r.flatness.mean_relative, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within,
+                  peak_rss_mb());
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | %s | failed: %.90s |||||||||||||\n", in.name.c_str(), name, msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||\n", in.name.c_str());
+}
+
+void print_planarize_table(const std::vector<Input>& inputs) {
+  std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline\n\n");
+  std::printf("| mesh | solver | #tri | #faces | GP its | t_planarize | t_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : inputs) {
+    run_planarize_row(in, PlanarizeSolver::LocalGlobal);
+    run_planarize_row(in, PlanarizeSolver::GuidedProjection);
+  }
+}
+
+// Real meshes made bigger by Loop subdivision (same smooth shape, ×4 triangles per level), for
+// the rows the shared meshes are too small for.
+std::vector<Input> subdivided_inputs(const std::vector<Input>& real) {
+  std::vector<Input> out;
+  const std::pair<const char*, int> wanted[] = {{"Interior_welded", 2}, {"dome", 1}};
+  for (const auto& [name, levels] : wanted)
+    for (const auto& in : real) {
+      if (in.name != name) continue;
+      try {
+        auto v = validate_mesh(in.mesh, {});
+        out.push_back({in.name + " (Loop x" + std::to_string(levels) + ")", to_poly(loop_subdivide(v.mesh, levels))});
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench: subdividing %s failed: %s\n", name, e.what());
+      }
+    }
+  return out;
+}
+
 void print_stage_header() {
-  std::printf("\n### Stages (ms; classes planar/elliptic/parabolic/hyperbolic %%; planarization: best-fit plane vs. Liu quad runs)\n\n");
-  std::printf("| mesh | #tri | curvature | metric | shape | classes %% | field | param | rounding its | #sing | #flips | extract (Arrangement_2) | extract (clipping) | reshape | convex/rect/concave | planarize | its | max %% | quad-runs | its | max %% |\n");
+  std::printf("\n### Stages (ms; classes planar/elliptic/parabolic/hyperbolic %%; planarization: guided projection vs. the soft solver on Liu quad runs)\n\n");
+  std::printf("| mesh | #tri | curvature | metric | shape | classes %% | field | param | rounding its | #sing | #flips | extract (Arrangement_2) | extract (clipping) | reshape | convex/rect/concave | planarize (GP) | GP its | max %% | quad-runs (soft) | its | max %% |\n");
   std::printf("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
 }
 
@@ -267,7 +330,7 @@ void scaling(const std::string& shape) {
 
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
-  bool do_scaling = false, only_generated = false, only_real = false, stages = true;
+  bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -276,16 +339,24 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--generated")) only_generated = true;
     else if (!std::strcmp(argv[i], "--real")) only_real = true;
     else if (!std::strcmp(argv[i], "--no-stages")) stages = false;
+    else if (!std::strcmp(argv[i], "--planarize")) only_planarize = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
   }
-  std::vector<Input> inputs;
+  std::vector<Input> inputs, bigger;
   if (!only_real) inputs = generated_inputs();
   if (!only_generated) {
     auto real = shared_inputs(meshes);
     inputs.insert(inputs.end(), real.begin(), real.end());
+    bigger = subdivided_inputs(real);
+  }
+  std::vector<Input> planarize_inputs = inputs;
+  planarize_inputs.insert(planarize_inputs.end(), bigger.begin(), bigger.end());
+  if (only_planarize) {
+    print_planarize_table(planarize_inputs);
+    return 0;
   }
   std::printf("\n### dupin vs. TPI (times in seconds, distances in %% of the bbox diagonal)\n\n");
   print_header();
@@ -295,6 +366,7 @@ int main(int argc, char** argv) {
     run_row(in, dupin_opt, "dupin");
     run_row(in, tpi_opt, "tpi");
   }
+  print_planarize_table(planarize_inputs);
   if (stages) {
     print_stage_header();
     for (auto& in : inputs) run_stage_row(in);

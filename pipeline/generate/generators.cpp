@@ -123,14 +123,25 @@ TriMesh weld_exact(const TriMesh& in) {
   return out;
 }
 
-// Loop subdivision of a closed triangle mesh (Warren's β); used to smooth the genus-2 voxel hull.
-TriMesh loop_subdivide(const TriMesh& m) {
+// One level of Loop subdivision (Warren's β inside; on the boundary the cubic B-spline rule of
+// the boundary polyline, so open surfaces keep smooth, un-shrunk rims).
+TriMesh loop_subdivide_once(const TriMesh& m) {
   const TriTopology t = build_topology(m);
   const int nv = m.num_vertices();
   TriMesh out;
   out.V.resize(nv + t.num_edges());
   for (int v = 0; v < nv; ++v) {
     auto hs = outgoing_halfedges(m, t, v);
+    if (hs.empty()) {
+      out.V[v] = m.V[v];
+      continue;
+    }
+    if (t.is_boundary_vertex[v]) {
+      const Vec3& next = m.V[head_vertex(m, hs.front())];
+      const Vec3& prev = m.V[tail_vertex(m, prev_halfedge(hs.back()))];
+      out.V[v] = 0.75 * m.V[v] + 0.125 * (next + prev);
+      continue;
+    }
     const int k = static_cast<int>(hs.size());
     const double beta = k == 3 ? 3.0 / 16.0 : 3.0 / (8.0 * k);
     Vec3 sum = Vec3::Zero();
@@ -141,6 +152,10 @@ TriMesh loop_subdivide(const TriMesh& m) {
     const int h = t.edge_halfedges[e][0], o = t.edge_halfedges[e][1];
     const Vec3& a = m.V[tail_vertex(m, h)];
     const Vec3& b = m.V[head_vertex(m, h)];
+    if (o < 0) {
+      out.V[nv + e] = 0.5 * (a + b);
+      continue;
+    }
     const Vec3& c = m.V[m.F[h / 3][(h % 3 + 2) % 3]];
     const Vec3& d = m.V[m.F[o / 3][(o % 3 + 2) % 3]];
     out.V[nv + e] = 0.375 * (a + b) + 0.125 * (c + d);
@@ -389,7 +404,7 @@ TriMesh make_genus2(int resolution) {
           }
       }
   const int levels = std::clamp(static_cast<int>(std::lround(std::log2(std::max(resolution, 4) / 4.0))), 1, 6);
-  for (int l = 0; l < levels; ++l) m = loop_subdivide(m);
+  m = loop_subdivide(m, levels);
   // Loop keeps flat control regions flat (the slab's top, bottom and straight walls); bending by
   // the volume-preserving shear z += 0.1·(x² + y²) curves them so no region has K ≡ 0.
   for (auto& p : m.V) p.z() += 0.1 * (p.x() * p.x() + p.y() * p.y());
@@ -436,6 +451,13 @@ TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   std::string known;
   for (const auto& s : generator_names()) known += (known.empty() ? "" : ", ") + s;
   throw InvalidInput("generate: unknown shape '" + name + "' (known: " + known + ")", "shape");
+}
+
+TriMesh loop_subdivide(const TriMesh& m, int levels) {
+  if (levels < 0 || levels > 8) throw InvalidInput("generate: subdivision levels must be in [0, 8]", "levels");
+  TriMesh out = m;
+  for (int l = 0; l < levels; ++l) out = loop_subdivide_once(out);
+  return out;
 }
 
 }  // namespace dupin

@@ -69,4 +69,9 @@ TriMesh make_canopy(double half_width, int n);
 //! by z += 0.1·(x² + y²) so no region is flat. No closed-form curvature; outward normal, χ = −2.
 TriMesh make_genus2(int resolution);
 
+//! `levels` rounds of Loop subdivision (×4 triangles each): Warren's β inside, the cubic
+//! B-spline rule on boundary loops. Turns a real mesh into a bigger one of the same smooth shape
+//! (the scaling benchmarks). Throws TopologyError on a non-manifold mesh.
+TriMesh loop_subdivide(const TriMesh& m, int levels = 1);
+
 }  // namespace dupin
