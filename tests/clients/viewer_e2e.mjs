@@ -2,8 +2,10 @@
 // playwright-core: the page is served at /viewer/ on the same origin as a real dupin-server
 // (a small Node proxy stands in for the route until the server serves /viewer itself); it loads
 // a generated OBJ through the file picker, remeshes with method=tpi, and checks the statistics
-// table against the server's own answer, that the canvas is not blank, that a server error is
-// shown in words; it saves a screenshot ($DUPIN_VIEWER_SCREENSHOT or ./viewer-e2e.png).
+// table against the server's own answer, that the canvas is not blank, the colour modes (plane
+// distance: tolerance and max in the legend, faces above the tolerance drawn in the colour that
+// stands out), that a server error is shown in words; it saves a screenshot
+// ($DUPIN_VIEWER_SCREENSHOT or ./viewer-e2e.png).
 import { test, after, before } from 'node:test';
 import assert from 'node:assert/strict';
 import http from 'node:http';
@@ -17,6 +19,8 @@ const DIST = join(REPO, 'clients', 'viewer', 'dist');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const SHOT = process.env.DUPIN_VIEWER_SCREENSHOT || join(process.cwd(), 'viewer-e2e.png');
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css' };
+// The viewer's number format in the legend (3 significant digits, small values as exponents).
+const num = (x) => (x !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : String(Number(x.toPrecision(3))));
 
 let srv, front, browser, tmp, frontUrl;
 
@@ -65,6 +69,22 @@ after(async () => {
   await srv?.stop();
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
+
+async function aboveTolerancePixels(page) {
+  // Fraction of canvas pixels in the viewer's above-tolerance magenta: blue far above green. The
+  // planarity ramp's blue is a constant 0.24, the background and input mesh are grey.
+  return page.evaluate(() => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 2] > 100 && d[i + 2] - d[i + 1] > 80 && d[i] - d[i + 1] > 60) n++;
+    return n / (d.length / 4);
+  });
+}
 
 async function canvasInk(page) {
   // Fraction of canvas pixels that differ from the background colour (#f4f5f7).
@@ -121,6 +141,13 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   assert.match(await page.textContent('#legend'), /curvature class.*planar.*elliptic/s);
   await page.selectOption('#color_by', 'type');
   assert.match(await page.textContent('#legend'), /hex_convex/);
+  await page.selectOption('#color_by', 'plane_distance');
+  const fl = expected.flatness;
+  const legend = async () => page.textContent('#legend');
+  assert.match(await legend(), /plane distance/);
+  assert.match(await legend(), new RegExp(`tolerance: ${num(fl.tolerance_relative)} × face diameter`));
+  assert.match(await legend(), new RegExp(`max: ${num(fl.max)} `));
+  assert.match(await legend(), new RegExp(`above tolerance: ${fl.faces_above_tolerance} of ${expected.numFaces} faces`));
   await page.check('#show_sing');
 
   // Download gives the OBJ of the result.
@@ -129,6 +156,47 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   await download.saveAs(saved);
   const lines = readFileSync(saved, 'utf8').split('\n');
   assert.equal(lines.filter((l) => l.startsWith('f ')).length, expected.numFaces);
+
+  // Plane distance against an absolute tolerance: the soft solver at the median plane distance
+  // leaves about half the faces above it, drawn magenta; guided projection meets it: none.
+  await page.uncheck('#show_sing');
+  const text = readFileSync(obj, 'utf8');
+  const soft = { planarize_solver: 'local_global' };
+  const pd = [...(await new Client(srv.url).remeshObj(text, soft)).planeDistance].sort((a, b) => a - b);
+  const tol = Number(pd[pd.length >> 1].toPrecision(3));
+  const want = await new Client(srv.url).remeshObj(text, { ...soft, planarity_tolerance: tol });
+  const above = want.facesAboveTolerance().length;
+  assert.ok(above > 0 && above < want.numFaces, `${above} of ${want.numFaces} above ${tol}`);
+  await page.selectOption('#method', 'dupin');
+  await page.selectOption('#planarize_solver', 'local_global');
+  await page.fill('#planarity_tolerance', String(tol));
+  const remeshAndWait = async () => {
+    await page.evaluate(() => { document.getElementById('stats').tBodies[0].replaceChildren(); });
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    await page.waitForTimeout(300);
+  };
+  await remeshAndWait();
+  assert.match(await legend(), new RegExp(`tolerance: ${num(tol)}(?! ×)`));
+  assert.match(await legend(), new RegExp(`max: ${num(want.flatness.max)} `));
+  assert.match(await legend(), new RegExp(`above tolerance: ${above} of ${want.numFaces} faces`));
+  assert.equal(Number(await cell('faces above tolerance')), above);
+  const magentaSoft = await aboveTolerancePixels(page);
+  assert.ok(magentaSoft > 0.005, `faces above the tolerance do not stand out (${(100 * magentaSoft).toFixed(2)} % magenta)`);
+  await page.selectOption('#planarize_solver', 'guided_projection');
+  await remeshAndWait();
+  assert.match(await legend(), new RegExp(`above tolerance: 0 of \\d+ faces`));
+  const magentaHard = await aboveTolerancePixels(page);
+  assert.ok(magentaHard < magentaSoft / 20, `no face is above the tolerance, yet ${(100 * magentaHard).toFixed(2)} % magenta`);
+  // The other modes do not use the magenta.
+  await page.selectOption('#planarize_solver', 'local_global');
+  await remeshAndWait();
+  await page.selectOption('#color_by', 'planarity');
+  await page.waitForTimeout(200);
+  assert.ok((await aboveTolerancePixels(page)) < magentaSoft / 20, 'planarity mode drew magenta');
+  await page.selectOption('#color_by', 'plane_distance');
+  await page.waitForTimeout(200);
+  await page.screenshot({ path: SHOT.replace(/\.png$/, '-plane-distance.png') });
 
   // A server error is shown in words, with the field.
   await page.fill('#a', '1000');

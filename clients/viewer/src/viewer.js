@@ -1,5 +1,6 @@
-// dupin web viewer: input mesh and PHex result in three.js, faces coloured by planarity (or
-// curvature class / face type), legend, singularity markers, statistics, OBJ download.
+// dupin web viewer: input mesh and PHex result in three.js, faces coloured by planarity, by plane
+// distance against the flatness tolerance (or curvature class / face type), legend, singularity
+// markers, statistics, OBJ download.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
@@ -12,6 +13,9 @@ const server = new URLSearchParams(location.search).get('server') || location.or
 const client = new Client(server, { retries: 3, timeout: 900 });
 
 const PLANARITY_LIMIT = 1; // percent
+// Faces above the flatness tolerance: magenta, off the green→red ramp (whose blue is constant),
+// so they stand out in any view.
+const ABOVE_TOLERANCE = '#d400d4';
 const CLASS_COLORS = { planar: '#bebebe', elliptic: '#dc3c32', parabolic: '#3cb44b', hyperbolic: '#325adc' };
 const TYPE_COLORS = {
   hex_convex: '#4e79a7', hex_rectangular: '#59a14f', hex_concave: '#e15759', pentagon: '#f28e2b',
@@ -123,13 +127,14 @@ drop.addEventListener('drop', (e) => {
 let result = null;
 
 function params() {
-  const p = { method: $('method').value, reshape: $('reshape').checked };
-  for (const k of ['hex_size', 'target_faces', 'a', 'planarity_target']) {
+  const p = { method: $('method').value, reshape: $('reshape').checked, planarize_solver: $('planarize_solver').value };
+  for (const k of ['hex_size', 'target_faces', 'a', 'planarity_target', 'planarity_tolerance']) {
     const v = $(k).value.trim();
     if (v !== '') p[k] = Number(v);
   }
   if (!p.hex_size) delete p.hex_size;
   if (!p.target_faces) delete p.target_faces;
+  if (!p.planarity_tolerance) delete p.planarity_tolerance;  // the server's relative default
   return p;
 }
 
@@ -190,10 +195,32 @@ export function planarityColor(p, limit = PLANARITY_LIMIT) {
   return new THREE.Color().setRGB(r, g, 0.24, THREE.SRGBColorSpace);
 }
 
+/** Per face: its plane distance over the tolerance it is held to (1 = at the tolerance). The
+ *  tolerance is absolute, or relative times the face's diameter (plane_distance over
+ *  plane_distance_relative, as the server measured it). null where the server sent no value. */
+export function toleranceRatios(r) {
+  const fl = r.flatness;
+  return r.faces.map((f, i) => {
+    const d = r.planeDistance[i];
+    if (d == null) return null;
+    if (fl.tolerance > 0) return d / fl.tolerance;
+    const dr = r.planeDistanceRelative[i];
+    return dr == null || !(fl.tolerance_relative > 0) ? null : dr / fl.tolerance_relative;
+  });
+}
+
+let ratios = [];
+
 function faceColor(i) {
   const by = $('color_by').value;
   if (by === 'curvature') return new THREE.Color(CLASS_COLORS[result.curvature[i]] ?? '#777');
   if (by === 'type') return new THREE.Color(TYPE_COLORS[result.faceTypes[i]] ?? '#777');
+  if (by === 'plane_distance') {
+    const t = ratios[i];
+    if (t == null) return new THREE.Color('#777');
+    if (result.withinTolerance[i] === false || t > 1) return new THREE.Color(ABOVE_TOLERANCE);
+    return planarityColor(t, 1);
+  }
   return planarityColor(result.planarity[i] ?? 0);
 }
 
@@ -202,6 +229,7 @@ function showResult() {
   clear(singGroup);
   if (!result) return;
   const V = result.vertices;
+  ratios = toleranceRatios(result);
   const pos = [], col = [], edges = [];
   result.faces.forEach((f, i) => {
     const c = faceColor(i);
@@ -249,10 +277,12 @@ $('color_by').addEventListener('change', showResult);
 function updateLegend() {
   const el = $('legend');
   const by = $('color_by').value;
+  const stops = (limit) => [0, 0.25, 0.5, 0.75, 1].map((t) => `#${planarityColor(t * limit, limit).getHexString()} ${t * 100}%`).join(',');
   if (by === 'planarity') {
-    const stops = [0, 0.25, 0.5, 0.75, 1].map((t) => `#${planarityColor(t * PLANARITY_LIMIT).getHexString()} ${t * 100}%`);
-    el.innerHTML = `<b>planarity</b> (percent)<div class="bar" style="background:linear-gradient(to right, ${stops.join(',')})"></div>`
+    el.innerHTML = `<b>planarity</b> (percent)<div class="bar" style="background:linear-gradient(to right, ${stops(PLANARITY_LIMIT)})"></div>`
       + `<div class="row" style="justify-content:space-between"><span>0</span><span>${PLANARITY_LIMIT / 2}</span><span>≥ ${PLANARITY_LIMIT}</span></div>`;
+  } else if (by === 'plane_distance') {
+    el.innerHTML = planeDistanceLegend(stops(1));
   } else {
     const table = by === 'curvature' ? CLASS_COLORS : TYPE_COLORS;
     el.innerHTML = `<b>${by === 'curvature' ? 'curvature class' : 'face type'}</b>`
@@ -260,6 +290,29 @@ function updateLegend() {
   }
 }
 updateLegend();
+
+// Plane distance legend: the tolerance the faces were held to, the ramp up to it, the largest
+// value, and how many faces are above (their swatch is the colour that stands out).
+function planeDistanceLegend(ramp) {
+  const fl = result?.flatness ?? {};
+  const head = '<b>plane distance</b> (largest vertex distance from the face\'s plane)';
+  if (fl.max === undefined) return `${head}<div>remesh to see it against the flatness tolerance</div>`;
+  const abs = fl.tolerance > 0;
+  const tol = abs ? `${num(fl.tolerance)}` : `${num(fl.tolerance_relative)} × face diameter`;
+  const half = abs ? num(fl.tolerance / 2) : `${num(fl.tolerance_relative / 2)} ×`;
+  const above = fl.faces_above_tolerance ?? result.facesAboveTolerance().length;
+  return `${head}<div class="row" data-key="tolerance">tolerance: ${tol}</div>`
+    + `<div class="bar" style="background:linear-gradient(to right, ${ramp})"></div>`
+    + `<div class="row" style="justify-content:space-between"><span>0</span><span>${half}</span><span>${abs ? num(fl.tolerance) : 'tol'}</span></div>`
+    + `<div class="row" data-key="max">max: ${num(fl.max)} (${num(fl.max_relative)} of its face's diameter)</div>`
+    + `<div class="row" data-key="above"><span class="sw" style="background:${ABOVE_TOLERANCE}"></span>above tolerance: ${above} of ${result.numFaces} faces</div>`;
+}
+
+// Three significant digits, small values (tolerances are often 1e-4 or less) in exponent form.
+function num(x) {
+  if (x == null || !Number.isFinite(x)) return String(x);
+  return x !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : String(Number(x.toPrecision(3)));
+}
 
 function flatten(obj, prefix = '', out = []) {
   for (const [k, v] of Object.entries(obj ?? {})) {
@@ -280,6 +333,8 @@ function fillStats() {
     ['faces', result.numFaces],
     ['vertices', result.vertices.length],
     ['max planarity %', result.maxPlanarity],
+    ['max plane distance', result.maxPlaneDistance],
+    ['faces above tolerance', result.facesAboveTolerance().length],
     ...Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => [`faces: ${t}`, n]),
     ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces'),
     ['time total s', result.times.total ?? 0],
