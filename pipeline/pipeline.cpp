@@ -126,7 +126,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   if (opt.stop_after == StopAfter::Extract) {
     shaped = hex.mesh;
   } else {
-    auto reshaped = stage("reshape", [&] { return reshape_hexes(m, hex, curvature, metric, opt.reshape); });
+    auto reshaped = stage("reshape", [&] { return reshape_hexes(m, hex, curvature, metric, opt.reshape, cancel); });
     shaped = std::move(reshaped.mesh);
   }
   if (opt.stop_after == StopAfter::Done) {
@@ -229,7 +229,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   PipelineResult result;
   StageTimer stage(result.times, progress, cancel);
 
-  auto input = stage("validate", [&] { return validate_mesh(raw, opt.validate); });
+  auto input = stage("validate", [&] { return validate_mesh(raw, opt.validate, cancel); });
   result.validation = input.report;
   const Normalization norm = compute_normalization(input.mesh.V);
   TriMesh unit = input.mesh;

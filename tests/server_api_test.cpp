@@ -486,7 +486,13 @@ TEST_F(ServerTest, MetricsCountRequestsAndStages) {
   const std::string series = "dupin_http_requests_total{route=\"/livez\",method=\"GET\",status=\"200\"}";
   auto c = client();
   c.Get("/livez");
-  const double before = test::prom_value(metrics_text(), series);
+  // Counted by the access logger after the response is written: the client can ask /metrics
+  // (on another connection) before that, so poll for the first count too.
+  double before = test::prom_value(metrics_text(), series);
+  for (int w = 0; w < 200 && before < 1; ++w) {
+    std::this_thread::sleep_for(5ms);
+    before = test::prom_value(metrics_text(), series);
+  }
   ASSERT_GE(before, 1);
   for (int k = 0; k < 3; ++k) c.Get("/livez");
   // Counted by the access logger, after the response is written: the last /livez may still be

@@ -191,7 +191,7 @@ void split_pinched(std::vector<int> f, std::vector<std::vector<int>>& out) {
 
 }  // namespace
 
-ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
+ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt, const CancelToken* cancel) {
   ValidatedMesh out;
   ValidationReport& rep = out.report;
   const int nv = raw.num_vertices(), nf = raw.num_faces();
@@ -259,6 +259,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                  examples(collapsed_examples, fname) + ")",
              collapsed_faces);
 
+  check_cancel(cancel, "validate");
   // --- weld --------------------------------------------------------------------------------
   const double diag = bbox_diagonal(raw.V);
   if (!std::isfinite(diag))
@@ -282,6 +283,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                merged);
   }
 
+  check_cancel(cancel, "validate");
   // --- remap, degenerate faces, triangulation -----------------------------------------------
   std::vector<std::array<int, 3>> T;
   std::vector<int> src;  // input face of each triangle
@@ -332,6 +334,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                  " triangles by ear clipping in their best-fit planes",
              polys);
 
+  check_cancel(cancel, "validate");
   // --- zero-area and duplicate triangles ------------------------------------------------------
   {
     const double min_area = opt.min_face_area * diag * diag;
@@ -405,6 +408,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                             outlier_hint(raw.V, far),
                         far.empty() ? "faces" : vname(far[0]));
 
+  check_cancel(cancel, "validate");
   // --- edges: bucket half-edges by their lower vertex (counting sort, linear) -----------------
   auto tail = [&](int h) { return T[h / 3][h % 3]; };
   auto head = [&](int h) { return T[h / 3][(h % 3 + 1) % 3]; };
@@ -450,6 +454,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
   };
   pair_twins();
 
+  check_cancel(cancel, "validate");
   // --- orientation: BFS per component, flip parity across same-direction twins --------------
   std::vector<int> comp(nt, -1);
   std::vector<uint8_t> flip(nt, 0);
@@ -529,6 +534,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                  std::to_string(outward_faces) + " faces) that faced inward",
              outward_components);
 
+  check_cancel(cancel, "validate");
   // --- non-manifold vertices: one fan per vertex ---------------------------------------------
   // After orientation the half-edge twins are (a→b, b→a); the outgoing half-edges of one
   // vertex that are linked through twins form its fans (union-find, linear).
@@ -589,6 +595,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt) {
                static_cast<int>(split_vertices.size()));
   }
 
+  check_cancel(cancel, "validate");
   // --- compact vertices ------------------------------------------------------------------------
   const int nv2 = static_cast<int>(V.size());
   std::vector<uint8_t> used(nv2, 0);

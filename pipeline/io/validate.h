@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/mesh.h"
 
 namespace dupin {
@@ -49,7 +50,8 @@ struct ValidatedMesh {
 //! Throws InvalidInput (NaN/Inf, index out of range or negative, a vertex repeated in a face,
 //! face with < 3 vertices, empty), TooLarge (face limit), TopologyError (non-manifold edge/vertex,
 //! unorientable, inconsistent orientation with fix_orientation off, nothing left after repairs).
-//! Several components are fine: they are counted, `component` labels them.
-ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt = {});
+//! Several components are fine: they are counted, `component` labels them. `cancel` is checked
+//! between the passes (each linear).
+ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt = {}, const CancelToken* cancel = nullptr);
 
 }  // namespace dupin

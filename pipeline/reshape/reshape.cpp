@@ -52,7 +52,7 @@ Vec3 position_at(const Vec3& x, const std::array<Vec3, 2>& alt, double delta) {
 }  // namespace
 
 ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const CurvatureResult& curvature,
-                            const MetricResult& metric, const ReshapeOptions& opt) {
+                            const MetricResult& metric, const ReshapeOptions& opt, const CancelToken* cancel) {
   const PolyMesh& pm = hex.mesh;
   const int nv = pm.num_vertices(), nf_in = m.num_faces();
   if (static_cast<int>(hex.vertex_info.size()) != nv)
@@ -82,6 +82,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
     std::vector<uint8_t> eligible(nv, 0);
     std::vector<std::array<double, 3>> score(nv, {0, 0, 0});
     std::vector<int> preferred(nv, -1);
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       const HexVertex& hv = hex.vertex_info[v];
       if (!hv.hex || hv.boundary) continue;
@@ -104,6 +105,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
         if (hex.vertex_info[w].neighbor[j] == v) return j;
       return -1;
     };
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       if (!eligible[v]) continue;
       if (score[v][preferred[v]] < opt.min_alignment) continue;
@@ -124,6 +126,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
       mate[c.a] = c.b;
       mate[c.b] = c.a;
     }
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       if (!eligible[v]) continue;
       if (mate[v] >= 0) r.vertex_line[v] = index_of(v, mate[v]);
@@ -131,6 +134,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
     }
     // (2) δ by the curvature vote, optionally blended over rings of neighbours (Fig. 11).
     std::vector<Vote> votes(nv);
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       const int j = r.vertex_line[v];
       if (j < 0) continue;
@@ -151,6 +155,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
       a.erase(std::unique(a.begin(), a.end()), a.end());
     }
     std::vector<int> mark(nv, -1), ring, next;
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       if (r.vertex_line[v] < 0) continue;
       if (!opt.smooth_blend || opt.blend_rings == 0) {
@@ -174,6 +179,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
       r.vertex_delta[v] = cnt ? sum / cnt : 0.0;
     }
     // (3) Move along the matched edge, away from the mate.
+    check_cancel(cancel, "reshape");
     for (int v = 0; v < nv; ++v) {
       const int j = r.vertex_line[v];
       if (j < 0 || r.vertex_delta[v] == 0) continue;
@@ -182,6 +188,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
   }
 
   r.face_shape.resize(r.mesh.num_faces());
+  check_cancel(cancel, "reshape");
   for (int f = 0; f < r.mesh.num_faces(); ++f) {
     r.face_shape[f] = classify_hex_shape(r.mesh, f);
     switch (r.face_shape[f]) {

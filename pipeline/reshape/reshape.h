@@ -31,7 +31,9 @@ struct ReshapeResult {
   ReshapeReport report;
 };
 
+//! `cancel` is checked between the passes over the vertices (each linear in the output).
 ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const CurvatureResult& curvature,
-                            const MetricResult& metric, const ReshapeOptions& opt = {});
+                            const MetricResult& metric, const ReshapeOptions& opt = {},
+                            const CancelToken* cancel = nullptr);
 
 }  // namespace dupin
