@@ -296,9 +296,9 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
                                          FacePlanes* planes) {
   GuidedProjectionReport rep;
   GaussNewton gn(mesh, projector, opt);
-  // Stop a little inside the tolerance, so that the conversion back to model units and a
-  // different plane fit (Rhino's) still pass.
-  constexpr double kMargin = 0.5;
+  // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
+  // measured to need up to 2.4 × this stage's plane distance, so a quarter leaves it room.
+  constexpr double kMargin = 0.25;
   double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
@@ -352,7 +352,6 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   rep.converged = rep.faces_above_tolerance == 0;
   rep.max_relative_after = gn.max_relative();
   rep.factorizations = gn.solver_stats().factorizations;
-  rep.cg_iterations = gn.solver_stats().cg_iterations;
   if (planes) *planes = std::move(best_planes);
   return rep;
 }

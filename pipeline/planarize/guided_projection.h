@@ -56,7 +56,6 @@ struct GuidedProjectionReport {
   double max_relative_after = 0;
   int faces_above_tolerance = 0;
   std::vector<double> max_relative_history;  //!< after each iteration (index 0: start)
-  int cg_iterations = 0;  //!< conjugate-gradient iterations on stale factors, all steps
   double seconds_factorize = 0, seconds_closest = 0, seconds_assemble = 0;
 };
 

@@ -1,5 +1,5 @@
-// Normal equations of guided projection: fixed-pattern assembly, CHOLMOD supernodal Cholesky,
-// stale-factor preconditioned conjugate gradients (see normal_equations.h).
+// Normal equations of guided projection: fixed-pattern assembly and CHOLMOD Cholesky (see
+// normal_equations.h).
 
 #include "planarize/normal_equations.h"
 
@@ -13,10 +13,6 @@ namespace dupin::planarize_detail {
 namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 
-// A stale factor is a good preconditioner while the steps are small; past this many iterations
-// a fresh factorisation is cheaper than going on.
-constexpr int kMaxStaleIterations = 4;
-constexpr double kStaleTolerance = 1e-8;  //!< relative residual of the preconditioned CG
 }  // namespace
 
 struct NormalEquations::Factor {
@@ -88,38 +84,10 @@ void NormalEquations::factorize() {
   stats_.factor_nonzeros = llt.cholmod().lnz;
 }
 
-bool NormalEquations::solve_with_stale_factor(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  const auto& llt = factor_->llt;
-  const auto A = A_.selfadjointView<Eigen::Lower>();
-  const double bnorm = b.norm();
-  x = llt.solve(b);
-  Eigen::VectorXd r = b - A * x;
-  if (r.norm() <= kStaleTolerance * bnorm) return true;
-  Eigen::VectorXd z = llt.solve(r), p = z, Ap;
-  double rz = r.dot(z);
-  for (int it = 0; it < kMaxStaleIterations; ++it) {
-    Ap = A * p;
-    const double pAp = p.dot(Ap);
-    if (!(pAp > 0)) return false;
-    const double alpha = rz / pAp;
-    x += alpha * p;
-    r -= alpha * Ap;
-    ++stats_.cg_iterations;
-    if (r.norm() <= kStaleTolerance * bnorm) return true;
-    z = llt.solve(r);
-    const double rz_next = r.dot(z);
-    p = z + (rz_next / rz) * p;
-    rz = rz_next;
-  }
-  return false;
-}
-
 Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damping) {
   if (!has_pattern_) build_pattern(rows);
   assemble(rows, damping * damping);
   const Eigen::VectorXd b = gradient(rows);
-  Eigen::VectorXd x;
-  if (has_factor_ && solve_with_stale_factor(b, x)) return x;
   factorize();
   return factor_->llt.solve(b);
 }

@@ -1,8 +1,9 @@
 // The linear algebra of guided projection: the rows of a linearised least-squares problem and
 // its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
-// solved with CHOLMOD's supernodal Cholesky. Between Gauss–Newton steps the matrix changes
-// little, so an older factor preconditions conjugate gradients on the new matrix; a fresh
-// factorisation happens only when those stop converging quickly.
+// solved with CHOLMOD (symbolic analysis once, a numeric factorisation per step). An older
+// factor as a preconditioner for conjugate gradients on the new matrix was tried: with the
+// regularisers' weights changing every step it did not converge in 60 iterations, so every
+// step refactorises.
 #pragma once
 #include <Eigen/SparseCore>
 #include <memory>
@@ -37,7 +38,6 @@ struct LeastSquaresRows {
 
 struct NormalEquationsStats {
   int factorizations = 0;
-  int cg_iterations = 0;  //!< preconditioned conjugate-gradient iterations on stale factors
   double flops_per_factorization = 0;
   double factor_nonzeros = 0;
 };
@@ -59,9 +59,6 @@ class NormalEquations {
   void assemble(const LeastSquaresRows& rows, double eps2);
   Eigen::VectorXd gradient(const LeastSquaresRows& rows) const;
   void factorize();
-  //! Conjugate gradients on the current matrix, preconditioned by the last factor; false when
-  //! they need more than a handful of iterations (then the caller refactorises).
-  bool solve_with_stale_factor(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 
   struct Factor;
   int n_ = 0;

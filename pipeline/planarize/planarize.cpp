@@ -187,7 +187,6 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
     const auto gp = guided_projection(res.mesh, projector, gopt, cancel, &planes);
     rep.projection_iterations = gp.iterations;
     rep.projection_factorizations = gp.factorizations;
-    rep.projection_cg_iterations = gp.cg_iterations;
     rep.seconds_linear_solve = gp.seconds_factorize;
     rep.relative_distance_history = gp.max_relative_history;
     rep.stopped_by_distance = rep.stopped_by_distance || gp.stopped_by_distance;
@@ -222,10 +221,8 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
   rep.within_tolerance = rep.above_tolerance.empty();
   rep.max_relative_distance_after = max_relative_distance(res.mesh);
-  if (!soft_only) {
-    rep.reached_target = rep.within_tolerance;
-    warn_above_tolerance(rep, opt);
-  }
+  if (!soft_only) rep.reached_target = rep.within_tolerance;
+  warn_above_tolerance(rep, opt);
   rep.cpu_seconds = thread_cpu_seconds() - cpu0;
   rep.seconds = seconds_since(t0);
   return res;

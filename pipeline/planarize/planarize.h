@@ -80,7 +80,6 @@ struct PlanarizeReport {
   PlanarizeSolver solver = PlanarizeSolver::GuidedProjection;
   int projection_iterations = 0;  //!< guided-projection (Gauss–Newton) steps
   int projection_factorizations = 0;  //!< sparse Cholesky factorisations (CHOLMOD) of those steps
-  int projection_cg_iterations = 0;   //!< conjugate-gradient iterations on an earlier factor instead
   double seconds_linear_solve = 0;    //!< of seconds_projection: factorisations and solves
   double max_relative_distance_before = 0;  //!< max over faces of plane distance / diameter
   double max_relative_distance_after = 0;
