@@ -5,6 +5,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>
+#include <mutex>
 #include <string>
 
 #include "core/errors.h"
@@ -69,7 +70,11 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 void NormalEquations::factorize() {
   auto& llt = factor_->llt;
   if (!has_factor_) {
-    // Nested dissection (METIS): less fill than AMD on surface meshes.
+    // Nested dissection (METIS): less fill than AMD on surface meshes. METIS's random choices
+    // are not isolated per call: concurrent requests got different orderings (and results that
+    // differ in the last bits), so one analysis at a time keeps the pipeline deterministic.
+    static std::mutex metis_mutex;
+    const std::lock_guard<std::mutex> lock(metis_mutex);
     llt.cholmod().nmethods = 1;
     llt.cholmod().method[0].ordering = CHOLMOD_METIS;
     llt.analyzePattern(A_);
