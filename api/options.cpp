@@ -122,10 +122,6 @@ const std::vector<Entry>& entries() {
                  }});
     t.push_back(number("weld_tolerance", 0, 0.1, "weld input vertices closer than this fraction of the bbox diagonal", &P::validate, &ValidateOptions::weld_tolerance));
     t.push_back(integer("max_faces", 1, 1e8, "largest accepted input (triangles after triangulation)", &P::validate, &ValidateOptions::max_faces));
-    t.push_back({{"max_output_faces", "integer", {}, 1, 1e8, {},
-                  "refuse (422, naming the smallest hex_size allowed) when the estimated output has more faces; capped by the server"},
-                 [](const PipelineOptions& o) { return nlohmann::json(o.max_output_faces); },
-                 [](PipelineOptions& o, const nlohmann::json& v) { o.max_output_faces = v.get<int>(); }});
     PipelineOptions defaults;
     for (auto& e : t) e.spec.default_value = e.get(defaults);
     return t;

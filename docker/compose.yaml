@@ -18,6 +18,7 @@ services:
       DUPIN_MAX_FACES: "2000000"
       DUPIN_TIMEOUT_S: "300"      # keep below proxy_read_timeout in nginx.conf
       DUPIN_LOG_FORMAT: "json"
+      DUPIN_MAX_CLIENT_CONNECTIONS: "0"  # every request comes from nginx (its keepalive pool and limits apply)
     expose:
       - "8080"
     deploy:

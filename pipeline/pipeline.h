@@ -27,7 +27,7 @@ struct PipelineOptions {
   Method method = Method::Dupin;
   double hex_size = 0;      //!< hex diameter in model units where flat; 0 → target_faces
   int target_faces = 0;     //!< wanted #hexagons; 0 → automatic (about 0.4 × #triangles, as in the paper's Table 1)
-  int max_output_faces = 2'000'000;  //!< refuse (422) before the parametrization when the estimate is above
+  int max_output_faces = 2'000'000;  //!< refuse (422) before the parametrization when the estimate is above (the server sets it)
   bool deterministic = true;  //!< stable orders and fixed seeds everywhere
   StopAfter stop_after = StopAfter::Done;
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)

@@ -66,7 +66,12 @@ class BufferedStream : public httplib::Stream {
       return static_cast<ssize_t>(n);
     }
     if (!wait_fd(fd_, POLLIN, read_ms_)) return -1;
-    return recv_some(ptr, size);
+    // httplib reads lines (chunk sizes) a byte at a time: small reads go through the buffer
+    // rather than one recv each; large body reads go straight into the caller's buffer.
+    if (size >= kFill) return recv_some(ptr, size);
+    const ssize_t got = fill();
+    if (got <= 0) return got;
+    return read(ptr, size);
   }
 
   ssize_t write(const char* ptr, size_t size) override {
@@ -134,8 +139,9 @@ class BufferedStream : public httplib::Stream {
       return n;
     }
   }
+  static constexpr size_t kFill = 16384;
   ssize_t fill() {
-    char tmp[16384];
+    char tmp[kFill];
     const ssize_t n = recv_some(tmp, sizeof tmp);
     if (n > 0) buf_.append(tmp, static_cast<size_t>(n));
     return n;

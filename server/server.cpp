@@ -612,7 +612,7 @@ struct Server::Impl {
     }
     auto job = std::make_shared<Job>();
     job->request = std::move(request);
-    job->request.options.max_output_faces = std::min(job->request.options.max_output_faces, cfg.max_output_faces);
+    job->request.options.max_output_faces = cfg.max_output_faces;
     // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
     // a 504: a cancelled stage still holds its memory until it notices.
     parse_mem.resize(0);
@@ -881,6 +881,7 @@ struct Server::Impl {
                         {"max_headers", cfg.max_headers},
                         {"max_header_bytes", cfg.max_header_kb * 1024},
                         {"max_client_connections", cfg.max_client_connections},
+                        {"head_timeout_s", ConnectionLimits{}.head_timeout_s},
                         {"memory_budget_bytes", budget.capacity()},
                         {"memory_estimate", {{"bytes_per_body_byte", kBodyFactor},
                                              {"bytes_per_body_byte_parsed_mesh", kMeshPerBodyByte},

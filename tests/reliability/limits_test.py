@@ -131,15 +131,10 @@ class OutputSize(unittest.TestCase):
         st, _, b = self.s.request("POST", "/v1/remesh", body(GRID, hex_size=0.95 * d), JSON)
         self.assertEqual(st, 422, b[:300])
 
-    def test_request_cannot_raise_the_server_cap(self):
-        st, _, b = self.s.request("POST", "/v1/remesh", body(GRID, hex_size=0.005, max_output_faces=100000000), JSON)
-        self.assertEqual(st, 422, b[:300])
-
     def test_limit_in_info(self):
         _, _, b = self.s.request("GET", "/v1/info")
         j = json.loads(b)
         self.assertEqual(j["limits"]["max_output_faces"], self.CAP)
-        self.assertIn("max_output_faces", j["params"])
 
 
 class Cancellation(unittest.TestCase):
