@@ -170,3 +170,19 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
   }
 }
 
+
+// Over the flop budget guided projection is skipped before its first factorisation: the result
+// is the soft solver's alone, and the warning says so (a request stays bounded in time).
+TEST(PlanarizeOptions, OverTheFlopBudgetFallsBackOnTheSoftSolver) {
+  PlanarizeOptions opt;
+  opt.projection_max_flops = 1;
+  auto r = planarize(sphere().dual, sphere().reference, opt);
+  EXPECT_TRUE(r.report.projection_too_large);
+  EXPECT_EQ(r.report.projection_iterations, 0);
+  ASSERT_FALSE(r.report.warnings.empty());
+  EXPECT_NE(r.report.warnings[0].find("skipped"), std::string::npos);
+  PlanarizeOptions soft;
+  soft.solver = PlanarizeSolver::LocalGlobal;
+  EXPECT_EQ(r.mesh.V, planarize(sphere().dual, sphere().reference, soft).mesh.V);
+  EXPECT_FALSE(planarize(sphere().dual, sphere().reference).report.projection_too_large);
+}

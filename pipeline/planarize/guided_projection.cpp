@@ -39,7 +39,7 @@ class GaussNewton {
     for (int f = 0; f < mesh.num_faces(); ++f)
       if (mesh.F[f].size() >= 4) col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
     num_unknowns_ = cols;
-    equations_ = std::make_unique<NormalEquations>(cols);
+    equations_ = std::make_unique<NormalEquations>(cols, opt.max_factor_flops);
     build_boundary();
     start_ = mesh.V;
     boost_.assign(nv, 1.0);
@@ -314,7 +314,13 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   while (gn.has_unknowns() && worst > kMargin && rep.iterations < opt.max_iterations) {
     check_cancel(cancel, "planarize");
     const std::vector<Vec3> previous = mesh.V;
-    gn.step(wc, wf, rep);
+    try {
+      gn.step(wc, wf, rep);
+    } catch (const SystemTooLarge& e) {
+      rep.too_large = true;
+      rep.factor_flops = e.flops;
+      break;
+    }
     ++rep.iterations;
     if (opt.snap_boundary) gn.snap_boundary();
     if (opt.hold_at_distance_limit) {
@@ -352,6 +358,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   rep.converged = rep.faces_above_tolerance == 0;
   rep.max_relative_after = gn.max_relative();
   rep.factorizations = gn.solver_stats().factorizations;
+  if (!rep.too_large) rep.factor_flops = gn.solver_stats().flops_per_factorization;
   if (planes) *planes = std::move(best_planes);
   return rep;
 }

@@ -44,12 +44,17 @@ struct GuidedProjectionOptions {
   bool snap_boundary = true;           //!< boundary vertices onto the input boundary after each step
   bool use_boundary = true;            //!< keep boundary vertices on the input boundary at all
   std::vector<int> fixed_vertices;
+  //! Flop budget of one factorisation (the analysis predicts it); above it the solver stops
+  //! before its first step and says so (too_large). 0: no limit.
+  double max_factor_flops = 0;
 };
 
 struct GuidedProjectionReport {
   int iterations = 0;
   int factorizations = 0;
   bool converged = false;            //!< every face within its tolerance
+  bool too_large = false;            //!< not run: one factorisation would cost more than the budget
+  double factor_flops = 0;           //!< predicted flops of one factorisation
   bool stopped_by_distance = false;  //!< some vertex was held on the distance limit
   int held_vertices = 0;             //!< most vertices held in one iteration
   double max_relative_before = 0;    //!< max over faces of plane distance / diameter

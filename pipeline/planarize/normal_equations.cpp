@@ -21,7 +21,8 @@ struct NormalEquations::Factor {
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> llt;
 };
 
-NormalEquations::NormalEquations(int unknowns) : n_(unknowns), factor_(std::make_unique<Factor>()) {}
+NormalEquations::NormalEquations(int unknowns, double max_flops)
+    : n_(unknowns), max_flops_(max_flops), factor_(std::make_unique<Factor>()) {}
 NormalEquations::~NormalEquations() = default;
 
 void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
@@ -78,6 +79,7 @@ void NormalEquations::factorize() {
     llt.cholmod().nmethods = 1;
     llt.cholmod().method[0].ordering = CHOLMOD_METIS;
     llt.analyzePattern(A_);
+    if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
   }
   llt.factorize(A_);
   if (llt.info() != Eigen::Success)

@@ -7,6 +7,7 @@
 #pragma once
 #include <Eigen/SparseCore>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace dupin::planarize_detail {
@@ -36,6 +37,13 @@ struct LeastSquaresRows {
   int rows() const { return int(rhs.size()); }
 };
 
+//! The symbolic analysis predicts a factorisation above the caller's flop budget.
+struct SystemTooLarge : std::runtime_error {
+  SystemTooLarge(double f, double nz)
+      : std::runtime_error("planarize: normal equations too large to factorise"), flops(f), nonzeros(nz) {}
+  double flops, nonzeros;
+};
+
 struct NormalEquationsStats {
   int factorizations = 0;
   double flops_per_factorization = 0;
@@ -44,7 +52,8 @@ struct NormalEquationsStats {
 
 class NormalEquations {
  public:
-  explicit NormalEquations(int unknowns);
+  //! `max_flops` > 0: throw SystemTooLarge before the first factorisation would exceed it.
+  NormalEquations(int unknowns, double max_flops);
   ~NormalEquations();
   NormalEquations(const NormalEquations&) = delete;
   NormalEquations& operator=(const NormalEquations&) = delete;
@@ -62,6 +71,7 @@ class NormalEquations {
 
   struct Factor;
   int n_ = 0;
+  double max_flops_ = 0;
   Eigen::SparseMatrix<double> A_;  //!< lower triangle of JᵀJ + ε²I
   std::vector<int> pair_position_;  //!< per (row, entry i ≥ entry j) pair: its slot in A_'s values
   std::vector<int> diagonal_position_;

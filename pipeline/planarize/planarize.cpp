@@ -31,6 +31,7 @@ void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOpt
   require(opt.projection_iterations >= 0, "projection_iterations", "must be >= 0");
   require(opt.projection_closeness > 0, "projection_closeness", "must be > 0");
   require(opt.projection_fairness >= 0, "projection_fairness", "must be >= 0");
+  require(opt.projection_max_flops >= 0, "projection_max_flops", "must be >= 0");
   require(opt.target_planarity > 0, "target_planarity", "must be > 0");
   require(opt.target_mean_planarity > 0, "target_mean_planarity", "must be > 0");
   require(opt.max_iterations >= 0, "max_iterations", "must be >= 0");
@@ -98,6 +99,7 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
   g.snap_boundary = opt.snap_boundary;
   g.use_boundary = opt.w_boundary > 0;
   g.fixed_vertices = opt.fixed_vertices;
+  g.max_factor_flops = opt.projection_max_flops;
   if (opt.exact_planes) {
     g.tolerance_absolute = 0;
     g.tolerance_relative = std::min(opt.tolerance_relative, 1e-11);
@@ -157,6 +159,66 @@ void warn_above_tolerance(PlanarizeReport& rep, const PlanarizeOptions& opt) {
   rep.warnings.push_back(w.str());
 }
 
+// Guided projection from the warm start in `res` (then exact planes when asked), filling the
+// report; falls back on the soft solver alone when the system is over the flop budget.
+void project_flat(PlanarizeResult& res, const PolyMesh& input, const SurfaceProjector& projector,
+                  const PlanarizeOptions& opt, const CancelToken* cancel) {
+  const auto t1 = std::chrono::steady_clock::now();
+  // The soft solver's limit, and never less than where the input already stands.
+  const double distance_limit =
+      std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(input),
+                max_distance_to(input, projector)});
+  FacePlanes planes;
+  const auto gp = guided_projection(res.mesh, projector, projection_options(opt, distance_limit), cancel, &planes);
+  if (gp.too_large) {
+    std::ostringstream w;
+    w << "planarize: guided projection skipped: one factorisation would take " << gp.factor_flops
+      << " flops (budget projection_max_flops " << opt.projection_max_flops
+      << "); the soft local/global solver's result is returned, not flat to the tolerance";
+    PlanarizeReport warm = std::move(res.report);
+    res = planarize_local_global(input, projector, opt, opt.max_iterations, cancel);
+    res.report.warnings.insert(res.report.warnings.begin(), w.str());
+    res.report.solver = warm.solver;
+    res.report.max_relative_distance_before = warm.max_relative_distance_before;
+    res.report.seconds_warm_start = warm.seconds_warm_start;
+    res.report.projection_too_large = true;
+    return;
+  }
+  auto& rep = res.report;
+  rep.projection_iterations = gp.iterations;
+  rep.projection_factorizations = gp.factorizations;
+  rep.seconds_linear_solve = gp.seconds_factorize;
+  rep.relative_distance_history = gp.max_relative_history;
+  rep.stopped_by_distance = rep.stopped_by_distance || gp.stopped_by_distance;
+  rep.held_vertices = std::max(rep.held_vertices, gp.held_vertices);
+  if (gp.stopped_by_distance && !opt.hold_at_distance_limit) {
+    std::ostringstream w;
+    w << "planarize: guided projection stopped after " << gp.iterations << " iterations because going on "
+      << "would move vertices farther than " << distance_limit << " from the input surface";
+    rep.warnings.push_back(w.str());
+  }
+  if (opt.exact_planes) {
+    const auto ex = snap_to_face_planes(res.mesh, planes, opt.exact_min_angle, 0.5 * mean_edge_length(res.mesh),
+                                        opt.fixed_vertices);
+    rep.exact_vertices = ex.moved;
+    rep.exact_ill_conditioned = ex.ill_conditioned;
+    rep.exact_over_determined = ex.over_determined;
+    rep.exact_max_move = ex.max_move;
+  }
+  rep.seconds_projection = seconds_since(t1);
+  res.planarity_after.clear();
+  double mx = 0, mean = 0;
+  for (int f = 0; f < res.mesh.num_faces(); ++f) {
+    const double p = res.mesh.F[f].size() < 4 ? 0.0 : measure_face_planarity(res.mesh, f).mean_percent;
+    res.planarity_after.push_back(p);
+    mx = std::max(mx, p);
+    mean += p / std::max(1, res.mesh.num_faces());
+  }
+  rep.max_planarity_after = mx;
+  rep.mean_planarity_after = mean;
+  rep.max_surface_distance = max_distance_to(res.mesh, projector);
+}
+
 }  // namespace
 
 PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt,
@@ -176,52 +238,11 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.max_relative_distance_before = max_relative_distance(mesh);
   rep.seconds_warm_start = seconds_since(t0);
 
-  if (!soft_only) {
-    const auto t1 = std::chrono::steady_clock::now();
-    // The soft solver's limit, and never less than where the input already stands.
-    const double distance_limit =
-        std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(mesh),
-                  max_distance_to(mesh, projector)});
-    const GuidedProjectionOptions gopt = projection_options(opt, distance_limit);
-    FacePlanes planes;
-    const auto gp = guided_projection(res.mesh, projector, gopt, cancel, &planes);
-    rep.projection_iterations = gp.iterations;
-    rep.projection_factorizations = gp.factorizations;
-    rep.seconds_linear_solve = gp.seconds_factorize;
-    rep.relative_distance_history = gp.max_relative_history;
-    rep.stopped_by_distance = rep.stopped_by_distance || gp.stopped_by_distance;
-    if (gp.stopped_by_distance && !opt.hold_at_distance_limit) {
-      std::ostringstream w;
-      w << "planarize: guided projection stopped after " << gp.iterations << " iterations because going on "
-        << "would move vertices farther than " << distance_limit << " from the input surface";
-      rep.warnings.push_back(w.str());
-    }
-    rep.held_vertices = std::max(rep.held_vertices, gp.held_vertices);
-    if (opt.exact_planes) {
-      const auto ex = snap_to_face_planes(res.mesh, planes, opt.exact_min_angle,
-                                          0.5 * mean_edge_length(res.mesh), opt.fixed_vertices);
-      rep.exact_vertices = ex.moved;
-      rep.exact_ill_conditioned = ex.ill_conditioned;
-      rep.exact_over_determined = ex.over_determined;
-      rep.exact_max_move = ex.max_move;
-    }
-    rep.seconds_projection = seconds_since(t1);
-    res.planarity_after.clear();
-    double mx = 0, mean = 0;
-    for (int f = 0; f < res.mesh.num_faces(); ++f) {
-      const double p = res.mesh.F[f].size() < 4 ? 0.0 : measure_face_planarity(res.mesh, f).mean_percent;
-      res.planarity_after.push_back(p);
-      mx = std::max(mx, p);
-      mean += p / std::max(1, res.mesh.num_faces());
-    }
-    rep.max_planarity_after = mx;
-    rep.mean_planarity_after = mean;
-    rep.max_surface_distance = max_distance_to(res.mesh, projector);
-  }
+  if (!soft_only) project_flat(res, mesh, projector, opt, cancel);
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
   rep.within_tolerance = rep.above_tolerance.empty();
   rep.max_relative_distance_after = max_relative_distance(res.mesh);
-  if (!soft_only) rep.reached_target = rep.within_tolerance;
+  if (!soft_only && !rep.projection_too_large) rep.reached_target = rep.within_tolerance;
   warn_above_tolerance(rep, opt);
   rep.cpu_seconds = thread_cpu_seconds() - cpu0;
   rep.seconds = seconds_since(t0);

@@ -37,6 +37,10 @@ struct PlanarizeOptions {
   //! the smallest singular value of the stacked unit normals is at least sin(this), in degrees.
   double exact_min_angle = 1.0;
   int warm_start_iterations = 8;  //!< local/global steps before guided projection (0: none)
+  //! Budget of one guided-projection factorisation (flops, predicted by the symbolic analysis;
+  //! 2e10 is some 5–10 s on one core, reached near 150k input triangles). Above it the stage
+  //! runs the soft solver alone and warns: a bounded request beats a flat one that takes minutes.
+  double projection_max_flops = 2e10;
   int projection_iterations = 60;  //!< cap on guided-projection (Gauss–Newton) iterations
   double projection_closeness = 0.01;  //!< initial closeness weight of guided projection (constraints weigh 1)
   double projection_fairness = 0.003;  //!< initial fairness weight; both halve every iteration to a floor
@@ -86,6 +90,7 @@ struct PlanarizeReport {
   std::vector<double> relative_distance_history;  //!< the same, after each guided-projection step
   std::vector<FaceAboveTolerance> above_tolerance;  //!< faces the tolerance could not be met on
   bool within_tolerance = false;  //!< every face within the flatness tolerance
+  bool projection_too_large = false;  //!< guided projection skipped (projection_max_flops), soft solver used
   //! exact_planes: vertices put on their planes' intersection; left where they were because
   //! their faces' normals are too close (flat regions) or because they have more than three
   //! faces (the planes need not meet in one point).
