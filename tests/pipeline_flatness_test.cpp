@@ -11,18 +11,13 @@
 #include <string>
 
 #include "generate/generators.h"
+#include "io_test_util.h"
 #include "pipeline.h"
 
 using namespace dupin;
+using dupin::test::to_poly;
 
 namespace {
-
-PolyMesh to_poly(const TriMesh& m) {
-  PolyMesh p;
-  p.V = m.V;
-  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-  return p;
-}
 
 TriMesh make(const std::string& name, int resolution = 40) {
   GeneratorOptions g;

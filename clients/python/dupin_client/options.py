@@ -43,7 +43,6 @@ class Options:
     extract_overlay: Optional[str] = None    # "arrangement" (CGAL Arrangement_2) | "clipping" (faster)
     weld_tolerance: Optional[float] = None
     max_faces: Optional[int] = None
-    max_output_faces: Optional[int] = None   # refuse (422) a hex size that would make more faces than this
     timeout_s: Optional[float] = None        # per-request deadline (server caps it)
     lambda_: Optional[float] = field(default=None, metadata={"name": "lambda"})  # alignment weight
 
