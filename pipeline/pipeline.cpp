@@ -308,7 +308,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   result.statistics = stage("measure", [&] {
     MeshStatistics s;
     if (opt.compute_distance) {
-      s = measure_all(unit, merged);
+      s = measure_all(unit, merged, cancel);
     } else {
       s.structure = measure_structure(merged);
       s.face_planarity = measure_planarity(merged);

@@ -39,7 +39,7 @@ std::string stopped_in(const std::string& stage) {
 }  // namespace
 
 TEST(PipelineCancel, EachLongStageStopsItself) {
-  for (const char* stage : {"validate", "curvature", "field", "param", "extract", "reshape", "planarize"})
+  for (const char* stage : {"validate", "curvature", "field", "param", "extract", "reshape", "planarize", "measure"})
     EXPECT_EQ(stopped_in(stage), stage);
 }
 

@@ -236,10 +236,11 @@ StructureStats measure_structure(const PolyMesh& m) {
   return s;
 }
 
-MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output) {
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const CancelToken* cancel) {
   MeshStatistics s;
   s.structure = measure_structure(output);
-  s.distance = measure_distance(reference, output);
+  s.distance = measure_distance(reference, output, 8, cancel);
+  check_cancel(cancel, "measure");
   s.face_planarity = measure_planarity(output);
   int planar = 0;
   double sum = 0;

@@ -5,6 +5,7 @@
 #include <map>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/mesh.h"
 
 namespace dupin {
@@ -53,7 +54,9 @@ struct DistanceStats {
   //! stand-off from the design surface); 0 for faces with fewer than 3 vertices.
   std::vector<double> face_max;
 };
-DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8);
+//! Throws Cancelled when `cancel` fires (checked every few hundred sampled triangles).
+DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8,
+                               const CancelToken* cancel = nullptr);
 
 //! Combinatorics of a polygon mesh. Hexagons are classified in their best-fit plane: concave if
 //! an interior angle exceeds 190°, else rectangular ("brick") if at least two angles are within
@@ -87,7 +90,7 @@ struct MeshStatistics {
   double plane_distance_max = 0;
   std::vector<FacePlanarity> face_planarity;
 };
-MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output);
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const CancelToken* cancel = nullptr);
 //! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
 //!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",
 //!  "plane_distance_max", and with per_face "face_planarity": {"mean_percent": [#F],
