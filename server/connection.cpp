@@ -18,21 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string address_of(const sockaddr_storage& a, int* port) {
-  char buf[INET6_ADDRSTRLEN] = {0};
-  *port = -1;
-  if (a.ss_family == AF_INET) {
-    auto* s = reinterpret_cast<const sockaddr_in*>(&a);
-    inet_ntop(AF_INET, &s->sin_addr, buf, sizeof buf);
-    *port = ntohs(s->sin_port);
-  } else if (a.ss_family == AF_INET6) {
-    auto* s = reinterpret_cast<const sockaddr_in6*>(&a);
-    inet_ntop(AF_INET6, &s->sin6_addr, buf, sizeof buf);
-    *port = ntohs(s->sin6_port);
-  }
-  return buf;
-}
-
 int ms_until(Clock::time_point t) {
   const auto d = std::chrono::duration_cast<std::chrono::milliseconds>(t - Clock::now()).count();
   return static_cast<int>(std::clamp<long long>(d, 0, 1 << 30));
@@ -87,13 +72,13 @@ class BufferedStream : public httplib::Stream {
     sockaddr_storage a{};
     socklen_t len = sizeof a;
     port = -1;
-    if (getpeername(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, &port);
+    if (getpeername(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = socket_address(a, &port);
   }
   void get_local_ip_and_port(std::string& ip, int& port) const override {
     sockaddr_storage a{};
     socklen_t len = sizeof a;
     port = -1;
-    if (getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, &port);
+    if (getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = socket_address(a, &port);
   }
   // httplib (built without CPPHTTPLIB_USE_POLL) answers 500 to any request whose socket() is at
   // or above FD_SETSIZE, for fear of select(); this stream never selects, so report a small one.
@@ -179,6 +164,22 @@ void write_error(httplib::Stream& s, int status, const char* reason, const std::
 }
 
 }  // namespace
+
+std::string socket_address(const sockaddr_storage& a, int* port) {
+  char buf[INET6_ADDRSTRLEN] = {0};
+  *port = -1;
+  if (a.ss_family == AF_INET) {
+    auto* s = reinterpret_cast<const sockaddr_in*>(&a);
+    inet_ntop(AF_INET, &s->sin_addr, buf, sizeof buf);
+    *port = ntohs(s->sin_port);
+  } else if (a.ss_family == AF_INET6) {
+    auto* s = reinterpret_cast<const sockaddr_in6*>(&a);
+    inet_ntop(AF_INET6, &s->sin6_addr, buf, sizeof buf);
+    *port = ntohs(s->sin6_port);
+  }
+  return buf;
+}
+
 
 // Set by the logger (called after each response is written, on the connection's thread).
 thread_local bool t_close_after = false;

@@ -20,6 +20,9 @@
 
 namespace dupin::server {
 
+//! The numeric address of a socket address (IPv4 or IPv6) and its port (-1 for other families).
+std::string socket_address(const sockaddr_storage& a, int* port);
+
 struct ConnectionLimits {
   int max_headers = 100;              //!< header lines per request (431 above)
   size_t max_head_bytes = 64 * 1024;  //!< request line + headers (431 above)

@@ -293,22 +293,6 @@ size_t pipeline_estimate(const api::RemeshRequest& r) {
 // is_connection_closed yet), so find the connection's fd by its address pair: the fd stays ours
 // while the handler runs on its connection thread. Linux-specific (/proc/self/fd).
 
-std::string addr_string(const sockaddr_storage& a, int* port) {
-  char buf[INET6_ADDRSTRLEN] = {0};
-  if (a.ss_family == AF_INET) {
-    auto* s = reinterpret_cast<const sockaddr_in*>(&a);
-    inet_ntop(AF_INET, &s->sin_addr, buf, sizeof buf);
-    *port = ntohs(s->sin_port);
-  } else if (a.ss_family == AF_INET6) {
-    auto* s = reinterpret_cast<const sockaddr_in6*>(&a);
-    inet_ntop(AF_INET6, &s->sin6_addr, buf, sizeof buf);
-    *port = ntohs(s->sin6_port);
-  } else {
-    *port = -1;
-  }
-  return buf;
-}
-
 int find_connection_fd(const httplib::Request& req) {
   DIR* dir = opendir("/proc/self/fd");
   if (!dir) return -1;
@@ -322,8 +306,8 @@ int find_connection_fd(const httplib::Request& req) {
     if (getpeername(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
     if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
     int pport = -1, lport = -1;
-    std::string paddr = addr_string(peer, &pport);
-    addr_string(local, &lport);
+    std::string paddr = socket_address(peer, &pport);
+    socket_address(local, &lport);
     if (pport == req.remote_port && lport == req.local_port && paddr == req.remote_addr) {
       found = static_cast<int>(fd);
       break;
