@@ -4,6 +4,7 @@
 #include "planarize/normal_equations.h"
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <mutex>
 #include <string>
@@ -16,9 +17,21 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 }  // namespace
 
+// Below this many unknowns Eigen's simplicial LDLᵀ (AMD ordering) beats CHOLMOD, whose
+// per-factorisation overhead dominates there (dome, 39k unknowns: 1.0 s against 1.5 s for the
+// whole stage); above it CHOLMOD's METIS ordering and supernodes win (roof, 95k unknowns: 4.6 s
+// against 6.3 s).
+constexpr int kCholmodFromUnknowns = 60000;
+
 struct NormalEquations::Factor {
   // CHOLMOD picks supernodal or simplicial by the factor's density.
-  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> llt;
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> simplicial;
+  bool use_cholmod = false;
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    if (use_cholmod) return cholmod.solve(b);
+    return simplicial.solve(b);
+  }
 };
 
 NormalEquations::NormalEquations(int unknowns, double max_flops)
@@ -69,26 +82,48 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 }
 
 void NormalEquations::factorize() {
-  auto& llt = factor_->llt;
-  if (!has_factor_) {
-    // Nested dissection (METIS): less fill than AMD on surface meshes. METIS's random choices
-    // are not isolated per call: concurrent requests got different orderings (and results that
-    // differ in the last bits), so one analysis at a time keeps the pipeline deterministic.
-    static std::mutex metis_mutex;
-    const std::lock_guard<std::mutex> lock(metis_mutex);
-    llt.cholmod().nmethods = 1;
-    llt.cholmod().method[0].ordering = CHOLMOD_METIS;
-    llt.analyzePattern(A_);
-    if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
+  auto& F = *factor_;
+  if (!has_factor_) F.use_cholmod = n_ >= kCholmodFromUnknowns;
+  if (F.use_cholmod) {
+    auto& llt = F.cholmod;
+    if (!has_factor_) {
+      // Nested dissection (METIS): less fill than AMD on surface meshes. METIS's random choices
+      // are not isolated per call: concurrent requests got different orderings (and results that
+      // differ in the last bits), so one analysis at a time keeps the pipeline deterministic.
+      static std::mutex metis_mutex;
+      const std::lock_guard<std::mutex> lock(metis_mutex);
+      llt.cholmod().nmethods = 1;
+      llt.cholmod().method[0].ordering = CHOLMOD_METIS;
+      llt.analyzePattern(A_);
+      if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
+    }
+    llt.factorize(A_);
+    stats_.flops_per_factorization = llt.cholmod().fl;
+    stats_.factor_nonzeros = llt.cholmod().lnz;
+    if (llt.info() != Eigen::Success)
+      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                        " unknowns) could not be factorised");
+  } else {
+    auto& ldlt = F.simplicial;
+    if (!has_factor_) ldlt.analyzePattern(A_);
+    ldlt.factorize(A_);
+    if (ldlt.info() != Eigen::Success)
+      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                        " unknowns) could not be factorised");
+    // Flops of a left-looking factorisation, Σ (column count)², as CHOLMOD reports them; small
+    // systems only come here, so the budget is checked after the (cheap) first factorisation.
+    const auto& L = ldlt.matrixL().nestedExpression();
+    double flops = 0;
+    for (Eigen::Index j = 0; j < L.outerSize(); ++j) {
+      const double c = double(L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j]) + 1;
+      flops += c * c;
+    }
+    stats_.flops_per_factorization = flops;
+    stats_.factor_nonzeros = double(L.nonZeros());
+    if (!has_factor_ && max_flops_ > 0 && flops > max_flops_) throw SystemTooLarge(flops, double(L.nonZeros()));
   }
-  llt.factorize(A_);
-  if (llt.info() != Eigen::Success)
-    throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
-                      " unknowns) could not be factorised");
   has_factor_ = true;
   ++stats_.factorizations;
-  stats_.flops_per_factorization = llt.cholmod().fl;
-  stats_.factor_nonzeros = llt.cholmod().lnz;
 }
 
 Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damping) {
@@ -96,7 +131,7 @@ Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damp
   assemble(rows, damping * damping);
   const Eigen::VectorXd b = gradient(rows);
   factorize();
-  return factor_->llt.solve(b);
+  return factor_->solve(b);
 }
 
 }  // namespace dupin::planarize_detail
