@@ -16,7 +16,7 @@ endif()
 option(DUPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUPIN_BUILD_SERVER "Build dupin-server" ON)
 option(DUPIN_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
-# libFuzzer targets (issue 10): clang only; see fuzz/CMakeLists.txt, CMakePresets.json "asan",
+# libFuzzer targets: clang only; see fuzz/CMakeLists.txt, CMakePresets.json "asan",
 # scripts/sanitize.sh. One sanitized build serves both the tests and the fuzzers: everything is
 # compiled with -fsanitize=fuzzer-no-link (coverage hooks; without libFuzzer linked, the ASan
 # runtime's no-op defaults answer them), only the fuzz/ executables link the libFuzzer main.

@@ -1,5 +1,5 @@
 // Grasshopper Hops compatibility: metadata and solve translation for the remesh component
-// (service layer, DESIGN.md "Service").
+// (service layer, docs/design.md "Service").
 #include "hops.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 # syntax=docker/dockerfile:1
-# dupin-server image (issue 9). From the repository root:
+# dupin-server image. From the repository root:
 #   docker build -f docker/Dockerfile -t dupin-server .
 #   docker run --rm -p 8080:8080 dupin-server
 # Build stage: the same package script as README and CI (scripts/install-deps.sh build), then

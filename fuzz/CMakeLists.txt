@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 10). Configured by DUPIN_FUZZ=ON with clang (CMakePresets.json "asan",
+# libFuzzer targets. Configured by DUPIN_FUZZ=ON with clang (CMakePresets.json "asan",
 # scripts/sanitize.sh, scripts/fuzz.sh): the top-level CMakeLists.txt then compiles everything with
 # -fsanitize=fuzzer-no-link,address,undefined, so the libraries are coverage-instrumented; only
 # these executables link the libFuzzer main (-fsanitize=fuzzer). The tests in the same build dir

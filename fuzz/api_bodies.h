@@ -1,4 +1,4 @@
-// Fuzz bodies for the JSON request parser/validator and the Hops parser (issue 10).
+// Fuzz bodies for the JSON request parser/validator and the Hops parser.
 // The bodies of the libFuzzer targets, shared with the regression tests that replay saved
 // crash inputs (tests/fuzz_regressions/): each returns normally or lets a non-dupin exception
 // escape (a crash for libFuzzer, a failure for the test).

@@ -1,4 +1,4 @@
-// Shared helpers for the libFuzzer targets (issue 10): which exceptions count as a correct
+// Shared helpers for the libFuzzer targets: which exceptions count as a correct
 // rejection. Everything the server maps to a 4xx (dupin::Error, nlohmann::json errors, bad_alloc
 // of an absurd claim is NOT one: readers must not trust counts) is caught; any other exception
 // escapes and libFuzzer reports it as a crash, which over HTTP would be a 500.

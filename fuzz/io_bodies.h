@@ -1,4 +1,4 @@
-// Fuzz bodies for stage-0 readers (OBJ/OFF/PLY/STL, Draco) and validation (issue 10).
+// Fuzz bodies for stage-0 readers (OBJ/OFF/PLY/STL, Draco) and validation.
 // The bodies of the libFuzzer targets, shared with the regression tests that replay saved
 // crash inputs (tests/fuzz_regressions/): each returns normally or lets a non-dupin exception
 // escape (a crash for libFuzzer, a failure for the test).

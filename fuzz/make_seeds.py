@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Seed corpora for the libFuzzer targets (issue 10), made from generated meshes (the writers of
+"""Seed corpora for the libFuzzer targets, made from generated meshes (the writers of
 tests/bad_inputs/make_corpus.py) plus the bad-input corpus itself. Python stdlib only.
 
 usage: make_seeds.py OUT_DIR    → OUT_DIR/<target>/seed_*

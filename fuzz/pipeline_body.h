@@ -1,4 +1,4 @@
-// Fuzz body for the whole pipeline on small fuzzed meshes (issue 10).
+// Fuzz body for the whole pipeline on small fuzzed meshes.
 // The bodies of the libFuzzer targets, shared with the regression tests that replay saved
 // crash inputs (tests/fuzz_regressions/): each returns normally or lets a non-dupin exception
 // escape (a crash for libFuzzer, a failure for the test).

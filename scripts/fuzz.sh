@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer run (issue 10; scripts/test.sh runs it in CI): builds the fuzz/ targets in the
+# Bounded libFuzzer run (scripts/test.sh runs it in CI): builds the fuzz/ targets in the
 # one sanitized build (scripts/sanitized-build.sh, the "asan" preset: clang, ASan + UBSan,
 # libFuzzer; the same build dir as scripts/sanitize.sh), makes the seed corpus
 # (fuzz/make_seeds.py), runs each target for FUZZ_SECONDS, FUZZ_JOBS targets at a time.

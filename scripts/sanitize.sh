@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ASan + UBSan test run (issue 10; scripts/test.sh runs it in CI): builds the one sanitized build
+# ASan + UBSan test run (scripts/test.sh runs it in CI): builds the one sanitized build
 # (scripts/sanitized-build.sh, the "asan" preset: clang, also holds the fuzz targets) and runs its
 # ctest: every unit test and every integration test except those listed in SANITIZE_EXCLUDE.
 # Zero reports: ASan aborts on the first error, UBSan halts on the first finding, LeakSanitizer

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one sanitized build (issue 10) behind scripts/sanitize.sh and scripts/fuzz.sh, same settings
+# The one sanitized build behind scripts/sanitize.sh and scripts/fuzz.sh, same settings
 # as the "asan" preset in CMakePresets.json: clang, ASan + UBSan (-fno-sanitize-recover), every
 # object also compiled with -fsanitize=fuzzer-no-link (DUPIN_FUZZ=ON), so the same libraries serve
 # the tests (linked normally, they run under ASan + UBSan) and the fuzz/ targets (linked with

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Loopback load benchmark of dupin-server (issue 7): requests/s and p50/p99 latency at 1, 2 and
+"""Loopback load benchmark of dupin-server: requests/s and p50/p99 latency at 1, 2 and
 4 concurrent clients for one mesh, and the HTTP layer's overhead against the pipeline alone
 (client-observed latency minus queue wait and run_pipeline time, from the Server-Timing header).
 Python stdlib only; not a test (numbers depend on the machine).

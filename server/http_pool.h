@@ -1,4 +1,4 @@
-// Connection thread pool for cpp-httplib (issue 10, slow clients / "slowloris").
+// Connection thread pool for cpp-httplib (slow clients / "slowloris").
 // httplib 0.11 serves each connection on one pool thread from the first header byte to the last
 // response byte, and its read timeout is per read: a client sending its headers one byte every
 // few seconds holds a thread indefinitely. With a fixed pool (httplib's ThreadPool) a few dozen

@@ -1,5 +1,5 @@
 // dupin-server: routes, limits, the worker-pool hand-off, errors, logging and metrics
-// (DESIGN.md "Service", issue 7).
+// (docs/design.md "Service").
 #include "server.h"
 
 #include <Eigen/Geometry>
@@ -99,7 +99,7 @@ std::string gzip_decompress(const std::string& data, size_t max_bytes) {
   return out;
 }
 
-// Streaming gzip / zlib inflater for request bodies (issue 10). httplib 0.11 inflates bodies
+// Streaming gzip / zlib inflater for request bodies. httplib 0.11 inflates bodies
 // itself but never checks that the stream reached its end, so a body cut short arrives as a
 // silently shortened mesh ("bad OBJ line"); this one sees the raw bytes and tells the two apart.
 class BodyInflater {

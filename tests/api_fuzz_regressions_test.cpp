@@ -1,4 +1,4 @@
-// Fuzz regressions for the JSON request parser/validator and the Hops parser (issue 10): saved
+// Fuzz regressions for the JSON request parser/validator and the Hops parser: saved
 // crash inputs and hand-made hostile inputs replayed through the fuzz bodies (fuzz/api_bodies.h).
 #include <gtest/gtest.h>
 

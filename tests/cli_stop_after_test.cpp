@@ -1,4 +1,4 @@
-// `dupin remesh --stop-after reshape|extract` (issue 5): the command writes the unplanarized mesh,
+// `dupin remesh --stop-after reshape|extract`: the command writes the unplanarized mesh,
 // with the planarized one's faces, so a person can compare the two.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Exact hex extraction (issue 5, paper §6 "Hex-Mesh Generation"): structure on synthetic,
+// Exact hex extraction (paper §6 "Hex-Mesh Generation"): structure on synthetic,
 // exactly seamless parametrizations with known answers.
 #include <gtest/gtest.h>
 

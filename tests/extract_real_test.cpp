@@ -1,4 +1,4 @@
-// Extraction on the real field + parametrization chain (issue 5 "Done when": sphere #non-hex =
+// Extraction on the real field + parametrization chain (sphere #non-hex =
 // #singularities; open meshes manifold with the right boundary loops).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Test helpers for extraction and reshaping (issue 5): synthetic, exactly seamless
+// Test helpers for extraction and reshaping: synthetic, exactly seamless
 // parametrizations with known structure, uniform curvature classes, and polygon-mesh checks.
 #pragma once
 #include <Eigen/Geometry>

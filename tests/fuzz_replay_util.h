@@ -1,4 +1,4 @@
-// Replays saved fuzzer inputs (tests/fuzz_regressions/<target>/*) through a fuzz body (issue 10).
+// Replays saved fuzzer inputs (tests/fuzz_regressions/<target>/*) through a fuzz body.
 #pragma once
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Fuzz regressions for stage-0 readers and validation (issue 10): saved crash inputs and
+// Fuzz regressions for stage-0 readers and validation: saved crash inputs and
 // hand-made hostile inputs replayed through the fuzz bodies (fuzz/io_bodies.h).
 #include <gtest/gtest.h>
 

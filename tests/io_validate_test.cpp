@@ -82,7 +82,7 @@ TEST(IoValidate, NonFiniteCoordinates) {
   EXPECT_THROW(validate_mesh(big), InvalidInput);
 }
 
-// One stray vertex at 1e12 stretches the bounding box so the weld merges the rest (issue 10): the
+// One stray vertex at 1e12 stretches the bounding box so the weld merges the rest: the
 // error names that vertex, not only "no faces left"; a mesh that is merely far from the origin
 // or large has no outlier.
 TEST(IoValidate, FarOutlierVertexIsNamed) {

@@ -1,5 +1,5 @@
 // Field + seamless parametrization over the shared data meshes (../shared/data/meshes): the
-// exactness invariants on real inputs, and the benchmark table of issue 4 printed to stdout
+// exactness invariants on real inputs, and the benchmark table printed to stdout
 // (field ms, param ms, rounding iterations, #singularities, #flips).
 #include <gtest/gtest.h>
 

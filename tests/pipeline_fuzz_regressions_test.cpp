@@ -1,4 +1,4 @@
-// Fuzz regressions for the whole pipeline on small meshes (issue 10): saved crash inputs replayed
+// Fuzz regressions for the whole pipeline on small meshes: saved crash inputs replayed
 // through the fuzz body (fuzz/pipeline_body.h), plus small degenerate meshes in its byte layout.
 #include <gtest/gtest.h>
 

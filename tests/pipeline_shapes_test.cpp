@@ -1,4 +1,4 @@
-// End to end (issue 6 "Done when"): on every generated shape the final PHex mesh is manifold,
+// End to end: on every generated shape the final PHex mesh is manifold,
 // watertight where the input is, every face below 1 % planarity, Hausdorff < 0.5 % of the bbox
 // diagonal, and the structure is hex-dominant.
 #include <gtest/gtest.h>
@@ -174,7 +174,7 @@ TEST(Pipeline, Deterministic) {
   for (size_t i = 0; i < r1.mesh.V.size(); ++i) EXPECT_EQ(r1.mesh.V[i], r2.mesh.V[i]);
 }
 
-// Issue 3: the remesh report carries the input's curvature analysis (what `dupin analyze` shows).
+// The remesh report carries the input's curvature analysis (what `dupin analyze` shows).
 TEST(Pipeline, ReportsInputCurvatureAnalysis) {
   GeneratorOptions g;
   g.resolution = 48;

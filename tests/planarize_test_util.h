@@ -101,7 +101,7 @@ inline TriMesh skewed_cylinder(double r, double height, int n_around, int n_alon
 }
 
 //! Hyperbolic paraboloid z = x·y carrying the *concave* hexagons the reshaping stage makes in
-//! hyperbolic regions (design notes "Reshaping", δ = ½): the centroid dual of an equilateral
+//! hyperbolic regions (docs/design.md "Reshaping", δ = ½): the centroid dual of an equilateral
 //! triangle grid, each vertex moved by R/2 away from its partner across the grid's "horizontal"
 //! edges, the grid turned so those hexagons' hyperbola y'² − x'² = R²/4 becomes x·y = const. The
 //! lifted interior hexagons are then exactly planar. (Convex hexagons cannot be planar on a

@@ -1,4 +1,4 @@
-// Reshaping on the real curvature → metric → field → param → extraction chain (issue 5): the
+// Reshaping on the real curvature → metric → field → param → extraction chain: the
 // cylinder's hexes become rectangular, the saddle's concave, the ellipsoid's stay convex.
 #include <gtest/gtest.h>
 

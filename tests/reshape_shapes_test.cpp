@@ -1,4 +1,4 @@
-// Hex reshaping (issue 5, paper §5.3, §6 "Reshaping", Fig. 3): measured shapes after moving
+// Hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3): measured shapes after moving
 // vertices by the curvature vote, and the closed-form geometry of the three tilings.
 #include <gtest/gtest.h>
 
@@ -79,7 +79,7 @@ TEST(ReshapeShapes, HyperbolicParaboloidHyperbolicGivesConcaveHexes) {
   for (int f : faces) EXPECT_EQ(re.face_shape[f], HexShape::Convex) << "face " << f;
 }
 
-// Closed forms (design notes): in the plane, with the matched edge as "vertical" axis y through
+// Closed forms (docs/design.md): in the plane, with the matched edge as "vertical" axis y through
 // the cell center, δ = ¼ puts the vertices on y = ±¾R and δ = ½ on y² − x² = R²/4.
 TEST(ReshapeShapes, PlanarClosedForms) {
   const TriMesh m = make_square(30, 0.25, 11);

@@ -1,6 +1,6 @@
 // dupin-server end to end, in process on an ephemeral loopback port: every endpoint, every error
 // status with a real bad request, gzip, Hops, saturation, deadline, disconnect, drain, and the
-// server checked against api/openapi.yaml (issue 7).
+// server checked against api/openapi.yaml.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>

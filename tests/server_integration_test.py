@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""dupin-server binary integration tests (issue 7): the real executable on a free loopback port,
+"""dupin-server binary integration tests: the real executable on a free loopback port,
 configured by flags and environment; saturation, deadline, client disconnect, SIGTERM with
 requests in flight. Python stdlib only; ctest runs it with the path of dupin-server.
 

@@ -1,5 +1,5 @@
 // Stages 2–3: anisotropy metric II+ (paper §5.1, §6 "Anisotropic metric"), guiding direction
-// and alignment weights (§6), abstract curvature shape (design notes "Abstract metric").
+// and alignment weights (§6), abstract curvature shape (docs/design.md "Abstract metric").
 #include "curvature/metric.h"
 #include "core/algorithms.h"
 

@@ -1,4 +1,4 @@
-// Test and demo meshes with known parametrisations (issue 2, "Generators"); see generators.h.
+// Test and demo meshes with known parametrisations; see generators.h.
 #include "generate/generators.h"
 
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-// Stage 0 validation and repair (design table, stage 0; issue 2 "Validation with a report"):
+// Stage 0 validation and repair (docs/design.md, stage table, row 0):
 // raw polygon soup → manifold, consistently oriented TriMesh, in linear time.
 #include "io/validate.h"
 #include "core/algorithms.h"
@@ -33,7 +33,7 @@ std::string examples(const std::vector<int>& ids, std::string (*name)(int), size
   return s;
 }
 
-// Far outliers (issue 10): vertices farther from the coordinate-wise median vertex than 1e4 x the
+// Far outliers: vertices farther from the coordinate-wise median vertex than 1e4 x the
 // radius holding 90 % of the vertices. One stray vertex at 1e12 stretches the bounding box, and
 // the weld tolerance (relative to its diagonal) then merges the rest of the mesh; errors that
 // follow name the outlier instead of only the faces that collapsed.

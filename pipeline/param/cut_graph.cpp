@@ -1,6 +1,6 @@
 // Cut graph through the singularities (dual spanning tree, dangling branches pruned), combing of
 // the 6-field along the tree, cut chains and per-vertex wedges (Nieser et al. 2012 §5,
-// Bommes et al. 2009 MIQ §3; design notes "Hexagonal lattice").
+// Bommes et al. 2009 MIQ §3; docs/design.md "Hexagonal lattice").
 #include "param/cut_graph.h"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 // Stage 5: seamless hexagonal parametrization in lattice coordinates as a mixed-integer Poisson
 // problem (Nieser et al. 2012; Bommes et al. 2009 MIQ), on the abstract curvature shape
-// (design notes "Hexagonal lattice", "Abstract metric").
+// (docs/design.md "Hexagonal lattice", "Abstract metric").
 //
 // Unknowns: one base value per vertex (continuous) and, as integers, the translation of each cut
 // chain and the position of each singular vertex; every wedge is an integer-affine function of

@@ -1,5 +1,5 @@
-// CGAL AABB trees for the closeness and boundary terms of planarization (stage 8, design notes
-// "Planarization"). Simple_cartesian<double> is enough: only distances are computed, no predicates
+// CGAL AABB trees for the closeness and boundary terms of planarization (stage 8, docs/planarization.md
+// ). Simple_cartesian<double> is enough: only distances are computed, no predicates
 // whose sign matters.
 #include "planarize/closest.h"
 

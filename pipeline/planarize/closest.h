@@ -1,5 +1,5 @@
 // Closest points on the input surface and on its boundary polyline for planarization (stage 8,
-// design notes "Planarization"); the CGAL AABB trees live only in closest.cpp.
+// docs/planarization.md); the CGAL AABB trees live only in closest.cpp.
 #pragma once
 #include <memory>
 

@@ -1,5 +1,5 @@
 // Stage 8 driver: options check, warm start (local/global), guided projection to the flatness
-// tolerance, optional exact planes, and the report (design notes "Planarization").
+// tolerance, optional exact planes, and the report (docs/planarization.md).
 #include "planarize/planarize.h"
 
 #include <algorithm>

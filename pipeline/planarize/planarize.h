@@ -1,4 +1,4 @@
-// Stage 8: planarization (design notes "Planarization"). Flatness is a hard constraint: guided
+// Stage 8: planarization (docs/planarization.md). Flatness is a hard constraint: guided
 // projection (Tang et al. 2014; guided_projection.h) makes every face flat to a tolerance in the
 // user's terms, the largest vertex distance to the face's plane (what Rhino's IsPlanar(tol)
 // checks), while closeness to the input surface and fairness only choose among flat solutions.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bad-input corpus for dupin-server (issue 10): broken meshes and malformed requests, generated
+"""Bad-input corpus for dupin-server: broken meshes and malformed requests, generated
 (nothing big is committed). Python stdlib only.
 
 usage: make_corpus.py OUT_DIR

@@ -1,4 +1,4 @@
-# Client tests (issue 8): each starts its own dupin-server on a loopback port, so they need the
+# Client tests: each starts its own dupin-server on a loopback port, so they need the
 # server target; the binary's path reaches them through DUPIN_SERVER_BIN.
 if(NOT TARGET dupin-server)
   return()

@@ -1,4 +1,4 @@
-# Deployment tests (issue 9), no Docker engine needed: Dockerfile checks against the built binary's
+# Deployment tests, no Docker engine needed: Dockerfile checks against the built binary's
 # shared libraries, and the two-replica nginx scale-out run of docker/nginx.conf.
 if(NOT TARGET dupin-server)
   return()

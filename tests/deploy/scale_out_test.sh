@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Scale-out test (issue 9), natively since there is no Docker engine: what docker/compose.yaml runs,
+# Scale-out test, natively since there is no Docker engine: what docker/compose.yaml runs,
 # two dupin-server replicas on loopback ports behind Debian's nginx with docker/nginx.conf
 # (templated for the ports), a bounded stream of requests, one replica killed (SIGKILL) while it
 # holds requests. Every request must get a correct 200 answer (nginx retries on the survivor) and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks docker/Dockerfile without a Docker engine (issue 9): the build stage installs packages
+# Checks docker/Dockerfile without a Docker engine: the build stage installs packages
 # only through scripts/install-deps.sh (the script README and CI use), the runtime stage installs
 # a package for every shared library that dupin-server links (ldd + dpkg -S), runs as non-root,
 # exposes the port, health-checks /livez with a probe that works against a real server, and every

@@ -1,4 +1,4 @@
-# Reliability tests (issue 10) against the real dupin-server binary: bad-input corpus, faults,
+# Reliability tests against the real dupin-server binary: bad-input corpus, faults,
 # a bounded load run.
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND OR NOT TARGET dupin-server)

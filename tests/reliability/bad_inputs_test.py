@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bad-input corpus against a real dupin-server (issue 10): every case of
+"""Bad-input corpus against a real dupin-server: every case of
 tests/bad_inputs/make_corpus.py (generated into a temp dir) plus Draco cases made from the server's
 own Draco output. Each must answer a 4xx JSON error naming the problem, or a valid 200 result
 listing the repair, never 5xx, never hang (client timeout), and /livez must answer after it.

@@ -1,4 +1,4 @@
-"""Shared helpers for the reliability tests (issue 10): a real dupin-server process on a loopback
+"""Shared helpers for the reliability tests: a real dupin-server process on a loopback
 port the kernel picks, plain-stdlib HTTP, /proc memory readings. Python stdlib only."""
 import http.client
 import json

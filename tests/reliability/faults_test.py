@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fault tests for dupin-server (issue 10), on the real binary with --test-hooks:
+"""Fault tests for dupin-server, on the real binary with --test-hooks:
 - an exception injected into a pipeline stage (_test_fail_stage) → 500 with an error id that is in
   the log, and the worker survives (the next request is answered, no worker stays busy);
 - a deadline on a real pipeline run → 504, and the worker is free again within a bounded time

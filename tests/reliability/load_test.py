@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Load and soak test for dupin-server (issue 10), loopback only and bounded: 4x more concurrent
+"""Load and soak test for dupin-server, loopback only and bounded: 4x more concurrent
 clients than workers for a fixed time. Passes when there are no errors other than 503 (busy),
 every accepted request is answered with exactly the reference result (the pipeline is
 deterministic), and resident memory after the run is within 10 % of its level after warm-up.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Smoke test of a freshly started dupin-server (issue 7): health, info, a remesh of a generated
+# Smoke test of a freshly started dupin-server: health, info, a remesh of a generated
 # OBJ (JSON and OBJ answers, gzip), one Hops call, one error of each kind, SIGTERM.
 # usage: tests/smoke/smoke-test.sh [path/to/dupin-server] [path/to/dupin]   (ctest runs it)
 set -euo pipefail
