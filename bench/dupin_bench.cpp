@@ -179,15 +179,16 @@ void run_planarize_row(const Input& in, PlanarizeSolver solver) {
       PipelineResult r = run_pipeline(in.mesh, opt);
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const auto& s = r.statistics;
-      std::printf("| %s | %s | %d | %d | %d | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
-                  in.name.c_str(), name, v.mesh.num_faces(), s.structure.num_faces, r.flatness.projection_iterations,
+      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
+                  in.name.c_str(), name, v.mesh.num_faces(), s.structure.num_faces, r.flatness.soft_iterations,
+                  r.flatness.projection_iterations,
                   stage_seconds(r, {"planarize"}), total, s.planarity_max, s.planarity_mean, r.flatness.max_relative,
                   r.flatness.mean_relative, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within,
                   peak_rss_mb());
     } catch (const std::exception& e) {
       std::string msg = e.what();
       std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s |||||||||||||\n", in.name.c_str(), name, msg.c_str());
+      std::printf("| %s | %s | failed: %.90s ||||||||||||||\n", in.name.c_str(), name, msg.c_str());
     }
     std::fflush(stdout);
     _exit(0);
@@ -199,8 +200,8 @@ void run_planarize_row(const Input& in, PlanarizeSolver solver) {
 
 void print_planarize_table(const std::vector<Input>& inputs) {
   std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline\n\n");
-  std::printf("| mesh | solver | #tri | #faces | GP its | t_planarize | t_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | t_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& in : inputs) {
     run_planarize_row(in, PlanarizeSolver::LocalGlobal);
     run_planarize_row(in, PlanarizeSolver::GuidedProjection);

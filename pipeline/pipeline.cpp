@@ -275,6 +275,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     result.face_class.insert(result.face_class.end(), out.face_class.begin(), out.face_class.end());
     result.num_singularities += out.singularities;
     result.flatness.projection_iterations += out.planarize.projection_iterations;
+    result.flatness.soft_iterations += out.planarize.iterations;
     result.flatness.exact_vertices += out.planarize.exact_vertices;
     result.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
     result.flatness.exact_over_determined += out.planarize.exact_over_determined;
