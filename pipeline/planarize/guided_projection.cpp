@@ -123,16 +123,7 @@ class GaussNewton {
     return worst;
   }
 
-  //! max over faces of plane distance / diameter.
-  double max_relative() const {
-    double worst = 0;
-    for (int f = 0; f < mesh_.num_faces(); ++f) {
-      if (mesh_.F[f].size() < 4) continue;
-      const FacePlaneFit fit = fit_face_plane(mesh_, f);
-      if (fit.diameter > 0) worst = std::max(worst, fit.max_distance / fit.diameter);
-    }
-    return worst;
-  }
+  double max_relative() const { return max_relative_plane_distance(mesh_); }
 
   void planes(FacePlanes& out) const {
     out.normal.assign(mesh_.num_faces(), Vec3::UnitZ());
@@ -290,6 +281,15 @@ class GaussNewton {
 };
 
 }  // namespace
+
+double max_relative_plane_distance(const PolyMesh& mesh) {
+  double worst = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const FacePlaneFit fit = fit_face_plane(mesh, f);  // triangles: distance 0
+    if (fit.diameter > 0) worst = std::max(worst, fit.max_distance / fit.diameter);
+  }
+  return worst;
+}
 
 GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
                                          const GuidedProjectionOptions& opt, const CancelToken* cancel,

@@ -71,6 +71,9 @@ struct FacePlanes {
   std::vector<double> offset;
 };
 
+//! Largest plane distance over diameter among the faces of `mesh` (the stage's flatness figure).
+double max_relative_plane_distance(const PolyMesh& mesh);
+
 //! Moves the vertices of `mesh` (in place) until every face is flat to its tolerance or no
 //! progress is made. `projector` is built on the input surface. Throws SolverError if the
 //! system cannot be factorised, Cancelled when `cancel` fires.

@@ -133,15 +133,6 @@ std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, cons
   return out;
 }
 
-double max_relative_distance(const PolyMesh& mesh) {
-  double worst = 0;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const FacePlaneFit fit = fit_face_plane(mesh, f);
-    if (fit.diameter > 0) worst = std::max(worst, fit.max_distance / fit.diameter);
-  }
-  return worst;
-}
-
 void warn_above_tolerance(PlanarizeReport& rep, const PlanarizeOptions& opt) {
   if (rep.above_tolerance.empty()) return;
   std::ostringstream w;
@@ -235,13 +226,13 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   PlanarizeResult res = planarize_local_global(mesh, projector, opt, warm_iterations, cancel);
   auto& rep = res.report;
   rep.solver = opt.solver;
-  rep.max_relative_distance_before = max_relative_distance(mesh);
+  rep.max_relative_distance_before = max_relative_plane_distance(mesh);
   rep.seconds_warm_start = seconds_since(t0);
 
   if (!soft_only) project_flat(res, mesh, projector, opt, cancel);
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
   rep.within_tolerance = rep.above_tolerance.empty();
-  rep.max_relative_distance_after = max_relative_distance(res.mesh);
+  rep.max_relative_distance_after = max_relative_plane_distance(res.mesh);
   if (!soft_only && !rep.projection_too_large) rep.reached_target = rep.within_tolerance;
   warn_above_tolerance(rep, opt);
   rep.cpu_seconds = thread_cpu_seconds() - cpu0;
