@@ -1,5 +1,5 @@
-// Guided projection (Tang et al. 2014): Gauss–Newton on the linearised flatness constraints with
-// shrinking closeness and fairness regularisers; see guided_projection.h for the energy.
+// Guided projection (Tang et al. 2014): Gauss–Newton on the linearised flatness constraints,
+// regularised by penalties on the step; see guided_projection.h for the energy.
 #include "planarize/guided_projection.h"
 
 #include <memory>
@@ -30,40 +30,62 @@ class GaussNewton {
     const int nv = mesh.num_vertices();
     h_ = mean_edge_length(mesh);
     if (!(h_ > 0)) h_ = 1;
-    col_of_vertex_.assign(nv, 0);
-    for (int v : opt.fixed_vertices) col_of_vertex_.at(size_t(v)) = -1;
-    int cols = 0;
-    for (int v = 0; v < nv; ++v)
-      if (col_of_vertex_[v] == 0) col_of_vertex_[v] = cols, cols += 3;
-    col_of_face_.assign(mesh.num_faces(), -1);
-    for (int f = 0; f < mesh.num_faces(); ++f)
-      if (mesh.F[f].size() >= 4) col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
-    num_unknowns_ = cols;
-    equations_ = std::make_unique<NormalEquations>(cols, opt.max_factor_flops);
+    user_fixed_.assign(nv, 0);
+    for (int v : opt.fixed_vertices) user_fixed_.at(size_t(v)) = 1;
     build_boundary();
-    start_ = mesh.V;
     boost_.assign(nv, 1.0);
     surface_hint_.assign(nv, {});
     boundary_hint_.assign(nv, {});
     normal_.assign(mesh.num_faces(), Vec3::UnitZ());
     origin_.assign(mesh.num_faces(), Vec3::Zero());
     offset_.assign(mesh.num_faces(), 0.0);
-    fit_planes();
+    col_of_face_.assign(mesh.num_faces(), -1);
+    has_plane_.assign(mesh.num_faces(), 0);
+    select_unknowns(nullptr);
   }
 
-  bool has_unknowns() const { return num_unknowns_ > 0; }
-  const NormalEquationsStats& solver_stats() const { return equations_->stats(); }
+  //! The unknowns of the next steps: the vertices marked in `moving` (all when null) that are
+  //! not fixed, and the plane of every face with such a vertex; other vertices stay put. A face
+  //! entering the system starts from its best-fit plane; a new system is analysed anew.
+  void select_unknowns(const std::vector<uint8_t>* moving) {
+    const int nv = mesh_.num_vertices();
+    col_of_vertex_.assign(nv, -1);
+    int cols = 0;
+    for (int v = 0; v < nv; ++v)
+      if (!user_fixed_[v] && (!moving || (*moving)[v])) col_of_vertex_[v] = cols, cols += 3;
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      const bool was_in = col_of_face_[f] >= 0;
+      col_of_face_[f] = -1;
+      if (mesh_.F[f].size() < 4) continue;
+      bool moves = false;
+      for (int v : mesh_.F[f]) moves = moves || col_of_vertex_[v] >= 0;
+      if (!moves) continue;
+      col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
+      if (!was_in) fit_plane(f);
+      has_plane_[f] = 1;
+    }
+    num_unknowns_ = cols;
+    equations_ = std::make_unique<NormalEquations>(cols, opt_.max_factor_flops);
+  }
 
-  //! One Gauss–Newton step with the given regulariser weights; updates vertices and planes.
-  void step(double wc, double wf, GuidedProjectionReport& rep) {
+  int num_unknowns() const { return num_unknowns_; }
+  int factorizations() const { return factorizations_; }
+  double factor_flops() const { return factor_flops_; }
+
+  bool has_unknowns() const { return num_unknowns_ > 0; }
+
+  //! One Gauss–Newton step; updates vertices and planes.
+  void step(GuidedProjectionReport& rep) {
     auto t0 = Clock::now();
     query_closest();
     rep.seconds_closest += seconds_since(t0);
     t0 = Clock::now();
-    assemble(wc, wf);
+    assemble();
     rep.seconds_assemble += seconds_since(t0);
     t0 = Clock::now();
     const Eigen::VectorXd delta = equations_->solve(rows_, opt_.damping);
+    ++factorizations_;
+    factor_flops_ = std::max(factor_flops_, equations_->stats().flops_per_factorization);
     rep.seconds_factorize += seconds_since(t0);
     if (!delta.allFinite()) throw SolverError("planarize: the guided-projection step is not finite");
     apply(delta);
@@ -129,7 +151,7 @@ class GaussNewton {
     out.normal.assign(mesh_.num_faces(), Vec3::UnitZ());
     out.offset.assign(mesh_.num_faces(), 0.0);
     for (int f = 0; f < mesh_.num_faces(); ++f) {
-      if (col_of_face_[f] >= 0) {
+      if (has_plane_[f]) {  // if out of the system since, its vertices have not moved
         out.normal[f] = normal_[f];
         out.offset[f] = offset_[f] + normal_[f].dot(origin_[f]);
       } else {
@@ -141,15 +163,12 @@ class GaussNewton {
   }
 
  private:
-  // Initial planes: each face's best-fit plane, about its centroid.
-  void fit_planes() {
-    for (int f = 0; f < mesh_.num_faces(); ++f) {
-      if (col_of_face_[f] < 0) continue;
-      const FacePlaneFit fit = fit_face_plane(mesh_, f);
-      normal_[f] = fit.normal;
-      origin_[f] = fit.centroid;
-      offset_[f] = 0;
-    }
+  // A face's starting plane: its best-fit plane, about its centroid.
+  void fit_plane(int f) {
+    const FacePlaneFit fit = fit_face_plane(mesh_, f);
+    normal_[f] = fit.normal;
+    origin_[f] = fit.centroid;
+    offset_[f] = 0;
   }
 
   void build_boundary() {
@@ -180,8 +199,9 @@ class GaussNewton {
   }
 
   // Rows in the scaled unknowns u_v = δx_v / h, δn_f, e_f = δd_f / h; right-hand sides in edge
-  // lengths, so every row is O(1) whatever the model's size.
-  void assemble(double wc, double wf) {
+  // lengths, so every row is O(1) whatever the model's size. The regularisers penalise the step
+  // only (their right-hand sides are zero), so they never bias where the iteration converges.
+  void assemble() {
     rows_.clear();
     const double inv_h = 1.0 / h_;
     for (int f = 0; f < mesh_.num_faces(); ++f) {
@@ -204,9 +224,11 @@ class GaussNewton {
       const int cv = col_of_vertex_[v];
       if (cv < 0) continue;
       const Vec3& x = mesh_.V[v];
+      // Across the surface: motion along the normal of the closest input point; vertices that
+      // were held on the distance limit are also pulled back towards the surface.
       const Vec3 nu = projector_.surface_normal(surface_hint_[v]);
-      const double w = wc * boost_[v];
-      rows_.begin_row(-w * nu.dot(x - surface_hint_[v].point) * inv_h);
+      const double w = opt_.w_closeness * boost_[v];
+      rows_.begin_row(boost_[v] > 1 ? -w * nu.dot(x - surface_hint_[v].point) * inv_h : 0.0);
       for (int k = 0; k < 3; ++k) rows_.add(cv + k, w * nu[k]);
       if (use_boundary_ && is_boundary_[v]) {
         const Vec3 t = projector_.boundary_direction(boundary_hint_[v]);
@@ -217,16 +239,11 @@ class GaussNewton {
           for (int k = 0; k < 3; ++k) rows_.add(cv + k, opt_.w_boundary * p[k]);
         }
       }
-    }
-    // Fairness: every vertex near where guided projection found it. (A coupling term, such as
-    // edge vectors kept, fills the factor three times more for the same closeness and flatness.)
-    for (int v = 0; v < mesh_.num_vertices(); ++v) {
-      const int cv = col_of_vertex_[v];
-      if (cv < 0) continue;
-      const Vec3 target = (start_[v] - mesh_.V[v]) * inv_h;
+      // Fairness: every motion, in any direction. (A coupling term, such as edge vectors kept,
+      // fills the factor three times more for the same closeness and flatness.)
       for (int k = 0; k < 3; ++k) {
-        rows_.begin_row(wf * target[k]);
-        rows_.add(cv + k, wf);
+        rows_.begin_row(0.0);
+        rows_.add(cv + k, opt_.w_fairness);
       }
     }
     rows_.finish();
@@ -267,18 +284,40 @@ class GaussNewton {
   const SurfaceProjector& projector_;
   const GuidedProjectionOptions& opt_;
   double h_ = 1;
+  std::vector<uint8_t> user_fixed_, has_plane_;
   int num_unknowns_ = 0;
   std::vector<int> col_of_vertex_, col_of_face_;
   std::vector<uint8_t> is_boundary_;
   bool use_boundary_ = false;
-  std::vector<Vec3> start_;
   std::vector<double> boost_;
   std::vector<ClosestHint> surface_hint_, boundary_hint_;
   std::vector<Vec3> normal_, origin_;
   std::vector<double> offset_;
   LeastSquaresRows rows_;
   std::unique_ptr<NormalEquations> equations_;
+  int factorizations_ = 0;
+  double factor_flops_ = 0;
 };
+
+// The vertices of faces above `margin` and of the faces around them; empty when that is most
+// of the mesh (then every vertex moves). After the first steps few faces are left, and a system
+// over their neighbourhood factorises in a fraction of the time of the whole one.
+std::vector<uint8_t> vertices_near_hot_faces(const PolyMesh& mesh, const std::vector<double>& ratio, double margin) {
+  const int nv = mesh.num_vertices();
+  std::vector<uint8_t> hot(nv, 0), moving(nv, 0);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (ratio[f] > margin)
+      for (int v : mesh.F[f]) hot[v] = 1;
+  for (const auto& face : mesh.F) {
+    bool touches = false;
+    for (int v : face) touches = touches || hot[v];
+    if (touches)
+      for (int v : face) moving[v] = 1;
+  }
+  const long count = std::count(moving.begin(), moving.end(), uint8_t(1));
+  if (2 * count > nv) moving.clear();
+  return moving;
+}
 
 }  // namespace
 
@@ -299,10 +338,10 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
   // measured to need up to 2.4 × this stage's plane distance, so a quarter leaves it room.
   constexpr double kMargin = 0.25;
-  double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative);
+  std::vector<double> face_ratio;
+  double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
-  double wc = opt.w_closeness, wf = opt.w_fairness;
   std::vector<double> worst_history{worst};
   // Gauss–Newton is not monotone far from a solution: the stage returns the flattest iterate.
   double best = worst;
@@ -311,11 +350,12 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   if (planes) gn.planes(best_planes);
   constexpr int kMaxRejectedSteps = 6;
   int rejected_steps = 0;
+  bool moving_all = true;
   while (gn.has_unknowns() && worst > kMargin && rep.iterations < opt.max_iterations) {
     check_cancel(cancel, "planarize");
     const std::vector<Vec3> previous = mesh.V;
     try {
-      gn.step(wc, wf, rep);
+      gn.step(rep);
     } catch (const SystemTooLarge& e) {
       rep.too_large = true;
       rep.factor_flops = e.flops;
@@ -323,8 +363,9 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
     }
     ++rep.iterations;
     if (opt.snap_boundary) gn.snap_boundary();
+    int held = 0;
     if (opt.hold_at_distance_limit) {
-      const int held = gn.hold_within(opt.distance_limit);
+      held = gn.hold_within(opt.distance_limit);
       if (held > 0) rep.stopped_by_distance = true;
       rep.held_vertices = std::max(rep.held_vertices, held);
     } else if (gn.boost_beyond(opt.distance_limit * (1 + 1e-9)) > 0) {
@@ -335,7 +376,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       if (++rejected_steps > kMaxRejectedSteps) break;
       continue;
     }
-    worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative);
+    worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
     worst_history.push_back(worst);
     if (worst < best) {
       best = worst;
@@ -343,22 +384,23 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       if (planes) gn.planes(best_planes);
     }
     rep.max_relative_history.push_back(gn.max_relative());
-    const bool at_floor = wc <= opt.w_closeness_min && wf <= opt.w_fairness_min;
-    wc = std::max(wc * opt.weight_decay, opt.w_closeness_min);
-    wf = std::max(wf * opt.weight_decay, opt.w_fairness_min);
-    // With the weights at their floors, a worst face that no longer improves will not: stop.
+    // Once most faces are flat, the next steps move only the neighbourhoods of the others.
+    const std::vector<uint8_t> moving = vertices_near_hot_faces(mesh, face_ratio, kMargin);
+    if (!moving.empty() || !moving_all) gn.select_unknowns(moving.empty() ? nullptr : &moving);
+    moving_all = moving.empty();
+    // A worst face that stopped improving will not: stop (unless held vertices are still
+    // gaining weight, which changes the next steps).
     constexpr int kWindow = 4;
     const size_t k = worst_history.size();
-    if (at_floor && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
+    if (held == 0 && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
   }
   if (best < worst) mesh.V = best_positions;
-  std::vector<double> ratio;
-  worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &ratio);
-  rep.faces_above_tolerance = int(std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1; }));
+  worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+  rep.faces_above_tolerance = int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; }));
   rep.converged = rep.faces_above_tolerance == 0;
   rep.max_relative_after = gn.max_relative();
-  rep.factorizations = gn.solver_stats().factorizations;
-  if (!rep.too_large) rep.factor_flops = gn.solver_stats().flops_per_factorization;
+  rep.factorizations = gn.factorizations();
+  if (!rep.too_large) rep.factor_flops = gn.factor_flops();
   if (planes) *planes = std::move(best_planes);
   return rep;
 }

@@ -6,17 +6,17 @@
 //   c_fv = n_f·(x_v − o_f) − d_f = 0   for every vertex v of f     (flatness, bilinear)
 //   n_f·n_f − 1 = 0                                                (unit normal, quadratic)
 // Each iteration is one Gauss–Newton step on the constraints linearised at the current iterate,
-// regularised by soft terms that only choose among the constraints' solutions:
-//   closeness  w_c² Σ_v (ν_v·(x_v − c_v))²       c_v the closest point on the input, ν_v its normal
-//   fairness   w_f² Σ_v |x_v − x⁰_v|²              x⁰ where guided projection started
-//   boundary   w_b² Σ |P_t (x_v − b_v)|²          b_v on the input boundary, P_t ⊥ its tangent
-//   damping    ε² |X − X_k|²
-// Closeness and fairness weights shrink geometrically to a floor, so the constraint residual
-// goes to round-off (quadratic convergence near a solution); the closeness term is a tangent
-// plane, so vertices may slide along the surface to make their faces flat. All unknowns are
-// measured in mean edge lengths, which keeps the normal equations well scaled at any model size.
-// The normal-equation matrix has the same pattern in every iteration: analysed once, then
-// refactorised numerically.
+// regularised by penalties on the step δ only, which choose among the constraints' solutions
+// without moving where the iteration converges (quadratically, near a solution):
+//   across    w_c² Σ_v (ν_v·δx_v)²        ν_v the input's normal at v's closest point: sliding
+//                                          along the surface is cheap, leaving it is not
+//   fairness  w_f² Σ_v |δx_v|²
+//   boundary  w_b² Σ |P_t (x_v + δx_v − b_v)|²   b_v on the input boundary, P_t ⊥ its tangent
+//   damping   ε² |δ|²
+// Closeness to the input comes from the warm start and the distance limit (vertices beyond it
+// are held on it and weigh more). Once most faces are flat, only the neighbourhoods of the
+// others keep moving, so later steps factorise small systems. All unknowns are measured in
+// mean edge lengths, which keeps the normal equations well scaled at any model size.
 #pragma once
 #include <vector>
 
@@ -32,13 +32,10 @@ struct GuidedProjectionOptions {
   double tolerance_absolute = 0;
   double tolerance_relative = 1e-4;
   int max_iterations = 60;
-  double w_closeness = 0.01;      //!< initial closeness weight (constraint rows weigh 1)
-  double w_fairness = 0.003;      //!< initial fairness weight
-  double weight_decay = 0.5;      //!< both weights × this after every iteration ...
-  double w_closeness_min = 1e-4;  //!< ... down to these floors
-  double w_fairness_min = 1e-5;
-  double w_boundary = 1.0;        //!< boundary vertices on the input boundary's tangent line
-  double damping = 1e-3;          //!< ε, Levenberg–Marquardt style
+  double w_closeness = 1e-4;  //!< penalty on motion across the surface (constraint rows weigh 1)
+  double w_fairness = 1e-5;   //!< penalty on any motion
+  double w_boundary = 1.0;    //!< boundary vertices on the input boundary's tangent line
+  double damping = 1e-5;      //!< ε, Levenberg–Marquardt style (1e-3 slowed convergence to linear)
   double distance_limit = 1e30;   //!< no vertex farther from the input (working units)
   bool hold_at_distance_limit = true;  //!< pull such vertices back onto the limit and weigh them more
   bool snap_boundary = true;           //!< boundary vertices onto the input boundary after each step

@@ -449,7 +449,8 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
   rep.max_planarity_before = before.max;
   rep.mean_planarity_before = before.mean;
 
-  solver.factorize(1.0, 1.0);
+  // Factorised before the first step only: a warm start of zero steps costs no factorisation.
+  bool factorized = false;
   bool strict = false;
   // Max and mean planarity after each global step of the current phase (index 0: phase start).
   std::vector<PlanarityStats> history;
@@ -490,6 +491,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
       // The soft weights have found their compromise above the target: let planarity win.
       strict = true;
       solver.factorize(opt.strict_factor, opt.strict_closeness_factor);
+      factorized = true;
       history.assign(1, cur);
       anderson.reset();
       energy = solver.phase_energy(e);
@@ -502,6 +504,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
       break;
     }
 
+    if (!factorized) solver.factorize(1.0, 1.0), factorized = true;
     const MatX3 x = solver.free_positions();
     const MatX3 g = solver.global_solve();
     ++rep.iterations;

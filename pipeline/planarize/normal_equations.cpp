@@ -4,9 +4,7 @@
 #include "planarize/normal_equations.h"
 
 #include <Eigen/CholmodSupport>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <mutex>
 #include <string>
 
 #include "core/errors.h"
@@ -17,36 +15,42 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 }  // namespace
 
-// Below this many unknowns Eigen's simplicial LDLᵀ (AMD ordering) beats CHOLMOD, whose
-// per-factorisation overhead dominates there (dome, 39k unknowns: 1.0 s against 1.5 s for the
-// whole stage); above it CHOLMOD's METIS ordering and supernodes win (roof, 95k unknowns: 4.6 s
-// against 6.3 s).
-constexpr int kCholmodFromUnknowns = 60000;
-
 struct NormalEquations::Factor {
   // CHOLMOD picks supernodal or simplicial by the factor's density.
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> simplicial;
-  bool use_cholmod = false;
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    if (use_cholmod) return cholmod.solve(b);
-    return simplicial.solve(b);
-  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return cholmod.solve(b); }
 };
 
 NormalEquations::NormalEquations(int unknowns, double max_flops)
     : n_(unknowns), max_flops_(max_flops), factor_(std::make_unique<Factor>()) {}
 NormalEquations::~NormalEquations() = default;
 
+// Column by column (lower triangle): count, fill, then sort and deduplicate each short column;
+// much cheaper than one sort of all pairs as triplets.
 void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int r = 0; r < rows.rows(); ++r)
-    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
-      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
-        if (rows.col[i] >= rows.col[j]) t.emplace_back(rows.col[i], rows.col[j], 0.0);
-  for (int c = 0; c < n_; ++c) t.emplace_back(c, c, 0.0);
-  A_.resize(n_, n_);
-  A_.setFromTriplets(t.begin(), t.end());
+  auto for_each_pair = [&](auto&& visit) {
+    for (int r = 0; r < rows.rows(); ++r)
+      for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
+        for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
+          if (rows.col[i] >= rows.col[j]) visit(rows.col[i], rows.col[j]);
+  };
+  std::vector<int> start(n_ + 1, 0);
+  for (int c = 0; c < n_; ++c) start[c + 1] = 1;  // the diagonal
+  for_each_pair([&](int, int col) { ++start[col + 1]; });
+  for (int c = 0; c < n_; ++c) start[c + 1] += start[c];
+  std::vector<int> raw(size_t(start[n_])), fill(start.begin(), start.end() - 1);
+  for (int c = 0; c < n_; ++c) raw[fill[c]++] = c;
+  for_each_pair([&](int row, int col) { raw[fill[col]++] = row; });
+  std::vector<int> outer(n_ + 1, 0), inner;
+  inner.reserve(raw.size());
+  for (int c = 0; c < n_; ++c) {
+    std::sort(raw.begin() + start[c], raw.begin() + start[c + 1]);
+    const auto end = std::unique(raw.begin() + start[c], raw.begin() + start[c + 1]);
+    inner.insert(inner.end(), raw.begin() + start[c], end);
+    outer[c + 1] = int(inner.size());
+  }
+  const std::vector<double> zeros(inner.size(), 0.0);
+  A_ = Eigen::Map<const SpMat>(n_, n_, outer[n_], outer.data(), inner.data(), zeros.data());
   A_.makeCompressed();
   auto slot = [&](int row, int col) {
     const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[col];
@@ -54,10 +58,8 @@ void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
     return int(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
   };
   pair_position_.clear();
-  for (int r = 0; r < rows.rows(); ++r)
-    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
-      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
-        if (rows.col[i] >= rows.col[j]) pair_position_.push_back(slot(rows.col[i], rows.col[j]));
+  pair_position_.reserve(raw.size());
+  for_each_pair([&](int row, int col) { pair_position_.push_back(slot(row, col)); });
   diagonal_position_.resize(n_);
   for (int c = 0; c < n_; ++c) diagonal_position_[c] = slot(c, c);
   has_pattern_ = true;
@@ -82,46 +84,22 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 }
 
 void NormalEquations::factorize() {
-  auto& F = *factor_;
-  if (!has_factor_) F.use_cholmod = n_ >= kCholmodFromUnknowns;
-  if (F.use_cholmod) {
-    auto& llt = F.cholmod;
-    if (!has_factor_) {
-      // Nested dissection (METIS): less fill than AMD on surface meshes. METIS's random choices
-      // are not isolated per call: concurrent requests got different orderings (and results that
-      // differ in the last bits), so one analysis at a time keeps the pipeline deterministic.
-      static std::mutex metis_mutex;
-      const std::lock_guard<std::mutex> lock(metis_mutex);
-      llt.cholmod().nmethods = 1;
-      llt.cholmod().method[0].ordering = CHOLMOD_METIS;
-      llt.analyzePattern(A_);
-      if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
-    }
-    llt.factorize(A_);
-    stats_.flops_per_factorization = llt.cholmod().fl;
-    stats_.factor_nonzeros = llt.cholmod().lnz;
-    if (llt.info() != Eigen::Success)
-      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
-                        " unknowns) could not be factorised");
-  } else {
-    auto& ldlt = F.simplicial;
-    if (!has_factor_) ldlt.analyzePattern(A_);
-    ldlt.factorize(A_);
-    if (ldlt.info() != Eigen::Success)
-      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
-                        " unknowns) could not be factorised");
-    // Flops of a left-looking factorisation, Σ (column count)², as CHOLMOD reports them; small
-    // systems only come here, so the budget is checked after the (cheap) first factorisation.
-    const auto& L = ldlt.matrixL().nestedExpression();
-    double flops = 0;
-    for (Eigen::Index j = 0; j < L.outerSize(); ++j) {
-      const double c = double(L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j]) + 1;
-      flops += c * c;
-    }
-    stats_.flops_per_factorization = flops;
-    stats_.factor_nonzeros = double(L.nonZeros());
-    if (!has_factor_ && max_flops_ > 0 && flops > max_flops_) throw SystemTooLarge(flops, double(L.nonZeros()));
+  auto& llt = factor_->cholmod;
+  if (!has_factor_) {
+    // AMD: a system lives for one to three steps (the unknowns shrink as faces become flat), so
+    // an analysis of tens of milliseconds beats METIS's (a third of a second on the dome) and
+    // its slightly smaller fill.
+    llt.cholmod().nmethods = 1;
+    llt.cholmod().method[0].ordering = CHOLMOD_AMD;
+    llt.analyzePattern(A_);
+    if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
   }
+  llt.factorize(A_);
+  stats_.flops_per_factorization = llt.cholmod().fl;
+  stats_.factor_nonzeros = llt.cholmod().lnz;
+  if (llt.info() != Eigen::Success)
+    throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                      " unknowns) could not be factorised");
   has_factor_ = true;
   ++stats_.factorizations;
 }
@@ -135,3 +113,4 @@ Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damp
 }
 
 }  // namespace dupin::planarize_detail
+

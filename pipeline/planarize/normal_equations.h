@@ -1,9 +1,9 @@
 // The linear algebra of guided projection: the rows of a linearised least-squares problem and
 // its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
-// solved with CHOLMOD (symbolic analysis once, a numeric factorisation per step). An older
-// factor as a preconditioner for conjugate gradients on the new matrix was tried: with the
-// regularisers' weights changing every step it did not converge in 60 iterations, so every
-// step refactorises.
+// solved with CHOLMOD (AMD ordering; symbolic analysis once per set of unknowns, a numeric
+// factorisation per step). Reusing an older factor (as a chord step or as a preconditioner)
+// was tried: the step penalties are small, so the factor's near-null space amplifies any
+// change of the Jacobian and those iterations diverge; every step refactorises.
 #pragma once
 #include <Eigen/SparseCore>
 #include <memory>

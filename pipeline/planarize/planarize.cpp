@@ -103,8 +103,6 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
   if (opt.exact_planes) {
     g.tolerance_absolute = 0;
     g.tolerance_relative = std::min(opt.tolerance_relative, 1e-11);
-    g.w_closeness_min = 1e-7;
-    g.w_fairness_min = 1e-8;
   }
   return g;
 }

@@ -42,8 +42,8 @@ struct PlanarizeOptions {
   //! runs the soft solver alone and warns: a bounded request beats a flat one that takes minutes.
   double projection_max_flops = 2e10;
   int projection_iterations = 60;  //!< cap on guided-projection (Gauss–Newton) iterations
-  double projection_closeness = 0.01;  //!< initial closeness weight of guided projection (constraints weigh 1)
-  double projection_fairness = 0.003;  //!< initial fairness weight; both halve every iteration to a floor
+  double projection_closeness = 1e-4;  //!< guided projection: penalty on a step across the surface (constraints weigh 1)
+  double projection_fairness = 1e-5;   //!< guided projection: penalty on any step
   PlanarizeMethod method = PlanarizeMethod::Plane;  //!< per-face best-fit plane (default) or Liu 2006 4-runs
   // Soft (local/global) solver: its targets, weights and phases.
   double target_planarity = 1.0;  //!< stop when every face's paper planarity (%) is below this
