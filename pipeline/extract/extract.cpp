@@ -2,13 +2,9 @@
 //
 // Overlay: every triangle's (a, b) image with the hexagonal tiling. By default the paper's CGAL
 // Arrangement_2 over an exact kernel (arrangement.cpp), whose faces inside the triangle are the
-// (triangle ∩ cell) pieces. The Clipper below computes the same faces without an arrangement
-// (ExtractOverlay::Clipping, ~10x faster; tests check both agree): each triangle is clipped
-// against the six bisector half-planes of every cell near it (Sutherland–Hodgman). Every
-// topological decision is an exact sign: the bisectors have small integer coefficients, so the
-// signs needed are of (i) an affine form at a corner (doubles), (ii) a 2×2 determinant of such
-// forms at an edge crossing, (iii) an integer at a hex vertex. A floating-point filter with a
-// proven error bound decides almost all of them; ties fall back to CGAL::Gmpq.
+// (triangle ∩ cell) pieces. The exact clipper (clip.h) computes the same faces without an
+// arrangement (ExtractOverlay::Clipping, ~10x faster; tests check both agree): each triangle is
+// clipped against the six bisector half-planes of every cell near it.
 //
 // Either way every polygon vertex gets a symbolic, chart-independent key (mesh vertex; mesh
 // edge + hex edge or hex vertex in the edge's owner chart; face + hex vertex), so crossings seen
@@ -21,8 +17,6 @@
 #include "extract/extract.h"
 #include "core/algorithms.h"
 
-#include <CGAL/Gmpq.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -33,6 +27,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "extract/clip.h"
 #include "extract/overlay.h"
 
 namespace dupin {
@@ -40,10 +35,9 @@ namespace {
 
 using extract_detail::kD;
 using extract_detail::kW;
+using extract_detail::Clipper;
+using extract_detail::exact_orientation;
 using extract_detail::PVert;
-
-using Q = CGAL::Gmpq;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // Hex edges at an "up" vertex (a+⅓, b+⅓), times 3; a "down" vertex has the negatives.
 constexpr int kE[3][2] = {{1, -2}, {-2, 1}, {1, 1}};
@@ -85,157 +79,6 @@ struct Piece {
 };
 
 
-// Everything about the triangle being clipped: its corners and, for the current cell, the six
-// bisector forms at the corners with error bounds and lazily computed exact signs.
-struct Clipper {
-  std::array<Vec2, 3> P;
-  Vec2i c{0, 0};
-  int64_t K[6];
-  double v[6][3], e[6][3];
-  int8_t s[6][3];  // 2 = not yet known
-  int* fallbacks;
-
-  uint8_t ready = 0;  // bit l: forms of bisector l evaluated at the corners
-
-  void set_cell(const Vec2i& cell) {
-    c = cell;
-    ready = 0;
-  }
-  // Evaluated on first use: most candidate cells are rejected by their first bisector.
-  void prepare(int l) {
-    if (ready >> l & 1) return;
-    ready |= uint8_t(1u << l);
-    K[l] = 1 + int64_t(kW[l][0]) * c[0] + int64_t(kW[l][1]) * c[1];
-    for (int i = 0; i < 3; ++i) {
-      const double t0 = kW[l][0] * P[i][0], t1 = kW[l][1] * P[i][1];  // exact (×1, ×2)
-      v[l][i] = (double(K[l]) - t0) - t1;
-      e[l][i] = 2 * kEps * (std::abs(double(K[l])) + std::abs(t0) + std::abs(t1));
-      s[l][i] = 2;
-    }
-  }
-  Q exact_value(int l, int i) const {
-    return Q(double(K[l])) - Q(kW[l][0]) * Q(P[i][0]) - Q(kW[l][1]) * Q(P[i][1]);
-  }
-  int corner_sign(int l, int i) {
-    prepare(l);
-    if (s[l][i] != 2) return s[l][i];
-    const double r = v[l][i];
-    if (std::abs(r) > e[l][i]) return s[l][i] = r > 0 ? 1 : -1;
-    ++*fallbacks;
-    return s[l][i] = int8_t(CGAL::sign(exact_value(l, i)));
-  }
-  // Sign of bisector l at the crossing of triangle edge i (P_i → P_j) with bisector lp, where
-  // ℓ_lp has strictly opposite signs at the two ends: sign(ℓ'0 ℓ1 − ℓ0 ℓ'1) · sign(ℓ'0).
-  int crossing_sign(int i, int lp, int l) {
-    const int j = (i + 1) % 3;
-    if (l == lp) return 0;
-    prepare(l);
-    prepare(lp);
-    const double a = v[lp][i], ea = e[lp][i], b = v[l][j], eb = e[l][j];
-    const double cc = v[l][i], ec = e[l][i], d = v[lp][j], ed = e[lp][j];
-    const double det = a * b - cc * d;
-    const double bound = 2 * (std::abs(a) * eb + std::abs(b) * ea + ea * eb + std::abs(cc) * ed +
-                              std::abs(d) * ec + ec * ed +
-                              4 * kEps * (std::abs(a * b) + std::abs(cc * d)));
-    int sd;
-    if (std::abs(det) > bound) {
-      sd = det > 0 ? 1 : -1;
-    } else {
-      ++*fallbacks;
-      sd = CGAL::sign(exact_value(lp, i) * exact_value(l, j) - exact_value(l, i) * exact_value(lp, j));
-    }
-    return sd * corner_sign(lp, i);
-  }
-  int sign(const PVert& p, int l) {
-    switch (p.kind) {
-      case 0: return corner_sign(l, p.i);
-      case 1: return crossing_sign(p.i, p.l, l);
-      default: {
-        prepare(l);
-        const int64_t r = 3 * K[l] - kW[l][0] * p.H0 - kW[l][1] * p.H1;
-        return (r > 0) - (r < 0);
-      }
-    }
-  }
-  // 3× the intersection of bisectors la and lb of the current cell (always integral: det = ±3).
-  void bisector_intersection(int la, int lb, int64_t& H0, int64_t& H1) const {
-    const int64_t a0 = kW[la][0], a1 = kW[la][1], b0 = kW[lb][0], b1 = kW[lb][1];
-    const int64_t det = a0 * b1 - a1 * b0;  // ±3
-    const int64_t x = K[la] * b1 - K[lb] * a1, y = a0 * K[lb] - b0 * K[la];
-    H0 = 3 * x / det;
-    H1 = 3 * y / det;
-  }
-  // Approximate local (a, b) of a polygon vertex (geometry only, never topology).
-  Vec2 position(const PVert& p) const {
-    switch (p.kind) {
-      case 0: return P[p.i];
-      case 1: {
-        const int j = (p.i + 1) % 3;
-        const double t = v[p.l][p.i] / (v[p.l][p.i] - v[p.l][j]);
-        return (1 - t) * P[p.i] + t * P[j];
-      }
-      default: return Vec2(p.H0 / 3.0, p.H1 / 3.0);
-    }
-  }
-
-  // Clips the triangle against cell c. supports: 0..2 triangle edge i (from corner i), 3 + l
-  // bisector l. Returns false if the intersection has no interior.
-  bool clip(std::vector<PVert>& poly, std::vector<int8_t>& sup, std::vector<PVert>& out,
-            std::vector<int8_t>& osup) {
-    poly.assign({PVert{0, 0, 0}, PVert{0, 1, 0}, PVert{0, 2, 0}});
-    sup.assign({0, 1, 2});
-    std::vector<int> sg;
-    for (int l = 0; l < 6; ++l) {
-      const int n = static_cast<int>(poly.size());
-      sg.resize(n);
-      bool any_pos = false, any_neg = false;
-      for (int k = 0; k < n; ++k) {
-        sg[k] = sign(poly[k], l);
-        any_pos |= sg[k] > 0;
-        any_neg |= sg[k] < 0;
-      }
-      if (!any_pos) return false;
-      if (!any_neg) continue;
-      out.clear();
-      osup.clear();
-      for (int k = 0; k < n; ++k) {
-        const int kb = (k + 1) % n;
-        const int sa = sg[k], sb = sg[kb];
-        const int8_t S = sup[k];
-        if (sa > 0) {
-          out.push_back(poly[k]);
-          osup.push_back(S);
-          if (sb < 0) {
-            out.push_back(cross(S, l));
-            osup.push_back(int8_t(3 + l));
-          }
-        } else if (sa == 0) {
-          out.push_back(poly[k]);
-          osup.push_back(sb < 0 ? int8_t(3 + l) : S);
-        } else if (sb > 0) {
-          out.push_back(cross(S, l));
-          osup.push_back(S);
-        }
-      }
-      poly.swap(out);
-      sup.swap(osup);
-    }
-    return poly.size() >= 3;
-  }
-  PVert cross(int8_t S, int l) const {
-    PVert r{};
-    if (S < 3) {
-      r.kind = 1;
-      r.i = S;
-      r.l = int8_t(l);
-    } else {
-      r.kind = 2;
-      bisector_intersection(S - 3, l, r.H0, r.H1);
-    }
-    return r;
-  }
-};
-
 // Rotates a piece to start at its least vertex (symbolic order), so the output numbering does
 // not depend on where an overlay happened to start the polygon.
 void canonical_start(std::vector<PVert>& poly, std::vector<int8_t>& sup) {
@@ -245,18 +88,6 @@ void canonical_start(std::vector<PVert>& poly, std::vector<int8_t>& sup) {
     if (key(poly[k]) < key(poly[best])) best = k;
   std::rotate(poly.begin(), poly.begin() + best, poly.end());
   std::rotate(sup.begin(), sup.begin() + best, sup.end());
-}
-
-// Orientation of a uv triangle, exactly (Shewchuk's orient2d bound, then rationals).
-int orientation(const std::array<Vec2, 3>& P, int* fallbacks) {
-  const double l = (P[1][0] - P[0][0]) * (P[2][1] - P[0][1]);
-  const double r = (P[1][1] - P[0][1]) * (P[2][0] - P[0][0]);
-  const double det = l - r;
-  if (std::abs(det) > 3.4e-16 * (std::abs(l) + std::abs(r))) return det > 0 ? 1 : -1;
-  ++*fallbacks;
-  const Q d = (Q(P[1][0]) - Q(P[0][0])) * (Q(P[2][1]) - Q(P[0][1])) -
-              (Q(P[1][1]) - Q(P[0][1])) * (Q(P[2][0]) - Q(P[0][0]));
-  return CGAL::sign(d);
 }
 
 Vec3 barycentric(const std::array<Vec2, 3>& P, const Vec2& x) {
@@ -386,7 +217,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
         throw InvalidInput("extract: face " + std::to_string(f) + " has non-finite lattice coordinates",
                            "faces[" + std::to_string(f) + "]");
     if (unusable[f]) continue;
-    const int orient = orientation(cl.P, &fallbacks);
+    const int orient = exact_orientation(cl.P, &fallbacks);
     if (orient <= 0)
       throw SolverError("extract: face " + std::to_string(f) +
                             (orient == 0 ? " is degenerate" : " is flipped") +
@@ -1051,7 +882,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   // (a, b) ↦ (b, a) preserves the lattice and the hex tiling and conjugates R^k into R^−k.
   {
     int negative = 0, dummy = 0;
-    for (int f = 0; f < nf; ++f) negative += orientation(param.uv[f], &dummy) < 0;
+    for (int f = 0; f < nf; ++f) negative += exact_orientation(param.uv[f], &dummy) < 0;
     if (nf > 0 && negative == nf) {
       ParamResult sw = param;
       for (auto& P : sw.uv)
@@ -1091,7 +922,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
   std::vector<uint8_t> bad(nf, 0);
   int nbad = 0, dummy = 0;
   for (int f = 0; f < nf; ++f) {
-    bad[f] = orientation(param.uv[f], &dummy) <= 0;
+    bad[f] = exact_orientation(param.uv[f], &dummy) <= 0;
     nbad += bad[f];
   }
   if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad);
