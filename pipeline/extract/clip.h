@@ -97,7 +97,7 @@ struct Clipper {
         const double t = v[p.l][p.i] / (v[p.l][p.i] - v[p.l][j]);
         return (1 - t) * P[p.i] + t * P[j];
       }
-      default: return Vec2(p.H0 / 3.0, p.H1 / 3.0);
+      default: return Vec2(double(p.H0) / 3.0, double(p.H1) / 3.0);
     }
   }
 
