@@ -1,6 +1,7 @@
 // Stage 6 internals: the hex tiling in lattice coordinates and the overlay of one triangle's
 // (a, b) image with it (paper §6 "Hex-Mesh Generation"; the CGAL Arrangement_2 of both).
-// Shared by extract.cpp (stitching) and arrangement.cpp (the one heavy CGAL translation unit).
+// Shared by the clipper (clip.h), the pieces phase (pieces.cpp) and arrangement.cpp (the one
+// heavy CGAL translation unit).
 #pragma once
 #include <array>
 #include <cstdint>
