@@ -145,6 +145,22 @@ class GaussNewton {
     return worst;
   }
 
+  //! Per face: how far it is from done, ≤ 1 when done: its plane distance over `margin` × its
+  //! tolerance, or its paper planarity (percent) over `paper_margin`, whichever is larger. The
+  //! paper measure divides by a diagonal, so a nearly degenerate boundary cell can be flat to
+  //! the tolerance and still score high; such a face takes another (cheap, local) step.
+  double worst_excess(double tol_abs, double tol_rel, double margin, double paper_margin,
+                      std::vector<double>& excess) const {
+    worst_ratio(tol_abs, tol_rel, &excess);
+    double worst = 0;
+    for (int f = 0; f < mesh_.num_faces(); ++f) {
+      if (mesh_.F[f].size() < 4) continue;
+      excess[f] = std::max(excess[f] / margin, measure_face_planarity(mesh_, f).mean_percent / paper_margin);
+      worst = std::max(worst, excess[f]);
+    }
+    return worst;
+  }
+
   double max_relative() const { return max_relative_plane_distance(mesh_); }
 
   void planes(FacePlanes& out) const {
@@ -338,8 +354,13 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
   // measured to need up to 2.4 × this stage's plane distance, so a quarter leaves it room.
   constexpr double kMargin = 0.25;
-  std::vector<double> face_ratio;
-  double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+  // And a fifth of the paper measure's 0.05 % (whose bound users quote from the paper).
+  constexpr double kPaperMargin = 0.01;
+  std::vector<double> face_excess;
+  auto excess = [&] {
+    return gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
+  };
+  double worst = excess();
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
   std::vector<double> worst_history{worst};
@@ -351,7 +372,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   constexpr int kMaxRejectedSteps = 6;
   int rejected_steps = 0;
   bool moving_all = true;
-  while (gn.has_unknowns() && worst > kMargin && rep.iterations < opt.max_iterations) {
+  while (gn.has_unknowns() && worst > 1 && rep.iterations < opt.max_iterations) {
     check_cancel(cancel, "planarize");
     const std::vector<Vec3> previous = mesh.V;
     try {
@@ -376,7 +397,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       if (++rejected_steps > kMaxRejectedSteps) break;
       continue;
     }
-    worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+    worst = excess();
     worst_history.push_back(worst);
     if (worst < best) {
       best = worst;
@@ -385,7 +406,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
     }
     rep.max_relative_history.push_back(gn.max_relative());
     // Once most faces are flat, the next steps move only the neighbourhoods of the others.
-    const std::vector<uint8_t> moving = vertices_near_hot_faces(mesh, face_ratio, kMargin);
+    const std::vector<uint8_t> moving = vertices_near_hot_faces(mesh, face_excess, 1.0);
     if (!moving.empty() || !moving_all) gn.select_unknowns(moving.empty() ? nullptr : &moving);
     moving_all = moving.empty();
     // A worst face that stopped improving will not: stop (unless held vertices are still
@@ -395,7 +416,8 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
     if (held == 0 && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
   }
   if (best < worst) mesh.V = best_positions;
-  worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+  std::vector<double> face_ratio;
+  gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
   rep.faces_above_tolerance = int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; }));
   rep.converged = rep.faces_above_tolerance == 0;
   rep.max_relative_after = gn.max_relative();
