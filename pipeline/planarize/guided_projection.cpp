@@ -354,27 +354,30 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
   // measured to need up to 2.4 × this stage's plane distance, so a quarter leaves it room.
   constexpr double kMargin = 0.25;
-  // And a fifth of the paper measure's 0.05 % (whose bound users quote from the paper).
+  // Then at most a few more steps for faces above a fifth of the paper measure's 0.05 % (the
+  // bound users quote from the paper), kept only when they improve that measure.
   constexpr double kPaperMargin = 0.01;
-  std::vector<double> face_excess;
-  auto excess = [&] {
-    return gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
-  };
-  double worst = excess();
+  constexpr int kPaperSteps = 3;
+  std::vector<double> face_ratio, face_excess;
+  double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+  double excess = gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
   std::vector<double> worst_history{worst};
-  // Gauss–Newton is not monotone far from a solution: the stage returns the flattest iterate.
-  double best = worst;
+  // Gauss–Newton is not monotone far from a solution: the stage returns the flattest iterate
+  // (among those within the margin, the one best in the paper measure).
+  double best = worst, best_excess = excess;
   std::vector<Vec3> best_positions = mesh.V;
   FacePlanes best_planes;
   if (planes) gn.planes(best_planes);
   constexpr int kMaxRejectedSteps = 6;
-  int rejected_steps = 0;
+  int rejected_steps = 0, paper_steps = 0;
   bool moving_all = true;
-  while (gn.has_unknowns() && worst > 1 && rep.iterations < opt.max_iterations) {
+  while (gn.has_unknowns() && (worst > kMargin || (excess > 1 && paper_steps < kPaperSteps)) &&
+         rep.iterations < opt.max_iterations) {
     check_cancel(cancel, "planarize");
     const std::vector<Vec3> previous = mesh.V;
+    if (worst <= kMargin) ++paper_steps;
     try {
       gn.step(rep);
     } catch (const SystemTooLarge& e) {
@@ -397,26 +400,29 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       if (++rejected_steps > kMaxRejectedSteps) break;
       continue;
     }
-    worst = excess();
+    worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+    excess = gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
     worst_history.push_back(worst);
-    if (worst < best) {
+    const bool better = best > kMargin ? worst < best : (worst <= kMargin && excess < best_excess);
+    if (better) {
       best = worst;
+      best_excess = excess;
       best_positions = mesh.V;
       if (planes) gn.planes(best_planes);
     }
     rep.max_relative_history.push_back(gn.max_relative());
     // Once most faces are flat, the next steps move only the neighbourhoods of the others.
-    const std::vector<uint8_t> moving = vertices_near_hot_faces(mesh, face_excess, 1.0);
+    const std::vector<uint8_t> moving =
+        vertices_near_hot_faces(mesh, worst > kMargin ? face_ratio : face_excess, worst > kMargin ? kMargin : 1.0);
     if (!moving.empty() || !moving_all) gn.select_unknowns(moving.empty() ? nullptr : &moving);
     moving_all = moving.empty();
     // A worst face that stopped improving will not: stop (unless held vertices are still
     // gaining weight, which changes the next steps).
     constexpr int kWindow = 4;
     const size_t k = worst_history.size();
-    if (held == 0 && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
+    if (worst > kMargin && held == 0 && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
   }
-  if (best < worst) mesh.V = best_positions;
-  std::vector<double> face_ratio;
+  if (!(worst == best && excess == best_excess)) mesh.V = best_positions;
   gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
   rep.faces_above_tolerance = int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; }));
   rep.converged = rep.faces_above_tolerance == 0;
