@@ -38,7 +38,8 @@ void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
   for (int c = 0; c < n_; ++c) start[c + 1] = 1;  // the diagonal
   for_each_pair([&](int, int col) { ++start[col + 1]; });
   for (int c = 0; c < n_; ++c) start[c + 1] += start[c];
-  std::vector<int> raw(size_t(start[n_])), fill(start.begin(), start.end() - 1);
+  std::vector<int> raw(static_cast<size_t>(start[n_]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (int c = 0; c < n_; ++c) raw[fill[c]++] = c;
   for_each_pair([&](int row, int col) { raw[fill[col]++] = row; });
   std::vector<int> outer(n_ + 1, 0), inner;
