@@ -9,7 +9,7 @@
 // whole head); and a client holding more than `max_client_connections` connections gets 503 on
 // the extra ones at once, except for the health probes and /metrics.
 #pragma once
-#include <httplib.h>
+#include "http.h"
 
 #include <atomic>
 #include <chrono>

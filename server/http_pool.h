@@ -7,7 +7,7 @@
 // end after `idle` without work. Slow connections then cost only their own threads, and it
 // takes `max` of them (not `core`) to starve the server.
 #pragma once
-#include <httplib.h>
+#include "http.h"
 
 #include <chrono>
 #include <condition_variable>
