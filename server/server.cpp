@@ -2,7 +2,6 @@
 // (docs/design.md "Service").
 #include "server.h"
 
-#include <Eigen/Geometry>
 #include <filesystem>
 #include <atomic>
 #include <chrono>
@@ -26,6 +25,7 @@
 #include "metrics.h"
 #include "pipeline.h"
 #include "request.h"
+#include "request_size.h"
 #include "memory_budget.h"
 #include "worker_pool.h"
 
@@ -264,28 +264,11 @@ constexpr size_t kMeshPerBodyByte = 8, kHopsDomPerBodyByte = 10;
 //! Pipeline peak: a base, per input triangle and per estimated output face.
 constexpr size_t kPipelineBase = 16 * kMiB, kPerTriangle = 5000, kPerTriangleTpi = 2500, kPerOutputFace = 8000;
 
-// The pipeline's peak for a parsed request: triangles after fan triangulation, and the output
-// faces from the hex size and the planar area (the parametrization's own check uses the
-// metric's area; this only sizes the reservation).
+// The pipeline's peak for a parsed request (which includes its mesh).
 size_t pipeline_estimate(const api::RemeshRequest& r) {
-  double tri = 0, area = 0;
-  const int n = static_cast<int>(r.mesh.V.size());
-  for (const auto& f : r.mesh.F) {
-    if (f.size() < 3) continue;
-    tri += double(f.size() - 2);
-    for (size_t k = 1; k + 1 < f.size(); ++k) {
-      const int a = f[0], b = f[k], c = f[k + 1];
-      if (a < 0 || b < 0 || c < 0 || a >= n || b >= n || c >= n) continue;
-      const double t = 0.5 * (r.mesh.V[b] - r.mesh.V[a]).cross(r.mesh.V[c] - r.mesh.V[a]).norm();
-      if (std::isfinite(t)) area += t;
-    }
-  }
-  const PipelineOptions& o = r.options;
-  if (o.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(tri * kPerTriangleTpi);
-  double out = o.hex_size > 0 ? area / (o.hex_size * o.hex_size * 3 * std::sqrt(3.0) / 8)
-                              : o.target_faces > 0 ? o.target_faces : 0.4 * tri;
-  out = std::min(out, double(o.max_output_faces));
-  return kPipelineBase + static_cast<size_t>(tri * kPerTriangle + out * kPerOutputFace);
+  const api::RequestSize s = api::estimate_request_size(r);
+  if (r.options.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangleTpi);
+  return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangle + s.output_faces * kPerOutputFace);
 }
 
 // ---------------------------------------------------------------------------------------------
