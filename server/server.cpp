@@ -752,17 +752,17 @@ struct Server::Impl {
       FaceAttributes attr;
       attr.planarity = r.planarity;
       std::string mesh = write_mesh_to_memory(r.mesh, want.mesh_format, attr);
-      double pmax = 0, psum = 0;
-      for (double p : r.planarity) {
-        pmax = std::max(pmax, p);
-        psum += p;
-      }
+      // Not statistics.planarity_mean: without compute_distance the pipeline sums p / n, which can
+      // round differently.
+      double psum = 0;
+      for (double p : r.planarity) psum += p;
       double total = 0;
       for (auto& t : r.times) total += t.seconds;
       res.set_header("X-Dupin-Vertices", std::to_string(r.mesh.num_vertices()));
       res.set_header("X-Dupin-Faces", std::to_string(r.mesh.num_faces()));
-      res.set_header("X-Dupin-Planarity-Max", std::to_string(pmax));
-      res.set_header("X-Dupin-Planarity-Mean", std::to_string(r.planarity.empty() ? 0.0 : psum / r.planarity.size()));
+      res.set_header("X-Dupin-Planarity-Max", std::to_string(r.statistics.planarity_max));
+      res.set_header("X-Dupin-Planarity-Mean",
+                     std::to_string(r.planarity.empty() ? 0.0 : psum / static_cast<double>(r.planarity.size())));
       res.set_header("X-Dupin-Time-S", std::to_string(total));
       res.set_header("X-Dupin-Warnings", std::to_string(r.warnings.size()));
       res.set_header("X-Dupin-Statistics", to_json(r.statistics, false).dump());
