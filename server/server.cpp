@@ -31,14 +31,13 @@
 
 // After Eigen (via pipeline.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
 #include <arpa/inet.h>
-#include <dirent.h>
 #include <httplib.h>
 #include <netinet/in.h>
 #include "connection.h"
+#include "gzip.h"
 #include "http_pool.h"
+#include "peer.h"
 #include <malloc.h>
-#include <poll.h>
-#include <sys/socket.h>
 #include <zlib.h>
 
 #ifndef DUPIN_VERSION
@@ -48,56 +47,6 @@
 namespace dupin::server {
 
 using Clock = std::chrono::steady_clock;
-
-// ---------------------------------------------------------------------------------------------
-// gzip
-
-std::string gzip_compress(const std::string& data) {
-  z_stream z{};
-  if (deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("gzip: deflateInit2 failed");
-  std::string out;
-  out.resize(deflateBound(&z, data.size()) + 32);
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = static_cast<uInt>(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  int rc = deflate(&z, Z_FINISH);
-  deflateEnd(&z);
-  if (rc != Z_STREAM_END) throw std::runtime_error("gzip: deflate failed");
-  out.resize(z.total_out);
-  return out;
-}
-
-std::string gzip_decompress(const std::string& data, size_t max_bytes) {
-  z_stream z{};
-  if (inflateInit2(&z, 15 + 32) != Z_OK) throw std::runtime_error("gzip: inflateInit2 failed");  // gzip or zlib header
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = static_cast<uInt>(data.size());
-  std::string out;
-  char buf[65536];
-  int rc = Z_OK;
-  while (rc != Z_STREAM_END) {
-    z.next_out = reinterpret_cast<Bytef*>(buf);
-    z.avail_out = sizeof(buf);
-    rc = inflate(&z, Z_NO_FLUSH);
-    if (rc != Z_OK && rc != Z_STREAM_END) {
-      inflateEnd(&z);
-      throw std::runtime_error("gzip: corrupt or truncated data");
-    }
-    out.append(buf, sizeof(buf) - z.avail_out);
-    if (out.size() > max_bytes) {
-      inflateEnd(&z);
-      throw std::runtime_error("gzip: inflated data exceeds the limit");
-    }
-    if (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0) {
-      inflateEnd(&z);
-      throw std::runtime_error("gzip: truncated data");
-    }
-  }
-  inflateEnd(&z);
-  return out;
-}
 
 // Streaming gzip / zlib inflater for request bodies. httplib 0.11 inflates bodies
 // itself but never checks that the stream reached its end, so a body cut short arrives as a
@@ -269,44 +218,6 @@ size_t pipeline_estimate(const api::RemeshRequest& r) {
   const api::RequestSize s = api::estimate_request_size(r);
   if (r.options.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangleTpi);
   return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangle + s.output_faces * kPerOutputFace);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Client-disconnect detection. cpp-httplib 0.11 gives a handler no access to its socket (no
-// is_connection_closed yet), so find the connection's fd by its address pair: the fd stays ours
-// while the handler runs on its connection thread. Linux-specific (/proc/self/fd).
-
-int find_connection_fd(const httplib::Request& req) {
-  DIR* dir = opendir("/proc/self/fd");
-  if (!dir) return -1;
-  int found = -1;
-  while (dirent* e = readdir(dir)) {
-    char* end = nullptr;
-    long fd = std::strtol(e->d_name, &end, 10);
-    if (end == e->d_name || *end) continue;
-    sockaddr_storage peer{}, local{};
-    socklen_t pl = sizeof peer, ll = sizeof local;
-    if (getpeername(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
-    if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
-    int pport = -1, lport = -1;
-    std::string paddr = socket_address(peer, &pport);
-    socket_address(local, &lport);
-    if (pport == req.remote_port && lport == req.local_port && paddr == req.remote_addr) {
-      found = static_cast<int>(fd);
-      break;
-    }
-  }
-  closedir(dir);
-  return found;
-}
-
-// The peer closed (or reset) the connection. A client that half-closes its sending side after
-// the request counts as gone too; HTTP clients do not do that.
-bool peer_gone(int fd) {
-  if (fd < 0) return false;
-  pollfd p{fd, static_cast<short>(POLLRDHUP), 0};
-  if (poll(&p, 1, 0) <= 0) return false;
-  return p.revents & (POLLRDHUP | POLLHUP | POLLERR | POLLNVAL);
 }
 
 // One pipeline run handed from a connection thread to a worker.

@@ -54,9 +54,4 @@ class Server {
   std::unique_ptr<Impl> impl_;
 };
 
-//! gzip-compresses `data` (zlib, level 6).
-std::string gzip_compress(const std::string& data);
-//! Inflates gzip or zlib data; throws std::runtime_error on corrupt input or above `max_bytes`.
-std::string gzip_decompress(const std::string& data, size_t max_bytes);
-
 }  // namespace dupin::server

@@ -16,6 +16,7 @@
 
 #include "api.h"
 #include "generate/generators.h"
+#include "gzip.h"
 #include "hops.h"
 #include "io/mesh_io.h"
 #include "metrics.h"
