@@ -187,10 +187,24 @@ std::string iso_now() {
 
 // A request's failure: status, the error JSON's members, and whether to send Retry-After.
 struct Failure {
+  Failure() = default;
+  Failure(int status_code, std::string error_code, std::string what, std::string element = {})
+      : status(status_code), code(std::move(error_code)), message(std::move(what)), field(std::move(element)) {}
+  //! Also sends Retry-After: the server is busy, the same request may succeed later.
+  Failure& retry_later() {
+    retry_after = true;
+    return *this;
+  }
+  //! Also closes the connection: the body was not read completely.
+  Failure& close_connection() {
+    close = true;
+    return *this;
+  }
+
   int status = 500;
   std::string code, message, field;
   bool retry_after = false;
-  bool close = false;  //!< the body was not read completely: close the connection
+  bool close = false;
 };
 
 // Messages and logged paths may carry the client's bytes (invalid UTF-8): nlohmann's dump()
@@ -198,7 +212,9 @@ struct Failure {
 std::string safe_dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 Failure failure_from(const Error& e) {
-  return {api::http_status_for(e.code()), e.code(), e.what(), e.field(), e.code() == "busy"};
+  Failure f(api::http_status_for(e.code()), e.code(), e.what(), e.field());
+  f.retry_after = e.code() == "busy";
+  return f;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -294,10 +310,10 @@ struct Server::Impl {
   Failure over_budget(size_t wanted) const {
     const auto mb = [](size_t b) { return std::to_string((b + kMiB - 1) / kMiB); };
     if (budget.capacity() > 0 && wanted > budget.capacity())
-      return {413, "too_large", "request: needs about " + mb(wanted) + " MB, more than the server's memory budget of " +
-                                    mb(budget.capacity()) + " MB (DUPIN_MEMORY_MB)", "body", false, true};
-    return {503, "busy", "server: memory budget in use (" + mb(budget.used()) + " of " + mb(budget.capacity()) +
-                             " MB reserved); retry later", "", true, true};
+      return Failure(413, "too_large", "request: needs about " + mb(wanted) + " MB, more than the server's memory budget of " +
+                                    mb(budget.capacity()) + " MB (DUPIN_MEMORY_MB)", "body").close_connection();
+    return Failure(503, "busy", "server: memory budget in use (" + mb(budget.used()) + " of " + mb(budget.capacity()) +
+                             " MB reserved); retry later").retry_later().close_connection();
   }
   //! Grows `mem` to `total` or throws the Error over_budget describes.
   void reserve_or_throw(Reservation& mem, size_t total) const {
@@ -351,12 +367,11 @@ struct Server::Impl {
     // httplib's ContentReader needs a multipart receiver for multipart bodies (a plain one throws
     // std::bad_function_call): refuse them before reading.
     if (req.is_multipart_form_data())
-      return Failure{415, "unsupported_media_type", "request: multipart/form-data is not supported; send the mesh itself as the body",
-                     "Content-Type", false, true};
+      return Failure(415, "unsupported_media_type", "request: multipart/form-data is not supported; send the mesh itself as the body", "Content-Type").close_connection();
     if (compressed && enc != "gzip" && enc != "deflate" && enc != "br" && enc != "x-gzip")
-      return Failure{415, "unsupported_media_type", "request: Content-Encoding '" + enc + "' is not supported (use gzip)", "Content-Encoding", false, true};
+      return Failure(415, "unsupported_media_type", "request: Content-Encoding '" + enc + "' is not supported (use gzip)", "Content-Encoding").close_connection();
     if (enc == "x-gzip")
-      return Failure{415, "unsupported_media_type", "request: use Content-Encoding: gzip", "Content-Encoding", false, true};
+      return Failure(415, "unsupported_media_type", "request: use Content-Encoding: gzip", "Content-Encoding").close_connection();
     if (req.has_header("Content-Length")) {
       const auto len = std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
       if (len > max_body()) {
@@ -365,8 +380,10 @@ struct Server::Impl {
         // resets the connection before the client reads); otherwise close.
         const bool drain = len <= drain_cap();
         if (drain) reader([](const char*, size_t) { return true; });
-        return Failure{413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
-                                             std::to_string(max_body()) + " bytes", "body", false, !drain};
+        Failure f(413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
+                                        std::to_string(max_body()) + " bytes", "body");
+        f.close = !drain;
+        return f;
       }
     }
     const size_t limit = compressed ? max_inflated() : max_body();
@@ -394,16 +411,14 @@ struct Server::Impl {
       if (no_memory) return over_budget(no_memory_at);
       t_log.body_bytes = inf.over() ? limit : std::max(seen, body.size());
       if (inf.over())
-        return Failure{413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed",
-                       "body", false, true};
+        return Failure(413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed", "body").close_connection();
       if (!inf.error().empty())
-        return Failure{400, "invalid_input", "request: the body is not valid " + enc + " data (zlib: " + inf.error() + ")",
-                       "body", false, true};
-      if (!ok) return Failure{400, "invalid_input", "request: could not read the body (cut short?)", "body", false, true};
+        return Failure(400, "invalid_input", "request: the body is not valid " + enc + " data (zlib: " + inf.error() + ")", "body").close_connection();
+      if (!ok) return Failure(400, "invalid_input", "request: could not read the body (cut short?)", "body").close_connection();
       if (!inf.complete())
-        return Failure{400, "invalid_input", "request: " + enc + " body cut short: the compressed stream stops after " +
+        return Failure(400, "invalid_input", "request: " + enc + " body cut short: the compressed stream stops after " +
                                                  std::to_string(inf.raw_bytes()) + " bytes without its end marker (" +
-                                                 std::to_string(body.size()) + " bytes inflated so far)", "body", false, true};
+                                                 std::to_string(body.size()) + " bytes inflated so far)", "body").close_connection();
       return std::nullopt;
     }
     // Past the limit the rest is read and dropped (up to drain_cap()), as for a declared length
@@ -431,11 +446,11 @@ struct Server::Impl {
     if (no_memory) return over_budget(no_memory_at);
     t_log.body_bytes = over ? limit : seen;
     if (over)
-      return Failure{413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
-                                           (compressed ? " bytes once decompressed" : " bytes"), "body", false, true};
+      return Failure(413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
+                                           (compressed ? " bytes once decompressed" : " bytes"), "body").close_connection();
     if (!ok)
-      return Failure{400, "invalid_input", compressed ? "request: the body is not valid " + enc + " data (or was cut short)"
-                                                      : "request: could not read the body (cut short?)", "body", false, true};
+      return Failure(400, "invalid_input", compressed ? "request: the body is not valid " + enc + " data (or was cut short)"
+                                                      : "request: could not read the body (cut short?)", "body").close_connection();
     return std::nullopt;
   }
 
@@ -538,8 +553,8 @@ struct Server::Impl {
         job_tokens.erase(&job->token);
       }
       metrics.rejected("queue_full");
-      out.failure = {503, "busy", "server: all " + std::to_string(pool.workers()) + " workers busy and " +
-                                      std::to_string(pool.capacity()) + " jobs queued; retry later", "", true};
+      out.failure = Failure(503, "busy", "server: all " + std::to_string(pool.workers()) + " workers busy and " +
+                                      std::to_string(pool.capacity()) + " jobs queued; retry later").retry_later();
       return out;
     }
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
@@ -564,7 +579,7 @@ struct Server::Impl {
       if (peer_gone(fd)) {
         job->token.cancel();
         metrics.cancelled("disconnect");
-        out.failure = {499, "cancelled", "server: client closed the connection", "", false, true};
+        out.failure = Failure(499, "cancelled", "server: client closed the connection").close_connection();
         return out;
       }
     }
@@ -621,7 +636,7 @@ struct Server::Impl {
     InFlight guard(in_flight);
     if (draining) {
       metrics.rejected("draining");
-      return send_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
+      return send_failure(res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
     }
     std::string body;
     Reservation mem(budget);
@@ -719,7 +734,7 @@ struct Server::Impl {
     InFlight guard(in_flight);
     if (draining) {
       metrics.rejected("draining");
-      return hops_failure(res, {503, "busy", "server: shutting down, retry on another instance", "", true, true});
+      return hops_failure(res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
     }
     std::string body;
     Reservation mem(budget);
