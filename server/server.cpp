@@ -1,5 +1,5 @@
-// dupin-server: routes, limits, the worker-pool hand-off, errors, logging and metrics
-// (docs/design.md "Service").
+// dupin-server: routes, the worker-pool hand-off and the server's lifecycle (docs/design.md
+// "Service"); bodies, replies, the access log and memory estimates have their own files.
 #include "server.h"
 
 #include <filesystem>
@@ -17,7 +17,9 @@
 #include <sstream>
 #include <thread>
 
+#include "access_log.h"
 #include "api.h"
+#include "body.h"
 #include "core/errors.h"
 #include "hops.h"
 #include "io/json_stream.h"
@@ -25,8 +27,9 @@
 #include "metrics.h"
 #include "pipeline.h"
 #include "request.h"
-#include "request_size.h"
 #include "memory_budget.h"
+#include "memory_estimate.h"
+#include "reply.h"
 #include "worker_pool.h"
 
 // After Eigen (via pipeline.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
@@ -37,8 +40,6 @@
 #include "gzip.h"
 #include "http_pool.h"
 #include "peer.h"
-#include <malloc.h>
-#include <zlib.h>
 
 #ifndef DUPIN_VERSION
 #define DUPIN_VERSION "0.0.0"
@@ -48,87 +49,7 @@ namespace dupin::server {
 
 using Clock = std::chrono::steady_clock;
 
-// Streaming gzip / zlib inflater for request bodies. httplib 0.11 inflates bodies
-// itself but never checks that the stream reached its end, so a body cut short arrives as a
-// silently shortened mesh ("bad OBJ line"); this one sees the raw bytes and tells the two apart.
-class BodyInflater {
- public:
-  BodyInflater() { ok_ = inflateInit2(&z_, 15 + 32) == Z_OK; }  // gzip or zlib header
-  ~BodyInflater() { inflateEnd(&z_); }
-  BodyInflater(const BodyInflater&) = delete;
-  BodyInflater& operator=(const BodyInflater&) = delete;
-
-  //! Inflates `n` more raw bytes into `out`; false on corrupt data or when `out` would exceed
-  //! `limit` (then over() is true). Concatenated gzip members (RFC 1952) are read in turn.
-  bool feed(const char* data, size_t n, std::string& out, size_t limit) {
-    if (!ok_) return fail("zlib could not be initialised");
-    raw_ += n;
-    z_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data));
-    z_.avail_in = static_cast<uInt>(n);
-    char buf[16384];
-    // Also loop while the output buffer came back full: zlib may hold more output for it.
-    do {
-      if (ended_ && z_.avail_in > 0) {  // another member after a complete one, or trailing bytes
-        if (inflateReset(&z_) != Z_OK) return fail("zlib reset failed");
-        ended_ = false;
-      }
-      z_.next_out = reinterpret_cast<Bytef*>(buf);
-      z_.avail_out = sizeof(buf);
-      const int rc = inflate(&z_, Z_NO_FLUSH);
-      if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
-        return fail(z_.msg ? z_.msg : "inflate error " + std::to_string(rc));
-      const size_t got = sizeof(buf) - z_.avail_out;
-      if (out.size() + got > limit) {
-        over_ = true;
-        return false;
-      }
-      out.append(buf, got);
-      if (rc == Z_STREAM_END) ended_ = true;
-      if (rc == Z_BUF_ERROR) break;  // no progress possible: needs more input
-    } while (z_.avail_in > 0 || z_.avail_out == 0);
-    return true;
-  }
-  //! Whether the last member reached its end marker (and checksum) exactly at the last byte.
-  bool complete() const { return ended_; }
-  bool over() const { return over_; }
-  size_t raw_bytes() const { return raw_; }
-  const std::string& error() const { return error_; }
-
- private:
-  bool fail(std::string why) {
-    error_ = std::move(why);
-    return false;
-  }
-  z_stream z_{};
-  bool ok_ = false, ended_ = false, over_ = false;
-  size_t raw_ = 0;
-  std::string error_;
-};
-
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Per-request context for the access log. httplib runs routing, the handler and the logger of
-// one request on the same connection thread, so a thread_local carries it.
-
-struct RequestLog {
-  bool started = false;
-  Clock::time_point start;
-  int faces_in = -1, faces_out = -1;
-  size_t body_bytes = 0;  //!< as read (inflated)
-  double queue_s = -1, pipeline_s = -1;  //!< waiting for a worker; run_pipeline itself
-  std::string error_code, error_id;
-};
-thread_local RequestLog t_log;
-constexpr size_t kTrimAfterBytes = 1 << 20;
-constexpr int kTrimAfterFaces = 100'000;
-
-std::string route_of(const std::string& path) {
-  static const char* known[] = {"/v1/remesh", "/v1/info", "/livez", "/readyz", "/metrics", "/", "/remesh", "/solve"};
-  for (const char* k : known)
-    if (path == k) return k;
-  return "other";
-}
 
 // The methods each endpoint answers (for 405 and its Allow header); empty for unknown paths.
 std::string allowed_methods(const std::string& path) {
@@ -164,78 +85,6 @@ bool static_path_ok(const std::string& path, const std::string& prefix, const st
   return !rel.empty() && *rel.begin() != "..";
 }
 
-std::string new_error_id() {
-  static std::atomic<unsigned> counter{0};
-  static const unsigned seed = std::random_device{}();
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%08x-%06x", seed, counter.fetch_add(1) & 0xffffff);
-  return buf;
-}
-
-std::string iso_now() {
-  auto now = std::chrono::system_clock::now();
-  std::time_t t = std::chrono::system_clock::to_time_t(now);
-  auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[40];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  char out[48];
-  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
-  return out;
-}
-
-// A request's failure: status, the error JSON's members, and whether to send Retry-After.
-struct Failure {
-  Failure() = default;
-  Failure(int status_code, std::string error_code, std::string what, std::string element = {})
-      : status(status_code), code(std::move(error_code)), message(std::move(what)), field(std::move(element)) {}
-  //! Also sends Retry-After: the server is busy, the same request may succeed later.
-  Failure& retry_later() {
-    retry_after = true;
-    return *this;
-  }
-  //! Also closes the connection: the body was not read completely.
-  Failure& close_connection() {
-    close = true;
-    return *this;
-  }
-
-  int status = 500;
-  std::string code, message, field;
-  bool retry_after = false;
-  bool close = false;
-};
-
-// Messages and logged paths may carry the client's bytes (invalid UTF-8): nlohmann's dump()
-// would throw (a 500, or std::terminate in the access logger); replace them with U+FFFD instead.
-std::string safe_dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
-
-Failure failure_from(const Error& e) {
-  Failure f(api::http_status_for(e.code()), e.code(), e.what(), e.field());
-  f.retry_after = e.code() == "busy";
-  return f;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Memory estimates (upper bounds measured on the Release build; README "Reliability").
-
-constexpr size_t kMiB = size_t(1) << 20;
-//! A body held in a std::string that grows by doubling: up to 2 bytes per body byte.
-constexpr size_t kBodyFactor = 2;
-//! Parsed mesh from a non-JSON body: at most 8 bytes of mesh per body byte ("f 1 2 3" → a 56-byte
-//! face); the JSON reader reports its actual growth instead. A Hops body is a DOM: 10 per byte.
-constexpr size_t kMeshPerBodyByte = 8, kHopsDomPerBodyByte = 10;
-//! Pipeline peak: a base, per input triangle and per estimated output face.
-constexpr size_t kPipelineBase = 16 * kMiB, kPerTriangle = 5000, kPerTriangleTpi = 2500, kPerOutputFace = 8000;
-
-// The pipeline's peak for a parsed request (which includes its mesh).
-size_t pipeline_estimate(const api::RemeshRequest& r) {
-  const api::RequestSize s = api::estimate_request_size(r);
-  if (r.options.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangleTpi);
-  return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangle + s.output_faces * kPerOutputFace);
-}
-
 // One pipeline run handed from a connection thread to a worker.
 struct Job {
   CancelToken token;
@@ -258,6 +107,9 @@ struct Server::Impl {
   WorkerPool pool;
   Metrics metrics;
   MemoryBudget budget;
+  const BodyLimits limits;
+  AccessLog log;
+  FailureReplies replies;
   HttpServer http;
   std::thread thread;
   int port = -1;
@@ -268,7 +120,6 @@ struct Server::Impl {
   // Tokens of every job submitted and not finished, so the drain can cancel them at its deadline.
   std::mutex jobs_mutex;
   std::set<CancelToken*> job_tokens;
-  std::mutex log_mutex;
   std::mutex listen_mutex;
   std::condition_variable listen_cv;
   bool listening = false;
@@ -283,6 +134,7 @@ struct Server::Impl {
 
   explicit Impl(ServerConfig c)
       : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue), budget(cfg.memory_budget_bytes()),
+        limits(BodyLimits::from(cfg)), log(cfg.log_format, metrics), replies(log, metrics, cfg.retry_after_s),
         http(connection_limits(cfg)) {
     http.on_refused = [this](int status, const std::string& code) {
       metrics.error(code);
@@ -296,162 +148,8 @@ struct Server::Impl {
     http.set_keep_alive_max_count(100);
     http.set_read_timeout(30, 0);
     http.set_write_timeout(30, 0);
-    http.set_payload_max_length(max_body());
+    http.set_payload_max_length(limits.max_body);
     routes();
-  }
-
-  size_t max_body() const { return static_cast<size_t>(cfg.max_body_mb * 1024 * 1024); }
-  size_t max_inflated() const { return static_cast<size_t>(cfg.max_decompressed_mb * 1024 * 1024); }
-  //! Raw bytes read and dropped after a body went over its limit, so the 413 reaches the client.
-  size_t drain_cap() const { return 4 * max_body() + (16u << 20); }
-
-  // -- memory budget ----------------------------------------------------------------------------
-
-  Failure over_budget(size_t wanted) const {
-    const auto mb = [](size_t b) { return std::to_string((b + kMiB - 1) / kMiB); };
-    if (budget.capacity() > 0 && wanted > budget.capacity())
-      return Failure(413, "too_large", "request: needs about " + mb(wanted) + " MB, more than the server's memory budget of " +
-                                    mb(budget.capacity()) + " MB (DUPIN_MEMORY_MB)", "body").close_connection();
-    return Failure(503, "busy", "server: memory budget in use (" + mb(budget.used()) + " of " + mb(budget.capacity()) +
-                             " MB reserved); retry later").retry_later().close_connection();
-  }
-  //! Grows `mem` to `total` or throws the Error over_budget describes.
-  void reserve_or_throw(Reservation& mem, size_t total) const {
-    if (mem.resize(total)) return;
-    const Failure f = over_budget(total);
-    if (f.status == 413) throw TooLarge(f.message, f.field);
-    throw Error("busy", f.message);
-  }
-
-  // -- responses ------------------------------------------------------------------------------
-
-  void send_json(httplib::Response& res, int status, const nlohmann::json& j) {
-    res.status = status;
-    res.set_content(safe_dump(j), "application/json");
-  }
-
-  void send_failure(httplib::Response& res, const Failure& f) {
-    Failure g = f;
-    if (g.status >= 500 && g.code != "busy" && g.code != "timeout" && g.code != "cancelled") {
-      // Internal: log the detail with an id, send only the id.
-      t_log.error_id = new_error_id();
-      log_internal(g.message);
-      g.message = "internal error (id " + t_log.error_id + ")";
-      g.field.clear();
-    }
-    t_log.error_code = g.code;
-    metrics.error(g.code);
-    send_json(res, g.status, api::error_json(g.code, g.message, g.field));
-    if (g.retry_after) res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
-    if (g.close) res.set_header("Connection", "close");
-  }
-
-  void log_internal(const std::string& what) {
-    if (cfg.log_format == "none") return;
-    std::lock_guard<std::mutex> lock(log_mutex);
-    if (cfg.log_format == "json")
-      std::cerr << safe_dump(nlohmann::json{{"ts", iso_now()}, {"level", "error"}, {"id", t_log.error_id}, {"message", what}}) + "\n";
-    else
-      std::cerr << iso_now() + " ERROR id=" + t_log.error_id + " " + what + "\n";
-  }
-
-  // -- body -------------------------------------------------------------------------------------
-
-  // Reads the body under the limits: the declared length is checked before anything is read;
-  // chunked bodies and inflated gzip bodies are counted as they arrive (httplib 0.11 bounds
-  // neither). httplib inflates gzip/deflate/br bodies itself before they reach the receiver.
-  std::optional<Failure> read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body,
-                                   Reservation& mem) {
-    const std::string enc = api::media_type(req.get_header_value("Content-Encoding"));
-    const bool compressed = !enc.empty() && enc != "identity";
-    // httplib's ContentReader needs a multipart receiver for multipart bodies (a plain one throws
-    // std::bad_function_call): refuse them before reading.
-    if (req.is_multipart_form_data())
-      return Failure(415, "unsupported_media_type", "request: multipart/form-data is not supported; send the mesh itself as the body", "Content-Type").close_connection();
-    if (compressed && enc != "gzip" && enc != "deflate" && enc != "br" && enc != "x-gzip")
-      return Failure(415, "unsupported_media_type", "request: Content-Encoding '" + enc + "' is not supported (use gzip)", "Content-Encoding").close_connection();
-    if (enc == "x-gzip")
-      return Failure(415, "unsupported_media_type", "request: use Content-Encoding: gzip", "Content-Encoding").close_connection();
-    if (req.has_header("Content-Length")) {
-      const auto len = std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
-      if (len > max_body()) {
-        // A client that does not wait for 100 Continue is already sending: if the excess is
-        // moderate, read and drop it so the answer reaches the client (closing on unread data
-        // resets the connection before the client reads); otherwise close.
-        const bool drain = len <= drain_cap();
-        if (drain) reader([](const char*, size_t) { return true; });
-        Failure f(413, "too_large", "request: body of " + std::to_string(len) + " bytes exceeds the limit of " +
-                                        std::to_string(max_body()) + " bytes", "body");
-        f.close = !drain;
-        return f;
-      }
-    }
-    const size_t limit = compressed ? max_inflated() : max_body();
-    size_t no_memory_at = 0;  // the reservation that did not fit
-    if (enc == "gzip" || enc == "deflate") {
-      // Inflate here, not in httplib (see BodyInflater): httplib decides whether to inflate when
-      // the reader runs, from the request's headers, so without the header it hands us the raw
-      // bytes. The request object is the server's own (non-const) one.
-      const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
-      BodyInflater inf;
-      size_t seen = 0;
-      bool stop = false, no_memory = false;  // corrupt, over a limit: the rest is read and dropped, as below
-      const bool ok = reader([&](const char* data, size_t n) {
-        seen += n;
-        if (stop) return seen <= drain_cap();
-        if (inf.feed(data, n, body, limit)) {
-          if (mem.resize(kBodyFactor * body.size())) return true;
-          no_memory = true;
-        }
-        stop = true;
-        if (no_memory) no_memory_at = kBodyFactor * body.size();
-        std::string().swap(body);
-        return seen <= drain_cap();
-      });
-      if (no_memory) return over_budget(no_memory_at);
-      t_log.body_bytes = inf.over() ? limit : std::max(seen, body.size());
-      if (inf.over())
-        return Failure(413, "too_large", "request: body exceeds the limit of " + std::to_string(limit) + " bytes once decompressed", "body").close_connection();
-      if (!inf.error().empty())
-        return Failure(400, "invalid_input", "request: the body is not valid " + enc + " data (zlib: " + inf.error() + ")", "body").close_connection();
-      if (!ok) return Failure(400, "invalid_input", "request: could not read the body (cut short?)", "body").close_connection();
-      if (!inf.complete())
-        return Failure(400, "invalid_input", "request: " + enc + " body cut short: the compressed stream stops after " +
-                                                 std::to_string(inf.raw_bytes()) + " bytes without its end marker (" +
-                                                 std::to_string(body.size()) + " bytes inflated so far)", "body").close_connection();
-      return std::nullopt;
-    }
-    // Past the limit the rest is read and dropped (up to drain_cap()), as for a declared length
-    // above: a chunked upload cut off mid-stream resets the connection before the client reads
-    // the 413 (seen as a flaky ServerTest.BodyTooLargeIs413 under ASan).
-    bool over = false, no_memory = false;
-    size_t seen = 0;
-    const bool ok = reader([&](const char* data, size_t n) {
-      seen += n;
-      if (over || no_memory) return seen <= drain_cap();
-      if (body.size() + n > limit) {
-        over = true;
-        std::string().swap(body);
-        return seen <= drain_cap();
-      }
-      if (!mem.resize(kBodyFactor * (body.size() + n))) {
-        no_memory = true;
-        no_memory_at = kBodyFactor * (body.size() + n);
-        std::string().swap(body);
-        return seen <= drain_cap();
-      }
-      body.append(data, n);
-      return true;
-    });
-    if (no_memory) return over_budget(no_memory_at);
-    t_log.body_bytes = over ? limit : seen;
-    if (over)
-      return Failure(413, "too_large", std::string("request: body exceeds the limit of ") + std::to_string(limit) +
-                                           (compressed ? " bytes once decompressed" : " bytes"), "body").close_connection();
-    if (!ok)
-      return Failure(400, "invalid_input", compressed ? "request: the body is not valid " + enc + " data (or was cut short)"
-                                                      : "request: could not read the body (cut short?)", "body").close_connection();
-    return std::nullopt;
   }
 
   // -- running a pipeline -------------------------------------------------------------------
@@ -474,7 +172,7 @@ struct Server::Impl {
     if (static_cast<long long>(r.mesh.V.size()) > 3 * max_f + 3)
       throw TooLarge("request: " + std::to_string(r.mesh.V.size()) + " vertices exceed the limit of " +
                          std::to_string(3 * max_f + 3), "vertices");
-    t_log.faces_in = static_cast<int>(r.mesh.F.size());
+    request_log().faces_in = static_cast<int>(r.mesh.F.size());
   }
 
   // No draining check here: the handlers refuse new requests on arrival, and one that arrived
@@ -512,7 +210,7 @@ struct Server::Impl {
     job->memory = std::make_unique<Reservation>(budget);
     if (const size_t est = pipeline_estimate(job->request); !job->memory->resize(est)) {
       metrics.rejected("memory");
-      out.failure = over_budget(est);
+      out.failure = over_budget(budget, est);
       out.failure.close = false;
       return out;
     }
@@ -586,9 +284,9 @@ struct Server::Impl {
     if (job->result) {
       out.result = std::move(job->result);
       for (auto& t : out.result->times) metrics.stage(t.stage, t.seconds);
-      t_log.faces_out = out.result->mesh.num_faces();
-      t_log.queue_s = std::chrono::duration<double>(job->started - job->submitted).count();
-      t_log.pipeline_s = std::chrono::duration<double>(job->finished - job->started).count();
+      request_log().faces_out = out.result->mesh.num_faces();
+      request_log().queue_s = std::chrono::duration<double>(job->started - job->submitted).count();
+      request_log().pipeline_s = std::chrono::duration<double>(job->finished - job->started).count();
       return out;
     }
     try {
@@ -636,11 +334,11 @@ struct Server::Impl {
     InFlight guard(in_flight);
     if (draining) {
       metrics.rejected("draining");
-      return send_failure(res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
+      return replies.send(res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
     }
     std::string body;
     Reservation mem(budget);
-    if (auto f = read_body(req, reader, body, mem)) return send_failure(res, *f);
+    if (auto f = read_body(req, reader, limits, budget, body, mem)) return replies.send(res, *f);
     const std::string ct = api::media_type(req.get_header_value("Content-Type"));
     const api::ResponseFormat want = api::response_format(req.get_header_value("Accept"));
     std::multimap<std::string, std::string> query(req.params.begin(), req.params.end());
@@ -655,19 +353,19 @@ struct Server::Impl {
       const size_t held = kBodyFactor * body.size();
       api::RemeshRequest r;
       if (fmt == MeshFormat::Json) {
-        r = api::parse_json_request(body, qp, cfg.max_faces, [&](size_t mesh) { reserve_or_throw(mem, held + mesh); });
+        r = api::parse_json_request(body, qp, cfg.max_faces, [&](size_t mesh) { reserve_or_throw(mem, budget, held + mesh); });
       } else {
-        reserve_or_throw(mem, held + kMeshPerBodyByte * body.size());
+        reserve_or_throw(mem, budget, held + kMeshPerBodyByte * body.size());
         r = api::parse_mesh_request(body, fmt, qp, cfg.max_faces);
       }
       std::string().swap(body);  // not held while the pipeline runs
       return r;
     });
-    if (!out.result) return send_failure(res, out.failure);
+    if (!out.result) return replies.send(res, out.failure);
     const PipelineResult& r = *out.result;
     {
       char timing[96];
-      std::snprintf(timing, sizeof timing, "queue;dur=%.1f, pipeline;dur=%.1f", t_log.queue_s * 1e3, t_log.pipeline_s * 1e3);
+      std::snprintf(timing, sizeof timing, "queue;dur=%.1f, pipeline;dur=%.1f", request_log().queue_s * 1e3, request_log().pipeline_s * 1e3);
       res.set_header("Server-Timing", timing);
     }
     try {
@@ -703,31 +401,24 @@ struct Server::Impl {
         res.set_content(std::move(mesh), want.content_type.c_str());
       }
     } catch (const Error& e) {
-      send_failure(res, failure_from(e));
+      replies.send(res, failure_from(e));
     } catch (const std::exception& e) {
-      send_failure(res, {500, "internal", std::string("response: ") + e.what()});
+      replies.send(res, {500, "internal", std::string("response: ") + e.what()});
     }
   }
 
   // Hops answers are always {"values", "errors", "warnings"} with status 200: a stock Hops
   // component shows the errors on the canvas instead of a bare HTTP failure. The error code and
   // the status the REST API would have used go in X-Dupin-Error / X-Dupin-Status.
-  void hops_failure(httplib::Response& res, const Failure& f, const std::vector<std::string>& warnings = {}) {
-    Failure g = f;
-    if (g.status >= 500 && g.code != "busy" && g.code != "timeout" && g.code != "cancelled") {
-      t_log.error_id = new_error_id();
-      log_internal(g.message);
-      g.message = "internal error (id " + t_log.error_id + ")";
-    }
-    t_log.error_code = g.code;
-    metrics.error(g.code);
+  void hops_failure(httplib::Response& res, const Failure& f) {
+    bool internal = false;
+    const Failure g = replies.record(f, &internal);
     std::string msg = g.message;
     if (!g.field.empty()) msg += " [" + g.field + "]";
-    send_json(res, 200, api::hops::failure_answer({msg}, warnings));
+    send_json(res, 200, api::hops::failure_answer({msg}));
     res.set_header("X-Dupin-Error", g.code);
     res.set_header("X-Dupin-Status", std::to_string(g.status));
-    if (g.retry_after) res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
-    if (g.close) res.set_header("Connection", "close");
+    replies.set_headers(res, g);
   }
 
   void hops_solve(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader, bool check_pointer) {
@@ -738,9 +429,9 @@ struct Server::Impl {
     }
     std::string body;
     Reservation mem(budget);
-    if (auto f = read_body(req, reader, body, mem)) return hops_failure(res, *f);
+    if (auto f = read_body(req, reader, limits, budget, body, mem)) return hops_failure(res, *f);
     Outcome out = parse_and_run(req, mem, [&] {
-      reserve_or_throw(mem, (kBodyFactor + kHopsDomPerBodyByte) * body.size());
+      reserve_or_throw(mem, budget, (kBodyFactor + kHopsDomPerBodyByte) * body.size());
       // Depth-bounded while parsing: a deep value would overflow the stack when copied.
       nlohmann::json j = parse_json_bounded(body, "hops", "body");
       std::string().swap(body);
@@ -764,8 +455,8 @@ struct Server::Impl {
             {"api", "v1"},
             {"description", "planar hex-dominant remeshing (Dupin meshing)"},
             {"params", params},
-            {"limits", {{"max_body_bytes", max_body()},
-                        {"max_decompressed_bytes", max_inflated()},
+            {"limits", {{"max_body_bytes", limits.max_body},
+                        {"max_decompressed_bytes", limits.max_inflated},
                         {"max_faces", cfg.max_faces},
                         {"max_output_faces", cfg.max_output_faces},
                         {"max_json_depth", kMaxJsonDepth},
@@ -800,17 +491,15 @@ struct Server::Impl {
     using httplib::Response;
     const bool viewer = !cfg.viewer_dir.empty() && std::filesystem::is_directory(cfg.viewer_dir);
     http.set_pre_routing_handler([this, viewer](const Request& req, Response& res) {
-      t_log = RequestLog{};
-      t_log.started = true;
-      t_log.start = Clock::now();
+      log.begin();
       // Decoded paths with a NUL or control byte name no resource (and would be truncated).
       for (unsigned char c : req.path)
         if (c < 0x20 || c == 0x7f) {
-          send_failure(res, {400, "invalid_input", "request: the path holds a control character", "path"});
+          replies.send(res, {400, "invalid_input", "request: the path holds a control character", "path"});
           return httplib::Server::HandlerResponse::Handled;
         }
       if (viewer && req.path.rfind("/viewer/", 0) == 0 && !static_path_ok(req.path, "/viewer/", cfg.viewer_dir)) {
-        send_failure(res, {404, "not_found", "no such file under /viewer/", "path"});
+        replies.send(res, {404, "not_found", "no such file under /viewer/", "path"});
         return httplib::Server::HandlerResponse::Handled;
       }
       return httplib::Server::HandlerResponse::Unhandled;
@@ -837,7 +526,7 @@ struct Server::Impl {
       } else if (pool.saturated()) {
         j["status"] = "saturated";
         send_json(res, 503, j);
-        res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(cfg.retry_after_s))));
+        res.set_header("Retry-After", retry_after_header(cfg.retry_after_s));
       } else {
         j["status"] = "ready";
         send_json(res, 200, j);
@@ -850,7 +539,7 @@ struct Server::Impl {
     http.Get("/v1/info", [this](const Request&, Response& res) { send_json(res, 200, info()); });
     http.Get("/v1/remesh", [this](const Request&, Response& res) {
       res.set_header("Allow", "POST");
-      send_failure(res, {405, "method_not_allowed", "POST a mesh to /v1/remesh (GET /v1/info describes the parameters)", ""});
+      replies.send(res, {405, "method_not_allowed", "POST a mesh to /v1/remesh (GET /v1/info describes the parameters)", ""});
     });
     http.Post("/v1/remesh", [this](const Request& req, Response& res, const httplib::ContentReader& reader) { remesh(req, res, reader); });
     // Hops
@@ -866,7 +555,7 @@ struct Server::Impl {
       // A known endpoint asked with a method it does not answer: 405 naming the ones it does.
       if (const std::string allow = allowed_methods(req.path); res.status == 404 && !allow.empty()) {
         res.set_header("Allow", allow);
-        send_failure(res, {405, "method_not_allowed", req.method + " is not allowed on " + req.path + " (use " + allow + ")", "method"});
+        replies.send(res, {405, "method_not_allowed", req.method + " is not allowed on " + req.path + " (use " + allow + ")", "method"});
         return httplib::Server::HandlerResponse::Handled;
       }
       const int s = res.status;
@@ -874,7 +563,7 @@ struct Server::Impl {
                        : s == 405 ? "method_not_allowed" : s < 500 ? "invalid_input" : "internal";
       std::string msg = s == 404 ? "no such endpoint (GET /v1/info lists them)"
                       : s == 413 ? "request body too large" : "request rejected with HTTP status " + std::to_string(s);
-      t_log.error_code = code;
+      request_log().error_code = code;
       res.set_content(safe_dump(api::error_json(code, msg, s == 413 ? "body" : "")), "application/json");
       return httplib::Server::HandlerResponse::Handled;
     }));
@@ -886,65 +575,21 @@ struct Server::Impl {
         what = e.what();
       } catch (...) {
       }
-      send_failure(res, {500, "internal", what});
+      replies.send(res, {500, "internal", what});
     });
     // Refuse an oversized upload before the client sends it (curl waits for 100 Continue).
     http.set_expect_100_continue_handler([this](const Request& req, Response& res) {
       if (req.has_header("Content-Length") &&
-          std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > max_body()) {
+          std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limits.max_body) {
         res.status = 413;
         res.set_header("Connection", "close");
         return 413;
       }
       return 100;
     });
-    http.set_logger([this](const Request& req, const Response& res) { access_log(req, res); });
+    http.set_logger([this](const Request& req, const Response& res) { log.finish(req, res); });
   }
 
-  void access_log(const httplib::Request& req, const httplib::Response& res) {
-    const double seconds = t_log.started ? std::chrono::duration<double>(Clock::now() - t_log.start).count() : 0.0;
-    const std::string route = route_of(req.path);
-    metrics.request(route, req.method, res.status, seconds);
-    if (cfg.log_format != "none") {
-      std::string line;
-      if (cfg.log_format == "json") {
-        nlohmann::json j = {{"ts", iso_now()}, {"method", req.method}, {"path", req.path}, {"status", res.status},
-                            {"ms", std::round(seconds * 1e4) / 10}, {"remote", req.remote_addr}};
-        if (t_log.faces_in >= 0) j["faces_in"] = t_log.faces_in;
-        if (t_log.faces_out >= 0) j["faces"] = t_log.faces_out;
-        if (t_log.pipeline_s >= 0) {
-          j["queue_ms"] = std::round(t_log.queue_s * 1e4) / 10;
-          j["pipeline_ms"] = std::round(t_log.pipeline_s * 1e4) / 10;
-        }
-        if (!t_log.error_code.empty()) j["error"] = t_log.error_code;
-        if (!t_log.error_id.empty()) j["id"] = t_log.error_id;
-        line = safe_dump(j);
-      } else {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.1fms", seconds * 1e3);
-        std::ostringstream s;
-        s << iso_now() << " " << req.method << " " << req.path << " " << res.status << " " << buf;
-        if (t_log.faces_in >= 0) s << " faces_in=" << t_log.faces_in;
-        if (t_log.faces_out >= 0) s << " faces=" << t_log.faces_out;
-        if (t_log.pipeline_s >= 0) s << " queue_ms=" << std::round(t_log.queue_s * 1e4) / 10
-                                     << " pipeline_ms=" << std::round(t_log.pipeline_s * 1e4) / 10;
-        if (!t_log.error_code.empty()) s << " error=" << t_log.error_code;
-        if (!t_log.error_id.empty()) s << " id=" << t_log.error_id;
-        line = s.str();
-      }
-      // One write per line (std::cerr is unbuffered): main.cpp's own messages cannot land
-      // between the line and its newline (seen as two records on one line under ASan).
-      line += '\n';
-      std::lock_guard<std::mutex> lock(log_mutex);
-      std::cerr << line << std::flush;
-    }
-    // After a big request (the response is sent): glibc keeps freed memory in each thread's arena,
-    // and connections run on many threads, so RSS ratcheted up by each big request's peak
-    // (2,000,001-face 413s: +76 MB each). malloc_trim returns the free pages of every arena.
-    if (t_log.body_bytes >= kTrimAfterBytes || t_log.faces_in >= kTrimAfterFaces || t_log.faces_out >= kTrimAfterFaces)
-      malloc_trim(0);
-    t_log = RequestLog{};
-  }
 };
 
 // ---------------------------------------------------------------------------------------------
