@@ -1,5 +1,5 @@
-// dupin-server: routes, the worker-pool hand-off and the server's lifecycle (docs/design.md
-// "Service"); bodies, replies, the access log and memory estimates have their own files.
+// dupin-server: routes and the server's lifecycle (docs/design.md "Service"); the worker-pool
+// hand-off, bodies, replies, the access log and memory estimates have their own files.
 #include "server.h"
 
 #include <filesystem>
@@ -29,6 +29,7 @@
 #include "request.h"
 #include "memory_budget.h"
 #include "memory_estimate.h"
+#include "pipeline_runner.h"
 #include "reply.h"
 #include "worker_pool.h"
 
@@ -39,7 +40,6 @@
 #include "connection.h"
 #include "gzip.h"
 #include "http_pool.h"
-#include "peer.h"
 
 #ifndef DUPIN_VERSION
 #define DUPIN_VERSION "0.0.0"
@@ -85,28 +85,15 @@ bool static_path_ok(const std::string& path, const std::string& prefix, const st
   return !rel.empty() && *rel.begin() != "..";
 }
 
-// One pipeline run handed from a connection thread to a worker.
-struct Job {
-  CancelToken token;
-  api::RemeshRequest request;
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool done = false;
-  std::optional<PipelineResult> result;
-  std::exception_ptr error;
-  Clock::time_point submitted = Clock::now(), started, finished;
-  std::unique_ptr<Reservation> memory;  //!< the pipeline's estimate, held until the job ends (not the answer)
-};
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 
 struct Server::Impl {
   ServerConfig cfg;
-  WorkerPool pool;
   Metrics metrics;
   MemoryBudget budget;
+  PipelineRunner runner;  // after the budget: queued jobs hold reservations in it
   const BodyLimits limits;
   AccessLog log;
   FailureReplies replies;
@@ -115,11 +102,6 @@ struct Server::Impl {
   int port = -1;
   std::atomic<bool> draining{false};
   std::atomic<int> in_flight{0};
-  std::mutex hook_mutex;
-  std::function<void(const CancelToken&)> test_hook;
-  // Tokens of every job submitted and not finished, so the drain can cancel them at its deadline.
-  std::mutex jobs_mutex;
-  std::set<CancelToken*> job_tokens;
   std::mutex listen_mutex;
   std::condition_variable listen_cv;
   bool listening = false;
@@ -133,7 +115,7 @@ struct Server::Impl {
   }
 
   explicit Impl(ServerConfig c)
-      : cfg(std::move(c)), pool(cfg.effective_workers(), cfg.queue), budget(cfg.memory_budget_bytes()),
+      : cfg(std::move(c)), budget(cfg.memory_budget_bytes()), runner(cfg, budget, metrics),
         limits(BodyLimits::from(cfg)), log(cfg.log_format, metrics), replies(log, metrics, cfg.retry_after_s),
         http(connection_limits(cfg)) {
     http.on_refused = [this](int status, const std::string& code) {
@@ -150,176 +132,6 @@ struct Server::Impl {
     http.set_write_timeout(30, 0);
     http.set_payload_max_length(limits.max_body);
     routes();
-  }
-
-  // -- running a pipeline -------------------------------------------------------------------
-
-  struct Outcome {
-    std::optional<PipelineResult> result;
-    Failure failure;
-  };
-
-  void apply_limits(api::RemeshRequest& r) {
-    if (r.request_params.is_object())
-      for (auto it = r.request_params.begin(); it != r.request_params.end(); ++it)
-        if (it.key().rfind("_test_", 0) == 0 && !cfg.test_hooks)
-          throw InvalidInput("params: unknown parameter '" + it.key() + "' (GET /v1/info lists them)", "params." + it.key());
-    r.options.validate.max_faces = std::min(r.options.validate.max_faces, cfg.max_faces);
-    const long long max_f = r.options.validate.max_faces;
-    // Each face is at least one triangle: a raw count above the limit is too large already.
-    if (static_cast<long long>(r.mesh.F.size()) > max_f)
-      throw TooLarge("request: " + std::to_string(r.mesh.F.size()) + " faces exceed the limit of " + std::to_string(max_f), "faces");
-    if (static_cast<long long>(r.mesh.V.size()) > 3 * max_f + 3)
-      throw TooLarge("request: " + std::to_string(r.mesh.V.size()) + " vertices exceed the limit of " +
-                         std::to_string(3 * max_f + 3), "vertices");
-    request_log().faces_in = static_cast<int>(r.mesh.F.size());
-  }
-
-  // No draining check here: the handlers refuse new requests on arrival, and one that arrived
-  // before SIGTERM is in flight (drain waits for it) even while its body is still being parsed.
-  Outcome run(const httplib::Request& req, api::RemeshRequest&& request, Reservation& parse_mem) {
-    Outcome out;
-    apply_limits(request);
-    const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg.timeout_s) : cfg.timeout_s;
-    double sleep_ms = 0;
-    if (cfg.test_hooks && request.request_params.contains("_test_sleep_ms")) {
-      const auto& v = request.request_params["_test_sleep_ms"];
-      sleep_ms = v.is_number() ? v.get<double>() : std::atof(v.is_string() ? v.get<std::string>().c_str() : "0");
-    }
-    // _test_fail_stage=<stage> (test hooks only): the pipeline throws a plain std::runtime_error
-    // when that stage starts, as a bug in a stage would (reliability tests: 500 with an id).
-    ProgressCallback progress;
-    if (cfg.test_hooks && request.request_params.contains("_test_fail_stage")) {
-      const auto& v = request.request_params["_test_fail_stage"];
-      std::string stage = v.is_string() ? v.get<std::string>() : v.dump();
-      progress = [stage](const std::string& name, double) {
-        if (name == stage) throw std::runtime_error("test hook: failure injected into stage " + name);
-      };
-    }
-    std::function<void(const CancelToken&)> hook;
-    {
-      std::lock_guard<std::mutex> lock(hook_mutex);
-      hook = test_hook;
-    }
-    auto job = std::make_shared<Job>();
-    job->request = std::move(request);
-    job->request.options.max_output_faces = cfg.max_output_faces;
-    // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
-    // a 504: a cancelled stage still holds its memory until it notices.
-    parse_mem.resize(0);
-    job->memory = std::make_unique<Reservation>(budget);
-    if (const size_t est = pipeline_estimate(job->request); !job->memory->resize(est)) {
-      metrics.rejected("memory");
-      out.failure = over_budget(budget, est);
-      out.failure.close = false;
-      return out;
-    }
-    {
-      std::lock_guard<std::mutex> lock(jobs_mutex);
-      job_tokens.insert(&job->token);
-    }
-    const bool accepted = pool.try_submit([this, job, hook, sleep_ms, progress] {
-      job->started = Clock::now();
-      try {
-        check_cancel(&job->token, "server");
-        if (hook) hook(job->token);
-        for (auto until = Clock::now() + std::chrono::microseconds(static_cast<long long>(sleep_ms * 1000));
-             Clock::now() < until;) {
-          check_cancel(&job->token, "server");
-          std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        auto r = run_pipeline(job->request.mesh, job->request.options, progress, &job->token);
-        std::lock_guard<std::mutex> lock(job->mutex);
-        job->result = std::move(r);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(job->mutex);
-        job->error = std::current_exception();
-      }
-      {
-        std::lock_guard<std::mutex> lock(jobs_mutex);
-        job_tokens.erase(&job->token);
-      }
-      job->memory.reset();
-      std::lock_guard<std::mutex> lock(job->mutex);
-      job->finished = Clock::now();
-      job->done = true;
-      job->cv.notify_all();
-    });
-    if (!accepted) {
-      {
-        std::lock_guard<std::mutex> lock(jobs_mutex);
-        job_tokens.erase(&job->token);
-      }
-      metrics.rejected("queue_full");
-      out.failure = Failure(503, "busy", "server: all " + std::to_string(pool.workers()) + " workers busy and " +
-                                      std::to_string(pool.capacity()) + " jobs queued; retry later").retry_later();
-      return out;
-    }
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
-    int fd = -2;  // looked up on the first tick: most requests finish before
-    std::unique_lock<std::mutex> lock(job->mutex);
-    while (!job->done) {
-      job->cv.wait_for(lock, std::chrono::milliseconds(25));
-      if (job->done) break;
-      if (Clock::now() >= deadline) {
-        job->token.cancel();
-        metrics.cancelled("timeout");
-        std::ostringstream m;
-        m << "server: the request took longer than " << timeout << " s and was cancelled";
-        out.failure = {504, "timeout", m.str(), "params.timeout_s"};
-        return out;
-      }
-      if (fd == -2) {
-        lock.unlock();
-        fd = find_connection_fd(req);
-        lock.lock();
-      }
-      if (peer_gone(fd)) {
-        job->token.cancel();
-        metrics.cancelled("disconnect");
-        out.failure = Failure(499, "cancelled", "server: client closed the connection").close_connection();
-        return out;
-      }
-    }
-    if (job->result) {
-      out.result = std::move(job->result);
-      for (auto& t : out.result->times) metrics.stage(t.stage, t.seconds);
-      request_log().faces_out = out.result->mesh.num_faces();
-      request_log().queue_s = std::chrono::duration<double>(job->started - job->submitted).count();
-      request_log().pipeline_s = std::chrono::duration<double>(job->finished - job->started).count();
-      return out;
-    }
-    try {
-      std::rethrow_exception(job->error);
-    } catch (const Error& e) {
-      out.failure = failure_from(e);
-    } catch (const std::bad_alloc&) {
-      out.failure = {500, "internal", "out of memory"};
-    } catch (const std::exception& e) {
-      out.failure = {500, "internal", std::string("pipeline: ") + e.what()};
-    } catch (...) {
-      out.failure = {500, "internal", "pipeline: unknown exception"};
-    }
-    return out;
-  }
-
-  // Parses with `parse`, runs, and turns every exception into a Failure.
-  template <class Parse>
-  Outcome parse_and_run(const httplib::Request& req, Reservation& mem, Parse&& parse) {
-    Outcome out;
-    try {
-      api::RemeshRequest r = parse();
-      return run(req, std::move(r), mem);
-    } catch (const Error& e) {
-      out.failure = failure_from(e);
-    } catch (const nlohmann::json::exception& e) {
-      out.failure = {400, "invalid_input", std::string("request: ") + e.what(), "body"};
-    } catch (const std::bad_alloc&) {
-      out.failure = {413, "too_large", "request: not enough memory for this mesh", "body"};
-    } catch (const std::exception& e) {
-      out.failure = {500, "internal", std::string("request: ") + e.what()};
-    }
-    return out;
   }
 
   // -- endpoints ----------------------------------------------------------------------------
@@ -343,7 +155,7 @@ struct Server::Impl {
     const api::ResponseFormat want = api::response_format(req.get_header_value("Accept"));
     std::multimap<std::string, std::string> query(req.params.begin(), req.params.end());
 
-    Outcome out = parse_and_run(req, mem, [&] {
+    PipelineRunner::Outcome out = runner.parse_and_run(req, mem, [&] {
       nlohmann::json qp = api::params_from_query(query);
       MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
       if (fmt == MeshFormat::Unknown)
@@ -430,7 +242,7 @@ struct Server::Impl {
     std::string body;
     Reservation mem(budget);
     if (auto f = read_body(req, reader, limits, budget, body, mem)) return hops_failure(res, *f);
-    Outcome out = parse_and_run(req, mem, [&] {
+    PipelineRunner::Outcome out = runner.parse_and_run(req, mem, [&] {
       reserve_or_throw(mem, budget, (kBodyFactor + kHopsDomPerBodyByte) * body.size());
       // Depth-bounded while parsing: a deep value would overflow the stack when copied.
       nlohmann::json j = parse_json_bounded(body, "hops", "body");
@@ -475,8 +287,8 @@ struct Server::Impl {
                                              {"bytes_per_triangle_tpi", kPerTriangleTpi},
                                              {"bytes_per_output_face", kPerOutputFace}}},
                         {"timeout_s", cfg.timeout_s},
-                        {"workers", pool.workers()},
-                        {"queue", pool.capacity()}}},
+                        {"workers", runner.pool().workers()},
+                        {"queue", runner.pool().capacity()}}},
             {"formats", {{"request", {"application/json", "model/obj", "text/plain", "model/ply", "model/off", "model/stl",
                                       "application/octet-stream"}},
                          {"response", {"application/json", "model/obj", "model/ply", "model/off", "model/stl",
@@ -518,12 +330,12 @@ struct Server::Impl {
       res.set_redirect("/viewer/");
     });
     http.Get("/readyz", [this](const Request&, Response& res) {
-      nlohmann::json j = {{"workers", pool.workers()}, {"workers_busy", pool.busy()}, {"queue_depth", pool.queued()},
-                          {"queue_capacity", pool.capacity()}};
+      nlohmann::json j = {{"workers", runner.pool().workers()}, {"workers_busy", runner.pool().busy()}, {"queue_depth", runner.pool().queued()},
+                          {"queue_capacity", runner.pool().capacity()}};
       if (draining) {
         j["status"] = "draining";
         send_json(res, 503, j);
-      } else if (pool.saturated()) {
+      } else if (runner.pool().saturated()) {
         j["status"] = "saturated";
         send_json(res, 503, j);
         res.set_header("Retry-After", retry_after_header(cfg.retry_after_s));
@@ -533,7 +345,7 @@ struct Server::Impl {
       }
     });
     http.Get("/metrics", [this](const Request&, Response& res) {
-      res.set_content(metrics.render(pool.queued(), pool.capacity(), pool.busy(), pool.workers(), in_flight, draining),
+      res.set_content(metrics.render(runner.pool().queued(), runner.pool().capacity(), runner.pool().busy(), runner.pool().workers(), in_flight, draining),
                       "text/plain; version=0.0.4; charset=utf-8");
     });
     http.Get("/v1/info", [this](const Request&, Response& res) { send_json(res, 200, info()); });
@@ -638,20 +450,17 @@ int Server::start() {
 bool Server::drain_and_stop() {
   auto& i = *impl_;
   i.draining = true;
-  const auto idle = [&] { return i.in_flight == 0 && i.pool.busy() == 0 && i.pool.queued() == 0; };
+  const auto idle = [&] { return i.in_flight == 0 && i.runner.pool().busy() == 0 && i.runner.pool().queued() == 0; };
   const auto wait_until = [&](Clock::time_point until) {
     while (Clock::now() < until && !idle()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   };
   wait_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i.cfg.effective_drain_timeout())));
   if (!idle()) {
     // The deadline is a bound on exit: cancel what is left and give the stages a second to notice.
-    {
-      std::lock_guard<std::mutex> lock(i.jobs_mutex);
-      for (CancelToken* t : i.job_tokens) t->cancel();
-    }
+    i.runner.cancel_all();
     wait_until(Clock::now() + std::chrono::seconds(1));
   }
-  const bool clean = i.pool.busy() == 0 && i.pool.queued() == 0;
+  const bool clean = i.runner.pool().busy() == 0 && i.runner.pool().queued() == 0;
   i.http.stop();
   return clean;
 }
@@ -662,13 +471,12 @@ void Server::stop() {
 
 int Server::port() const { return impl_->port; }
 bool Server::draining() const { return impl_->draining; }
-int Server::busy_workers() const { return impl_->pool.busy() + impl_->pool.queued(); }
+int Server::busy_workers() const { return impl_->runner.pool().busy() + impl_->runner.pool().queued(); }
 const ServerConfig& Server::config() const { return impl_->cfg; }
 Metrics& Server::metrics() { return impl_->metrics; }
 
 void Server::set_test_hook(std::function<void(const CancelToken&)> hook) {
-  std::lock_guard<std::mutex> lock(impl_->hook_mutex);
-  impl_->test_hook = std::move(hook);
+  impl_->runner.set_test_hook(std::move(hook));
 }
 
 }  // namespace dupin::server

@@ -1,0 +1,232 @@
+// The worker-pool hand-off of dupin-server: limits, memory, deadline, disconnect, failures.
+#include "pipeline_runner.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <sstream>
+#include <thread>
+
+#include "access_log.h"
+#include "core/errors.h"
+#include "memory_estimate.h"
+#include "metrics.h"
+#include "peer.h"
+
+namespace dupin::server {
+
+using Clock = std::chrono::steady_clock;
+
+// One pipeline run handed from a connection thread to a worker.
+struct PipelineRunner::Job {
+  CancelToken token;
+  api::RemeshRequest request;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  std::optional<PipelineResult> result;
+  std::exception_ptr error;
+  Clock::time_point submitted = Clock::now(), started, finished;
+  std::unique_ptr<Reservation> memory;  //!< the pipeline's estimate, held until the job ends (not the answer)
+};
+
+// What the _test_* params (test hooks only) and set_test_hook ask of one job.
+struct PipelineRunner::TestHooks {
+  double sleep_ms = 0;      //!< _test_sleep_ms: the worker waits this long (cancellable) first
+  ProgressCallback progress;  //!< _test_fail_stage: throws when that stage starts
+  std::function<void(const CancelToken&)> hook;
+};
+
+PipelineRunner::PipelineRunner(const ServerConfig& cfg, MemoryBudget& budget, Metrics& metrics)
+    : cfg_(cfg), budget_(budget), metrics_(metrics), pool_(cfg.effective_workers(), cfg.queue) {}
+
+void PipelineRunner::set_test_hook(std::function<void(const CancelToken&)> hook) {
+  std::lock_guard<std::mutex> lock(hook_mutex_);
+  test_hook_ = std::move(hook);
+}
+
+void PipelineRunner::cancel_all() {
+  std::lock_guard<std::mutex> lock(jobs_mutex_);
+  for (CancelToken* t : job_tokens_) t->cancel();
+}
+
+PipelineRunner::Outcome PipelineRunner::parse_and_run(const httplib::Request& req, Reservation& parse_mem,
+                                                      const std::function<api::RemeshRequest()>& parse) {
+  Outcome out;
+  try {
+    api::RemeshRequest r = parse();
+    return run(req, std::move(r), parse_mem);
+  } catch (const Error& e) {
+    out.failure = failure_from(e);
+  } catch (const nlohmann::json::exception& e) {
+    out.failure = Failure(400, "invalid_input", std::string("request: ") + e.what(), "body");
+  } catch (const std::bad_alloc&) {
+    out.failure = Failure(413, "too_large", "request: not enough memory for this mesh", "body");
+  } catch (const std::exception& e) {
+    out.failure = Failure(500, "internal", std::string("request: ") + e.what());
+  }
+  return out;
+}
+
+void PipelineRunner::apply_limits(api::RemeshRequest& r) const {
+  if (r.request_params.is_object())
+    for (auto it = r.request_params.begin(); it != r.request_params.end(); ++it)
+      if (it.key().rfind("_test_", 0) == 0 && !cfg_.test_hooks)
+        throw InvalidInput("params: unknown parameter '" + it.key() + "' (GET /v1/info lists them)", "params." + it.key());
+  r.options.validate.max_faces = std::min(r.options.validate.max_faces, cfg_.max_faces);
+  const long long max_f = r.options.validate.max_faces;
+  // Each face is at least one triangle: a raw count above the limit is too large already.
+  if (static_cast<long long>(r.mesh.F.size()) > max_f)
+    throw TooLarge("request: " + std::to_string(r.mesh.F.size()) + " faces exceed the limit of " + std::to_string(max_f), "faces");
+  if (static_cast<long long>(r.mesh.V.size()) > 3 * max_f + 3)
+    throw TooLarge("request: " + std::to_string(r.mesh.V.size()) + " vertices exceed the limit of " +
+                       std::to_string(3 * max_f + 3), "vertices");
+  request_log().faces_in = static_cast<int>(r.mesh.F.size());
+}
+
+PipelineRunner::TestHooks PipelineRunner::test_hooks(const api::RemeshRequest& r) {
+  TestHooks h;
+  if (cfg_.test_hooks && r.request_params.contains("_test_sleep_ms")) {
+    const auto& v = r.request_params.at("_test_sleep_ms");
+    h.sleep_ms = v.is_number() ? v.get<double>() : std::atof(v.is_string() ? v.get<std::string>().c_str() : "0");
+  }
+  // A plain std::runtime_error, as a bug in a stage would throw (reliability tests: 500 with an id).
+  if (cfg_.test_hooks && r.request_params.contains("_test_fail_stage")) {
+    const auto& v = r.request_params.at("_test_fail_stage");
+    std::string stage = v.is_string() ? v.get<std::string>() : v.dump();
+    h.progress = [stage](const std::string& name, double) {
+      if (name == stage) throw std::runtime_error("test hook: failure injected into stage " + name);
+    };
+  }
+  std::lock_guard<std::mutex> lock(hook_mutex_);
+  h.hook = test_hook_;
+  return h;
+}
+
+PipelineRunner::Outcome PipelineRunner::run(const httplib::Request& req, api::RemeshRequest&& request,
+                                            Reservation& parse_mem) {
+  apply_limits(request);
+  const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg_.timeout_s) : cfg_.timeout_s;
+  const TestHooks hooks = test_hooks(request);
+  auto job = std::make_shared<Job>();
+  job->request = std::move(request);
+  job->request.options.max_output_faces = cfg_.max_output_faces;
+  // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
+  // a 504: a cancelled stage still holds its memory until it notices.
+  parse_mem.resize(0);
+  job->memory = std::make_unique<Reservation>(budget_);
+  if (const size_t est = pipeline_estimate(job->request); !job->memory->resize(est)) {
+    metrics_.rejected("memory");
+    Outcome out;
+    out.failure = over_budget(budget_, est);
+    out.failure.close = false;
+    return out;
+  }
+  if (auto f = submit(job, hooks)) return {std::nullopt, std::move(*f)};
+  if (auto f = wait(*job, req, timeout)) return {std::nullopt, std::move(*f)};
+  return collect(*job);
+}
+
+std::optional<Failure> PipelineRunner::submit(const std::shared_ptr<Job>& job, const TestHooks& hooks) {
+  {
+    std::lock_guard<std::mutex> lock(jobs_mutex_);
+    job_tokens_.insert(&job->token);
+  }
+  if (pool_.try_submit([this, job, hooks] { execute(*job, hooks); })) return std::nullopt;
+  {
+    std::lock_guard<std::mutex> lock(jobs_mutex_);
+    job_tokens_.erase(&job->token);
+  }
+  metrics_.rejected("queue_full");
+  return Failure(503, "busy",
+                 "server: all " + std::to_string(pool_.workers()) + " workers busy and " +
+                     std::to_string(pool_.capacity()) + " jobs queued; retry later")
+      .retry_later();
+}
+
+// On the worker.
+void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
+  job.started = Clock::now();
+  try {
+    check_cancel(&job.token, "server");
+    if (hooks.hook) hooks.hook(job.token);
+    for (auto until = Clock::now() + std::chrono::microseconds(static_cast<long long>(hooks.sleep_ms * 1000));
+         Clock::now() < until;) {
+      check_cancel(&job.token, "server");
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    auto r = run_pipeline(job.request.mesh, job.request.options, hooks.progress, &job.token);
+    std::lock_guard<std::mutex> lock(job.mutex);
+    job.result = std::move(r);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    job.error = std::current_exception();
+  }
+  {
+    std::lock_guard<std::mutex> lock(jobs_mutex_);
+    job_tokens_.erase(&job.token);
+  }
+  job.memory.reset();
+  std::lock_guard<std::mutex> lock(job.mutex);
+  job.finished = Clock::now();
+  job.done = true;
+  job.cv.notify_all();
+}
+
+// On the connection thread until the job is done; a failure when the deadline passes or the
+// client goes first (the job is then cancelled and left to end on its worker).
+std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& req, double timeout) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
+  int fd = -2;  // looked up on the first tick: most requests finish before
+  std::unique_lock<std::mutex> lock(job.mutex);
+  while (!job.done) {
+    job.cv.wait_for(lock, std::chrono::milliseconds(25));
+    if (job.done) break;
+    if (Clock::now() >= deadline) {
+      job.token.cancel();
+      metrics_.cancelled("timeout");
+      std::ostringstream m;
+      m << "server: the request took longer than " << timeout << " s and was cancelled";
+      return Failure(504, "timeout", m.str(), "params.timeout_s");
+    }
+    if (fd == -2) {
+      lock.unlock();
+      fd = find_connection_fd(req);
+      lock.lock();
+    }
+    if (peer_gone(fd)) {
+      job.token.cancel();
+      metrics_.cancelled("disconnect");
+      return Failure(499, "cancelled", "server: client closed the connection").close_connection();
+    }
+  }
+  return std::nullopt;
+}
+
+PipelineRunner::Outcome PipelineRunner::collect(Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  Outcome out;
+  if (job.result) {
+    out.result = std::move(job.result);
+    for (auto& t : out.result->times) metrics_.stage(t.stage, t.seconds);
+    RequestLog& log = request_log();
+    log.faces_out = out.result->mesh.num_faces();
+    log.queue_s = std::chrono::duration<double>(job.started - job.submitted).count();
+    log.pipeline_s = std::chrono::duration<double>(job.finished - job.started).count();
+    return out;
+  }
+  try {
+    std::rethrow_exception(job.error);
+  } catch (const Error& e) {
+    out.failure = failure_from(e);
+  } catch (const std::bad_alloc&) {
+    out.failure = Failure(500, "internal", "out of memory");
+  } catch (const std::exception& e) {
+    out.failure = Failure(500, "internal", std::string("pipeline: ") + e.what());
+  } catch (...) {
+    out.failure = Failure(500, "internal", "pipeline: unknown exception");
+  }
+  return out;
+}
+
+}  // namespace dupin::server
