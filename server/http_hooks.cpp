@@ -1,0 +1,124 @@
+// What dupin-server runs around its routes: path guards, error bodies, Expect, the access log.
+#include "http_hooks.h"
+
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include "api.h"
+
+namespace dupin::server {
+namespace {
+
+using httplib::Request;
+using httplib::Response;
+using HandlerResponse = httplib::Server::HandlerResponse;
+
+// The methods each endpoint answers (for 405 and its Allow header); empty for unknown paths.
+std::string allowed_methods(const std::string& path) {
+  if (path == "/v1/remesh" || path == "/solve") return "POST";
+  if (path == "/remesh") return "GET, POST";
+  if (path == "/v1/info" || path == "/livez" || path == "/readyz" || path == "/metrics" || path == "/" || path == "/viewer")
+    return "GET";
+  return {};
+}
+
+// A static-file path the viewer may serve: httplib decodes %00 into a NUL that the file system
+// call then truncates at ("index.html\0.png" opened index.html), so the decoded path is checked
+// before it reaches the file handler: no control bytes, no backslash, no "." or ".." segment, and
+// the resolved file (symlinks followed) inside the folder.
+bool static_path_ok(const std::string& path, const std::string& prefix, const std::string& dir) {
+  for (unsigned char c : path)
+    if (c < 0x20 || c == 0x7f || c == '\\') return false;
+  std::string rest = path.substr(prefix.size());
+  size_t start = 0;
+  while (start <= rest.size()) {
+    size_t end = rest.find('/', start);
+    if (end == std::string::npos) end = rest.size();
+    const std::string seg = rest.substr(start, end - start);
+    if (seg == "." || seg == "..") return false;
+    start = end + 1;
+  }
+  std::error_code ec;
+  const auto root = std::filesystem::weakly_canonical(dir, ec);
+  if (ec) return false;
+  const auto file = std::filesystem::weakly_canonical(root / rest, ec);
+  if (ec) return false;
+  const auto rel = file.lexically_relative(root);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+HandlerResponse before_routing(ServerContext& ctx, bool viewer, const Request& req, Response& res) {
+  ctx.log.begin();
+  // Decoded paths with a NUL or control byte name no resource (and would be truncated).
+  for (unsigned char c : req.path)
+    if (c < 0x20 || c == 0x7f) {
+      ctx.replies.send(res, Failure(400, "invalid_input", "request: the path holds a control character", "path"));
+      return HandlerResponse::Handled;
+    }
+  if (viewer && req.path.rfind("/viewer/", 0) == 0 && !static_path_ok(req.path, "/viewer/", ctx.cfg.viewer_dir)) {
+    ctx.replies.send(res, Failure(404, "not_found", "no such file under /viewer/", "path"));
+    return HandlerResponse::Handled;
+  }
+  return HandlerResponse::Unhandled;
+}
+
+// Statuses httplib sets by itself (404, 400 on a bad request line, 413 from the expect-100
+// check, ...) get the JSON error body too.
+HandlerResponse on_error_status(ServerContext& ctx, const Request& req, Response& res) {
+  if (!res.body.empty()) return HandlerResponse::Unhandled;
+  // A known endpoint asked with a method it does not answer: 405 naming the ones it does.
+  if (const std::string allow = allowed_methods(req.path); res.status == 404 && !allow.empty()) {
+    res.set_header("Allow", allow);
+    ctx.replies.send(res, Failure(405, "method_not_allowed",
+                                  req.method + " is not allowed on " + req.path + " (use " + allow + ")", "method"));
+    return HandlerResponse::Handled;
+  }
+  const int s = res.status;
+  std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 415 ? "unsupported_media_type"
+                   : s == 405 ? "method_not_allowed" : s < 500 ? "invalid_input" : "internal";
+  std::string msg = s == 404 ? "no such endpoint (GET /v1/info lists them)"
+                  : s == 413 ? "request body too large" : "request rejected with HTTP status " + std::to_string(s);
+  request_log().error_code = code;
+  res.set_content(safe_dump(api::error_json(code, msg, s == 413 ? "body" : "")), "application/json");
+  return HandlerResponse::Handled;
+}
+
+void on_exception(ServerContext& ctx, Response& res, std::exception_ptr ep) {
+  std::string what = "unknown exception";
+  try {
+    if (ep) std::rethrow_exception(ep);
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+  }
+  ctx.replies.send(res, Failure(500, "internal", what));
+}
+
+// Refuses an oversized upload before the client sends it (curl waits for 100 Continue).
+int on_expect_100(const ServerContext& ctx, const Request& req, Response& res) {
+  if (req.has_header("Content-Length") &&
+      std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > ctx.limits.max_body) {
+    res.status = 413;
+    res.set_header("Connection", "close");
+    return 413;
+  }
+  return 100;
+}
+
+}  // namespace
+
+void install_http_hooks(HttpServer& http, ServerContext& ctx, bool viewer) {
+  http.set_pre_routing_handler(
+      [&ctx, viewer](const Request& req, Response& res) { return before_routing(ctx, viewer, req, res); });
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [&ctx](const Request& req, Response& res) { return on_error_status(ctx, req, res); }));
+  http.set_exception_handler(
+      [&ctx](const Request&, Response& res, std::exception_ptr ep) { on_exception(ctx, res, std::move(ep)); });
+  http.set_expect_100_continue_handler(
+      [&ctx](const Request& req, Response& res) { return on_expect_100(ctx, req, res); });
+  http.set_logger([&ctx](const Request& req, const Response& res) { ctx.log.finish(req, res); });
+}
+
+}  // namespace dupin::server
