@@ -28,6 +28,7 @@ struct PipelineRunner::Job {
   std::exception_ptr error;
   Clock::time_point submitted = Clock::now(), started, finished;
   std::unique_ptr<Reservation> memory;  //!< the pipeline's estimate, held until the job ends (not the answer)
+  WorkerPool::Ticket ticket = 0;        //!< its name in the pool, to give its worker up when cancelled
 };
 
 // What the _test_* params (test hooks only) and set_test_hook ask of one job.
@@ -132,7 +133,7 @@ std::optional<Failure> PipelineRunner::submit(const std::shared_ptr<Job>& job, c
     std::lock_guard<std::mutex> lock(jobs_mutex_);
     job_tokens_.insert(&job->token);
   }
-  if (pool_.try_submit([this, job, hooks] { execute(*job, hooks); })) return std::nullopt;
+  if (pool_.try_submit([this, job, hooks] { execute(*job, hooks); }, &job->ticket)) return std::nullopt;
   {
     std::lock_guard<std::mutex> lock(jobs_mutex_);
     job_tokens_.erase(&job->token);
@@ -173,6 +174,15 @@ void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
   job.cv.notify_all();
 }
 
+// Every stage checks the token at least every few tens of milliseconds, but one sparse
+// factorisation (parametrization, planarization) of a big mesh cannot be interrupted: a job
+// still running after the grace gives its worker up (it keeps its memory reservation until
+// it ends), so a cancelled request never holds a worker for more than about a second.
+void PipelineRunner::cancel(Job& job) {
+  job.token.cancel();
+  pool_.abandon_after(job.ticket, kCancelGrace);
+}
+
 // On the connection thread until the job is done; a failure when the deadline passes or the
 // client goes first (the job is then cancelled and left to end on its worker).
 std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& req, double timeout) {
@@ -183,7 +193,7 @@ std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& re
     job.cv.wait_for(lock, std::chrono::milliseconds(25));
     if (job.done) break;
     if (Clock::now() >= deadline) {
-      job.token.cancel();
+      cancel(job);
       metrics_.cancelled("timeout");
       std::ostringstream m;
       m << "server: the request took longer than " << timeout << " s and was cancelled";
@@ -195,7 +205,7 @@ std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& re
       lock.lock();
     }
     if (peer_gone(fd)) {
-      job.token.cancel();
+      cancel(job);
       metrics_.cancelled("disconnect");
       return Failure(499, "cancelled", "server: client closed the connection").close_connection();
     }

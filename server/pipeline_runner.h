@@ -54,6 +54,8 @@ class PipelineRunner {
   std::optional<Failure> submit(const std::shared_ptr<Job>& job, const TestHooks& hooks);
   void execute(Job& job, const TestHooks& hooks);
   std::optional<Failure> wait(Job& job, const httplib::Request& req, double timeout);
+  void cancel(Job& job);
+  static constexpr std::chrono::milliseconds kCancelGrace{500};
   Outcome collect(Job& job);
 
   const ServerConfig& cfg_;

@@ -62,7 +62,7 @@ struct Server::Impl {
 
   bool idle() const {
     const WorkerPool& pool = ctx.runner.pool();
-    return ctx.in_flight == 0 && pool.busy() == 0 && pool.queued() == 0;
+    return ctx.in_flight == 0 && pool.busy() == 0 && pool.queued() == 0 && pool.retiring() == 0;
   }
   void wait_until_idle(Clock::time_point until) const {
     while (Clock::now() < until && !idle()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -121,7 +121,7 @@ bool Server::drain_and_stop() {
     i.wait_until_idle(Clock::now() + std::chrono::seconds(1));
   }
   const WorkerPool& pool = i.ctx.runner.pool();
-  const bool clean = pool.busy() == 0 && pool.queued() == 0;
+  const bool clean = pool.busy() == 0 && pool.queued() == 0 && pool.retiring() == 0;
   i.http.stop();
   return clean;
 }
@@ -132,7 +132,10 @@ void Server::stop() {
 
 int Server::port() const { return impl_->port; }
 bool Server::draining() const { return impl_->ctx.draining; }
-int Server::busy_workers() const { return impl_->ctx.runner.pool().busy() + impl_->ctx.runner.pool().queued(); }
+int Server::busy_workers() const {
+  const WorkerPool& pool = impl_->ctx.runner.pool();
+  return pool.busy() + pool.queued() + pool.retiring();
+}
 const ServerConfig& Server::config() const { return impl_->ctx.cfg; }
 Metrics& Server::metrics() { return impl_->ctx.metrics; }
 

@@ -673,3 +673,45 @@ TEST(ServerHops, PathKeys) {
 }
 
 }  // namespace
+
+// A stage that ignores its cancel (one long sparse factorisation cannot be interrupted): after
+// the 504 the worker is given up within a second, so the next request runs at once instead of
+// waiting for the stuck one or getting a 503.
+TEST(ServerCancel, AStageThatIgnoresItsCancelFreesTheWorkerWithinASecond) {
+  server::ServerConfig cfg;
+  cfg.host = "127.0.0.1";
+  cfg.port = 0;
+  cfg.workers = 1;
+  cfg.queue = 0;
+  cfg.log_format = "none";
+  server::Server srv(cfg);
+  const int port = srv.start();
+  std::atomic<bool> first{true}, stuck_done{false};
+  srv.set_test_hook([&](const CancelToken&) {
+    if (!first.exchange(false)) return;
+    std::this_thread::sleep_for(4s);  // deaf to the token
+    stuck_done = true;
+  });
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(30, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto slow = c.Post("/v1/remesh", remesh_body(sphere(8), {{"method", "tpi"}, {"timeout_s", 0.3}}).dump(), "application/json");
+  ASSERT_TRUE(slow);
+  EXPECT_EQ(slow->status, 504);
+  const auto t504 = std::chrono::steady_clock::now();
+  EXPECT_LT(t504 - t0, 2s);
+  int status = 0;
+  // Without the hand-over this is 503 (the only worker busy, no queue) until the stuck job ends.
+  while (std::chrono::steady_clock::now() - t504 < 3s) {
+    auto next = c.Post("/v1/remesh", remesh_body(sphere(8), {{"method", "tpi"}}).dump(), "application/json");
+    ASSERT_TRUE(next);
+    status = next->status;
+    if (status != 503) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(status, 200);
+  EXPECT_LT(std::chrono::steady_clock::now() - t504, 1s) << "the worker was not freed within a second";
+  EXPECT_FALSE(stuck_done) << "the next request waited for the stuck one";
+  for (int w = 0; w < 500 && !stuck_done; ++w) std::this_thread::sleep_for(10ms);
+  srv.stop();
+}
