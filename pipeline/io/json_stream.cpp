@@ -326,7 +326,7 @@ StreamedJson parse_json_streaming(std::string_view text, const JsonStreamLimits&
 RawMesh read_json_mesh(std::string_view text, long long max_faces) {
   StreamedJson s;
   try {
-    s = parse_json_streaming(text, {.max_faces = max_faces}, "io: json");
+    s = parse_json_streaming(text, {.max_faces = max_faces, .on_memory = {}}, "io: json");
   } catch (const InvalidInput& e) {
     throw IOError(e.what());
   }

@@ -716,11 +716,11 @@ RawMesh read_draco(Sv s, long long max_faces) {
   for (uint32_t i = 0; i < pos->size(); ++i) {
     bool ok;
     if (dt == draco::DT_FLOAT32) {
-      std::array<float, 3> c;
+      std::array<float, 3> c{};  // zeroed: copied into m.V[i] before `ok` is checked
       ok = pos->GetValue<float, 3>(draco::AttributeValueIndex(i), &c);
       m.V[i] = Vec3(c[0], c[1], c[2]);
     } else {
-      std::array<double, 3> c;
+      std::array<double, 3> c{};
       ok = pos->GetValue<double, 3>(draco::AttributeValueIndex(i), &c);
       m.V[i] = Vec3(c[0], c[1], c[2]);
     }
