@@ -11,6 +11,7 @@
 #include "api.h"
 #include "core/errors.h"
 #include "io/json_stream.h"
+#include "media_type.h"
 
 namespace dupin::api {
 namespace {

@@ -23,6 +23,7 @@
 #include "hops.h"
 #include "io/json_stream.h"
 #include "io/mesh_io.h"
+#include "media_type.h"
 #include "metrics.h"
 #include "pipeline.h"
 #include "request.h"
@@ -738,7 +739,7 @@ struct Server::Impl {
 
     Outcome out = parse_and_run(req, mem, [&] {
       nlohmann::json qp = api::params_from_query(query);
-      MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
+      MeshFormat fmt = ct.empty() ? sniff_format(body) : api::format_from_content_type(ct);
       if (fmt == MeshFormat::Unknown)
         throw Error("unsupported_media_type",
                     "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "

@@ -254,7 +254,7 @@ TEST(IoJson, ErrorsNameTheElement) {
   EXPECT_THROW(read_mesh_from_memory("{\"vertices\": [", MeshFormat::Json), IOError);
 }
 
-TEST(IoFormat, ExtensionContentTypeSniff) {
+TEST(IoFormat, ExtensionAndSniff) {
   EXPECT_EQ(format_from_extension("a/b.c/Model.OBJ"), MeshFormat::Obj);
   EXPECT_EQ(format_from_extension("x.off"), MeshFormat::Off);
   EXPECT_EQ(format_from_extension("x.Ply"), MeshFormat::Ply);
@@ -262,17 +262,6 @@ TEST(IoFormat, ExtensionContentTypeSniff) {
   EXPECT_EQ(format_from_extension("x.drc"), MeshFormat::Draco);
   EXPECT_EQ(format_from_extension("x.json"), MeshFormat::Json);
   EXPECT_EQ(format_from_extension("dir.obj/noext"), MeshFormat::Unknown);
-  EXPECT_EQ(format_from_content_type("model/obj"), MeshFormat::Obj);
-  EXPECT_EQ(format_from_content_type("text/plain; charset=utf-8"), MeshFormat::Obj);
-  EXPECT_EQ(format_from_content_type("application/octet-stream"), MeshFormat::Draco);
-  EXPECT_EQ(format_from_content_type("application/draco"), MeshFormat::Draco);
-  EXPECT_EQ(format_from_content_type("model/stl"), MeshFormat::Stl);
-  EXPECT_EQ(format_from_content_type("application/sla"), MeshFormat::Stl);
-  EXPECT_EQ(format_from_content_type("Model/PLY"), MeshFormat::Ply);
-  EXPECT_EQ(format_from_content_type("application/ply"), MeshFormat::Ply);
-  EXPECT_EQ(format_from_content_type("model/off"), MeshFormat::Off);
-  EXPECT_EQ(format_from_content_type("application/json"), MeshFormat::Json);
-  EXPECT_EQ(format_from_content_type("image/png"), MeshFormat::Unknown);
   auto m = mixed_mesh();
   EXPECT_EQ(sniff_format(write_mesh_to_memory(m, MeshFormat::Obj)), MeshFormat::Obj);
   EXPECT_EQ(sniff_format(write_mesh_to_memory(m, MeshFormat::Off)), MeshFormat::Off);

@@ -24,24 +24,6 @@ MeshFormat format_from_extension(const std::string& path) {
   return MeshFormat::Unknown;
 }
 
-MeshFormat format_from_content_type(const std::string& ct) {
-  std::string t = lower(Sv(ct).substr(0, ct.find(';')));  // drop "; charset=..."
-  while (!t.empty() && is_ws(t.back())) t.pop_back();
-  t.erase(0, std::min(t.size(), t.find_first_not_of(" \t")));
-  if (t == "model/obj" || t == "text/plain" || t == "text/x-obj" || t == "application/x-tgif") return MeshFormat::Obj;
-  if (t == "model/off" || t == "application/off") return MeshFormat::Off;
-  if (t == "model/ply" || t == "application/ply" || t == "model/x-ply") return MeshFormat::Ply;
-  if (t == "model/stl" || t == "application/sla" || t == "model/x.stl-binary" ||
-      t == "model/x.stl-ascii" || t == "application/vnd.ms-pki.stl")
-    return MeshFormat::Stl;
-  if (t == "application/draco" || t == "model/draco" || t == "model/x-draco" ||
-      t == "application/octet-stream")
-    return MeshFormat::Draco;
-  if (t == "application/json" || t == "text/json") return MeshFormat::Json;
-  return MeshFormat::Unknown;
-}
-
-
 MeshFormat sniff_format(const std::string& bytes) {
   Sv s(bytes);
   if (s.substr(0, 5) == "DRACO") return MeshFormat::Draco;

@@ -24,7 +24,6 @@ namespace dupin {
 
 enum class MeshFormat { Obj, Off, Ply, Stl, Draco, Json, Unknown };
 MeshFormat format_from_extension(const std::string& path);   //!< by file name suffix
-MeshFormat format_from_content_type(const std::string& ct);  //!< by HTTP media type
 MeshFormat sniff_format(const std::string& bytes);           //!< by leading bytes
 const char* to_string(MeshFormat f);
 
