@@ -42,10 +42,11 @@ struct ValidatedMesh {
   ValidationReport report;
 };
 
-//! Order of work (linear time): empty / face limit / finite coordinates / indices → weld (spatial
-//! hash grid) → collapse repeated corners → triangulate (ear clipping, best-fit plane) → drop
-//! zero-area and duplicate triangles → non-manifold edges → orientation (BFS per component,
-//! majority kept; closed components face outward) → non-manifold vertices → drop unreferenced.
+//! Runs the passes of repair.h in order (linear time): empty / face limit / finite coordinates /
+//! indices → weld (spatial hash grid) → collapse repeated corners → triangulate (ear clipping,
+//! best-fit plane) → drop zero-area and duplicate triangles → non-manifold edges → orientation
+//! (BFS per component, majority kept; closed components face outward) → non-manifold vertices →
+//! drop unreferenced.
 //! Element names in messages are input indices ("faces[7]" is raw.F[7], "vertices[3]" raw.V[3]).
 //! Throws InvalidInput (NaN/Inf, index out of range or negative, a vertex repeated in a face,
 //! face with < 3 vertices, empty), TooLarge (face limit), TopologyError (non-manifold edge/vertex,
