@@ -8,6 +8,7 @@
 #include "gzip.h"
 #include "io/json_stream.h"
 #include "io/mesh_io.h"
+#include "media_type.h"
 #include "memory_estimate.h"
 
 #ifndef DUPIN_VERSION
@@ -99,7 +100,7 @@ void RestRoutes::remesh(const Request& req, Response& res, const httplib::Conten
 api::RemeshRequest RestRoutes::parse(const Request& req, std::string& body, Reservation& mem) const {
   const std::string ct = api::media_type(req.get_header_value("Content-Type"));
   const nlohmann::json qp = api::params_from_query(req.params);
-  const MeshFormat fmt = ct.empty() ? sniff_format(body) : format_from_content_type(ct);
+  const MeshFormat fmt = ct.empty() ? sniff_format(body) : api::format_from_content_type(ct);
   if (fmt == MeshFormat::Unknown)
     throw Error("unsupported_media_type",
                 "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
