@@ -13,12 +13,6 @@ using namespace dupin::test;
 
 namespace {
 
-const Repair* find_repair(const ValidationReport& r, const std::string& kind) {
-  for (const auto& x : r.repairs)
-    if (x.kind == kind) return &x;
-  return nullptr;
-}
-
 // Soup as the passes after triangulate_faces see it: every element its own source.
 TriangleSoup soup(std::vector<Vec3> V, std::vector<std::array<int, 3>> T) {
   TriangleSoup s;

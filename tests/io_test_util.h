@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/mesh.h"
+#include "io/validate.h"
 
 namespace dupin::test {
 
@@ -103,5 +104,12 @@ E expect_error(Fn&& fn) {
 }
 
 inline bool contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
+
+//! The repair of `kind` in a validation report, or null.
+inline const Repair* find_repair(const ValidationReport& r, const std::string& kind) {
+  for (const auto& x : r.repairs)
+    if (x.kind == kind) return &x;
+  return nullptr;
+}
 
 }  // namespace dupin::test

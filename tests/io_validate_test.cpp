@@ -18,12 +18,6 @@ using namespace dupin::test;
 
 namespace {
 
-const Repair* find_repair(const ValidationReport& r, const std::string& kind) {
-  for (const auto& x : r.repairs)
-    if (x.kind == kind) return &x;
-  return nullptr;
-}
-
 PolyMesh triangle_pair() {  // unit square as two triangles
   PolyMesh m;
   m.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};

@@ -597,14 +597,19 @@ TEST_F(ServerTest, ServerMatchesOpenApi) {
 
 // -- graceful drain (own server: it ends) -------------------------------------------------------
 
-TEST(ServerDrain, DrainFinishesInFlightAndRefusesNewWork) {
+// A server of its own on a free port with one worker.
+server::ServerConfig one_worker(int queue) {
   server::ServerConfig cfg;
   cfg.host = "127.0.0.1";
   cfg.port = 0;
   cfg.workers = 1;
-  cfg.queue = 1;
+  cfg.queue = queue;
   cfg.log_format = "none";
-  server::Server srv(cfg);
+  return cfg;
+}
+
+TEST(ServerDrain, DrainFinishesInFlightAndRefusesNewWork) {
+  server::Server srv(one_worker(1));
   const int port = srv.start();
   std::atomic<bool> open{false};
   srv.set_test_hook([&](const CancelToken& t) {
@@ -678,13 +683,7 @@ TEST(ServerHops, PathKeys) {
 // the 504 the worker is given up within a second, so the next request runs at once instead of
 // waiting for the stuck one or getting a 503.
 TEST(ServerCancel, AStageThatIgnoresItsCancelFreesTheWorkerWithinASecond) {
-  server::ServerConfig cfg;
-  cfg.host = "127.0.0.1";
-  cfg.port = 0;
-  cfg.workers = 1;
-  cfg.queue = 0;
-  cfg.log_format = "none";
-  server::Server srv(cfg);
+  server::Server srv(one_worker(0));
   const int port = srv.start();
   std::atomic<bool> first{true}, stuck_done{false};
   srv.set_test_hook([&](const CancelToken&) {
