@@ -683,9 +683,9 @@ TEST(ServerHops, PathKeys) {
 // the 504 the worker is given up within a second, so the next request runs at once instead of
 // waiting for the stuck one or getting a 503.
 TEST(ServerCancel, AStageThatIgnoresItsCancelFreesTheWorkerWithinASecond) {
+  std::atomic<bool> first{true}, stuck_done{false};  // before the server: its hook reads them
   server::Server srv(one_worker(0));
   const int port = srv.start();
-  std::atomic<bool> first{true}, stuck_done{false};
   srv.set_test_hook([&](const CancelToken&) {
     if (!first.exchange(false)) return;
     std::this_thread::sleep_for(4s);  // deaf to the token

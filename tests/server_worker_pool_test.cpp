@@ -21,8 +21,8 @@ bool wait_for(const std::atomic<bool>& done, std::chrono::milliseconds limit) {
 }  // namespace
 
 TEST(WorkerPool, FullPoolRefusesTheNextJob) {
+  std::atomic<bool> release{false}, ran{false};  // before the pool: its jobs read them to the end
   WorkerPool pool(1, 0);
-  std::atomic<bool> release{false}, ran{false};
   ASSERT_TRUE(pool.try_submit([&] { while (!release) std::this_thread::sleep_for(1ms); }));
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(pool.busy(), 1);
@@ -31,8 +31,8 @@ TEST(WorkerPool, FullPoolRefusesTheNextJob) {
 }
 
 TEST(WorkerPool, AStuckCancelledJobGivesItsWorkerUpAfterTheGrace) {
-  WorkerPool pool(1, 0);
   std::atomic<bool> stuck_done{false}, next_done{false};
+  WorkerPool pool(1, 0);
   WorkerPool::Ticket ticket = 0;
   // Ignores its cancel for 1.5 s, like a stage inside one long factorisation.
   ASSERT_TRUE(pool.try_submit([&] { std::this_thread::sleep_for(1500ms); stuck_done = true; }, &ticket));
@@ -64,8 +64,8 @@ TEST(WorkerPool, AJobThatReturnsWithinTheGraceKeepsItsWorker) {
 }
 
 TEST(WorkerPool, RetiringThreadsAreBounded) {
-  WorkerPool pool(1, 0, 1);
   std::atomic<int> finished{0};
+  WorkerPool pool(1, 0, 1);
   WorkerPool::Ticket a = 0, b = 0;
   ASSERT_TRUE(pool.try_submit([&] { std::this_thread::sleep_for(800ms); ++finished; }, &a));
   std::this_thread::sleep_for(30ms);
