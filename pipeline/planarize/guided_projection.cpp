@@ -68,7 +68,6 @@ class GaussNewton {
     equations_ = std::make_unique<NormalEquations>(cols, opt_.max_factor_flops);
   }
 
-  int num_unknowns() const { return num_unknowns_; }
   int factorizations() const { return factorizations_; }
   double factor_flops() const { return factor_flops_; }
 
@@ -145,17 +144,17 @@ class GaussNewton {
     return worst;
   }
 
-  //! Per face: how far it is from done, ≤ 1 when done: its plane distance over `margin` × its
-  //! tolerance, or its paper planarity (percent) over `paper_margin`, whichever is larger. The
+  //! Per face: how far it is from done, ≤ 1 when done: its `ratio` (from worst_ratio) over
+  //! `margin`, or its paper planarity (percent) over `paper_margin`, whichever is larger. The
   //! paper measure divides by a diagonal, so a nearly degenerate boundary cell can be flat to
   //! the tolerance and still score high; such a face takes another (cheap, local) step.
-  double worst_excess(double tol_abs, double tol_rel, double margin, double paper_margin,
+  double worst_excess(const std::vector<double>& ratio, double margin, double paper_margin,
                       std::vector<double>& excess) const {
-    worst_ratio(tol_abs, tol_rel, &excess);
+    excess = ratio;
     double worst = 0;
     for (int f = 0; f < mesh_.num_faces(); ++f) {
       if (mesh_.F[f].size() < 4) continue;
-      excess[f] = std::max(excess[f] / margin, measure_face_planarity(mesh_, f).mean_percent / paper_margin);
+      excess[f] = std::max(ratio[f] / margin, measure_face_planarity(mesh_, f).mean_percent / paper_margin);
       worst = std::max(worst, excess[f]);
     }
     return worst;
@@ -360,7 +359,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   constexpr int kPaperSteps = 3;
   std::vector<double> face_ratio, face_excess;
   double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
-  double excess = gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
+  double excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
   std::vector<double> worst_history{worst};
@@ -401,7 +400,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       continue;
     }
     worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
-    excess = gn.worst_excess(opt.tolerance_absolute, opt.tolerance_relative, kMargin, kPaperMargin, face_excess);
+    excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
     worst_history.push_back(worst);
     const bool better = best > kMargin ? worst < best : (worst <= kMargin && excess < best_excess);
     if (better) {
