@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "error_codes.h"
 #include "pipeline.h"
 
 namespace dupin::api {
@@ -33,12 +34,6 @@ PipelineOptions options_from_json(const nlohmann::json& params);
 //! validation repairs, per-stage times, warnings; with include_analysis also the input's
 //! per-triangle curvature class, principal curvatures and directions ("analysis").
 nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false);
-
-//! {"error": {"code", "message", "field"}}
-nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field = {});
-
-//! HTTP status for an error code of the dupin::Error hierarchy.
-int http_status_for(const std::string& code);
 
 //! Strict decimal number: optional '-', digits, optional fraction and exponent, nothing else (no
 //! hex "0x10", no "inf", no spaces; strtod alone accepts all of those). False when malformed or

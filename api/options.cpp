@@ -239,20 +239,4 @@ PipelineOptions options_from_json(const nlohmann::json& params) {
   return o;
 }
 
-nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field) {
-  nlohmann::json e = {{"code", code}, {"message", message}};
-  e["field"] = field.empty() ? nlohmann::json(nullptr) : nlohmann::json(field);
-  return {{"error", e}};
-}
-
-int http_status_for(const std::string& code) {
-  if (code == "invalid_input" || code == "io") return 400;
-  if (code == "too_large") return 413;
-  if (code == "unsupported_media_type") return 415;
-  if (code == "topology" || code == "solver" || code == "output_too_large") return 422;
-  if (code == "busy") return 503;
-  if (code == "cancelled" || code == "timeout") return 504;
-  return 500;
-}
-
 }  // namespace dupin::api

@@ -71,11 +71,11 @@ class BodyInflater {
 };
 
 Failure unsupported(std::string message, std::string field) {
-  return Failure(415, "unsupported_media_type", std::move(message), std::move(field)).close_connection();
+  return Failure(ErrorCode::UnsupportedMediaType, std::move(message), std::move(field)).close_connection();
 }
 
 Failure bad_body(std::string message) {
-  return Failure(400, "invalid_input", std::move(message), "body").close_connection();
+  return Failure(ErrorCode::InvalidInput, std::move(message), "body").close_connection();
 }
 
 Failure too_large(std::string message, bool close) {

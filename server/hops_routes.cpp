@@ -39,7 +39,7 @@ void HopsRoutes::solve(const Request& req, Response& res, const httplib::Content
   InFlight guard(ctx_.in_flight);
   if (ctx_.draining) {
     ctx_.metrics.rejected("draining");
-    return send_failure(res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
+    return send_failure(res, Failure(ErrorCode::Busy, "server: shutting down, retry on another instance").retry_later().close_connection());
   }
   std::string body;
   Reservation mem(ctx_.budget);

@@ -54,7 +54,7 @@ HandlerResponse before_routing(ServerContext& ctx, bool viewer, const Request& r
   // Decoded paths with a NUL or control byte name no resource (and would be truncated).
   for (unsigned char c : req.path)
     if (c < 0x20 || c == 0x7f) {
-      ctx.replies.send(res, Failure(400, "invalid_input", "request: the path holds a control character", "path"));
+      ctx.replies.send(res, Failure(ErrorCode::InvalidInput, "request: the path holds a control character", "path"));
       return HandlerResponse::Handled;
     }
   if (viewer && req.path.rfind("/viewer/", 0) == 0 && !static_path_ok(req.path, "/viewer/", ctx.cfg.viewer_dir)) {
@@ -93,7 +93,7 @@ void on_exception(ServerContext& ctx, Response& res, std::exception_ptr ep) {
     what = e.what();
   } catch (...) {
   }
-  ctx.replies.send(res, Failure(500, "internal", what));
+  ctx.replies.send(res, Failure(ErrorCode::Internal, what));
 }
 
 // Refuses an oversized upload before the client sends it (curl waits for 100 Continue).

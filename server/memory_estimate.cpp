@@ -17,12 +17,12 @@ size_t pipeline_estimate(const api::RemeshRequest& r) {
 Failure over_budget(const MemoryBudget& budget, size_t wanted) {
   const auto mb = [](size_t b) { return std::to_string((b + kMiB - 1) / kMiB); };
   if (budget.capacity() > 0 && wanted > budget.capacity())
-    return Failure(413, "too_large",
+    return Failure(ErrorCode::TooLarge,
                    "request: needs about " + mb(wanted) + " MB, more than the server's memory budget of " +
                        mb(budget.capacity()) + " MB (DUPIN_MEMORY_MB)",
                    "body")
         .close_connection();
-  return Failure(503, "busy",
+  return Failure(ErrorCode::Busy,
                  "server: memory budget in use (" + mb(budget.used()) + " of " + mb(budget.capacity()) +
                      " MB reserved); retry later")
       .retry_later()
@@ -33,7 +33,7 @@ void reserve_or_throw(Reservation& mem, const MemoryBudget& budget, size_t total
   if (mem.resize(total)) return;
   const Failure f = over_budget(budget, total);
   if (f.status == 413) throw TooLarge(f.message, f.field);
-  throw Error("busy", f.message);
+  throw Error(ErrorCode::Busy, f.message);
 }
 
 }  // namespace dupin::server

@@ -9,6 +9,7 @@
 
 #include "access_log.h"
 #include "core/errors.h"
+#include "error_codes.h"
 #include "memory_estimate.h"
 #include "metrics.h"
 #include "peer.h"
@@ -60,11 +61,11 @@ PipelineRunner::Outcome PipelineRunner::parse_and_run(const httplib::Request& re
   } catch (const Error& e) {
     out.failure = failure_from(e);
   } catch (const nlohmann::json::exception& e) {
-    out.failure = Failure(400, "invalid_input", std::string("request: ") + e.what(), "body");
+    out.failure = Failure(ErrorCode::InvalidInput, std::string("request: ") + e.what(), "body");
   } catch (const std::bad_alloc&) {
-    out.failure = Failure(413, "too_large", "request: not enough memory for this mesh", "body");
+    out.failure = Failure(ErrorCode::TooLarge, "request: not enough memory for this mesh", "body");
   } catch (const std::exception& e) {
-    out.failure = Failure(500, "internal", std::string("request: ") + e.what());
+    out.failure = Failure(ErrorCode::Internal, std::string("request: ") + e.what());
   }
   return out;
 }
@@ -139,7 +140,7 @@ std::optional<Failure> PipelineRunner::submit(const std::shared_ptr<Job>& job, c
     job_tokens_.erase(&job->token);
   }
   metrics_.rejected("queue_full");
-  return Failure(503, "busy",
+  return Failure(ErrorCode::Busy,
                  "server: all " + std::to_string(pool_.workers()) + " workers busy and " +
                      std::to_string(pool_.capacity()) + " jobs queued; retry later")
       .retry_later();
@@ -197,7 +198,7 @@ std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& re
       metrics_.cancelled("timeout");
       std::ostringstream m;
       m << "server: the request took longer than " << timeout << " s and was cancelled";
-      return Failure(504, "timeout", m.str(), "params.timeout_s");
+      return Failure(ErrorCode::Timeout, m.str(), "params.timeout_s");
     }
     if (fd == -2) {
       lock.unlock();
@@ -207,7 +208,8 @@ std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& re
     if (peer_gone(fd)) {
       cancel(job);
       metrics_.cancelled("disconnect");
-      return Failure(499, "cancelled", "server: client closed the connection").close_connection();
+      // 499 (nginx's "client closed request"), not the code's 504: nobody waits for this answer.
+      return Failure(499, api::wire_name(ErrorCode::Cancelled), "server: client closed the connection").close_connection();
     }
   }
   return std::nullopt;
@@ -230,11 +232,11 @@ PipelineRunner::Outcome PipelineRunner::collect(Job& job) {
   } catch (const Error& e) {
     out.failure = failure_from(e);
   } catch (const std::bad_alloc&) {
-    out.failure = Failure(500, "internal", "out of memory");
+    out.failure = Failure(ErrorCode::Internal, "out of memory");
   } catch (const std::exception& e) {
-    out.failure = Failure(500, "internal", std::string("pipeline: ") + e.what());
+    out.failure = Failure(ErrorCode::Internal, std::string("pipeline: ") + e.what());
   } catch (...) {
-    out.failure = Failure(500, "internal", "pipeline: unknown exception");
+    out.failure = Failure(ErrorCode::Internal, "pipeline: unknown exception");
   }
   return out;
 }

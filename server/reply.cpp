@@ -10,9 +10,12 @@
 
 namespace dupin::server {
 
+Failure::Failure(ErrorCode error_code, std::string what, std::string element)
+    : Failure(api::http_status(error_code), api::wire_name(error_code), std::move(what), std::move(element)) {}
+
 Failure failure_from(const Error& e) {
-  Failure f(api::http_status_for(e.code()), e.code(), e.what(), e.field());
-  f.retry_after = e.code() == "busy";
+  Failure f(e.code(), e.what(), e.field());
+  f.retry_after = e.code() == ErrorCode::Busy;
   return f;
 }
 
@@ -26,7 +29,8 @@ void send_json(httplib::Response& res, int status, const nlohmann::json& j) {
 std::string retry_after_header(double seconds) { return std::to_string(static_cast<int>(std::ceil(seconds))); }
 
 Failure FailureReplies::record(Failure f, bool* internal) const {
-  *internal = f.status >= 500 && f.code != "busy" && f.code != "timeout" && f.code != "cancelled";
+  *internal = f.status >= 500 && f.code != api::wire_name(ErrorCode::Busy) &&
+              f.code != api::wire_name(ErrorCode::Timeout) && f.code != api::wire_name(ErrorCode::Cancelled);
   if (*internal) {
     log_.log_internal(f.message);
     f.message = "internal error (id " + request_log().error_id + ")";

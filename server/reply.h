@@ -6,11 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "core/errors.h"
 #include "http.h"
-
-namespace dupin {
-class Error;
-}
 
 namespace dupin::server {
 
@@ -22,6 +19,8 @@ struct Failure {
   Failure() = default;
   Failure(int status_code, std::string error_code, std::string what, std::string element = {})
       : status(status_code), code(std::move(error_code)), message(std::move(what)), field(std::move(element)) {}
+  //! With the code's HTTP status and wire token (api/error_codes.h).
+  Failure(ErrorCode error_code, std::string what, std::string element = {});
   //! Also sends Retry-After: the server is busy, the same request may succeed later.
   Failure& retry_later() {
     retry_after = true;
@@ -39,7 +38,7 @@ struct Failure {
   bool close = false;
 };
 
-//! The status and members of a dupin::Error (api::http_status_for); busy ones say Retry-After.
+//! The status and members of a dupin::Error (api/error_codes.h); busy ones say Retry-After.
 Failure failure_from(const Error& e);
 
 //! Messages and logged paths may carry the client's bytes (invalid UTF-8): nlohmann's dump()

@@ -74,7 +74,7 @@ void RestRoutes::remesh(const Request& req, Response& res, const httplib::Conten
   if (ctx_.draining) {
     ctx_.metrics.rejected("draining");
     return ctx_.replies.send(
-        res, Failure(503, "busy", "server: shutting down, retry on another instance").retry_later().close_connection());
+        res, Failure(ErrorCode::Busy, "server: shutting down, retry on another instance").retry_later().close_connection());
   }
   std::string body;
   Reservation mem(ctx_.budget);
@@ -91,7 +91,7 @@ void RestRoutes::remesh(const Request& req, Response& res, const httplib::Conten
   } catch (const Error& e) {
     ctx_.replies.send(res, failure_from(e));
   } catch (const std::exception& e) {
-    ctx_.replies.send(res, Failure(500, "internal", std::string("response: ") + e.what()));
+    ctx_.replies.send(res, Failure(ErrorCode::Internal, std::string("response: ") + e.what()));
   }
 }
 
@@ -102,7 +102,7 @@ api::RemeshRequest RestRoutes::parse(const Request& req, std::string& body, Rese
   const nlohmann::json qp = api::params_from_query(req.params);
   const MeshFormat fmt = ct.empty() ? sniff_format(body) : api::format_from_content_type(ct);
   if (fmt == MeshFormat::Unknown)
-    throw Error("unsupported_media_type",
+    throw Error(ErrorCode::UnsupportedMediaType,
                 "request: Content-Type '" + ct + "' is not supported (application/json, model/obj, text/plain, "
                 "model/ply, model/off, model/stl, application/octet-stream for Draco)", "Content-Type");
   const size_t held = kBodyFactor * body.size();

@@ -52,15 +52,6 @@ TEST(ApiOptions, UnknownParameterListsTheKnownOnes) {
   }
 }
 
-TEST(ApiErrors, StatusMapping) {
-  EXPECT_EQ(api::http_status_for("invalid_input"), 400);
-  EXPECT_EQ(api::http_status_for("too_large"), 413);
-  EXPECT_EQ(api::http_status_for("topology"), 422);
-  EXPECT_EQ(api::http_status_for("cancelled"), 504);
-  auto e = api::error_json("invalid_input", "bad", "faces[3]");
-  EXPECT_EQ(e["error"]["field"], "faces[3]");
-}
-
 TEST(ApiResult, AnalysisOnlyWhenAsked) {
   PipelineResult r;
   r.analysis.face_class = {CurvatureClass::Elliptic};
