@@ -35,6 +35,12 @@ PipelineOptions options_from_json(const nlohmann::json& params);
 //! per-triangle curvature class, principal curvatures and directions ("analysis").
 nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false);
 
+//! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
+//!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",
+//!  "plane_distance_max", and with per_face "face_planarity": {"mean_percent": [#F],
+//!  "rms_percent": [#F], "max_percent": [#F], "plane_distance": [#F]}}.
+nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face = false);
+
 //! Strict decimal number: optional '-', digits, optional fraction and exponent, nothing else (no
 //! hex "0x10", no "inf", no spaces; strtod alone accepts all of those). False when malformed or
 //! not finite.

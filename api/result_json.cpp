@@ -21,7 +21,7 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
     }
   }
   j["faces"] = std::move(faces);
-  j["statistics"] = to_json(r.statistics, false);
+  j["statistics"] = statistics_to_json(r.statistics, false);
   j["statistics"]["singularities"] = r.num_singularities;
   const auto& fl = r.flatness;
   j["statistics"]["flatness"] = {{"tolerance", fl.tolerance},

@@ -213,7 +213,7 @@ int cmd_measure(const Args& a) {
   for (auto& p : out.V) p = norm.to_unit(p);
   MeshStatistics s = measure_all(in, out);
   if (a.has("json")) {
-    std::printf("%s\n", to_json(s, a.has("per_face")).dump(2).c_str());
+    std::printf("%s\n", api::statistics_to_json(s, a.has("per_face")).dump(2).c_str());
   } else {
     PipelineResult r;
     r.statistics = s;

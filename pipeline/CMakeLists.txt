@@ -17,7 +17,7 @@ endfunction()
 
 dupin_stage(core DEPS Eigen3::Eigen)
 dupin_stage(io DEPS dupin_core OpenMeshCore draco::draco nlohmann_json::nlohmann_json)
-dupin_stage(measure DEPS dupin_core CGAL::CGAL nlohmann_json::nlohmann_json)
+dupin_stage(measure DEPS dupin_core CGAL::CGAL)
 dupin_stage(generate DEPS dupin_core)
 dupin_stage(tpi DEPS dupin_core)
 dupin_stage(curvature DEPS dupin_core)
@@ -36,5 +36,5 @@ add_library(dupin_pipeline STATIC pipeline.cpp)
 target_include_directories(dupin_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_pipeline PUBLIC dupin_io dupin_measure dupin_tpi dupin_curvature
   dupin_field dupin_param dupin_extract dupin_reshape dupin_planarize dupin_generate
-  nlohmann_json::nlohmann_json Threads::Threads)
+  Threads::Threads)
 target_compile_options(dupin_pipeline PRIVATE -Wall -Wextra -Wno-unused-parameter)

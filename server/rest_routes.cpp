@@ -143,7 +143,7 @@ void RestRoutes::send_mesh(const Request& req, Response& res, const PipelineResu
                  std::to_string(r.planarity.empty() ? 0.0 : psum / static_cast<double>(r.planarity.size())));
   res.set_header("X-Dupin-Time-S", std::to_string(total));
   res.set_header("X-Dupin-Warnings", std::to_string(r.warnings.size()));
-  res.set_header("X-Dupin-Statistics", to_json(r.statistics, false).dump());
+  res.set_header("X-Dupin-Statistics", api::statistics_to_json(r.statistics, false).dump());
   res.status = 200;
   const bool text = want.mesh_format == MeshFormat::Obj || want.mesh_format == MeshFormat::Off;
   if (text && req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos) {

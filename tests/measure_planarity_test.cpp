@@ -4,7 +4,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "core/mesh.h"
@@ -218,18 +217,16 @@ TEST(Structure, ClosedTriangleMeshEuler) {
   EXPECT_EQ(s.interior_vertices_by_degree, (std::map<int, int>{{6, t.num_vertices()}}));
 }
 
-TEST(MeasureAll, JsonCarriesEveryField) {
+TEST(MeasureAll, SummarisesTheFaces) {
   const TriMesh ref = make_hyperbolic_paraboloid(1, 12);
   PolyMesh m = hex_flower();
   for (auto& p : m.V) p = Vec3(p.x() / 4, p.y() / 4, p.x() * p.y() / 16);
   const auto s = measure_all(ref, m);
-  const auto j = to_json(s, true);
-  EXPECT_EQ(j["structure"]["faces_by_degree"]["6"], 7);
-  EXPECT_EQ(j["structure"]["boundary_loops"], 1);
-  EXPECT_EQ(j["face_planarity"]["mean_percent"].size(), 7u);
-  EXPECT_DOUBLE_EQ(j["planarity_max"].get<double>(), s.planarity_max);
+  EXPECT_EQ(s.structure.faces_by_degree.at(6), 7);
+  EXPECT_EQ(s.structure.boundary_loops, 1);
+  EXPECT_EQ(s.face_planarity.size(), 7u);
   EXPECT_GT(s.planarity_max, 0);  // the lifted flower is not planar
   EXPECT_GE(s.planarity_max, s.planarity_mean);
-  EXPECT_GT(j["distance"]["max"].get<double>(), 0);
-  EXPECT_FALSE(to_json(s, false).contains("face_planarity"));
+  EXPECT_GT(s.distance.max, 0);
+  EXPECT_EQ(s.distance.face_max.size(), 7u);
 }

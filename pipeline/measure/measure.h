@@ -1,6 +1,5 @@
 // Stage 9: measures every result is judged by (paper §7; docs/design.md "Measures").
 #pragma once
-#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -91,10 +90,5 @@ struct MeshStatistics {
   std::vector<FacePlanarity> face_planarity;
 };
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const CancelToken* cancel = nullptr);
-//! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
-//!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",
-//!  "plane_distance_max", and with per_face "face_planarity": {"mean_percent": [#F],
-//!  "rms_percent": [#F], "max_percent": [#F], "plane_distance": [#F]}}.
-nlohmann::json to_json(const MeshStatistics& s, bool per_face = false);
 
 }  // namespace dupin

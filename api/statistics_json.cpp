@@ -1,0 +1,56 @@
+// MeshStatistics (stage 9's measures) → JSON: the "statistics" of a response and `dupin measure --json`.
+#include "api.h"
+
+namespace dupin::api {
+
+nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face) {
+  using nlohmann::json;
+  auto degree_map = [](const std::map<int, int>& m) {
+    json j = json::object();
+    for (auto [k, v] : m) j[std::to_string(k)] = v;
+    return j;
+  };
+  const auto& st = s.structure;
+  const auto& d = s.distance;
+  json j = {
+      {"structure",
+       {{"faces_by_degree", degree_map(st.faces_by_degree)},
+        {"interior_vertices_by_degree", degree_map(st.interior_vertices_by_degree)},
+        {"num_faces", st.num_faces},
+        {"num_vertices", st.num_vertices},
+        {"num_non_hex", st.num_non_hex},
+        {"num_interior_faces", st.num_interior_faces},
+        {"num_interior_non_hex", st.num_interior_non_hex},
+        {"convex_hex", st.convex_hex},
+        {"rectangular_hex", st.rectangular_hex},
+        {"concave_hex", st.concave_hex},
+        {"euler_characteristic", st.euler_characteristic},
+        {"boundary_loops", st.boundary_loops},
+        {"manifold", st.manifold}}},
+      {"distance",
+       {{"mean", d.mean},
+        {"rms", d.rms},
+        {"max", d.max},
+        {"mean_out_to_in", d.mean_out_to_in},
+        {"max_out_to_in", d.max_out_to_in},
+        {"mean_in_to_out", d.mean_in_to_out},
+        {"max_in_to_out", d.max_in_to_out}}},
+      {"planarity_mean", s.planarity_mean},
+      {"planarity_max", s.planarity_max},
+      {"fraction_planar", s.fraction_planar},
+      {"plane_distance_max", s.plane_distance_max},
+  };
+  if (per_face) {
+    json mean = json::array(), rms = json::array(), mx = json::array(), pd = json::array();
+    for (const auto& p : s.face_planarity) {
+      mean.push_back(p.mean_percent);
+      rms.push_back(p.rms_percent);
+      mx.push_back(p.max_percent);
+      pd.push_back(p.plane_distance);
+    }
+    j["face_planarity"] = {{"mean_percent", mean}, {"rms_percent", rms}, {"max_percent", mx}, {"plane_distance", pd}};
+  }
+  return j;
+}
+
+}  // namespace dupin::api
