@@ -306,24 +306,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   if (merged.num_faces() == 0)
     throw TopologyError("pipeline: no output faces (input too small for the requested hex size?)");
 
-  result.statistics = stage("measure", [&] {
-    MeshStatistics s;
-    if (opt.compute_distance) {
-      s = measure_all(unit, merged, cancel);
-    } else {
-      s.structure = measure_structure(merged);
-      s.face_planarity = measure_planarity(merged);
-      int planar = 0;
-      for (auto& fp : s.face_planarity) {
-        s.planarity_mean += fp.mean_percent / s.face_planarity.size();
-        s.planarity_max = std::max(s.planarity_max, fp.mean_percent);
-        s.plane_distance_max = std::max(s.plane_distance_max, fp.plane_distance);
-        planar += fp.mean_percent <= 1.0;
-      }
-      s.fraction_planar = s.face_planarity.empty() ? 0.0 : double(planar) / s.face_planarity.size();
-    }
-    return s;
-  });
+  result.statistics = stage("measure", [&] { return measure_all(unit, merged, {.distance = opt.compute_distance}, cancel); });
   for (auto& fp : result.statistics.face_planarity) result.planarity.push_back(fp.mean_percent);
   result.surface_distance = result.statistics.distance.face_max;
   measure_flatness(result, opt.planarize, norm.scale);

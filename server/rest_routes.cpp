@@ -130,17 +130,12 @@ void RestRoutes::send_mesh(const Request& req, Response& res, const PipelineResu
   FaceAttributes attr;
   attr.planarity = r.planarity;
   std::string mesh = write_mesh_to_memory(r.mesh, want.mesh_format, attr);
-  // Not statistics.planarity_mean: without compute_distance the pipeline sums p / n, which can
-  // round differently.
-  double psum = 0;
-  for (double p : r.planarity) psum += p;
   double total = 0;
   for (auto& t : r.times) total += t.seconds;
   res.set_header("X-Dupin-Vertices", std::to_string(r.mesh.num_vertices()));
   res.set_header("X-Dupin-Faces", std::to_string(r.mesh.num_faces()));
   res.set_header("X-Dupin-Planarity-Max", std::to_string(r.statistics.planarity_max));
-  res.set_header("X-Dupin-Planarity-Mean",
-                 std::to_string(r.planarity.empty() ? 0.0 : psum / static_cast<double>(r.planarity.size())));
+  res.set_header("X-Dupin-Planarity-Mean", std::to_string(r.statistics.planarity_mean));
   res.set_header("X-Dupin-Time-S", std::to_string(total));
   res.set_header("X-Dupin-Warnings", std::to_string(r.warnings.size()));
   res.set_header("X-Dupin-Statistics", api::statistics_to_json(r.statistics, false).dump());

@@ -58,6 +58,7 @@ TEST(ApiStatisticsJson, CarriesEveryField) {
 }
 
 TEST(ApiStatisticsJson, PerFaceOnlyWhenAsked) {
-  const auto s = measure_all(make_hyperbolic_paraboloid(1, 12), saddle_quads(2));
+  const auto s = measure_all(make_hyperbolic_paraboloid(1, 12), saddle_quads(2), {.distance = false});
   EXPECT_FALSE(api::statistics_to_json(s).contains("face_planarity"));
+  EXPECT_EQ(api::statistics_to_json(s)["distance"]["max"], 0.0);
 }

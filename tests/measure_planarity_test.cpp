@@ -230,3 +230,27 @@ TEST(MeasureAll, SummarisesTheFaces) {
   EXPECT_GT(s.distance.max, 0);
   EXPECT_EQ(s.distance.face_max.size(), 7u);
 }
+
+// The summary does not depend on whether the distance is sampled: the same sum over faces in
+// face order, divided once (the driver used to re-add p / n by hand without the distance).
+TEST(MeasureAll, SummaryIsTheSameWithoutDistance) {
+  const TriMesh ref = make_hyperbolic_paraboloid(1, 12);
+  PolyMesh m = hex_flower();
+  for (size_t i = 0; i < m.V.size(); ++i) {
+    const Vec3 p = m.V[i];
+    m.V[i] = Vec3(p.x() / 4, p.y() / 4, p.x() * p.y() / 16 + 0.013 * std::sin(double(i)));
+  }
+  const auto with = measure_all(ref, m);
+  const auto without = measure_all(ref, m, {.distance = false});
+  double sum = 0;
+  for (const auto& p : with.face_planarity) sum += p.mean_percent;
+  EXPECT_EQ(with.planarity_mean, sum / double(with.face_planarity.size()));
+  EXPECT_EQ(without.planarity_mean, with.planarity_mean);
+  EXPECT_EQ(without.planarity_max, with.planarity_max);
+  EXPECT_EQ(without.fraction_planar, with.fraction_planar);
+  EXPECT_EQ(without.plane_distance_max, with.plane_distance_max);
+  EXPECT_EQ(without.structure.num_faces, with.structure.num_faces);
+  EXPECT_GT(with.distance.max, 0);
+  EXPECT_EQ(without.distance.max, 0);
+  EXPECT_TRUE(without.distance.face_max.empty());
+}

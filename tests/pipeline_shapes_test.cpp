@@ -125,6 +125,26 @@ TEST(Pipeline, TpiIsPlanarDual) {
   EXPECT_EQ(r.mesh.num_faces(), m.num_vertices());
 }
 
+// Stage 9's summary does not depend on compute_distance (the driver used to re-add p / n by hand
+// without it, which rounds differently): the server's X-Dupin-Planarity-Mean sends it as is.
+TEST(Pipeline, PlanarityMeanIsTheSameWithoutDistance) {
+  const PolyMesh in = to_poly(make("torus"));
+  PipelineOptions opt;
+  opt.method = Method::Tpi;
+  const PipelineResult with = run_pipeline(in, opt);
+  opt.compute_distance = false;
+  const PipelineResult without = run_pipeline(in, opt);
+  ASSERT_EQ(with.planarity, without.planarity);
+  double sum = 0;
+  for (double p : with.planarity) sum += p;
+  EXPECT_EQ(with.statistics.planarity_mean, sum / double(with.planarity.size()));
+  EXPECT_EQ(without.statistics.planarity_mean, with.statistics.planarity_mean);
+  EXPECT_EQ(without.statistics.planarity_max, with.statistics.planarity_max);
+  EXPECT_EQ(without.statistics.fraction_planar, with.statistics.fraction_planar);
+  EXPECT_EQ(with.surface_distance.size(), with.planarity.size());
+  EXPECT_TRUE(without.surface_distance.empty());
+}
+
 TEST(Pipeline, ModelUnitsAreRestored) {
   TriMesh m = make("sphere");
   for (auto& p : m.V) p = p * 250.0 + Vec3(1000, -20, 5);

@@ -148,7 +148,11 @@ TEST_F(ServerTest, AcceptObjReturnsMeshWithHeaders) {
   EXPECT_EQ(out.num_vertices(), std::stoi(r->get_header_value("X-Dupin-Vertices")));
   EXPECT_EQ(out.num_faces(), m.num_vertices());
   EXPECT_LT(std::stod(r->get_header_value("X-Dupin-Planarity-Max")), 1e-3);
-  EXPECT_TRUE(json::parse(r->get_header_value("X-Dupin-Statistics")).is_object());
+  const json stats = json::parse(r->get_header_value("X-Dupin-Statistics"));
+  EXPECT_TRUE(stats.is_object());
+  // The headers read the pipeline's statistics, not a recomputation.
+  EXPECT_EQ(r->get_header_value("X-Dupin-Planarity-Mean"), std::to_string(stats["planarity_mean"].get<double>()));
+  EXPECT_EQ(r->get_header_value("X-Dupin-Planarity-Max"), std::to_string(stats["planarity_max"].get<double>()));
 }
 
 TEST_F(ServerTest, GzipRequestAndResponse) {

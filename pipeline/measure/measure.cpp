@@ -235,11 +235,14 @@ StructureStats measure_structure(const PolyMesh& m) {
   return s;
 }
 
-MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const CancelToken* cancel) {
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt,
+                           const CancelToken* cancel) {
   MeshStatistics s;
   s.structure = measure_structure(output);
-  s.distance = measure_distance(reference, output, 8, cancel);
-  check_cancel(cancel, "measure");
+  if (opt.distance) {
+    s.distance = measure_distance(reference, output, opt.samples_per_face, cancel);
+    check_cancel(cancel, "measure");
+  }
   s.face_planarity = measure_planarity(output);
   int planar = 0;
   double sum = 0;

@@ -89,6 +89,14 @@ struct MeshStatistics {
   double plane_distance_max = 0;
   std::vector<FacePlanarity> face_planarity;
 };
-MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const CancelToken* cancel = nullptr);
+//! What measure_all samples beyond the per-face planarity and the structure, which it always measures.
+struct MeasureOptions {
+  bool distance = true;      //!< sample the output/input distance (the slow part: CGAL AABB trees)
+  int samples_per_face = 8;  //!< distance samples per reference triangle
+};
+//! Structure, per-face planarity and their summary, and with `distance` the sampled distance
+//! (else `distance` stays zero with an empty face_max). The summary is the same either way.
+MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt = {},
+                           const CancelToken* cancel = nullptr);
 
 }  // namespace dupin
