@@ -120,11 +120,9 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
 
   ComponentOutput out;
   out.singularities = int(param.singularities.size());
-  out.curvature = curvature;
   PolyMesh shaped;
-  std::vector<HexShape> shapes;
   if (opt.stop_after == StopAfter::Extract) {
-    shaped = hex.mesh;
+    shaped = std::move(hex.mesh);  // only its face_info is read below
   } else {
     auto reshaped = stage("reshape", [&] { return reshape_hexes(m, hex, curvature, metric, opt.reshape, cancel); });
     shaped = std::move(reshaped.mesh);
@@ -150,6 +148,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
                                              classify_hex_shape(out.mesh, f)));
     out.face_class.push_back(info.curvature);
   }
+  out.curvature = std::move(curvature);
   return out;
 }
 
@@ -171,6 +170,120 @@ TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c) {
     out.F.push_back(nf);
   }
   return out;
+}
+
+// Calls f(c, mesh, topology) for every connected component c of the validated input. A single
+// component is the input itself, not a copy.
+template <class F>
+void for_each_component(const ValidatedMesh& in, int count, F&& f) {
+  if (count == 1) return f(0, in.mesh, in.topology);
+  for (int c = 0; c < count; ++c) {
+    const TriMesh part = component_mesh(in.mesh, in.component, c);
+    const TriTopology topo = build_topology(part);
+    f(c, part, topo);
+  }
+}
+
+// Maps the validated input to working units (bbox diagonal 1) in place: nothing after the
+// validation reads the model-unit triangles.
+Normalization normalize(TriMesh& m) {
+  const Normalization norm = compute_normalization(m.V);
+  for (auto& p : m.V) p = norm.to_unit(p);
+  return norm;
+}
+
+// One component's stage options in working units: the hex size and tolerance rescaled, its share
+// of the face target (by triangle count) and of the output faces left.
+struct ComponentOptions {
+  ParamOptions param;
+  PlanarizeOptions planarize;
+};
+ComponentOptions component_options(const PipelineOptions& opt, const Normalization& norm, int component_faces,
+                                   int input_faces, int output_faces_so_far) {
+  ComponentOptions co{opt.param, opt.planarize};
+  co.param.hex_size = opt.hex_size / norm.scale;
+  co.param.max_cells = std::max<long long>(1, opt.max_output_faces - output_faces_so_far);
+  co.param.model_scale = norm.scale;
+  const int auto_target = std::max(1, int(std::lround(0.4 * input_faces)));
+  const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
+  co.param.target_faces = std::max(1, int(std::lround(double(total_target) * component_faces / input_faces)));
+  co.planarize.tolerance = opt.planarize.tolerance / norm.scale;  // model units → working units
+  return co;
+}
+
+// Appends a component's output: its mesh to `merged`, its per-face data and counts to `r`.
+void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResult& r) {
+  const int offset = merged.num_vertices();
+  merged.V.insert(merged.V.end(), out.mesh.V.begin(), out.mesh.V.end());
+  for (auto f : out.mesh.F) {
+    for (int& v : f) v += offset;
+    merged.F.push_back(std::move(f));
+  }
+  r.planarity_before.insert(r.planarity_before.end(), out.planarity_before.begin(), out.planarity_before.end());
+  r.face_type.insert(r.face_type.end(), out.face_type.begin(), out.face_type.end());
+  r.face_class.insert(r.face_class.end(), out.face_class.begin(), out.face_class.end());
+  r.num_singularities += out.singularities;
+  r.flatness.projection_iterations += out.planarize.projection_iterations;
+  r.flatness.soft_iterations += out.planarize.iterations;
+  r.flatness.exact_vertices += out.planarize.exact_vertices;
+  r.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
+  r.flatness.exact_over_determined += out.planarize.exact_over_determined;
+}
+
+// Copies component c's curvature analysis to the input's triangles, curvatures in model units.
+void copy_analysis(const CurvatureResult& curvature, const ValidatedMesh& in, int c, int num_components,
+                   double scale, PipelineResult::Analysis& a) {
+  if (curvature.face_class.empty()) return;  // method tpi
+  const int nf = in.mesh.num_faces();
+  if (a.face_class.empty()) {
+    a.face_class.assign(nf, CurvatureClass::Planar);
+    a.highly_curved.assign(nf, 0);
+    a.k_min.assign(nf, 0.0);
+    a.k_max.assign(nf, 0.0);
+    a.d_min.assign(nf, Vec3::Zero());
+    a.d_max.assign(nf, Vec3::Zero());
+  }
+  // component_mesh keeps the input's face order within a component
+  for (int f = 0, k = 0; f < nf; ++f) {
+    if (num_components > 1 && in.component[f] != c) continue;
+    a.face_class[f] = curvature.face_class[k];
+    a.highly_curved[f] = curvature.highly_curved[k];
+    a.k_min[f] = curvature.k_min[k] / scale;
+    a.k_max[f] = curvature.k_max[k] / scale;
+    a.d_min[f] = curvature.d_min[k];
+    a.d_max[f] = curvature.d_max[k];
+    ++k;
+  }
+}
+
+// Stages 1–8 on every connected component of the input (working units), merged into one mesh.
+// With several components, one that fails is skipped with a warning.
+PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, const PipelineOptions& opt,
+                           StageTimer& stage, PipelineResult& r, const CancelToken* cancel) {
+  int num_components = 0;
+  face_components(in.mesh, in.topology, &num_components);
+  PolyMesh merged;
+  for_each_component(in, num_components, [&](int c, const TriMesh& part, const TriTopology& topo) {
+    const ComponentOptions co = component_options(opt, norm, part.num_faces(), in.mesh.num_faces(), merged.num_faces());
+    ComponentOutput out;
+    try {
+      out = opt.method == Method::Tpi
+                ? remesh_tpi(part, topo, opt, stage, r.warnings)
+                : remesh_dupin(part, topo, opt, co.param, co.planarize, stage, r.warnings, cancel);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error& e) {
+      if (num_components == 1) throw;
+      r.warnings.push_back("component " + std::to_string(c) + " (" + std::to_string(part.num_faces()) +
+                           " triangles) skipped: " + e.what());
+      return;
+    }
+    append_component(out, merged, r);
+    copy_analysis(out.curvature, in, c, num_components, norm.scale, r.analysis);
+  });
+  if (merged.num_faces() == 0)
+    throw TopologyError("pipeline: no output faces (input too small for the requested hex size?)");
+  return merged;
 }
 
 // Per-face plane distances in model units and the summary against the flatness tolerance.
@@ -196,6 +309,18 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
     fl.faces_above += !r.within_tolerance[f];
   }
   fl.fraction_within = n ? 1.0 - double(fl.faces_above) / double(n) : 1.0;
+}
+
+// The per-face results read off the statistics, in model units.
+void per_face_measures(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
+  for (auto& fp : r.statistics.face_planarity) r.planarity.push_back(fp.mean_percent);
+  r.surface_distance = r.statistics.distance.face_max;
+  measure_flatness(r, opt, scale);
+  if (r.planarity_before.size() != r.planarity.size()) r.planarity_before = r.planarity;
+}
+
+void to_model_units(PolyMesh& m, const Normalization& norm) {
+  for (auto& p : m.V) p = norm.to_model(p);
 }
 
 }  // namespace
@@ -229,91 +354,16 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   PipelineResult result;
   StageTimer stage(result.times, progress, cancel);
 
-  auto input = stage("validate", [&] { return validate_mesh(raw, opt.validate, cancel); });
+  // Stage 0, then stages 1-8 per component (remesh_dupin / remesh_tpi), then stage 9.
+  ValidatedMesh input = stage("validate", [&] { return validate_mesh(raw, opt.validate, cancel); });
   result.validation = input.report;
-  const Normalization norm = compute_normalization(input.mesh.V);
-  TriMesh unit = input.mesh;
-  for (auto& p : unit.V) p = norm.to_unit(p);
+  const Normalization norm = normalize(input.mesh);
+  PolyMesh merged = remesh_components(input, norm, opt, stage, result, cancel);
+  result.statistics = stage("measure", [&] { return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel); });
+  per_face_measures(result, opt.planarize, norm.scale);
 
-  int num_components = 0;
-  face_components(unit, input.topology, &num_components);
-  PolyMesh merged;
-  for (int c = 0; c < num_components; ++c) {
-    TriMesh part = num_components == 1 ? unit : component_mesh(unit, input.component, c);
-    TriTopology topo = num_components == 1 ? input.topology : build_topology(part);
-    ParamOptions param_opt = opt.param;
-    param_opt.hex_size = opt.hex_size / norm.scale;
-    param_opt.max_cells = std::max<long long>(1, opt.max_output_faces - merged.num_faces());
-    param_opt.model_scale = norm.scale;
-    const int auto_target = std::max(1, int(std::lround(0.4 * unit.num_faces())));
-    const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
-    param_opt.target_faces = std::max(1, int(std::lround(double(total_target) * part.num_faces() / unit.num_faces())));
-    PlanarizeOptions planarize_opt = opt.planarize;
-    planarize_opt.tolerance = opt.planarize.tolerance / norm.scale;  // model units → working units
-
-    ComponentOutput out;
-    try {
-      out = opt.method == Method::Tpi
-                ? remesh_tpi(part, topo, opt, stage, result.warnings)
-                : remesh_dupin(part, topo, opt, param_opt, planarize_opt, stage, result.warnings, cancel);
-    } catch (const Cancelled&) {
-      throw;
-    } catch (const Error& e) {
-      if (num_components == 1) throw;
-      result.warnings.push_back("component " + std::to_string(c) + " (" + std::to_string(part.num_faces()) +
-                                " triangles) skipped: " + e.what());
-      continue;
-    }
-    const int offset = merged.num_vertices();
-    merged.V.insert(merged.V.end(), out.mesh.V.begin(), out.mesh.V.end());
-    for (auto f : out.mesh.F) {
-      for (int& v : f) v += offset;
-      merged.F.push_back(std::move(f));
-    }
-    result.planarity_before.insert(result.planarity_before.end(), out.planarity_before.begin(), out.planarity_before.end());
-    result.face_type.insert(result.face_type.end(), out.face_type.begin(), out.face_type.end());
-    result.face_class.insert(result.face_class.end(), out.face_class.begin(), out.face_class.end());
-    result.num_singularities += out.singularities;
-    result.flatness.projection_iterations += out.planarize.projection_iterations;
-    result.flatness.soft_iterations += out.planarize.iterations;
-    result.flatness.exact_vertices += out.planarize.exact_vertices;
-    result.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
-    result.flatness.exact_over_determined += out.planarize.exact_over_determined;
-    if (!out.curvature.face_class.empty()) {
-      auto& a = result.analysis;
-      const int nf = unit.num_faces();
-      if (a.face_class.empty()) {
-        a.face_class.assign(nf, CurvatureClass::Planar);
-        a.highly_curved.assign(nf, 0);
-        a.k_min.assign(nf, 0.0);
-        a.k_max.assign(nf, 0.0);
-        a.d_min.assign(nf, Vec3::Zero());
-        a.d_max.assign(nf, Vec3::Zero());
-      }
-      // component_mesh keeps the input's face order within a component
-      for (int f = 0, k = 0; f < nf; ++f) {
-        if (num_components > 1 && input.component[f] != c) continue;
-        a.face_class[f] = out.curvature.face_class[k];
-        a.highly_curved[f] = out.curvature.highly_curved[k];
-        a.k_min[f] = out.curvature.k_min[k] / norm.scale;
-        a.k_max[f] = out.curvature.k_max[k] / norm.scale;
-        a.d_min[f] = out.curvature.d_min[k];
-        a.d_max[f] = out.curvature.d_max[k];
-        ++k;
-      }
-    }
-  }
-  if (merged.num_faces() == 0)
-    throw TopologyError("pipeline: no output faces (input too small for the requested hex size?)");
-
-  result.statistics = stage("measure", [&] { return measure_all(unit, merged, {.distance = opt.compute_distance}, cancel); });
-  for (auto& fp : result.statistics.face_planarity) result.planarity.push_back(fp.mean_percent);
-  result.surface_distance = result.statistics.distance.face_max;
-  measure_flatness(result, opt.planarize, norm.scale);
-  if (result.planarity_before.size() != result.planarity.size()) result.planarity_before = result.planarity;
-
+  to_model_units(merged, norm);
   result.mesh = std::move(merged);
-  for (auto& p : result.mesh.V) p = norm.to_model(p);
   return result;
 }
 
