@@ -322,7 +322,7 @@ components:
           properties:
             code:
               type: string
-              enum: [invalid_input, io, too_large, unsupported_media_type, topology, solver, busy, timeout, cancelled, not_found, method_not_allowed, internal]
+              enum: [invalid_input, io, too_large, unsupported_media_type, topology, solver, busy, timeout, cancelled, not_found, method_not_allowed, cors_origin_not_allowed, internal]
             message:
               type: string
             field:

@@ -1,6 +1,8 @@
 // dupin-server configuration from flags and DUPIN_* environment variables.
 #include "config.h"
 
+#include "cors.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -65,6 +67,14 @@ const std::vector<Setting>& settings() {
          c.log_format = v;
        }},
       {"viewer-dir", {"DUPIN_VIEWER_DIR"}, [](ServerConfig& c, const std::string& v, const std::string&) { c.viewer_dir = v; }},
+      {"cors-origins", {"DUPIN_CORS_ORIGINS"}, [](ServerConfig& c, const std::string& v, const std::string& n) {
+         try {
+           parse_cors_origins(v);
+         } catch (const std::invalid_argument& e) {
+           throw std::invalid_argument(n + ": " + e.what());
+         }
+         c.cors_origins = v;
+       }},
       {"test-hooks", {"DUPIN_TEST_HOOKS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.test_hooks = to_bool(v, n); }},
   };
   return s;
@@ -184,6 +194,8 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5), then cancel it and exit within 1 s more
   --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
   --viewer-dir DIR       DUPIN_VIEWER_DIR      web viewer files served at /viewer/ (default: the source tree's clients/viewer/dist; "" = off)
+  --cors-origins LIST    DUPIN_CORS_ORIGINS    browser pages allowed to call the API from another origin: comma-separated
+                                               scheme://host[:port] entries, or * for any (default: none)
   --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms and _test_fail_stage params (tests only)
 )";
 }

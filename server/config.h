@@ -27,6 +27,7 @@ struct ServerConfig {
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
   std::string log_format = "json";  //!< --log-format, DUPIN_LOG_FORMAT: json | text | none
   std::string viewer_dir = default_viewer_dir();  //!< --viewer-dir, DUPIN_VIEWER_DIR: built web viewer served at /viewer/ ("" = off)
+  std::string cors_origins;      //!< --cors-origins, DUPIN_CORS_ORIGINS: browser origins allowed to call the API ("" = none, "*" = any)
   bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms, _test_fail_stage (tests only)
 
   int effective_workers() const;

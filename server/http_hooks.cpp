@@ -1,4 +1,5 @@
-// What dupin-server runs around its routes: path guards, error bodies, Expect, the access log.
+// What dupin-server runs around its routes: path guards, OPTIONS and CORS, error bodies, Expect,
+// the access log.
 #include "http_hooks.h"
 
 #include <cstdlib>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "api.h"
+#include "cors.h"
 
 namespace dupin::server {
 namespace {
@@ -49,7 +51,46 @@ bool static_path_ok(const std::string& path, const std::string& prefix, const st
   return !rel.empty() && *rel.begin() != "..";
 }
 
-HandlerResponse before_routing(ServerContext& ctx, bool viewer, const Request& req, Response& res) {
+// OPTIONS: a CORS preflight from an allowed origin gets the endpoint's methods and the headers
+// asked for; from any other origin a 403 that says why (the browser then blocks the call). A
+// plain OPTIONS (no preflight) lists the methods.
+void answer_options(ServerContext& ctx, const CorsPolicy& cors, const Request& req, Response& res) {
+  const std::string allow = allowed_methods(req.path);
+  if (allow.empty()) {
+    ctx.replies.send(res, Failure(404, "not_found", "no such endpoint (GET /v1/info lists them)", "path"));
+    return;
+  }
+  const std::string origin = req.get_header_value("Origin");
+  if (origin.empty() || !req.has_header("Access-Control-Request-Method")) {
+    res.set_header("Allow", allow + ", OPTIONS");
+    res.status = 204;
+    return;
+  }
+  if (!cors.allows(origin)) {
+    ctx.replies.send(res, Failure(403, "cors_origin_not_allowed",
+                                  "cors: origin '" + origin + "' may not call this server from a browser " +
+                                      (cors.enabled() ? "(not in DUPIN_CORS_ORIGINS)" : "(DUPIN_CORS_ORIGINS is not set)"),
+                                  "Origin"));
+    return;
+  }
+  const PreflightHeaders h = preflight_headers(allow, req.get_header_value("Access-Control-Request-Headers"));
+  res.set_header("Access-Control-Allow-Methods", h.allow_methods);
+  if (!h.allow_headers.empty()) res.set_header("Access-Control-Allow-Headers", h.allow_headers);
+  res.set_header("Access-Control-Max-Age", std::to_string(h.max_age_s));
+  res.status = 204;
+}
+
+// Every answer to an allowed origin says so (errors too: the page must be able to read them).
+void add_cors_headers(const CorsPolicy& cors, const Request& req, Response& res) {
+  const std::string origin = req.get_header_value("Origin");
+  if (!cors.allows(origin)) return;
+  res.set_header("Access-Control-Allow-Origin", origin);
+  res.set_header("Vary", res.has_header("Vary") ? res.get_header_value("Vary") + ", Origin" : "Origin");
+  if (req.method != "OPTIONS") res.set_header("Access-Control-Expose-Headers", exposed_headers());
+}
+
+HandlerResponse before_routing(ServerContext& ctx, const CorsPolicy& cors, bool viewer, const Request& req,
+                               Response& res) {
   ctx.log.begin();
   // Decoded paths with a NUL or control byte name no resource (and would be truncated).
   for (unsigned char c : req.path)
@@ -57,6 +98,10 @@ HandlerResponse before_routing(ServerContext& ctx, bool viewer, const Request& r
       ctx.replies.send(res, Failure(400, "invalid_input", "request: the path holds a control character", "path"));
       return HandlerResponse::Handled;
     }
+  if (req.method == "OPTIONS") {
+    answer_options(ctx, cors, req, res);
+    return HandlerResponse::Handled;
+  }
   if (viewer && req.path.rfind("/viewer/", 0) == 0 && !static_path_ok(req.path, "/viewer/", ctx.cfg.viewer_dir)) {
     ctx.replies.send(res, Failure(404, "not_found", "no such file under /viewer/", "path"));
     return HandlerResponse::Handled;
@@ -110,8 +155,12 @@ int on_expect_100(const ServerContext& ctx, const Request& req, Response& res) {
 }  // namespace
 
 void install_http_hooks(HttpServer& http, ServerContext& ctx, bool viewer) {
-  http.set_pre_routing_handler(
-      [&ctx, viewer](const Request& req, Response& res) { return before_routing(ctx, viewer, req, res); });
+  const CorsPolicy cors = parse_cors_origins(ctx.cfg.cors_origins);
+  http.set_pre_routing_handler([&ctx, cors, viewer](const Request& req, Response& res) {
+    return before_routing(ctx, cors, viewer, req, res);
+  });
+  if (cors.enabled())
+    http.set_post_routing_handler([cors](const Request& req, Response& res) { add_cors_headers(cors, req, res); });
   http.set_error_handler(httplib::Server::HandlerWithResponse(
       [&ctx](const Request& req, Response& res) { return on_error_status(ctx, req, res); }));
   http.set_exception_handler(

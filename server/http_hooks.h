@@ -1,5 +1,5 @@
-// What dupin-server runs around its routes: before routing, the request's log context and a
-// guard on the decoded path; JSON error bodies for the statuses httplib sets by itself and for
+// What dupin-server runs around its routes: before routing, the request's log context, a guard
+// on the decoded path and the answer to OPTIONS (CORS preflights); the CORS headers after; JSON error bodies for the statuses httplib sets by itself and for
 // exceptions that escape a handler; the early 413 on Expect: 100-continue; the access log after.
 #pragma once
 #include "connection.h"

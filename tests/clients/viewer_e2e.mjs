@@ -4,7 +4,9 @@
 // a generated OBJ through the file picker, remeshes with method=tpi, and checks the statistics
 // table against the server's own answer, that the canvas is not blank, the colour modes (plane
 // distance: tolerance and max in the legend, faces above the tolerance drawn in the colour that
-// stands out), that a server error is shown in words; it saves a screenshot
+// stands out), that a server error is shown in words (and the old result cleared), that a server
+// on another origin works with DUPIN_CORS_ORIGINS and is named as a CORS refusal without; it
+// saves a screenshot
 // ($DUPIN_VIEWER_SCREENSHOT or ./viewer-e2e.png).
 import { test, after, before } from 'node:test';
 import assert from 'node:assert/strict';
@@ -205,6 +207,56 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   const err = await page.textContent('#error');
   assert.match(err, /not accepted.*a must be in/s);
   assert.match(err, /params\.a/);
+  // ... and the result of the earlier parameters is gone, not left on screen as if current.
+  assert.equal(await page.$$eval('#stats tbody tr', (rows) => rows.length), 0);
+  assert.ok(await page.isDisabled('#download'));
   assert.deepEqual(consoleErrors, []);
   await page.close();
+});
+
+// The page on one origin, the server on another (?server=URL): the call works when the server
+// allows the page's origin (DUPIN_CORS_ORIGINS), and the error names CORS when it does not.
+test('viewer: cross-origin server with and without CORS, OFF input', async () => {
+  const { vertices, faces } = heightField(12, 10, 'saddle');
+  const off = join(tmp, 'saddle.off');
+  writeFileSync(off, `OFF\n${vertices.length} ${faces.length} 0\n${vertices.map((v) => v.join(' ')).join('\n')}\n` +
+    `${faces.map((f) => `${f.length} ${f.join(' ')}`).join('\n')}\n`);
+  const allowed = await startServer({ workers: 1, queue: 2, cors_origins: frontUrl });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+    await page.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(allowed.url)}`);
+    await page.setInputFiles('#file', off);
+    await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+    assert.match(await page.textContent('#filename'), /saddle\.off.*288 triangles/);
+    await page.selectOption('#method', 'tpi');
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    assert.ok(Number(await page.textContent('#stats tr[data-key="faces"] td:last-child')) > 0);
+    await page.close();
+
+    const refused = await browser.newPage();
+    await refused.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(srv.url)}`);  // no allow-list
+    await refused.setInputFiles('#file', off);
+    await refused.waitForFunction(() => !document.getElementById('remesh').disabled);
+    await refused.selectOption('#method', 'tpi');
+    await refused.click('#remesh');
+    await refused.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+    const text = await refused.textContent('#error');
+    assert.match(text, /CORS/);
+    assert.match(text, new RegExp(`DUPIN_CORS_ORIGINS=${frontUrl.replace(/[.]/g, '\\.')}`));
+    await refused.close();
+
+    const nobody = await browser.newPage();
+    await nobody.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(`http://127.0.0.1:${await freePort()}`)}`);
+    await nobody.setInputFiles('#file', off);
+    await nobody.waitForFunction(() => !document.getElementById('remesh').disabled);
+    await nobody.click('#remesh');
+    await nobody.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+    const gone = await nobody.textContent('#error');
+    assert.match(gone, /could not be reached/);
+    assert.doesNotMatch(gone, /CORS/);
+    await nobody.close();
+  } finally {
+    await allowed.stop();
+  }
 });

@@ -73,7 +73,35 @@ function frame(object) {
 // ---- input ---------------------------------------------------------------------------------
 let input = null; // { name, format, bytes, geometry }
 
+// OFF (ASCII): "OFF", counts, vertices, then faces as "n i0 … i(n-1)" (fan-triangulated to draw;
+// the server gets the original bytes). Comments (#) and blank lines are skipped.
+function parseOff(text) {
+  const tokens = text.replace(/#.*$/gm, ' ').trim().split(/\s+/);
+  let k = 0;
+  const head = tokens[k++] ?? '';
+  if (!/^OFF$/i.test(head)) throw new Error('not an ASCII OFF file (it must start with OFF)');
+  const nv = Number(tokens[k++]), nf = Number(tokens[k++]);
+  k++;  // edge count, unused
+  if (!(nv >= 0 && nf >= 0)) throw new Error('bad OFF header counts');
+  const pos = new Float32Array(3 * nv);
+  for (let i = 0; i < 3 * nv; i++) pos[i] = Number(tokens[k++]);
+  const index = [];
+  for (let f = 0; f < nf; f++) {
+    const n = Number(tokens[k++]);
+    const ids = tokens.slice(k, k + n).map(Number);
+    k += n;
+    if (ids.length !== n || ids.some((i) => !(i >= 0 && i < nv))) throw new Error(`OFF face ${f}: bad vertex index`);
+    for (let j = 1; j + 1 < n; j++) index.push(ids[0], ids[j], ids[j + 1]);
+  }
+  if (!index.length) throw new Error('no faces in the OFF file');
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  g.setIndex(index);
+  return g.toNonIndexed();
+}
+
 function loadGeometry(format, bytes) {
+  if (format === 'off') return parseOff(new TextDecoder().decode(bytes));
   if (format === 'stl') return new STLLoader().parse(bytes.buffer);
   if (format === 'ply') return new PLYLoader().parse(bytes.buffer);
   const obj = new OBJLoader().parse(new TextDecoder().decode(bytes));
@@ -86,7 +114,7 @@ function loadGeometry(format, bytes) {
 async function setFile(file) {
   showError(null);
   const format = file.name.split('.').pop().toLowerCase();
-  if (!['obj', 'ply', 'stl'].includes(format)) return showError(`unsupported file type .${format} (OBJ, PLY or STL)`);
+  if (!['obj', 'off', 'ply', 'stl'].includes(format)) return showError(`unsupported file type .${format} (OBJ, OFF, PLY or STL)`);
   const bytes = new Uint8Array(await file.arrayBuffer());
   let geometry;
   try {
@@ -140,6 +168,20 @@ function params() {
 
 function setStatus(t) { $('status').textContent = t; }
 
+// A browser hides why a cross-origin call failed. A no-cors probe (an opaque answer, readable by
+// no one) tells "the server is not there" from "it answers, but not to pages from this origin".
+async function connectionFailureCause() {
+  const target = new URL(server, location.href);
+  if (target.origin === location.origin) return null;
+  try {
+    await fetch(new URL('/livez', target), { mode: 'no-cors', cache: 'no-store' });
+  } catch {
+    return null;
+  }
+  return `The server at ${target.origin} answers, but does not allow requests from this page's origin ` +
+    `(CORS). Start it with DUPIN_CORS_ORIGINS=${location.origin} (a comma-separated list of allowed origins).`;
+}
+
 function showError(e) {
   const box = $('error');
   if (!e) { box.style.display = 'none'; box.textContent = ''; return; }
@@ -171,7 +213,13 @@ $('remesh').addEventListener('click', async () => {
     $('download').disabled = false;
   } catch (e) {
     setStatus('');
-    showError(e);
+    // The previous result belongs to other parameters: it must not stay on screen as if current.
+    result = null;
+    showResult();
+    $('stats').tBodies[0].replaceChildren();
+    $('download').disabled = true;
+    const cors = e instanceof DupinError && e.code === 'connection' ? await connectionFailureCause() : null;
+    showError(cors ? new Error(cors) : e);
   } finally {
     $('remesh').disabled = false;
   }
