@@ -38,7 +38,44 @@ set -e
 check test "$rc" -eq 22
 check grep -q '"field":"params.a"' "$tmp/err.txt"
 check test ! -e "$tmp/bad.obj"
+# remesh-json.sh on an error: nothing on stdout (the result file stays empty), the error on stderr.
+set +e
+bash "$C/remesh-json.sh" "$tmp/in.obj" "method=tpi&a=-1" >"$tmp/bad.json" 2>"$tmp/err2.txt"; rc=$?
+set -e
+check test "$rc" -eq 22
+check test ! -s "$tmp/bad.json"
+check grep -q '"field":"params.a"' "$tmp/err2.txt"
 kill "$pid"; wait "$pid" 2>/dev/null || true; pid=""
 check bash -c "! bash '$C/health.sh' >/dev/null 2>&1"
+
+# What is retried: a refused connection (the server starts a moment later) and a 503 (one busy
+# worker, no queue), but never a 504 (the server spent its whole deadline: the log shows one request).
+start_server() {  # PORT LOG ENV...: dupin-server in the background, its pid in $pid
+  local p="$1" log="$2"; shift 2
+  env DUPIN_HOST=127.0.0.1 DUPIN_PORT="$p" DUPIN_LOG_FORMAT=text DUPIN_TEST_HOOKS=1 "$@" "$BIN" >"$log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 100); do curl -fs -o /dev/null --max-time 1 "http://127.0.0.1:$p/livez" && break; sleep 0.1; done
+}
+port2="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
+export DUPIN_SERVER="http://127.0.0.1:$port2"
+DUPIN_RETRIES=5 bash "$C/remesh-json.sh" "$tmp/in.obj" "method=tpi" >"$tmp/late.json" 2>"$tmp/late.err" &
+late=$!
+sleep 1.5
+start_server "$port2" "$tmp/server2.log" DUPIN_WORKERS=1 DUPIN_QUEUE=0 DUPIN_TIMEOUT_S=2
+check wait "$late"
+check grep -q "cannot connect" "$tmp/late.err"
+check python3 -c "import json; assert json.load(open('$tmp/late.json'))['faces']"
+curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary '{"mesh": {"vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,2]]}, "params": {"_test_sleep_ms": 1500}}' "$DUPIN_SERVER/v1/remesh" &
+busy=$!
+sleep 0.3
+check bash -c "bash '$C/remesh-json.sh' '$tmp/in.obj' 'method=tpi' >'$tmp/busy.json' 2>'$tmp/busy.err'"
+check grep -q "server busy (503)" "$tmp/busy.err"
+wait "$busy" || true
+set +e
+bash "$C/remesh-obj.sh" "$tmp/in.obj" "$tmp/slow.obj" "method=tpi&_test_sleep_ms=5000" 2>"$tmp/slow.err"; rc=$?
+set -e
+check test "$rc" -eq 22
+check grep -q '"code":"timeout"' "$tmp/slow.err"
+check test "$(grep -c "status=504\| 504 " "$tmp/server2.log")" -eq 1
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -189,6 +189,30 @@ class RemeshTest(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         json.loads(p.stdout)
 
+    def test_cli_server_after_the_subcommand_and_hex_size_refusal(self):
+        # The usage the module's docstring gives: --server after "remesh".
+        v, f = height_field(8, size=2.0, kind="saddle")
+        src = os.path.join(self.tmp.name, "cli_after.obj")
+        write_obj(v, src, faces=f)
+        env = dict(os.environ, PYTHONPATH=CLIENT_DIR, DUPIN_SERVER="http://127.0.0.1:9")  # nobody there
+        run = lambda *a: subprocess.run([sys.executable, "-m", "dupin_client"] + list(a),
+                                        env=env, capture_output=True, text=True, timeout=120)
+        p = run("remesh", src, "--method", "tpi", "--server", self.server.url)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("faces", p.stdout)
+        p = run("health", "--server", self.server.url)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # A hex size that is most of the model (2 x 2 units) is refused before anything is sent,
+        # naming a size that fits; --force sends it anyway.
+        p = run("remesh", src, "--hex-size", "1.5", "--server", self.server.url)
+        self.assertEqual(p.returncode, 2, p.stdout)
+        self.assertIn("hex_size 1.5 is", p.stderr)
+        self.assertIn("--force", p.stderr)
+        p = run("remesh", src, "--hex-size", "1.5", "--force", "--server", self.server.url)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = run("remesh", src, "--hex-size", "0.2", "--server", self.server.url)
+        self.assertEqual(p.returncode, 0, p.stderr)
+
 
 def _readyz(url):
     """/readyz's JSON whatever its status (503 while the queue is full)."""

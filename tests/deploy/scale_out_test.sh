@@ -116,6 +116,10 @@ def busy(port):
     except urllib.error.HTTPError as e:
         return json.loads(e.read() or b"{}").get("workers_busy", 0)
 
+# A job that runs out of time answers 504 once: nginx must not run it again on the other replica.
+status, body = post(lb, {"method": "tpi", "timeout_s": 0.5, "_test_sleep_ms": 1500})
+assert status == 504, "expected the replica's 504, got %s %s" % (status, body)
+
 status, ref = post(pa, {"method": "tpi"})  # the correct answer, straight from replica A
 assert status == 200, "reference request failed: %s %s" % (status, ref)
 ref_faces = ref["mesh"]["faces"]
@@ -160,6 +164,8 @@ if failures:
     sys.exit("%d of %d requests failed" % (failures, total))
 PY
 
+timeouts=$(cat "$tmp/a.log" "$tmp/b.log" | grep -c ' 504 ' || true)
+[ "$timeouts" -eq 1 ] || fail "the timed-out job ran $timeouts times on the replicas (nginx retried a 504)"
 retried=$(grep -c 'upstream=\[[^]]*, ' "$tmp/access.log" || true)
 lb_ok=$(grep -c '"POST /v1/remesh[^"]*" 200 ' "$tmp/access.log" || true)
 echo "scale-out: nginx answered $lb_ok/$REQUESTS remesh requests with 200, $retried retried on the other replica"

@@ -1,4 +1,4 @@
-"""Command line: python -m dupin_client remesh in.obj -o out.obj --hex-size 1.5 [--server URL]
+"""Command line: python -m dupin_client remesh in.obj -o out.obj [--hex-size H] [--server URL]
                  python -m dupin_client info | health"""
 import argparse
 import json
@@ -7,7 +7,7 @@ from dataclasses import fields
 
 from .client import Client, DEFAULT_SERVER
 from .errors import DupinError
-from .obj import write_obj
+from .obj import read_obj, write_obj
 from .options import Options
 
 _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "delta_min": float,
@@ -27,14 +27,29 @@ def _bool(s):
     raise argparse.ArgumentTypeError("expected true or false, got " + s)
 
 
+# Largest hex_size the CLI sends without --force, as a fraction of the model's bounding-box
+# diagonal: above it a mesh gets a handful of faces, most of them clipped boundary cells.
+HEX_SIZE_LIMIT = 0.2
+
+
+def _connection_args(p, with_defaults):
+    """--server/--timeout/--retries, before or after the subcommand. The subcommand's copies have
+    no defaults, so they override the top-level values only when given."""
+    d = (lambda v: v) if with_defaults else (lambda v: argparse.SUPPRESS)
+    p.add_argument("--server", default=d(DEFAULT_SERVER), help="base URL (default $DUPIN_SERVER or {})".format(DEFAULT_SERVER))
+    p.add_argument("--timeout", type=float, default=d(600.0), help="seconds per attempt (default 600)")
+    p.add_argument("--retries", type=int, default=d(4), help="retries on 502/503 and refused connections (default 4)")
+
+
 def _parser():
     p = argparse.ArgumentParser(prog="python -m dupin_client",
                                 description="Client for the dupin PHex remeshing service.")
-    p.add_argument("--server", default=DEFAULT_SERVER, help="base URL (default $DUPIN_SERVER or %(default)s)")
-    p.add_argument("--timeout", type=float, default=600.0, help="seconds per attempt (default %(default)s)")
-    p.add_argument("--retries", type=int, default=4, help="retries on 502/503 (default %(default)s)")
+    _connection_args(p, True)
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("remesh", help="remesh a mesh file")
+    _connection_args(r, False)
+    r.add_argument("--force", action="store_true",
+                   help="send a hex_size above {:.0%} of the model's diagonal anyway".format(HEX_SIZE_LIMIT))
     r.add_argument("input", help="OBJ (or OFF/PLY/STL/DRC/JSON) file")
     r.add_argument("-o", "--output", help="output OBJ (default: print statistics only)")
     r.add_argument("--report", help="write the full JSON answer (minus the mesh) here")
@@ -52,9 +67,46 @@ def _parser():
             r.add_argument(flag, dest=name)
     r.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="any other server parameter (see `info`)")
-    sub.add_parser("info", help="print GET /v1/info")
-    sub.add_parser("health", help="check /livez and /readyz (exit 0 when ready)")
+    _connection_args(sub.add_parser("info", help="print GET /v1/info"), False)
+    _connection_args(sub.add_parser("health", help="check /livez and /readyz (exit 0 when ready)"), False)
     return p
+
+
+def _diagonal(path):
+    """Bounding-box diagonal of an OBJ or ASCII OFF file's vertices; None for other formats."""
+    lo, hi = [float("inf")] * 3, [float("-inf")] * 3
+    low = path.lower()
+    if low.endswith(".obj"):
+        vertices, _ = read_obj(path)
+    elif low.endswith(".off"):
+        with open(path, "r", encoding="utf-8", errors="replace") as fh:
+            tokens = [t for line in fh for t in line.split("#")[0].split()]
+        if not tokens or tokens[0].upper() != "OFF":
+            return None
+        n = int(tokens[1])
+        vertices = [[float(x) for x in tokens[4 + 3 * i:7 + 3 * i]] for i in range(n)]
+    else:
+        return None
+    for v in vertices:
+        for k in range(3):
+            lo[k], hi[k] = min(lo[k], v[k]), max(hi[k], v[k])
+    return sum((h - l) ** 2 for l, h in zip(lo, hi)) ** 0.5 if vertices else None
+
+
+def _hex_size_refusal(path, hex_size):
+    """The message refusing a hex_size that is a large fraction of the model, or None."""
+    try:
+        hex_size = float(hex_size or 0)
+    except ValueError:
+        return None  # the server names the bad value
+    if hex_size <= 0:
+        return None
+    diag = _diagonal(path)
+    if not diag or hex_size <= HEX_SIZE_LIMIT * diag:
+        return None
+    return ("hex_size {:g} is {:.0f} % of the model's diagonal ({:.4g}): the result would have only a few faces, "
+            "most of them boundary cells. Try --hex-size {:.3g} or smaller, or pass --force.").format(
+                hex_size, 100 * hex_size / diag, diag, diag / 20)
 
 
 def main(argv=None):
@@ -80,6 +132,10 @@ def main(argv=None):
                 return 2
             k, v = kv.split("=", 1)
             params[k.strip()] = v.strip()
+        refusal = None if args.force else _hex_size_refusal(args.input, params.get("hex_size"))
+        if refusal:
+            print("dupin: " + refusal, file=sys.stderr)
+            return 2
         result = client.remesh_obj(args.input, **params)
         if args.output:
             write_obj(result, args.output)
