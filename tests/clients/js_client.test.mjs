@@ -109,6 +109,15 @@ describe('against a server', () => {
       (e) => e.code === 3 && /params\.a/.test(e.stderr));
     const h = await run('node', [CLI, '--server', srv.url, 'health']);
     assert.equal(JSON.parse(h.stdout).ready, true);
+    // --server after the command; a hex size that is most of the model (2 x 2) is refused
+    // before anything is sent unless --force.
+    const small = heightField(8, 2);
+    const src2 = join(tmp, 'small.obj');
+    writeFileSync(src2, objText(small.vertices, small.faces));
+    await assert.rejects(run('node', [CLI, 'remesh', src2, '--hex-size', '1.5', '--server', srv.url]),
+      (e) => e.code === 2 && /hex_size 1\.5 is \d+ % of the model's diagonal/.test(e.stderr) && /--force/.test(e.stderr));
+    const forced = await run('node', [CLI, 'remesh', src2, '--hex-size', '1.5', '--force', '--server', srv.url]);
+    assert.match(forced.stdout, /faces/);
   });
 
   test('.3dm: read meshes, remesh, write a Rhino file, read it back', async () => {

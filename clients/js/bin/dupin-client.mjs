@@ -1,12 +1,14 @@
 #!/usr/bin/env node
-// dupin-client CLI: remesh IN -o OUT.obj [--hex-size 1.5 ...] | remesh-3dm IN.3dm -o OUT.3dm | info | health
-import { writeFile } from 'node:fs/promises';
+// dupin-client CLI: remesh IN -o OUT.obj [--hex-size 0.15 ...] | remesh-3dm IN.3dm -o OUT.3dm | info | health
+import { readFile, writeFile } from 'node:fs/promises';
 import { Client, DupinError } from '../src/index.js';
 import { remeshFile, writeObjFile } from '../src/node.js';
 
 const USAGE = `usage: dupin-client [--server URL] [--timeout S] [--retries N] COMMAND
   remesh IN.obj -o OUT.obj [--report R.json] [--NAME VALUE ...]   any server parameter, e.g.
-                                                                  --hex-size 1.5 --method tpi
+                                                                  --hex-size 0.15 --method tpi; a hex size
+                                                                  above 20 % of the model's diagonal is
+                                                                  refused unless --force
   remesh-3dm IN.3dm -o OUT.3dm [--NAME VALUE ...]                 every mesh in a Rhino file; the flatness
                                                                   tolerance defaults to the file's absolute one
   info                                                            GET /v1/info (every parameter)
@@ -15,6 +17,45 @@ flatness: --planarity-tolerance T (model units: the largest distance of a face's
   plane, Rhino's IsPlanar(T)) or --planarity-tolerance-relative R (of each face's diameter, default
   1e-4); --exact-planes true; --planarize-solver guided_projection|local_global
 server: --server or $DUPIN_SERVER (default http://localhost:8080)`;
+
+// Largest hex_size sent without --force, as a fraction of the model's bounding-box diagonal:
+// above it a mesh gets a handful of faces, most of them clipped boundary cells.
+const HEX_SIZE_LIMIT = 0.2;
+
+/** Bounding-box diagonal of an OBJ or ASCII OFF file's vertices; null for other formats. */
+async function diagonal(path) {
+  const ext = path.split('.').pop().toLowerCase();
+  if (ext !== 'obj' && ext !== 'off') return null;
+  const text = await readFile(path, 'utf8');
+  let points = [];
+  if (ext === 'obj') {
+    for (const line of text.split('\n')) {
+      const p = line.trim().split(/\s+/);
+      if (p[0] === 'v' && p.length >= 4) points.push([Number(p[1]), Number(p[2]), Number(p[3])]);
+    }
+  } else {
+    const t = text.replace(/#.*$/gm, ' ').trim().split(/\s+/);
+    if (t[0].toUpperCase() !== 'OFF') return null;
+    const n = Number(t[1]);
+    for (let i = 0; i < n; i++) points.push([Number(t[4 + 3 * i]), Number(t[5 + 3 * i]), Number(t[6 + 3 * i])]);
+  }
+  if (!points.length) return null;
+  let d2 = 0;
+  for (let k = 0; k < 3; k++) {
+    const c = points.map((p) => p[k]);
+    d2 += (Math.max(...c) - Math.min(...c)) ** 2;
+  }
+  return Math.sqrt(d2);
+}
+
+async function hexSizeRefusal(path, hexSize) {
+  const h = Number(hexSize);
+  if (!(h > 0)) return null;
+  const d = await diagonal(path);
+  if (!d || h <= HEX_SIZE_LIMIT * d) return null;
+  return `hex_size ${h} is ${Math.round((100 * h) / d)} % of the model's diagonal (${d.toPrecision(4)}): the result ` +
+    `would have only a few faces, most of them boundary cells. Try --hex-size ${(d / 20).toPrecision(3)} or smaller, or pass --force.`;
+}
 
 function parse(argv) {
   const a = { server: process.env.DUPIN_SERVER || 'http://localhost:8080', timeout: 600, retries: 4, params: {}, pos: [] };
@@ -30,6 +71,7 @@ function parse(argv) {
     else if (t === '--retries') a.retries = Number(next());
     else if (t === '-o' || t === '--output') a.output = next();
     else if (t === '--report') a.report = next();
+    else if (t === '--force') a.force = true;
     else if (t.startsWith('--')) {
       const [k, inline] = t.slice(2).split('=', 2);
       a.params[k.replace(/-/g, '_')] = inline ?? next();  // the server coerces strings to types
@@ -64,6 +106,11 @@ async function main() {
     }
     if (!input) {
       console.error(`dupin-client: ${cmd} needs an input file\n${USAGE}`);
+      return 2;
+    }
+    const refusal = a.force || cmd !== 'remesh' ? null : await hexSizeRefusal(input, a.params.hex_size);
+    if (refusal) {
+      console.error(`dupin-client: ${refusal}`);
       return 2;
     }
     if (cmd === 'remesh-3dm') {

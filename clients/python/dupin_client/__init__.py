@@ -4,7 +4,7 @@ Runs in Rhino 8's Python 3 script editor and on any CPython >= 3.9 with nothing 
 
     from dupin_client import Client
     c = Client("http://localhost:8080")
-    r = c.remesh_obj("roof.obj", hex_size=1.5)
+    r = c.remesh_obj("roof.obj", hex_size=0.15)
     print(r.num_faces, r.max_planarity)
     r.write_obj("roof_phex.obj")
 """

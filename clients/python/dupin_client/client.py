@@ -193,7 +193,7 @@ class Client:
 
     def remesh(self, vertices, faces, options=None, **params):
         """Remeshes a polygon mesh given as vertex and face lists (0-based). Keyword params are
-        the server's parameters (hex_size=1.5, method="tpi", ...). Returns a Result."""
+        the server's parameters (hex_size=0.15, method="tpi", ...). Returns a Result."""
         body = {"mesh": {"vertices": [list(map(float, v)) for v in vertices],
                          "faces": [list(map(int, f)) for f in faces]},
                 "params": as_params(options, params)}
