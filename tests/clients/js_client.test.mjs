@@ -156,6 +156,33 @@ describe('against a server', () => {
     const back = await read3dmMeshes(dst);
     assert.deepEqual(back.map((m) => m.name), ['dome PHex', 'saddle PHex']);
   });
+
+  test('.3dm: a mesh that fails does not cost the others; progress per mesh', async () => {
+    const { loadRhino, buildMesh, read3dmMeshes } = await import('../../clients/js/src/rhino.js');
+    const rh = await loadRhino();
+    const doc = new rh.File3dm();
+    const add = (name, vertices, faces) => {
+      const a = new rh.ObjectAttributes();
+      a.name = name;
+      doc.objects().add(buildMesh(rh, vertices, faces), a);
+    };
+    const dome = heightField(8, 10, 'dome');
+    add('dome', dome.vertices, dome.faces);
+    add('lone triangle', [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]);  // no interior vertex: 422 with tpi
+    const saddle = heightField(8, 10, 'saddle');
+    add('saddle', saddle.vertices, saddle.faces);
+    const src = join(tmp, 'mixed.3dm'), dst = join(tmp, 'mixed_out.3dm');
+    writeFileSync(src, doc.toByteArray());
+    const e = await run('node', [CLI, '--server', srv.url, 'remesh-3dm', src, '-o', dst, '--method', 'tpi']).catch((x) => x);
+    assert.equal(e.code, 1, e.stderr);
+    assert.match(e.stdout, /lone triangle: FAILED .*topology/);
+    assert.match(e.stdout, /dome: \d+ faces/);
+    assert.match(e.stdout, /saddle: \d+ faces/);
+    assert.match(e.stdout, /2 of 3 meshes written/);
+    assert.deepEqual([...e.stderr.matchAll(/\[(\d)\/3\] (\w[\w ]*): remeshing/g)].map((m) => `${m[1]} ${m[2]}`),
+      ['1 dome', '2 lone triangle', '3 saddle']);
+    assert.deepEqual((await read3dmMeshes(dst)).map((m) => m.name), ['dome PHex', 'saddle PHex']);
+  });
 });
 
 describe('busy server', () => {

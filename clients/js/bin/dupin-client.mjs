@@ -9,8 +9,10 @@ const USAGE = `usage: dupin-client [--server URL] [--timeout S] [--retries N] CO
                                                                   --hex-size 0.15 --method tpi; a hex size
                                                                   above 20 % of the model's diagonal is
                                                                   refused unless --force
-  remesh-3dm IN.3dm -o OUT.3dm [--NAME VALUE ...]                 every mesh in a Rhino file; the flatness
-                                                                  tolerance defaults to the file's absolute one
+  remesh-3dm IN.3dm -o OUT.3dm [--NAME VALUE ...]                 every mesh in a Rhino file, each on its own
+                                                                  (exit 1 when some failed: the others are
+                                                                  written); the flatness tolerance defaults
+                                                                  to the file's absolute one
   info                                                            GET /v1/info (every parameter)
   health                                                          /livez and /readyz (exit 0 when ready)
 flatness: --planarity-tolerance T (model units: the largest distance of a face's vertex from its
@@ -116,13 +118,23 @@ async function main() {
     if (cmd === 'remesh-3dm') {
       if (!a.output) throw new Error('remesh-3dm needs -o OUT.3dm');
       const { remesh3dm } = await import('../src/rhino.js');
-      const items = await remesh3dm(client, input, a.output, a.params);
-      for (const { name, result } of items) {
+      // Progress on stderr, the per-mesh report on stdout.
+      const onProgress = ({ index, count, name, status }) => {
+        if (status === 'running') console.error(`[${index + 1}/${count}] ${name}: remeshing…`);
+      };
+      const items = await remesh3dm(client, input, a.output, a.params, { onProgress });
+      for (const { name, status, result, error } of items) {
+        if (status === 'failed') {
+          console.log(`${name}: FAILED ${error instanceof DupinError ? error.toString() : error.message}`);
+          continue;
+        }
         console.log(`${name}: ${result.numFaces} faces, max planarity ${result.maxPlanarity.toPrecision(4)} %`);
         console.log(`  ${result.flatnessSummary()}`);
         for (const w of result.warnings) console.log(`  warning: ${w}`);
       }
-      return 0;
+      const failed = items.filter((i) => i.status === 'failed').length;
+      console.log(`${items.length - failed} of ${items.length} meshes written to ${a.output}`);
+      return failed ? 1 : 0;
     }
     if (cmd !== 'remesh') {
       console.error(`dupin-client: unknown command ${cmd}\n${USAGE}`);

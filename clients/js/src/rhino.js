@@ -126,16 +126,35 @@ export async function write3dm(path, items, { settings } = {}) {
   return path;
 }
 
-/** Reads the meshes of `input`, remeshes each, writes `output`. Returns [{name, result}].
+/** Reads the meshes of `input`, remeshes each on its own, writes the ones that succeeded to
+ *  `output`. Returns [{name, status: 'ok' | 'failed', result?, error?}], one per input mesh, in
+ *  file order: one bad mesh never costs the others. Throws when no mesh succeeded (nothing is
+ *  written then). `onProgress({index, count, name, status, result?, error?})` is called before
+ *  each mesh (status 'running') and after it.
  *  Without a tolerance in params the file's model absolute tolerance is the flatness tolerance:
  *  Rhino tests planarity at that tolerance (Boundary Surfaces, IsPlanar), so faces meet it there. */
-export async function remesh3dm(client, input, output, params = {}) {
+export async function remesh3dm(client, input, output, params = {}, { onProgress } = {}) {
   const { meshes, settings } = await read3dm(input);
   if (!meshes.length) throw new Error(`${input}: no mesh objects`);
   const p = !hasTolerance(params) && settings.absoluteTolerance > 0
     ? { ...params, planarity_tolerance: settings.absoluteTolerance } : params;
   const items = [];
-  for (const m of meshes) items.push({ name: m.name, result: await client.remesh(m.vertices, m.faces, p) });
-  await write3dm(output, items, { settings });
+  for (const [index, m] of meshes.entries()) {
+    const count = meshes.length;
+    onProgress?.({ index, count, name: m.name, status: 'running' });
+    let item;
+    try {
+      item = { name: m.name, status: 'ok', result: await client.remesh(m.vertices, m.faces, p) };
+    } catch (e) {
+      item = { name: m.name, status: 'failed', error: e };
+    }
+    items.push(item);
+    onProgress?.({ index, count, ...item });
+  }
+  const done = items.filter((i) => i.status === 'ok');
+  if (!done.length) {
+    throw new Error(`${input}: no mesh could be remeshed (${items.map((i) => `${i.name}: ${i.error.message}`).join('; ')})`);
+  }
+  await write3dm(output, done, { settings });
   return items;
 }
