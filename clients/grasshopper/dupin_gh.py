@@ -44,8 +44,14 @@ def parse_params(text):
     if not text:
         return {}
     text = str(text).strip()
-    if text.startswith("{"):
-        return json.loads(text)
+    if text.startswith(("{", "[")):
+        try:
+            out = json.loads(text)
+        except ValueError as e:
+            raise ValueError("params: not valid JSON ({})".format(e))
+        if not isinstance(out, dict):
+            raise ValueError("params: the JSON must be an object of name: value pairs")
+        return out
     out = {}
     for item in text.replace(";", "\n").splitlines():
         item = item.strip()
@@ -194,9 +200,10 @@ def summarize(result, rhino_failures=None):
              "{} faces, max planarity {:.3g} % (limit {} %)".format(result.num_faces, result.max_planarity, PLANARITY_LIMIT)]
     lines += ["  {}: {}".format(t, n) for t, n in sorted(counts.items())]
     st = result.statistics
-    for key in ("num_non_hex", "singularities"):
-        if key in st:
-            lines.append("  {}: {}".format(key, st[key]))
+    structure = st.get("structure", {})
+    for key, value in (("num_non_hex", structure.get("num_non_hex")), ("singularities", st.get("singularities"))):
+        if value is not None:
+            lines.append("  {}: {}".format(key, value))
     if "distance" in st:
         lines.append("  max distance to the input: {:.3g} % of its diagonal".format(st["distance"].get("max", 0.0)))
     fl = result.flatness
@@ -300,13 +307,21 @@ def face_panel(vertices, face, color):
 
 
 # ---- the component --------------------------------------------------------------------------
+# The last answer, kept across solutions: with `run` on a Button (True only while pressed) a
+# slider drag re-solves the component without a request each tick; the outputs stay, marked
+# stale when the inputs no longer match them. `sticky` is scriptcontext.sticky inside Grasshopper.
+_LAST_KEY = "dupin_gh.last"
+
+
+def _request_key(vertices, faces, params, server):
+    return json.dumps([vertices, faces, params, server or ""], sort_keys=True)
+
+
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
-                  tolerance=None):
+                  tolerance=None, sticky=None):
     out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
            "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": ""}
-    if not run:
-        out["log"] = "set run to True to remesh"
-        return out
+    sticky = sticky if sticky is not None else {}
     if mesh is None:
         out["log"] = "no input mesh"
         return out
@@ -314,6 +329,22 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     vertices, faces = mesh_to_lists(mesh)
     try:
         p = collect_params(hex_size, method, target_faces, params, tolerance, document_tolerance())
+    except (ValueError, TypeError) as e:  # a malformed params panel: say so, never throw
+        out["log"] = str(e)
+        out["message"] = "params error"
+        return out
+    key = _request_key(vertices, faces, p, server)
+    last = sticky.get(_LAST_KEY)
+    if not run:
+        if not last:
+            out["log"] = "press run (a Button, or a Toggle set to True) to remesh"
+            return out
+        kept = dict(last["out"])
+        if last["key"] != key:
+            kept["log"] = "stale: the inputs changed since this result; press run to remesh\n" + kept["log"]
+            kept["message"] = "stale: press run"
+        return kept
+    try:
         result = remesh_lists(vertices, faces, p, server, client)
     except dc.DupinError as e:
         out["log"] = "dupin: " + str(e)
@@ -347,13 +378,20 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
         out["message"] = "max {:.2g} / tol {}{}".format(
             fl["max"], "{:.2g}".format(fl["tolerance"]) if fl.get("tolerance") else "rel {:.2g}".format(fl.get("tolerance_relative", 0.0)),
             ", {} above".format(above) if above else "")
+    sticky[_LAST_KEY] = {"key": key, "out": dict(out)}
     return out
 
 
 if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are assigned back
     _g = globals()
+    try:
+        import scriptcontext as _sc
+        _sticky = _sc.sticky
+    except (ImportError, AttributeError):
+        _sticky = None
     _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
-                       _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"))
+                       _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"),
+                       sticky=_sticky)
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
     distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]

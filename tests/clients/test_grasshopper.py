@@ -52,6 +52,12 @@ class FakeClient:
         return self.result
 
 
+def out_structure(server, vertices, faces):
+    """The server's own structure statistics for a tpi remesh (what the component's stats show)."""
+    from dupin_client import Client
+    return Client(server, timeout=120).remesh(vertices, faces, method="tpi").statistics["structure"]
+
+
 def signed_area_2d(vertices, tri):
     a, b, c = (vertices[i] for i in tri)
     return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
@@ -162,7 +168,18 @@ class LogicTest(unittest.TestCase):
         self.assertEqual(c.PointCount, 7)
 
     def test_not_run(self):
-        self.assertEqual(gh.run_component(None, run=False)["log"], "set run to True to remesh")
+        self.assertEqual(gh.run_component(None, run=False)["log"], "no input mesh")
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        out = gh.run_component(rhino_mesh(v, [[0, 1, 2]]), run=False, sticky={})
+        self.assertIn("press run", out["log"])
+
+    def test_malformed_params_panel_is_reported_not_thrown(self):
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        for panel, words in (('{"a": 2', "not valid JSON"), ("[1, 2]", "must be an object"), ("a 2", "name=value")):
+            out = gh.run_component(rhino_mesh(v, [[0, 1, 2]]), params=panel, client=FakeClient(None))
+            self.assertIn(words, out["log"], panel)
+            self.assertEqual(out["message"], "params error")
+            self.assertEqual(out["polylines"], [])
 
 
 class ComponentTest(unittest.TestCase):
@@ -206,6 +223,22 @@ class ComponentTest(unittest.TestCase):
         for panel, col in zip(out["panels"], out["colors"]):
             self.assertTrue(all(vc is col for vc in panel.VertexColors))
         self.assertIn("faces", out["stats"])
+        self.assertIn("  num_non_hex: {}".format(out_structure(self.server.url, v, f)["num_non_hex"]), out["stats"])
+
+    def test_run_on_a_button_keeps_the_last_result_and_marks_it_stale(self):
+        v, f = height_field(6, kind="saddle")
+        sticky = {}
+        first = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, self.server.url, sticky=sticky)
+        self.assertTrue(first["log"].startswith("ok"), first["log"])
+        # The button released: same inputs, no request, the same outputs.
+        kept = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, "http://127.0.0.1:9", run=False, sticky=sticky)
+        self.assertEqual(len(kept["polylines"]), len(first["polylines"]))
+        self.assertIn("stale", kept["log"])  # the server input changed
+        same = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, self.server.url, run=False, sticky=sticky)
+        self.assertEqual(same["log"], first["log"])
+        moved = gh.run_component(rhino_mesh(v, f), 0.5, "tpi", None, None, self.server.url, run=False, sticky=sticky)
+        self.assertEqual(moved["message"], "stale: press run")
+        self.assertEqual(len(moved["polylines"]), len(first["polylines"]))
 
     def test_component_tolerance_check(self):
         # An explicit tolerance in model units, tighter than the default: every face's plane
