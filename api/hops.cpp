@@ -1,5 +1,5 @@
 // Grasshopper Hops compatibility: metadata and solve translation for the remesh component
-// (service layer, docs/design.md "Service").
+// (service layer).
 #include "hops.h"
 
 #include <algorithm>
@@ -52,10 +52,37 @@ std::string norm(const std::string& s) {
   return o;
 }
 
-nlohmann::json input(const std::string& name, const std::string& nick, const std::string& desc,
+// The .NET type of one item of a Hops parameter (what its "type" fields carry).
+std::string result_type(const std::string& param_type) {
+  if (param_type == "Point") return "Rhino.Geometry.Point3d";
+  if (param_type == "Integer") return "System.Int32";
+  if (param_type == "Number") return "System.Double";
+  if (param_type == "Boolean") return "System.Boolean";
+  return "System.String";
+}
+
+constexpr int kList = 2147483647;  // AtMost of a list parameter (Hops: the largest 32-bit int)
+
+// A Hops parameter as the reference Hops server describes one: AtLeast/AtMost 1/1 an item,
+// 1/2^31-1 a list, -1/-1 a tree; optional inputs have AtLeast 0.
+nlohmann::json param(const std::string& name, const std::string& nick, const std::string& desc,
                      const std::string& type, int at_least, int at_most) {
-  return {{"Name", name}, {"Nickname", nick}, {"Description", desc}, {"ParamType", type},
-          {"AtLeast", at_least}, {"AtMost", at_most}, {"TreeAccess", at_least < 0}};
+  return {{"Name", name},       {"Nickname", nick},        {"Description", desc},
+          {"ParamType", type},  {"ResultType", result_type(type)},
+          {"AtLeast", at_least}, {"AtMost", at_most},      {"TreeAccess", at_least < 0}};
+}
+
+// The Stats output as a Panel shows it: one "name: value" line per statistic, nested groups
+// flattened to dotted names (the JSON itself is the StatsJSON output).
+void stats_lines(const nlohmann::json& j, const std::string& prefix, std::string& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it.value().is_object()) {
+      stats_lines(it.value(), key, out);
+    } else {
+      out += key + ": " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump()) + "\n";
+    }
+  }
 }
 
 double as_number(const nlohmann::json& v, const std::string& field) {
@@ -119,12 +146,13 @@ std::vector<int> parse_path(const std::string& key, const std::string& field) {
 
 nlohmann::json remesh_metadata() {
   nlohmann::json inputs = nlohmann::json::array();
-  inputs.push_back(input("Vertices", "V", "mesh vertices", "Point", 1, 2147483647));
-  inputs.push_back(input("Faces", "F", "mesh faces: one branch per face holding its vertex indices", "Integer", -1, -1));
+  inputs.push_back(param("Vertices", "V", "mesh vertices", "Point", 1, kList));
+  inputs.push_back(param("Faces", "F", "mesh faces: one branch per face holding its vertex indices (graft them)",
+                         "Integer", -1, -1));
   for (auto& [hops_name, name] : exposed()) {
     nlohmann::json in;
     if (name == "timeout_s") {
-      in = input(hops_name, name, "time limit in seconds (capped by the server)", "Number", 0, 1);
+      in = param(hops_name, name, "time limit in seconds (capped by the server)", "Number", 0, 1);
     } else {
       const OptionSpec* s = spec_of(name);
       if (!s) continue;
@@ -134,7 +162,7 @@ nlohmann::json remesh_metadata() {
         for (size_t i = 0; i < s->choices.size(); ++i) desc += (i ? ", " : "") + s->choices[i];
         desc += ")";
       }
-      in = input(hops_name, name, desc, param_type(s->type), 0, 1);  // optional: AtLeast 0
+      in = param(hops_name, name, desc, param_type(s->type), 0, 1);  // optional: AtLeast 0
       in["Default"] = s->default_value;
       if (s->type == "number" || s->type == "integer") {
         in["Minimum"] = s->min;
@@ -144,10 +172,12 @@ nlohmann::json remesh_metadata() {
     inputs.push_back(in);
   }
   nlohmann::json outputs = nlohmann::json::array(
-      {{{"Name", "Vertices"}, {"Nickname", "V"}, {"ParamType", "Point"}},
-       {{"Name", "Faces"}, {"Nickname", "F"}, {"ParamType", "Integer"}},
-       {{"Name", "Planarity"}, {"Nickname", "P"}, {"ParamType", "Number"}},
-       {{"Name", "Stats"}, {"Nickname", "S"}, {"ParamType", "Text"}}});
+      {param("Vertices", "V", "PHex mesh vertices", "Point", 1, kList),
+       param("Faces", "F", "PHex faces: one branch per face holding its vertex indices", "Integer", -1, -1),
+       param("Planarity", "P", "per face: planarity in percent (paper measure; 1 % is the usual glass limit)",
+             "Number", 1, kList),
+       param("Stats", "S", "statistics, one 'name: value' line each (for a Panel)", "Text", 1, 1),
+       param("StatsJSON", "J", "the same statistics as one JSON object (for scripts)", "Text", 1, 1)});
   nlohmann::json names_in = nlohmann::json::array(), names_out = nlohmann::json::array();
   for (auto& i : inputs) names_in.push_back(i["Name"]);
   for (auto& o : outputs) names_out.push_back(o["Name"]);
@@ -218,6 +248,12 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
     }
     if (!face.empty()) r.mesh.F.push_back(std::move(face));
   }
+  // All indices in one branch: the usual wiring mistake (Deconstruct Face not grafted).
+  if (r.mesh.F.size() == 1 && r.mesh.F[0].size() > 4)
+    throw InvalidInput("hops: Faces holds one branch of " + std::to_string(r.mesh.F[0].size()) +
+                           " indices, but needs one branch per face: graft the A, B, C (and D) outputs of "
+                           "Deconstruct Face before merging them into Faces",
+                       "Faces");
   // Optional parameter items: the first item of the first branch.
   nlohmann::json params = nlohmann::json::object();
   for (auto& [hops_name, name] : exposed()) {
@@ -258,11 +294,15 @@ nlohmann::json solve_answer(const PipelineResult& r) {
   for (double x : r.planarity) plan.push_back(item("System.Double", x));
   nlohmann::json stats = result_to_json(r, false);
   stats.erase("faces");  // per-face data is already in Planarity
+  std::string text;
+  stats_lines(stats, "", text);
   nlohmann::json values = nlohmann::json::array(
       {{{"ParamName", "Vertices"}, {"InnerTree", {{path_key(0), verts}}}},
        {{"ParamName", "Faces"}, {"InnerTree", faces}},
        {{"ParamName", "Planarity"}, {"InnerTree", {{path_key(0), plan}}}},
-       {{"ParamName", "Stats"}, {"InnerTree", {{path_key(0), nlohmann::json::array({item("System.String", stats.dump())})}}}}});
+       {{"ParamName", "Stats"}, {"InnerTree", {{path_key(0), nlohmann::json::array({item("System.String", text)})}}}},
+       {{"ParamName", "StatsJSON"},
+        {"InnerTree", {{path_key(0), nlohmann::json::array({item("System.String", stats.dump())})}}}}});
   return {{"values", values}, {"errors", nlohmann::json::array()}, {"warnings", r.warnings}};
 }
 

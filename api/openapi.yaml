@@ -149,6 +149,7 @@ paths:
   /:
     get:
       summary: Grasshopper Hops, list of components
+      description: "A request that accepts text/html (a browser) is redirected (303) to /viewer/ when the viewer is served, or gets a short HTML index page naming the endpoints."
       responses:
         "200":
           description: component metadata list

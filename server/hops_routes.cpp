@@ -13,8 +13,42 @@ namespace dupin::server {
 using httplib::Request;
 using httplib::Response;
 
-void HopsRoutes::install(HttpServer& http) {
-  http.Get("/", [](const Request&, Response& res) { send_json(res, 200, api::hops::components()); });
+namespace {
+
+// A browser asks for HTML first; Hops (and curl) do not.
+bool wants_html(const Request& req) {
+  const std::string accept = req.get_header_value("Accept");
+  return accept.find("text/html") != std::string::npos;
+}
+
+// Where a browser that opens the server's root lands when the viewer is off.
+const char* kIndexPage = R"(<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>dupin-server</title><link rel="icon" href="data:,"></head>
+<body style="font-family: sans-serif; max-width: 40em; margin: 2em auto">
+<h1>dupin-server</h1>
+<p>Planar hex-dominant remeshing as a service. The web viewer is not served here
+(start the server with <code>DUPIN_VIEWER_DIR</code> pointing at a built viewer).</p>
+<ul>
+<li><code>POST /v1/remesh</code>: a triangle mesh in (JSON, OBJ, OFF, PLY, STL, Draco), the PHex mesh out</li>
+<li><a href="/v1/info"><code>GET /v1/info</code></a>: every parameter with its default, range and meaning; the limits</li>
+<li><a href="/readyz"><code>GET /readyz</code></a>, <a href="/livez"><code>/livez</code></a>, <a href="/metrics"><code>/metrics</code></a></li>
+<li>Grasshopper Hops: point the Hops component at <code>/remesh</code></li>
+</ul></body></html>
+)";
+
+}  // namespace
+
+void HopsRoutes::install(HttpServer& http, bool viewer) {
+  // Hops lists the components at the root; a browser goes to the viewer (or an index page).
+  http.Get("/", [viewer](const Request& req, Response& res) {
+    if (!wants_html(req)) return send_json(res, 200, api::hops::components());
+    if (viewer) {
+      res.status = 303;
+      res.set_header("Location", "/viewer/");
+      return;
+    }
+    res.set_content(kIndexPage, "text/html; charset=utf-8");
+  });
   http.Get("/remesh", [](const Request&, Response& res) { send_json(res, 200, api::hops::remesh_metadata()); });
   http.Post("/solve", [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
     solve(req, res, reader, true);

@@ -13,7 +13,8 @@ class HopsRoutes {
  public:
   explicit HopsRoutes(ServerContext& ctx) : ctx_(ctx) {}
 
-  void install(HttpServer& http);
+  //! `viewer`: /viewer/ is served (a browser opening the root is sent there).
+  void install(HttpServer& http, bool viewer);
 
  private:
   //! `check_pointer`: /solve names the component in the body's "pointer"; /remesh is it.

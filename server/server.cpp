@@ -57,7 +57,7 @@ struct Server::Impl {
     const bool viewer = !ctx.cfg.viewer_dir.empty() && std::filesystem::is_directory(ctx.cfg.viewer_dir);
     install_http_hooks(http, ctx, viewer);
     rest.install(http, viewer);
-    hops.install(http);
+    hops.install(http, viewer);
   }
 
   bool idle() const {

@@ -341,9 +341,23 @@ TEST_F(ServerTest, HopsMetadata) {
   EXPECT_TRUE(types.count("Number") && types.count("Integer") && types.count("Boolean"));
   std::vector<std::string> outs;
   for (auto& o : j["Outputs"]) outs.push_back(o["Name"]);
-  EXPECT_EQ(outs, (std::vector<std::string>{"Vertices", "Faces", "Planarity", "Stats"}));
+  EXPECT_EQ(outs, (std::vector<std::string>{"Vertices", "Faces", "Planarity", "Stats", "StatsJSON"}));
   EXPECT_EQ(j["Outputs"][2]["ParamType"], "Number");
   EXPECT_EQ(j["Outputs"][3]["ParamType"], "Text");
+  // Every parameter as the reference Hops server describes one: the item's .NET type, a
+  // description and the access (item 1/1, list 1/2^31-1, tree -1/-1; optional inputs 0/1).
+  const std::map<std::string, std::string> dotnet = {{"Point", "Rhino.Geometry.Point3d"}, {"Integer", "System.Int32"},
+                                                     {"Number", "System.Double"}, {"Boolean", "System.Boolean"},
+                                                     {"Text", "System.String"}};
+  for (const char* side : {"Inputs", "Outputs"})
+    for (auto& p : j[side]) {
+      EXPECT_EQ(p["ResultType"], dotnet.at(p["ParamType"])) << p.dump();
+      EXPECT_TRUE(p["Description"].is_string() && !p["Description"].get<std::string>().empty()) << p.dump();
+      ASSERT_TRUE(p["AtLeast"].is_number_integer() && p["AtMost"].is_number_integer()) << p.dump();
+    }
+  EXPECT_EQ(j["Outputs"][0]["AtMost"], 2147483647);
+  EXPECT_EQ(j["Outputs"][1]["AtLeast"], -1);
+  EXPECT_EQ(j["Outputs"][3]["AtMost"], 1);
   auto r2 = c.Get("/");
   ASSERT_TRUE(r2 && r2->status == 200);
   json list = json::parse(r2->body);
@@ -354,7 +368,7 @@ TEST_F(ServerTest, HopsMetadata) {
 void expect_hops_answer(const json& j, const PolyMesh& m) {
   ASSERT_TRUE(j.contains("values") && j.contains("errors") && j.contains("warnings")) << j.dump().substr(0, 300);
   EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
-  ASSERT_EQ(j["values"].size(), 4u);
+  ASSERT_EQ(j["values"].size(), 5u);
   std::map<std::string, json> by;
   for (auto& v : j["values"]) by[v["ParamName"]] = v["InnerTree"];
   EXPECT_EQ(by["Vertices"]["{0}"].size(), m.F.size());
@@ -368,8 +382,14 @@ void expect_hops_answer(const json& j, const PolyMesh& m) {
   json face0 = by["Faces"]["{0}"];
   EXPECT_GE(face0.size(), 3u);
   EXPECT_EQ(face0[0]["type"], "System.Int32");
-  std::string stats = json::parse(by["Stats"]["{0}"][0]["data"].get<std::string>()).get<std::string>();
-  EXPECT_TRUE(json::parse(stats).contains("statistics"));
+  // Stats reads as text in a Panel; StatsJSON is the same as JSON.
+  const json stats = json::parse(json::parse(by["StatsJSON"]["{0}"][0]["data"].get<std::string>()).get<std::string>());
+  ASSERT_TRUE(stats.contains("statistics"));
+  const std::string text = json::parse(by["Stats"]["{0}"][0]["data"].get<std::string>()).get<std::string>();
+  EXPECT_EQ(text.find('{'), std::string::npos) << text.substr(0, 200);
+  EXPECT_NE(text.find("statistics.structure.num_faces: " + stats["statistics"]["structure"]["num_faces"].dump() + "\n"),
+            std::string::npos)
+      << text.substr(0, 400);
 }
 
 TEST_F(ServerTest, HopsSolveWithHopsShapedBody) {
@@ -394,6 +414,13 @@ TEST_F(ServerTest, HopsFailureStillAnswersValuesErrorsWarnings) {
   json bad = hops_body(m, false, "remesh");
   bad["values"][0]["InnerTree"]["{0}"][3]["data"] = "{\"X\": 1}";
   check(post_json("/solve", bad, 200), "Vertices[3]");
+  // Faces wired without grafting: every index in one branch. The error says what to do.
+  json flat = hops_body(m, false, "remesh");
+  json all = json::array();
+  for (auto& br : flat["values"][1]["InnerTree"].items())
+    for (auto& it : br.value()) all.push_back(it);
+  flat["values"][1]["InnerTree"] = {{"{0}", all}};
+  check(post_json("/solve", flat, 200), "graft");
   auto c = client();
   auto r = c.Post("/solve", "{not json", "application/json");
   ASSERT_TRUE(r && r->status == 200);

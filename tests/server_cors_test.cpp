@@ -4,12 +4,11 @@
 
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "config.h"
 #include "cors.h"
-#include "server.h"
-// After Eigen: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
-#include <httplib.h>
-#include <nlohmann/json.hpp>
+#include "local_server.h"
 
 using namespace dupin;
 using nlohmann::json;
@@ -49,28 +48,12 @@ TEST(CorsConfig, ABadOriginStopsTheServerFromStartingWithTheVariableNamed) {
   }
 }
 
-class CorsServer {
- public:
-  explicit CorsServer(const std::string& origins) {
-    server::ServerConfig cfg;
-    cfg.host = "127.0.0.1";
-    cfg.port = 0;
-    cfg.workers = 1;
-    cfg.log_format = "none";
-    cfg.cors_origins = origins;
-    srv_ = std::make_unique<server::Server>(cfg);
-    port_ = srv_->start();
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-
- private:
-  std::unique_ptr<server::Server> srv_;
-  int port_ = 0;
-};
+// A server whose allow-list is `origins`.
+test::LocalServer cors_server(const std::string& origins) {
+  server::ServerConfig cfg;
+  cfg.cors_origins = origins;
+  return test::LocalServer(cfg);
+}
 
 httplib::Headers preflight(const std::string& origin) {
   return {{"Origin", origin},
@@ -95,7 +78,7 @@ std::string tiny_body() {
 }
 
 TEST(CorsServerTest, PreflightFromAnAllowedOriginListsTheMethodsAndHeaders) {
-  CorsServer s(kPage + ", https://studio.example");
+  auto s = cors_server(kPage + ", https://studio.example");
   auto c = s.client();
   auto r = c.Options("/v1/remesh", preflight(kPage));
   ASSERT_TRUE(r);
@@ -108,7 +91,7 @@ TEST(CorsServerTest, PreflightFromAnAllowedOriginListsTheMethodsAndHeaders) {
 }
 
 TEST(CorsServerTest, ACallFromAnAllowedOriginCarriesTheHeadersOnSuccessAndOnError) {
-  CorsServer s(kPage);
+  auto s = cors_server(kPage);
   auto c = s.client();
   auto ok = c.Post("/v1/remesh", {{"Origin", kPage}}, tiny_body(), "application/json");
   ASSERT_TRUE(ok);
@@ -125,7 +108,7 @@ TEST(CorsServerTest, ACallFromAnAllowedOriginCarriesTheHeadersOnSuccessAndOnErro
 }
 
 TEST(CorsServerTest, AnotherOriginGetsNoCorsHeadersAndItsPreflightA403ThatSaysWhy) {
-  CorsServer s(kPage);
+  auto s = cors_server(kPage);
   auto c = s.client();
   auto r = c.Options("/v1/remesh", preflight("http://elsewhere.example"));
   ASSERT_TRUE(r);
@@ -140,7 +123,7 @@ TEST(CorsServerTest, AnotherOriginGetsNoCorsHeadersAndItsPreflightA403ThatSaysWh
 }
 
 TEST(CorsServerTest, WithoutAnAllowListNoOriginIsAllowedAndPlainOptionsListsTheMethods) {
-  CorsServer s("");
+  auto s = cors_server("");
   auto c = s.client();
   auto r = c.Options("/v1/remesh", preflight(kPage));
   ASSERT_TRUE(r);
@@ -156,7 +139,7 @@ TEST(CorsServerTest, WithoutAnAllowListNoOriginIsAllowedAndPlainOptionsListsTheM
 }
 
 TEST(CorsServerTest, AnyOriginWithAStar) {
-  CorsServer s("*");
+  auto s = cors_server("*");
   auto c = s.client();
   auto r = c.Options("/v1/remesh", preflight("http://any.example:8000"));
   ASSERT_TRUE(r);
