@@ -149,6 +149,7 @@ paths:
   /:
     get:
       summary: Grasshopper Hops, list of components
+      description: "A request that accepts text/html (a browser) is redirected (303) to /viewer/ when the viewer is served, or gets a short HTML index page naming the endpoints."
       responses:
         "200":
           description: component metadata list
@@ -322,7 +323,7 @@ components:
           properties:
             code:
               type: string
-              enum: [invalid_input, io, too_large, unsupported_media_type, topology, solver, busy, timeout, cancelled, not_found, method_not_allowed, internal]
+              enum: [invalid_input, io, too_large, unsupported_media_type, topology, solver, busy, timeout, cancelled, not_found, method_not_allowed, cors_origin_not_allowed, internal]
             message:
               type: string
             field:
