@@ -54,48 +54,42 @@ inline Eigen::Matrix3d cross_matrix(const Vec3& n) {
   return K;
 }
 
-
-}  // namespace
-
-CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
-                                  const CurvatureOptions& opt, const CancelToken* cancel) {
-  const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
-  if (opt.radius <= 0)
-    throw InvalidInput("curvature: radius must be positive (got " + std::to_string(opt.radius) + ")",
-                       "curvature.radius");
-  CurvatureResult res;
-  res.vertex_shape_operator.assign(nv, Eigen::Matrix3d::Zero());
-  res.vertex_normal.assign(nv, Vec3::Zero());
-  res.k_min.assign(nf, 0.0);
-  res.k_max.assign(nf, 0.0);
-  res.d_min.assign(nf, Vec3::Zero());
-  res.d_max.assign(nf, Vec3::Zero());
-  res.face_class.assign(nf, CurvatureClass::Planar);
-  res.highly_curved.assign(nf, 0);
-  res.rho.assign(nf, 0.0);
-  if (nf == 0) return res;
-
-  std::vector<Vec3> fn(nf);
-  std::vector<double> fa(nf);
-  for (int f = 0; f < nf; ++f) {
-    fn[f] = face_normal(m, f);
-    fa[f] = face_area(m, f);
-  }
-  // Angle-weighted vertex normals (insensitive to how the fan is triangulated).
+// Angle-weighted vertex normals (insensitive to how the fan is triangulated).
+void angle_weighted_normals(const TriMesh& m, const std::vector<Vec3>& fn, std::vector<Vec3>& normal) {
+  const int nv = m.num_vertices(), nf = m.num_faces();
   for (int f = 0; f < nf; ++f) {
     for (int i = 0; i < 3; ++i) {
       const Vec3 &p = m.V[m.F[f][i]], &q = m.V[m.F[f][(i + 1) % 3]], &r = m.V[m.F[f][(i + 2) % 3]];
       const Vec3 u = q - p, w = r - p;
       const double ang = std::atan2(u.cross(w).norm(), u.dot(w));
-      res.vertex_normal[m.F[f][i]] += ang * fn[f];
+      normal[m.F[f][i]] += ang * fn[f];
     }
   }
   for (int v = 0; v < nv; ++v) {
-    const double l = res.vertex_normal[v].norm();
-    if (l > 0) res.vertex_normal[v] /= l;
+    const double l = normal[v].norm();
+    if (l > 0) normal[v] /= l;
   }
+}
 
-  // Edge data and the vertex → (neighbour, edge) adjacency in CSR form.
+// One adjacency entry of the sweep graph: neighbour and edge (new ids) and the edge's data.
+struct Adj {
+  int w, e;
+  EdgeData d;
+};
+
+// The mesh as the ball sweep reads it: vertices renumbered in BFS order, positions, normals and
+// CSR adjacency with the edge data inline (each edge twice).
+struct SweepGraph {
+  std::vector<int> order;  // new id → input vertex
+  std::vector<int> off;    // #V + 1 CSR offsets into adj
+  std::vector<Adj> adj;
+  std::vector<Vec3> P, N;  // positions and unit normals, new ids
+};
+
+// Edge data and the vertex → (neighbour, edge) adjacency, then the renumbered sweep graph.
+SweepGraph build_sweep_graph(const TriMesh& m, const TriTopology& t, const std::vector<Vec3>& fn,
+                             const std::vector<double>& fa, const std::vector<Vec3>& vertex_normal) {
+  const int nv = m.num_vertices(), ne = t.num_edges();
   std::vector<EdgeData> E(ne);
   std::vector<std::array<int, 2>> ends(ne);
   std::vector<int> deg(nv + 1, 0);
@@ -144,7 +138,9 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
   // and edges in BFS order and store positions, normals and the edge data inline in CSR
   // adjacency (each edge twice), so consecutive balls read mostly the same, contiguous memory
   // (≈1.4× faster than the input order on scanned meshes such as eight.off, fertility.off).
-  std::vector<int> order, newid(nv, -1);
+  SweepGraph G;
+  std::vector<int>& order = G.order;
+  std::vector<int> newid(nv, -1);
   order.reserve(nv);
   for (int s0 = 0; s0 < nv; ++s0) {
     if (newid[s0] >= 0) continue;
@@ -157,48 +153,48 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
           order.push_back(adj_tmp[k]);
         }
   }
-  struct Adj {
-    int w, e;  // neighbour and edge, new ids
-    EdgeData d;
-  };
-  std::vector<int> off(nv + 1, 0);
-  std::vector<Adj> adj(deg[nv]);
-  std::vector<Vec3> P(nv), N(nv);
+  G.off.assign(nv + 1, 0);
+  G.adj.resize(deg[nv]);
+  G.P.resize(nv);
+  G.N.resize(nv);
   {
     std::vector<int> enew(ne, -1);
     int ecount = 0;
     for (int i = 0; i < nv; ++i) {
       const int v = order[i];
-      P[i] = m.V[v];
-      N[i] = res.vertex_normal[v];
-      off[i + 1] = off[i] + (deg[v + 1] - deg[v]);
-      for (int k = deg[v], j = off[i]; k < deg[v + 1]; ++k, ++j) {
+      G.P[i] = m.V[v];
+      G.N[i] = vertex_normal[v];
+      G.off[i + 1] = G.off[i] + (deg[v + 1] - deg[v]);
+      for (int k = deg[v], j = G.off[i]; k < deg[v + 1]; ++k, ++j) {
         const int e = adj_tmp_e[k];
         if (enew[e] < 0) enew[e] = ecount++;
-        adj[j] = Adj{newid[adj_tmp[k]], enew[e], E[e]};
+        G.adj[j] = Adj{newid[adj_tmp[k]], enew[e], E[e]};
       }
     }
   }
+  return G;
+}
 
-  const double mel = mean_edge_length(m);
-  if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");
-  const double R = opt.radius * mel, R2 = R * R;
-  res.ball_radius = R;
-
-  // Ball sweep per vertex: BFS through vertices inside the ball (so the ball stays connected
-  // on the surface: "geodesic-ish"), every edge incident to such a vertex clipped to the ball.
-  // The curvature measure of a polyhedral surface lives on its interior edges; boundary edges
-  // are not creases and add only area. The denominator is the area of the ball's part of the
-  // surface (edge-dual areas clipped like the edges), so a half-ball at an open edge is
-  // normalised by the area it really covers. (Dropping the boundary faces' share instead
-  // doubles the error at open edges: measured on z = xy and the open cylinder.)
+// Ball sweep per vertex: BFS through vertices inside the ball (so the ball stays connected
+// on the surface: "geodesic-ish"), every edge incident to such a vertex clipped to the ball.
+// The curvature measure of a polyhedral surface lives on its interior edges; boundary edges
+// are not creases and add only area. The denominator is the area of the ball's part of the
+// surface (edge-dual areas clipped like the edges), so a half-ball at an open edge is
+// normalised by the area it really covers. (Dropping the boundary faces' share instead
+// doubles the error at open edges: measured on z = xy and the open cylinder.)
+void sweep_shape_operators(const SweepGraph& G, int ne, double R2, const CancelToken* cancel,
+                           std::vector<Eigen::Matrix3d>& shape_operator) {
+  const int nv = static_cast<int>(G.P.size());
+  const std::vector<int>& off = G.off;
+  const std::vector<Adj>& adj = G.adj;
+  const std::vector<Vec3>& P = G.P;
   std::vector<int> vstamp(nv, -1), estamp(ne, -1), queue;
   queue.reserve(256);
   for (int v = 0; v < nv; ++v) {
     if ((v & 1023) == 0) check_cancel(cancel, "curvature");
     if (off[v + 1] == off[v]) continue;  // isolated vertex: no neighbourhood, zero curvature
     const Vec3 c = P[v];
-    const Vec3 nv_v = N[v];
+    const Vec3 nv_v = G.N[v];
     double acc[6] = {0, 0, 0, 0, 0, 0}, area = 0;
     queue.clear();
     queue.push_back(v);
@@ -246,11 +242,13 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     // back and also removes the normal component: S = [n]× T [n]×ᵀ.
     const Eigen::Matrix3d K = cross_matrix(nv_v);
     Eigen::Matrix3d S = K * T * K.transpose();
-    res.vertex_shape_operator[order[v]] = 0.5 * (S + S.transpose());
+    shape_operator[G.order[v]] = 0.5 * (S + S.transpose());
   }
+}
 
-  // Faces: mean of the corners' shape operators, restricted to the face plane.
-  for (int f = 0; f < nf; ++f) {
+// Faces: mean of the corners' shape operators, restricted to the face plane.
+void face_curvatures(const TriMesh& m, CurvatureResult& res) {
+  for (int f = 0; f < m.num_faces(); ++f) {
     const FaceFrame fr = face_frame(m, f);
     const Eigen::Matrix3d S = (res.vertex_shape_operator[m.F[f][0]] +
                                res.vertex_shape_operator[m.F[f][1]] +
@@ -266,8 +264,10 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     res.d_max[f] = B * eg.u1;
     res.rho[f] = std::hypot(eg.l0, eg.l1);
   }
+}
 
-  // Classification (see CurvatureOptions for the guarded quantile rule).
+// Classification (see CurvatureOptions for the guarded quantile rule).
+void classify_faces(const CurvatureOptions& opt, CurvatureResult& res) {
   const double rho_ref = quantile(res.rho, opt.rho_ref_quantile);
   const double rho_med = quantile(res.rho, 0.5);
   res.rho_planar_threshold =
@@ -280,7 +280,7 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
       opt.delta_max > 0
           ? std::max(quantile(res.rho, 1.0 - opt.delta_max), opt.curved_relative * rho_med)
           : std::numeric_limits<double>::infinity();
-  for (int f = 0; f < nf; ++f) {
+  for (size_t f = 0; f < res.rho.size(); ++f) {
     const double rho = res.rho[f];
     if (rho <= res.rho_planar_threshold) {
       res.face_class[f] = CurvatureClass::Planar;
@@ -294,6 +294,44 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                                           : CurvatureClass::Hyperbolic;
     res.highly_curved[f] = rho >= res.rho_curved_threshold && rho > opt.curved_relative * rho_med;
   }
+}
+
+}  // namespace
+
+CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
+                                  const CurvatureOptions& opt, const CancelToken* cancel) {
+  const int nv = m.num_vertices(), nf = m.num_faces();
+  if (opt.radius <= 0)
+    throw InvalidInput("curvature: radius must be positive (got " + std::to_string(opt.radius) + ")",
+                       "curvature.radius");
+  CurvatureResult res;
+  res.vertex_shape_operator.assign(nv, Eigen::Matrix3d::Zero());
+  res.vertex_normal.assign(nv, Vec3::Zero());
+  res.k_min.assign(nf, 0.0);
+  res.k_max.assign(nf, 0.0);
+  res.d_min.assign(nf, Vec3::Zero());
+  res.d_max.assign(nf, Vec3::Zero());
+  res.face_class.assign(nf, CurvatureClass::Planar);
+  res.highly_curved.assign(nf, 0);
+  res.rho.assign(nf, 0.0);
+  if (nf == 0) return res;
+
+  std::vector<Vec3> fn(nf);
+  std::vector<double> fa(nf);
+  for (int f = 0; f < nf; ++f) {
+    fn[f] = face_normal(m, f);
+    fa[f] = face_area(m, f);
+  }
+  angle_weighted_normals(m, fn, res.vertex_normal);
+  const SweepGraph G = build_sweep_graph(m, t, fn, fa, res.vertex_normal);
+
+  const double mel = mean_edge_length(m);
+  if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");
+  const double R = opt.radius * mel, R2 = R * R;
+  res.ball_radius = R;
+  sweep_shape_operators(G, t.num_edges(), R2, cancel, res.vertex_shape_operator);
+  face_curvatures(m, res);
+  classify_faces(opt, res);
   return res;
 }
 
