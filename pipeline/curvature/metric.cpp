@@ -1,5 +1,5 @@
 // Stages 2–3: anisotropy metric II+ (paper §5.1, §6 "Anisotropic metric"), guiding direction
-// and alignment weights (§6), abstract curvature shape (docs/design.md "Abstract metric").
+// and alignment weights (§6), abstract curvature shape (docs/method.md "Curvature shape").
 #include "curvature/metric.h"
 #include "core/algorithms.h"
 
@@ -63,47 +63,37 @@ FaceFrame face_frame(const TriMesh& m, int f) {
   return fr;
 }
 
-MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const CurvatureResult& c,
-                            const MetricOptions& opt) {
-  const int nf = m.num_faces();
-  if (static_cast<int>(c.k_min.size()) != nf || static_cast<int>(c.face_class.size()) != nf)
-    throw InvalidInput("metric: curvature result has " + std::to_string(c.k_min.size()) +
-                       " faces, mesh has " + std::to_string(nf));
-  if (!(opt.a >= 0))
-    throw InvalidInput("metric: a must be non-negative (got " + std::to_string(opt.a) + ")",
-                       "metric.a");
-  MetricResult res;
-  res.frame.resize(nf);
-  res.tensor.assign(nf, Eigen::Matrix2d::Identity());
-  res.sqrt_tensor.assign(nf, Eigen::Matrix2d::Identity());
-  res.guide.assign(nf, Vec3::Zero());
-  res.guide_q.assign(nf, Vec2::UnitX());
-  res.alignment_weight.assign(nf, 0.0);
-  res.hard.assign(nf, 0);
-  if (nf == 0) return res;
+namespace {
 
-  // κ over the non-planar faces only: planar faces' |k| is noise (and may be 98 % of a mostly
-  // flat roof, which would make κ tiny and every real curvature saturate).
+// κ over the non-planar faces only: planar faces' |k| is noise (and may be 98 % of a mostly
+// flat roof, which would make κ tiny and every real curvature saturate).
+double robust_kappa(const CurvatureResult& c, double kappa_quantile) {
+  const int nf = static_cast<int>(c.k_min.size());
   std::vector<double> kabs;
   kabs.reserve(nf);
   for (int f = 0; f < nf; ++f)
     if (c.face_class[f] != CurvatureClass::Planar)
       kabs.push_back(std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f])));
-  res.kappa = quantile(kabs, opt.kappa_quantile);
-  const double scale = res.kappa > 0 ? opt.a / res.kappa : 0.0;
-  auto f_of = [&](double x) { return 1.0 + scale * std::min(std::abs(x), res.kappa); };
+  return quantile(kabs, kappa_quantile);
+}
 
-  // Guiding direction vote (paper §6): each parabolic face adds |H| to the side of its curved
-  // direction; per triangle as in the paper (not area-weighted).
-  for (int f = 0; f < nf; ++f) {
+// Guiding direction vote (paper §6): each parabolic face adds |H| to the side of its curved
+// direction; per triangle as in the paper (not area-weighted).
+void vote_guiding_direction(const CurvatureResult& c, MetricResult& res) {
+  for (size_t f = 0; f < c.face_class.size(); ++f) {
     if (c.face_class[f] != CurvatureClass::Parabolic) continue;
     const double H = std::abs(0.5 * (c.k_min[f] + c.k_max[f]));
     (std::abs(c.k_max[f]) >= std::abs(c.k_min[f]) ? res.vote_dmax : res.vote_dmin) += H;
   }
   res.guide_is_dmax = res.vote_dmax >= res.vote_dmin;
+}
 
-  std::vector<Eigen::Matrix2d> logt(nf, Eigen::Matrix2d::Zero());
-  std::vector<Eigen::Vector2d> dir2(nf);
+// Per face: its frame, the guide direction dir2 and, on non-planar faces, the log-metric
+// log II+ = U diag(log f(k_min), log f(k_max)) Uᵀ in the frame. Returns the number of planar faces.
+template <class F>
+int face_log_metrics(const TriMesh& m, const CurvatureResult& c, const F& f_of, MetricResult& res,
+                     std::vector<Eigen::Matrix2d>& logt, std::vector<Eigen::Vector2d>& dir2) {
+  const int nf = m.num_faces();
   int n_planar = 0;
   for (int f = 0; f < nf; ++f) {
     res.frame[f] = face_frame(m, f);
@@ -124,103 +114,111 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
     const double lmin = std::log(f_of(c.k_min[f])), lmax = std::log(f_of(c.k_max[f]));
     logt[f] = lmin * umin * umin.transpose() + lmax * umax * umax.transpose();
   }
+  return n_planar;
+}
 
-  // Planar faces: harmonic interpolation over the dual graph of (a) the log-metric and (b) the
-  // guide's line tensor d dᵀ, both as ambient 3×3 tensors so that neighbouring face frames need
-  // no explicit transport; Dirichlet data from the non-planar faces. A planar region touching
-  // no non-planar face keeps the identity metric.
-  if (n_planar > 0) {
-    std::vector<int> idx(nf, -1);
-    std::vector<int> planar;
-    planar.reserve(n_planar);
-    for (int f = 0; f < nf; ++f)
-      if (c.face_class[f] == CurvatureClass::Planar) {
-        idx[f] = static_cast<int>(planar.size());
-        planar.push_back(f);
-      }
-    // Planar components and whether they touch data.
-    std::vector<int> comp(n_planar, -1);
-    std::vector<uint8_t> touches;
-    std::vector<int> stack;
-    for (int s = 0; s < n_planar; ++s) {
-      if (comp[s] >= 0) continue;
-      const int id = static_cast<int>(touches.size());
-      touches.push_back(0);
-      comp[s] = id;
-      stack.push_back(s);
-      while (!stack.empty()) {
-        const int f = planar[stack.back()];
-        stack.pop_back();
-        for (int i = 0; i < 3; ++i) {
-          const int o = t.opposite[3 * f + i];
-          if (o < 0) continue;
-          const int g = face_of(o);
-          if (idx[g] < 0) {
-            touches[id] = 1;
-          } else if (comp[idx[g]] < 0) {
-            comp[idx[g]] = id;
-            stack.push_back(idx[g]);
-          }
-        }
-      }
+// Planar faces: harmonic interpolation over the dual graph of (a) the log-metric and (b) the
+// guide's line tensor d dᵀ, both as ambient 3×3 tensors so that neighbouring face frames need
+// no explicit transport; Dirichlet data from the non-planar faces. A planar region touching
+// no non-planar face keeps the identity metric.
+void fill_planar_faces(const TriTopology& t, const CurvatureResult& c, const std::vector<FaceFrame>& frame,
+                       int n_planar, std::vector<Eigen::Matrix2d>& logt, std::vector<Eigen::Vector2d>& dir2) {
+  const int nf = static_cast<int>(frame.size());
+  std::vector<int> idx(nf, -1);
+  std::vector<int> planar;
+  planar.reserve(n_planar);
+  for (int f = 0; f < nf; ++f)
+    if (c.face_class[f] == CurvatureClass::Planar) {
+      idx[f] = static_cast<int>(planar.size());
+      planar.push_back(f);
     }
-    // Unknowns: planar faces of touching components.
-    std::vector<int> unk(n_planar, -1);
-    int nu = 0;
-    for (int s = 0; s < n_planar; ++s)
-      if (touches[comp[s]]) unk[s] = nu++;
-    std::vector<Eigen::Matrix3d> L3(nf), D3(nf);
-    for (int f = 0; f < nf; ++f) {
-      const auto B = basis(res.frame[f]);
-      L3[f] = B * logt[f] * B.transpose();
-      D3[f] = B * dir2[f] * dir2[f].transpose() * B.transpose();
-    }
-    if (nu > 0) {
-      std::vector<Eigen::Triplet<double>> trip;
-      trip.reserve(4 * nu);
-      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 12);
-      for (int s = 0; s < n_planar; ++s) {
-        const int r = unk[s];
-        if (r < 0) continue;
-        const int f = planar[s];
-        double diag = 0;
-        for (int i = 0; i < 3; ++i) {
-          const int o = t.opposite[3 * f + i];
-          if (o < 0) continue;
-          const int g = face_of(o);
-          diag += 1;
-          if (idx[g] >= 0) {
-            trip.emplace_back(r, unk[idx[g]], -1.0);
-          } else {
-            rhs.row(r).head<6>() += pack(L3[g]).transpose();
-            rhs.row(r).tail<6>() += pack(D3[g]).transpose();
-          }
+  // Planar components and whether they touch data.
+  std::vector<int> comp(n_planar, -1);
+  std::vector<uint8_t> touches;
+  std::vector<int> stack;
+  for (int s = 0; s < n_planar; ++s) {
+    if (comp[s] >= 0) continue;
+    const int id = static_cast<int>(touches.size());
+    touches.push_back(0);
+    comp[s] = id;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const int f = planar[stack.back()];
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        const int o = t.opposite[3 * f + i];
+        if (o < 0) continue;
+        const int g = face_of(o);
+        if (idx[g] < 0) {
+          touches[id] = 1;
+        } else if (comp[idx[g]] < 0) {
+          comp[idx[g]] = id;
+          stack.push_back(idx[g]);
         }
-        trip.emplace_back(r, r, diag);
-      }
-      Eigen::SparseMatrix<double> A(nu, nu);
-      A.setFromTriplets(trip.begin(), trip.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-      if (solver.info() != Eigen::Success)
-        throw SolverError("metric: factorisation of the planar-region Laplacian failed (" +
-                          std::to_string(nu) + " planar faces)");
-      const Eigen::MatrixXd X = solver.solve(rhs);
-      for (int s = 0; s < n_planar; ++s) {
-        const int r = unk[s];
-        if (r < 0) continue;
-        const int f = planar[s];
-        const auto B = basis(res.frame[f]);
-        Sym6 l = X.row(r).head<6>().transpose(), d = X.row(r).tail<6>().transpose();
-        Eigen::Matrix2d L2 = B.transpose() * unpack(l) * B;
-        logt[f] = 0.5 * (L2 + L2.transpose());
-        const Eigen::Matrix2d D2 = B.transpose() * unpack(d) * B;
-        const sym2::Eig de = sym2::eig(D2);
-        // Keep the face's own direction where the interpolated line field is undecided.
-        if (de.l1 - de.l0 > 1e-6 * std::max(1.0, std::abs(de.l1))) dir2[f] = de.u1;
       }
     }
   }
+  // Unknowns: planar faces of touching components.
+  std::vector<int> unk(n_planar, -1);
+  int nu = 0;
+  for (int s = 0; s < n_planar; ++s)
+    if (touches[comp[s]]) unk[s] = nu++;
+  std::vector<Eigen::Matrix3d> L3(nf), D3(nf);
+  for (int f = 0; f < nf; ++f) {
+    const auto B = basis(frame[f]);
+    L3[f] = B * logt[f] * B.transpose();
+    D3[f] = B * dir2[f] * dir2[f].transpose() * B.transpose();
+  }
+  if (nu == 0) return;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(4 * nu);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 12);
+  for (int s = 0; s < n_planar; ++s) {
+    const int r = unk[s];
+    if (r < 0) continue;
+    const int f = planar[s];
+    double diag = 0;
+    for (int i = 0; i < 3; ++i) {
+      const int o = t.opposite[3 * f + i];
+      if (o < 0) continue;
+      const int g = face_of(o);
+      diag += 1;
+      if (idx[g] >= 0) {
+        trip.emplace_back(r, unk[idx[g]], -1.0);
+      } else {
+        rhs.row(r).head<6>() += pack(L3[g]).transpose();
+        rhs.row(r).tail<6>() += pack(D3[g]).transpose();
+      }
+    }
+    trip.emplace_back(r, r, diag);
+  }
+  Eigen::SparseMatrix<double> A(nu, nu);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if (solver.info() != Eigen::Success)
+    throw SolverError("metric: factorisation of the planar-region Laplacian failed (" +
+                      std::to_string(nu) + " planar faces)");
+  const Eigen::MatrixXd X = solver.solve(rhs);
+  for (int s = 0; s < n_planar; ++s) {
+    const int r = unk[s];
+    if (r < 0) continue;
+    const int f = planar[s];
+    const auto B = basis(frame[f]);
+    Sym6 l = X.row(r).head<6>().transpose(), d = X.row(r).tail<6>().transpose();
+    Eigen::Matrix2d L2 = B.transpose() * unpack(l) * B;
+    logt[f] = 0.5 * (L2 + L2.transpose());
+    const Eigen::Matrix2d D2 = B.transpose() * unpack(d) * B;
+    const sym2::Eig de = sym2::eig(D2);
+    // Keep the face's own direction where the interpolated line field is undecided.
+    if (de.l1 - de.l0 > 1e-6 * std::max(1.0, std::abs(de.l1))) dir2[f] = de.u1;
+  }
+}
 
+// II+ and its square root from the log-metric, G_u on the surface and in the q-frame, and the
+// alignment weights by class (near-umbilic elliptic faces scaled, highly curved ones hard).
+void finish_faces(const CurvatureResult& c, const MetricOptions& opt, const std::vector<Eigen::Matrix2d>& logt,
+                  const std::vector<Eigen::Vector2d>& dir2, MetricResult& res) {
+  const int nf = static_cast<int>(logt.size());
   for (int f = 0; f < nf; ++f) {
     const sym2::Eig e = sym2::eig(logt[f]);
     res.tensor[f] = sym2::apply(e, [](double x) { return std::exp(x); });
@@ -252,6 +250,40 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
       res.hard[f] = 1;
     }
   }
+}
+
+}  // namespace
+
+MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const CurvatureResult& c,
+                            const MetricOptions& opt) {
+  const int nf = m.num_faces();
+  if (static_cast<int>(c.k_min.size()) != nf || static_cast<int>(c.face_class.size()) != nf)
+    throw InvalidInput("metric: curvature result has " + std::to_string(c.k_min.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  if (!(opt.a >= 0))
+    throw InvalidInput("metric: a must be non-negative (got " + std::to_string(opt.a) + ")",
+                       "metric.a");
+  MetricResult res;
+  res.frame.resize(nf);
+  res.tensor.assign(nf, Eigen::Matrix2d::Identity());
+  res.sqrt_tensor.assign(nf, Eigen::Matrix2d::Identity());
+  res.guide.assign(nf, Vec3::Zero());
+  res.guide_q.assign(nf, Vec2::UnitX());
+  res.alignment_weight.assign(nf, 0.0);
+  res.hard.assign(nf, 0);
+  if (nf == 0) return res;
+
+  res.kappa = robust_kappa(c, opt.kappa_quantile);
+  const double scale = res.kappa > 0 ? opt.a / res.kappa : 0.0;
+  const double kappa = res.kappa;
+  auto f_of = [&](double x) { return 1.0 + scale * std::min(std::abs(x), kappa); };
+  vote_guiding_direction(c, res);
+
+  std::vector<Eigen::Matrix2d> logt(nf, Eigen::Matrix2d::Zero());
+  std::vector<Eigen::Vector2d> dir2(nf);
+  const int n_planar = face_log_metrics(m, c, f_of, res, logt, dir2);
+  if (n_planar > 0) fill_planar_faces(t, c, res.frame, n_planar, logt, dir2);
+  finish_faces(c, opt, logt, dir2, res);
   return res;
 }
 
