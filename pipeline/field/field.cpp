@@ -20,37 +20,13 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
 double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
 
-FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
-                        const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
-                        const FieldOptions& opt, const CancelToken* cancel) {
-  const int nf = m.num_faces(), nv = m.num_vertices();
-  auto need = [&](size_t n, size_t want, const char* what) {
-    if (n != want)
-      throw InvalidInput(std::string("field: ") + what + " has " + std::to_string(n) +
-                         " entries, expected " + std::to_string(want));
-  };
-  need(metric.guide_q.size(), nf, "metric.guide_q");
-  need(metric.alignment_weight.size(), nf, "metric.alignment_weight");
-  need(shape.q.size(), nf, "shape.q");
-  need(shape.area.size(), nf, "shape.area");
-  need(shape.connection.size(), 3 * size_t(nf), "shape.connection");
-  need(shape.angle_defect.size(), nv, "shape.angle_defect");
-  if (face_class) need(face_class->size(), nf, "face_class");
-  if (!(opt.alignment_scale >= 0))
-    throw InvalidInput("field: alignment_scale must be non-negative", "field.alignment_scale");
+using FieldSolver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cplx>, Eigen::Lower>;
 
-  FieldResult res;
-  if (nf == 0) return res;
-  const bool have_hard = metric.hard.size() == size_t(nf);
-
-  double mean_area = 0;
-  for (int f = 0; f < nf; ++f) mean_area += shape.area[f];
-  mean_area /= nf;
-  if (!(mean_area > 0)) throw SolverError("field: total q-area is not positive");
-
-  // Per-face alignment weight and target g_f = e^{6i(θ_G + π/2)}.
-  std::vector<double> lambda(nf, 0.0);
-  std::vector<Cplx> target(nf);
+// Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}.
+void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, const FieldOptions& opt,
+                       bool have_hard, double mean_area, std::vector<double>& lambda,
+                       std::vector<Cplx>& target) {
+  const int nf = static_cast<int>(lambda.size());
   double soft_sum = 0;
   int soft_count = 0;
   for (int f = 0; f < nf; ++f) {
@@ -70,9 +46,13 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
                          "faces[" + std::to_string(f) + "]");
     lambda[f] = opt.alignment_scale * w * shape.area[f] / mean_area;
   }
+}
 
-  // Connection Laplacian (Hermitian) plus the alignment diagonal.
-  std::vector<double> edge_w(3 * nf, 0.0);
+// Connection Laplacian (Hermitian) plus the alignment diagonal, factorised into `solver`;
+// edge_w gets the diamond weight of every interior half-edge.
+void factor_system(const TriTopology& t, const CurvatureShape& shape, const std::vector<double>& lambda,
+                   double mean_area, std::vector<double>& edge_w, FieldSolver& solver) {
+  const int nf = static_cast<int>(lambda.size());
   std::vector<Eigen::Triplet<Cplx>> trip;
   trip.reserve(7 * nf);
   std::vector<double> diag(nf, 0.0);
@@ -103,19 +83,19 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
     trip.emplace_back(f, f, Cplx(diag[f] + lambda[f] + eps * shape.area[f] / mean_area, 0.0));
   Eigen::SparseMatrix<Cplx> A(nf, nf);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cplx>, Eigen::Lower> solver;
   solver.compute(A);
   if (solver.info() != Eigen::Success)
     throw SolverError("field: factorisation of the connection Laplacian failed (" +
                       std::to_string(nf) + " faces)");
-  check_cancel(cancel, "field");
+}
 
-  Eigen::VectorXcd rhs(nf);
-  for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
-  Eigen::VectorXcd z = solver.solve(rhs);
-
-  // Components without any alignment: smallest eigenvector by inverse iteration (the other
-  // components decouple in A, so masking keeps them untouched).
+// Components without any alignment: smallest eigenvector by inverse iteration (the other
+// components decouple in A, so masking keeps them untouched). Returns their number.
+int solve_free_components(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape,
+                          const FieldOptions& opt, const CancelToken* cancel, const FieldSolver& solver,
+                          const std::vector<double>& lambda, const std::vector<Cplx>& target,
+                          double mean_area, Eigen::VectorXcd& z) {
+  const int nf = static_cast<int>(lambda.size());
   int ncomp = 0;
   const std::vector<int> comp = face_components(m, t, &ncomp);
   std::vector<uint8_t> free_comp(ncomp, 1);
@@ -123,37 +103,31 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
     if (lambda[f] > 0) free_comp[comp[f]] = 0;
   int n_eigen = 0;
   for (int c = 0; c < ncomp; ++c) n_eigen += free_comp[c];
-  if (n_eigen > 0) {
-    Eigen::VectorXcd x = Eigen::VectorXcd::Zero(nf);
-    for (int f = 0; f < nf; ++f)  // start from the (normalised) guide: deterministic, sensible
-      if (free_comp[comp[f]]) x[f] = target[f];
-    for (int it = 0; it < opt.eigen_iterations; ++it) {
-      Eigen::VectorXcd mx(nf);
-      for (int f = 0; f < nf; ++f) mx[f] = free_comp[comp[f]] ? x[f] * (shape.area[f] / mean_area) : Cplx(0);
-      x = solver.solve(mx);
-      std::vector<double> norm2(ncomp, 0.0);
-      for (int f = 0; f < nf; ++f) norm2[comp[f]] += std::norm(x[f]) * shape.area[f] / mean_area;
-      for (int f = 0; f < nf; ++f)
-        if (free_comp[comp[f]] && norm2[comp[f]] > 0) x[f] /= std::sqrt(norm2[comp[f]]);
-      check_cancel(cancel, "field");
-    }
+  if (n_eigen == 0) return 0;
+  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(nf);
+  for (int f = 0; f < nf; ++f)  // start from the (normalised) guide: deterministic, sensible
+    if (free_comp[comp[f]]) x[f] = target[f];
+  for (int it = 0; it < opt.eigen_iterations; ++it) {
+    Eigen::VectorXcd mx(nf);
+    for (int f = 0; f < nf; ++f) mx[f] = free_comp[comp[f]] ? x[f] * (shape.area[f] / mean_area) : Cplx(0);
+    x = solver.solve(mx);
+    std::vector<double> norm2(ncomp, 0.0);
+    for (int f = 0; f < nf; ++f) norm2[comp[f]] += std::norm(x[f]) * shape.area[f] / mean_area;
     for (int f = 0; f < nf; ++f)
-      if (free_comp[comp[f]]) z[f] = x[f];
+      if (free_comp[comp[f]] && norm2[comp[f]] > 0) x[f] /= std::sqrt(norm2[comp[f]]);
+    check_cancel(cancel, "field");
   }
+  for (int f = 0; f < nf; ++f)
+    if (free_comp[comp[f]]) z[f] = x[f];
+  return n_eigen;
+}
 
-  res.power.resize(nf);
-  res.angle.resize(nf);
-  for (int f = 0; f < nf; ++f) {
-    const double a = std::abs(z[f]);
-    const Cplx u = (a > 1e-300 && std::isfinite(a)) ? z[f] / a : target[f];
-    res.power[f] = u;
-    res.angle[f] = std::arg(u) / 6;
-  }
-
-  // Matching (period jumps), energies.
-  res.period_jump.assign(3 * nf, 0);
+// Matching (period jumps) on every interior edge, and both energies of the unit field.
+void match_and_measure(const TriTopology& t, const CurvatureShape& shape, const std::vector<double>& edge_w,
+                       const std::vector<double>& lambda, const std::vector<Cplx>& target, FieldResult& res) {
+  const int nf = static_cast<int>(lambda.size());
   FieldReport& rep = res.report;
-  rep.eigen_components = n_eigen;
+  res.period_jump.assign(3 * nf, 0);
   for (int h = 0; h < 3 * nf; ++h) {
     const int o = t.opposite[h];
     if (o < h) continue;
@@ -166,8 +140,11 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
         edge_w[h] * std::norm(res.power[g] - std::polar(1.0, 6 * shape.connection[h]) * res.power[f]);
   }
   for (int f = 0; f < nf; ++f) rep.alignment_energy += lambda[f] * std::norm(res.power[f] - target[f]);
+}
 
-  // Indices: exact integers from the matching and the connection's holonomy.
+// Indices: exact integers from the matching and the connection's holonomy.
+void vertex_indices(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape, FieldResult& res) {
+  const int nv = m.num_vertices();
   res.vertex_index_sixths.assign(nv, 0);
   for (int v = 0; v < nv; ++v) {
     if (t.vertex_halfedge[v] < 0 || t.is_boundary_vertex[v]) continue;
@@ -186,35 +163,33 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
                         std::to_string(mv - mi) + " turns)");
     res.vertex_index_sixths[v] = static_cast<int>(-sum_p - 6 * mi);
   }
-  // Dipoles: a +1/6 and a −1/6 on the two ends of one edge are an artefact at the scale of a
-  // single edge (noisy guide); they would be pinned to integer points at distance ≤ 1 and collapse
-  // triangles. Re-matching the edge by one branch cancels both (p_h += d moves d sixths from the
-  // head of h to its tail) without touching the field.
-  if (opt.cancel_dipoles) {
-    std::vector<int>& idx = res.vertex_index_sixths;
-    for (int e = 0; e < t.num_edges(); ++e) {
-      const int h = t.edge_halfedges[e][0], o = t.edge_halfedges[e][1];
-      if (o < 0) continue;
-      const int v = tail_vertex(m, h), w = head_vertex(m, h);
-      if (t.is_boundary_vertex[v] || t.is_boundary_vertex[w]) continue;
-      if (std::abs(idx[v]) != 1 || idx[w] != -idx[v]) continue;
-      const int d = -idx[v];
-      res.period_jump[h] += d;
-      res.period_jump[o] -= d;
-      idx[v] = idx[w] = 0;
-      ++rep.cancelled_dipoles;
-    }
-  }
-  for (int v = 0; v < nv; ++v) {
-    const int idx = res.vertex_index_sixths[v];
-    rep.index_sum_sixths += idx;
-    if (idx != 0) {
-      res.singularities.push_back({v, idx});
-      (idx > 0 ? rep.num_positive : rep.num_negative)++;
-    }
-  }
+}
 
-  // Alignment error: closest branch of u against the target direction θ_G + π/2.
+// Dipoles: a +1/6 and a −1/6 on the two ends of one edge are an artefact at the scale of a
+// single edge (noisy guide); they would be pinned to integer points at distance ≤ 1 and collapse
+// triangles. Re-matching the edge by one branch cancels both (p_h += d moves d sixths from the
+// head of h to its tail) without touching the field.
+void cancel_dipoles(const TriMesh& m, const TriTopology& t, FieldResult& res) {
+  std::vector<int>& idx = res.vertex_index_sixths;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const int h = t.edge_halfedges[e][0], o = t.edge_halfedges[e][1];
+    if (o < 0) continue;
+    const int v = tail_vertex(m, h), w = head_vertex(m, h);
+    if (t.is_boundary_vertex[v] || t.is_boundary_vertex[w]) continue;
+    if (std::abs(idx[v]) != 1 || idx[w] != -idx[v]) continue;
+    const int d = -idx[v];
+    res.period_jump[h] += d;
+    res.period_jump[o] -= d;
+    idx[v] = idx[w] = 0;
+    ++res.report.cancelled_dipoles;
+  }
+}
+
+// Alignment error: closest branch of u against the target direction θ_G + π/2.
+void alignment_errors(const MetricResult& metric, const std::vector<CurvatureClass>* face_class,
+                      bool have_hard, const std::vector<double>& lambda, FieldResult& res) {
+  const int nf = static_cast<int>(lambda.size());
+  FieldReport& rep = res.report;
   std::array<double, 4> sum{}, mx{};
   std::array<int, 4> cnt{};
   double sum_all = 0, sum_hard = 0;
@@ -246,6 +221,72 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
     rep.mean_alignment_error_deg[c] = cnt[c] ? sum[c] / cnt[c] : 0.0;
     rep.max_alignment_error_deg[c] = mx[c];
   }
+}
+
+FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
+                        const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
+                        const FieldOptions& opt, const CancelToken* cancel) {
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  auto need = [&](size_t n, size_t want, const char* what) {
+    if (n != want)
+      throw InvalidInput(std::string("field: ") + what + " has " + std::to_string(n) +
+                         " entries, expected " + std::to_string(want));
+  };
+  need(metric.guide_q.size(), nf, "metric.guide_q");
+  need(metric.alignment_weight.size(), nf, "metric.alignment_weight");
+  need(shape.q.size(), nf, "shape.q");
+  need(shape.area.size(), nf, "shape.area");
+  need(shape.connection.size(), 3 * size_t(nf), "shape.connection");
+  need(shape.angle_defect.size(), nv, "shape.angle_defect");
+  if (face_class) need(face_class->size(), nf, "face_class");
+  if (!(opt.alignment_scale >= 0))
+    throw InvalidInput("field: alignment_scale must be non-negative", "field.alignment_scale");
+
+  FieldResult res;
+  if (nf == 0) return res;
+  const bool have_hard = metric.hard.size() == size_t(nf);
+
+  double mean_area = 0;
+  for (int f = 0; f < nf; ++f) mean_area += shape.area[f];
+  mean_area /= nf;
+  if (!(mean_area > 0)) throw SolverError("field: total q-area is not positive");
+
+  std::vector<double> lambda(nf, 0.0);
+  std::vector<Cplx> target(nf);
+  alignment_targets(metric, shape, opt, have_hard, mean_area, lambda, target);
+  std::vector<double> edge_w(3 * nf, 0.0);
+  FieldSolver solver;
+  factor_system(t, shape, lambda, mean_area, edge_w, solver);
+  check_cancel(cancel, "field");
+
+  Eigen::VectorXcd rhs(nf);
+  for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
+  Eigen::VectorXcd z = solver.solve(rhs);
+  res.report.eigen_components =
+      solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z);
+
+  res.power.resize(nf);
+  res.angle.resize(nf);
+  for (int f = 0; f < nf; ++f) {
+    const double a = std::abs(z[f]);
+    const Cplx u = (a > 1e-300 && std::isfinite(a)) ? z[f] / a : target[f];
+    res.power[f] = u;
+    res.angle[f] = std::arg(u) / 6;
+  }
+
+  match_and_measure(t, shape, edge_w, lambda, target, res);
+  vertex_indices(m, t, shape, res);
+  if (opt.cancel_dipoles) cancel_dipoles(m, t, res);
+  FieldReport& rep = res.report;
+  for (int v = 0; v < nv; ++v) {
+    const int idx = res.vertex_index_sixths[v];
+    rep.index_sum_sixths += idx;
+    if (idx != 0) {
+      res.singularities.push_back({v, idx});
+      (idx > 0 ? rep.num_positive : rep.num_negative)++;
+    }
+  }
+  alignment_errors(metric, face_class, have_hard, lambda, res);
   return res;
 }
 
