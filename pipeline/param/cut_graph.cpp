@@ -1,6 +1,6 @@
 // Cut graph through the singularities (dual spanning tree, dangling branches pruned), combing of
 // the 6-field along the tree, cut chains and per-vertex wedges (Nieser et al. 2012 §5,
-// Bommes et al. 2009 MIQ §3; docs/design.md "Hexagonal lattice").
+// Bommes et al. 2009 MIQ §3; docs/method.md "Seamless parametrization").
 #include "param/cut_graph.h"
 
 #include <algorithm>
@@ -44,12 +44,12 @@ void halfedge_transition(const CutLayout& c, int h, int* k, Mat2i* S) {
   }
 }
 
-CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const FieldResult& field) {
-  const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
-  if (field.angle.size() != size_t(nf) || field.period_jump.size() != 3 * size_t(nf))
-    throw InvalidInput("param: field has " + std::to_string(field.angle.size()) +
-                       " faces, mesh has " + std::to_string(nf));
-  CutLayout L;
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Singular vertices and their indices from the field; boundary vertices must not be singular.
+void mark_singular(const TriTopology& t, const FieldResult& field, int nv, CutLayout& L) {
   L.singular.assign(nv, 0);
   L.index_sixths.assign(nv, 0);
   if (field.vertex_index_sixths.size() == size_t(nv)) L.index_sixths = field.vertex_index_sixths;
@@ -60,11 +60,14 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
       throw InvalidInput("param: boundary vertex " + std::to_string(v) + " is marked singular");
     L.singular[v] = L.index_sixths[v] != 0;
   }
+}
 
-  // Dual spanning tree by BFS from the lowest face of each component; combing along it.
+// Dual spanning tree by BFS from the lowest face of each component; combing along it. Returns
+// the tree's edges (#E).
+std::vector<uint8_t> comb_along_dual_tree(const TriTopology& t, const FieldResult& field, int nf, CutLayout& L) {
   L.face_component.assign(nf, -1);
   L.branch.assign(nf, 0);
-  std::vector<uint8_t> in_tree(ne, 0);
+  std::vector<uint8_t> in_tree(t.num_edges(), 0);
   std::vector<int> queue;
   queue.reserve(nf);
   for (int f0 = 0; f0 < nf; ++f0) {
@@ -88,7 +91,6 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
       }
     }
   }
-  constexpr double kPi = 3.14159265358979323846;
   L.combed_angle.resize(nf);
   for (int f = 0; f < nf; ++f) L.combed_angle[f] = field.angle[f] + L.branch[f] * (kPi / 3);
   L.jump.assign(3 * nf, 0);
@@ -97,9 +99,13 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
     if (o < 0) continue;
     L.jump[h] = field.period_jump[h] + L.branch[face_of(o)] - L.branch[face_of(h)];
   }
+  return in_tree;
+}
 
-  // Cut candidates: interior edges off the tree; prune dangling branches (boundary edges count
-  // in the degree, so the boundary acts as the root).
+// Cut candidates: interior edges off the tree; prune dangling branches (boundary edges count
+// in the degree, so the boundary acts as the root).
+void prune_cut_graph(const TriMesh& m, const TriTopology& t, const std::vector<uint8_t>& in_tree, CutLayout& L) {
+  const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
   std::vector<std::vector<int>> adj(nv);
   std::vector<int> deg(nv, 0);
   L.is_cut.assign(ne, 0);
@@ -134,8 +140,12 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
     if (t.opposite[h] >= 0 && !L.is_cut[t.edge_of[h]] && mod6(L.jump[h]) != 0)
       internal("uncut edge " + std::to_string(t.edge_of[h]) + " has rotation " +
                std::to_string(mod6(-L.jump[h])));
+}
 
-  // Chains between nodes.
+// Chains between nodes (singular, boundary or branching vertices of the cut graph); closed
+// loops of degree-2 vertices start anywhere.
+void trace_chains(const TriMesh& m, const TriTopology& t, const std::vector<std::vector<int>>& fan, CutLayout& L) {
+  const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
   std::vector<int> cut_deg(nv, 0);
   for (int e = 0; e < ne; ++e)
     if (L.is_cut[e]) {
@@ -148,8 +158,6 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
   L.chain_of_edge.assign(ne, -1);
   L.is_left.assign(3 * nf, 0);
   L.edge_chain_of_halfedge.assign(3 * nf, -1);
-  std::vector<std::vector<int>> fan(nv);
-  for (int v = 0; v < nv; ++v) fan[v] = outgoing_halfedges(m, t, v);
   auto walk = [&](int v, int h) {
     Chain c;
     c.v0 = v;
@@ -189,9 +197,13 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
       for (int h : fan[v])
         if (L.is_cut[t.edge_of[h]] && L.chain_of_edge[t.edge_of[h]] < 0) walk(v, h);
     }
+}
 
-  // Wedges: walk each fan counter-clockwise, a new wedge after every cut crossing.
-  L.corner_wedge.assign(3 * nf, -1);
+// Wedges: walk each fan counter-clockwise, a new wedge after every cut crossing; the last
+// crossing around an interior vertex closes it (a Closure) instead.
+void build_wedges(const TriTopology& t, const std::vector<std::vector<int>>& fan, CutLayout& L) {
+  const int nv = static_cast<int>(fan.size());
+  L.corner_wedge.assign(t.opposite.size(), -1);
   for (int v = 0; v < nv; ++v) {
     const std::vector<int>& hs = fan[v];
     const int n = static_cast<int>(hs.size());
@@ -244,6 +256,23 @@ CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const Field
     if (interior && !any_cut && L.singular[v] && mod6(L.index_sixths[v]) != 0)
       internal("singular vertex " + std::to_string(v) + " is not on the cut");
   }
+}
+
+}  // namespace
+
+CutLayout compute_cut_layout(const TriMesh& m, const TriTopology& t, const FieldResult& field) {
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  if (field.angle.size() != size_t(nf) || field.period_jump.size() != 3 * size_t(nf))
+    throw InvalidInput("param: field has " + std::to_string(field.angle.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  CutLayout L;
+  mark_singular(t, field, nv, L);
+  const std::vector<uint8_t> in_tree = comb_along_dual_tree(t, field, nf, L);
+  prune_cut_graph(m, t, in_tree, L);
+  std::vector<std::vector<int>> fan(nv);
+  for (int v = 0; v < nv; ++v) fan[v] = outgoing_halfedges(m, t, v);
+  trace_chains(m, t, fan, L);
+  build_wedges(t, fan, L);
   return L;
 }
 
