@@ -1,6 +1,6 @@
 // Stage 5: seamless hexagonal parametrization in lattice coordinates as a mixed-integer Poisson
 // problem (Nieser et al. 2012; Bommes et al. 2009 MIQ), on the abstract curvature shape
-// (docs/design.md "Hexagonal lattice", "Abstract metric").
+// (docs/method.md "Hexagonal lattice", "Seamless parametrization").
 //
 // Unknowns: one base value per vertex (continuous) and, as integers, the translation of each cut
 // chain and the position of each singular vertex; every wedge is an integer-affine function of
@@ -325,28 +325,8 @@ void check_output_size(double qarea, double h, const ParamOptions& opt) {
   throw OutputTooLarge(m.str(), "params.target_faces");
 }
 
-}  // namespace
-
-ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
-                                   const MetricResult& metric, const CurvatureShape& shape,
-                                   const FieldResult& field, const ParamOptions& opt,
-                                   const CancelToken* cancel) {
-  const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
-  if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
-    throw InvalidInput("param: curvature shape has " + std::to_string(shape.q.size()) +
-                       " faces, mesh has " + std::to_string(nf));
-  if (!(opt.hex_size >= 0)) throw InvalidInput("param: hex_size must be ≥ 0", "param.hex_size");
-  if (opt.target_faces < 0) throw InvalidInput("param: target_faces must be ≥ 0", "param.target_faces");
-  if (!(opt.snap > 0) || std::exp2(std::round(std::log2(opt.snap))) != opt.snap || opt.snap > 1)
-    throw InvalidInput("param: snap must be a power of two ≤ 1", "param.snap");
-  ParamResult res;
-  res.rotation.assign(3 * nf, 0);
-  res.translation.assign(3 * nf, Vec2i::Zero());
-  res.is_cut.assign(ne, 0);
-  res.uv.assign(nf, {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
-  if (nf == 0) return res;
-
-  // Lattice spacing h (center to center) in q-units.
+// Lattice spacing h (center to center) in q-units, from hex_size or the wanted face count.
+double lattice_spacing(const CurvatureShape& shape, const ParamOptions& opt, int nf, double* qarea_out) {
   double qarea = 0;
   for (int f = 0; f < nf; ++f) qarea += shape.area[f];
   double h;
@@ -357,29 +337,26 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
     h = std::sqrt(qarea / (n * kSqrt3 / 2));
   }
   if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
-  res.report.h = h;
-  check_output_size(qarea, h, opt);
+  *qarea_out = qarea;
+  return h;
+}
 
-  const CutLayout L = compute_cut_layout(m, t, field);
-  check_cancel(cancel, "param");
-  const int nC = static_cast<int>(L.chains.size());
+// Numbering of the integer unknowns: two per cut chain (its translation t), then two per
+// singular vertex (its lattice point), singular vertices sorted by id.
+struct IntegerUnknowns {
+  int nC = 0;
+  std::vector<int> sing_index;  // #V position among the singular vertices, −1 if regular
+  std::vector<int> singular;    // the singular vertices, ascending
+  int t(int c, int j) const { return 2 * c + j; }
+  int s(int v, int j) const { return 2 * nC + 2 * sing_index[v] + j; }
+};
 
-  // Singular vertices (sorted by id) and their integer unknowns.
-  std::vector<int> sing_index(nv, -1), singular;
-  for (int v = 0; v < nv; ++v)
-    if (L.singular[v]) {
-      sing_index[v] = static_cast<int>(singular.size());
-      singular.push_back(v);
-      res.singularities.push_back({v, L.index_sixths[v]});
-    }
-  const int nS = static_cast<int>(singular.size());
-  auto t_unknown = [&](int c, int j) { return 2 * c + j; };
-  auto s_unknown = [&](int v, int j) { return 2 * nC + 2 * sing_index[v] + j; };
-  IntegerSpace Z(2 * nC + 2 * nS);
-
-  // Closure constraints, leaves first along a spanning forest of the chain graph rooted at
-  // nodes that absorb their constraint (boundary nodes; singular nodes whose I − R^K is
-  // unimodular): pivoting on the chain towards the root keeps every pivot ±1.
+// Closure constraints, leaves first along a spanning forest of the chain graph rooted at
+// nodes that absorb their constraint (boundary nodes; singular nodes whose I − R^K is
+// unimodular): pivoting on the chain towards the root keeps every pivot ±1.
+void add_closure_constraints(const TriTopology& t, const CutLayout& L, const IntegerUnknowns& U,
+                             IntegerSpace& Z) {
+  const int nv = static_cast<int>(L.singular.size()), nC = U.nC;
   std::vector<std::vector<int>> node_chains(nv);
   for (int c = 0; c < nC; ++c) {
     node_chains[L.chains[c].v0].push_back(c);
@@ -420,10 +397,10 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
       IntRow row;
       if (L.singular[cl.vertex])
         for (int j = 0; j < 2; ++j)
-          if (IK(i, j)) row.emplace_back(s_unknown(cl.vertex, j), IK(i, j));
+          if (IK(i, j)) row.emplace_back(U.s(cl.vertex, j), IK(i, j));
       for (const auto& [c, M] : cl.terms)
         for (int j = 0; j < 2; ++j)
-          if (M(i, j)) row.emplace_back(t_unknown(c, j), -M(i, j));
+          if (M(i, j)) row.emplace_back(U.t(c, j), -M(i, j));
       std::sort(row.begin(), row.end());
       Z.add_constraint(row, preferred);
     }
@@ -433,22 +410,27 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
     const int v = *it;
     if (closure_of[v] < 0) continue;
     std::vector<int> pref;
-    if (parent_chain[v] >= 0) pref = {t_unknown(parent_chain[v], 0), t_unknown(parent_chain[v], 1)};
-    else if (L.singular[v]) pref = {s_unknown(v, 0), s_unknown(v, 1)};
+    if (parent_chain[v] >= 0) pref = {U.t(parent_chain[v], 0), U.t(parent_chain[v], 1)};
+    else if (L.singular[v]) pref = {U.s(v, 0), U.s(v, 1)};
     add_closure(L.closures[closure_of[v]], pref);
     closure_done[closure_of[v]] = 1;
   }
   for (size_t i = 0; i < L.closures.size(); ++i)  // vertices inside chains: rows are empty
     if (!closure_done[i] && (!L.closures[i].terms.empty() || L.singular[L.closures[i].vertex]))
       add_closure(L.closures[i], {});
+}
 
-  // Gauge: remove the translation symmetry without over-constraining the integers.
+// Gauge: remove the translation symmetry without over-constraining the integers. Per component
+// one singular vertex is fixed at (0, 0), else the translation of one rotating chain, else one
+// regular vertex is pinned (returned, #V).
+std::vector<uint8_t> fix_gauge(const TriMesh& m, const CutLayout& L, const IntegerUnknowns& U, IntegerSpace& Z) {
+  const int nv = m.num_vertices(), nf = m.num_faces(), nC = U.nC;
   std::vector<int> comp_of_vertex(nv, -1);
   for (int f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) comp_of_vertex[m.F[f][i]] = L.face_component[f];
   std::vector<int> comp_sing(L.num_components, -1), comp_rot_chain(L.num_components, -1),
       comp_vertex(L.num_components, -1);
-  for (int v : singular)
+  for (int v : U.singular)
     if (comp_sing[comp_of_vertex[v]] < 0) comp_sing[comp_of_vertex[v]] = v;
   for (int c = 0; c < nC; ++c) {
     const int cp = comp_of_vertex[L.chains[c].v0];
@@ -460,97 +442,101 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   std::vector<uint8_t> pinned(nv, 0);
   for (int c = 0; c < L.num_components; ++c) {
     if (comp_sing[c] >= 0) {
-      for (int j = 0; j < 2; ++j) Z.add_constraint({{s_unknown(comp_sing[c], j), 1}});
+      for (int j = 0; j < 2; ++j) Z.add_constraint({{U.s(comp_sing[c], j), 1}});
     } else if (comp_rot_chain[c] >= 0) {
-      for (int j = 0; j < 2; ++j) Z.add_constraint({{t_unknown(comp_rot_chain[c], j), 1}});
+      for (int j = 0; j < 2; ++j) Z.add_constraint({{U.t(comp_rot_chain[c], j), 1}});
     } else if (comp_vertex[c] >= 0) {
       pinned[comp_vertex[c]] = 1;
     }
   }
-  Z.finalize();
-  const int ny = Z.num_free();
+  return pinned;
+}
 
-  std::vector<int> xcol(nv, -1);
-  int nx = 0;
-  for (int v = 0; v < nv; ++v)
-    if (t.vertex_halfedge[v] >= 0 && !L.singular[v] && !pinned[v]) xcol[v] = nx, nx += 2;
-
-  Problem P(m, t, shape, L, Z, sing_index, xcol, nx, h);
-  P.assemble();
-  P.factorize();
+// The integer unknowns: the relaxed optimum (for the report) and the greedy MIQ rounding of the
+// Schur-reduced system.
+Eigen::VectorXd round_integers(Problem& P, int ny, const ParamOptions& opt, const CancelToken* cancel,
+                               ParamReport& rep) {
   check_cancel(cancel, "param");
   Eigen::MatrixXd S;
   Eigen::VectorXd r;
   P.schur(&S, &r, cancel);
-
   Eigen::VectorXd y = Eigen::VectorXd::Zero(ny);
   if (ny > 0) {
     Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
     const Eigen::VectorXd y_relaxed = ldlt.solve(r);
-    res.report.energy_relaxed = P.energy(P.wedge_values(P.solve_x(y_relaxed), y_relaxed));
+    rep.energy_relaxed = P.energy(P.wedge_values(P.solve_x(y_relaxed), y_relaxed));
     int steps = 0;
     const std::vector<long long> yi = greedy_round(S, r, opt.max_rounding_steps, &steps);
     for (int i = 0; i < ny; ++i) y[i] = double(yi[i]);
-    res.report.rounding_iterations = steps;
+    rep.rounding_iterations = steps;
   }
-  res.report.num_integer_unknowns = ny;
-  check_cancel(cancel, "param");
-  Eigen::VectorXd x = P.solve_x(y);
-  std::vector<Vec2> wv = P.wedge_values(x, y);
-  if (ny == 0) res.report.energy_relaxed = P.energy(wv);
-  res.report.energy_rounded = P.energy(wv);
+  rep.num_integer_unknowns = ny;
+  return y;
+}
 
-  // Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part.
-  auto flips_of = [&](const std::vector<Vec2>& vals) {
-    int n = 0;
+// Triangles whose wedge values have signed area ≤ 0.
+int count_wedge_flips(const CutLayout& L, const std::vector<Vec2>& vals, int nf) {
+  int n = 0;
+  for (int f = 0; f < nf; ++f) {
+    const Vec2 a = vals[L.corner_wedge[3 * f + 1]] - vals[L.corner_wedge[3 * f]];
+    const Vec2 b = vals[L.corner_wedge[3 * f + 2]] - vals[L.corner_wedge[3 * f]];
+    if (!(a.x() * b.y() - a.y() * b.x() > 0)) ++n;
+  }
+  return n;
+}
+
+// Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part;
+// x and wv are replaced whenever a re-solve has fewer flips.
+void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, int nx, double h,
+             const Eigen::VectorXd& y, const CancelToken* cancel, Eigen::VectorXd& x, std::vector<Vec2>& wv,
+             ParamReport& rep) {
+  int flips = count_wedge_flips(L, wv, nf);
+  if (!(opt.stiffening && flips > 0 && nx > 0)) return;
+  std::vector<double>& w = P.weights();
+  int stale = 0;
+  for (int it = 0; it < opt.stiffening_iterations && flips > 0; ++it) {
     for (int f = 0; f < nf; ++f) {
-      const Vec2 a = vals[L.corner_wedge[3 * f + 1]] - vals[L.corner_wedge[3 * f]];
-      const Vec2 b = vals[L.corner_wedge[3 * f + 2]] - vals[L.corner_wedge[3 * f]];
-      if (!(a.x() * b.y() - a.y() * b.x() > 0)) ++n;
+      double s1, s2;
+      sv2(P.plane_jacobian(wv, f, h), &s1, &s2);
+      const double d = s2 <= 0 ? 5.0 : std::min(5.0, std::abs(s1 - 1) + std::abs(s2 - 1));
+      w[f] += d;
     }
-    return n;
-  };
-  int flips = flips_of(wv);
-  if (opt.stiffening && flips > 0 && nx > 0) {
-    std::vector<double>& w = P.weights();
-    int stale = 0;
-    for (int it = 0; it < opt.stiffening_iterations && flips > 0; ++it) {
-      for (int f = 0; f < nf; ++f) {
-        double s1, s2;
-        sv2(P.plane_jacobian(wv, f, h), &s1, &s2);
-        const double d = s2 <= 0 ? 5.0 : std::min(5.0, std::abs(s1 - 1) + std::abs(s2 - 1));
-        w[f] += d;
-      }
-      P.assemble();
-      P.factorize();
-      const Eigen::VectorXd x2 = P.solve_x(y);
-      std::vector<Vec2> wv2 = P.wedge_values(x2, y);
-      const int f2 = flips_of(wv2);
-      res.report.stiffening_iterations = it + 1;
-      if (f2 < flips) {
-        x = x2, wv = std::move(wv2), flips = f2, stale = 0;
-      } else if (++stale >= 2) {
-        break;  // the remaining flips sit at pinned singularities: weights do not move them
-      }
-      check_cancel(cancel, "param");
+    P.assemble();
+    P.factorize();
+    const Eigen::VectorXd x2 = P.solve_x(y);
+    std::vector<Vec2> wv2 = P.wedge_values(x2, y);
+    const int f2 = count_wedge_flips(L, wv2, nf);
+    rep.stiffening_iterations = it + 1;
+    if (f2 < flips) {
+      x = x2, wv = std::move(wv2), flips = f2, stale = 0;
+    } else if (++stale >= 2) {
+      break;  // the remaining flips sit at pinned singularities: weights do not move them
     }
+    check_cancel(cancel, "param");
   }
+}
 
-  // Exactly seamless output: snap the base values to the dyadic grid, then evaluate every wedge
-  // through its integer-affine form (exact in double precision).
-  const double inv = 1.0 / opt.snap;
-  auto snap = [&](double a) { return std::round(a * inv) * opt.snap; };
+// Exactly seamless output: snap the base values to the dyadic grid, then evaluate every wedge
+// through its integer-affine form (exact in double precision). Fills res.uv; returns the wedge
+// values and, in *tchain, each chain's integer translation.
+std::vector<Vec2> exact_wedge_values(const CutLayout& L, const IntegerSpace& Z, const IntegerUnknowns& U,
+                                     const std::vector<int>& xcol, const Eigen::VectorXd& x,
+                                     const Eigen::VectorXd& y, double snap_grid, std::vector<Vec2>* tchain,
+                                     ParamResult& res) {
+  const int nv = static_cast<int>(L.singular.size()), nf = static_cast<int>(res.uv.size()), nC = U.nC;
+  const double inv = 1.0 / snap_grid;
+  auto snap = [&](double a) { return std::round(a * inv) * snap_grid; };
   auto int_value = [&](int unknown) {
     long long s = 0;
     for (const auto& [yy, c] : Z.expression(unknown)) s += c * static_cast<long long>(y[yy]);
     return s;
   };
-  std::vector<Vec2> tchain(nC);
+  tchain->resize(nC);
   for (int c = 0; c < nC; ++c)
-    tchain[c] = Vec2(double(int_value(t_unknown(c, 0))), double(int_value(t_unknown(c, 1))));
+    (*tchain)[c] = Vec2(double(int_value(U.t(c, 0))), double(int_value(U.t(c, 1))));
   std::vector<Vec2> base(nv, Vec2::Zero());
   for (int v = 0; v < nv; ++v) {
-    if (L.singular[v]) base[v] = Vec2(double(int_value(s_unknown(v, 0))), double(int_value(s_unknown(v, 1))));
+    if (L.singular[v]) base[v] = Vec2(double(int_value(U.s(v, 0))), double(int_value(U.s(v, 1))));
     else if (xcol[v] >= 0) base[v] = Vec2(snap(x[xcol[v]]), snap(x[xcol[v] + 1]));
     if (std::abs(base[v].x()) > 1e9 || std::abs(base[v].y()) > 1e9)
       throw SolverError("param: vertex " + std::to_string(v) + " maps far outside the lattice range");
@@ -559,13 +545,18 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   for (size_t wi = 0; wi < L.wedges.size(); ++wi) {
     const WedgeForm& wf = L.wedges[wi];
     Vec2 val = lattice_rotation(wf.K).cast<double>() * base[wf.vertex];
-    for (const auto& [c, M] : wf.terms) val += M.cast<double>() * tchain[c];
+    for (const auto& [c, M] : wf.terms) val += M.cast<double>() * (*tchain)[c];
     exact[wi] = val;
   }
   for (int f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) res.uv[f][i] = exact[L.corner_wedge[3 * f + i]];
+  return exact;
+}
 
-  // Transitions for both half-edges of every cut edge.
+// Transitions for both half-edges of every cut edge, and the seam residual they leave (0).
+void store_transitions(const TriTopology& t, const CutLayout& L, const std::vector<Vec2>& tchain,
+                       ParamResult& res) {
+  const int nf = static_cast<int>(res.uv.size()), ne = t.num_edges();
   for (int e = 0; e < ne; ++e) res.is_cut[e] = L.is_cut[e];
   double seam = 0;
   for (int hh = 0; hh < 3 * nf; ++hh) {
@@ -586,13 +577,14 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   }
   res.report.seam_residual = seam;
   for (int e = 0; e < ne; ++e) res.report.num_cut_edges += L.is_cut[e];
-  res.report.num_chains = nC;
-  res.report.num_singularities = nS;
+}
 
-  // Flips and distortion of the final (exact) map.
+// Flips and distortion of the final (exact) map.
+void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Problem& P,
+                       const std::vector<Vec2>& exact, double h, ParamResult& res) {
   res.report.flipped_triangles = count_flips(m, res.uv);
   double dsum = 0, asum = 0;
-  for (int f = 0; f < nf; ++f) {
+  for (int f = 0; f < m.num_faces(); ++f) {
     double s1, s2;
     sv2(P.plane_jacobian(exact, f, h), &s1, &s2);
     if (!(s2 > 0)) continue;
@@ -602,6 +594,74 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
     asum += shape.area[f];
   }
   res.report.mean_distortion = asum > 0 ? dsum / asum : 0;
+}
+
+}  // namespace
+
+ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
+                                   const MetricResult& metric, const CurvatureShape& shape,
+                                   const FieldResult& field, const ParamOptions& opt,
+                                   const CancelToken* cancel) {
+  const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
+  if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
+    throw InvalidInput("param: curvature shape has " + std::to_string(shape.q.size()) +
+                       " faces, mesh has " + std::to_string(nf));
+  if (!(opt.hex_size >= 0)) throw InvalidInput("param: hex_size must be ≥ 0", "param.hex_size");
+  if (opt.target_faces < 0) throw InvalidInput("param: target_faces must be ≥ 0", "param.target_faces");
+  if (!(opt.snap > 0) || std::exp2(std::round(std::log2(opt.snap))) != opt.snap || opt.snap > 1)
+    throw InvalidInput("param: snap must be a power of two ≤ 1", "param.snap");
+  ParamResult res;
+  res.rotation.assign(3 * nf, 0);
+  res.translation.assign(3 * nf, Vec2i::Zero());
+  res.is_cut.assign(ne, 0);
+  res.uv.assign(nf, {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
+  if (nf == 0) return res;
+
+  double qarea = 0;
+  const double h = lattice_spacing(shape, opt, nf, &qarea);
+  res.report.h = h;
+  check_output_size(qarea, h, opt);
+
+  const CutLayout L = compute_cut_layout(m, t, field);
+  check_cancel(cancel, "param");
+  IntegerUnknowns U;
+  U.nC = static_cast<int>(L.chains.size());
+  U.sing_index.assign(nv, -1);
+  for (int v = 0; v < nv; ++v)
+    if (L.singular[v]) {
+      U.sing_index[v] = static_cast<int>(U.singular.size());
+      U.singular.push_back(v);
+      res.singularities.push_back({v, L.index_sixths[v]});
+    }
+  const int nS = static_cast<int>(U.singular.size());
+  IntegerSpace Z(2 * U.nC + 2 * nS);
+  add_closure_constraints(t, L, U, Z);
+  const std::vector<uint8_t> pinned = fix_gauge(m, L, U, Z);
+  Z.finalize();
+  const int ny = Z.num_free();
+
+  std::vector<int> xcol(nv, -1);
+  int nx = 0;
+  for (int v = 0; v < nv; ++v)
+    if (t.vertex_halfedge[v] >= 0 && !L.singular[v] && !pinned[v]) xcol[v] = nx, nx += 2;
+
+  Problem P(m, t, shape, L, Z, U.sing_index, xcol, nx, h);
+  P.assemble();
+  P.factorize();
+  const Eigen::VectorXd y = round_integers(P, ny, opt, cancel, res.report);
+  check_cancel(cancel, "param");
+  Eigen::VectorXd x = P.solve_x(y);
+  std::vector<Vec2> wv = P.wedge_values(x, y);
+  if (ny == 0) res.report.energy_relaxed = P.energy(wv);
+  res.report.energy_rounded = P.energy(wv);
+  stiffen(P, L, opt, nf, nx, h, y, cancel, x, wv, res.report);
+
+  std::vector<Vec2> tchain;
+  const std::vector<Vec2> exact = exact_wedge_values(L, Z, U, xcol, x, y, opt.snap, &tchain, res);
+  store_transitions(t, L, tchain, res);
+  res.report.num_chains = U.nC;
+  res.report.num_singularities = nS;
+  report_distortion(m, shape, P, exact, h, res);
   (void)metric;
   return res;
 }
