@@ -216,8 +216,9 @@ void fill_planar_faces(const TriTopology& t, const CurvatureResult& c, const std
 
 // II+ and its square root from the log-metric, G_u on the surface and in the q-frame, and the
 // alignment weights by class (near-umbilic elliptic faces scaled, highly curved ones hard).
-void finish_faces(const CurvatureResult& c, const MetricOptions& opt, const std::vector<Eigen::Matrix2d>& logt,
-                  const std::vector<Eigen::Vector2d>& dir2, MetricResult& res) {
+void finish_faces(const CurvatureResult& c, const MetricOptions& opt,
+                  const std::vector<Eigen::Matrix2d>& logt, const std::vector<Eigen::Vector2d>& dir2,
+                  MetricResult& res) {
   const int nf = static_cast<int>(logt.size());
   for (int f = 0; f < nf; ++f) {
     const sym2::Eig e = sym2::eig(logt[f]);

@@ -64,7 +64,8 @@ void mark_singular(const TriTopology& t, const FieldResult& field, int nv, CutLa
 
 // Dual spanning tree by BFS from the lowest face of each component; combing along it. Returns
 // the tree's edges (#E).
-std::vector<uint8_t> comb_along_dual_tree(const TriTopology& t, const FieldResult& field, int nf, CutLayout& L) {
+std::vector<uint8_t> comb_along_dual_tree(const TriTopology& t, const FieldResult& field, int nf,
+                                          CutLayout& L) {
   L.face_component.assign(nf, -1);
   L.branch.assign(nf, 0);
   std::vector<uint8_t> in_tree(t.num_edges(), 0);
@@ -104,7 +105,8 @@ std::vector<uint8_t> comb_along_dual_tree(const TriTopology& t, const FieldResul
 
 // Cut candidates: interior edges off the tree; prune dangling branches (boundary edges count
 // in the degree, so the boundary acts as the root).
-void prune_cut_graph(const TriMesh& m, const TriTopology& t, const std::vector<uint8_t>& in_tree, CutLayout& L) {
+void prune_cut_graph(const TriMesh& m, const TriTopology& t, const std::vector<uint8_t>& in_tree,
+                     CutLayout& L) {
   const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
   std::vector<std::vector<int>> adj(nv);
   std::vector<int> deg(nv, 0);
@@ -144,7 +146,8 @@ void prune_cut_graph(const TriMesh& m, const TriTopology& t, const std::vector<u
 
 // Chains between nodes (singular, boundary or branching vertices of the cut graph); closed
 // loops of degree-2 vertices start anywhere.
-void trace_chains(const TriMesh& m, const TriTopology& t, const std::vector<std::vector<int>>& fan, CutLayout& L) {
+void trace_chains(const TriMesh& m, const TriTopology& t, const std::vector<std::vector<int>>& fan,
+                  CutLayout& L) {
   const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
   std::vector<int> cut_deg(nv, 0);
   for (int e = 0; e < ne; ++e)

@@ -423,7 +423,8 @@ void add_closure_constraints(const TriTopology& t, const CutLayout& L, const Int
 // Gauge: remove the translation symmetry without over-constraining the integers. Per component
 // one singular vertex is fixed at (0, 0), else the translation of one rotating chain, else one
 // regular vertex is pinned (returned, #V).
-std::vector<uint8_t> fix_gauge(const TriMesh& m, const CutLayout& L, const IntegerUnknowns& U, IntegerSpace& Z) {
+std::vector<uint8_t> fix_gauge(const TriMesh& m, const CutLayout& L, const IntegerUnknowns& U,
+                               IntegerSpace& Z) {
   const int nv = m.num_vertices(), nf = m.num_faces(), nC = U.nC;
   std::vector<int> comp_of_vertex(nv, -1);
   for (int f = 0; f < nf; ++f)
