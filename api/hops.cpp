@@ -1,5 +1,5 @@
 // Grasshopper Hops compatibility: metadata and solve translation for the remesh component
-// (service layer, docs/design.md "Service").
+// (api layer, docs/architecture.md "Layers").
 #include "hops.h"
 
 #include <algorithm>

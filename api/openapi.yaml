@@ -1,4 +1,4 @@
-# dupin REST API (docs/design.md "Service"). Written in a plain YAML subset (block mappings and
+# dupin REST API (docs/architecture.md). Written in a plain YAML subset (block mappings and
 # sequences, one-line scalars, [a, b] lists) so tests/server_api_test.cpp can read it without a
 # YAML library and check the running server against it: every path answers with a declared
 # status, and every `required` key of the JSON answers is present.

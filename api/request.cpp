@@ -1,4 +1,4 @@
-// Request parsing for POST /v1/remesh (service layer, docs/design.md "Service"): JSON or raw mesh
+// Request parsing for POST /v1/remesh (api layer, docs/architecture.md "Layers"): JSON or raw mesh
 // bodies and query-string params → RemeshRequest.
 #include "request.h"
 

@@ -1,4 +1,4 @@
-// dupin-server: the wiring of its parts (docs/design.md "Service"): the HTTP server and its
+// dupin-server: the wiring of its parts (docs/architecture.md): the HTTP server and its
 // connection limits, the REST and Hops routes, the hooks around them, start and graceful stop.
 #include "server.h"
 

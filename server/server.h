@@ -1,4 +1,4 @@
-// dupin-server: the REST service (docs/design.md "Service"). HTTP (cpp-httplib) in front of a
+// dupin-server: the REST service (docs/architecture.md). HTTP (cpp-httplib) in front of a
 // bounded worker pool that runs run_pipeline; nothing is kept between requests.
 //
 // Endpoints: POST /v1/remesh, GET /v1/info, /livez, /readyz, /metrics; Grasshopper Hops at

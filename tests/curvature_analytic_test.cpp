@@ -1,5 +1,5 @@
 // Stage 1 (curvature, paper §6): principal curvatures, directions and classes against closed
-// forms on generated sphere, cylinder, torus and z = x·y (docs/design.md "Analytic checks").
+// forms on generated sphere, cylinder, torus and z = x·y (docs/method.md "Analytic checks").
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

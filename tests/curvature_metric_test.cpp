@@ -1,4 +1,4 @@
-// Stages 2–3 (paper §5.1, §6; docs/design.md "Abstract metric"): II+ is SPD with the documented
+// Stages 2–3 (paper §5.1, §6; docs/method.md "Anisotropy metric"): II+ is SPD with the documented
 // spectrum, planar faces are harmonically filled, the guide vote, alignment weights, and the
 // curvature shape's q-triangles, connection holonomy and discrete Gauss–Bonnet.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Test helpers for the field and param stages: an isotropic metric / curvature shape with an
-// analytic guide (docs/design.md "Abstract metric" with II+ = I), the real stage chain, and the
+// analytic guide (docs/method.md "Curvature shape" with II+ = I), the real stage chain, and the
 // exact seamlessness check the extraction stage relies on.
 #pragma once
 #include <gtest/gtest.h>

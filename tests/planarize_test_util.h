@@ -101,7 +101,7 @@ inline TriMesh skewed_cylinder(double r, double height, int n_around, int n_alon
 }
 
 //! Hyperbolic paraboloid z = x·y carrying the *concave* hexagons the reshaping stage makes in
-//! hyperbolic regions (docs/design.md "Reshaping", δ = ½): the centroid dual of an equilateral
+//! hyperbolic regions (docs/method.md "Reshaping", δ = ½): the centroid dual of an equilateral
 //! triangle grid, each vertex moved by R/2 away from its partner across the grid's "horizontal"
 //! edges, the grid turned so those hexagons' hyperbola y'² − x'² = R²/4 becomes x·y = const. The
 //! lifted interior hexagons are then exactly planar. (Convex hexagons cannot be planar on a
@@ -109,7 +109,7 @@ inline TriMesh skewed_cylinder(double r, double height, int n_around, int n_alon
 inline std::pair<TriMesh, PolyMesh> concave_hyperbolic_paraboloid(int n) {
   const double e = 2.0 / n, c = std::sqrt(0.5);
   auto flat = [&](double u, double v) {
-    // Equilateral grid B·(u, v) (DESIGN "Hexagonal lattice"), turned by −45°, centred.
+    // Equilateral triangle grid, basis (1, 0) and (−½, √3/2), turned by −45°, centred.
     double a = e * n * (u - 0.5), b = e * n * (v - 0.5);
     double x = a - 0.5 * b, y = std::sqrt(3.0) / 2 * b;
     return Vec3(c * (x + y), c * (y - x), 0.0);

@@ -79,8 +79,8 @@ TEST(ReshapeShapes, HyperbolicParaboloidHyperbolicGivesConcaveHexes) {
   for (int f : faces) EXPECT_EQ(re.face_shape[f], HexShape::Convex) << "face " << f;
 }
 
-// Closed forms (docs/design.md): in the plane, with the matched edge as "vertical" axis y through
-// the cell center, δ = ¼ puts the vertices on y = ±¾R and δ = ½ on y² − x² = R²/4.
+// Closed forms (docs/method.md "Reshaping"): in the plane, with the matched edge as "vertical"
+// axis y through the cell center, δ = ¼ puts the vertices on y = ±¾R and δ = ½ on y² − x² = R²/4.
 TEST(ReshapeShapes, PlanarClosedForms) {
   const TriMesh m = make_square(30, 0.25, 11);
   const TriTopology t = build_topology(m);

@@ -1,6 +1,6 @@
 // Stages 2–3: anisotropy metric II+ (paper §5.1, §6), guiding direction and alignment weights
 // (§6 "Choosing the guiding direction", "Alignment"), and the abstract curvature shape: every
-// face's triangle in its metric frame (docs/design.md "Abstract metric").
+// face's triangle in its metric frame (docs/method.md "Anisotropy metric", "Curvature shape").
 #pragma once
 #include <Eigen/Core>
 #include <array>

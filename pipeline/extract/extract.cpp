@@ -1,4 +1,4 @@
-// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", docs/design.md "Extraction").
+// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", docs/method.md "Extraction").
 //
 // Overlay: every triangle's (a, b) image with the hexagonal tiling. By default the paper's CGAL
 // Arrangement_2 over an exact kernel (arrangement.cpp), whose faces inside the triangle are the

@@ -1,4 +1,4 @@
-// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", docs/design.md "Extraction"):
+// Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", docs/method.md "Extraction"):
 // the hexagonal tiling overlaid on every triangle's (a, b) image with a CGAL Arrangement_2 over
 // an exact kernel (extract/arrangement.cpp; or, as an option, the same faces by exact clipping),
 // lifted by barycentric interpolation, stitched across edges and cuts through the integer

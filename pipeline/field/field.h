@@ -60,7 +60,8 @@ struct FieldResult {
   std::vector<std::complex<double>> power;  //!< #F z = u⁶ in the face's q-frame (unit modulus)
   //! #F representative direction u (angle in the q-frame, in (−π/6, π/6]) of the 6 directions.
   //! The lattice a-axis (center-to-center) follows u; the field target is G_u rotated by 90°, so
-  //! hex *edges* (30°, 90°, 150° in the lattice) run along G_u (docs/design.md "Reshaping").
+  //! hex *edges* (30°, 90°, 150° in the lattice) run along G_u (docs/method.md "Hexagonal
+  //! lattice").
   std::vector<double> angle;
   //! #3F per half-edge h (face f, twin h' in face g): the integer p with
   //! angle[g] ≈ angle[f] + connection[h] + p·π/3 (closest branch, except ±1 on the edges of

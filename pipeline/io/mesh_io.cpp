@@ -1,5 +1,5 @@
-// Stage 0 I/O (design table, stage 0): the dispatcher from files and MeshFormat to the per-format
-// readers and writers (obj.cpp, off.cpp, ply.cpp, stl.cpp, draco.cpp, json_stream.cpp).
+// Stage 0 I/O (docs/method.md "Pipeline"): the dispatcher from files and MeshFormat to the
+// per-format readers and writers (obj.cpp, off.cpp, ply.cpp, stl.cpp, draco.cpp, json_stream.cpp).
 // See mesh_io.h for why OBJ/OFF/PLY/STL do not go through OpenMesh.
 #include "io/mesh_io.h"
 

@@ -1,4 +1,4 @@
-// Stage 0 repair passes (docs/design.md, stage table, row 0): each linear in the mesh size; see
+// Stage 0 repair passes (docs/method.md "Validation and repair"): each linear in the mesh size; see
 // repair.h for what each one does and reports.
 #include "io/repair.h"
 

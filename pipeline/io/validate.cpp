@@ -1,4 +1,4 @@
-// Stage 0 validation and repair (docs/design.md, stage table, row 0):
+// Stage 0 validation and repair (docs/method.md "Validation and repair"):
 // raw polygon soup → manifold, consistently oriented TriMesh, in linear time. The passes are in
 // repair.h; this driver runs them in order and checks `cancel` between them.
 #include "io/validate.h"

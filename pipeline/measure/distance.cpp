@@ -1,4 +1,4 @@
-// Stage 9: two-sided surface distance with CGAL AABB trees (design "Measures", fidelity).
+// Stage 9: two-sided surface distance with CGAL AABB trees (docs/method.md "Measures", fidelity).
 // The only file of the measure stage that instantiates CGAL templates.
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

@@ -1,5 +1,5 @@
-// Stage 9: planarity and structure measures and their JSON form (paper §7; design "Measures").
-// The CGAL distance measure lives in distance.cpp.
+// Stage 9: planarity and structure measures and their JSON form (paper §7; docs/method.md
+// "Measures"). The CGAL distance measure lives in distance.cpp.
 #include "measure/measure.h"
 
 #include <Eigen/Eigenvalues>

@@ -1,4 +1,4 @@
-// Stage 9: measures every result is judged by (paper §7; docs/design.md "Measures").
+// Stage 9: measures every result is judged by (paper §7; docs/method.md "Measures").
 #pragma once
 #include <nlohmann/json_fwd.hpp>
 #include <cstdint>

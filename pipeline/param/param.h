@@ -1,5 +1,5 @@
 // Stage 5: seamless hexagonal parametrization in lattice coordinates (Nieser et al. 2012,
-// Bommes et al. 2009 MIQ), on the abstract curvature shape. Design notes "Hexagonal lattice".
+// Bommes et al. 2009 MIQ), on the abstract curvature shape. docs/method.md "Hexagonal lattice".
 //
 // Lattice coordinates (a, b): plane point B·(a, b), B = [[1, ½], [0, √3/2]]·h. A 60° rotation
 // is R = [[0, −1], [1, 1]]. Hex centers are integer points; hex vertices are (a+⅓, b+⅓) and

@@ -1,5 +1,5 @@
 // Integer constraint elimination and greedy rounding for the seamless parametrization
-// (Bommes et al. 2009 MIQ §4; docs/design.md "Hexagonal lattice").
+// (Bommes et al. 2009 MIQ §4; docs/method.md "Seamless parametrization").
 #include "param/rounding.h"
 
 #include <Eigen/Cholesky>

@@ -1,5 +1,5 @@
-// Stage 7: hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3, 11, 13; docs/design.md "Reshaping —
-// the geometry, worked out"). Every vertex moves away from its matched neighbour along their
+// Stage 7: hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3, 11, 13; docs/method.md
+// "Reshaping"). Every vertex moves away from its matched neighbour along their
 // common hex edge by δ·R (δ = 0 convex, ¼ rectangular, ½ concave), using the alternative
 // positions the extraction lifted to the surface.
 #include "reshape/reshape.h"

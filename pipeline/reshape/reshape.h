@@ -1,6 +1,6 @@
-// Stage 7: hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3, 11, 13; docs/design.md "Reshaping"):
-// per vertex pick the line of motion best aligned with G_u (a perfect matching), vote δ by the
-// curvature classes around it (0 convex, ¼ rectangular, ½ concave), move and lift.
+// Stage 7: hex reshaping (paper §5.3, §6 "Reshaping", Fig. 3, 11, 13; docs/method.md "Reshaping"):
+// per vertex pick the line of motion best aligned with G_u (a matching: both ends agree), vote δ
+// by the curvature classes around it (0 convex, ¼ rectangular, ½ concave), move and lift.
 #pragma once
 #include <vector>
 

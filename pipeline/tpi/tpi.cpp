@@ -1,4 +1,5 @@
-// Baseline: tangent-plane intersection dual (design "Baseline"; Troche 2008, Zimmer 2013).
+// Baseline: tangent-plane intersection dual (Troche 2008, Zimmer 2013; docs/method.md
+// "Tangent-plane baseline").
 #include "tpi/tpi.h"
 
 #include <Eigen/Dense>
