@@ -24,10 +24,6 @@ const char* to_string(FaceType t) {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& what) {
-  if (!ok) throw InvalidInput("options: " + field + " " + what, "params." + field);
-}
-
 class StageTimer {
  public:
   StageTimer(std::vector<StageTime>& times, const ProgressCallback& progress, const CancelToken* cancel)
@@ -201,26 +197,17 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
 }  // namespace
 
 void validate_options(const PipelineOptions& o) {
-  require(std::isfinite(o.hex_size) && o.hex_size >= 0, "hex_size", "must be >= 0 (0 = use target_faces)");
-  require(o.target_faces >= 0 && o.target_faces <= 1'000'000, "target_faces", "must be in [0, 1000000]");
-  require(o.curvature.radius >= 0.5 && o.curvature.radius <= 20, "curvature_radius", "must be in [0.5, 20]");
-  require(o.curvature.delta_min >= 0 && o.curvature.delta_min < 0.9, "delta_min", "must be in [0, 0.9)");
-  require(o.curvature.delta_max >= 0 && o.curvature.delta_max < 0.9, "delta_max", "must be in [0, 0.9)");
-  require(o.curvature.delta_min + o.curvature.delta_max < 1, "delta_max", "delta_min + delta_max must be < 1");
-  require(o.curvature.tau >= 0 && o.curvature.tau <= 1, "tau", "must be in [0, 1]");
-  require(o.metric.a >= 0.01 && o.metric.a <= 100, "a", "must be in [0.01, 100]");
-  require(o.metric.lambda >= 0 && o.metric.lambda <= 100, "lambda", "must be in [0, 100]");
-  require(std::isfinite(o.planarize.tolerance) && o.planarize.tolerance >= 0, "planarity_tolerance", "must be >= 0 (0 = use planarity_tolerance_relative)");
-  require(o.planarize.tolerance_relative >= 1e-12 && o.planarize.tolerance_relative <= 0.1, "planarity_tolerance_relative", "must be in [1e-12, 0.1]");
-  require(o.planarize.exact_min_angle >= 0.01 && o.planarize.exact_min_angle <= 45, "exact_min_angle", "must be in [0.01, 45]");
-  require(o.planarize.projection_iterations >= 0, "projection_iterations", "must be >= 0");
-  require(o.planarize.warm_start_iterations >= 0, "warm_start_iterations", "must be >= 0");
-  require(o.planarize.target_planarity > 0, "planarity_target", "must be > 0");
-  require(o.planarize.max_iterations >= 0, "planarize_iterations", "must be >= 0");
-  require(o.planarize.w_closeness >= 0 && o.planarize.w_fairness >= 0, "closeness_weight", "weights must be >= 0");
-  require(o.validate.max_faces >= 1, "max_faces", "must be >= 1");
-  require(o.max_output_faces >= 1, "max_output_faces", "must be >= 1");
-  require(o.validate.weld_tolerance >= 0 && o.validate.weld_tolerance <= 0.1, "weld_tolerance", "must be in [0, 0.1]");
+  auto request = [](std::string_view stage) { return OptionScope{stage, true}; };
+  check_ranges(o, request("pipeline"));
+  check_options(o.validate, request("validate"));
+  check_options(o.curvature, request("curvature"));
+  check_options(o.metric, request("metric"));
+  check_options(o.field, request("field"));
+  check_options(o.param, request("param"));
+  check_options(o.extract, request("extract"));
+  check_options(o.reshape, request("reshape"));
+  check_options(o.planarize, request("planarize"));
+  check_options(o.tpi, request("tpi"));
 }
 
 PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,

@@ -6,6 +6,7 @@
 
 #include "core/cancel.h"
 #include "core/mesh.h"
+#include "core/option_range.h"
 #include "curvature/metric.h"
 #include "extract/extract.h"
 #include "field/field.h"
@@ -22,7 +23,8 @@ enum class Method : uint8_t { Dupin = 0, Tpi = 1 };
 
 enum class StopAfter : uint8_t { Done = 0, Extract, Reshape };
 
-//! Every user-facing option. Defaults are the paper's; `describe_options()` lists them with ranges.
+//! Every user-facing option. Defaults are the paper's; ranges are in each stage's table next to its
+//! options struct, the driver's own below; `describe_options()` lists them.
 struct PipelineOptions {
   Method method = Method::Dupin;
   double hex_size = 0;      //!< hex diameter in model units where flat; 0 → target_faces
@@ -41,6 +43,17 @@ struct PipelineOptions {
   PlanarizeOptions planarize;
   TpiOptions tpi;
 };
+
+//! Valid values of the driver's own numeric options (core/option_range.h), by request-parameter name.
+inline constexpr OptionRange<PipelineOptions> kPipelineOptionRanges[] = {
+    {"hex_size", &PipelineOptions::hex_size, Range::closed(0, 1e12)},
+    {"target_faces", &PipelineOptions::target_faces, Range::closed(0, 1e6)},
+    {"max_output_faces", &PipelineOptions::max_output_faces, Range::at_least(1), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<PipelineOptions>> option_ranges<PipelineOptions>() {
+  return kPipelineOptionRanges;
+}
 
 //! Per-face type in the result.
 enum class FaceType : uint8_t { HexConvex, HexRectangular, HexConcave, Pentagon, Heptagon, OtherPolygon, BoundaryCell };
@@ -92,7 +105,9 @@ struct PipelineResult {
   } analysis;
 };
 
-//! Throws InvalidInput naming the option ("params.a must be in [0.01, 100]") before any work.
+//! Checks every option against its stage's table and rules before any work. Throws InvalidInput
+//! naming a request parameter "params.<name>" ("params.a": "metric: a must be in [0.01, 100]
+//! (got 1000)"), any other option "<stage>.<name>".
 void validate_options(const PipelineOptions& opt);
 
 //! Full pipeline on a raw polygon soup in model units.

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.h"
 #include "curvature/curvature.h"
 #include "curvature/metric.h"
 #include "generate/generators.h"
@@ -240,6 +241,23 @@ TEST(CurvatureMetric, NearUmbilicEllipticFacesAreDamped) {
     }
     if (std::string(name) == "sphere") EXPECT_GT(damped, a.m.num_faces() / 2) << "a sphere is umbilic everywhere";
   }
+}
+
+// The stage checks its options against their table (curvature/metric.h): u is a fraction.
+TEST(CurvatureMetric, UmbilicAnisotropyOutsideItsRangeIsRefused) {
+  const TriMesh m = shape("sphere", 8);
+  const TriTopology t = build_topology(m);
+  const CurvatureResult c = compute_curvature(m, t);
+  for (double u : {-0.1, 1.5}) {
+    try {
+      compute_metric(m, t, c, {.umbilic_anisotropy = u});
+      ADD_FAILURE() << u << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "metric.umbilic_anisotropy");
+      EXPECT_EQ(std::string(e.what()).rfind("metric: umbilic_anisotropy must be in [0, 1]", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(compute_metric(m, t, c, {.umbilic_anisotropy = 1}));
 }
 
 TEST(CurvatureShape, QTrianglesPositiveWithConsistentAnglesAndCotans) {

@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "core/errors.h"
 #include "extract/extract.h"
 #include "extract_test_util.h"
 
@@ -327,6 +328,22 @@ TEST(ExtractHex, BoundarySliversAreMerged) {
   }
   EXPECT_GT(merged_total, 0);
   EXPECT_LT(smallest_kept, 0.05 * cell_area);  // without merging there are real slivers
+}
+
+// A fraction of a full cell, below 1 (extract.h's table): 1 would merge every boundary cell.
+TEST(ExtractHex, SliverFractionOutsideItsRangeIsRefused) {
+  const TriMesh m = make_square(4, 0.3, 6);
+  const TriTopology t = build_topology(m);
+  const ParamResult p = planar_param(m, t, 0.3, 0, Vec2(0, 0));
+  for (double s : {-0.01, 1.0}) {
+    try {
+      run(m, t, p, {.sliver_fraction = s});
+      ADD_FAILURE() << s << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "extract.sliver_fraction") << s;
+    }
+  }
+  EXPECT_NO_THROW(run(m, t, p, {.sliver_fraction = 0.99}));
 }
 
 TEST(ExtractHex, FlippedAndDegenerateTrianglesBecomeFillFaces) {

@@ -91,12 +91,27 @@ TEST(PlanarizeOptions, RejectsBadInput) {
     PlanarizeOptions opt;
     opt.target_planarity = 0;
     EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+    // Named as the request parameters are (planarize.h's table), not by member.
+    auto field_of = [&](const PlanarizeOptions& o) {
+      try {
+        planarize(s.dual, s.reference, o);
+      } catch (const InvalidInput& e) {
+        return e.field();
+      }
+      return std::string("no error");
+    };
     opt = {};
     opt.w_closeness = -1;
-    EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+    EXPECT_EQ(field_of(opt), "planarize.closeness_weight");
     opt = {};
     opt.w_closeness = 0;  // singular without fixed vertices
-    EXPECT_THROW(planarize(s.dual, s.reference, opt), InvalidInput);
+    EXPECT_EQ(field_of(opt), "planarize.closeness_weight");
+    opt = {};
+    opt.w_fairness = -1;
+    EXPECT_EQ(field_of(opt), "planarize.fairness_weight");
+    opt = {};
+    opt.target_planarity = 200;
+    EXPECT_EQ(field_of(opt), "planarize.planarity_target");
   }
   {
     PolyMesh bad = s.dual;

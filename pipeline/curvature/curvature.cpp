@@ -60,9 +60,7 @@ inline Eigen::Matrix3d cross_matrix(const Vec3& n) {
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                   const CurvatureOptions& opt, const CancelToken* cancel) {
   const int nv = m.num_vertices(), nf = m.num_faces(), ne = t.num_edges();
-  if (opt.radius <= 0)
-    throw InvalidInput("curvature: radius must be positive (got " + std::to_string(opt.radius) + ")",
-                       "curvature.radius");
+  check_options(opt);
   CurvatureResult res;
   res.vertex_shape_operator.assign(nv, Eigen::Matrix3d::Zero());
   res.vertex_normal.assign(nv, Vec3::Zero());

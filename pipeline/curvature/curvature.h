@@ -9,6 +9,7 @@
 
 #include "core/cancel.h"
 #include "core/mesh.h"
+#include "core/option_range.h"
 
 namespace dupin {
 
@@ -36,6 +37,25 @@ struct CurvatureOptions {
   double planar_absolute = 0.01;   //!< planar whenever ρ < this (normalised units: 1/bbox diagonal,
                                    //!< i.e. curvature radius > 100 bbox diagonals)
 };
+
+//! Valid values of CurvatureOptions (core/option_range.h), by request-parameter name.
+inline constexpr OptionRange<CurvatureOptions> kCurvatureOptionRanges[] = {
+    {"curvature_radius", &CurvatureOptions::radius, Range::closed(0.5, 20)},
+    {"delta_min", &CurvatureOptions::delta_min, Range::half_open(0, 0.9)},
+    {"delta_max", &CurvatureOptions::delta_max, Range::half_open(0, 0.9)},
+    {"tau", &CurvatureOptions::tau, Range::closed(0, 1)},
+    {"rho_ref_quantile", &CurvatureOptions::rho_ref_quantile, Range::closed(0, 1), OptionUse::Internal},
+    {"planar_relative", &CurvatureOptions::planar_relative, Range::at_least(0), OptionUse::Internal},
+    {"curved_relative", &CurvatureOptions::curved_relative, Range::at_least(0), OptionUse::Internal},
+    {"planar_absolute", &CurvatureOptions::planar_absolute, Range::at_least(0), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<CurvatureOptions>> option_ranges<CurvatureOptions>() {
+  return kCurvatureOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range, or delta_min + delta_max >= 1 (no face
+//! would be left to classify by its curvature).
+void check_options(const CurvatureOptions& opt, const OptionScope& scope = {"curvature"});
 
 struct CurvatureResult {
   //! #V 3×3 symmetric shape operator in ambient coordinates, zero along the vertex normal:

@@ -69,9 +69,7 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
   if (static_cast<int>(c.k_min.size()) != nf || static_cast<int>(c.face_class.size()) != nf)
     throw InvalidInput("metric: curvature result has " + std::to_string(c.k_min.size()) +
                        " faces, mesh has " + std::to_string(nf));
-  if (!(opt.a >= 0))
-    throw InvalidInput("metric: a must be non-negative (got " + std::to_string(opt.a) + ")",
-                       "metric.a");
+  check_options(opt);
   MetricResult res;
   res.frame.resize(nf);
   res.tensor.assign(nf, Eigen::Matrix2d::Identity());

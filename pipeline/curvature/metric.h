@@ -25,6 +25,23 @@ struct MetricOptions {
   double umbilic_anisotropy = 0.2;
 };
 
+//! Valid values of MetricOptions (core/option_range.h), by request-parameter name.
+inline constexpr OptionRange<MetricOptions> kMetricOptionRanges[] = {
+    {"a", &MetricOptions::a, Range::closed(0.01, 100)},
+    {"kappa_quantile", &MetricOptions::kappa_quantile, Range::closed(0, 1), OptionUse::Internal},
+    {"lambda", &MetricOptions::lambda, Range::closed(0, 100)},
+    {"hard_weight", &MetricOptions::hard_weight, Range::above(0), OptionUse::Internal},
+    {"umbilic_anisotropy", &MetricOptions::umbilic_anisotropy, Range::closed(0, 1)},
+};
+template <>
+constexpr std::span<const OptionRange<MetricOptions>> option_ranges<MetricOptions>() {
+  return kMetricOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const MetricOptions& opt, const OptionScope& scope = {"metric"}) {
+  check_ranges(opt, scope);
+}
+
 //! Per-face orthonormal frame: e1, e2 span the face plane, n = e1 × e2 the face normal.
 struct FaceFrame {
   Vec3 e1, e2, n;

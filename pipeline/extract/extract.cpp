@@ -107,10 +107,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
       static_cast<int>(param.translation.size()) != 3 * nf)
     throw InvalidInput("extract: parametrization has " + std::to_string(param.uv.size()) +
                        " faces, mesh has " + std::to_string(nf));
-  if (!(opt.sliver_fraction >= 0 && opt.sliver_fraction < 1))
-    throw InvalidInput("extract: sliver_fraction must be in [0, 1)", "sliver_fraction");
-  if (!(opt.boundary_corner_angle_deg >= 0 && opt.boundary_corner_angle_deg <= 180))
-    throw InvalidInput("extract: boundary_corner_angle_deg must be in [0, 180]", "boundary_corner_angle_deg");
+  check_options(opt);
 
   // A globally mirrored map (every triangle clockwise) is as good as a direct one.
   {

@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "core/option_range.h"
 #include "curvature/metric.h"
 #include "param/param.h"
 
@@ -30,6 +31,20 @@ struct ExtractOptions {
                                           //!< stay output vertices (so the result follows the
                                           //!< boundary's corners); smoother ones are dropped
 };
+
+//! Valid values of ExtractOptions (core/option_range.h), by request-parameter name.
+inline constexpr OptionRange<ExtractOptions> kExtractOptionRanges[] = {
+    {"sliver_fraction", &ExtractOptions::sliver_fraction, Range::half_open(0, 1)},
+    {"boundary_corner_angle_deg", &ExtractOptions::boundary_corner_angle_deg, Range::closed(0, 180), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<ExtractOptions>> option_ranges<ExtractOptions>() {
+  return kExtractOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const ExtractOptions& opt, const OptionScope& scope = {"extract"}) {
+  check_ranges(opt, scope);
+}
 
 //! Per output vertex: where it sits and where reshaping may move it.
 struct HexVertex {

@@ -36,8 +36,7 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
   need(shape.connection.size(), 3 * size_t(nf), "shape.connection");
   need(shape.angle_defect.size(), nv, "shape.angle_defect");
   if (face_class) need(face_class->size(), nf, "face_class");
-  if (!(opt.alignment_scale >= 0))
-    throw InvalidInput("field: alignment_scale must be non-negative", "field.alignment_scale");
+  check_options(opt);
 
   FieldResult res;
   if (nf == 0) return res;

@@ -23,6 +23,7 @@
 #include <complex>
 #include <vector>
 
+#include "core/option_range.h"
 #include "curvature/metric.h"
 
 namespace dupin {
@@ -34,6 +35,20 @@ struct FieldOptions {
   int eigen_iterations = 30;     //!< inverse-power iterations for components without alignment
   bool cancel_dipoles = true;    //!< re-match edges joining a +1/6 and a −1/6 so both vanish
 };
+
+//! Valid values of FieldOptions (core/option_range.h), all set by code.
+inline constexpr OptionRange<FieldOptions> kFieldOptionRanges[] = {
+    {"alignment_scale", &FieldOptions::alignment_scale, Range::at_least(0), OptionUse::Internal},
+    {"eigen_iterations", &FieldOptions::eigen_iterations, Range::at_least(0), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<FieldOptions>> option_ranges<FieldOptions>() {
+  return kFieldOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const FieldOptions& opt, const OptionScope& scope = {"field"}) {
+  check_ranges(opt, scope);
+}
 
 struct Singularity {
   int vertex = -1;

@@ -10,6 +10,7 @@
 namespace dupin {
 
 ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt, const CancelToken* cancel) {
+  check_options(opt);
   ValidatedMesh out;
   ValidationReport& rep = out.report;
   rep.input_vertices = raw.num_vertices();

@@ -6,6 +6,7 @@
 
 #include "core/cancel.h"
 #include "core/mesh.h"
+#include "core/option_range.h"
 
 namespace dupin {
 
@@ -17,6 +18,21 @@ struct ValidateOptions {
   bool drop_unreferenced = true;  //!< remove vertices no face uses
   bool split_nonmanifold_vertices = false;  //!< bow-tie vertex: split it per fan (repair) instead of TopologyError
 };
+
+//! Valid values of ValidateOptions (core/option_range.h), by request-parameter name.
+inline constexpr OptionRange<ValidateOptions> kValidateOptionRanges[] = {
+    {"weld_tolerance", &ValidateOptions::weld_tolerance, Range::closed(0, 0.1)},
+    {"min_face_area", &ValidateOptions::min_face_area, Range::at_least(0), OptionUse::Internal},
+    {"max_faces", &ValidateOptions::max_faces, Range::closed(1, 1e8)},
+};
+template <>
+constexpr std::span<const OptionRange<ValidateOptions>> option_ranges<ValidateOptions>() {
+  return kValidateOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const ValidateOptions& opt, const OptionScope& scope = {"validate"}) {
+  check_ranges(opt, scope);
+}
 
 struct Repair {
   std::string kind;     //!< "weld", "collapse_repeated_corner", "drop_degenerate", "split_pinched_face",

@@ -335,10 +335,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
     throw InvalidInput("param: curvature shape has " + std::to_string(shape.q.size()) +
                        " faces, mesh has " + std::to_string(nf));
-  if (!(opt.hex_size >= 0)) throw InvalidInput("param: hex_size must be ≥ 0", "param.hex_size");
-  if (opt.target_faces < 0) throw InvalidInput("param: target_faces must be ≥ 0", "param.target_faces");
-  if (!(opt.snap > 0) || std::exp2(std::round(std::log2(opt.snap))) != opt.snap || opt.snap > 1)
-    throw InvalidInput("param: snap must be a power of two ≤ 1", "param.snap");
+  check_options(opt);
   ParamResult res;
   res.rotation.assign(3 * nf, 0);
   res.translation.assign(3 * nf, Vec2i::Zero());

@@ -41,6 +41,7 @@
 #include <array>
 #include <vector>
 
+#include "core/option_range.h"
 #include "field/field.h"
 
 namespace dupin {
@@ -65,6 +66,23 @@ struct ParamOptions {
   int stiffening_iterations = 5;  //!< at most this many re-solves (stops after 2 without progress)
   double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
 };
+
+//! Valid values of ParamOptions (core/option_range.h), all set by code: the request's hex_size and
+//! target_faces are the driver's (pipeline.h, model units), these what it derives from them
+//! (max_cells and model_scale too, not checked here).
+inline constexpr OptionRange<ParamOptions> kParamOptionRanges[] = {
+    {"hex_size", &ParamOptions::hex_size, Range::at_least(0), OptionUse::Internal},
+    {"target_faces", &ParamOptions::target_faces, Range::at_least(0), OptionUse::Internal},
+    {"max_rounding_steps", &ParamOptions::max_rounding_steps, Range::at_least(-1), OptionUse::Internal},
+    {"stiffening_iterations", &ParamOptions::stiffening_iterations, Range::at_least(0), OptionUse::Internal},
+    {"snap", &ParamOptions::snap, Range::left_open(0, 1), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<ParamOptions>> option_ranges<ParamOptions>() {
+  return kParamOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range, or a snap that is not a power of two.
+void check_options(const ParamOptions& opt, const OptionScope& scope = {"param"});
 
 struct ParamReport {
   double h = 0;                   //!< lattice spacing in q-units (center to center)

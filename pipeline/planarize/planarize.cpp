@@ -21,34 +21,7 @@ namespace {
 using namespace planarize_detail;
 
 void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt) {
-  auto require = [](bool ok, const std::string& field, const std::string& what) {
-    if (!ok) throw InvalidInput("planarize: option " + field + " " + what, "planarize." + field);
-  };
-  require(std::isfinite(opt.tolerance) && opt.tolerance >= 0, "tolerance", "must be >= 0");
-  require(opt.tolerance_relative > 0 && opt.tolerance_relative <= 0.1, "tolerance_relative", "must be in (0, 0.1]");
-  require(opt.exact_min_angle > 0 && opt.exact_min_angle < 90, "exact_min_angle", "must be in (0, 90)");
-  require(opt.warm_start_iterations >= 0, "warm_start_iterations", "must be >= 0");
-  require(opt.projection_iterations >= 0, "projection_iterations", "must be >= 0");
-  require(opt.projection_closeness > 0, "projection_closeness", "must be > 0");
-  require(opt.projection_fairness >= 0, "projection_fairness", "must be >= 0");
-  require(opt.projection_max_flops >= 0, "projection_max_flops", "must be >= 0");
-  require(opt.target_planarity > 0, "target_planarity", "must be > 0");
-  require(opt.target_mean_planarity > 0, "target_mean_planarity", "must be > 0");
-  require(opt.max_iterations >= 0, "max_iterations", "must be >= 0");
-  require(opt.stagnation >= 0, "stagnation", "must be >= 0");
-  require(opt.w_planarity > 0, "w_planarity", "must be > 0");
-  require(opt.w_closeness >= 0, "w_closeness", "must be >= 0");
-  require(opt.w_fairness >= 0, "w_fairness", "must be >= 0");
-  require(opt.w_boundary >= 0, "w_boundary", "must be >= 0");
-  require(opt.strict_factor >= 1, "strict_factor", "must be >= 1");
-  require(opt.strict_closeness_factor > 0, "strict_closeness_factor", "must be > 0");
-  require(opt.soft_window >= 1, "soft_window", "must be >= 1");
-  require(opt.soft_progress >= 0, "soft_progress", "must be >= 0");
-  require(opt.max_surface_distance > 0, "max_surface_distance", "must be > 0");
-  require(opt.max_surface_distance_edge_fraction >= 0, "max_surface_distance_edge_fraction", "must be >= 0");
-  require(opt.anderson_depth >= 0, "anderson_depth", "must be >= 0");
-  require(opt.w_closeness > 0 || !opt.fixed_vertices.empty(), "w_closeness",
-          "must be > 0 when no vertex is fixed (the system would be singular)");
+  check_options(opt);
   for (int v = 0; v < mesh.num_vertices(); ++v)
     if (!mesh.V[v].allFinite())
       throw InvalidInput("planarize: vertex " + std::to_string(v) + " has a non-finite coordinate",

@@ -20,6 +20,7 @@
 
 #include "core/cancel.h"
 #include "core/mesh.h"
+#include "core/option_range.h"
 
 namespace dupin {
 
@@ -72,6 +73,41 @@ struct PlanarizeOptions {
   bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
 };
+
+//! Valid values of PlanarizeOptions (core/option_range.h), by request-parameter name. The bounds
+//! of planarity_tolerance hold in model units (the request) and in working units (the stage).
+inline constexpr OptionRange<PlanarizeOptions> kPlanarizeOptionRanges[] = {
+    {"planarity_tolerance", &PlanarizeOptions::tolerance, Range::closed(0, 1e12)},
+    {"planarity_tolerance_relative", &PlanarizeOptions::tolerance_relative, Range::closed(1e-12, 0.1)},
+    {"exact_min_angle", &PlanarizeOptions::exact_min_angle, Range::closed(0.01, 45)},
+    {"warm_start_iterations", &PlanarizeOptions::warm_start_iterations, Range::closed(0, 100000)},
+    {"projection_max_flops", &PlanarizeOptions::projection_max_flops, Range::at_least(0), OptionUse::Internal},
+    {"projection_iterations", &PlanarizeOptions::projection_iterations, Range::closed(0, 10000)},
+    {"projection_closeness", &PlanarizeOptions::projection_closeness, Range::above(0), OptionUse::Internal},
+    {"projection_fairness", &PlanarizeOptions::projection_fairness, Range::at_least(0), OptionUse::Internal},
+    {"planarity_target", &PlanarizeOptions::target_planarity, Range::closed(0.001, 100)},
+    {"target_mean_planarity", &PlanarizeOptions::target_mean_planarity, Range::above(0), OptionUse::Internal},
+    {"planarize_iterations", &PlanarizeOptions::max_iterations, Range::closed(0, 100000)},
+    {"stagnation", &PlanarizeOptions::stagnation, Range::at_least(0), OptionUse::Internal},
+    {"w_planarity", &PlanarizeOptions::w_planarity, Range::above(0), OptionUse::Internal},
+    {"closeness_weight", &PlanarizeOptions::w_closeness, Range::closed(0, 1e6)},
+    {"fairness_weight", &PlanarizeOptions::w_fairness, Range::closed(0, 1e6)},
+    {"w_boundary", &PlanarizeOptions::w_boundary, Range::at_least(0), OptionUse::Internal},
+    {"strict_factor", &PlanarizeOptions::strict_factor, Range::at_least(1), OptionUse::Internal},
+    {"strict_closeness_factor", &PlanarizeOptions::strict_closeness_factor, Range::above(0), OptionUse::Internal},
+    {"soft_window", &PlanarizeOptions::soft_window, Range::at_least(1), OptionUse::Internal},
+    {"soft_progress", &PlanarizeOptions::soft_progress, Range::at_least(0), OptionUse::Internal},
+    {"surface_distance_limit", &PlanarizeOptions::max_surface_distance, Range::closed(1e-6, 1)},
+    {"max_surface_distance_edge_fraction", &PlanarizeOptions::max_surface_distance_edge_fraction, Range::at_least(0), OptionUse::Internal},
+    {"anderson_depth", &PlanarizeOptions::anderson_depth, Range::at_least(0), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<PlanarizeOptions>> option_ranges<PlanarizeOptions>() {
+  return kPlanarizeOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range, or closeness_weight = 0 with no fixed vertex
+//! (the system would be singular). Fixed-vertex indices are checked against the mesh by planarize().
+void check_options(const PlanarizeOptions& opt, const OptionScope& scope = {"planarize"});
 
 //! A face above the flatness tolerance after the stage: index and plane distance (working units).
 struct FaceAboveTolerance {

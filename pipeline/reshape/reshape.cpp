@@ -58,9 +58,7 @@ ReshapeResult reshape_hexes(const TriMesh& m, const HexMesh& hex, const Curvatur
   if (static_cast<int>(hex.vertex_info.size()) != nv)
     throw InvalidInput("reshape: hex mesh has " + std::to_string(nv) + " vertices but " +
                        std::to_string(hex.vertex_info.size()) + " vertex records");
-  if (opt.blend_rings < 0) throw InvalidInput("reshape: blend_rings must be >= 0", "blend_rings");
-  if (!(opt.min_alignment >= 0 && opt.min_alignment <= 1))
-    throw InvalidInput("reshape: min_alignment must be in [0, 1]", "min_alignment");
+  check_options(opt);
   ReshapeResult r;
   r.mesh = pm;
   r.vertex_delta.assign(nv, 0.0);

@@ -4,6 +4,7 @@
 #pragma once
 #include <vector>
 
+#include "core/option_range.h"
 #include "extract/extract.h"
 #include "measure/measure.h"  // HexShape, classify_hex_shape
 
@@ -16,6 +17,21 @@ struct ReshapeOptions {
   double min_alignment = 0.0; //!< |cos| between the chosen line and G_u below which a vertex
                               //!< stays put (0 = always move, as the paper does)
 };
+
+//! Valid values of ReshapeOptions' numbers (core/option_range.h), set by code; the request sets
+//! its booleans (api/options.cpp).
+inline constexpr OptionRange<ReshapeOptions> kReshapeOptionRanges[] = {
+    {"blend_rings", &ReshapeOptions::blend_rings, Range::at_least(0), OptionUse::Internal},
+    {"min_alignment", &ReshapeOptions::min_alignment, Range::closed(0, 1), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<ReshapeOptions>> option_ranges<ReshapeOptions>() {
+  return kReshapeOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const ReshapeOptions& opt, const OptionScope& scope = {"reshape"}) {
+  check_ranges(opt, scope);
+}
 
 struct ReshapeReport {
   int convex = 0, rectangular = 0, concave = 0;  //!< hexagons by measured shape

@@ -14,7 +14,7 @@ TpiResult compute_tpi(const TriMesh& m, const TriTopology& t, const TpiOptions& 
   const int nv = m.num_vertices(), nf = m.num_faces();
   if (static_cast<int>(t.vertex_halfedge.size()) != nv || static_cast<int>(t.opposite.size()) != 3 * nf)
     throw InvalidInput("tpi: topology does not belong to this mesh");
-  if (opt.regularization <= 0) throw InvalidInput("tpi: regularization must be > 0", "tpi.regularization");
+  check_options(opt);
   TpiResult r;
 
   // Area-weighted vertex normals: the unnormalised face cross product is 2·area·n.

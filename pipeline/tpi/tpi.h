@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/option_range.h"
 
 namespace dupin {
 
@@ -15,6 +16,20 @@ struct TpiOptions {
   double degenerate_condition = 1e-6;  //!< smallest/largest eigenvalue of Σ n_i n_iᵀ below
                                        //!< this marks a near-parallel (degenerate) dual vertex
 };
+
+//! Valid values of TpiOptions (core/option_range.h), all set by code.
+inline constexpr OptionRange<TpiOptions> kTpiOptionRanges[] = {
+    {"regularization", &TpiOptions::regularization, Range::above(0), OptionUse::Internal},
+    {"degenerate_condition", &TpiOptions::degenerate_condition, Range::at_least(0), OptionUse::Internal},
+};
+template <>
+constexpr std::span<const OptionRange<TpiOptions>> option_ranges<TpiOptions>() {
+  return kTpiOptionRanges;
+}
+//! Throws InvalidInput for an option outside its range.
+inline void check_options(const TpiOptions& opt, const OptionScope& scope = {"tpi"}) {
+  check_ranges(opt, scope);
+}
 
 //! Tangent plane of vertex v: through V[v], normal = area-weighted mean of the incident face
 //! normals. Dual vertex of a well-conditioned triangle: the exact intersection of its three
