@@ -14,7 +14,9 @@ struct OptionSpec {
   std::string name;         //!< JSON / query / CLI name (snake_case; CLI uses --name with '-' for '_')
   std::string type;         //!< "number", "integer", "boolean", "string"
   nlohmann::json default_value;
-  double min = 0, max = 0;  //!< range for numbers/integers
+  //! range for numbers/integers: the stage table's (core/option_range.h); exclusive ends excluded
+  double min = 0, max = 0;
+  bool min_exclusive = false, max_exclusive = false;
   std::vector<std::string> choices;  //!< for strings
   std::string description;
 };
@@ -22,8 +24,15 @@ struct OptionSpec {
 //! All parameters, in display order, defaults read from a default-constructed PipelineOptions.
 const std::vector<OptionSpec>& option_specs();
 
-//! {"name": {"type", "default", "min", "max", "choices", "description"}, ...}
+//! {"name": {"type", "default", "min", "max", "choices", "description"}, ...}; "min_exclusive" /
+//! "max_exclusive": true where that end is excluded.
 nlohmann::json describe_options();
+
+//! A vertex list (fixed_vertices) as any channel sends it: a JSON array of integers (body), or a
+//! string of comma-separated decimal integers (query string, `--fixed-vertices`; blanks around
+//! items and empty items are skipped). Each item must be a vertex index in [0, 2147483647]; the
+//! first bad one throws InvalidInput with field "params.<name>[i]", i its position in the list.
+std::vector<int> parse_vertex_list(const nlohmann::json& v, const std::string& name);
 
 //! Reads `params` (an object; unknown keys and out-of-range values throw InvalidInput whose field
 //! is "params.<name>"). String values are accepted for numbers/booleans (query strings).

@@ -18,7 +18,7 @@ paths:
         - name: method
           in: query
           required: false
-          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list. Body params override query params."
+          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list (also accepted in a JSON body). Body params override query params."
           schema:
             type: string
       requestBody:
@@ -341,7 +341,7 @@ components:
           type: string
         params:
           type: object
-          description: "name -> {type, default, min, max, choices, description}"
+          description: "name -> {type, default, min, max, choices, description}; min_exclusive / max_exclusive: true where that bound is excluded"
         limits:
           type: object
           required: [max_body_bytes, max_decompressed_bytes, max_faces, timeout_s, workers, queue]

@@ -1,8 +1,13 @@
-// The parameter table: one entry per user-facing option, with range and meaning; --help,
-// GET /v1/info and request parsing are generated from it.
+// The parameter table: one entry per user-facing option, with its meaning; --help, GET /v1/info
+// and request parsing are generated from it. Numeric ranges are the stages' tables
+// (core/option_range.h), looked up by member.
+#include <climits>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "api.h"
 #include "core/errors.h"
@@ -16,23 +21,30 @@ struct Entry {
   std::function<void(PipelineOptions&, const nlohmann::json&)> set;
 };
 
-template <class T>
-Entry number(std::string name, double lo, double hi, std::string text, T PipelineOptions::*group,
-             double T::*field) {
-  return {{name, "number", {}, lo, hi, {}, text},
-          [=](const PipelineOptions& o) { return nlohmann::json((o.*group).*field); },
-          [=](PipelineOptions& o, const nlohmann::json& v) { (o.*group).*field = v.get<double>(); }};
+// A numeric option of `group(options)`: name, type and range are its stage table's entry, so a
+// request parameter without one, or with a range an int cannot hold, fails at the table's first use.
+template <class T, class M, class Group>
+Entry numeric(M T::*field, Group group, std::string text) {
+  const OptionRange<T>* r = find_option(field);
+  if (!r || r->use != OptionUse::Param) throw std::logic_error("api: an option has no request-parameter range");
+  if (std::is_same_v<M, int> && !(r->range.min >= INT_MIN && r->range.max <= INT_MAX))
+    throw std::logic_error(std::string("api: the range of ") + r->name + " does not fit an int");
+  const Range& g = r->range;
+  return {{r->name, std::is_same_v<M, int> ? "integer" : "number", {}, g.min, g.max, g.min_open, g.max_open, {}, text},
+          [=](const PipelineOptions& o) { return nlohmann::json(group(o).*field); },
+          [=](PipelineOptions& o, const nlohmann::json& v) { group(o).*field = v.get<M>(); }};
 }
-template <class T>
-Entry integer(std::string name, double lo, double hi, std::string text, T PipelineOptions::*group,
-              int T::*field) {
-  return {{name, "integer", {}, lo, hi, {}, text},
-          [=](const PipelineOptions& o) { return nlohmann::json((o.*group).*field); },
-          [=](PipelineOptions& o, const nlohmann::json& v) { (o.*group).*field = v.get<int>(); }};
+template <class T, class M>
+Entry number(T PipelineOptions::*group, M T::*field, std::string text) {
+  return numeric(field, [group](auto& o) -> auto& { return o.*group; }, std::move(text));
+}
+template <class M>
+Entry number(M PipelineOptions::*field, std::string text) {
+  return numeric(field, [](auto& o) -> auto& { return o; }, std::move(text));
 }
 template <class T>
 Entry boolean(std::string name, std::string text, T PipelineOptions::*group, bool T::*field) {
-  return {{name, "boolean", {}, 0, 1, {}, text},
+  return {{name, "boolean", {}, 0, 1, false, false, {}, text},
           [=](const PipelineOptions& o) { return nlohmann::json((o.*group).*field); },
           [=](PipelineOptions& o, const nlohmann::json& v) { (o.*group).*field = v.get<bool>(); }};
 }
@@ -40,21 +52,16 @@ Entry boolean(std::string name, std::string text, T PipelineOptions::*group, boo
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = [] {
     std::vector<Entry> t;
-    t.push_back({{"method", "string", {}, 0, 0, {"dupin", "tpi"},
+    t.push_back({{"method", "string", {}, 0, 0, false, false, {"dupin", "tpi"},
                   "dupin: the paper's parametrization method; tpi: tangent-plane intersection baseline"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.method == Method::Dupin ? "dupin" : "tpi"); },
                  [](PipelineOptions& o, const nlohmann::json& v) {
                    o.method = v.get<std::string>() == "tpi" ? Method::Tpi : Method::Dupin;
                  }});
-    t.push_back({{"hex_size", "number", {}, 0, 1e12, {},
-                  "hex diameter (vertex to vertex) in model units where the surface is flat; 0 = use target_faces"},
-                 [](const PipelineOptions& o) { return nlohmann::json(o.hex_size); },
-                 [](PipelineOptions& o, const nlohmann::json& v) { o.hex_size = v.get<double>(); }});
-    t.push_back({{"target_faces", "integer", {}, 0, 1e6, {},
-                  "wanted number of hexagons when hex_size = 0; 0 = automatic (about 0.4 x #triangles)"},
-                 [](const PipelineOptions& o) { return nlohmann::json(o.target_faces); },
-                 [](PipelineOptions& o, const nlohmann::json& v) { o.target_faces = v.get<int>(); }});
-    t.push_back({{"stop_after", "string", {}, 0, 0, {"done", "extract", "reshape"},
+    using P = PipelineOptions;
+    t.push_back(number(&P::hex_size, "hex diameter (vertex to vertex) in model units where the surface is flat; 0 = use target_faces"));
+    t.push_back(number(&P::target_faces, "wanted number of hexagons when hex_size = 0; 0 = automatic (about 0.4 x #triangles)"));
+    t.push_back({{"stop_after", "string", {}, 0, 0, false, false, {"done", "extract", "reshape"},
                   "stop after this stage and return its (unplanarized) mesh"},
                  [](const PipelineOptions& o) {
                    return nlohmann::json(o.stop_after == StopAfter::Extract   ? "extract"
@@ -65,27 +72,26 @@ const std::vector<Entry>& entries() {
                    auto s = v.get<std::string>();
                    o.stop_after = s == "extract" ? StopAfter::Extract : s == "reshape" ? StopAfter::Reshape : StopAfter::Done;
                  }});
-    t.push_back({{"deterministic", "boolean", {}, 0, 1, {}, "stable orders and fixed seeds: identical input gives identical output"},
+    t.push_back({{"deterministic", "boolean", {}, 0, 1, false, false, {}, "stable orders and fixed seeds: identical input gives identical output"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.deterministic); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.deterministic = v.get<bool>(); }});
-    t.push_back({{"compute_distance", "boolean", {}, 0, 1, {}, "measure the distance between output and input surfaces"},
+    t.push_back({{"compute_distance", "boolean", {}, 0, 1, false, false, {}, "measure the distance between output and input surfaces"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.compute_distance); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.compute_distance = v.get<bool>(); }});
-    using P = PipelineOptions;
-    t.push_back(number("curvature_radius", 0.5, 20, "normal-cycle neighbourhood radius in mean edge lengths", &P::curvature, &CurvatureOptions::radius));
-    t.push_back(number("delta_min", 0, 0.9, "delta_min: bottom fraction of faces by curvature magnitude treated as planar", &P::curvature, &CurvatureOptions::delta_min));
-    t.push_back(number("delta_max", 0, 0.9, "delta_max: top fraction of faces by curvature magnitude aligned as hard constraints", &P::curvature, &CurvatureOptions::delta_max));
-    t.push_back(number("tau", 0, 1, "tau: a face is parabolic when min|k| < tau * max|k|", &P::curvature, &CurvatureOptions::tau));
-    t.push_back(number("a", 0.01, 100, "a in f(x) = 1 + a x / kappa: anisotropy of the metric (0.1 isotropic, 50 strongly anisotropic)", &P::metric, &MetricOptions::a));
-    t.push_back(number("lambda", 0, 100, "lambda: alignment weight of the field (4 lambda parabolic, 2 lambda hyperbolic, lambda elliptic)", &P::metric, &MetricOptions::lambda));
-    t.push_back(number("umbilic_anisotropy", 0, 1, "elliptic faces less anisotropic than this get a proportionally smaller alignment weight and are never hard (0 = paper)", &P::metric, &MetricOptions::umbilic_anisotropy));
+    t.push_back(number(&P::curvature, &CurvatureOptions::radius, "normal-cycle neighbourhood radius in mean edge lengths"));
+    t.push_back(number(&P::curvature, &CurvatureOptions::delta_min, "delta_min: bottom fraction of faces by curvature magnitude treated as planar"));
+    t.push_back(number(&P::curvature, &CurvatureOptions::delta_max, "delta_max: top fraction of faces by curvature magnitude aligned as hard constraints"));
+    t.push_back(number(&P::curvature, &CurvatureOptions::tau, "tau: a face is parabolic when min|k| < tau * max|k|"));
+    t.push_back(number(&P::metric, &MetricOptions::a, "a in f(x) = 1 + a x / kappa: anisotropy of the metric (0.1 isotropic, 50 strongly anisotropic)"));
+    t.push_back(number(&P::metric, &MetricOptions::lambda, "lambda: alignment weight of the field (4 lambda parabolic, 2 lambda hyperbolic, lambda elliptic)"));
+    t.push_back(number(&P::metric, &MetricOptions::umbilic_anisotropy, "elliptic faces less anisotropic than this get a proportionally smaller alignment weight and are never hard (0 = paper)"));
     t.push_back(boolean("reshape", "reshape hexagons to convex / rectangular / concave by curvature (paper 5.3)", &P::reshape, &ReshapeOptions::enabled));
     t.push_back(boolean("smooth_blend", "blend hexagon shapes smoothly across curvature regions", &P::reshape, &ReshapeOptions::smooth_blend));
-    t.push_back(number("planarity_tolerance", 0, 1e12, "flatness tolerance in model units: the largest distance of a face's vertex from the face's plane (Rhino's IsPlanar(tol)); 0 = use planarity_tolerance_relative", &P::planarize, &PlanarizeOptions::tolerance));
-    t.push_back(number("planarity_tolerance_relative", 1e-12, 0.1, "flatness tolerance as a fraction of each face's diameter (1e-4: 0.1 mm on a 1 m panel); used when planarity_tolerance is 0", &P::planarize, &PlanarizeOptions::tolerance_relative));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::tolerance, "flatness tolerance in model units: the largest distance of a face's vertex from the face's plane (Rhino's IsPlanar(tol)); 0 = use planarity_tolerance_relative"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::tolerance_relative, "flatness tolerance as a fraction of each face's diameter (1e-4: 0.1 mm on a 1 m panel); used when planarity_tolerance is 0"));
     t.push_back(boolean("exact_planes", "after planarization, put every vertex whose faces' planes meet well (normals apart by more than exact_min_angle) on their common point: those faces are flat to round-off", &P::planarize, &PlanarizeOptions::exact_planes));
-    t.push_back(number("exact_min_angle", 0.01, 45, "exact_planes: smallest spread (degrees) of a vertex's face normals for which it is moved to their planes' intersection", &P::planarize, &PlanarizeOptions::exact_min_angle));
-    t.push_back({{"planarize_solver", "string", {}, 0, 0, {"guided_projection", "local_global"},
+    t.push_back(number(&P::planarize, &PlanarizeOptions::exact_min_angle, "exact_planes: smallest spread (degrees) of a vertex's face normals for which it is moved to their planes' intersection"));
+    t.push_back({{"planarize_solver", "string", {}, 0, 0, false, false, {"guided_projection", "local_global"},
                   "guided_projection: flatness as a hard constraint, to the tolerance; local_global: the soft solver alone, stopped at planarity_target (paper measure)"},
                  [](const PipelineOptions& o) {
                    return nlohmann::json(o.planarize.solver == PlanarizeSolver::LocalGlobal ? "local_global" : "guided_projection");
@@ -93,26 +99,26 @@ const std::vector<Entry>& entries() {
                  [](PipelineOptions& o, const nlohmann::json& v) {
                    o.planarize.solver = v.get<std::string>() == "local_global" ? PlanarizeSolver::LocalGlobal : PlanarizeSolver::GuidedProjection;
                  }});
-    t.push_back(integer("projection_iterations", 0, 10000, "guided projection: most Gauss-Newton iterations", &P::planarize, &PlanarizeOptions::projection_iterations));
-    t.push_back(integer("warm_start_iterations", 0, 100000, "guided projection: local/global iterations before it (its warm start)", &P::planarize, &PlanarizeOptions::warm_start_iterations));
-    t.push_back(number("planarity_target", 0.001, 100, "local/global solver: stop when every face's paper planarity (percent) is below this", &P::planarize, &PlanarizeOptions::target_planarity));
-    t.push_back(integer("planarize_iterations", 0, 100000, "local/global solver: maximum iterations", &P::planarize, &PlanarizeOptions::max_iterations));
-    t.push_back(number("closeness_weight", 0, 1e6, "local/global solver: attraction to the input surface", &P::planarize, &PlanarizeOptions::w_closeness));
-    t.push_back(number("fairness_weight", 0, 1e6, "local/global solver: fairness (regular hexagons)", &P::planarize, &PlanarizeOptions::w_fairness));
-    t.push_back(number("surface_distance_limit", 1e-6, 1, "planarization: no vertex moves farther than this from the input surface (fraction of the bbox diagonal; grows to 0.15 x the mean edge length for big panels)", &P::planarize, &PlanarizeOptions::max_surface_distance));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::projection_iterations, "guided projection: most Gauss-Newton iterations"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::warm_start_iterations, "guided projection: local/global iterations before it (its warm start)"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::target_planarity, "local/global solver: stop when every face's paper planarity (percent) is below this"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::max_iterations, "local/global solver: maximum iterations"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::w_closeness, "local/global solver: attraction to the input surface"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::w_fairness, "local/global solver: fairness (regular hexagons)"));
+    t.push_back(number(&P::planarize, &PlanarizeOptions::max_surface_distance, "planarization: no vertex moves farther than this from the input surface (fraction of the bbox diagonal; grows to 0.15 x the mean edge length for big panels)"));
     t.push_back(boolean("hold_at_distance_limit", "planarization: vertices reaching the distance limit are held on it while the rest flatten (false: stop there)", &P::planarize, &PlanarizeOptions::hold_at_distance_limit));
-    t.push_back({{"planarize_method", "string", {}, 0, 0, {"plane", "quad_runs"},
+    t.push_back({{"planarize_method", "string", {}, 0, 0, false, false, {"plane", "quad_runs"},
                   "plane: best-fit plane per face; quad_runs: planarity of consecutive 4-vertex runs (Liu 2006)"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.planarize.method == PlanarizeMethod::Plane ? "plane" : "quad_runs"); },
                  [](PipelineOptions& o, const nlohmann::json& v) {
                    o.planarize.method = v.get<std::string>() == "quad_runs" ? PlanarizeMethod::QuadRuns : PlanarizeMethod::Plane;
                  }});
-    t.push_back({{"fixed_vertices", "array", {}, 0, 0, {},
-                  "output vertex indices kept fixed by planarization (integers)"},
+    t.push_back({{"fixed_vertices", "array", {}, 0, 0, false, false, {},
+                  "output vertex indices kept fixed by planarization (an array of integers, or a comma-separated list)"},
                  [](const PipelineOptions& o) { return nlohmann::json(o.planarize.fixed_vertices); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.planarize.fixed_vertices = v.get<std::vector<int>>(); }});
-    t.push_back(number("sliver_fraction", 0, 0.99, "boundary cells smaller than this fraction of a full cell are merged into a neighbour", &P::extract, &ExtractOptions::sliver_fraction));
-    t.push_back({{"extract_overlay", "string", {}, 0, 0, {"arrangement", "clipping"},
+    t.push_back(number(&P::extract, &ExtractOptions::sliver_fraction, "boundary cells smaller than this fraction of a full cell are merged into a neighbour"));
+    t.push_back({{"extract_overlay", "string", {}, 0, 0, false, false, {"arrangement", "clipping"},
                   "extraction overlay: arrangement = CGAL Arrangement_2 per triangle (paper); clipping = same faces by exact clipping, faster"},
                  [](const PipelineOptions& o) {
                    return nlohmann::json(o.extract.overlay == ExtractOverlay::Clipping ? "clipping" : "arrangement");
@@ -120,8 +126,8 @@ const std::vector<Entry>& entries() {
                  [](PipelineOptions& o, const nlohmann::json& v) {
                    o.extract.overlay = v.get<std::string>() == "clipping" ? ExtractOverlay::Clipping : ExtractOverlay::Arrangement;
                  }});
-    t.push_back(number("weld_tolerance", 0, 0.1, "weld input vertices closer than this fraction of the bbox diagonal", &P::validate, &ValidateOptions::weld_tolerance));
-    t.push_back(integer("max_faces", 1, 1e8, "largest accepted input (triangles after triangulation)", &P::validate, &ValidateOptions::max_faces));
+    t.push_back(number(&P::validate, &ValidateOptions::weld_tolerance, "weld input vertices closer than this fraction of the bbox diagonal"));
+    t.push_back(number(&P::validate, &ValidateOptions::max_faces, "largest accepted input (triangles after triangulation)"));
     PipelineOptions defaults;
     for (auto& e : t) e.spec.default_value = e.get(defaults);
     return t;
@@ -148,15 +154,7 @@ nlohmann::json coerce(const OptionSpec& s, const nlohmann::json& v, const std::s
     }
     return v;
   }
-  if (s.type == "array") {
-    if (!v.is_array()) throw bad("must be an array of integers");
-    // Unsigned above 2^63 would read back negative, and anything above 2^31 - 1 wrap in get<int>.
-    for (auto& x : v)
-      if (!x.is_number_integer() || (x.is_number_unsigned() ? x.get<uint64_t>() > 2147483647u
-                                                             : x.get<long long>() < 0 || x.get<long long>() > 2147483647LL))
-        throw bad("must contain integers in [0, 2147483647]");
-    return v;
-  }
+  if (s.type == "array") return parse_vertex_list(v, s.name);
   if (s.type == "boolean") {
     if (v.is_boolean()) return v;
     if (v.is_string()) {
@@ -185,11 +183,8 @@ nlohmann::json coerce(const OptionSpec& s, const nlohmann::json& v, const std::s
   }
   if (!std::isfinite(x)) throw bad("must be finite");
   if (s.type == "integer" && x != std::floor(x)) throw bad("must be an integer");
-  if (x < s.min || x > s.max) {
-    std::ostringstream m;
-    m << "must be in [" << s.min << ", " << s.max << "] (got " << x << ")";
-    throw bad(m.str());
-  }
+  const Range range{s.min, s.max, s.min_exclusive, s.max_exclusive};
+  if (!range.contains(x)) throw bad("must be " + range.text() + " (got " + format_number(x) + ")");
   if (s.type == "integer") return static_cast<long long>(x);
   return x;
 }
@@ -205,6 +200,45 @@ const std::vector<OptionSpec>& option_specs() {
   return specs;
 }
 
+std::vector<int> parse_vertex_list(const nlohmann::json& v, const std::string& name) {
+  constexpr long long kMaxIndex = std::numeric_limits<int>::max();
+  auto bad = [&](size_t i, const std::string& got) {
+    const std::string item = name + "[" + std::to_string(i) + "]";
+    return InvalidInput("params: " + item + " must be a vertex index in [0, " + std::to_string(kMaxIndex) +
+                            "] (got " + got + ")",
+                        "params." + item);
+  };
+  std::vector<int> out;
+  if (v.is_array()) {
+    for (size_t i = 0; i < v.size(); ++i) {
+      const auto& x = v[i];
+      // Compared as 64-bit: unsigned above 2^63 would read back negative, get<int> wrap above 2^31 - 1.
+      if (!x.is_number_integer() || (x.is_number_unsigned() ? x.get<uint64_t>() > uint64_t(kMaxIndex)
+                                                             : x.get<long long>() < 0 || x.get<long long>() > kMaxIndex))
+        throw bad(i, x.is_structured() ? std::string("an ") + x.type_name() : x.dump());
+      out.push_back(x.get<int>());
+    }
+    return out;
+  }
+  if (!v.is_string())
+    throw InvalidInput("params: " + name + " must be an array of vertex indices or a comma-separated list of them",
+                       "params." + name);
+  const std::string& list = v.get_ref<const std::string&>();
+  size_t begin = 0;
+  for (size_t i = 0; begin <= list.size(); ++i) {
+    size_t end = list.find(',', begin);
+    if (end == std::string::npos) end = list.size();
+    std::string item = list.substr(begin, end - begin);
+    const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
+    long long k = -1;
+    if (!item.empty() && (!parse_integer(item, &k) || k < 0 || k > kMaxIndex)) throw bad(i, "'" + item + "'");
+    if (!item.empty()) out.push_back(static_cast<int>(k));
+    begin = end + 1;
+  }
+  return out;
+}
+
 nlohmann::json describe_options() {
   nlohmann::json out = nlohmann::json::object();
   for (auto& s : option_specs()) {
@@ -212,6 +246,8 @@ nlohmann::json describe_options() {
     if (s.type == "number" || s.type == "integer") {
       d["min"] = s.min;
       d["max"] = s.max;
+      if (s.min_exclusive) d["min_exclusive"] = true;
+      if (s.max_exclusive) d["max_exclusive"] = true;
     }
     if (!s.choices.empty()) d["choices"] = s.choices;
     out[s.name] = d;

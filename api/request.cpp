@@ -28,12 +28,6 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-const OptionSpec* find_spec(const std::string& name) {
-  for (auto& s : option_specs())
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
 }  // namespace
 
 bool parse_decimal(const std::string& s, double* out) {
@@ -85,25 +79,7 @@ nlohmann::json params_from_query(const std::multimap<std::string, std::string>& 
   nlohmann::json p = nlohmann::json::object();
   for (auto& [key, value] : query) {
     if (p.contains(key)) throw InvalidInput("params: '" + key + "' is given more than once", "params." + key);
-    const OptionSpec* spec = find_spec(key);
-    if (spec && spec->type == "array") {
-      // fixed_vertices=1,2,3 (empty value → empty list)
-      nlohmann::json arr = nlohmann::json::array();
-      std::stringstream ss(value);
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        item = trim(item);
-        if (item.empty()) continue;
-        long long v = -1;
-        if (!parse_integer(item, &v) || v < 0 || v > 2147483647LL)
-          throw InvalidInput("params: " + key + " must be a comma-separated list of vertex indices (got '" + item + "')",
-                             "params." + key);
-        arr.push_back(v);
-      }
-      p[key] = arr;
-    } else {
-      p[key] = value;
-    }
+    p[key] = value;
   }
   return p;
 }

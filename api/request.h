@@ -24,9 +24,9 @@ struct RemeshRequest {
   double timeout_s = 0;          //!< requested deadline in seconds; 0 = server default
 };
 
-//! Query-string pairs → params object. Values stay strings (options_from_json coerces them);
-//! array params (fixed_vertices) are split on ',' into integers. A repeated key throws
-//! InvalidInput naming "params.<key>".
+//! Query-string pairs → params object. Values stay strings: options_from_json coerces them, a
+//! comma-separated fixed_vertices too (parse_vertex_list). A repeated key throws InvalidInput
+//! naming "params.<key>".
 nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query);
 
 //! Throws InvalidInput (field `field`) when `j` nests arrays/objects deeper than `max_depth`.

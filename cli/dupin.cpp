@@ -77,8 +77,11 @@ void print_usage(std::FILE* out) {
     for (auto& c : name)
       if (c == '_') c = '-';
     std::string range;
-    if (s.type == "number" || s.type == "integer")
-      range = "[" + nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump() + "]";
+    if (s.type == "number" || s.type == "integer") {
+      range += s.min_exclusive ? '(' : '[';
+      range += nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump();
+      range += s.max_exclusive ? ')' : ']';
+    }
     for (auto& c : s.choices) range += (range.empty() ? "" : "|") + c;
     std::fprintf(out, "  --%-22s %s (default %s%s%s)\n", name.c_str(), s.description.c_str(),
                  s.default_value.dump().c_str(), range.empty() ? "" : ", ", range.c_str());
@@ -98,21 +101,7 @@ PipelineOptions options_from_flags(const Args& a, const std::vector<std::string>
     bool known = false;
     for (auto& s : api::option_specs()) known |= s.name == k;
     if (!known) throw UsageError("unknown option --" + k + " (see dupin --help)");
-    if (k == "fixed_vertices") {
-      nlohmann::json arr = nlohmann::json::array();
-      std::string item;
-      for (char c : v + ",") {
-        if (c == ',') {
-          if (!item.empty()) arr.push_back(std::stoll(item));
-          item.clear();
-        } else {
-          item += c;
-        }
-      }
-      params[k] = arr;
-    } else {
-      params[k] = v;
-    }
+    params[k] = v;  // strings, as in a query string: options_from_json coerces (and range-checks) them
   }
   return api::options_from_json(params);
 }

@@ -1,10 +1,35 @@
 // The option table: defaults come from the structs, request parsing names the bad field.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 #include "api.h"
 #include "core/errors.h"
+#include "option_tables_util.h"
+#include "request.h"
 
 using namespace dupin;
+
+namespace {
+
+// The field of the InvalidInput that parsing `p` throws, or "no error".
+std::string field_of(const nlohmann::json& p) {
+  try {
+    api::options_from_json(p);
+  } catch (const InvalidInput& e) {
+    return e.field();
+  }
+  return "no error";
+}
+
+const api::OptionSpec* spec_of(const std::string& name) {
+  for (const auto& s : api::option_specs())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+}  // namespace
 
 TEST(ApiOptions, DefaultsMatchTheStructs) {
   PipelineOptions d;
@@ -25,14 +50,6 @@ TEST(ApiOptions, ParsesTypedAndStringValues) {
 }
 
 TEST(ApiOptions, ErrorsNameTheField) {
-  auto field_of = [](const nlohmann::json& p) {
-    try {
-      api::options_from_json(p);
-    } catch (const InvalidInput& e) {
-      return e.field();
-    }
-    return std::string("no error");
-  };
   EXPECT_EQ(field_of({{"a", 1000}}), "params.a");
   EXPECT_EQ(field_of({{"a", "abc"}}), "params.a");
   EXPECT_EQ(field_of({{"nonsense", 1}}), "params.nonsense");
@@ -86,4 +103,92 @@ TEST(ApiResult, PerFaceDistanceWhenMeasured) {
   auto j = api::result_to_json(r, false);
   EXPECT_EQ(j["faces"][0]["distance"], 0.03);
   EXPECT_EQ(j["faces"][1]["distance"], 0.25);
+}
+
+// Each request parameter of every stage's table is an API option with that table's range: values
+// just outside it are refused (as numbers and as query-string text), the default and a value
+// inside are accepted, and the value lands in the table's member. No other numeric option exists.
+TEST(ApiOptions, RangesAreTheStageTables) {
+  std::set<std::string> params;
+  option_tables::for_each_option([&](std::string_view stage, const auto& r, auto access) {
+    if (r.use != OptionUse::Param) return;
+    const std::string name = r.name;
+    params.insert(name);
+    const api::OptionSpec* s = spec_of(name);
+    ASSERT_NE(s, nullptr) << stage << "." << name;
+    EXPECT_EQ(s->type, r.integer ? "integer" : "number") << name;
+    EXPECT_EQ(s->min, r.range.min) << name;
+    EXPECT_EQ(s->max, r.range.max) << name;
+    EXPECT_EQ(s->min_exclusive, r.range.min_open) << name;
+    EXPECT_EQ(s->max_exclusive, r.range.max_open) << name;
+    ASSERT_TRUE(std::isfinite(r.range.min) && std::isfinite(r.range.max)) << name << ": /v1/info needs both bounds";
+    for (double x : option_tables::values_outside(r)) {
+      EXPECT_EQ(field_of({{name, x}}), "params." + name) << x;
+      EXPECT_EQ(field_of({{name, format_number(x)}}), "params." + name) << format_number(x);
+    }
+    EXPECT_EQ(field_of({{name, s->default_value}}), "no error") << name;
+    double inside = 0.5 * (r.range.min + r.range.max);
+    if (r.integer) inside = std::floor(inside);
+    PipelineOptions o = api::options_from_json({{name, inside}});
+    EXPECT_EQ(r.value(access(o)), inside) << name;
+  });
+  size_t numeric = 0;
+  for (const auto& s : api::option_specs())
+    if (s.type == "number" || s.type == "integer") {
+      ++numeric;
+      EXPECT_TRUE(params.count(s.name)) << s.name << " has no range table entry";
+    }
+  EXPECT_EQ(numeric, params.size());
+}
+
+// Only the parser's fields: an exclusive end is in /v1/info, and the message shows it.
+TEST(ApiOptions, ExclusiveBoundsAreDescribed) {
+  const auto info = api::describe_options();
+  EXPECT_EQ(info["delta_min"]["max"], 0.9);
+  EXPECT_EQ(info["delta_min"]["max_exclusive"], true);
+  EXPECT_FALSE(info["a"].contains("max_exclusive"));
+  try {
+    api::options_from_json({{"sliver_fraction", 1}});
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()), "params: sliver_fraction must be in [0, 1) (got 1)");
+  }
+}
+
+TEST(ApiOptions, UmbilicAnisotropyAndSliverFractionRanges) {
+  EXPECT_EQ(field_of({{"umbilic_anisotropy", 1.5}}), "params.umbilic_anisotropy");
+  EXPECT_EQ(field_of({{"umbilic_anisotropy", -0.1}}), "params.umbilic_anisotropy");
+  EXPECT_EQ(field_of({{"umbilic_anisotropy", 1}}), "no error");
+  EXPECT_EQ(field_of({{"sliver_fraction", "0.995"}}), "no error");
+  EXPECT_EQ(field_of({{"sliver_fraction", -0.5}}), "params.sliver_fraction");
+}
+
+TEST(ApiOptions, FairnessWeightNamesItself) {
+  EXPECT_EQ(field_of({{"fairness_weight", -1}}), "params.fairness_weight");
+  EXPECT_EQ(field_of({{"closeness_weight", 0}}), "params.closeness_weight");  // singular system
+  EXPECT_EQ(field_of({{"closeness_weight", 0}, {"fixed_vertices", {3}}}), "no error");
+}
+
+// One parser for the JSON body, the query string and the CLI; a bad item is named by position.
+TEST(ApiOptions, FixedVerticesFromEveryChannel) {
+  EXPECT_EQ(api::options_from_json({{"fixed_vertices", {4, 0, 7}}}).planarize.fixed_vertices, (std::vector<int>{4, 0, 7}));
+  EXPECT_EQ(api::options_from_json({{"fixed_vertices", " 3, 4,,5,"}}).planarize.fixed_vertices, (std::vector<int>{3, 4, 5}));
+  EXPECT_TRUE(api::options_from_json({{"fixed_vertices", ""}}).planarize.fixed_vertices.empty());
+  EXPECT_EQ(field_of({{"fixed_vertices", {0, 2147483648LL}}}), "params.fixed_vertices[1]");
+  EXPECT_EQ(field_of({{"fixed_vertices", {0, 1, -1}}}), "params.fixed_vertices[2]");
+  EXPECT_EQ(field_of({{"fixed_vertices", {0, 1.5}}}), "params.fixed_vertices[1]");
+  EXPECT_EQ(field_of({{"fixed_vertices", {"1"}}}), "params.fixed_vertices[0]");
+  EXPECT_EQ(field_of({{"fixed_vertices", "1,x"}}), "params.fixed_vertices[1]");
+  EXPECT_EQ(field_of({{"fixed_vertices", "1,,0x10"}}), "params.fixed_vertices[2]");
+  EXPECT_EQ(field_of({{"fixed_vertices", 5}}), "params.fixed_vertices");
+  const auto query = api::params_from_query({{"fixed_vertices", "1,,99999999999"}});
+  EXPECT_EQ(field_of(query), "params.fixed_vertices[2]");
+  EXPECT_EQ(api::options_from_json(api::params_from_query({{"fixed_vertices", "2,9"}})).planarize.fixed_vertices,
+            (std::vector<int>{2, 9}));
+  try {
+    api::parse_vertex_list("7,-2", "fixed_vertices");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()), "params: fixed_vertices[1] must be a vertex index in [0, 2147483647] (got '-2')");
+  }
 }

@@ -20,6 +20,7 @@
 #include "hops.h"
 #include "io/mesh_io.h"
 #include "metrics.h"
+#include "option_tables_util.h"
 #include "server.h"
 #include "server_test_util.h"
 // After Eigen: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen.
@@ -199,6 +200,41 @@ TEST_F(ServerTest, InfoListsEveryParamAndLimits) {
   EXPECT_EQ(j["limits"]["max_body_bytes"], 1 << 20);
   EXPECT_EQ(j["limits"]["workers"], 2);
   EXPECT_FALSE(j["version"].get<std::string>().empty());
+}
+
+// GET /v1/info states each request parameter's range as the stage's table has it.
+TEST_F(ServerTest, InfoRangesAreTheStageTables) {
+  auto c = client();
+  auto r = c.Get("/v1/info");
+  ASSERT_TRUE(r && r->status == 200);
+  const json params = json::parse(r->body)["params"];
+  int described = 0;
+  option_tables::for_each_option([&](std::string_view stage, const auto& o, auto) {
+    if (o.use != OptionUse::Param) return;
+    ASSERT_TRUE(params.contains(o.name)) << stage << "." << o.name;
+    const json& p = params[o.name];
+    EXPECT_EQ(p["min"].get<double>(), o.range.min) << o.name;
+    EXPECT_EQ(p["max"].get<double>(), o.range.max) << o.name;
+    EXPECT_EQ(p.value("min_exclusive", false), o.range.min_open) << o.name;
+    EXPECT_EQ(p.value("max_exclusive", false), o.range.max_open) << o.name;
+    EXPECT_EQ(p["type"], o.integer ? "integer" : "number") << o.name;
+    ++described;
+  });
+  EXPECT_GT(described, 20);
+}
+
+// fixed_vertices: one parser for the body and the query string; the bad item is named by index.
+TEST_F(ServerTest, BadFixedVertexIs400NamingItsIndex) {
+  json j = post_json("/v1/remesh", remesh_body(sphere(8), {{"fixed_vertices", {0, 5, -1}}}), 400);
+  expect_error(j, "invalid_input", "");
+  EXPECT_EQ(j["error"]["field"], "params.fixed_vertices[2]");
+  auto c = client();
+  auto r = c.Post("/v1/remesh?fixed_vertices=1,x", write_mesh_to_memory(sphere(8), MeshFormat::Obj), "model/obj");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  j = json::parse(r->body);
+  expect_error(j, "invalid_input", "");
+  EXPECT_EQ(j["error"]["field"], "params.fixed_vertices[1]");
 }
 
 TEST_F(ServerTest, MalformedJsonIs400WithField) {

@@ -207,9 +207,9 @@ class StrictIntegers(unittest.TestCase):
         self.assertEqual(error_of(b)["field"], field)
 
     def test_json_values(self):
-        self.assert_400("params.fixed_vertices", fixed_vertices=[4294967296])
-        self.assert_400("params.fixed_vertices", fixed_vertices=[2147483648])
-        self.assert_400("params.fixed_vertices", fixed_vertices=[18446744073709551615])
+        self.assert_400("params.fixed_vertices[0]", fixed_vertices=[4294967296])
+        self.assert_400("params.fixed_vertices[0]", fixed_vertices=[2147483648])
+        self.assert_400("params.fixed_vertices[0]", fixed_vertices=[18446744073709551615])
         self.assert_400("params.reshape", reshape=4294967296)
         self.assert_400("params.target_faces", target_faces=4294967296)
 
