@@ -63,6 +63,10 @@ class RemeshTest(unittest.TestCase):
         with self.assertRaises(DupinError) as e:
             cls(a=1000.0).validate()
         self.assertEqual(e.exception.field, "params.a")
+        with self.assertRaises(DupinError) as e:  # [0, 0.9): the server excludes the bound, so does the client
+            cls(delta_min=0.9).validate()
+        self.assertEqual(e.exception.field, "params.delta_min")
+        cls(delta_min=0.85).validate()
         self.assertIsInstance(info, dict)
 
     def test_remesh_lists_tpi(self):

@@ -60,7 +60,8 @@ _PY_TYPES = {"number": float, "integer": int, "boolean": bool, "string": str, "a
 
 
 def _spec_table(info):
-    """The {"name": {"type", "default", "min", "max", "choices", "description"}} table of /v1/info."""
+    """The {"name": {"type", "default", "min", "max", "choices", "description"}} table of /v1/info
+    ("min_exclusive" / "max_exclusive" where a bound is excluded)."""
     for key in ("options", "params", "parameters"):
         if isinstance(info.get(key), dict):
             return info[key]
@@ -99,8 +100,11 @@ def options_from_info(info):
                 if t == "integer" and float(v) != int(v):
                     raise DupinError("invalid_option", "{} must be an integer".format(name), where)
                 lo, hi = s.get("min"), s.get("max")
-                if lo is not None and hi is not None and not (lo <= v <= hi):
-                    raise DupinError("invalid_option", "{} must be in [{}, {}] (got {})".format(name, lo, hi, v), where)
+                lo_open, hi_open = s.get("min_exclusive", False), s.get("max_exclusive", False)
+                if lo is not None and hi is not None and not (
+                        (lo < v if lo_open else lo <= v) and (v < hi if hi_open else v <= hi)):
+                    raise DupinError("invalid_option", "{} must be in {}{}, {}{} (got {})".format(
+                        name, "(" if lo_open else "[", lo, hi, ")" if hi_open else "]", v), where)
             elif t == "boolean" and not isinstance(v, bool):
                 raise DupinError("invalid_option", "{} must be a boolean".format(name), where)
             elif t == "string":
