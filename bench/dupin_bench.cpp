@@ -31,13 +31,6 @@ struct Input {
   double read_seconds = 0;  //!< parsing the file (0 for generated shapes)
 };
 
-PolyMesh to_poly(const TriMesh& m) {
-  PolyMesh p;
-  p.V = m.V;
-  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-  return p;
-}
-
 double stage_seconds(const PipelineResult& r, std::initializer_list<const char*> names) {
   double s = 0;
   for (auto& t : r.times)
@@ -218,7 +211,7 @@ std::vector<Input> subdivided_inputs(const std::vector<Input>& real) {
       if (in.name != name) continue;
       try {
         auto v = validate_mesh(in.mesh, {});
-        out.push_back({in.name + " (Loop x" + std::to_string(levels) + ")", to_poly(loop_subdivide(v.mesh, levels))});
+        out.push_back({in.name + " (Loop x" + std::to_string(levels) + ")", to_poly_mesh(loop_subdivide(v.mesh, levels))});
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bench: subdividing %s failed: %s\n", name, e.what());
       }
@@ -239,7 +232,7 @@ void print_header() {
 
 std::vector<Input> generated_inputs() {
   std::vector<Input> in;
-  auto add = [&](const std::string& name, TriMesh m) { in.push_back({name, to_poly(m)}); };
+  auto add = [&](const std::string& name, TriMesh m) { in.push_back({name, to_poly_mesh(m)}); };
   GeneratorOptions g;
   for (auto& name : generator_names()) {
     try {
@@ -298,7 +291,7 @@ void scaling(const std::string& shape) {
         PipelineOptions opt;
         opt.compute_distance = false;
         auto t0 = std::chrono::steady_clock::now();
-        PipelineResult r = run_pipeline(to_poly(m), opt);
+        PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
         total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f | %.3f | %ld |\n", m.num_faces(),
                       stage_seconds(r, {"curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field", "param"}),

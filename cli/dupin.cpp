@@ -131,10 +131,7 @@ int cmd_generate(const Args& a) {
   if (a.has("height")) g.height = std::stod(a.get("height"));
   if (a.has("scale")) g.scale = std::stod(a.get("scale"));
   TriMesh m = generate_shape(a.positional[0], g);
-  PolyMesh p;
-  p.V = m.V;
-  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-  write_mesh(require_output(a), p);
+  write_mesh(require_output(a), to_poly_mesh(m));
   std::fprintf(stderr, "generate: %s with %d vertices, %d triangles\n", a.positional[0].c_str(),
                m.num_vertices(), m.num_faces());
   return kOk;
@@ -231,12 +228,9 @@ int cmd_analyze(const Args& a) {
   TriMesh unit = read_unit_mesh(a.positional[0], v, norm);
   auto c = compute_curvature(unit, v.topology, opt.curvature);
   auto metric = compute_metric(unit, v.topology, c, opt.metric);
-  PolyMesh p;
-  p.V = v.mesh.V;
-  for (auto& f : v.mesh.F) p.F.push_back({f[0], f[1], f[2]});
   FaceAttributes attr;
   attr.color = class_colors(c);
-  write_mesh(out, p, attr);
+  write_mesh(out, to_poly_mesh(v.mesh), attr);
   if (a.has("directions")) {
     auto segs = direction_segments(unit, c, 0.5 * mean_edge_length(unit));
     for (auto& [s, e] : segs) {

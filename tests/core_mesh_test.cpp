@@ -67,3 +67,26 @@ TEST(Normalization, UnitDiagonal) {
   EXPECT_NEAR(bbox_diagonal(u), 1.0, 1e-12);
   EXPECT_NEAR((n.to_model(u[2]) - m.V[2]).norm(), 0.0, 1e-12);
 }
+
+TEST(MeshConversion, TriToPolyAndBack) {
+  const TriMesh m = tetrahedron();
+  const PolyMesh p = to_poly_mesh(m);
+  ASSERT_EQ(p.num_faces(), 4);
+  EXPECT_EQ(p.V, m.V);
+  for (int f = 0; f < 4; ++f) EXPECT_EQ(p.F[f], (std::vector<int>{m.F[f][0], m.F[f][1], m.F[f][2]}));
+  const TriMesh back = to_tri_mesh(p);
+  EXPECT_EQ(back.V, m.V);
+  EXPECT_EQ(back.F, m.F);
+}
+
+TEST(MeshConversion, NonTriangleIntoTriMeshIsNamed) {
+  PolyMesh p = to_poly_mesh(square());
+  p.F.push_back({0, 1, 2, 3});
+  try {
+    to_tri_mesh(p);
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.field(), "faces[2]");
+    EXPECT_NE(std::string(e.what()).find("4 corners"), std::string::npos) << e.what();
+  }
+}

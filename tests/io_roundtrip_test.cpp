@@ -32,7 +32,7 @@ PolyMesh triangulated(const PolyMesh& m) {
   o.drop_unreferenced = false;
   o.fix_orientation = false;
   auto v = validate_mesh(m, o);
-  return to_poly(v.mesh);
+  return to_poly_mesh(v.mesh);
 }
 
 // Compares a triangle mesh read back from a lossy / reordering format with the original's
@@ -134,7 +134,7 @@ TEST(IoRoundTrip, DracoLosslessAndQuantized) {
 }
 
 TEST(IoRoundTrip, DracoOnGeneratedSphere) {
-  auto sphere = to_poly(make_sphere(1.0, 16));  // 320 faces
+  auto sphere = to_poly_mesh(make_sphere(1.0, 16));  // 320 faces
   auto s = write_mesh_to_memory(sphere, MeshFormat::Draco);
   double err = 1;
   expect_same_triangles(read_mesh_from_memory(s, MeshFormat::Draco), sphere, 1e-6, &err);
@@ -202,7 +202,7 @@ TEST(IoRoundTrip, UvAndLineObj) {
 // OpenMesh, an independent implementation, must read what we write (manifold input, since
 // OpenMesh drops faces it cannot add to its half-edge structure).
 TEST(IoRoundTrip, OpenMeshReadsOurFiles) {
-  auto m = to_poly(make_torus(3.0, 1.0, 24, 12));
+  auto m = to_poly_mesh(make_torus(3.0, 1.0, 24, 12));
   for (auto [fmt, ext, binary] : {std::tuple{MeshFormat::Obj, "obj", false}, {MeshFormat::Off, "off", false},
                                   {MeshFormat::Ply, "ply", false}, {MeshFormat::Ply, "ply", true},
                                   {MeshFormat::Stl, "stl", false}, {MeshFormat::Stl, "stl", true}}) {

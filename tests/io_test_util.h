@@ -31,13 +31,6 @@ inline PolyMesh mixed_mesh() {
   return m;
 }
 
-inline PolyMesh to_poly(const TriMesh& t) {
-  PolyMesh p;
-  p.V = t.V;
-  for (const auto& f : t.F) p.F.push_back({f[0], f[1], f[2]});
-  return p;
-}
-
 //! Same positions and faces, exactly, in the same order.
 inline void expect_identical(const PolyMesh& a, const PolyMesh& b) {
   ASSERT_EQ(a.num_vertices(), b.num_vertices());

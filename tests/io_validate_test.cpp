@@ -345,7 +345,7 @@ TEST(IoValidate, FlippedFaceRepaired) {
 }
 
 TEST(IoValidate, InwardClosedSurfaceTurnedOutward) {
-  auto s = to_poly(make_sphere(1.0, 8));
+  auto s = to_poly_mesh(make_sphere(1.0, 8));
   for (auto& f : s.F) std::reverse(f.begin(), f.end());
   auto v = validate_mesh(s);
   EXPECT_GT(signed_volume(v.mesh), 0);
@@ -370,8 +370,8 @@ TEST(IoValidate, UnreferencedVerticesDroppedOrKept) {
 }
 
 TEST(IoValidate, SeveralComponentsCounted) {
-  auto a = to_poly(make_sphere(1.0, 8));
-  auto b = to_poly(make_torus(3.0, 1.0, 16, 8));
+  auto a = to_poly_mesh(make_sphere(1.0, 8));
+  auto b = to_poly_mesh(make_torus(3.0, 1.0, 16, 8));
   PolyMesh m = a;
   int off = m.num_vertices();
   for (auto p : b.V) m.V.push_back(p + Vec3(10, 0, 0));
@@ -393,7 +393,7 @@ TEST(IoValidate, CleanGeneratedShapesNeedNoRepair) {
   for (const auto& name : generator_names()) {
     SCOPED_TRACE(name);
     auto t = generate_shape(name, {.resolution = 12});
-    auto v = validate_mesh(to_poly(t));
+    auto v = validate_mesh(to_poly_mesh(t));
     EXPECT_TRUE(v.report.repairs.empty()) << v.report.repairs[0].kind << ": " << v.report.repairs[0].message;
     EXPECT_EQ(v.mesh.num_faces(), t.num_faces());
     EXPECT_EQ(v.mesh.F, t.F);  // already clean: nothing renumbered or reoriented
@@ -408,7 +408,7 @@ TEST(IoValidate, LoadAndValidate200kTriangles) {
   // Torus with 200k triangles as OBJ text, and as a binary STL soup (3 corners per triangle).
   auto torus = make_torus(3.0, 1.0, 500, 200);
   ASSERT_EQ(torus.num_faces(), 200000);
-  auto poly = to_poly(torus);
+  auto poly = to_poly_mesh(torus);
   for (auto [fmt, name] : {std::pair{MeshFormat::Obj, "obj"}, {MeshFormat::Ply, "ply"}, {MeshFormat::Stl, "stl"}}) {
     std::string bytes = write_mesh_to_memory(poly, fmt);
     std::clock_t c0 = std::clock();

@@ -13,15 +13,6 @@
 
 using namespace dupin;
 
-namespace {
-PolyMesh to_poly(const TriMesh& t) {
-  PolyMesh m;
-  m.V = t.V;
-  for (const auto& f : t.F) m.F.push_back({f[0], f[1], f[2]});
-  return m;
-}
-}  // namespace
-
 // Two icospheres with the same connectivity, radii 1 and 1 + ε: the outer is the inner scaled
 // about the origin. Both are convex polyhedra; for a point on face f of one, the distance to
 // the other is at least ε·d_min (distance to the other's parallel face plane, d_f = distance of
@@ -40,7 +31,7 @@ TEST(Distance, SphereVsOffsetSphere) {
   ASSERT_GT(d_min, 0.99);
   const double pct = 100 / bbox_diagonal(ref.V);
   const double lo = eps * d_min * pct - 1e-9, hi = eps * pct + 1e-9;
-  const auto s = measure_distance(ref, to_poly(out), 8);
+  const auto s = measure_distance(ref, to_poly_mesh(out), 8);
   for (double v : {s.mean, s.rms, s.max, s.mean_out_to_in, s.max_out_to_in, s.mean_in_to_out, s.max_in_to_out}) {
     EXPECT_GE(v, lo);
     EXPECT_LE(v, hi);
@@ -57,7 +48,7 @@ TEST(Distance, FlatPatchOffsetIsExact) {
   const double delta = 0.03;
   for (auto& p : lifted.V) p.z() = delta;
   const double expected = delta * 100 / bbox_diagonal(ref.V);
-  const auto s = measure_distance(ref, to_poly(lifted), 5);
+  const auto s = measure_distance(ref, to_poly_mesh(lifted), 5);
   EXPECT_NEAR(s.mean, expected, 1e-9);
   EXPECT_NEAR(s.rms, expected, 1e-9);
   EXPECT_NEAR(s.max, expected, 1e-9);
@@ -71,7 +62,7 @@ TEST(Distance, FlatPatchOffsetIsExact) {
 TEST(Distance, PerFaceMaxIsLocal) {
   TriMesh ref = make_roof(1.0, 16);
   for (auto& p : ref.V) p.z() = 0;
-  PolyMesh out = to_poly(ref);
+  PolyMesh out = to_poly_mesh(ref);
   const int lifted = 100;
   out.V[lifted].z() = 0.05;
   const auto s = measure_distance(ref, out, 5);
@@ -92,7 +83,7 @@ TEST(Distance, OneSidedCoverage) {
   for (auto& p : ref.V) p.z() = 0;
   TriMesh half = ref;
   for (auto& p : half.V) p.x() = 0.5 * (p.x() - 1);  // covers x ∈ [−1, 0]
-  const auto s = measure_distance(ref, to_poly(half));
+  const auto s = measure_distance(ref, to_poly_mesh(half));
   EXPECT_NEAR(s.max_out_to_in, 0, 1e-9);
   // Farthest reference point from the half is on the edge x = 1: distance 1 (diag 2√2).
   EXPECT_NEAR(s.max_in_to_out, 100 / (2 * std::sqrt(2.0)), 1e-6);
@@ -101,7 +92,7 @@ TEST(Distance, OneSidedCoverage) {
 
 TEST(Distance, IdenticalIsZeroAndEmptyThrows) {
   const TriMesh ref = make_torus(3, 1, 24, 10);
-  const auto s = measure_distance(ref, to_poly(ref));
+  const auto s = measure_distance(ref, to_poly_mesh(ref));
   EXPECT_NEAR(s.max, 0, 1e-9);
   EXPECT_THROW(measure_distance(ref, PolyMesh{}), InvalidInput);
 }

@@ -11,11 +11,9 @@
 #include <string>
 
 #include "generate/generators.h"
-#include "io_test_util.h"
 #include "pipeline.h"
 
 using namespace dupin;
-using dupin::test::to_poly;
 
 namespace {
 
@@ -72,9 +70,9 @@ class Flatness : public ::testing::TestWithParam<const char*> {};
 TEST_P(Flatness, EveryFaceWithinTheDefaultTolerance) {
   const TriMesh m = make(GetParam());
   PipelineOptions opt;
-  const PipelineResult r = run_pipeline(to_poly(m), opt);
+  const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   opt.stop_after = StopAfter::Reshape;
-  const PipelineResult before = run_pipeline(to_poly(m), opt);
+  const PipelineResult before = run_pipeline(to_poly_mesh(m), opt);
   ASSERT_EQ(r.mesh.F, before.mesh.F);
 
   const double worst = worst_relative(r.mesh);
@@ -98,7 +96,7 @@ TEST_P(Flatness, ExactPlanesFlatToRoundOff) {
   const TriMesh m = make(GetParam());
   PipelineOptions opt;
   opt.planarize.exact_planes = true;
-  const PipelineResult r = run_pipeline(to_poly(m), opt);
+  const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   const double worst = worst_relative(r.mesh);
   std::cout << GetParam() << " exact: worst " << worst << " x diameter, " << r.flatness.exact_vertices
             << " vertices on plane intersections, " << r.flatness.exact_ill_conditioned << " ill-conditioned, "
@@ -119,7 +117,7 @@ TEST(FlatnessUnits, AbsoluteToleranceInModelUnits) {
     for (auto& p : m.V) p *= scale;
     PipelineOptions opt;
     opt.planarize.tolerance = 1e-5 * bbox_diagonal(m.V);
-    const PipelineResult r = run_pipeline(to_poly(m), opt);
+    const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
     double worst = 0;
     for (int f = 0; f < r.mesh.num_faces(); ++f) worst = std::max(worst, flatness_of(r.mesh, f).distance);
     std::cout << "roof x " << scale << ": tolerance " << opt.planarize.tolerance << ", worst " << worst << "\n";
@@ -136,7 +134,7 @@ TEST(FlatnessUnits, SoftSolverAloneMissesTheTolerance) {
   const TriMesh m = make("roof");
   PipelineOptions opt;
   opt.planarize.solver = PlanarizeSolver::LocalGlobal;
-  const PipelineResult r = run_pipeline(to_poly(m), opt);
+  const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   EXPECT_GT(worst_relative(r.mesh), 1e-3);
   EXPECT_GT(r.flatness.faces_above, 0);
 }

@@ -12,13 +12,6 @@ using namespace dupin;
 
 namespace {
 
-PolyMesh to_poly(const TriMesh& m) {
-  PolyMesh p;
-  p.V = m.V;
-  for (auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-  return p;
-}
-
 struct Shape {
   const char* name;
   TriMesh mesh;
@@ -40,7 +33,7 @@ TEST_P(PipelineShapes, PlanarManifoldCloseHexDominant) {
   TriMesh m = make(GetParam());
   TriTopology t = build_topology(m);
   PipelineOptions opt;
-  PipelineResult r = run_pipeline(to_poly(m), opt);
+  PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   const auto& s = r.statistics;
   EXPECT_TRUE(s.structure.manifold);
   EXPECT_EQ(s.structure.boundary_loops, int(t.boundary_loops.size())) << "watertight where the input is";
@@ -75,13 +68,13 @@ TEST(Pipeline, FineSphereHasTheTopologicalMinimumOfSingularities) {
   for (int resolution : {64, 100}) {  // 5,120 (icosphere) and 12,500 triangles
     const TriMesh m = make_sphere(1.0, resolution);
     PipelineOptions opt;
-    const PipelineResult r = run_pipeline(to_poly(m), opt);
+    const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
     const auto& deg = r.statistics.structure.faces_by_degree;
     EXPECT_EQ(r.num_singularities, 12) << resolution;
     EXPECT_EQ(deg.count(5) ? deg.at(5) : 0, 12) << resolution;
     EXPECT_LT(r.statistics.planarity_max, 1.0) << resolution;
     opt.metric.umbilic_anisotropy = 0;
-    const PipelineResult paper = run_pipeline(to_poly(m), opt);
+    const PipelineResult paper = run_pipeline(to_poly_mesh(m), opt);
     EXPECT_GT(paper.num_singularities, 24) << resolution;
   }
 }
@@ -97,19 +90,19 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
     const TriMesh m = generate_shape(name, g);
     PipelineOptions opt;
     opt.target_faces = std::string(name) == "canopy" ? 53 : 96;
-    const PipelineResult r = run_pipeline(to_poly(m), opt);
+    const PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
     EXPECT_LT(r.statistics.planarity_max, 1.0) << name;
     EXPECT_LT(r.statistics.distance.max, 2.0) << name << ": Hausdorff, % of the diagonal";
     opt.planarize.max_surface_distance_edge_fraction = 0;
-    const PipelineResult held = run_pipeline(to_poly(m), opt);
+    const PipelineResult held = run_pipeline(to_poly_mesh(m), opt);
     EXPECT_LT(held.statistics.planarity_max, 1.0) << name;
     opt.planarize.hold_at_distance_limit = false;
     // Without holding, both solvers stop at the limit: guided projection starts from the soft
     // solver's compromise there, never ends worse, and names the faces it could not flatten.
-    const PipelineResult absolute = run_pipeline(to_poly(m), opt);
+    const PipelineResult absolute = run_pipeline(to_poly_mesh(m), opt);
     if (absolute.flatness.faces_above > 0) EXPECT_FALSE(absolute.warnings.empty()) << name;
     opt.planarize.solver = PlanarizeSolver::LocalGlobal;
-    const PipelineResult soft = run_pipeline(to_poly(m), opt);
+    const PipelineResult soft = run_pipeline(to_poly_mesh(m), opt);
     EXPECT_GT(soft.statistics.planarity_max, 1.0) << name;
     EXPECT_LE(absolute.flatness.max_relative, soft.flatness.max_relative) << name;
   }
@@ -119,7 +112,7 @@ TEST(Pipeline, TpiIsPlanarDual) {
   TriMesh m = make("sphere");
   PipelineOptions opt;
   opt.method = Method::Tpi;
-  PipelineResult r = run_pipeline(to_poly(m), opt);
+  PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   EXPECT_LT(r.statistics.planarity_max, 1e-6);
   EXPECT_EQ(r.statistics.structure.euler_characteristic, 2);
   EXPECT_EQ(r.mesh.num_faces(), m.num_vertices());
@@ -130,13 +123,13 @@ TEST(Pipeline, ModelUnitsAreRestored) {
   for (auto& p : m.V) p = p * 250.0 + Vec3(1000, -20, 5);
   PipelineOptions opt;
   opt.method = Method::Tpi;
-  PipelineResult r = run_pipeline(to_poly(m), opt);
+  PipelineResult r = run_pipeline(to_poly_mesh(m), opt);
   for (auto& p : r.mesh.V) EXPECT_NEAR((p - Vec3(1000, -20, 5)).norm(), 250.0, 2.5);
 }
 
 TEST(Pipeline, SeveralComponentsAreRemeshedAndMerged) {
   TriMesh a = make("sphere"), b = make("sphere");
-  PolyMesh p = to_poly(a);
+  PolyMesh p = to_poly_mesh(a);
   for (auto& v : b.V) p.V.push_back(v + Vec3(5, 0, 0));
   for (auto& f : b.F) p.F.push_back({f[0] + a.num_vertices(), f[1] + a.num_vertices(), f[2] + a.num_vertices()});
   PipelineOptions opt;
@@ -151,7 +144,7 @@ TEST(Pipeline, CancelTokenStopsTheRun) {
   TriMesh m = make("torus");
   CancelToken token;
   token.cancel();
-  EXPECT_THROW(run_pipeline(to_poly(m), {}, {}, &token), Cancelled);
+  EXPECT_THROW(run_pipeline(to_poly_mesh(m), {}, {}, &token), Cancelled);
 }
 
 TEST(Pipeline, BadOptionNamesTheField) {
@@ -167,8 +160,8 @@ TEST(Pipeline, BadOptionNamesTheField) {
 
 TEST(Pipeline, Deterministic) {
   TriMesh m = make("roof");
-  PipelineResult r1 = run_pipeline(to_poly(m), {});
-  PipelineResult r2 = run_pipeline(to_poly(m), {});
+  PipelineResult r1 = run_pipeline(to_poly_mesh(m), {});
+  PipelineResult r2 = run_pipeline(to_poly_mesh(m), {});
   ASSERT_EQ(r1.mesh.V.size(), r2.mesh.V.size());
   ASSERT_EQ(r1.mesh.F, r2.mesh.F);
   for (size_t i = 0; i < r1.mesh.V.size(); ++i) EXPECT_EQ(r1.mesh.V[i], r2.mesh.V[i]);
@@ -180,7 +173,7 @@ TEST(Pipeline, ReportsInputCurvatureAnalysis) {
   g.resolution = 48;
   g.radius = 2.0;
   TriMesh m = generate_shape("cylinder", g);
-  PipelineResult r = run_pipeline(to_poly(m), {});
+  PipelineResult r = run_pipeline(to_poly_mesh(m), {});
   const auto& a = r.analysis;
   ASSERT_EQ(int(a.face_class.size()), m.num_faces());
   ASSERT_EQ(int(a.d_max.size()), m.num_faces());

@@ -11,6 +11,29 @@
 
 namespace dupin {
 
+PolyMesh to_poly_mesh(const TriMesh& m) {
+  PolyMesh p;
+  p.V = m.V;
+  p.F.reserve(m.F.size());
+  for (const auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
+  return p;
+}
+
+TriMesh to_tri_mesh(const PolyMesh& m) {
+  TriMesh t;
+  t.V = m.V;
+  t.F.reserve(m.F.size());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const auto& face = m.F[f];
+    if (face.size() != 3)
+      throw InvalidInput("to_tri_mesh: face " + std::to_string(f) + " has " + std::to_string(face.size()) +
+                             " corners, a TriMesh takes triangles only",
+                         "faces[" + std::to_string(f) + "]");
+    t.F.push_back({face[0], face[1], face[2]});
+  }
+  return t;
+}
+
 TriTopology build_topology(const TriMesh& m) {
   const int nf = m.num_faces(), nv = m.num_vertices();
   TriTopology t;

@@ -32,6 +32,11 @@ struct PolyMesh {
   int num_faces() const { return static_cast<int>(F.size()); }
 };
 
+//! The same triangles as a polygon mesh (what run_pipeline takes).
+PolyMesh to_poly_mesh(const TriMesh& m);
+//! The same faces as a TriMesh; throws InvalidInput naming the first face that is not a triangle.
+TriMesh to_tri_mesh(const PolyMesh& m);
+
 //! Half-edge connectivity of a manifold TriMesh. Half-edge h = 3·f + i runs from F[f][i] to
 //! F[f][(i+1)%3]; its corner "opposite" vertex is F[f][(i+2)%3].
 struct TriTopology {
