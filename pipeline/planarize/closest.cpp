@@ -23,13 +23,37 @@ using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Triangle = K::Triangle_3;
 using Segment = K::Segment_3;
-using TriIt = std::vector<Triangle>::const_iterator;
-using SegIt = std::vector<Segment>::const_iterator;
-using TriTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, TriIt>>>;
-using SegTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegIt>>>;
 
 Point to_point(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
 Vec3 to_vec(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+
+//! Geometric primitives (triangles or segments) and the AABB tree over them, queried with a
+//! per-vertex hint. AabbPrimitive: CGAL's primitive template for Primitive.
+template <class Primitive, template <class, class, class...> class AabbPrimitive>
+struct ClosestTree {
+  using It = typename std::vector<Primitive>::const_iterator;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, AabbPrimitive<K, It>>>;
+  std::vector<Primitive> primitives;
+  Tree tree;
+
+  void build() {
+    tree.rebuild(primitives.cbegin(), primitives.cend());
+    tree.accelerate_distance_queries();
+  }
+  //! The hint's point bounds the search from above, so a vertex that moved a little prunes
+  //! almost the whole tree.
+  Vec3 closest(const Vec3& p, ClosestHint& hint) const {
+    typename Tree::Point_and_primitive_id r;
+    if (hint.primitive >= 0)
+      r = tree.closest_point_and_primitive(to_point(p),
+                                           {to_point(hint.point), primitives.cbegin() + hint.primitive});
+    else
+      r = tree.closest_point_and_primitive(to_point(p));
+    hint.point = to_vec(r.first);
+    hint.primitive = int(r.second - primitives.cbegin());
+    return hint.point;
+  }
+};
 
 //! Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5).
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -56,15 +80,13 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 struct SurfaceProjector::Impl {
   std::vector<std::array<Vec3, 3>> corners;       // per usable triangle
   std::vector<int> ring_begin, ring;              // CSR: triangles sharing a vertex with each one
-  std::vector<Triangle> triangles;
-  std::vector<Segment> segments;
-  TriTree tri_tree;
-  SegTree seg_tree;
+  ClosestTree<Triangle, CGAL::AABB_triangle_primitive> triangles;
+  ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
 };
 
 SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
-  I.triangles.reserve(m.F.size());
+  I.triangles.primitives.reserve(m.F.size());
   std::vector<std::vector<int>> vertex_triangles(m.V.size());
   for (int f = 0; f < m.num_faces(); ++f) {
     const auto& t = m.F[f];
@@ -75,9 +97,9 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Im
                            "reference.faces[" + std::to_string(f) + "]");
     // Degenerate triangles break CGAL's projection and carry no surface anyway.
     if (face_area(m, f) <= 0) continue;
-    for (int i = 0; i < 3; ++i) vertex_triangles[t[i]].push_back(int(I.triangles.size()));
+    for (int i = 0; i < 3; ++i) vertex_triangles[t[i]].push_back(int(I.triangles.primitives.size()));
     I.corners.push_back({m.V[t[0]], m.V[t[1]], m.V[t[2]]});
-    I.triangles.emplace_back(to_point(m.V[t[0]]), to_point(m.V[t[1]]), to_point(m.V[t[2]]));
+    I.triangles.primitives.emplace_back(to_point(m.V[t[0]]), to_point(m.V[t[1]]), to_point(m.V[t[2]]));
   }
   I.ring_begin.push_back(0);
   for (int f = 0, k = 0; f < m.num_faces(); ++f) {
@@ -92,10 +114,9 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Im
     I.ring_begin.push_back(int(I.ring.size()));
     ++k;
   }
-  if (I.triangles.empty())
+  if (I.triangles.primitives.empty())
     throw InvalidInput("planarize: the reference surface has no non-degenerate triangle", "reference");
-  I.tri_tree.rebuild(I.triangles.cbegin(), I.triangles.cend());
-  I.tri_tree.accelerate_distance_queries();
+  I.triangles.build();
 
   // Boundary = undirected edges used by one triangle. Counting directed edges keeps this
   // independent of build_topology's manifold checks (a slightly non-manifold reference still
@@ -108,16 +129,13 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Im
     }
   for (const auto& [e, c] : count)
     if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0)
-      I.segments.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
-  if (!I.segments.empty()) {
-    I.seg_tree.rebuild(I.segments.cbegin(), I.segments.cend());
-    I.seg_tree.accelerate_distance_queries();
-  }
+      I.segments.primitives.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
+  if (!I.segments.primitives.empty()) I.segments.build();
 }
 
 SurfaceProjector::~SurfaceProjector() = default;
 
-bool SurfaceProjector::has_boundary() const { return !impl_->segments.empty(); }
+bool SurfaceProjector::has_boundary() const { return !impl_->segments.primitives.empty(); }
 
 Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool exact) const {
   const auto& I = *impl_;
@@ -147,28 +165,11 @@ Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool
     }
     // Still moving after several rings: the vertex jumped, ask the tree.
   }
-  TriTree::Point_and_primitive_id r;
-  if (hint.primitive >= 0)
-    r = I.tri_tree.closest_point_and_primitive(
-        to_point(p), {to_point(hint.point), I.triangles.cbegin() + hint.primitive});
-  else
-    r = I.tri_tree.closest_point_and_primitive(to_point(p));
-  hint.point = to_vec(r.first);
-  hint.primitive = int(r.second - I.triangles.cbegin());
-  return hint.point;
+  return I.triangles.closest(p, hint);
 }
 
 Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) const {
-  const auto& I = *impl_;
-  SegTree::Point_and_primitive_id r;
-  if (hint.primitive >= 0)
-    r = I.seg_tree.closest_point_and_primitive(
-        to_point(p), {to_point(hint.point), I.segments.cbegin() + hint.primitive});
-  else
-    r = I.seg_tree.closest_point_and_primitive(to_point(p));
-  hint.point = to_vec(r.first);
-  hint.primitive = int(r.second - I.segments.cbegin());
-  return hint.point;
+  return impl_->segments.closest(p, hint);
 }
 
 Vec3 SurfaceProjector::surface_normal(const ClosestHint& hint) const {
@@ -177,7 +178,7 @@ Vec3 SurfaceProjector::surface_normal(const ClosestHint& hint) const {
 }
 
 Vec3 SurfaceProjector::boundary_direction(const ClosestHint& hint) const {
-  const auto& s = impl_->segments.at(size_t(hint.primitive));
+  const auto& s = impl_->segments.primitives.at(size_t(hint.primitive));
   return (to_vec(s.target()) - to_vec(s.source())).normalized();
 }
 
