@@ -40,10 +40,8 @@ inline StageInput make_isotropic_input(TriMesh mesh,
   in.mesh = std::move(mesh);
   const TriMesh& m = in.mesh;
   in.topo = build_topology(m);
-  const TriTopology& t = in.topo;
-  const int nf = m.num_faces(), nv = m.num_vertices();
+  const int nf = m.num_faces();
   MetricResult& mr = in.metric;
-  CurvatureShape& s = in.shape;
   mr.frame.resize(nf);
   mr.tensor.assign(nf, Eigen::Matrix2d::Identity());
   mr.sqrt_tensor.assign(nf, Eigen::Matrix2d::Identity());
@@ -52,12 +50,6 @@ inline StageInput make_isotropic_input(TriMesh mesh,
   mr.alignment_weight.assign(nf, weight);
   mr.hard.assign(nf, 0);
   in.face_class.assign(nf, weight > 0 ? CurvatureClass::Elliptic : CurvatureClass::Planar);
-  s.q.resize(nf);
-  s.cot.resize(nf);
-  s.area.resize(nf);
-  s.connection.assign(3 * nf, 0.0);
-  s.angle_defect.assign(nv, 0.0);
-  std::vector<double> angle_sum(nv, 0.0);
   for (int f = 0; f < nf; ++f) {
     const Vec3 &p0 = m.V[m.F[f][0]], &p1 = m.V[m.F[f][1]], &p2 = m.V[m.F[f][2]];
     FaceFrame fr;
@@ -65,18 +57,6 @@ inline StageInput make_isotropic_input(TriMesh mesh,
     fr.n = (p1 - p0).cross(p2 - p0).normalized();
     fr.e2 = fr.n.cross(fr.e1);
     mr.frame[f] = fr;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 d = m.V[m.F[f][i]] - p0;
-      s.q[f][i] = Vec2(d.dot(fr.e1), d.dot(fr.e2));
-    }
-    const Vec2 a = s.q[f][1] - s.q[f][0], b = s.q[f][2] - s.q[f][0];
-    s.area[f] = 0.5 * (a.x() * b.y() - a.y() * b.x());
-    for (int i = 0; i < 3; ++i) {
-      const Vec2 u = s.q[f][(i + 1) % 3] - s.q[f][i], w = s.q[f][(i + 2) % 3] - s.q[f][i];
-      const double cr = u.x() * w.y() - u.y() * w.x(), dt = u.dot(w);
-      s.cot[f][i] = dt / cr;
-      angle_sum[m.F[f][i]] += std::atan2(cr, dt);
-    }
     const Vec3 c = (p0 + p1 + p2) / 3;
     Vec3 g = guide_fn(c, fr.n);
     g -= g.dot(fr.n) * fr.n;
@@ -85,19 +65,8 @@ inline StageInput make_isotropic_input(TriMesh mesh,
     mr.guide[f] = g;
     mr.guide_q[f] = Vec2(g.dot(fr.e1), g.dot(fr.e2));
   }
-  for (int h = 0; h < 3 * nf; ++h) {
-    const int o = t.opposite[h];
-    if (o < 0 || o < h) continue;
-    const int f = face_of(h), i = corner_of(h), g = face_of(o), j = corner_of(o);
-    const Vec2 ef = s.q[f][(i + 1) % 3] - s.q[f][i];
-    const Vec2 eg = s.q[g][j] - s.q[g][(j + 1) % 3];
-    const double r = std::remainder(std::atan2(eg.y(), eg.x()) - std::atan2(ef.y(), ef.x()), 2 * kPi);
-    s.connection[h] = r;
-    s.connection[o] = -r;
-  }
-  for (int v = 0; v < nv; ++v)
-    if (t.vertex_halfedge[v] >= 0)
-      s.angle_defect[v] = (t.is_boundary_vertex[v] ? kPi : 2 * kPi) - angle_sum[v];
+  // With II+ = I the q-triangles are the triangles themselves in their face frames.
+  in.shape = compute_curvature_shape(m, in.topo, mr);
   return in;
 }
 
