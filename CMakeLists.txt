@@ -41,6 +41,15 @@ if(DUPIN_SANITIZE)
   endif()
 endif()
 option(DUPIN_BUILD_BENCH "Build dupin-bench" ON)
+option(DUPIN_WERROR "Treat compiler warnings as errors (CI turns it on)" OFF)
+
+# The one set of warning flags; every dupin target links it PRIVATE, so consumers of the
+# installed libraries never inherit it (BUILD_INTERFACE keeps it out of the export set).
+add_library(dupin_warnings INTERFACE)
+target_compile_options(dupin_warnings INTERFACE -Wall -Wextra -Wshadow)
+if(DUPIN_WERROR)
+  target_compile_options(dupin_warnings INTERFACE -Werror)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CGAL's own FindOpenMesh.cmake shadows OpenMesh's config and fails: ask for CONFIG explicitly.

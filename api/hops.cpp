@@ -79,7 +79,13 @@ std::vector<std::pair<std::vector<int>, const nlohmann::json*>> branches(const n
   return out;
 }
 
-std::string path_key(int i) { return "{" + std::to_string(i) + "}"; }
+std::string path_key(int i) {
+  // Appended, not "{" + ...: GCC 12 flags the prepend of a literal with a false -Wrestrict.
+  std::string key = "{";
+  key += std::to_string(i);
+  key += '}';
+  return key;
+}
 
 nlohmann::json item(const char* type, const nlohmann::json& value) { return {{"type", type}, {"data", value.dump()}}; }
 

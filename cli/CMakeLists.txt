@@ -1,4 +1,4 @@
 add_executable(dupin dupin.cpp)
 target_link_libraries(dupin PRIVATE dupin_api)
 target_compile_definitions(dupin PRIVATE DUPIN_VERSION="${PROJECT_VERSION}")
-target_compile_options(dupin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(dupin PRIVATE $<BUILD_INTERFACE:dupin_warnings>)

@@ -78,7 +78,8 @@ void print_usage(std::FILE* out) {
       if (c == '_') c = '-';
     std::string range;
     if (s.type == "number" || s.type == "integer")
-      range = "[" + nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump() + "]";
+      // Appended, not "[" + ...: GCC 12 flags the prepend of a literal with a false -Wrestrict.
+      range.append("[").append(nlohmann::json(s.min).dump()).append(", ").append(nlohmann::json(s.max).dump()).append("]");
     for (auto& c : s.choices) range += (range.empty() ? "" : "|") + c;
     std::fprintf(out, "  --%-22s %s (default %s%s%s)\n", name.c_str(), s.description.c_str(),
                  s.default_value.dump().c_str(), range.empty() ? "" : ", ", range.c_str());

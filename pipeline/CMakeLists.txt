@@ -12,7 +12,7 @@ function(dupin_stage name)
   add_library(dupin_${name} STATIC ${srcs})
   target_include_directories(dupin_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dupin_${name} PUBLIC ${ARG_DEPS})
-  target_compile_options(dupin_${name} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  target_link_libraries(dupin_${name} PRIVATE $<BUILD_INTERFACE:dupin_warnings>)
 endfunction()
 
 dupin_stage(core DEPS Eigen3::Eigen)
@@ -37,4 +37,4 @@ target_include_directories(dupin_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_pipeline PUBLIC dupin_io dupin_measure dupin_tpi dupin_curvature
   dupin_field dupin_param dupin_extract dupin_reshape dupin_planarize dupin_generate
   nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_options(dupin_pipeline PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(dupin_pipeline PRIVATE $<BUILD_INTERFACE:dupin_warnings>)

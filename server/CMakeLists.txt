@@ -12,11 +12,11 @@ target_include_directories(dupin_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_server_lib PUBLIC dupin_api PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}"
   DUPIN_DEFAULT_VIEWER_DIR="${PROJECT_SOURCE_DIR}/clients/viewer/dist")
-target_compile_options(dupin_server_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(dupin_server_lib PRIVATE $<BUILD_INTERFACE:dupin_warnings>)
 
 add_executable(dupin-server main.cpp)
 target_link_libraries(dupin-server PRIVATE dupin_server_lib)
-target_compile_options(dupin-server PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(dupin-server PRIVATE $<BUILD_INTERFACE:dupin_warnings>)
 
 if(DUPIN_BUILD_TESTS)
   enable_testing()  # the top level enables testing only after adding server/

@@ -20,7 +20,7 @@ foreach(src ${test_sources})
     set(stage_lib dupin_${lib})
   endif()
   target_link_libraries(${name} PRIVATE ${stage_lib} dupin_generate dupin_measure dupin_io
-    GTest::gtest GTest::gtest_main Threads::Threads)
+    GTest::gtest GTest::gtest_main Threads::Threads dupin_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE DUPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DUPIN_BINARY_DIR="${PROJECT_BINARY_DIR}")

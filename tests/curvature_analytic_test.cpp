@@ -312,7 +312,7 @@ TEST(CurvatureSaddle, OriginValuesDirectionsAndClasses) {
   for (int f = 0; f < m.num_faces(); ++f) {
     const Vec3 p = centroid(m, f);
     const double d = p.head<2>().norm();
-    if (d < 0.3) EXPECT_EQ(c.face_class[f], CurvatureClass::Hyperbolic) << "face " << f;
+    if (d < 0.3) { EXPECT_EQ(c.face_class[f], CurvatureClass::Hyperbolic) << "face " << f; }
     if (d >= 0.05) continue;
     ++near;
     EXPECT_NEAR(c.k_max[f], 1.0, 0.03) << "face " << f;
@@ -399,7 +399,7 @@ TEST(CurvatureClasses, QuantileRuleOnVaryingCurvature) {
     } else {
       min_other = std::min(min_other, c.rho[f]);
     }
-    if (c.highly_curved[f]) EXPECT_GE(c.rho[f], c.rho_curved_threshold);
+    if (c.highly_curved[f]) { EXPECT_GE(c.rho[f], c.rho_curved_threshold); }
   }
   EXPECT_LT(max_planar, min_other);
   EXPECT_GT(count_class(c, CurvatureClass::Elliptic), 0);

@@ -215,7 +215,7 @@ TEST(CurvatureMetric, AlignmentWeightsByClass) {
       EXPECT_EQ(a.g.alignment_weight[f], expect) << name << " face " << f;
       EXPECT_EQ(a.g.hard[f], a.c.highly_curved[f]) << name << " face " << f;
     }
-    if (std::string(name) != "torus") EXPECT_GT(hard, 0) << name;
+    if (std::string(name) != "torus") { EXPECT_GT(hard, 0) << name; }
   }
 }
 
@@ -238,7 +238,7 @@ TEST(CurvatureMetric, NearUmbilicEllipticFacesAreDamped) {
         EXPECT_EQ(a.g.alignment_weight[f], a.c.highly_curved[f] ? mo.hard_weight : mo.lambda) << name << " face " << f;
       }
     }
-    if (std::string(name) == "sphere") EXPECT_GT(damped, a.m.num_faces() / 2) << "a sphere is umbilic everywhere";
+    if (std::string(name) == "sphere") { EXPECT_GT(damped, a.m.num_faces() / 2) << "a sphere is umbilic everywhere"; }
   }
 }
 
@@ -295,7 +295,7 @@ TEST(CurvatureShape, HolonomyEqualsAngleDefectAndGaussBonnet) {
       EXPECT_NEAR(std::remainder(hol - a.s.angle_defect[v], 2 * M_PI), 0.0, 1e-9)
           << name << " vertex " << v;
     }
-    if (a.t.boundary_loops.empty()) EXPECT_NEAR(total, 2 * M_PI * chi, 1e-9) << name;
+    if (a.t.boundary_loops.empty()) { EXPECT_NEAR(total, 2 * M_PI * chi, 1e-9) << name; }
   }
 }
 

@@ -78,7 +78,7 @@ TEST(ExtractHex, PlanarSquareRandomLatticeTransforms) {
     EXPECT_EQ(c.interior_not_degree3, 0) << "seed " << seed;
     const auto inner = interior_face_degrees(hm.mesh, c);
     EXPECT_EQ(inner.size(), 1u) << "seed " << seed;
-    if (!inner.empty()) EXPECT_EQ(inner.begin()->first, 6);
+    if (!inner.empty()) { EXPECT_EQ(inner.begin()->first, 6); }
     // Area is preserved: the faces tile the square.
     double area = 0;
     for (const auto& F : hm.mesh.F)
@@ -204,8 +204,9 @@ TEST(ExtractHex, AlternativesLieAlongHexEdges) {
         const double delta = a == 0 ? 0.25 : 0.5;
         const Vec3 expect = x - delta * (y - x);
         // Clipped at the boundary otherwise.
-        if (std::abs(expect[0]) < 0.99 && std::abs(expect[1]) < 0.99)
+        if (std::abs(expect[0]) < 0.99 && std::abs(expect[1]) < 0.99) {
           EXPECT_NEAR((hv.alternative[j][a] - expect).norm(), 0, 1e-6);
+        }
       }
       ++checked;
     }
@@ -343,7 +344,7 @@ TEST(ExtractHex, FlippedAndDegenerateTrianglesBecomeFillFaces) {
       if (F[c] == v) w = F[(c + 1) % 3];
   for (int mode = 0; mode < 2; ++mode) {
     ParamResult p = base;
-    Vec2 target;
+    Vec2 target = Vec2::Zero();
     for (int f = 0; f < m.num_faces(); ++f)
       for (int c = 0; c < 3; ++c)
         if (m.F[f][c] == w) target = p.uv[f][c];

@@ -30,7 +30,7 @@ void expect_closed_sum(const StageInput& in, const FieldResult& fr) {
   for (const auto& s : fr.singularities) sum += s.index_sixths;
   EXPECT_EQ(sum, 6 * chi);
   for (int h = 0; h < 3 * in.mesh.num_faces(); ++h)
-    if (in.topo.opposite[h] >= 0) EXPECT_EQ(fr.period_jump[h], -fr.period_jump[in.topo.opposite[h]]);
+    if (in.topo.opposite[h] >= 0) { EXPECT_EQ(fr.period_jump[h], -fr.period_jump[in.topo.opposite[h]]); }
   // No dipole survives (cancel_dipoles is on by default).
   for (int h = 0; h < 3 * in.mesh.num_faces(); ++h) {
     const int a = fr.vertex_index_sixths[tail_vertex(in.mesh, h)], b = fr.vertex_index_sixths[head_vertex(in.mesh, h)];

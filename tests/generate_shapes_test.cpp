@@ -46,8 +46,8 @@ const GeneratorOptions kOpt{};  // defaults: r = 1, R = 3, height = 2, scale = 1
 std::vector<Expect> expectations() {
   const double r = kOpt.radius, R = kOpt.major_radius, w = kOpt.scale, pi = std::numbers::pi;
   auto height = [](std::function<double(double, double)> z, std::function<Vec3(double, double)> n) {
-    return std::make_pair([z](const Vec3& p) { return p.z() - z(p.x(), p.y()); },
-                          [n](const Vec3& p) { return n(p.x(), p.y()); });
+    return std::make_pair([z = std::move(z)](const Vec3& p) { return p.z() - z(p.x(), p.y()); },
+                          [n = std::move(n)](const Vec3& p) { return n(p.x(), p.y()); });
   };
   auto hp = height([](double x, double y) { return x * y; }, [](double x, double y) { return Vec3(-y, -x, 1); });
   auto ms = height([](double x, double y) { return x * x * x - 3 * x * y * y; },
@@ -126,7 +126,7 @@ TEST(Generators, TopologyOrientationAndSurface) {
     for (const auto& p : m.V)
       keys.insert({std::llround(p.x() / diag * 1e7), std::llround(p.y() / diag * 1e7), std::llround(p.z() / diag * 1e7)});
     EXPECT_EQ(static_cast<int>(keys.size()), m.num_vertices());
-    if (e.closed) EXPECT_GT(signed_volume(m), 0);
+    if (e.closed) { EXPECT_GT(signed_volume(m), 0); }
     EXPECT_GT(min_angle_deg(m), e.min_angle);
     if (e.residual) {
       double worst = 0;

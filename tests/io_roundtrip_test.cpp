@@ -111,7 +111,7 @@ TEST(IoRoundTrip, StlAsciiIsExactBinaryIsFloat) {
     EXPECT_EQ(back.num_vertices(), 3 * tris);
     double err = 0;
     expect_same_triangles(back, m, binary ? 1e-5 : 0.0, &err);
-    if (!binary) EXPECT_EQ(err, 0.0);
+    if (!binary) { EXPECT_EQ(err, 0.0); }
   }
 }
 

@@ -48,7 +48,7 @@ TEST(ParamMeshes, DataMeshesAreExactlySeamless) {
                 rep.mean_alignment_error_deg[1], rep.mean_alignment_error_deg[2],
                 rep.mean_alignment_error_deg[3], rep.mean_alignment_error_hard_deg);
     std::fflush(stdout);
-    if (in.topo.boundary_loops.empty()) EXPECT_EQ(fr.report.index_sum_sixths, 6 * chi);
+    if (in.topo.boundary_loops.empty()) { EXPECT_EQ(fr.report.index_sum_sixths, 6 * chi); }
     std::string first;
     EXPECT_EQ(count_seam_violations(in.mesh, in.topo, p, &first), 0) << first;
     EXPECT_EQ(p.report.seam_residual, 0.0);

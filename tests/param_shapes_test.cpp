@@ -203,7 +203,7 @@ TEST(Param, DiskWithInteriorSingularities) {
   for (const auto& s : p.singularities) EXPECT_FALSE(in.topo.is_boundary_vertex[s.vertex]);
   // No cut edge is a boundary edge; every cut chain reaches a singularity or the boundary.
   for (int e = 0; e < in.topo.num_edges(); ++e)
-    if (p.is_cut[e]) EXPECT_GE(in.topo.edge_halfedges[e][1], 0);
+    if (p.is_cut[e]) { EXPECT_GE(in.topo.edge_halfedges[e][1], 0); }
 }
 
 TEST(Param, TwoComponentsAreGaugedSeparately) {

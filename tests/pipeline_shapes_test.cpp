@@ -46,9 +46,10 @@ TEST_P(PipelineShapes, PlanarManifoldCloseHexDominant) {
   // the map flipped somewhere: fill faces cover those triangles (monkey saddle at this size).
   const bool flipped = std::any_of(r.warnings.begin(), r.warnings.end(),
                                    [](const std::string& w) { return w.find("flipped") != std::string::npos; });
-  if (!flipped)
+  if (!flipped) {
     EXPECT_EQ(s.structure.num_interior_non_hex, r.num_singularities)
         << s.structure.num_interior_faces << " interior faces";
+  }
   ASSERT_EQ(r.planarity.size(), r.mesh.F.size());
   ASSERT_EQ(r.face_type.size(), r.mesh.F.size());
   ASSERT_EQ(r.planarity_before.size(), r.mesh.F.size());
@@ -100,7 +101,7 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
     // Without holding, both solvers stop at the limit: guided projection starts from the soft
     // solver's compromise there, never ends worse, and names the faces it could not flatten.
     const PipelineResult absolute = run_pipeline(to_poly_mesh(m), opt);
-    if (absolute.flatness.faces_above > 0) EXPECT_FALSE(absolute.warnings.empty()) << name;
+    if (absolute.flatness.faces_above > 0) { EXPECT_FALSE(absolute.warnings.empty()) << name; }
     opt.planarize.solver = PlanarizeSolver::LocalGlobal;
     const PipelineResult soft = run_pipeline(to_poly_mesh(m), opt);
     EXPECT_GT(soft.statistics.planarity_max, 1.0) << name;

@@ -153,7 +153,7 @@ TEST(PlanarizeOptions, DistanceGuardOnIllShapedFaces) {
       // The stage's own measure (plane distance over diameter) always improves; the paper's
       // measure too when vertices are held and the solver goes on.
       EXPECT_LT(r.report.max_relative_distance_after, r.report.max_relative_distance_before) << name;
-      if (hold) EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name;
+      if (hold) { EXPECT_LT(r.report.max_planarity_after, r.report.max_planarity_before) << name; }
       double max_d = 0;
       for (const auto& v : r.mesh.V) max_d = std::max(max_d, distance_to_surface(ref, v));
       EXPECT_LE(max_d, opt.max_surface_distance + 1e-12) << name;

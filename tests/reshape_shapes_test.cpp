@@ -54,7 +54,7 @@ TEST(ReshapeShapes, CylinderParabolicGivesRectangularHexes) {
   // Reshaping keeps the connectivity and moves no boundary vertex.
   EXPECT_EQ(r.mesh.F, hm.mesh.F);
   for (int v = 0; v < hm.mesh.num_vertices(); ++v)
-    if (hm.vertex_info[v].boundary) EXPECT_EQ(r.mesh.V[v], hm.mesh.V[v]);
+    if (hm.vertex_info[v].boundary) { EXPECT_EQ(r.mesh.V[v], hm.mesh.V[v]); }
 }
 
 TEST(ReshapeShapes, HyperbolicParaboloidHyperbolicGivesConcaveHexes) {
@@ -105,9 +105,9 @@ TEST(ReshapeShapes, PlanarClosedForms) {
         EXPECT_DOUBLE_EQ(r.vertex_delta[v], delta);
         const Vec3 d = r.mesh.V[v] - center;
         const double x = d[0], y = d[1];
-        if (cls == CurvatureClass::Parabolic) EXPECT_NEAR(std::abs(y), 0.75 * R, 1e-6);
-        if (cls == CurvatureClass::Hyperbolic) EXPECT_NEAR(y * y - x * x, R * R / 4, 1e-6);
-        if (cls == CurvatureClass::Elliptic) EXPECT_NEAR(d.norm(), R, 1e-6);
+        if (cls == CurvatureClass::Parabolic) { EXPECT_NEAR(std::abs(y), 0.75 * R, 1e-6); }
+        if (cls == CurvatureClass::Hyperbolic) { EXPECT_NEAR(y * y - x * x, R * R / 4, 1e-6); }
+        if (cls == CurvatureClass::Elliptic) { EXPECT_NEAR(d.norm(), R, 1e-6); }
       }
     }
   }

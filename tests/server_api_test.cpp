@@ -547,8 +547,11 @@ const json& resolve(const json& spec, const json& node) {
 void check_schema(const json& spec, const json& schema_node, const json& value, const std::string& where) {
   const json& s = resolve(spec, schema_node);
   if (!s.is_object()) return;
-  if (s.contains("required"))
-    for (auto& k : s["required"]) EXPECT_TRUE(value.is_object() && value.contains(k.get<std::string>())) << where << ": missing " << k;
+  if (s.contains("required")) {
+    for (auto& k : s["required"]) {
+      EXPECT_TRUE(value.is_object() && value.contains(k.get<std::string>())) << where << ": missing " << k;
+    }
+  }
   if (s.contains("properties") && value.is_object())
     for (auto it = s["properties"].begin(); it != s["properties"].end(); ++it)
       if (value.contains(it.key()) && !value[it.key()].is_null())

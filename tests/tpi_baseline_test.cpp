@@ -165,7 +165,7 @@ TEST(Tpi, AllShapesPlanarWhereWellConditioned) {
       ++checked;
       EXPECT_LT(planarity[f].max_percent, 1e-9) << "face " << f;
     }
-    if (name != "cylinder") EXPECT_GT(checked, r.mesh.num_faces() / 2);  // developable: all degenerate
+    if (name != "cylinder") { EXPECT_GT(checked, r.mesh.num_faces() / 2); }  // developable: all degenerate
     const auto s = measure_structure(r.mesh);
     EXPECT_TRUE(s.manifold);
     EXPECT_EQ(s.euler_characteristic, euler_characteristic(m, t));

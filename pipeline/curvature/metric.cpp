@@ -307,7 +307,8 @@ CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
   return s;
 }
 
-std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& t,
+// Uniform edge weights need no topology; t keeps the signature of the other curvature functions.
+std::vector<Vec3> embed_curvature_shape(const TriMesh& m, const TriTopology& /*t*/,
                                         const CurvatureShape& shape) {
   // Local/global (ARAP-style) fit of 3D triangles to the q-triangles, starting from the input:
   // local step = best rotation of each q-triangle onto its current 3D triangle (3×2 Procrustes),

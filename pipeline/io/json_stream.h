@@ -52,7 +52,7 @@ struct JsonStreamLimits {
   long long max_dom_values = kMaxJsonDomValues;  //!< values outside the mesh arrays
   //! Called every 65,536 mesh elements with the bytes the streamed meshes hold (capacity
   //! included); may throw to stop the parse (the server's memory budget).
-  std::function<void(size_t)> on_memory;
+  std::function<void(size_t)> on_memory = {};
 };
 
 //! Parses a body whose mesh arrays are streamed (see StreamedJson). Throws InvalidInput for

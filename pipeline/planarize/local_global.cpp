@@ -538,10 +538,10 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
       --rep.iterations;
       if (strict) --rep.strict_iterations;
       rep.stopped_by_distance = true;
-      std::ostringstream w;
-      w << "planarize: stopped at max planarity " << cur.max << " % because going on would move vertices "
-        << "farther than " << distance_limit << " from the input surface";
-      rep.warnings.push_back(w.str());
+      std::ostringstream msg;
+      msg << "planarize: stopped at max planarity " << cur.max << " % because going on would move vertices "
+          << "farther than " << distance_limit << " from the input surface";
+      rep.warnings.push_back(msg.str());
       break;
     }
     energy = next;
