@@ -1,5 +1,5 @@
 // Stage 0 I/O: write → read round trips for every format, and OpenMesh as an independent
-// reader of what we write.
+// reader of what we write (compared through the adapter in io/openmesh.h).
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 
 #include "generate/generators.h"
 #include "io/mesh_io.h"
+#include "io/openmesh.h"
 #include "io/validate.h"
 #include "io_test_util.h"
 
@@ -215,11 +216,8 @@ TEST(IoRoundTrip, OpenMeshReadsOurFiles) {
     ASSERT_TRUE(OpenMesh::IO::read_mesh(om, p, opt));
     EXPECT_EQ(static_cast<int>(om.n_faces()), m.num_faces());
     EXPECT_EQ(static_cast<int>(om.n_vertices()), m.num_vertices());  // OpenMesh welds STL
-    std::vector<Vec3> pts;
-    for (auto vh : om.vertices()) {
-      auto q = om.point(vh);
-      pts.emplace_back(q[0], q[1], q[2]);
-    }
-    match_vertices(pts, m.V, 1e-5);
+    const PolyMesh back = from_openmesh(om);
+    const auto map = match_vertices(back.V, m.V, 1e-5);
+    EXPECT_EQ(canonical_faces(back.F, map), canonical_faces(m.F));  // same faces, same orientation
   }
 }

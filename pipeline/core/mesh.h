@@ -3,8 +3,8 @@
 // Why compact arrays and not OpenMesh's halfedge kernel: every stage is a sweep over faces or
 // half-edges that builds sparse systems; with half-edge h = 3·f + i the face, corner and "next"
 // are arithmetic (no pointer chasing, no property handles), the arrays are trivially copied to
-// worker threads, and the whole connectivity costs 3 ints per half-edge. OpenMesh is used for
-// file I/O only.
+// worker threads, and the whole connectivity costs 3 ints per half-edge. OpenMesh meshes come
+// and go through the adapters in io/openmesh.h.
 #pragma once
 #include <Eigen/Core>
 #include <array>
