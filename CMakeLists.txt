@@ -51,6 +51,7 @@ if(DUPIN_WERROR)
   target_compile_options(dupin_warnings INTERFACE -Werror)
 endif()
 
+list(PREPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)  # FindCHOLMOD.cmake
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CGAL's own FindOpenMesh.cmake shadows OpenMesh's config and fails: ask for CONFIG explicitly.
 find_package(OpenMesh CONFIG REQUIRED)
@@ -58,8 +59,10 @@ find_package(CGAL REQUIRED)
 find_package(draco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CHOLMOD REQUIRED)
 
 add_subdirectory(pipeline)
+include(cmake/install.cmake)  # the pipeline libraries as a CMake package: find_package(dupin)
 add_subdirectory(api)
 add_subdirectory(cli)
 if(DUPIN_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README quick start, .ci/run): install packages, then
-#  1. Release build in ./build with warnings as errors (DUPIN_WERROR) and every ctest test;
+#  1. Release build in ./build with warnings as errors, every ctest test, and examples/ built
+#     against the installed package (scripts/package_example.sh);
 #  2. the unit and integration tests again under ASan + UBSan (scripts/sanitize.sh: one clang
 #     sanitized build in ./build-asan, zero sanitizer reports);
 #  3. a bounded libFuzzer run of every fuzz target in that same build (scripts/fuzz.sh,
@@ -11,7 +12,8 @@ cd "$(dirname "$0")/.."
 t0=$SECONDS
 bash scripts/build.sh -DDUPIN_WERROR=ON
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
-echo "test.sh: Release build + ctest passed in $((SECONDS - t0)) s"
+bash scripts/package_example.sh
+echo "test.sh: Release build + ctest + installed-package example passed in $((SECONDS - t0)) s"
 [ "${DUPIN_TEST_RELEASE_ONLY:-0}" = 1 ] && exit 0
 
 t1=$SECONDS
