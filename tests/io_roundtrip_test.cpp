@@ -1,5 +1,5 @@
 // Stage 0 I/O: write → read round trips for every format, and OpenMesh as an independent
-// reader of what we write.
+// reader of what we write (compared through the adapter in io/openmesh.h).
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 
 #include "generate/generators.h"
 #include "io/mesh_io.h"
+#include "io/openmesh.h"
 #include "io/validate.h"
 #include "io_test_util.h"
 
@@ -32,7 +33,7 @@ PolyMesh triangulated(const PolyMesh& m) {
   o.drop_unreferenced = false;
   o.fix_orientation = false;
   auto v = validate_mesh(m, o);
-  return to_poly(v.mesh);
+  return to_poly_mesh(v.mesh);
 }
 
 // Compares a triangle mesh read back from a lossy / reordering format with the original's
@@ -111,7 +112,7 @@ TEST(IoRoundTrip, StlAsciiIsExactBinaryIsFloat) {
     EXPECT_EQ(back.num_vertices(), 3 * tris);
     double err = 0;
     expect_same_triangles(back, m, binary ? 1e-5 : 0.0, &err);
-    if (!binary) EXPECT_EQ(err, 0.0);
+    if (!binary) { EXPECT_EQ(err, 0.0); }
   }
 }
 
@@ -134,7 +135,7 @@ TEST(IoRoundTrip, DracoLosslessAndQuantized) {
 }
 
 TEST(IoRoundTrip, DracoOnGeneratedSphere) {
-  auto sphere = to_poly(make_sphere(1.0, 16));  // 320 faces
+  auto sphere = to_poly_mesh(make_sphere(1.0, 16));  // 320 faces
   auto s = write_mesh_to_memory(sphere, MeshFormat::Draco);
   double err = 1;
   expect_same_triangles(read_mesh_from_memory(s, MeshFormat::Draco), sphere, 1e-6, &err);
@@ -202,7 +203,7 @@ TEST(IoRoundTrip, UvAndLineObj) {
 // OpenMesh, an independent implementation, must read what we write (manifold input, since
 // OpenMesh drops faces it cannot add to its half-edge structure).
 TEST(IoRoundTrip, OpenMeshReadsOurFiles) {
-  auto m = to_poly(make_torus(3.0, 1.0, 24, 12));
+  auto m = to_poly_mesh(make_torus(3.0, 1.0, 24, 12));
   for (auto [fmt, ext, binary] : {std::tuple{MeshFormat::Obj, "obj", false}, {MeshFormat::Off, "off", false},
                                   {MeshFormat::Ply, "ply", false}, {MeshFormat::Ply, "ply", true},
                                   {MeshFormat::Stl, "stl", false}, {MeshFormat::Stl, "stl", true}}) {
@@ -215,11 +216,8 @@ TEST(IoRoundTrip, OpenMeshReadsOurFiles) {
     ASSERT_TRUE(OpenMesh::IO::read_mesh(om, p, opt));
     EXPECT_EQ(static_cast<int>(om.n_faces()), m.num_faces());
     EXPECT_EQ(static_cast<int>(om.n_vertices()), m.num_vertices());  // OpenMesh welds STL
-    std::vector<Vec3> pts;
-    for (auto vh : om.vertices()) {
-      auto q = om.point(vh);
-      pts.emplace_back(q[0], q[1], q[2]);
-    }
-    match_vertices(pts, m.V, 1e-5);
+    const PolyMesh back = from_openmesh(om);
+    const auto map = match_vertices(back.V, m.V, 1e-5);
+    EXPECT_EQ(canonical_faces(back.F, map), canonical_faces(m.F));  // same faces, same orientation
   }
 }

@@ -3,8 +3,8 @@
 // Why compact arrays and not OpenMesh's halfedge kernel: every stage is a sweep over faces or
 // half-edges that builds sparse systems; with half-edge h = 3·f + i the face, corner and "next"
 // are arithmetic (no pointer chasing, no property handles), the arrays are trivially copied to
-// worker threads, and the whole connectivity costs 3 ints per half-edge. OpenMesh is used for
-// file I/O only.
+// worker threads, and the whole connectivity costs 3 ints per half-edge. OpenMesh meshes come
+// and go through the adapters in io/openmesh.h.
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -31,6 +31,11 @@ struct PolyMesh {
   int num_vertices() const { return static_cast<int>(V.size()); }
   int num_faces() const { return static_cast<int>(F.size()); }
 };
+
+//! The same triangles as a polygon mesh (what run_pipeline takes).
+PolyMesh to_poly_mesh(const TriMesh& m);
+//! The same faces as a TriMesh; throws InvalidInput naming the first face that is not a triangle.
+TriMesh to_tri_mesh(const PolyMesh& m);
 
 //! Half-edge connectivity of a manifold TriMesh. Half-edge h = 3·f + i runs from F[f][i] to
 //! F[f][(i+1)%3]; its corner "opposite" vertex is F[f][(i+2)%3].
