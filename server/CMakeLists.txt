@@ -7,16 +7,23 @@ find_package(ZLIB REQUIRED)
 
 add_library(dupin_server_lib STATIC
   server.cpp rest_routes.cpp hops_routes.cpp http_hooks.cpp pipeline_runner.cpp body.cpp gzip.cpp peer.cpp
-  access_log.cpp reply.cpp memory_estimate.cpp config.cpp cors.cpp connection.cpp metrics.cpp worker_pool.cpp)
+  access_log.cpp reply.cpp memory_estimate.cpp config.cpp cors.cpp connection.cpp metrics.cpp worker_pool.cpp
+  viewer_dir.cpp)
 target_include_directories(dupin_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_server_lib PUBLIC dupin_api PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}"
-  DUPIN_DEFAULT_VIEWER_DIR="${PROJECT_SOURCE_DIR}/clients/viewer/dist")
+  DUPIN_SOURCE_VIEWER_DIR="${PROJECT_SOURCE_DIR}/clients/viewer/dist")
 target_compile_options(dupin_server_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 add_executable(dupin-server main.cpp)
 target_link_libraries(dupin-server PRIVATE dupin_server_lib)
 target_compile_options(dupin-server PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# `cmake --install`: <prefix>/bin/dupin-server and the built viewer (npm run build in
+# clients/viewer) in <prefix>/share/dupin/viewer, where the binary looks for it (viewer_dir.h).
+# Literal paths, not GNUInstallDirs: the binary finds the viewer by this relative layout.
+install(TARGETS dupin-server RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/clients/viewer/dist/ DESTINATION share/dupin/viewer OPTIONAL)
 
 if(DUPIN_BUILD_TESTS)
   enable_testing()  # the top level enables testing only after adding server/

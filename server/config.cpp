@@ -2,6 +2,7 @@
 #include "config.h"
 
 #include "cors.h"
+#include "viewer_dir.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,6 +19,7 @@ struct Setting {
   const char* flag;
   std::vector<const char*> env;
   std::function<void(ServerConfig&, const std::string&, const std::string&)> set;
+  bool empty_is_a_value = false;  //!< an empty variable sets "" (turns the feature off) instead of being ignored
 };
 
 int to_int(const std::string& v, const std::string& name, int lo, int hi) {
@@ -66,7 +68,10 @@ const std::vector<Setting>& settings() {
          if (v != "json" && v != "text" && v != "none") throw std::invalid_argument(n + " must be json, text or none (got '" + v + "')");
          c.log_format = v;
        }},
-      {"viewer-dir", {"DUPIN_VIEWER_DIR"}, [](ServerConfig& c, const std::string& v, const std::string&) { c.viewer_dir = v; }},
+      {"viewer-dir", {"DUPIN_VIEWER_DIR"}, [](ServerConfig& c, const std::string& v, const std::string& n) {
+         c.viewer_dir = v;
+         c.viewer_dir_set_by = n;
+       }, true},
       {"cors-origins", {"DUPIN_CORS_ORIGINS"}, [](ServerConfig& c, const std::string& v, const std::string& n) {
          try {
            parse_cors_origins(v);
@@ -130,7 +135,7 @@ ServerConfig parse_config(int argc, const char* const* argv, bool* help) {
   ServerConfig c;
   for (auto& s : settings())
     for (const char* e : s.env)
-      if (const char* v = std::getenv(e); v && *v) {
+      if (const char* v = std::getenv(e); v && (*v || s.empty_is_a_value)) {
         s.set(c, v, e);
         break;  // the first variable of the list wins (DUPIN_BIND over DUPIN_HOST)
       }
@@ -167,7 +172,7 @@ ServerConfig parse_config(int argc, const char* const* argv, bool* help) {
   return c;
 }
 
-std::string default_viewer_dir() { return DUPIN_DEFAULT_VIEWER_DIR; }
+std::string default_viewer_dir() { return first_viewer_dir(default_viewer_dir_candidates()); }
 
 std::string usage() {
   return R"(dupin-server: the dupin REST service (POST /v1/remesh, GET /v1/info, Hops at /remesh)
@@ -193,7 +198,8 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --retry-after-s X      DUPIN_RETRY_AFTER_S   Retry-After sent with 503 (default 2)
   --drain-timeout-s X    DUPIN_DRAIN_TIMEOUT_S on SIGTERM, wait this long for in-flight work (default timeout+5), then cancel it and exit within 1 s more
   --log-format F         DUPIN_LOG_FORMAT      json | text | none (default json), one line per request on stderr
-  --viewer-dir DIR       DUPIN_VIEWER_DIR      web viewer files served at /viewer/ (default: the source tree's clients/viewer/dist; "" = off)
+  --viewer-dir DIR       DUPIN_VIEWER_DIR      web viewer files served at /viewer/ (default: ../share/dupin/viewer next to
+                                               the executable, else the source tree's clients/viewer/dist; "" = off)
   --cors-origins LIST    DUPIN_CORS_ORIGINS    browser pages allowed to call the API from another origin: comma-separated
                                                scheme://host[:port] entries, or * for any (default: none)
   --test-hooks           DUPIN_TEST_HOOKS      accept the _test_sleep_ms and _test_fail_stage params (tests only)

@@ -5,7 +5,8 @@
 
 namespace dupin::server {
 
-//! The source tree's clients/viewer/dist (where scripts/build.sh builds the viewer).
+//! The built web viewer next to the executable (../share/dupin/viewer), else the source tree's
+//! clients/viewer/dist; "" when neither is a folder (viewer_dir.h).
 std::string default_viewer_dir();
 
 struct ServerConfig {
@@ -27,6 +28,7 @@ struct ServerConfig {
   double drain_timeout_s = 0;    //!< --drain-timeout-s, DUPIN_DRAIN_TIMEOUT_S: SIGTERM wait for in-flight; 0 = timeout_s + 5
   std::string log_format = "json";  //!< --log-format, DUPIN_LOG_FORMAT: json | text | none
   std::string viewer_dir = default_viewer_dir();  //!< --viewer-dir, DUPIN_VIEWER_DIR: built web viewer served at /viewer/ ("" = off)
+  std::string viewer_dir_set_by;  //!< the flag or variable that set viewer_dir; "" = default_viewer_dir()
   std::string cors_origins;      //!< --cors-origins, DUPIN_CORS_ORIGINS: browser origins allowed to call the API ("" = none, "*" = any)
   bool test_hooks = false;       //!< --test-hooks, DUPIN_TEST_HOOKS: honour _test_sleep_ms, _test_fail_stage (tests only)
 

@@ -10,6 +10,7 @@
 
 #include "config.h"
 #include "server.h"
+#include "viewer_dir.h"
 
 int main(int argc, char** argv) {
   using namespace dupin::server;
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
                  "dupin-server listening on %s:%d (%d workers, queue %d)\n"
                  "  try: curl -s http://127.0.0.1:%d/v1/info\n",
                  cfg.host.c_str(), port, cfg.effective_workers(), cfg.queue, port);
+    // Where /viewer/ is served from, or why it is off: a missing viewer shows here, not as a 404 later.
+    std::fprintf(stderr, "  %s\n",
+                 describe_viewer_dir(cfg.viewer_dir, cfg.viewer_dir_set_by, default_viewer_dir_candidates()).c_str());
     std::atomic<bool> clean{true};
     std::thread signals([&server, &clean, set] {
       int sig = 0;
