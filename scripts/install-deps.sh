@@ -15,22 +15,26 @@ BUILD_PACKAGES=(
 # BLAS is several times slower, and the serial build never starts threads behind the worker pool.
 # clang + libclang-rt-14-dev (libclang_rt.{asan,ubsan_standalone,fuzzer}; clang only recommends it,
 # and recommends are not installed): the ASan + UBSan tests and libFuzzer run of scripts/test.sh.
-TEST_PACKAGES=(curl python3 nginx-light chromium clang libclang-rt-14-dev)
+# python3-yaml: tests/deploy/test_manifests.py reads docker/compose.yaml and docker/k8s/*.yaml.
+TEST_PACKAGES=(curl python3 python3-yaml nginx-light chromium clang libclang-rt-14-dev)
 
+# build: the C++ build (docker/Dockerfile's build stage); viewer: only node and npm, for the web
+# viewer's `npm ci && npm run build` (the Dockerfile's viewer stage); all: everything, tests included.
 want=("${BUILD_PACKAGES[@]}")
 case "${1:-all}" in
   build) ;;
+  viewer) want=() ;;
   all) want+=("${TEST_PACKAGES[@]}") ;;
-  *) echo "usage: $0 [build|all]" >&2; exit 2 ;;
+  *) echo "usage: $0 [build|viewer|all]" >&2; exit 2 ;;
 esac
 
 missing=()
 for p in "${want[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# The JS client tests need Node >= 20 and npm; machines of this kind ship them outside dpkg's
-# view (nodesource), so only ask apt when the commands are absent.
-if [ "${1:-all}" = all ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
+# The viewer build and the JS client tests (Node >= 20) need node and npm; machines of this kind
+# ship them outside dpkg's view (nodesource), so only ask apt when the commands are absent.
+if [ "${1:-all}" != build ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
   missing+=(nodejs npm)
 fi
 if [ ${#missing[@]} -eq 0 ]; then
