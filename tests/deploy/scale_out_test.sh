@@ -38,9 +38,14 @@ for s in ss: s.bind(("127.0.0.1", 0))
 print(*[s.getsockname()[1] for s in ss])
 for s in ss: s.close()')
 
+# The viewer each replica ships in its image (here: a marker page and script in a temp folder).
+mkdir -p "$tmp/viewer"
+echo "<!doctype html><title>dupin viewer $$</title>" >"$tmp/viewer/index.html"
+echo "export const marker = $$;" >"$tmp/viewer/app.js"
+
 start_replica() {  # name port
   DUPIN_HOST=127.0.0.1 DUPIN_PORT="$2" DUPIN_WORKERS=2 DUPIN_QUEUE=8 DUPIN_LOG_FORMAT=text \
-    DUPIN_TEST_HOOKS=1 "$BIN" >"$tmp/$1.log" 2>&1 &
+    DUPIN_TEST_HOOKS=1 DUPIN_VIEWER_DIR="$tmp/viewer" "$BIN" >"$tmp/$1.log" 2>&1 &
   pids+=($!)
   echo $! >"$tmp/$1.pid"
 }
@@ -55,7 +60,6 @@ sed -e "s|^\( *\)server dupin:8080 \(.*\);.*# @UPSTREAMS@|\1server 127.0.0.1:$PA
     -e "s|^\( *\)access_log \([^ ]*\) \(.*\);.*# @ACCESS_LOG@|\1access_log $tmp/access.log \3;|" \
     -e "s|^\( *\)client_body_temp_path .*# @BODY_TEMP@|\1client_body_temp_path $tmp/body;|" \
     -e "s|^\( *\)proxy_temp_path .*# @PROXY_TEMP@|\1proxy_temp_path $tmp/proxy;|" \
-    -e "s|^\( *\)alias .*# @VIEWER@|\1alias $REPO/clients/viewer/dist/;|" \
     "$REPO/docker/nginx.conf" >"$tmp/nginx.conf"
 for marker in "127.0.0.1:$PA" "127.0.0.1:$PB" "listen 127.0.0.1:$PL" "pid $tmp/nginx.pid" "$tmp/access.log" "$tmp/body" "$tmp/proxy"; do
   grep -qF "$marker" "$tmp/nginx.conf" || fail "templating docker/nginx.conf: '$marker' missing (were the @MARKERS@ changed?)"
@@ -75,6 +79,16 @@ wait_up() {  # url
 wait_up "http://127.0.0.1:$PA/livez"
 wait_up "http://127.0.0.1:$PB/livez"
 wait_up "http://127.0.0.1:$PL/livez"
+
+# nginx passes /viewer/ to the replicas: the page and its script as they serve them.
+for _ in 1 2; do  # once per replica (round robin)
+  page="$(curl -fsS --max-time 5 "http://127.0.0.1:$PL/viewer/")" || fail "GET /viewer/ through nginx failed"
+  [ "$page" = "$(cat "$tmp/viewer/index.html")" ] || fail "GET /viewer/ through nginx is not the replicas' viewer: $page"
+  type="$(curl -fsS --max-time 5 -o /dev/null -w '%{content_type}' "http://127.0.0.1:$PL/viewer/app.js")" ||
+    fail "GET /viewer/app.js through nginx failed"
+  case "$type" in text/javascript*) ;; *) fail "the viewer's script comes through nginx as '$type', not JavaScript" ;; esac
+done
+echo "scale-out: /viewer/ through nginx is the replicas' viewer"
 
 # The stream: REQUESTS remesh requests (method=tpi, each held 300 ms on its replica so both
 # replicas always have work in flight), 4 at a time; once B has served some and is busy, kill it.

@@ -35,20 +35,18 @@ def check(ok, what):
     if not ok:
         failures.append(what)
 
-text = open(repo + "/docker/Dockerfile").read()
-lines = re.sub(r"\\\n", " ", text).splitlines()          # join continuation lines
-lines = [l.strip() for l in lines if l.strip() and not l.strip().startswith("#")]
-stages, cur = [], None
-for l in lines:
-    if l.upper().startswith("FROM "):
-        cur = {"from": l, "lines": []}
-        stages.append(cur)
-    elif cur is not None:
-        cur["lines"].append(l)
+sys.path.insert(0, repo + "/tests/deploy")
+from deploy_files import Dockerfile, expand
+dockerfile = Dockerfile(open(repo + "/docker/Dockerfile").read())
+stages = dockerfile.stages
 check(len(stages) >= 2, "multi-stage Dockerfile (%d stages)" % len(stages))
-build, runtime = stages[0], stages[-1]
-check(re.match(r"FROM\s+debian:bookworm(\s|$)", build["from"]) is not None, "build stage FROM debian:bookworm")
-check(re.match(r"FROM\s+debian:bookworm(-slim)?(\s|$)", runtime["from"]) is not None, "runtime stage FROM debian:bookworm[-slim]")
+build = dockerfile.stage("build") or stages[0]
+runtime = dockerfile.stage("runtime") or stages[-1]
+check(runtime is stages[-1], "the runtime stage is the last one (what docker build tags)")
+# By tag here (digest args empty); test_manifests.py checks the digest mechanism.
+base = lambda st: expand(st["from"], {k: v for k, v in dockerfile.args.items() if not k.endswith("_DIGEST")})
+check(re.fullmatch(r"debian:12\.\d+", base(build)) is not None, "build stage FROM a Debian 12 point release (%s)" % base(build))
+check(re.fullmatch(r"debian:12\.\d+(-slim)?", base(runtime)) is not None, "runtime stage FROM a Debian 12 point release[-slim] (%s)" % base(runtime))
 brun = " ".join(l for l in build["lines"] if l.upper().startswith("RUN "))
 check(re.search(r"scripts/install-deps\.sh\s+build\b", brun) is not None, "build stage runs scripts/install-deps.sh build")
 check(any(re.match(r"COPY\s+.*scripts/install-deps\.sh", l) for l in build["lines"]), "build stage copies scripts/install-deps.sh")
@@ -100,8 +98,11 @@ check(body is not None and body.group(1) == defaults.get("DUPIN_MAX_BODY_MB"), "
 rt = re.search(r"proxy_read_timeout\s+(\d+)s;", nginx)
 check(rt is not None and int(rt.group(1)) > float(defaults.get("DUPIN_TIMEOUT_S", "1e9")), "nginx proxy_read_timeout exceeds DUPIN_TIMEOUT_S")
 nu = re.search(r"proxy_next_upstream\s+([^;]+);", nginx)
-for tok in ("error", "timeout", "http_502", "http_503", "http_504", "non_idempotent"):
+for tok in ("error", "http_502", "http_503", "non_idempotent"):
     check(nu is not None and tok in nu.group(1).split(), "nginx proxy_next_upstream has " + tok)
+# A job that timed out used its whole deadline: running it again on the next replica multiplies the cost.
+for tok in ("timeout", "http_504"):
+    check(nu is not None and tok not in nu.group(1).split(), "nginx proxy_next_upstream never retries " + tok)
 compose = open(repo + "/docker/compose.yaml").read()
 cb = re.search(r'DUPIN_MAX_BODY_MB:\s*"?(\d+)', compose)
 check(cb is not None and cb.group(1) == body.group(1), "compose DUPIN_MAX_BODY_MB equals nginx client_max_body_size")
