@@ -283,7 +283,7 @@ class Methods(unittest.TestCase):
 
     def test_405_with_allow(self):
         for method, path, allow in (("PUT", "/v1/remesh", "POST"), ("DELETE", "/v1/remesh", "POST"),
-                                    ("PATCH", "/v1/remesh", "POST"), ("OPTIONS", "/v1/remesh", "POST"),
+                                    ("PATCH", "/v1/remesh", "POST"),
                                     ("GET", "/v1/remesh", "POST"), ("POST", "/v1/info", "GET"),
                                     ("DELETE", "/livez", "GET"), ("PUT", "/solve", "POST")):
             with self.subTest(method=method, path=path):
@@ -291,6 +291,14 @@ class Methods(unittest.TestCase):
                 self.assertEqual(st, 405, b[:200])
                 self.assertEqual(h.get("allow"), allow)
                 self.assertEqual(error_of(b)["code"], "method_not_allowed")
+
+    def test_options_lists_the_methods(self):
+        # OPTIONS is answered (CORS preflights use it): 204 and the methods, never a 405.
+        for path, allow in (("/v1/remesh", "POST, OPTIONS"), ("/v1/info", "GET, OPTIONS")):
+            with self.subTest(path=path):
+                st, h, _ = self.s.request("OPTIONS", path)
+                self.assertEqual(st, 204)
+                self.assertEqual(h.get("allow"), allow)
 
     def test_unknown_path_is_still_404(self):
         st, _, _ = self.s.request("PUT", "/nope")
