@@ -122,7 +122,7 @@ TEST(Pipeline, TpiIsPlanarDual) {
 // Stage 9's summary does not depend on compute_distance (the driver used to re-add p / n by hand
 // without it, which rounds differently): the server's X-Dupin-Planarity-Mean sends it as is.
 TEST(Pipeline, PlanarityMeanIsTheSameWithoutDistance) {
-  const PolyMesh in = to_poly(make("torus"));
+  const PolyMesh in = to_poly_mesh(make("torus"));
   PipelineOptions opt;
   opt.method = Method::Tpi;
   const PipelineResult with = run_pipeline(in, opt);
