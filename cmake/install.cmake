@@ -11,7 +11,7 @@ include(GNUInstallDirs)
 # adapters need, and nothing else (tests/package/public_headers.cmake checks it is closed).
 set(DUPIN_PUBLIC_HEADERS
   pipeline.h
-  core/cancel.h core/errors.h core/mesh.h
+  core/cancel.h core/errors.h core/mesh.h core/option_range.h
   curvature/curvature.h curvature/metric.h
   extract/extract.h
   field/field.h

@@ -105,6 +105,14 @@ TEST(Docs, NamesInDocsExistInTheCode) {
     const std::string top = fs::relative(file, kRoot).begin()->string();
     if (top == "pipeline" || top == "api" || top == "server" || top == "cli") code += read(file) + "\n";
   }
+  // The build names targets, options and tests the documents mention too.
+  auto is_cmake = [](const fs::path& p) { return p.filename() == "CMakeLists.txt" || p.extension() == ".cmake"; };
+  code += read(kRoot / "CMakeLists.txt") + "\n";
+  for (const char* dir : {"pipeline", "api", "server", "cli", "tests", "bench", "fuzz", "examples", "cmake"}) {
+    if (!fs::exists(kRoot / dir)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(kRoot / dir))
+      if (e.is_regular_file() && is_cmake(e.path())) code += read(e.path()) + "\n";
+  }
   ASSERT_GT(code.size(), 100000u);
   static const std::regex name("`([A-Za-z_][A-Za-z0-9_]*(::[A-Za-z_][A-Za-z0-9_]*)*)`");
   for (const char* doc : {"method.md", "architecture.md", "planarization.md"}) {
