@@ -25,10 +25,7 @@ class CliOptions : public ::testing::Test {
     dir_ = new fs::path(fs::temp_directory_path() / ("dupin_cli_options_" + std::to_string(::getpid())));
     fs::create_directories(*dir_);
     const TriMesh m = generate_shape("sphere", {.resolution = 8});
-    PolyMesh p;
-    p.V = m.V;
-    for (const auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-    write_mesh((*dir_ / "in.obj").string(), p);
+    write_mesh((*dir_ / "in.obj").string(), to_poly_mesh(m));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);

@@ -34,10 +34,7 @@ class CliStopAfter : public ::testing::Test {
     fs::create_directories(*dir_);
     // Hyperbolic paraboloid: reshaping makes its hexagons concave, so every stage moves vertices.
     const TriMesh m = make_hyperbolic_paraboloid(1.0, 24);
-    PolyMesh p;
-    p.V = m.V;
-    for (const auto& f : m.F) p.F.push_back({f[0], f[1], f[2]});
-    write_mesh((*dir_ / "in.obj").string(), p);
+    write_mesh((*dir_ / "in.obj").string(), to_poly_mesh(m));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);

@@ -2,6 +2,10 @@
 ARGs and ENV, Docker/compose ${VAR} expansion, Kubernetes quantities, durations and memory
 sizes, the sizing rule of docker/k8s/README.md, and a check() that prints ok/FAIL lines."""
 import re
+import socket
+import subprocess
+import time
+import urllib.request
 
 # --- ok / FAIL lines -------------------------------------------------------------------------
 
@@ -163,3 +167,21 @@ def memory_needed(rule, workers, max_faces):
 
 def gib(b):
     return "%.2f GiB" % (b / 2 ** 30)
+
+
+def start_server(binary, env, **popen):
+    """dupin-server on a free loopback port with `env` (DUPIN_HOST and DUPIN_PORT set here):
+    (process, base URL) once /livez answers (or after 10 s; the caller's checks then fail)."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    proc = subprocess.Popen([binary], env=dict(env, DUPIN_HOST="127.0.0.1", DUPIN_PORT=str(port)), **popen)
+    base = "http://127.0.0.1:%d" % port
+    for _ in range(100):
+        try:
+            urllib.request.urlopen(base + "/livez", timeout=1).read()
+            break
+        except OSError:
+            time.sleep(0.1)
+    return proc, base

@@ -15,15 +15,13 @@ import os
 import re
 import shlex
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
-import time
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from deploy_files import Checks, Dockerfile  # noqa: E402
+from deploy_files import Checks, Dockerfile, start_server  # noqa: E402
 
 REPO = os.environ.get("DUPIN_REPO") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 check = Checks()
@@ -137,23 +135,12 @@ def page_references(html):
 
 
 def serve_and_check(exe, image_env, viewer):
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
     env = {k: v for k, v in os.environ.items() if k != "DUPIN_VIEWER_DIR"}
     env.update(image_env)
-    env.update(DUPIN_HOST="127.0.0.1", DUPIN_PORT=str(port), DUPIN_WORKERS="1", DUPIN_LOG_FORMAT="none")
+    env.update(DUPIN_WORKERS="1", DUPIN_LOG_FORMAT="none")
     log = tempfile.TemporaryFile(mode="w+")
-    proc = subprocess.Popen([exe], env=env, stdout=log, stderr=log)
-    base = "http://127.0.0.1:%d" % port
+    proc, base = start_server(exe, env, stdout=log, stderr=log)
     try:
-        for _ in range(100):
-            try:
-                urllib.request.urlopen(base + "/livez", timeout=1).read()
-                break
-            except OSError:
-                time.sleep(0.1)
         log.seek(0)
         startup = log.read()
         want = "viewer: /viewer/ served from %s (next to the executable)" % os.path.realpath(viewer)

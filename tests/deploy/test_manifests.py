@@ -13,7 +13,6 @@ import json
 import os
 import re
 import shlex
-import socket
 import subprocess
 import sys
 import tempfile
@@ -25,7 +24,7 @@ import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from deploy_files import (Checks, Dockerfile, docker_bytes, drain_s, duration_s, expand, gib, k8s_quantity,  # noqa: E402
-                          memory_needed, sizing_rule, variables)
+                          memory_needed, sizing_rule, start_server, variables)
 from k8s_schema import check_object  # noqa: E402
 
 REPO = os.environ.get("DUPIN_REPO") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -160,21 +159,9 @@ def check_server_exports_queue_depth():
     binary = os.environ.get("DUPIN_SERVER_BIN") or os.path.join(REPO, "build", "server", "dupin-server")
     if not check(os.access(binary, os.X_OK), "dupin-server binary at %s (DUPIN_SERVER_BIN)" % binary):
         return
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    env = dict(os.environ, DUPIN_HOST="127.0.0.1", DUPIN_PORT=str(port), DUPIN_WORKERS="1", DUPIN_QUEUE="4",
-               DUPIN_TEST_HOOKS="1", DUPIN_LOG_FORMAT="none")
-    proc = subprocess.Popen([binary], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    base = "http://127.0.0.1:%d" % port
+    env = dict(os.environ, DUPIN_WORKERS="1", DUPIN_QUEUE="4", DUPIN_TEST_HOOKS="1", DUPIN_LOG_FORMAT="none")
+    proc, base = start_server(binary, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        for _ in range(100):
-            try:
-                urllib.request.urlopen(base + "/livez", timeout=1).read()
-                break
-            except OSError:
-                time.sleep(0.1)
         body = json.dumps({"mesh": {"vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.1]], "faces": [[0, 1, 2], [1, 3, 2]]},
                            "params": {"method": "tpi", "_test_sleep_ms": 1500}}).encode()
         def post():
