@@ -107,8 +107,9 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params) {
     } else {
       ok = false;
     }
-    if (!ok || !std::isfinite(t) || t <= 0)
-      throw InvalidInput("params: timeout_s must be a number of seconds > 0", "params.timeout_s");
+    if (!ok || !std::isfinite(t) || t < kMinTimeoutS)
+      throw InvalidInput("params: timeout_s must be a number of seconds >= " + nlohmann::json(kMinTimeoutS).dump(),
+                         "params.timeout_s");
     r.timeout_s = t;
   }
 }

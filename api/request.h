@@ -16,6 +16,9 @@ namespace dupin::api {
 //! options_from_json): "timeout_s", and "_test_*" hooks the server honours only when enabled.
 bool is_request_param(const std::string& name);
 
+//! Smallest per-request deadline "timeout_s" accepted (the server's /v1/info advertises it).
+constexpr double kMinTimeoutS = 0.001;
+
 struct RemeshRequest {
   PolyMesh mesh;                 //!< raw polygon soup as sent (validated later by the pipeline)
   PipelineOptions options;       //!< parsed and range-checked

@@ -188,6 +188,19 @@ Normalization normalize(TriMesh& m) {
   return norm;
 }
 
+// A hex size that is a large fraction of the model leaves a handful of faces, most of them
+// clipped boundary cells: the result says so, with a size that fits (the clients' CLIs refuse
+// such a size unless forced, by the same fraction).
+constexpr double kLargeHexSizeFraction = 0.2;
+void warn_large_hex_size(double hex_size, const Normalization& norm, std::vector<std::string>& warnings) {
+  if (!(hex_size > kLargeHexSizeFraction * norm.scale)) return;
+  std::ostringstream w;
+  w << "hex_size " << hex_size << " is " << std::lround(100 * hex_size / norm.scale)
+    << " % of the model's bounding-box diagonal (" << norm.scale
+    << "): expect only a few faces, most of them boundary cells; try " << norm.scale / 20 << " or smaller";
+  warnings.push_back(w.str());
+}
+
 // One component's stage options in working units: the hex size and tolerance rescaled, its share
 // of the face target (by triangle count) and of the output faces left.
 struct ComponentOptions {
@@ -345,6 +358,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   ValidatedMesh input = stage("validate", [&] { return validate_mesh(raw, opt.validate, cancel); });
   result.validation = input.report;
   const Normalization norm = normalize(input.mesh);
+  warn_large_hex_size(opt.hex_size, norm, result.warnings);
   PolyMesh merged = remesh_components(input, norm, opt, stage, result, cancel);
   result.statistics = stage("measure", [&] { return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel); });
   per_face_measures(result, opt.planarize, norm.scale);

@@ -155,7 +155,7 @@ nlohmann::json RestRoutes::info() const {
   const ServerConfig& cfg = ctx_.cfg;
   const WorkerPool& pool = ctx_.runner.pool();
   nlohmann::json params = api::describe_options();
-  params["timeout_s"] = {{"type", "number"}, {"default", cfg.timeout_s}, {"min", 0.001}, {"max", cfg.timeout_s},
+  params["timeout_s"] = {{"type", "number"}, {"default", cfg.timeout_s}, {"min", api::kMinTimeoutS}, {"max", cfg.timeout_s},
                          {"description", "time limit for this request in seconds (504 and cancelled above; capped by the server)"}};
   return {{"name", "dupin"},
           {"version", DUPIN_VERSION},

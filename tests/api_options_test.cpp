@@ -183,3 +183,18 @@ TEST(ApiOptions, FixedVerticesFromEveryChannel) {
     EXPECT_EQ(std::string(e.what()), "params: fixed_vertices[1] must be a vertex index in [0, 2147483647] (got '-2')");
   }
 }
+
+// The per-request deadline: the smallest value accepted is the one /v1/info advertises.
+TEST(ApiOptions, TimeoutHasOneMinimum) {
+  api::RemeshRequest r;
+  EXPECT_NO_THROW(api::apply_params(r, {{"timeout_s", api::kMinTimeoutS}}));
+  EXPECT_EQ(r.timeout_s, api::kMinTimeoutS);
+  for (const nlohmann::json bad : {nlohmann::json(0.5 * api::kMinTimeoutS), nlohmann::json(0), nlohmann::json("-1")}) {
+    try {
+      api::apply_params(r, {{"timeout_s", bad}});
+      ADD_FAILURE() << bad.dump() << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "params.timeout_s");
+    }
+  }
+}

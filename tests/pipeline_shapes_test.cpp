@@ -119,6 +119,27 @@ TEST(Pipeline, TpiIsPlanarDual) {
   EXPECT_EQ(r.mesh.num_faces(), m.num_vertices());
 }
 
+// A hex size that is most of the model is said in the result, with a size that fits; a
+// fitting one is not.
+TEST(Pipeline, AHexSizeThatIsMostOfTheModelIsWarnedAbout) {
+  GeneratorOptions g;
+  g.resolution = 16;
+  const PolyMesh roof = to_poly_mesh(generate_shape("roof", g));
+  Vec3 mn = roof.V[0], mx = roof.V[0];
+  for (const Vec3& p : roof.V) mn = mn.cwiseMin(p), mx = mx.cwiseMax(p);
+  const double diagonal = (mx - mn).norm();
+  auto warned = [&](double hex_size) {
+    PipelineOptions opt;
+    opt.hex_size = hex_size;
+    opt.method = Method::Tpi;  // the warning comes before any stage: the fast method suffices
+    const PipelineResult r = run_pipeline(roof, opt);
+    return std::any_of(r.warnings.begin(), r.warnings.end(),
+                       [](const std::string& w) { return w.find("of the model's bounding-box diagonal") != std::string::npos; });
+  };
+  EXPECT_TRUE(warned(0.5 * diagonal));
+  EXPECT_FALSE(warned(0.05 * diagonal));
+}
+
 // Stage 9's summary does not depend on compute_distance (the driver used to re-add p / n by hand
 // without it, which rounds differently): the server's X-Dupin-Planarity-Mean sends it as is.
 TEST(Pipeline, PlanarityMeanIsTheSameWithoutDistance) {
