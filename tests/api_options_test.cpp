@@ -189,7 +189,7 @@ TEST(ApiOptions, TimeoutHasOneMinimum) {
   api::RemeshRequest r;
   EXPECT_NO_THROW(api::apply_params(r, {{"timeout_s", api::kMinTimeoutS}}));
   EXPECT_EQ(r.timeout_s, api::kMinTimeoutS);
-  for (const nlohmann::json bad : {nlohmann::json(0.5 * api::kMinTimeoutS), nlohmann::json(0), nlohmann::json("-1")}) {
+  for (const nlohmann::json& bad : {nlohmann::json(0.5 * api::kMinTimeoutS), nlohmann::json(0), nlohmann::json("-1")}) {
     try {
       api::apply_params(r, {{"timeout_s", bad}});
       ADD_FAILURE() << bad.dump() << " accepted";
