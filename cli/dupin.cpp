@@ -63,7 +63,7 @@ void print_usage(std::FILE* out) {
                "dupin %s: planar hex-dominant remeshing (Dupin meshing)\n\n"
                "usage:\n"
                "  dupin remesh IN -o OUT [--report report.json] [--method dupin|tpi] [options]\n"
-               "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] -o OUT\n"
+               "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] [--angle DEG] -o OUT\n"
                "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
                "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
                "  dupin param IN -o OUT.obj\n"
@@ -119,6 +119,7 @@ int cmd_generate(const Args& a) {
   if (a.has("major_radius")) g.major_radius = std::stod(a.get("major_radius"));
   if (a.has("height")) g.height = std::stod(a.get("height"));
   if (a.has("scale")) g.scale = std::stod(a.get("scale"));
+  if (a.has("angle")) g.angle = std::stod(a.get("angle"));
   TriMesh m = generate_shape(a.positional[0], g);
   write_mesh(require_output(a), to_poly_mesh(m));
   std::fprintf(stderr, "generate: %s with %d vertices, %d triangles\n", a.positional[0].c_str(),
@@ -131,6 +132,9 @@ void print_statistics(const PipelineResult& r) {
   std::printf("faces %d (non-hex %d, convex %d, rectangular %d, concave %d), vertices %d, singularities %d\n",
               s.structure.num_faces, s.structure.num_non_hex, s.structure.convex_hex, s.structure.rectangular_hex,
               s.structure.concave_hex, s.structure.num_vertices, r.num_singularities);
+  if (r.features.edges > 0 || r.features.dropped > 0)
+    std::printf("features: %d crease edges in %d chains, %d corners (%d detected edges dropped%s)\n", r.features.edges,
+                r.features.chains, r.features.corners, r.features.dropped, r.features.too_dense ? ": denser than the cells" : "");
   std::printf("faces by degree:");
   for (auto& [d, n] : s.structure.faces_by_degree) std::printf(" %d:%d", d, n);
   std::printf("\ninterior vertices by degree:");

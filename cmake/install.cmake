@@ -12,7 +12,7 @@ include(GNUInstallDirs)
 set(DUPIN_PUBLIC_HEADERS
   pipeline.h
   core/cancel.h core/errors.h core/mesh.h core/option_range.h
-  curvature/curvature.h curvature/metric.h
+  curvature/curvature.h curvature/metric.h features/features.h
   extract/extract.h
   field/field.h
   generate/generators.h

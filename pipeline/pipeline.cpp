@@ -66,6 +66,7 @@ struct ComponentOutput {
   std::vector<FaceType> face_type;
   std::vector<CurvatureClass> face_class;
   int singularities = 0;
+  PipelineResult::Features features;
   CurvatureResult curvature;  //!< of the component's triangles (dupin only)
   PlanarizeReport planarize;  //!< empty unless the planarize stage ran
 };
@@ -101,10 +102,45 @@ ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const Pipelin
   return out;
 }
 
+// The stage's options with the cells' expected diameter (working units): from hex_size, or from
+// the face target and the area (a hexagon of diameter D has area 3√3/8 · D²).
+FeatureOptions feature_options(const FeatureOptions& opt, const TriMesh& m, const ParamOptions& param) {
+  FeatureOptions out = opt;
+  double area = 0;
+  for (int f = 0; f < m.num_faces(); ++f) area += face_area(m, f);
+  out.cell_size = param.hex_size > 0 ? param.hex_size
+                  : param.target_faces > 0 ? std::sqrt(area / (0.6495 * param.target_faces)) : 0.0;
+  return out;
+}
+
+// Planarization keeps the output vertices on feature curves on them and the corners fixed.
+PlanarizeOptions with_features(const PlanarizeOptions& opt, const FeatureCurves& features, const TriMesh& m,
+                               const TriTopology& t, const HexMesh& hex) {
+  PlanarizeOptions out = opt;
+  if (features.empty()) return out;
+  out.feature_segments = features.edge_list(m, t);
+  for (int v = 0; v < int(hex.vertex_info.size()); ++v) {
+    if (hex.vertex_info[v].feature) out.feature_vertices.push_back(v);
+    if (hex.vertex_info[v].feature_corner) out.fixed_vertices.push_back(v);
+  }
+  return out;
+}
+
 ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
                              const ParamOptions& param_opt, const PlanarizeOptions& planarize_opt, StageTimer& stage,
                              std::vector<std::string>& warnings, const CancelToken* cancel) {
-  auto curvature = stage("curvature", [&] { return compute_curvature(m, t, opt.curvature, cancel); });
+  auto features = stage("features", [&] { return detect_feature_curves(m, t, feature_options(opt.features, m, param_opt)); });
+  if (features.too_dense) {
+    std::ostringstream w;
+    w << "features: the creases sharper than feature_angle (" << opt.features.angle_deg
+      << " degrees) lie closer together than the cells (they would cut " << std::lround(100 * features.cut_fraction)
+      << " % of them), so the surface was remeshed as a smooth one; raise feature_angle, lower hex_size, "
+         "or set detect_features=false to silence this";
+    warnings.push_back(w.str());
+  }
+  auto curvature = stage("curvature", [&] {
+    return compute_curvature(m, t, opt.curvature, cancel, features.empty() ? nullptr : &features.is_feature_edge);
+  });
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   auto field = stage("field", [&] { return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel); });
@@ -112,10 +148,12 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   if (param.report.flipped_triangles > 0)
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
                        " triangles have a flipped parametrization");
-  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel); });
+  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel, &features); });
 
   ComponentOutput out;
   out.singularities = int(param.singularities.size());
+  out.features = {features.num_feature_edges, int(features.chains.size()), features.num_corners, features.num_dropped,
+                  features.too_dense};
   PolyMesh shaped;
   if (opt.stop_after == StopAfter::Extract) {
     shaped = std::move(hex.mesh);  // only its face_info is read below
@@ -124,7 +162,8 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     shaped = std::move(reshaped.mesh);
   }
   if (opt.stop_after == StopAfter::Done) {
-    auto planar = stage("planarize", [&] { return planarize(shaped, m, planarize_opt, cancel); });
+    const PlanarizeOptions popt = with_features(planarize_opt, features, m, t, hex);
+    auto planar = stage("planarize", [&] { return planarize(shaped, m, popt, cancel); });
     warnings.insert(warnings.end(), planar.report.warnings.begin(), planar.report.warnings.end());
     if (planarize_opt.solver == PlanarizeSolver::LocalGlobal && !planar.report.reached_target) {
       std::ostringstream w;
@@ -232,6 +271,11 @@ void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResu
   r.face_type.insert(r.face_type.end(), out.face_type.begin(), out.face_type.end());
   r.face_class.insert(r.face_class.end(), out.face_class.begin(), out.face_class.end());
   r.num_singularities += out.singularities;
+  r.features.edges += out.features.edges;
+  r.features.chains += out.features.chains;
+  r.features.corners += out.features.corners;
+  r.features.dropped += out.features.dropped;
+  r.features.too_dense = r.features.too_dense || out.features.too_dense;
   r.flatness.projection_iterations += out.planarize.projection_iterations;
   r.flatness.soft_iterations += out.planarize.iterations;
   r.flatness.exact_vertices += out.planarize.exact_vertices;
@@ -338,6 +382,7 @@ void validate_options(const PipelineOptions& o) {
   auto request = [](std::string_view stage) { return OptionScope{stage, true}; };
   check_ranges(o, request("pipeline"));
   check_options(o.validate, request("validate"));
+  check_options(o.features, request("features"));
   check_options(o.curvature, request("curvature"));
   check_options(o.metric, request("metric"));
   check_options(o.field, request("field"));

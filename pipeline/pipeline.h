@@ -7,6 +7,7 @@
 #include "core/cancel.h"
 #include "core/mesh.h"
 #include "core/option_range.h"
+#include "features/features.h"
 #include "curvature/metric.h"
 #include "extract/extract.h"
 #include "field/field.h"
@@ -34,6 +35,7 @@ struct PipelineOptions {
   StopAfter stop_after = StopAfter::Done;
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
   ValidateOptions validate;
+  FeatureOptions features;
   CurvatureOptions curvature;
   MetricOptions metric;
   FieldOptions field;
@@ -95,6 +97,12 @@ struct PipelineResult {
   std::vector<StageTime> times;
   std::vector<std::string> warnings;
   int num_singularities = 0;
+  //! Feature curves the output follows (features stage), summed over components.
+  struct Features {
+    int edges = 0, chains = 0, corners = 0;
+    int dropped = 0;       //!< detected edges dropped as noise or as denser than the cells
+    bool too_dense = false;
+  } features;
   //! Curvature analysis of the input (stage 1), per validated input triangle, model units;
   //! empty for method tpi. Same data as `dupin analyze`.
   struct Analysis {

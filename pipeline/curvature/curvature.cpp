@@ -88,7 +88,8 @@ struct SweepGraph {
 
 // Edge data and the vertex → (neighbour, edge) adjacency, then the renumbered sweep graph.
 SweepGraph build_sweep_graph(const TriMesh& m, const TriTopology& t, const std::vector<Vec3>& fn,
-                             const std::vector<double>& fa, const std::vector<Vec3>& vertex_normal) {
+                             const std::vector<double>& fa, const std::vector<Vec3>& vertex_normal,
+                             const std::vector<uint8_t>* feature_edge) {
   const int nv = m.num_vertices(), ne = t.num_edges();
   std::vector<EdgeData> E(ne);
   std::vector<std::array<int, 2>> ends(ne);
@@ -114,7 +115,7 @@ SweepGraph build_sweep_graph(const TriMesh& m, const TriTopology& t, const std::
       double beta = std::atan2(n1.cross(n2).norm(), n1.dot(n2));
       const Vec3 far2 = m.V[m.F[f2][(corner_of(g) + 2) % 3]];
       if ((far2 - m.V[a]).dot(n1) > 0) beta = -beta;
-      d.s = beta * len;
+      d.s = feature_edge && (*feature_edge)[e] ? 0.0 : beta * len;  // a feature: no crease curvature
       const Vec3 ns = n1 + n2;
       if (ns.norm() > 1e-12) d.n = ns.normalized();
     }
@@ -299,7 +300,8 @@ void classify_faces(const CurvatureOptions& opt, CurvatureResult& res) {
 }  // namespace
 
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
-                                  const CurvatureOptions& opt, const CancelToken* cancel) {
+                                  const CurvatureOptions& opt, const CancelToken* cancel,
+                                  const std::vector<uint8_t>* feature_edge) {
   const int nv = m.num_vertices(), nf = m.num_faces();
   check_options(opt);
   CurvatureResult res;
@@ -321,7 +323,7 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     fa[f] = face_area(m, f);
   }
   angle_weighted_normals(m, fn, res.vertex_normal);
-  const SweepGraph G = build_sweep_graph(m, t, fn, fa, res.vertex_normal);
+  const SweepGraph G = build_sweep_graph(m, t, fn, fa, res.vertex_normal, feature_edge);
 
   const double mel = mean_edge_length(m);
   if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");

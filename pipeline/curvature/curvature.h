@@ -85,10 +85,13 @@ struct CurvatureResult {
 //! cycle has the principal directions swapped; S = [n]× T [n]×ᵀ swaps them back. Faces average
 //! their corners' S, restricted to the face plane. At open edges the ball is cut by the boundary
 //! and normalised by the area it covers (boundary edges bring area, no curvature).
+//! Edges marked in `feature_edge` (#E, features/features.h) are creases between two surfaces:
+//! they add no curvature (as boundary edges), so each side keeps the curvature of its own shape.
 //! Throws InvalidInput for radius ≤ 0 or zero mean edge length, Cancelled via `cancel`.
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                   const CurvatureOptions& opt = {},
-                                  const CancelToken* cancel = nullptr);
+                                  const CancelToken* cancel = nullptr,
+                                  const std::vector<uint8_t>* feature_edge = nullptr);
 
 //! Display colour (RGB) per face for `dupin analyze`: planar grey, elliptic red, parabolic
 //! green, hyperbolic blue; highly curved faces are drawn darker. #F.

@@ -29,12 +29,19 @@ namespace {
 // by its only neighbour cell).
 HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                      const ParamResult& param, const ExtractOptions& opt, const CancelToken* cancel,
-                     const std::vector<uint8_t>& unusable) {
+                     const std::vector<uint8_t>& unusable, const FeatureCurves* features) {
   using namespace extract_detail;
   HexMesh out;
   Overlay ov;
+  if (features && !features->empty()) {
+    ov.feature_edge = features->is_feature_edge;
+    ov.feature_vertex.resize(features->valence.size());
+    for (size_t v = 0; v < features->valence.size(); ++v) ov.feature_vertex[v] = features->valence[v] > 0;
+    ov.feature_corner = features->is_corner;
+  }
   overlay_pieces(m, t, param, opt, unusable, cancel, ov, out.report);
   add_fill_faces(m, t, param, unusable, ov, out.report);
+  mark_feature_points(ov);
   check_cancel(cancel, "extract");  // between phases: each is one linear pass over the pieces
   stitch_pieces(t, param, ov);
   absorb_fill_regions(ov, out.report);
@@ -101,7 +108,7 @@ void grow_ring(const TriMesh& m, std::vector<uint8_t>& mask) {
 
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt,
-                         const CancelToken* cancel) {
+                         const CancelToken* cancel, const FeatureCurves* features) {
   const int nf = m.num_faces();
   if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
       static_cast<int>(param.translation.size()) != 3 * nf)
@@ -114,7 +121,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     int negative = 0, dummy = 0;
     for (int f = 0; f < nf; ++f) negative += extract_detail::exact_orientation(param.uv[f], &dummy) < 0;
     if (nf > 0 && negative == nf) {
-      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel);
+      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel, features);
       for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
       for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
       // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
@@ -131,12 +138,12 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     bad[f] = extract_detail::exact_orientation(param.uv[f], &dummy) <= 0;
     nbad += bad[f];
   }
-  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad);
+  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad, features);
   std::vector<uint8_t> mask = bad;
   for (int attempt = 0;; ++attempt) {
     grow_ring(m, mask);
     try {
-      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask);
+      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask, features);
       r.report.unusable_triangles = nbad;
       return r;
     } catch (const SolverError& e) {

@@ -13,6 +13,7 @@
 
 #include "core/option_range.h"
 #include "curvature/metric.h"
+#include "features/features.h"
 #include "param/param.h"
 
 namespace dupin {
@@ -52,6 +53,8 @@ struct HexVertex {
   Vec3 bary = Vec3::Zero();      //!< barycentric coordinates in that triangle
   Vec2 lattice = Vec2::Zero();   //!< (a, b) in that triangle's chart
   bool boundary = false;         //!< lies on the input boundary (clipped cell corner)
+  bool feature = false;          //!< lies on a feature curve of the input
+  bool feature_corner = false;   //!< an input feature corner (kept where it is)
   //! The three lines of motion (hex edges at this vertex), -1 where the edge was clipped.
   std::array<int, 3> neighbor{-1, -1, -1};
   //! Lifted alternative positions when moving away from `neighbor[i]` along that edge by δ·R:
@@ -71,6 +74,7 @@ struct HexFace {
   bool singular = false;       //!< a singular (non-hex) cell around a ±1/6 singularity, or a
                                //!< fill face over flipped/degenerate triangles of the map
   bool boundary = false;       //!< clipped by the input boundary
+  bool feature = false;        //!< split by a feature curve (a side lies on it)
 };
 
 struct ExtractReport {
@@ -92,8 +96,10 @@ struct HexMesh {
   ExtractReport report;
 };
 
+//! `features` (features/features.h): lattice cells crossed by a feature curve are split along
+//! it, so every feature edge is covered by output edges and no face has vertices on both sides.
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt = {},
-                         const CancelToken* cancel = nullptr);
+                         const CancelToken* cancel = nullptr, const FeatureCurves* features = nullptr);
 
 }  // namespace dupin

@@ -120,7 +120,10 @@ void set_face_info(const TriMesh& m, const TriTopology& t, const CurvatureResult
     hf.cell = rep.cell;
     hf.source_face = rep.face;
     if (rep.face < static_cast<int>(curvature.face_class.size())) hf.curvature = curvature.face_class[rep.face];
-    for (int s : ov.loops[c]) hf.boundary |= on_input_boundary(ov, t, s);
+    for (int s : ov.loops[c]) {
+      hf.boundary |= on_input_boundary(ov, t, s);
+      hf.feature |= on_feature(ov, t, s);
+    }
   }
   // A cell containing a singular vertex is a singular (non-hex) cell.
   for (int p = 0; p < np; ++p)
@@ -131,7 +134,7 @@ void set_face_info(const TriMesh& m, const TriTopology& t, const CurvatureResult
     }
   for (int c = 0; c < nc; ++c) {
     HexFace& hf = out.face_info[c];
-    if (ov.is_fill[ov.cell_piece[c]] || (!hf.boundary && out.mesh.F[c].size() != 6)) hf.singular = true;
+    if (ov.is_fill[ov.cell_piece[c]] || (!hf.boundary && !hf.feature && out.mesh.F[c].size() != 6)) hf.singular = true;
     out.report.num_singular_faces += hf.singular;
     out.report.num_boundary_faces += hf.boundary;
   }
@@ -147,7 +150,9 @@ void set_vertex_info(const Overlay& ov, HexMesh& out) {
     hv.bary = g.bary;
     hv.lattice = g.uv;
     hv.boundary = g.boundary;
-    hv.hex = (g.kind == kEdgeHex || g.kind == kFaceHex) && !g.boundary;
+    hv.feature = g.feature;
+    hv.feature_corner = g.feature && g.kind == kCorner && ov.feature_corner[g.vertex];
+    hv.hex = (g.kind == kEdgeHex || g.kind == kFaceHex) && !g.boundary && !g.feature;
   }
 }
 

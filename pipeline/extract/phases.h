@@ -36,6 +36,7 @@ struct PointKey {
 struct OverlayPoint {
   uint8_t kind = kCorner;    //!< a PointKind
   bool boundary = false;     //!< on the input boundary
+  bool feature = false;      //!< on a feature curve (a feature edge or vertex of the input)
   int face = -1;             //!< home face: the first triangle that produced it
   int vertex = -1;           //!< kCorner: the mesh vertex
   int edge = -1;             //!< kEdgeCross, kEdgeHex: the mesh edge
@@ -63,6 +64,11 @@ inline constexpr int8_t kFillBoundarySupport = 10;
 //! `points`, "segment" the seg_* arrays (one entry per piece side, from seg_point to seg_to),
 //! "piece" `pieces`, "cell" `cell_piece` (one cell per output face).
 struct Overlay {
+  // Feature curves of the input (empty when there are none): cells are not united across them.
+  std::vector<uint8_t> feature_edge;    //!< #E of the input: 1 on a feature edge
+  std::vector<uint8_t> feature_vertex;  //!< #V: 1 on a feature curve
+  std::vector<uint8_t> feature_corner;  //!< #V: 1 at a chain's end or sharp turn
+
   // Points (overlay_pieces, add_fill_faces).
   std::vector<OverlayPoint> points;  //!< #points
   std::vector<int> corner_point;     //!< #V of the input: point of each mesh vertex, −1 if none yet
@@ -133,6 +139,12 @@ inline double segment_length(const Overlay& ov, int s) {
 
 inline int cell_of_segment(Overlay& ov, int s) { return ov.cell_of_root[ov.uf.find(ov.seg_piece[s])]; }
 
+//! Segment s lies on a feature edge of the input.
+inline bool on_feature(const Overlay& ov, const TriTopology& t, int s) {
+  if (ov.feature_edge.empty() || ov.seg_support[s] >= 3) return false;
+  return ov.feature_edge[t.edge_of[3 * ov.pieces[ov.seg_piece[s]].face + ov.seg_support[s]]] != 0;
+}
+
 //! Segment s lies on the input boundary.
 inline bool on_input_boundary(const Overlay& ov, const TriTopology& t, int s) {
   if (ov.seg_support[s] == kFillBoundarySupport) return true;
@@ -153,8 +165,10 @@ void overlay_pieces(const TriMesh& m, const TriTopology& t, const ParamResult& p
 //! the pieces around it and by the region's input-boundary edges.
 void add_fill_faces(const TriMesh& m, const TriTopology& t, const ParamResult& param,
                     const std::vector<uint8_t>& unusable, Overlay& ov, ExtractReport& report);
+//! Marks the points on feature curves (OverlayPoint::feature).
+void mark_feature_points(Overlay& ov);
 //! Stitching: indexes segments by start point, finds their reverses, and unites the pieces of
-//! one lattice cell across triangle edges (and cuts).
+//! one lattice cell across triangle edges (and cuts), never across a feature edge.
 void stitch_pieces(const TriTopology& t, const ParamResult& param, Overlay& ov);
 //! A fill piece touching fewer than three cells joins the one it shares the longest border with.
 void absorb_fill_regions(Overlay& ov, ExtractReport& report);

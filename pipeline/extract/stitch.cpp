@@ -133,8 +133,14 @@ void choose_kept_points(const TriMesh& m, double cos_corner, const std::vector<i
   ov.keep.assign(npt, 0);
   for (int p = 0; p < npt; ++p) {
     const OverlayPoint& g = ov.points[p];
+    // A feature corner stays, as a boundary corner does; along a feature, ≥ 3 cells as inside.
+    const bool feature_corner = g.feature && g.kind == kCorner && ov.feature_corner[g.vertex];
     if (!g.boundary) {
-      ov.keep[p] = ncells[p] >= 3;
+      ov.keep[p] = ncells[p] >= 3 || feature_corner;
+      continue;
+    }
+    if (feature_corner) {
+      ov.keep[p] = 1;
       continue;
     }
     ov.keep[p] = ncells[p] >= 2;
@@ -173,7 +179,8 @@ std::vector<int> collect_all_corners(Overlay& ov) {
 
 // Unites every thin cell with the neighbour it shares the longest border with (ties: the lower
 // cell id). Throws when that has been tried too often or nothing could merge.
-void merge_thin_cells(const std::vector<int>& thin, int round, Overlay& ov, ExtractReport& report) {
+void merge_thin_cells(const TriTopology& t, const std::vector<int>& thin, int round, Overlay& ov,
+                      ExtractReport& report) {
   const int c = thin.front();
   if (round >= 8)
     cell_error(ov, c, "has only " + std::to_string(ov.corners[c].size()) +
@@ -187,7 +194,7 @@ void merge_thin_cells(const std::vector<int>& thin, int round, Overlay& ov, Extr
   std::unordered_map<uint64_t, double> shared;  // (thin cell, neighbour cell) → border length
   for (int s = 0; s < ns; ++s) {
     const int r = ov.reverse[s];
-    if (!ov.remain[s] || r < 0 || !is_thin[cell_of_segment(ov, s)]) continue;
+    if (!ov.remain[s] || r < 0 || !is_thin[cell_of_segment(ov, s)] || on_feature(ov, t, s)) continue;
     shared[pair_key(cell_of_segment(ov, s), cell_of_segment(ov, r))] += segment_length(ov, s);
   }
   std::vector<std::pair<double, int>> best(nc, {-1.0, -1});
@@ -207,6 +214,14 @@ void merge_thin_cells(const std::vector<int>& thin, int round, Overlay& ov, Extr
 }
 
 }  // namespace
+
+void mark_feature_points(Overlay& ov) {
+  if (ov.feature_edge.empty()) return;
+  for (auto& g : ov.points) {
+    if (g.kind == kCorner) g.feature = g.vertex >= 0 && ov.feature_vertex[g.vertex];
+    else if (g.kind == kEdgeCross || g.kind == kEdgeHex) g.feature = g.edge >= 0 && ov.feature_edge[g.edge];
+  }
+}
 
 void update_remaining(Overlay& ov) {
   const int ns = static_cast<int>(ov.seg_point.size());
@@ -229,6 +244,7 @@ void stitch_pieces(const TriTopology& t, const ParamResult& param, Overlay& ov) 
     if (a.face == b.face) continue;
     const int h = 3 * a.face + ov.seg_support[s];
     if (t.opposite[h] < 0 || t.opposite[h] / 3 != b.face) continue;
+    if (!ov.feature_edge.empty() && ov.feature_edge[t.edge_of[h]]) continue;  // split along features
     // Same lattice cell on both sides? (Not when a hex edge runs exactly along the triangle edge.)
     const Vec2i mapped = rot(param.rotation[h], a.cell) + param.translation[h];
     if (mapped == b.cell) ov.uf.unite(ov.seg_piece[s], ov.seg_piece[r]);
@@ -270,7 +286,7 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
     std::vector<uint8_t> bnd(np, 0), touched(np, 0);
     for (int p = 0; p < np; ++p) area[ov.uf.find(p)] += ov.pieces[p].area;
     for (int s = 0; s < ns; ++s)
-      if (ov.remain[s] && on_input_boundary(ov, t, s)) bnd[ov.uf.find(ov.seg_piece[s])] = 1;
+      if (ov.remain[s] && (on_input_boundary(ov, t, s) || on_feature(ov, t, s))) bnd[ov.uf.find(ov.seg_piece[s])] = 1;
     std::vector<int> slivers;
     for (int p = 0; p < np; ++p)
       if (ov.uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction && !ov.is_fill[p]) slivers.push_back(p);
@@ -279,7 +295,7 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
     std::unordered_map<uint64_t, double> shared;
     for (int s = 0; s < ns; ++s) {
       const int r = ov.reverse[s];
-      if (!ov.remain[s] || r < 0) continue;
+      if (!ov.remain[s] || r < 0 || on_feature(ov, t, s)) continue;  // never merged across a feature
       const int A = ov.uf.find(ov.seg_piece[s]), B = ov.uf.find(ov.seg_piece[r]);
       shared[pair_key(A, B)] += segment_length(ov, s);
     }
@@ -322,7 +338,7 @@ void build_cells(const TriMesh& m, const TriTopology& t, const ExtractOptions& o
     choose_kept_points(m, cos_corner, bnext, bprev, ov);
     const std::vector<int> thin = collect_all_corners(ov);
     if (thin.empty()) break;
-    merge_thin_cells(thin, round, ov, report);
+    merge_thin_cells(t, thin, round, ov, report);
   }
   // A point kept late (above) may sit on a neighbour's loop: recollect everything once.
   for (int c = 0; c < static_cast<int>(ov.cell_piece.size()); ++c) collect_corners(ov, c, ov.corners[c]);

@@ -411,9 +411,85 @@ TriMesh make_genus2(int resolution) {
   return m;
 }
 
+namespace {
+
+// A square grid over the integer rectangle [0, nu]×[0, nv] lifted by `at(i, j)`, each cell split
+// along its (0,0)–(1,1) diagonal, or the other one where `anti(i, j)`; `flip` reverses the
+// orientation.
+void add_grid(int nu, int nv, const std::function<Vec3(int, int)>& at, bool flip, TriMesh& m,
+              const std::function<bool(int, int)>& anti = {}) {
+  const int base = m.num_vertices();
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i) m.V.push_back(at(i, j));
+  auto id = [&](int i, int j) { return base + j * (nu + 1) + i; };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      std::array<int, 3> t1{id(i, j), id(i + 1, j), id(i + 1, j + 1)}, t2{id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+      if (anti && anti(i, j)) t1 = {id(i, j), id(i + 1, j), id(i, j + 1)}, t2 = {id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)};
+      if (flip) std::swap(t1[1], t1[2]), std::swap(t2[1], t2[2]);
+      m.F.push_back(t1);
+      m.F.push_back(t2);
+    }
+}
+
+}  // namespace
+
+TriMesh make_folded_plate(double w, int n, double angle_deg) {
+  n = std::max(2, n + (n & 1));  // even: the crease x = 0 is a grid line
+  const double h = 2 * w / n, slope = std::tan(angle_deg * kPi / 360.0);
+  TriMesh m;
+  add_grid(n, n, [&](int i, int j) {
+    const double x = -w + i * h, y = -w + j * h;
+    return Vec3(x, y, slope * std::abs(x) + 0.15 * y * y / w);
+  }, false, m);
+  return m;
+}
+
+TriMesh make_box(double a, double b, double c, int n, bool open) {
+  const double h = std::min({a, b, c}) / std::max(1, n);
+  const int na = std::max(1, int(std::lround(a / h))), nb = std::max(1, int(std::lround(b / h))),
+            nc = std::max(1, int(std::lround(c / h)));
+  const double ha = a / na, hb = b / nb, hc = c / nc;
+  TriMesh m;
+  // Each side from integer grid coordinates, so shared edges agree bit for bit (welded below).
+  auto P = [&](int i, int j, int k) { return Vec3(i * ha, j * hb, k * hc); };
+  add_grid(na, nb, [&](int i, int j) { return P(i, j, 0); }, true, m);    // bottom, −z
+  if (!open) add_grid(na, nb, [&](int i, int j) { return P(i, j, nc); }, false, m);  // top, +z
+  add_grid(na, nc, [&](int i, int k) { return P(i, 0, k); }, false, m);   // front, −y
+  add_grid(na, nc, [&](int i, int k) { return P(i, nb, k); }, true, m);   // back, +y
+  add_grid(nb, nc, [&](int j, int k) { return P(0, j, k); }, true, m);    // left, −x
+  add_grid(nb, nc, [&](int j, int k) { return P(na, j, k); }, false, m);  // right, +x
+  return weld_exact(m);
+}
+
+TriMesh make_l_roof(double w, int n) {
+  n = std::max(2, n + (n & 1));  // even: the ridges x, y = w/2 are grid lines
+  const double h = w / n;
+  // Wing A along x (ridge y = w/2), wing B along y (ridge x = w/2); over the square where they
+  // meet the higher roof wins: valleys on the diagonals through the ridges' crossing.
+  auto z = [&](double x, double y) {
+    const double za = 0.5 * (w / 2 - std::abs(y - w / 2)), zb = 0.5 * (w / 2 - std::abs(x - w / 2));
+    if (x <= w && y <= w) return std::max(za, zb);
+    return x <= w ? zb : za;
+  };
+  TriMesh m;
+  // The L as three squares of n×n cells, from integer grid coordinates (welded exactly); in the
+  // corner square the cells are split along the valleys' directions.
+  const int half = n / 2;
+  for (auto [i0, j0] : {std::pair{0, 0}, std::pair{n, 0}, std::pair{0, n}}) {
+    auto at = [&, i0 = i0, j0 = j0](int i, int j) {
+      const double x = (i0 + i) * h, y = (j0 + j) * h;
+      return Vec3(x, y, z(x, y));
+    };
+    auto anti = [&, i0 = i0, j0 = j0](int i, int j) { return i0 == 0 && j0 == 0 && ((i < half) != (j < half)); };
+    add_grid(n, n, at, false, m, anti);
+  }
+  return weld_exact(m);
+}
+
 std::vector<std::string> generator_names() {
   return {"sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid", "monkey_saddle",
-          "roof", "schwarz_p", "canopy", "genus2"};
+          "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof"};
 }
 
 TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
@@ -448,6 +524,13 @@ TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   if (name == "schwarz_p") return make_schwarz_p(n);
   if (name == "canopy") return make_canopy(o.scale, n);
   if (name == "genus2") return make_genus2(n);
+  if (name == "folded_plate") {
+    if (!(o.angle > 0 && o.angle < 180)) throw InvalidInput("generate: angle must be in (0, 180) degrees", "angle");
+    return make_folded_plate(o.scale, n, o.angle);
+  }
+  if (name == "box") return make_box(2 * o.scale, o.scale, o.scale, n, true);
+  if (name == "cube") return make_box(o.scale, o.scale, o.scale, n, false);
+  if (name == "l_roof") return make_l_roof(o.scale, n);
   std::string known;
   for (const auto& s : generator_names()) known += (known.empty() ? "" : ", ") + s;
   throw InvalidInput("generate: unknown shape '" + name + "' (known: " + known + ")", "shape");

@@ -14,10 +14,11 @@ struct GeneratorOptions {
   double major_radius = 3.0;  //!< torus R
   double height = 2.0;   //!< cylinder height, patch extents
   double scale = 1.0;    //!< patch half-width for saddles / roofs
+  double angle = 60.0;   //!< folded_plate: angle between the two sides' normals at the crease (degrees)
 };
 
 //! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
-//! schwarz_p, canopy, genus2. Throws InvalidInput for an unknown name, resolution outside
+//! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof. Throws InvalidInput for an unknown name, resolution outside
 //! [1, 4096], a non-positive size, or a torus with radius ≥ major_radius. How the options map:
 //!   sphere     make_sphere(radius, resolution)
 //!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
@@ -25,6 +26,10 @@ struct GeneratorOptions {
 //!   cylinder   make_cylinder(radius, height, resolution, rows so triangles are near-equilateral)
 //!   hyperbolic_paraboloid, monkey_saddle, roof, canopy: (scale, resolution)
 //!   schwarz_p, genus2: (resolution)
+//!   folded_plate  make_folded_plate(scale, resolution, angle)
+//!   box           make_box(2·scale, scale, scale, resolution, open top)
+//!   cube          make_box(scale, scale, scale, resolution, closed)
+//!   l_roof        make_l_roof(scale, resolution)
 //! All meshes are manifold, welded, consistently oriented (CCW seen from the side the normal
 //! points to: outward for closed shapes, +z for height fields), with near-equilateral triangles
 //! and valence 6 almost everywhere (so their TPI duals are hexagon-dominant).
@@ -68,6 +73,19 @@ TriMesh make_canopy(double half_width, int n);
 //! clamp(round(log2(resolution/4)), 1, 6) times (resolution 32 → 3 levels, 6400 faces), then bent
 //! by z += 0.1·(x² + y²) so no region is flat. No closed-form curvature; outward normal, χ = −2.
 TriMesh make_genus2(int resolution);
+
+//! Shapes with creases (feature curves), on square grids of spacing 2w/n split into right
+//! triangles, so every crease runs along mesh edges:
+//! z = tan(angle/2)·|x| + 0.15·y²/w on [−w, w]²: one straight crease on x = 0 where the normals
+//! of the two sides differ by `angle` (the y² term curves both sides a little). χ = 1.
+TriMesh make_folded_plate(double half_width, int n, double angle_deg);
+//! The box [0, a]×[0, b]×[0, c], outward normals, 90° creases on its 12 (open: 8) edges; `open`
+//! leaves out the top (z = c): χ = 1 with one boundary loop, else χ = 2. Grid spacing
+//! min(a, b, c)/n, rounded so every side is a whole number of cells.
+TriMesh make_box(double a, double b, double c, int n, bool open);
+//! L-shaped roof over [0, 2w]² minus [w, 2w]²: two gabled wings of slope 0.5 whose ridges cross
+//! over the corner square, where valley creases run along its diagonals. χ = 1.
+TriMesh make_l_roof(double w, int n);
 
 //! `levels` rounds of Loop subdivision (×4 triangles each): Warren's β inside, the cubic
 //! B-spline rule on boundary loops. Turns a real mesh into a bigger one of the same smooth shape

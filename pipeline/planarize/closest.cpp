@@ -84,7 +84,8 @@ struct SurfaceProjector::Impl {
   ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
 };
 
-SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Impl>()) {
+SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::array<int, 2>>& feature_edges)
+    : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.triangles.primitives.reserve(m.F.size());
   std::vector<std::vector<int>> vertex_triangles(m.V.size());
@@ -130,6 +131,9 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m) : impl_(std::make_unique<Im
   for (const auto& [e, c] : count)
     if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0)
       I.segments.primitives.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
+  for (const auto& [a, b] : feature_edges)
+    if (a >= 0 && b >= 0 && a < m.num_vertices() && b < m.num_vertices() && (m.V[a] - m.V[b]).squaredNorm() > 0)
+      I.segments.primitives.emplace_back(to_point(m.V[a]), to_point(m.V[b]));
   if (!I.segments.primitives.empty()) I.segments.build();
 }
 

@@ -1,7 +1,9 @@
 // Closest points on the input surface and on its boundary polyline for planarization (stage 8,
 // docs/planarization.md); the CGAL AABB trees live only in closest.cpp.
 #pragma once
+#include <array>
 #include <memory>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -17,8 +19,10 @@ struct ClosestHint {
 class SurfaceProjector {
  public:
   //! Builds an AABB tree over the non-degenerate triangles of `reference` and one over its
-  //! boundary edges (half-edges without twin). Throws InvalidInput if no triangle is usable.
-  explicit SurfaceProjector(const TriMesh& reference);
+  //! boundary edges (half-edges without twin) and `feature_edges` (vertex pairs of `reference`):
+  //! the polylines that boundary and feature vertices stay on. Throws InvalidInput if no
+  //! triangle is usable.
+  explicit SurfaceProjector(const TriMesh& reference, const std::vector<std::array<int, 2>>& feature_edges = {});
   ~SurfaceProjector();
   SurfaceProjector(const SurfaceProjector&) = delete;
   SurfaceProjector& operator=(const SurfaceProjector&) = delete;

@@ -201,6 +201,8 @@ class GaussNewton {
       if (j - i == 1) is_boundary_[undirected[i].first] = is_boundary_[undirected[i].second] = 1;
       i = j;
     }
+    for (int v : opt_.feature_vertices)
+      if (v >= 0 && v < mesh_.num_vertices()) is_boundary_[v] = 1;
     const bool any = std::find(is_boundary_.begin(), is_boundary_.end(), 1) != is_boundary_.end();
     use_boundary_ = opt_.use_boundary && any && projector_.has_boundary() && opt_.w_boundary > 0;
   }

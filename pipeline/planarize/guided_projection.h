@@ -41,6 +41,7 @@ struct GuidedProjectionOptions {
   bool snap_boundary = true;           //!< boundary vertices onto the input boundary after each step
   bool use_boundary = true;            //!< keep boundary vertices on the input boundary at all
   std::vector<int> fixed_vertices;
+  std::vector<int> feature_vertices;  //!< kept on the projector's polylines, as boundary vertices
   //! Flop budget of one factorisation (the analysis predicts it); above it the solver stops
   //! before its first step and says so (too_large). 0: no limit.
   double max_factor_flops = 0;

@@ -312,6 +312,8 @@ class Solver {
     is_boundary_.assign(n_, 0);
     for (const auto& [e, c] : count)
       if (c == 1) is_boundary_[e.first] = is_boundary_[e.second] = 1;
+    for (int v : opt_.feature_vertices)
+      if (v >= 0 && v < n_) is_boundary_[v] = 1;  // kept on the feature polylines
     num_boundary_ = int(std::count(is_boundary_.begin(), is_boundary_.end(), 1));
     use_boundary_ = num_boundary_ > 0 && projector_.has_boundary() && opt_.w_boundary > 0;
     // neighbours_ holds each directed face edge; keep each undirected edge once.

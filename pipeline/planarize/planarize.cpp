@@ -72,6 +72,7 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
   g.snap_boundary = opt.snap_boundary;
   g.use_boundary = opt.w_boundary > 0;
   g.fixed_vertices = opt.fixed_vertices;
+  g.feature_vertices = opt.feature_vertices;
   g.max_factor_flops = opt.projection_max_flops;
   if (opt.exact_planes) {
     g.tolerance_absolute = 0;
@@ -188,7 +189,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
   validate(mesh, reference, opt);
-  const SurfaceProjector projector(reference);
+  const SurfaceProjector projector(reference, opt.feature_segments);
   const bool soft_only = opt.solver == PlanarizeSolver::LocalGlobal;
   // Without holding, guided projection can only undo steps that leave the distance limit, so it
   // starts from the soft solver's own compromise there (and never ends worse than it).

@@ -72,6 +72,10 @@ struct PlanarizeOptions {
   int anderson_depth = 5;         //!< Anderson acceleration history (0: plain local/global)
   bool snap_boundary = true;      //!< project boundary vertices onto the input boundary polyline after every step
   std::vector<int> fixed_vertices;  //!< vertices that must not move
+  //! Vertices on a feature curve of the input: kept on the feature polylines (as boundary
+  //! vertices on the boundary), which are `feature_segments` (vertex pairs of the reference).
+  std::vector<int> feature_vertices;
+  std::vector<std::array<int, 2>> feature_segments;
 };
 
 //! Valid values of PlanarizeOptions (core/option_range.h), by request-parameter name. The bounds

@@ -1,0 +1,180 @@
+// Feature curves through the whole pipeline on generated shapes with creases: the output covers
+// every crease with edges, no face bends over one (all its vertices on one side), vertices stay on
+// the piecewise-planar surfaces, and the flatness guarantee still holds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "features/features.h"
+#include "generate/generators.h"
+#include "pipeline.h"
+
+using namespace dupin;
+
+namespace {
+
+struct Plane {
+  Vec3 n;
+  double d;  // n·x = d
+};
+
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+  return (p - (a + t * ab)).norm();
+}
+
+double diagonal(const TriMesh& m) {
+  Vec3 lo = m.V[0], hi = m.V[0];
+  for (const auto& p : m.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+PipelineResult remesh(const TriMesh& m, bool features = true) {
+  PipelineOptions opt;
+  opt.features.detect = features;
+  return run_pipeline(to_poly_mesh(m), opt);
+}
+
+// Input crease edges sampled at 1/4, 1/2, 3/4: each sample lies on an output edge whose both ends
+// are on the creases. Returns the number of samples not covered.
+int uncovered_crease_samples(const TriMesh& in, const PolyMesh& out, double eps) {
+  const TriTopology t = build_topology(in);
+  const auto creases = detect_feature_curves(in, t).edge_list(in, t);
+  auto on_crease = [&](const Vec3& p) {
+    for (auto [a, b] : creases)
+      if (segment_distance(p, in.V[a], in.V[b]) < eps) return true;
+    return false;
+  };
+  std::vector<std::pair<Vec3, Vec3>> crease_edges;
+  for (const auto& f : out.F)
+    for (size_t i = 0; i < f.size(); ++i) {
+      const Vec3 &p = out.V[f[i]], &q = out.V[f[(i + 1) % f.size()]];
+      if (on_crease(p) && on_crease(q)) crease_edges.push_back({p, q});
+    }
+  int uncovered = 0;
+  for (auto [a, b] : creases)
+    for (double s : {0.25, 0.5, 0.75}) {
+      const Vec3 x = (1 - s) * in.V[a] + s * in.V[b];
+      bool covered = false;
+      for (const auto& [p, q] : crease_edges) covered = covered || segment_distance(x, p, q) < eps;
+      uncovered += !covered;
+    }
+  return uncovered;
+}
+
+// Faces not lying in one of the pieces' planes (a face bent over a crease lies in none).
+int faces_off_every_plane(const PolyMesh& out, const std::vector<Plane>& planes, double eps) {
+  int bad = 0;
+  for (const auto& f : out.F) {
+    bool in_one = false;
+    for (const auto& pl : planes) {
+      bool all = true;
+      for (int v : f) all = all && std::abs(pl.n.dot(out.V[v]) - pl.d) < eps;
+      in_one = in_one || all;
+    }
+    bad += !in_one;
+  }
+  return bad;
+}
+
+// Vertices off the union of the planes (within the box [lo, hi]).
+int vertices_off_surface(const PolyMesh& out, const std::vector<Plane>& planes, double eps) {
+  int off = 0;
+  for (const auto& x : out.V) {
+    bool on = false;
+    for (const auto& pl : planes) on = on || std::abs(pl.n.dot(x) - pl.d) < eps;
+    off += !on;
+  }
+  return off;
+}
+
+std::vector<Plane> box_planes(double a, double b, double c, bool open) {
+  std::vector<Plane> p{{Vec3::UnitX(), 0}, {Vec3::UnitX(), a}, {Vec3::UnitY(), 0},
+                       {Vec3::UnitY(), b}, {Vec3::UnitZ(), 0}};
+  if (!open) p.push_back({Vec3::UnitZ(), c});
+  return p;
+}
+
+void expect_flat_and_crease_true(const TriMesh& in, const PipelineResult& r, const std::vector<Plane>& planes,
+                                 const std::string& name) {
+  const double diag = diagonal(in), eps = 1e-6 * diag;
+  EXPECT_EQ(uncovered_crease_samples(in, r.mesh, eps), 0) << name;
+  EXPECT_EQ(faces_off_every_plane(r.mesh, planes, eps), 0) << name;
+  EXPECT_EQ(vertices_off_surface(r.mesh, planes, eps), 0) << name;
+  EXPECT_LE(r.statistics.distance.max, 0.1) << name;  // percent of the diagonal
+  EXPECT_EQ(r.flatness.faces_above, 0) << name;
+}
+
+}  // namespace
+
+TEST(PipelineFeatures, OpenBoxKeepsItsEdges) {
+  const TriMesh in = make_box(2, 1, 1, 24, true);
+  const PipelineResult r = remesh(in);
+  expect_flat_and_crease_true(in, r, box_planes(2, 1, 1, true), "open box");
+  // Without features the edges are chamfered by bent or off-surface cells.
+  const PipelineResult plain = remesh(in, false);
+  EXPECT_GT(faces_off_every_plane(plain.mesh, box_planes(2, 1, 1, true), 1e-6 * diagonal(in)), 0);
+}
+
+TEST(PipelineFeatures, ClosedCubeKeepsItsEdgesAndCorners) {
+  const TriMesh in = make_box(1, 1, 1, 20, false);
+  const PipelineResult r = remesh(in);
+  expect_flat_and_crease_true(in, r, box_planes(1, 1, 1, false), "cube");
+  // Every cube corner is an output vertex.
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 corner((i & 1) ? 1 : 0, (i & 2) ? 1 : 0, (i & 4) ? 1 : 0);
+    double best = 1e9;
+    for (const auto& x : r.mesh.V) best = std::min(best, (x - corner).norm());
+    EXPECT_LT(best, 1e-9) << "corner " << i;
+  }
+}
+
+TEST(PipelineFeatures, LShapedRoofValleysAndRidges) {
+  const double w = 1;
+  const TriMesh in = make_l_roof(w, 24);
+  const std::vector<Plane> planes{{Vec3(0, -0.5, 1).normalized(), 0},
+                                  {Vec3(0, 0.5, 1).normalized(), 0.5 * w / Vec3(0, 0.5, 1).norm()},
+                                  {Vec3(-0.5, 0, 1).normalized(), 0},
+                                  {Vec3(0.5, 0, 1).normalized(), 0.5 * w / Vec3(0.5, 0, 1).norm()}};
+  const PipelineResult r = remesh(in);
+  expect_flat_and_crease_true(in, r, planes, "l_roof");
+}
+
+TEST(PipelineFeatures, FoldedPlateNoFaceStraddlesTheFold) {
+  for (double angle : {30.0, 60.0, 90.0}) {
+    const TriMesh in = make_folded_plate(1, 40, angle);
+    PipelineOptions opt;
+    opt.features.angle_deg = std::min(30.0, angle - 5);
+    const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
+    const double eps = 1e-6 * diagonal(in);
+    // The fold is a parabola (z = 0.15 y² on x = 0): the output follows it with chords between the
+    // cells' crossings, a sagitta of about 1e-4 of the diagonal.
+    EXPECT_EQ(uncovered_crease_samples(in, r.mesh, 1e-3 * diagonal(in)), 0) << angle;
+    int straddling = 0;
+    for (const auto& f : r.mesh.F) {
+      bool neg = false, pos = false;
+      for (int v : f) neg = neg || r.mesh.V[v].x() < -eps, pos = pos || r.mesh.V[v].x() > eps;
+      straddling += neg && pos;
+    }
+    EXPECT_EQ(straddling, 0) << angle;
+    // At 90° one small quad where the curved fold meets the boundary stays at 1.4 × the
+    // tolerance (and is listed in the warnings); every other face is flat to it.
+    EXPECT_LE(r.flatness.faces_above, angle < 90 ? 0 : 1) << angle;
+    EXPECT_LE(r.statistics.distance.max, 0.5) << angle;
+    // Mostly hexagons still.
+    EXPECT_GT(r.statistics.structure.faces_by_degree.at(6), 0.8 * r.statistics.structure.num_faces) << angle;
+  }
+}
+
+TEST(PipelineFeatures, DetectionOffLeavesSmoothShapesUnchanged) {
+  // No crease on a smooth shape: the features stage changes nothing.
+  const TriMesh in = generate_shape("roof");
+  PipelineOptions on, off;
+  off.features.detect = false;
+  const PipelineResult a = run_pipeline(to_poly_mesh(in), on), b = run_pipeline(to_poly_mesh(in), off);
+  ASSERT_EQ(a.mesh.num_vertices(), b.mesh.num_vertices());
+  for (int v = 0; v < a.mesh.num_vertices(); ++v) EXPECT_EQ(a.mesh.V[v], b.mesh.V[v]);
+}
