@@ -271,6 +271,7 @@ components:
         type:
           type: string
           enum: [hex_convex, hex_rectangular, hex_concave, pentagon, heptagon, polygon, boundary_cell]
+          description: "a face with a boundary edge (shared with no other face) is a boundary_cell whatever its degree or shape; any other face is a pentagon, heptagon, other polygon or a hexagon by its shape in its best-fit plane (concave: an interior angle above 190 degrees; rectangular: two angles within 10 degrees of 180; else convex). statistics.structure.face_types counts these same types."
         curvature:
           type: string
     RemeshResponse:
@@ -285,7 +286,25 @@ components:
             $ref: "#/components/schemas/FaceInfo"
         statistics:
           type: object
-          description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates; flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative, faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}"
+          description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates (planarity_mean/max in percent, plane_distance_max in multiples of a face's mean edge length); flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative (fractions of each face's diameter), faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}"
+          properties:
+            structure:
+              type: object
+              properties:
+                face_types:
+                  type: object
+                  description: "number of faces of each type (every one of hex_convex, hex_rectangular, hex_concave, pentagon, heptagon, polygon, boundary_cell, zeros included): the faces' own type values counted, so they sum to num_faces; num_interior_faces is num_faces minus boundary_cell"
+                  additionalProperties:
+                    type: integer
+                convex_hex:
+                  type: integer
+                  description: face_types.hex_convex (interior hexagons only)
+                rectangular_hex:
+                  type: integer
+                  description: face_types.hex_rectangular (interior hexagons only)
+                concave_hex:
+                  type: integer
+                  description: face_types.hex_concave (interior hexagons only)
         validation:
           type: object
           required: [input_vertices, input_faces, output_vertices, output_faces, repairs]

@@ -12,6 +12,8 @@ nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face) {
   };
   const auto& st = s.structure;
   const auto& d = s.distance;
+  json face_types = json::object();
+  for (int t = 0; t < kNumFaceTypes; ++t) face_types[to_string(FaceType(t))] = st.faces_by_type[t];
   json j = {
       {"structure",
        {{"faces_by_degree", degree_map(st.faces_by_degree)},
@@ -21,9 +23,11 @@ nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face) {
         {"num_non_hex", st.num_non_hex},
         {"num_interior_faces", st.num_interior_faces},
         {"num_interior_non_hex", st.num_interior_non_hex},
-        {"convex_hex", st.convex_hex},
-        {"rectangular_hex", st.rectangular_hex},
-        {"concave_hex", st.concave_hex},
+        {"face_types", face_types},
+        // the interior hexagons of face_types, under their older names
+        {"convex_hex", st.count(FaceType::HexConvex)},
+        {"rectangular_hex", st.count(FaceType::HexRectangular)},
+        {"concave_hex", st.count(FaceType::HexConcave)},
         {"euler_characteristic", st.euler_characteristic},
         {"boundary_loops", st.boundary_loops},
         {"manifold", st.manifold}}},

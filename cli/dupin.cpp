@@ -126,19 +126,32 @@ int cmd_generate(const Args& a) {
   return kOk;
 }
 
-void print_statistics(const PipelineResult& r) {
+// The summary; every distance carries its unit (model units, or percent of the bbox diagonal).
+void print_statistics(const PipelineResult& r, bool flatness) {
   const auto& s = r.statistics;
-  std::printf("faces %d (non-hex %d, convex %d, rectangular %d, concave %d), vertices %d, singularities %d\n",
-              s.structure.num_faces, s.structure.num_non_hex, s.structure.convex_hex, s.structure.rectangular_hex,
-              s.structure.concave_hex, s.structure.num_vertices, r.num_singularities);
+  std::printf("faces %d (", s.structure.num_faces);
+  for (int t = 0; t < kNumFaceTypes; ++t)
+    std::printf("%s%d %s", t ? ", " : "", s.structure.faces_by_type[t], to_string(FaceType(t)));
+  std::printf("; non-hex %d), vertices %d, singularities %d\n", s.structure.num_non_hex, s.structure.num_vertices,
+              r.num_singularities);
   std::printf("faces by degree:");
   for (auto& [d, n] : s.structure.faces_by_degree) std::printf(" %d:%d", d, n);
   std::printf("\ninterior vertices by degree:");
   for (auto& [d, n] : s.structure.interior_vertices_by_degree) std::printf(" %d:%d", d, n);
   std::printf("\nplanarity %% mean %.4f max %.4f, faces <= 1%%: %.1f%%\n", s.planarity_mean, s.planarity_max,
               100.0 * s.fraction_planar);
-  std::printf("distance %% of bbox diagonal: mean %.4f rms %.4f max (Hausdorff) %.4f\n", s.distance.mean,
-              s.distance.rms, s.distance.max);
+  std::printf("distance to the input: mean %.4f %% rms %.4f %% max (Hausdorff) %.4f %% of the bbox diagonal\n",
+              s.distance.mean, s.distance.rms, s.distance.max);
+  if (flatness) {
+    const auto& fl = r.flatness;
+    std::printf("flatness: max plane distance %.4g model units (%.4g of its face's diameter), mean %.4g model units; ",
+                fl.max, fl.max_relative, fl.mean);
+    if (fl.tolerance > 0)
+      std::printf("tolerance %.4g model units", fl.tolerance);
+    else
+      std::printf("tolerance %.4g of each face's diameter", fl.tolerance_relative);
+    std::printf(", %d of %d faces above it\n", fl.faces_above, s.structure.num_faces);
+  }
   std::printf("euler %d, boundary loops %d, manifold %s\n", s.structure.euler_characteristic,
               s.structure.boundary_loops, s.structure.manifold ? "yes" : "no");
   double total = 0;
@@ -169,7 +182,7 @@ int cmd_remesh(const Args& a) {
     rep << api::result_to_json(r, false, true).dump(2) << "\n";
     if (!rep) throw IOError("cannot write report " + a.get("report"));
   }
-  print_statistics(r);
+  print_statistics(r, true);
   return kOk;
 }
 
@@ -203,7 +216,7 @@ int cmd_measure(const Args& a) {
   } else {
     PipelineResult r;
     r.statistics = s;
-    print_statistics(r);
+    print_statistics(r, false);
   }
   return kOk;
 }

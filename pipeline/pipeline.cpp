@@ -9,19 +9,6 @@
 
 namespace dupin {
 
-const char* to_string(FaceType t) {
-  switch (t) {
-    case FaceType::HexConvex: return "hex_convex";
-    case FaceType::HexRectangular: return "hex_rectangular";
-    case FaceType::HexConcave: return "hex_concave";
-    case FaceType::Pentagon: return "pentagon";
-    case FaceType::Heptagon: return "heptagon";
-    case FaceType::OtherPolygon: return "polygon";
-    case FaceType::BoundaryCell: return "boundary_cell";
-  }
-  return "polygon";
-}
-
 namespace {
 
 class StageTimer {
@@ -63,24 +50,11 @@ class StageTimer {
 struct ComponentOutput {
   PolyMesh mesh;
   std::vector<double> planarity_before;
-  std::vector<FaceType> face_type;
   std::vector<CurvatureClass> face_class;
   int singularities = 0;
   CurvatureResult curvature;  //!< of the component's triangles (dupin only)
   PlanarizeReport planarize;  //!< empty unless the planarize stage ran
 };
-
-FaceType type_from_degree(int degree, bool boundary, HexShape shape) {
-  if (boundary) return FaceType::BoundaryCell;
-  if (degree == 5) return FaceType::Pentagon;
-  if (degree == 7) return FaceType::Heptagon;
-  if (degree != 6) return FaceType::OtherPolygon;
-  switch (shape) {
-    case HexShape::Rectangular: return FaceType::HexRectangular;
-    case HexShape::Concave: return FaceType::HexConcave;
-    default: return FaceType::HexConvex;
-  }
-}
 
 ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
                            StageTimer& stage, std::vector<std::string>& warnings) {
@@ -94,10 +68,7 @@ ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const Pipelin
     warnings.push_back(w.str());
   }
   out.mesh = std::move(tpi.mesh);
-  for (int f = 0; f < out.mesh.num_faces(); ++f) {
-    out.face_type.push_back(type_from_degree(int(out.mesh.F[f].size()), false, classify_hex_shape(out.mesh, f)));
-    out.face_class.push_back(CurvatureClass::Planar);
-  }
+  out.face_class.assign(out.mesh.num_faces(), CurvatureClass::Planar);
   return out;
 }
 
@@ -138,12 +109,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   } else {
     out.mesh = std::move(shaped);
   }
-  for (int f = 0; f < out.mesh.num_faces(); ++f) {
-    const auto& info = hex.face_info[f];
-    out.face_type.push_back(type_from_degree(int(out.mesh.F[f].size()), info.boundary,
-                                             classify_hex_shape(out.mesh, f)));
-    out.face_class.push_back(info.curvature);
-  }
+  for (int f = 0; f < out.mesh.num_faces(); ++f) out.face_class.push_back(hex.face_info[f].curvature);
   out.curvature = std::move(curvature);
   return out;
 }
@@ -229,7 +195,6 @@ void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResu
     merged.F.push_back(std::move(f));
   }
   r.planarity_before.insert(r.planarity_before.end(), out.planarity_before.begin(), out.planarity_before.end());
-  r.face_type.insert(r.face_type.end(), out.face_type.begin(), out.face_type.end());
   r.face_class.insert(r.face_class.end(), out.face_class.begin(), out.face_class.end());
   r.num_singularities += out.singularities;
   r.flatness.projection_iterations += out.planarize.projection_iterations;
@@ -322,6 +287,7 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
 
 // The per-face results read off the statistics, in model units.
 void per_face_measures(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
+  r.face_type = r.statistics.face_type;
   for (auto& fp : r.statistics.face_planarity) r.planarity.push_back(fp.mean_percent);
   r.surface_distance = r.statistics.distance.face_max;
   measure_flatness(r, opt, scale);

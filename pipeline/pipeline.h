@@ -55,10 +55,6 @@ constexpr std::span<const OptionRange<PipelineOptions>> option_ranges<PipelineOp
   return kPipelineOptionRanges;
 }
 
-//! Per-face type in the result.
-enum class FaceType : uint8_t { HexConvex, HexRectangular, HexConcave, Pentagon, Heptagon, OtherPolygon, BoundaryCell };
-const char* to_string(FaceType t);
-
 struct StageTime {
   std::string stage;
   double seconds = 0;
@@ -88,7 +84,7 @@ struct PipelineResult {
     //! exact_planes: vertices put on their planes' intersection, and those left in place
     int exact_vertices = 0, exact_ill_conditioned = 0, exact_over_determined = 0;
   } flatness;
-  std::vector<FaceType> face_type;        //!< #F
+  std::vector<FaceType> face_type;        //!< #F (classify_faces), the types statistics.structure counts
   std::vector<CurvatureClass> face_class; //!< #F curvature class at the face's cell
   MeshStatistics statistics;              //!< measured against the validated input
   ValidationReport validation;

@@ -41,6 +41,10 @@ TEST(ApiStatisticsJson, CarriesEveryField) {
   EXPECT_EQ(j["structure"]["manifold"], true);
   for (const char* k : {"convex_hex", "rectangular_hex", "concave_hex", "num_interior_non_hex"})
     EXPECT_TRUE(j["structure"].contains(k)) << k;
+  // Every type by name, zeros too: the ring of eight quads touches the boundary, the centre does not.
+  EXPECT_EQ(j["structure"]["face_types"],
+            (nlohmann::json{{"hex_convex", 0}, {"hex_rectangular", 0}, {"hex_concave", 0}, {"pentagon", 0},
+                            {"heptagon", 0}, {"polygon", 1}, {"boundary_cell", 8}}));
   for (const char* k : {"mean", "rms", "max", "mean_out_to_in", "max_out_to_in", "mean_in_to_out", "max_in_to_out"})
     EXPECT_TRUE(j["distance"][k].is_number()) << k;
   EXPECT_EQ(j["distance"]["max"].get<double>(), s.distance.max);

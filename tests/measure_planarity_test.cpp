@@ -158,7 +158,13 @@ TEST(Structure, HexFlower) {
   EXPECT_EQ(s.num_non_hex, 0);
   EXPECT_EQ(s.num_interior_faces, 1);  // the centre: each of the ring has two boundary edges
   EXPECT_EQ(s.num_interior_non_hex, 0);
-  EXPECT_EQ(s.convex_hex, 7);
+  // The ring's faces have boundary edges: boundary cells, whatever their shape.
+  EXPECT_EQ(s.count(FaceType::HexConvex), 1);
+  EXPECT_EQ(s.count(FaceType::BoundaryCell), 6);
+  std::vector<FaceType> types;
+  measure_structure(m, &types);
+  EXPECT_EQ(types, classify_faces(m));
+  EXPECT_EQ(types[0], FaceType::HexConvex);
   EXPECT_EQ(s.euler_characteristic, 24 - 30 + 7);
   EXPECT_EQ(s.boundary_loops, 1);
 }
@@ -186,22 +192,17 @@ TEST(Structure, HexagonShapes) {
   auto shape = [](std::vector<Vec2> q) {
     std::vector<Vec3> V;
     for (const auto& p : q) V.emplace_back(p.x(), p.y(), 0.01 * p.x() * p.y());  // slightly bent
-    return measure_structure(one_face(V));
+    return classify_hex_shape(one_face(V), 0);
   };
-  auto convex = shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {0, 2}, {-1, 1}});
-  EXPECT_EQ(convex.convex_hex, 1);
-  auto brick = shape({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}});
-  EXPECT_EQ(brick.rectangular_hex, 1);
-  auto concave = shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {1, 1}, {0, 2}});
-  EXPECT_EQ(concave.concave_hex, 1);
-  EXPECT_EQ(concave.convex_hex + concave.rectangular_hex, 0);
+  EXPECT_EQ(shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {0, 2}, {-1, 1}}), HexShape::Convex);
+  EXPECT_EQ(shape({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}), HexShape::Rectangular);
+  EXPECT_EQ(shape({{0, 0}, {2, 0}, {3, 1}, {2, 2}, {1, 1}, {0, 2}}), HexShape::Concave);
   // A brick whose straight angles bend a little past 180° (5°) is still a brick; at 15° reflex
   // it is concave.
   for (double deg : {5.0, 15.0}) {
     const double h = std::tan(0.5 * deg * M_PI / 180.0);  // middle angles become 180° + deg
     auto bent = shape({{0, 0}, {1, h}, {2, 0}, {2, 1}, {1, 1 - h}, {0, 1}});
-    EXPECT_EQ(bent.rectangular_hex, deg < 10 ? 1 : 0) << deg;
-    EXPECT_EQ(bent.concave_hex, deg < 10 ? 0 : 1) << deg;
+    EXPECT_EQ(bent, deg < 10 ? HexShape::Rectangular : HexShape::Concave) << deg;
   }
 }
 

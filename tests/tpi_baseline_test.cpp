@@ -51,7 +51,7 @@ TEST(Tpi, SpherePlanarClosedDual) {
   EXPECT_EQ(s.euler_characteristic, 2);
   EXPECT_EQ(s.boundary_loops, 0);
   EXPECT_EQ(s.faces_by_degree, (std::map<int, int>{{5, 12}, {6, m.num_vertices() - 12}}));
-  EXPECT_EQ(s.convex_hex, m.num_vertices() - 12);
+  EXPECT_EQ(s.count(FaceType::HexConvex), m.num_vertices() - 12);
   EXPECT_GT(r.max_offset, 0);
   EXPECT_LT(r.max_offset, 1.0);  // on a sphere each dual vertex sits just above its triangle
   // Faces run CCW seen from outside: the fan-triangulated dual has positive signed volume.

@@ -83,6 +83,41 @@ HexShape classify_polygon(const std::vector<Vec3>& P) {
   return HexShape::Convex;
 }
 
+// Every directed edge (tail, head) of a polygon mesh, with how many faces use it.
+using DirectedEdges = std::unordered_map<uint64_t, int>;
+uint64_t edge_key(int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); }
+
+DirectedEdges directed_edges(const PolyMesh& m) {
+  DirectedEdges directed;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const auto& F = m.F[f];
+    for (size_t i = 0; i < F.size(); ++i) {
+      if (F[i] < 0 || F[i] >= m.num_vertices())
+        throw InvalidInput("measure: face " + std::to_string(f) + " has vertex index " + std::to_string(F[i]) +
+                               " out of range", "faces[" + std::to_string(f) + "]");
+      ++directed[edge_key(F[i], F[(i + 1) % F.size()])];
+    }
+  }
+  return directed;
+}
+
+std::vector<FaceType> classify_faces(const PolyMesh& m, const DirectedEdges& directed) {
+  std::vector<FaceType> types(m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const auto& F = m.F[f];
+    bool boundary = false;
+    for (size_t i = 0; i < F.size() && !boundary; ++i) boundary = !directed.count(edge_key(F[(i + 1) % F.size()], F[i]));
+    FaceType& t = types[f];
+    if (boundary) t = FaceType::BoundaryCell;
+    else if (F.size() == 5) t = FaceType::Pentagon;
+    else if (F.size() == 7) t = FaceType::Heptagon;
+    else if (F.size() != 6) t = FaceType::OtherPolygon;
+    else if (const HexShape h = classify_polygon(face_points(m, f)); h == HexShape::Concave) t = FaceType::HexConcave;
+    else t = h == HexShape::Rectangular ? FaceType::HexRectangular : FaceType::HexConvex;
+  }
+  return types;
+}
+
 }  // namespace
 
 const char* to_string(HexShape s) {
@@ -93,6 +128,21 @@ const char* to_string(HexShape s) {
     default: return "non_hex";
   }
 }
+
+const char* to_string(FaceType t) {
+  switch (t) {
+    case FaceType::HexConvex: return "hex_convex";
+    case FaceType::HexRectangular: return "hex_rectangular";
+    case FaceType::HexConcave: return "hex_concave";
+    case FaceType::Pentagon: return "pentagon";
+    case FaceType::Heptagon: return "heptagon";
+    case FaceType::OtherPolygon: return "polygon";
+    case FaceType::BoundaryCell: return "boundary_cell";
+  }
+  return "polygon";
+}
+
+std::vector<FaceType> classify_faces(const PolyMesh& m) { return classify_faces(m, directed_edges(m)); }
 
 HexShape classify_hex_shape(const PolyMesh& m, int face) {
   if (m.F.at(face).size() != 6) return HexShape::NonHex;
@@ -157,36 +207,28 @@ std::vector<FacePlanarity> measure_planarity(const PolyMesh& m) {
   return out;
 }
 
-StructureStats measure_structure(const PolyMesh& m) {
+StructureStats measure_structure(const PolyMesh& m, std::vector<FaceType>* face_types) {
   StructureStats s;
   s.num_faces = m.num_faces();
-  auto key = [](int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); };
-  std::unordered_map<uint64_t, int> directed;  // (tail, head) → multiplicity
+  const DirectedEdges directed = directed_edges(m);
   std::vector<int> used(m.num_vertices(), 0);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const auto& F = m.F[f];
+  for (const auto& F : m.F) {
     const int n = static_cast<int>(F.size());
     s.faces_by_degree[n]++;
     if (n != 6) ++s.num_non_hex;
     if (n < 3) s.manifold = false;
     for (int i = 0; i < n; ++i) {
-      const int a = F[i], b = F[(i + 1) % n];
-      if (a < 0 || a >= m.num_vertices())
-        throw InvalidInput("measure: face " + std::to_string(f) + " has vertex index " + std::to_string(a) +
-                               " out of range", "faces[" + std::to_string(f) + "]");
-      used[a] = 1;
-      if (a == b) s.manifold = false;
-      if (++directed[key(a, b)] > 1) s.manifold = false;  // same direction twice: fin or flip
-    }
-    if (n == 6) {
-      switch (classify_polygon(face_points(m, f))) {
-        case HexShape::Convex: ++s.convex_hex; break;
-        case HexShape::Rectangular: ++s.rectangular_hex; break;
-        case HexShape::Concave: ++s.concave_hex; break;
-        default: break;
-      }
+      used[F[i]] = 1;
+      if (F[i] == F[(i + 1) % n]) s.manifold = false;
     }
   }
+  for (const auto& [k, count] : directed)
+    if (count > 1) s.manifold = false;  // same direction twice: fin or flip
+  std::vector<FaceType> types = classify_faces(m, directed);
+  for (FaceType t : types) ++s.faces_by_type[static_cast<int>(t)];
+  s.num_interior_faces = s.num_faces - s.count(FaceType::BoundaryCell);
+  s.num_interior_non_hex = s.count(FaceType::Pentagon) + s.count(FaceType::Heptagon) + s.count(FaceType::OtherPolygon);
+  if (face_types) *face_types = std::move(types);
   s.num_vertices = static_cast<int>(std::count(used.begin(), used.end(), 1));
   // Undirected edges, vertex degrees and boundary half-edges (those without a twin).
   int edges = 0;
@@ -195,7 +237,7 @@ StructureStats measure_structure(const PolyMesh& m) {
   std::unordered_multimap<int, int> boundary_out;  // tail → head
   for (const auto& [k, count] : directed) {
     const int a = int(k >> 32), b = int(k & 0xffffffffu);
-    const bool twin = directed.count(key(b, a)) > 0;
+    const bool twin = directed.count(edge_key(b, a)) > 0;
     if (!twin || a < b) {
       ++edges;
       ++degree[a];
@@ -205,14 +247,6 @@ StructureStats measure_structure(const PolyMesh& m) {
       boundary_out.emplace(a, b);
       on_boundary[a] = on_boundary[b] = 1;
     }
-  }
-  for (const auto& F : m.F) {
-    bool interior = true;
-    for (size_t i = 0; i < F.size() && interior; ++i)
-      interior = directed.count(key(F[(i + 1) % F.size()], F[i])) > 0;
-    if (!interior) continue;
-    ++s.num_interior_faces;
-    if (F.size() != 6) ++s.num_interior_non_hex;
   }
   s.euler_characteristic = s.num_vertices - edges + s.num_faces;
   for (int v = 0; v < m.num_vertices(); ++v)
@@ -238,7 +272,7 @@ StructureStats measure_structure(const PolyMesh& m) {
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt,
                            const CancelToken* cancel) {
   MeshStatistics s;
-  s.structure = measure_structure(output);
+  s.structure = measure_structure(output, &s.face_type);
   if (opt.distance) {
     s.distance = measure_distance(reference, output, opt.samples_per_face, cancel);
     check_cancel(cancel, "measure");

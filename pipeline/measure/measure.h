@@ -1,5 +1,6 @@
 // Stage 9: measures every result is judged by (paper §7; docs/method.md "Measures").
 #pragma once
+#include <array>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -65,8 +66,18 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
 enum class HexShape : uint8_t { Convex = 0, Rectangular = 1, Concave = 2, NonHex = 3 };
 const char* to_string(HexShape s);
 //! The shape rule above for one face (NonHex unless it has six vertices); reshaping reports and
-//! the per-face types use it too, so every count of shapes agrees.
+//! classify_faces use it too, so every count of shapes agrees.
 HexShape classify_hex_shape(const PolyMesh& m, int face);
+
+//! Type of one face of a result, one rule for every count of types: a face with a boundary edge
+//! (a directed edge whose reverse no face uses) is a boundary cell, whatever its degree; any other
+//! face is typed by its degree, a hexagon by its shape (classify_hex_shape).
+enum class FaceType : uint8_t { HexConvex, HexRectangular, HexConcave, Pentagon, Heptagon, OtherPolygon, BoundaryCell };
+inline constexpr int kNumFaceTypes = 7;
+//! "hex_convex", "hex_rectangular", "hex_concave", "pentagon", "heptagon", "polygon", "boundary_cell".
+const char* to_string(FaceType t);
+//! #F the type of every face, by the rule above.
+std::vector<FaceType> classify_faces(const PolyMesh& m);
 
 struct StructureStats {
   std::map<int, int> faces_by_degree;            //!< degree → count
@@ -75,19 +86,24 @@ struct StructureStats {
   //! Faces with no boundary edge, and how many of them are not hexagons: away from the boundary
   //! (where cells are clipped) every non-hex face should be a singularity.
   int num_interior_faces = 0, num_interior_non_hex = 0;
-  int convex_hex = 0, rectangular_hex = 0, concave_hex = 0;
+  //! Faces of each FaceType (indexed by it), counted from classify_faces: they sum to num_faces,
+  //! and the boundary cells are the faces that are not interior.
+  std::array<int, kNumFaceTypes> faces_by_type{};
+  int count(FaceType t) const { return faces_by_type[static_cast<int>(t)]; }
   int euler_characteristic = 0, boundary_loops = 0;
   bool manifold = true;
 };
-StructureStats measure_structure(const PolyMesh& m);
+//! With `face_types`, also the #F types the counts were taken from (the per-face types of a result).
+StructureStats measure_structure(const PolyMesh& m, std::vector<FaceType>* face_types = nullptr);
 
 struct MeshStatistics {
   StructureStats structure;
   DistanceStats distance;
   double planarity_mean = 0, planarity_max = 0;   //!< over faces, paper planarity %
   double fraction_planar = 0;                     //!< faces ≤ 1 %
-  double plane_distance_max = 0;
+  double plane_distance_max = 0;                  //!< max FacePlanarity::plane_distance (× mean edge length)
   std::vector<FacePlanarity> face_planarity;
+  std::vector<FaceType> face_type;  //!< #F, the types structure.faces_by_type counts
 };
 //! What measure_all samples beyond the per-face planarity and the structure, which it always measures.
 struct MeasureOptions {
