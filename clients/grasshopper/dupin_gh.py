@@ -185,9 +185,9 @@ def flatness_line(result, rhino_failures=None):
     fl = result.flatness
     if "max" not in fl:
         return "flatness: not reported by the server"
-    tol = "{:.3g}".format(fl["tolerance"]) if fl.get("tolerance") else \
+    tol = "{:.3g} model units".format(fl["tolerance"]) if fl.get("tolerance") else \
         "{:.3g} x face diameter".format(fl.get("tolerance_relative", 0.0))
-    line = "max plane distance {:.3g} vs tolerance {}: {} of {} faces above".format(
+    line = "max plane distance {:.3g} model units vs tolerance {}: {} of {} faces above".format(
         fl["max"], tol, fl.get("faces_above_tolerance", len(result.faces_above_tolerance())), result.num_faces)
     if rhino_failures:
         line += ", {} more fail Rhino's IsPlanar".format(rhino_failures)
@@ -208,7 +208,7 @@ def summarize(result, rhino_failures=None):
         lines.append("  max distance to the input: {:.3g} % of its diagonal".format(st["distance"].get("max", 0.0)))
     fl = result.flatness
     if "max_relative" in fl:
-        lines.append("  max plane distance over face diameter: {:.3g} (mean {:.3g})".format(
+        lines.append("  max plane distance: {:.3g} x face diameter (mean {:.3g} x face diameter)".format(
             fl["max_relative"], fl.get("mean_relative", 0.0)))
     if "total" in result.times:
         lines.append("time: {:.2f} s".format(result.times["total"]))

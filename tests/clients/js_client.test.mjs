@@ -59,6 +59,9 @@ describe('against a server', () => {
     const r = await client.remesh(vertices, faces, { planarityTarget: 1 });
     checkMesh(r);
     assert.ok(r.faceTypes.some((t) => t.startsWith('hex_')), JSON.stringify(r.faceTypeCounts()));
+    // One rule: the per-face types, counted, are the structure's counts (zeros left out).
+    const byType = Object.fromEntries(Object.entries(r.statistics.structure.face_types).filter(([, n]) => n));
+    assert.deepEqual(r.faceTypeCounts(), byType);
     for (const p of r.planarity) assert.ok(p >= 0 && p < 100, String(p));
     assert.ok('structure' in r.statistics);
     assert.equal(r.distance.length, r.faces.length);
@@ -105,6 +108,15 @@ describe('against a server', () => {
     assert.match(stdout, /faces/);
     const report = JSON.parse(readFileSync(rep, 'utf8'));
     assert.equal(parseObj(readFileSync(dst, 'utf8')).faces.length, report.faces.length);
+    // The summary's face types are the server's structure counts; every distance says its unit.
+    for (const [t, n] of Object.entries(report.statistics.structure.face_types)) {
+      if (n) assert.match(stdout, new RegExp(`\\b${n} ${t}\\b`), stdout);
+    }
+    assert.ok(report.statistics.structure.face_types.boundary_cell > 0, 'an open height field has boundary cells');
+    assert.match(stdout, /max plane distance \S+ model units/);
+    for (const line of stdout.split('\n').filter((l) => /distance/.test(l))) {
+      assert.match(line, /model units|of its face's diameter|% of/, line);
+    }
     await assert.rejects(run('node', [CLI, '--server', srv.url, 'remesh', src, '--a', '-1']),
       (e) => e.code === 3 && /params\.a/.test(e.stderr));
     const h = await run('node', [CLI, '--server', srv.url, 'health']);

@@ -105,7 +105,7 @@ class LogicTest(unittest.TestCase):
         # Rhino's own check overrides a pass, never a failure.
         self.assertEqual(gh.flag_within_tolerance(r, [1e-3, 1e-3], [False, True]), [False, False])
         line = gh.flatness_line(r, 1)
-        self.assertIn("max plane distance 0.003 vs tolerance 0.001", line)
+        self.assertIn("max plane distance 0.003 model units vs tolerance 0.001 model units", line)
         self.assertIn("1 of 2 faces above", line)
         self.assertIn("1 more fail Rhino's IsPlanar", line)
 
@@ -223,7 +223,17 @@ class ComponentTest(unittest.TestCase):
         for panel, col in zip(out["panels"], out["colors"]):
             self.assertTrue(all(vc is col for vc in panel.VertexColors))
         self.assertIn("faces", out["stats"])
-        self.assertIn("  num_non_hex: {}".format(out_structure(self.server.url, v, f)["num_non_hex"]), out["stats"])
+        structure = out_structure(self.server.url, v, f)
+        self.assertIn("  num_non_hex: {}".format(structure["num_non_hex"]), out["stats"])
+        # The face-type lines are the server's structure counts (one rule for both).
+        for t, count in structure["face_types"].items():
+            if count:
+                self.assertIn("  {}: {}".format(t, count), out["stats"])
+        self.assertGreater(structure["face_types"]["boundary_cell"], 0)  # an open height field
+        # Every distance line says its unit.
+        for line in out["stats"].splitlines():
+            if "distance" in line:
+                self.assertRegex(line, r"model units|% of its diagonal|x face diameter", line)
 
     def test_run_on_a_button_keeps_the_last_result_and_marks_it_stale(self):
         v, f = height_field(6, kind="saddle")
@@ -255,7 +265,7 @@ class ComponentTest(unittest.TestCase):
         self.assertTrue(all(c.IsPlanar(tol) for c in out["polylines"]))
         for d, col in zip(out["plane_distance"], out["colors"]):
             self.assertEqual((col.R, col.G, col.B), gh.planarity_rgb(d, tol))
-        m = re.search(r"max plane distance (\S+) vs tolerance (\S+): 0 of (\d+) faces above", out["stats"])
+        m = re.search(r"max plane distance (\S+) model units vs tolerance (\S+) model units: 0 of (\d+) faces above", out["stats"])
         self.assertIsNotNone(m, out["stats"])
         self.assertAlmostEqual(float(m.group(1)), max(out["plane_distance"]), delta=0.01 * max(out["plane_distance"]))
         self.assertEqual(float(m.group(2)), tol)
@@ -285,7 +295,7 @@ class ComponentTest(unittest.TestCase):
         finally:
             rhino_standin.RhinoDoc.ActiveDoc = None
         self.assertTrue(out["log"].startswith("ok"), out["log"])
-        self.assertIn("vs tolerance 2e-05:", out["stats"])
+        self.assertIn("vs tolerance 2e-05 model units:", out["stats"])
         for d, ok in zip(out["plane_distance"], out["within_tolerance"]):
             if d > 2e-5:
                 self.assertFalse(ok)

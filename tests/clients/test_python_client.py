@@ -90,6 +90,11 @@ class RemeshTest(unittest.TestCase):
         self.assertEqual(r.raw.get("warnings"), r.warnings)
         hexes = sum(1 for t in r.face_types if t.startswith("hex_"))
         self.assertGreater(hexes, 0, r.face_type_counts())
+        # One rule: the per-face types, counted, are the structure's counts (zeros left out).
+        structure = r.statistics["structure"]
+        self.assertEqual(r.face_type_counts(), {t: n for t, n in structure["face_types"].items() if n})
+        self.assertGreater(structure["face_types"]["boundary_cell"], 0)  # an open height field
+        self.assertEqual(structure["concave_hex"], structure["face_types"]["hex_concave"])
         for p in r.planarity:
             self.assertTrue(0 <= p < 100, p)
         self.assertIn("structure", r.statistics)
@@ -182,7 +187,10 @@ class RemeshTest(unittest.TestCase):
         self.assertEqual(flat["tolerance"], 1e-5)
         self.assertGreater(flat["exact_vertices"], 0)
         self.assertIn("tolerance 1e-05 model units; {} of ".format(flat["faces_above_tolerance"]), p.stdout)
-        self.assertIn("max plane distance {:.3g} ".format(flat["max"]), p.stdout)
+        self.assertIn("max plane distance {:.3g} model units ".format(flat["max"]), p.stdout)
+        for line in p.stdout.splitlines():
+            if "distance" in line:
+                self.assertRegex(line, r"model units|of its face's diameter|% of", line)
         p = run("remesh", src, "--method", "tpi", "--a", "-1")
         self.assertEqual(p.returncode, 3)
         self.assertIn("params.a", p.stderr)

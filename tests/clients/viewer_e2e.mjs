@@ -2,7 +2,8 @@
 // playwright-core: the page is served at /viewer/ on the same origin as a real dupin-server
 // (a small Node proxy stands in for the route until the server serves /viewer itself); it loads
 // a generated OBJ through the file picker, remeshes with method=tpi, and checks the statistics
-// table against the server's own answer, that the canvas is not blank, the colour modes (plane
+// table and the face-type legend against the server's own answer (one count per type, a unit on
+// every distance row), that the canvas is not blank, the colour modes (plane
 // distance: tolerance and max in the legend, faces above the tolerance drawn in the colour that
 // stands out), that a server error is shown in words (and the old result cleared), that a server
 // on another origin works with DUPIN_CORS_ORIGINS and is named as a CORS refusal without; it
@@ -105,27 +106,55 @@ async function canvasInk(page) {
   });
 }
 
+// Opens the viewer at `url` in a new page, loads `file` through the file picker, picks `method`
+// (when given), presses Remesh and waits for the statistics table, or with `expect: 'error'` for
+// the error box. Returns the page, the page errors seen and the file line shown after loading.
+async function openAndRemesh(url, file, { viewport, method, expect = 'stats' } = {}) {
+  const page = await browser.newPage(viewport ? { viewport } : {});
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.setInputFiles('#file', file);
+  await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+  const filename = await page.textContent('#filename');
+  if (method) await page.selectOption('#method', method);
+  await page.click('#remesh');
+  if (expect === 'error') await page.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+  else await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+  return { page, errors, filename };
+}
+
 test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () => {
   const { vertices, faces } = heightField(12, 10, 'saddle');
   const obj = join(tmp, 'saddle.obj');
   writeFileSync(obj, objText(vertices, faces));
   const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), { method: 'tpi' });
 
-  const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
-  const consoleErrors = [];
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  await page.goto(`${frontUrl}/viewer`);
-  await page.setInputFiles('#file', obj);
-  await page.waitForFunction(() => !document.getElementById('remesh').disabled);
-  assert.match(await page.textContent('#filename'), /saddle\.obj.*288 triangles/);
-  await page.selectOption('#method', 'tpi');
-  await page.click('#remesh');
-  await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+  const { page, errors: consoleErrors, filename } = await openAndRemesh(`${frontUrl}/viewer`, obj,
+    { viewport: { width: 1200, height: 800 }, method: 'tpi' });
+  assert.match(filename, /saddle\.obj.*288 triangles/);
   const cell = async (key) => page.textContent(`#stats tr[data-key="${key}"] td:last-child`);
   assert.equal(Number(await cell('faces')), expected.numFaces);
   assert.equal(Number(await cell('vertices')), expected.vertices.length);
   assert.equal(Number(await cell('structure.num_non_hex')), expected.statistics.structure.num_non_hex);
   for (const [t, n] of Object.entries(expected.faceTypeCounts())) assert.equal(Number(await cell(`faces: ${t}`)), n);
+  // One count per face type: the table's "faces: <type>" rows and the legend are the JSON's
+  // structure.face_types, the older structure.*_hex rows the same hexagon counts.
+  const byType = expected.statistics.structure.face_types;
+  assert.ok(byType.boundary_cell > 0, 'an open saddle has boundary cells');
+  for (const [t, n] of Object.entries(byType)) {
+    if (n) assert.equal(Number(await cell(`faces: ${t}`)), n, t);
+    else assert.equal(await page.$(`#stats tr[data-key="faces: ${t}"]`), null, t);
+  }
+  for (const [old, t] of [['convex_hex', 'hex_convex'], ['rectangular_hex', 'hex_rectangular'], ['concave_hex', 'hex_concave']]) {
+    assert.equal(Number(await cell(`structure.${old}`)), byType[t], old);
+  }
+  // Every distance row names its unit (model units, % of the bbox diagonal, or × a length).
+  const labels = await page.$$eval('#stats tbody tr', (rows) => rows.map((r) => [r.dataset.key, r.cells[0].textContent]));
+  const distanceRows = labels.filter(([k]) => /distance|^flatness\.(tolerance|max|mean)/.test(k));
+  assert.ok(distanceRows.length >= 8, JSON.stringify(distanceRows));
+  for (const [k, label] of distanceRows) assert.match(label, /\((model units|% of bbox diagonal|× face diameter|× mean edge length)\)$/, k);
+  assert.equal(labels.find(([k]) => k === 'distance.max')[1], 'distance.max (% of bbox diagonal)');
   assert.match(await page.textContent('#legend'), /planarity/);
   await page.waitForTimeout(300);  // a few animation frames
   const inkResult = await canvasInk(page);
@@ -143,12 +172,15 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   assert.match(await page.textContent('#legend'), /curvature class.*planar.*elliptic/s);
   await page.selectOption('#color_by', 'type');
   assert.match(await page.textContent('#legend'), /hex_convex/);
+  for (const [t, n] of Object.entries(byType)) {
+    assert.equal(Number(await page.textContent(`#legend .row[data-key="${t}"] .n`)), n, `legend ${t}`);
+  }
   await page.selectOption('#color_by', 'plane_distance');
   const fl = expected.flatness;
   const legend = async () => page.textContent('#legend');
   assert.match(await legend(), /plane distance/);
   assert.match(await legend(), new RegExp(`tolerance: ${num(fl.tolerance_relative)} × face diameter`));
-  assert.match(await legend(), new RegExp(`max: ${num(fl.max)} `));
+  assert.match(await legend(), new RegExp(`max: ${num(fl.max)} model units `));
   assert.match(await legend(), new RegExp(`above tolerance: ${fl.faces_above_tolerance} of ${expected.numFaces} faces`));
   await page.check('#show_sing');
 
@@ -179,7 +211,7 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
     await page.waitForTimeout(300);
   };
   await remeshAndWait();
-  assert.match(await legend(), new RegExp(`tolerance: ${num(tol)}(?! ×)`));
+  assert.match(await legend(), new RegExp(`tolerance: ${num(tol)} model units`));
   assert.match(await legend(), new RegExp(`max: ${num(want.flatness.max)} `));
   assert.match(await legend(), new RegExp(`above tolerance: ${above} of ${want.numFaces} faces`));
   assert.equal(Number(await cell('faces above tolerance')), above);
@@ -223,35 +255,21 @@ test('viewer: cross-origin server with and without CORS, OFF input', async () =>
     `${faces.map((f) => `${f.length} ${f.join(' ')}`).join('\n')}\n`);
   const allowed = await startServer({ workers: 1, queue: 2, cors_origins: frontUrl });
   try {
-    const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
-    await page.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(allowed.url)}`);
-    await page.setInputFiles('#file', off);
-    await page.waitForFunction(() => !document.getElementById('remesh').disabled);
-    assert.match(await page.textContent('#filename'), /saddle\.off.*288 triangles/);
-    await page.selectOption('#method', 'tpi');
-    await page.click('#remesh');
-    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    const viewer = (server) => `${frontUrl}/viewer/?server=${encodeURIComponent(server)}`;
+    const { page, filename } = await openAndRemesh(viewer(allowed.url), off,
+      { viewport: { width: 1000, height: 700 }, method: 'tpi' });
+    assert.match(filename, /saddle\.off.*288 triangles/);
     assert.ok(Number(await page.textContent('#stats tr[data-key="faces"] td:last-child')) > 0);
     await page.close();
 
-    const refused = await browser.newPage();
-    await refused.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(srv.url)}`);  // no allow-list
-    await refused.setInputFiles('#file', off);
-    await refused.waitForFunction(() => !document.getElementById('remesh').disabled);
-    await refused.selectOption('#method', 'tpi');
-    await refused.click('#remesh');
-    await refused.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+    // no allow-list
+    const { page: refused } = await openAndRemesh(viewer(srv.url), off, { method: 'tpi', expect: 'error' });
     const text = await refused.textContent('#error');
     assert.match(text, /CORS/);
     assert.match(text, new RegExp(`DUPIN_CORS_ORIGINS=${frontUrl.replace(/[.]/g, '\\.')}`));
     await refused.close();
 
-    const nobody = await browser.newPage();
-    await nobody.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(`http://127.0.0.1:${await freePort()}`)}`);
-    await nobody.setInputFiles('#file', off);
-    await nobody.waitForFunction(() => !document.getElementById('remesh').disabled);
-    await nobody.click('#remesh');
-    await nobody.waitForSelector('#error', { state: 'visible', timeout: 30000 });
+    const { page: nobody } = await openAndRemesh(viewer(`http://127.0.0.1:${await freePort()}`), off, { expect: 'error' });
     const gone = await nobody.textContent('#error');
     assert.match(gone, /could not be reached/);
     assert.doesNotMatch(gone, /CORS/);

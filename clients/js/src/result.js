@@ -60,10 +60,12 @@ export class Result {
     if (fl.max === undefined) return 'flatness: not reported by the server';
     const tol = fl.tolerance > 0 ? `${fmt(fl.tolerance)} model units` : `${fmt(fl.tolerance_relative)} of each face's diameter`;
     const above = fl.faces_above_tolerance ?? this.facesAboveTolerance().length;
-    return `flatness: max plane distance ${fmt(fl.max)} (${fmt(fl.max_relative)} of its face's diameter), `
+    return `flatness: max plane distance ${fmt(fl.max)} model units (${fmt(fl.max_relative)} of its face's diameter), `
       + `tolerance ${tol}; ${above} of ${this.numFaces} faces above tolerance`;
   }
 
+  /** Faces per type ("hex_convex", ..., "boundary_cell"), counted from the per-face types: the
+   *  same numbers as statistics.structure.face_types (one rule on the server). */
   faceTypeCounts() {
     const c = {};
     for (const t of this.faceTypes) c[t] = (c[t] ?? 0) + 1;
@@ -72,6 +74,6 @@ export class Result {
 
   toObj() {
     return objText(this.vertices, this.faces,
-      `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %, max plane distance ${fmt(this.maxPlaneDistance)}`);
+      `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %, max plane distance ${fmt(this.maxPlaneDistance)} model units`);
   }
 }

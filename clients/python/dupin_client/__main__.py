@@ -152,7 +152,7 @@ def main(argv=None):
         if "max" in fl:
             tol = "{:.3g} model units".format(fl["tolerance"]) if fl.get("tolerance") else \
                 "{:.3g} of each face's diameter".format(fl.get("tolerance_relative", 0.0))
-            print("flatness: max plane distance {:.3g} ({:.3g} of its face's diameter), tolerance {}; "
+            print("flatness: max plane distance {:.3g} model units ({:.3g} of its face's diameter), tolerance {}; "
                   "{} of {} faces above tolerance".format(fl["max"], fl.get("max_relative", 0.0), tol,
                                                          fl.get("faces_above_tolerance", 0), result.num_faces))
         for w in result.warnings:

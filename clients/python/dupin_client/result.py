@@ -57,6 +57,8 @@ class Result:
         return [i for i, ok in enumerate(self.within_tolerance) if ok is False]
 
     def face_type_counts(self):
+        """Faces per type, counted from face_types: the same numbers as
+        statistics["structure"]["face_types"] (one rule on the server)."""
         counts = {}
         for t in self.face_types:
             counts[t] = counts.get(t, 0) + 1
@@ -69,5 +71,5 @@ class Result:
         return write_obj(self, path)
 
     def __repr__(self):
-        return "<dupin Result: {} vertices, {} faces, max planarity {:.4g} %, max plane distance {:.3g}, {} warnings>".format(
+        return "<dupin Result: {} vertices, {} faces, max planarity {:.4g} %, max plane distance {:.3g} model units, {} warnings>".format(
             len(self.vertices), len(self.faces), self.max_planarity, self.max_plane_distance, len(self.warnings))

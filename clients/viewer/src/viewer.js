@@ -331,10 +331,14 @@ function updateLegend() {
       + `<div class="row" style="justify-content:space-between"><span>0</span><span>${PLANARITY_LIMIT / 2}</span><span>≥ ${PLANARITY_LIMIT}</span></div>`;
   } else if (by === 'plane_distance') {
     el.innerHTML = planeDistanceLegend(stops(1));
+  } else if (by === 'curvature') {
+    el.innerHTML = '<b>curvature class</b>'
+      + Object.entries(CLASS_COLORS).map(([k, c]) => `<div class="row"><span class="sw" style="background:${c}"></span>${k}</div>`).join('');
   } else {
-    const table = by === 'curvature' ? CLASS_COLORS : TYPE_COLORS;
-    el.innerHTML = `<b>${by === 'curvature' ? 'curvature class' : 'face type'}</b>`
-      + Object.entries(table).map(([k, c]) => `<div class="row"><span class="sw" style="background:${c}"></span>${k}</div>`).join('');
+    // With a result, each type's count: the same faceTypeCounts the statistics table shows.
+    const counts = result ? result.faceTypeCounts() : null;
+    el.innerHTML = '<b>face type</b>' + Object.entries(TYPE_COLORS).map(([k, c]) => `<div class="row" data-key="${k}">`
+      + `<span class="sw" style="background:${c}"></span>${k}${counts ? ` <span class="n">${counts[k] ?? 0}</span>` : ''}</div>`).join('');
   }
 }
 updateLegend();
@@ -346,13 +350,13 @@ function planeDistanceLegend(ramp) {
   const head = '<b>plane distance</b> (largest vertex distance from the face\'s plane)';
   if (fl.max === undefined) return `${head}<div>remesh to see it against the flatness tolerance</div>`;
   const abs = fl.tolerance > 0;
-  const tol = abs ? `${num(fl.tolerance)}` : `${num(fl.tolerance_relative)} × face diameter`;
+  const tol = abs ? `${num(fl.tolerance)} model units` : `${num(fl.tolerance_relative)} × face diameter`;
   const half = abs ? num(fl.tolerance / 2) : `${num(fl.tolerance_relative / 2)} ×`;
   const above = fl.faces_above_tolerance ?? result.facesAboveTolerance().length;
   return `${head}<div class="row" data-key="tolerance">tolerance: ${tol}</div>`
     + `<div class="bar" style="background:linear-gradient(to right, ${ramp})"></div>`
     + `<div class="row" style="justify-content:space-between"><span>0</span><span>${half}</span><span>${abs ? num(fl.tolerance) : 'tol'}</span></div>`
-    + `<div class="row" data-key="max">max: ${num(fl.max)} (${num(fl.max_relative)} of its face's diameter)</div>`
+    + `<div class="row" data-key="max">max: ${num(fl.max)} model units (${num(fl.max_relative)} of its face's diameter)</div>`
     + `<div class="row" data-key="above"><span class="sw" style="background:${ABOVE_TOLERANCE}"></span>above tolerance: ${above} of ${result.numFaces} faces</div>`;
 }
 
@@ -376,23 +380,36 @@ function fmt(v) {
   return Array.isArray(v) ? v.join(', ') : String(v);
 }
 
+// The unit of a statistics row, by its key (the server's JSON carries bare numbers): distances to
+// the input are percent of its bounding-box diagonal, plane distances model units or fractions.
+export function statUnit(key) {
+  if (/^distance\./.test(key)) return '% of bbox diagonal';
+  if (/^flatness\.(tolerance|max|mean)$/.test(key)) return 'model units';
+  if (/^flatness\.(tolerance|max|mean)_relative$/.test(key)) return '× face diameter';
+  if (key === 'plane_distance_max') return '× mean edge length';
+  if (key === 'planarity_mean' || key === 'planarity_max') return '%';
+  return null;
+}
+
 function fillStats() {
   const rows = [
     ['faces', result.numFaces],
     ['vertices', result.vertices.length],
     ['max planarity %', result.maxPlanarity],
-    ['max plane distance', result.maxPlaneDistance],
+    ['max plane distance', result.maxPlaneDistance, 'model units'],
     ['faces above tolerance', result.facesAboveTolerance().length],
     ...Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => [`faces: ${t}`, n]),
-    ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces'),
+    // structure.face_types repeats the "faces: <type>" rows above (one count, one rule)
+    ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces' && !k.startsWith('structure.face_types.'))
+      .map(([k, v]) => [k, v, statUnit(k)]),
     ['time total s', result.times.total ?? 0],
     ...result.warnings.map((w, i) => [`warning ${i + 1}`, w]),
   ];
-  $('stats').tBodies[0].replaceChildren(...rows.map(([k, v]) => {
+  $('stats').tBodies[0].replaceChildren(...rows.map(([k, v, unit]) => {
     const tr = document.createElement('tr');
     tr.dataset.key = k;
     tr.innerHTML = '<td></td><td></td>';
-    tr.cells[0].textContent = k;
+    tr.cells[0].textContent = unit ? `${k} (${unit})` : k;
     tr.cells[1].textContent = fmt(v);
     return tr;
   }));
