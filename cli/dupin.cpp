@@ -1,4 +1,5 @@
 // dupin command line: generate test shapes, remesh, measure, and inspect intermediate stages.
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -22,6 +23,9 @@ constexpr int kOk = 0, kUsage = 2, kInvalidInput = 3, kFailure = 4;
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The mesh formats read and written, by extension.
+constexpr const char* kFormats = ".obj .off .ply .stl .drc .json";
 
 // Positional arguments and --key value pairs ("--flag" alone means "true").
 struct Args {
@@ -68,18 +72,23 @@ void print_usage(std::FILE* out) {
                "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
                "  dupin param IN -o OUT.obj\n"
                "  dupin info            (every option as JSON)\n\n"
-               "formats: .obj .off .ply .stl .drc .json (by extension)\n"
-               "exit codes: 0 ok, 2 bad usage, 3 invalid input, 4 pipeline failure\n\n"
+               "formats: %s (by extension)\n"
+               "exit codes: 0 ok, 2 bad usage (an unknown command, option or file extension; an option's value\n"
+               "            out of its range), 3 invalid input (the mesh), 4 pipeline failure\n\n"
                "remesh options (default, range):\n",
-               DUPIN_VERSION);
+               DUPIN_VERSION, kFormats);
   for (const auto& s : api::option_specs()) {
     std::string name = s.name;
     for (auto& c : name)
       if (c == '_') c = '-';
     std::string range;
     if (s.type == "number" || s.type == "integer") {
+      // Integer options' bounds as integers ([1, 100000000], not [1.0, 1e+08]).
+      auto bound = [&](double x) {
+        return s.type == "integer" && std::isfinite(x) ? std::to_string(std::llround(x)) : format_number(x);
+      };
       range += s.min_exclusive ? '(' : '[';
-      range += nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump();
+      range += bound(s.min) + ", " + bound(s.max);
       range += s.max_exclusive ? ')' : ']';
     }
     for (auto& c : s.choices) range += (range.empty() ? "" : "|") + c;
@@ -89,6 +98,30 @@ void print_usage(std::FILE* out) {
   std::fprintf(out, "\ngenerator shapes:");
   for (auto& n : generator_names()) std::fprintf(out, " %s", n.c_str());
   std::fprintf(out, "\n");
+}
+
+// A request-parameter error ("params.<name>", e.g. "params: fairness_weight must be in [0, 1000000]
+// (got -1)") in the command line's terms: the option as typed, the value given, and the rule.
+UsageError option_error(const InvalidInput& e, const Args& a) {
+  const std::string field = e.field().substr(std::string("params.").size());
+  const std::string name = field.substr(0, field.find('['));
+  std::string flag = name;
+  for (auto& c : flag)
+    if (c == '_') c = '-';
+  std::string why = e.what();
+  if (const auto colon = why.find(": "); colon != std::string::npos && why.find(' ') > colon) why.erase(0, colon + 2);
+  if (why.rfind(name + " ", 0) == 0) why.erase(0, name.size() + 1);  // the option is named in front
+  std::string given = a.has(name) ? " " + a.get(name) : "";
+  const bool element = field != name && why.find(field) == std::string::npos;  // which list item
+  return UsageError("bad value for --" + flag + given + (element ? " (" + field + ")" : "") + ": " + why);
+}
+
+// The input's format must be one the readers know by its extension: a typo or an unrelated file
+// is refused before it is parsed as something else.
+std::string require_mesh_path(const std::string& path, const char* what) {
+  if (format_from_extension(path) == MeshFormat::Unknown)
+    throw UsageError(std::string(what) + " '" + path + "': unknown mesh format (supported: " + kFormats + ")");
+  return path;
 }
 
 // Every --flag that names a pipeline option goes into the params object.
@@ -108,7 +141,7 @@ PipelineOptions options_from_flags(const Args& a, const std::vector<std::string>
 
 std::string require_output(const Args& a) {
   if (!a.has("output")) throw UsageError("missing -o OUT");
-  return a.get("output");
+  return require_mesh_path(a.get("output"), "output");
 }
 
 int cmd_generate(const Args& a) {
@@ -169,7 +202,7 @@ int cmd_remesh(const Args& a) {
   const std::string out = require_output(a);
   PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet"});
   const bool quiet = a.has("quiet");
-  PolyMesh raw = read_mesh(a.positional[0]);
+  PolyMesh raw = read_mesh(require_mesh_path(a.positional[0], "input"));
   auto progress = [quiet](const std::string& stage, double f) {
     if (!quiet && f == 0.0) std::fprintf(stderr, "dupin: %s...\n", stage.c_str());
   };
@@ -187,7 +220,7 @@ int cmd_remesh(const Args& a) {
 }
 
 TriMesh read_triangles(const std::string& path, ValidatedMesh* keep = nullptr) {
-  auto v = validate_mesh(read_mesh(path));
+  auto v = validate_mesh(read_mesh(require_mesh_path(path, "input")));
   TriMesh m = v.mesh;
   if (keep) *keep = std::move(v);
   return m;
@@ -205,7 +238,7 @@ TriMesh read_unit_mesh(const std::string& path, ValidatedMesh& v, Normalization&
 int cmd_measure(const Args& a) {
   if (a.positional.size() != 2) throw UsageError("measure: expected INPUT_TRI OUTPUT_POLY");
   TriMesh in = read_triangles(a.positional[0]);
-  PolyMesh out = read_mesh(a.positional[1]);
+  PolyMesh out = read_mesh(require_mesh_path(a.positional[1], "input"));
   // Distances are relative to the input's bbox diagonal, so measure in normalised units.
   auto norm = compute_normalization(in.V);
   for (auto& p : in.V) p = norm.to_unit(p);
@@ -285,8 +318,8 @@ int main(int argc, char** argv) {
     return argc < 2 ? kUsage : kOk;
   }
   const std::string cmd = argv[1];
+  const Args a = parse_args(argc, argv, 2);
   try {
-    Args a = parse_args(argc, argv, 2);
     if (a.has("help")) {
       print_usage(stdout);
       return kOk;
@@ -305,8 +338,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dupin: %s\n", e.what());
     return kUsage;
   } catch (const InvalidInput& e) {
+    if (e.field().rfind("params.", 0) == 0) {  // an option's value: bad usage, in the option's terms
+      std::fprintf(stderr, "dupin: %s\n", option_error(e, a).what());
+      return kUsage;
+    }
     std::fprintf(stderr, "dupin: invalid input: %s%s%s\n", e.what(), e.field().empty() ? "" : " at ", e.field().c_str());
-    return e.field().rfind("params.", 0) == 0 ? kUsage : kInvalidInput;
+    return kInvalidInput;
   } catch (const IOError& e) {
     std::fprintf(stderr, "dupin: %s\n", e.what());
     return kInvalidInput;

@@ -1,16 +1,19 @@
-// `dupin remesh` options: parsed by the API's table and parsers, so a bad value, a bad
-// --fixed-vertices item included, is a usage error (exit 2) naming the option.
+// `dupin` on the command line: remesh options parsed by the API's table and parsers, so a bad
+// value, a bad --fixed-vertices item included, is a usage error (exit 2) naming the option; the
+// help's ranges, the input formats, a point cloud, and the summary's counts and units.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "api.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
 
@@ -33,22 +36,30 @@ class CliOptions : public ::testing::Test {
   }
   struct Run {
     int exit_code = -1;
-    std::string stderr_text;
+    std::string stdout_text, stderr_text;
   };
-  // tpi is the fast method; the options are checked before either runs.
-  static Run remesh(const std::string& flags) {
-    const fs::path log = *dir_ / "stderr.log";
-    const std::string cmd = std::string(DUPIN_BINARY_DIR) + "/cli/dupin remesh " + (*dir_ / "in.obj").string() +
-                            " -o " + (*dir_ / "out.obj").string() + " --quiet --method tpi " + flags + " > /dev/null 2> " +
-                            log.string();
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  // `dupin ARGS`, its exit code and both outputs.
+  static Run run(const std::string& args) {
+    const fs::path out = *dir_ / "stdout.log", err = *dir_ / "stderr.log";
+    const std::string cmd = std::string(DUPIN_BINARY_DIR) + "/cli/dupin " + args + " > " + out.string() + " 2> " +
+                            err.string();
     const int status = std::system(cmd.c_str());
     Run r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.stderr_text = ss.str();
+    r.stdout_text = slurp(out);
+    r.stderr_text = slurp(err);
     return r;
+  }
+  // tpi is the fast method; the options are checked before either runs.
+  static Run remesh(const std::string& flags, const std::string& input = "in.obj") {
+    return run("remesh " + (*dir_ / input).string() + " -o " + (*dir_ / "out.obj").string() + " --quiet --method tpi " +
+               flags);
   }
   static inline fs::path* dir_ = nullptr;
 };
@@ -60,16 +71,89 @@ TEST_F(CliOptions, BadFixedVertexIsAUsageError) {
   for (const char* list : {"1,x", "1,-2", "0,1e3", "1,99999999999"}) {
     const Run r = remesh(std::string("--fixed-vertices ") + list);
     EXPECT_EQ(r.exit_code, 2) << list << ": " << r.stderr_text;
-    EXPECT_NE(r.stderr_text.find("params.fixed_vertices[1]"), std::string::npos) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("--fixed-vertices " + std::string(list)), std::string::npos) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("fixed_vertices[1]"), std::string::npos) << r.stderr_text;
   }
 }
 
+// Exit 2 is bad usage, so the message is about the option: its name as typed, the value given
+// and its range (it used to say "invalid input", the words of exit 3).
 TEST_F(CliOptions, OutOfRangeValueIsAUsageError) {
   const Run r = remesh("--fairness-weight -1");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.stderr_text.find("params.fairness_weight"), std::string::npos) << r.stderr_text;
-  EXPECT_EQ(remesh("--sliver-fraction 1").exit_code, 2);
+  EXPECT_NE(r.stderr_text.find("--fairness-weight -1: must be in [0, 1000000]"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.find("invalid input"), std::string::npos) << r.stderr_text;
+  const Run sliver = remesh("--sliver-fraction 1");
+  EXPECT_EQ(sliver.exit_code, 2);
+  EXPECT_NE(sliver.stderr_text.find("--sliver-fraction 1: must be in [0, 1)"), std::string::npos) << sliver.stderr_text;
   EXPECT_EQ(remesh("--umbilic-anisotropy 1.5").exit_code, 2);
+  const Run integer = remesh("--target-faces 2e7");
+  EXPECT_EQ(integer.exit_code, 2);
+  EXPECT_NE(integer.stderr_text.find("--target-faces 2e7: must be a decimal integer"), std::string::npos)
+      << integer.stderr_text;
+}
+
+// `--help` gave integer options float bounds ("[1.0, 100000000.0]").
+TEST_F(CliOptions, HelpPrintsIntegerRangesAsIntegers) {
+  const Run r = run("--help");
+  ASSERT_EQ(r.exit_code, 0);
+  int integers = 0;
+  for (const auto& spec : api::option_specs()) {
+    if (spec.type != "integer") continue;
+    ++integers;
+    std::string flag = "--" + spec.name;
+    for (auto& c : flag)
+      if (c == '_') c = '-';
+    const auto line_at = r.stdout_text.find("  " + flag + " ");
+    ASSERT_NE(line_at, std::string::npos) << flag;
+    const std::string line = r.stdout_text.substr(line_at, r.stdout_text.find('\n', line_at) - line_at);
+    const std::string range = std::to_string(std::llround(spec.min)) + ", " + std::to_string(std::llround(spec.max));
+    EXPECT_NE(line.find(range), std::string::npos) << line;
+  }
+  EXPECT_GE(integers, 3);
+  EXPECT_NE(r.stdout_text.find("--max-faces"), std::string::npos);
+  EXPECT_NE(r.stdout_text.find("[1, 100000000]"), std::string::npos) << "max_faces' range";
+  EXPECT_NE(r.stdout_text.find("2 bad usage"), std::string::npos);
+}
+
+// An input whose extension is no mesh format used to be read as OBJ; now it is refused, naming
+// the formats there are, before anything is read.
+TEST_F(CliOptions, UnknownExtensionIsAUsageError) {
+  fs::copy_file(*dir_ / "in.obj", *dir_ / "in.xyz", fs::copy_options::overwrite_existing);
+  const Run r = remesh("", "in.xyz");
+  EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("in.xyz"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("unknown mesh format (supported: .obj .off .ply .stl .drc .json)"), std::string::npos)
+      << r.stderr_text;
+  const Run out = run("remesh " + (*dir_ / "in.obj").string() + " -o " + (*dir_ / "out.xyz").string() + " --quiet");
+  EXPECT_EQ(out.exit_code, 2) << out.stderr_text;
+  EXPECT_NE(out.stderr_text.find("out.xyz': unknown mesh format"), std::string::npos) << out.stderr_text;
+}
+
+// A point cloud is invalid input (exit 3), reported as what it is, not as an empty mesh.
+TEST_F(CliOptions, PointCloudSaysItHasNoFaces) {
+  std::ofstream(*dir_ / "cloud.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\n";
+  const Run r = remesh("", "cloud.obj");
+  EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("has 4 vertices and no faces"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.find("empty"), std::string::npos) << r.stderr_text;
+}
+
+// The summary: one count per face type, summing to the faces, and a unit on every distance.
+TEST_F(CliOptions, SummaryCountsEveryTypeAndNamesUnits) {
+  const Run r = remesh("");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  int distance_lines = 0;
+  std::istringstream lines(r.stdout_text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("distance") == std::string::npos) continue;
+    ++distance_lines;
+    EXPECT_TRUE(line.find("model units") != std::string::npos || line.find("% of the bbox diagonal") != std::string::npos)
+        << line;
+  }
+  EXPECT_EQ(distance_lines, 2) << r.stdout_text;  // to the input, and the flatness line
+  for (const char* t : {"hex_convex", "hex_rectangular", "hex_concave", "pentagon", "heptagon", "polygon", "boundary_cell"})
+    EXPECT_NE(r.stdout_text.find(std::string(" ") + t), std::string::npos) << t;
 }
 
 }  // namespace

@@ -122,9 +122,12 @@ TEST(IoValidate, FaceWithTooFewVertices) {
 TEST(IoValidate, EmptyMesh) {
   PolyMesh m;
   EXPECT_THROW(validate_mesh(m), InvalidInput);
+  EXPECT_TRUE(contains(expect_error<InvalidInput>([&] { validate_mesh(m); }).what(), "empty"));
+  // A point cloud: its vertices are counted, the missing faces named.
   m.V = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
   auto e = expect_error<InvalidInput>([&] { validate_mesh(m); });
-  EXPECT_TRUE(contains(e.what(), "empty")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "has 2 vertices and no faces")) << e.what();
+  EXPECT_EQ(e.field(), "faces");
   // Everything degenerate: nothing left after repairs.
   PolyMesh d;
   d.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};

@@ -196,10 +196,13 @@ int head(const TriangleSoup& s, int h) { return s.T[h / 3][(h % 3 + 1) % 3]; }
 
 long long check_raw_mesh(const PolyMesh& raw, const ValidateOptions& opt, ValidationReport& rep) {
   const int nv = raw.num_vertices(), nf = raw.num_faces();
-  if (nf == 0 || nv == 0)
-    throw InvalidInput("validate: the mesh is empty (" + std::to_string(nv) + " vertices, " +
-                           std::to_string(nf) + " faces)",
-                       nf == 0 ? "faces" : "vertices");
+  if (nf == 0 && nv == 0) throw InvalidInput("validate: the mesh is empty (no vertices, no faces)", "faces");
+  if (nf == 0)  // a point cloud, or faces the reader did not find: say what did arrive
+    throw InvalidInput("validate: the input has " + std::to_string(nv) + (nv == 1 ? " vertex" : " vertices") +
+                           " and no faces (a point cloud?); remeshing needs a surface of triangles or polygons",
+                       "faces");
+  if (nv == 0)
+    throw InvalidInput("validate: the input has " + std::to_string(nf) + " faces and no vertices", "vertices");
   if (nf > opt.max_faces)
     throw TooLarge("validate: the mesh has " + std::to_string(nf) + " faces; the limit is " +
                        std::to_string(opt.max_faces),
