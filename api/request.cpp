@@ -186,6 +186,7 @@ ResponseFormat response_format(const std::string& accept) {
     std::string t = media_type(item);
     if (t.empty()) continue;
     if (t == "application/json" || t == "*/*" || t == "application/*" || t == "text/json") return {};
+    if (t == "application/x-ndjson" || t == "text/event-stream") return {ResponseKind::Progress, MeshFormat::Unknown, t};
     MeshFormat f = format_from_content_type(t);
     if (f != MeshFormat::Unknown && f != MeshFormat::Json) {
       ResponseFormat r;

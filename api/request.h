@@ -62,16 +62,18 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params);
 //! Media type without parameters, lower-case: "Application/JSON; charset=utf-8" → "application/json".
 std::string media_type(const std::string& content_type);
 
-//! What the client asked the response to be, from its Accept header.
-enum class ResponseKind { Json, Mesh };
+//! What the client asked the response to be, from its Accept header. Progress: the JSON result
+//! as the last of a stream of progress events, one JSON object a line (application/x-ndjson) or
+//! as server-sent events (text/event-stream).
+enum class ResponseKind { Json, Mesh, Progress };
 struct ResponseFormat {
   ResponseKind kind = ResponseKind::Json;
   MeshFormat mesh_format = MeshFormat::Unknown;  //!< for Mesh
   std::string content_type = "application/json";
 };
 //! First entry of the Accept list (in the order written; q-values are ignored) that names JSON,
-//! */* or a mesh media type (model/obj, application/octet-stream = Draco, ...). Empty or
-//! unrecognised → JSON.
+//! */*, a progress stream or a mesh media type (model/obj, application/octet-stream = Draco,
+//! ...). Empty or unrecognised → JSON.
 ResponseFormat response_format(const std::string& accept);
 
 }  // namespace dupin::api

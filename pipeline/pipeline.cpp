@@ -53,6 +53,9 @@ class StageTimer {
     }
   }
 
+  //! For the long stages' own fractions in between.
+  const ProgressCallback& progress() const { return progress_; }
+
  private:
   std::vector<StageTime>& times_;
   const ProgressCallback& progress_;
@@ -107,12 +110,15 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto curvature = stage("curvature", [&] { return compute_curvature(m, t, opt.curvature, cancel); });
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
-  auto field = stage("field", [&] { return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel); });
-  auto param = stage("param", [&] { return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel); });
+  const ProgressCallback& progress = stage.progress();
+  auto field = stage("field", [&] {
+    return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel, progress);
+  });
+  auto param = stage("param", [&] { return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel, progress); });
   if (param.report.flipped_triangles > 0)
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
                        " triangles have a flipped parametrization");
-  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel); });
+  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel, progress); });
 
   ComponentOutput out;
   out.singularities = int(param.singularities.size());
@@ -124,7 +130,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     shaped = std::move(reshaped.mesh);
   }
   if (opt.stop_after == StopAfter::Done) {
-    auto planar = stage("planarize", [&] { return planarize(shaped, m, planarize_opt, cancel); });
+    auto planar = stage("planarize", [&] { return planarize(shaped, m, planarize_opt, cancel, progress); });
     warnings.insert(warnings.end(), planar.report.warnings.begin(), planar.report.warnings.end());
     if (planarize_opt.solver == PlanarizeSolver::LocalGlobal && !planar.report.reached_target) {
       std::ostringstream w;
@@ -360,7 +366,9 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   const Normalization norm = normalize(input.mesh);
   warn_large_hex_size(opt.hex_size, norm, result.warnings);
   PolyMesh merged = remesh_components(input, norm, opt, stage, result, cancel);
-  result.statistics = stage("measure", [&] { return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel); });
+  result.statistics = stage("measure", [&] {
+    return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel, progress);
+  });
   per_face_measures(result, opt.planarize, norm.scale);
 
   to_model_units(merged, norm);

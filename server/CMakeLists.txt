@@ -8,7 +8,7 @@ find_package(ZLIB REQUIRED)
 add_library(dupin_server_lib STATIC
   server.cpp rest_routes.cpp hops_routes.cpp http_hooks.cpp pipeline_runner.cpp body.cpp gzip.cpp peer.cpp
   access_log.cpp reply.cpp memory_estimate.cpp config.cpp cors.cpp connection.cpp metrics.cpp worker_pool.cpp
-  viewer_dir.cpp)
+  viewer_dir.cpp progress_stream.cpp)
 target_include_directories(dupin_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dupin_server_lib PUBLIC dupin_api PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(dupin_server_lib PRIVATE DUPIN_VERSION="${PROJECT_VERSION}"

@@ -22,6 +22,8 @@ using Clock = std::chrono::steady_clock;
 struct PipelineRunner::Job {
   CancelToken token;
   api::RemeshRequest request;
+  ProgressCallback progress;  //!< a streamed answer's, on the worker
+  std::atomic<bool> running{false};
   std::mutex mutex;
   std::condition_variable cv;
   bool done = false;
@@ -52,22 +54,67 @@ void PipelineRunner::cancel_all() {
   for (CancelToken* t : job_tokens_) t->cancel();
 }
 
+namespace {
+
+// Every way parsing and submitting a request can fail, as the failure it answers.
+Failure request_failure(std::exception_ptr ep) {
+  try {
+    std::rethrow_exception(ep);
+  } catch (const Error& e) {
+    return failure_from(e);
+  } catch (const nlohmann::json::exception& e) {
+    return Failure(ErrorCode::InvalidInput, std::string("request: ") + e.what(), "body");
+  } catch (const std::bad_alloc&) {
+    return Failure(ErrorCode::TooLarge, "request: not enough memory for this mesh", "body");
+  } catch (const std::exception& e) {
+    return Failure(ErrorCode::Internal, std::string("request: ") + e.what());
+  }
+}
+
+}  // namespace
+
 PipelineRunner::Outcome PipelineRunner::parse_and_run(const httplib::Request& req, Reservation& parse_mem,
                                                       const std::function<api::RemeshRequest()>& parse) {
   Outcome out;
   try {
     api::RemeshRequest r = parse();
-    return run(req, std::move(r), parse_mem);
-  } catch (const Error& e) {
-    out.failure = failure_from(e);
-  } catch (const nlohmann::json::exception& e) {
-    out.failure = Failure(ErrorCode::InvalidInput, std::string("request: ") + e.what(), "body");
-  } catch (const std::bad_alloc&) {
-    out.failure = Failure(ErrorCode::TooLarge, "request: not enough memory for this mesh", "body");
-  } catch (const std::exception& e) {
-    out.failure = Failure(ErrorCode::Internal, std::string("request: ") + e.what());
+    Submission s = submit_request(std::move(r), parse_mem, {});
+    if (!s.job) return {std::nullopt, std::move(s.failure)};
+    int fd = -2;  // looked up on the first tick: most requests finish before
+    return finish(*s.job, s.timeout, [&] {
+      if (fd == -2) fd = find_connection_fd(req);
+      return !peer_gone(fd);
+    });
+  } catch (...) {
+    out.failure = request_failure(std::current_exception());
   }
   return out;
+}
+
+PipelineRunner::Submission PipelineRunner::parse_and_submit(const httplib::Request&, Reservation& parse_mem,
+                                                            const std::function<api::RemeshRequest()>& parse,
+                                                            ProgressCallback progress) {
+  try {
+    return submit_request(parse(), parse_mem, std::move(progress));
+  } catch (...) {
+    return {nullptr, request_failure(std::current_exception())};
+  }
+}
+
+PipelineRunner::Outcome PipelineRunner::finish(Job& job, double timeout, const std::function<bool()>& client_there) {
+  if (auto f = wait(job, timeout, client_there)) return {std::nullopt, std::move(*f)};
+  return collect(job);
+}
+
+bool PipelineRunner::started(const Job& job) { return job.running.load(); }
+
+void PipelineRunner::abandon(Job& job) {
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    if (job.done || job.token.is_cancelled()) return;  // ended, or cancelled by wait already
+  }
+  cancel(job);
+  metrics_.cancelled("disconnect");
 }
 
 void PipelineRunner::apply_limits(api::RemeshRequest& r) const {
@@ -105,28 +152,27 @@ PipelineRunner::TestHooks PipelineRunner::test_hooks(const api::RemeshRequest& r
   return h;
 }
 
-PipelineRunner::Outcome PipelineRunner::run(const httplib::Request& req, api::RemeshRequest&& request,
-                                            Reservation& parse_mem) {
+PipelineRunner::Submission PipelineRunner::submit_request(api::RemeshRequest&& request, Reservation& parse_mem,
+                                                         ProgressCallback progress) {
   apply_limits(request);
   const double timeout = request.timeout_s > 0 ? std::min(request.timeout_s, cfg_.timeout_s) : cfg_.timeout_s;
   const TestHooks hooks = test_hooks(request);
   auto job = std::make_shared<Job>();
   job->request = std::move(request);
   job->request.options.max_output_faces = cfg_.max_output_faces;
+  job->progress = std::move(progress);
   // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
   // a 504: a cancelled stage still holds its memory until it notices.
   parse_mem.resize(0);
   job->memory = std::make_unique<Reservation>(budget_);
   if (const size_t est = pipeline_estimate(job->request); !job->memory->resize(est)) {
     metrics_.rejected("memory");
-    Outcome out;
-    out.failure = over_budget(budget_, est);
-    out.failure.close = false;
-    return out;
+    Failure f = over_budget(budget_, est);
+    f.close = false;
+    return {nullptr, std::move(f)};
   }
-  if (auto f = submit(job, hooks)) return {std::nullopt, std::move(*f)};
-  if (auto f = wait(*job, req, timeout)) return {std::nullopt, std::move(*f)};
-  return collect(*job);
+  if (auto f = submit(job, hooks)) return {nullptr, std::move(*f)};
+  return {std::move(job), Failure(), timeout};
 }
 
 std::optional<Failure> PipelineRunner::submit(const std::shared_ptr<Job>& job, const TestHooks& hooks) {
@@ -149,6 +195,14 @@ std::optional<Failure> PipelineRunner::submit(const std::shared_ptr<Job>& job, c
 // On the worker.
 void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
   job.started = Clock::now();
+  job.running = true;
+  // The stream hears a stage start before the failure hook throws in it.
+  ProgressCallback progress = job.progress;
+  if (hooks.progress)
+    progress = [&job, &hooks](const std::string& stage, double f) {
+      if (job.progress) job.progress(stage, f);
+      hooks.progress(stage, f);
+    };
   try {
     check_cancel(&job.token, "server");
     if (hooks.hook) hooks.hook(job.token);
@@ -157,7 +211,7 @@ void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
       check_cancel(&job.token, "server");
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    auto r = run_pipeline(job.request.mesh, job.request.options, hooks.progress, &job.token);
+    auto r = run_pipeline(job.request.mesh, job.request.options, progress, &job.token);
     std::lock_guard<std::mutex> lock(job.mutex);
     job.result = std::move(r);
   } catch (...) {
@@ -186,9 +240,8 @@ void PipelineRunner::cancel(Job& job) {
 
 // On the connection thread until the job is done; a failure when the deadline passes or the
 // client goes first (the job is then cancelled and left to end on its worker).
-std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& req, double timeout) {
+std::optional<Failure> PipelineRunner::wait(Job& job, double timeout, const std::function<bool()>& client_there) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
-  int fd = -2;  // looked up on the first tick: most requests finish before
   std::unique_lock<std::mutex> lock(job.mutex);
   while (!job.done) {
     job.cv.wait_for(lock, std::chrono::milliseconds(25));
@@ -200,12 +253,10 @@ std::optional<Failure> PipelineRunner::wait(Job& job, const httplib::Request& re
       m << "server: the request took longer than " << timeout << " s and was cancelled";
       return Failure(ErrorCode::Timeout, m.str(), "params.timeout_s");
     }
-    if (fd == -2) {
-      lock.unlock();
-      fd = find_connection_fd(req);
-      lock.lock();
-    }
-    if (peer_gone(fd)) {
+    lock.unlock();
+    const bool there = client_there();
+    lock.lock();
+    if (!there) {
       cancel(job);
       metrics_.cancelled("disconnect");
       // 499 (nginx's "client closed request"), not the code's 504: nobody waits for this answer.

@@ -28,6 +28,15 @@ class PipelineRunner {
     Failure failure;  //!< when there is no result
   };
 
+  struct Job;
+  //! A job handed to the pool, for a streamed answer to watch (opaque outside the runner).
+  using JobHandle = std::shared_ptr<Job>;
+  struct Submission {
+    JobHandle job;    //!< null when the request failed before it reached a worker
+    Failure failure;  //!< when there is no job
+    double timeout = 0;
+  };
+
   PipelineRunner(const ServerConfig& cfg, MemoryBudget& budget, Metrics& metrics);
   PipelineRunner(const PipelineRunner&) = delete;
   PipelineRunner& operator=(const PipelineRunner&) = delete;
@@ -39,6 +48,20 @@ class PipelineRunner {
   Outcome parse_and_run(const httplib::Request& req, Reservation& parse_mem,
                         const std::function<api::RemeshRequest()>& parse);
 
+  //! The first half of parse_and_run, for a streamed answer: parses, applies the limits, reserves
+  //! the memory and submits the job, whose stages and fractions `progress` hears on its worker.
+  //! Every failure up to here (bad input, too large, busy) comes back as a plain answer.
+  Submission parse_and_submit(const httplib::Request& req, Reservation& parse_mem,
+                              const std::function<api::RemeshRequest()>& parse, ProgressCallback progress);
+  //! The second half: waits for the job on the connection thread, calling `client_there` about
+  //! every 25 ms (false: the client is gone, the job is cancelled and its worker freed); then the
+  //! outcome as parse_and_run's.
+  Outcome finish(Job& job, double timeout, const std::function<bool()>& client_there);
+  //! Whether a worker has started the job (else it is queued).
+  static bool started(const Job& job);
+  //! Cancels the job if it has not ended (a streamed answer whose client left before its end).
+  void abandon(Job& job);
+
   //! Cancels every job submitted and not finished (the drain's deadline).
   void cancel_all();
   //! Run on the worker before each pipeline; gets the job's cancel token (tests only).
@@ -46,14 +69,13 @@ class PipelineRunner {
   const WorkerPool& pool() const { return pool_; }
 
  private:
-  struct Job;
   struct TestHooks;
-  Outcome run(const httplib::Request& req, api::RemeshRequest&& request, Reservation& parse_mem);
+  Submission submit_request(api::RemeshRequest&& request, Reservation& parse_mem, ProgressCallback progress);
   void apply_limits(api::RemeshRequest& r) const;
   TestHooks test_hooks(const api::RemeshRequest& r);
   std::optional<Failure> submit(const std::shared_ptr<Job>& job, const TestHooks& hooks);
   void execute(Job& job, const TestHooks& hooks);
-  std::optional<Failure> wait(Job& job, const httplib::Request& req, double timeout);
+  std::optional<Failure> wait(Job& job, double timeout, const std::function<bool()>& client_there);
   void cancel(Job& job);
   static constexpr std::chrono::milliseconds kCancelGrace{500};
   Outcome collect(Job& job);

@@ -10,6 +10,7 @@
 #include "io/mesh_io.h"
 #include "media_type.h"
 #include "memory_estimate.h"
+#include "progress_stream.h"
 
 #ifndef DUPIN_VERSION
 #define DUPIN_VERSION "0.0.0"
@@ -70,7 +71,7 @@ void RestRoutes::readyz(Response& res) const {
 }
 
 void RestRoutes::remesh(const Request& req, Response& res, const httplib::ContentReader& reader) {
-  InFlight guard(ctx_.in_flight);
+  auto guard = std::make_shared<InFlight>(ctx_.in_flight);  // a stream holds it until its end
   if (ctx_.draining) {
     ctx_.metrics.rejected("draining");
     return ctx_.replies.send(
@@ -80,6 +81,14 @@ void RestRoutes::remesh(const Request& req, Response& res, const httplib::Conten
   Reservation mem(ctx_.budget);
   if (auto f = read_body(req, reader, ctx_.limits, ctx_.budget, body, mem)) return ctx_.replies.send(res, *f);
   const api::ResponseFormat want = api::response_format(req.get_header_value("Accept"));
+  if (want.kind == api::ResponseKind::Progress) {
+    auto events = std::make_shared<ProgressEvents>();
+    PipelineRunner::Submission s =
+        ctx_.runner.parse_and_submit(req, mem, [&] { return parse(req, body, mem); }, events->callback());
+    if (!s.job) return ctx_.replies.send(res, s.failure);  // known before the job starts: a plain answer
+    return stream_progress(ctx_, req, res, std::move(s), std::move(events), std::move(guard),
+                           want.content_type == "text/event-stream");
+  }
   PipelineRunner::Outcome out = ctx_.runner.parse_and_run(req, mem, [&] { return parse(req, body, mem); });
   if (!out.result) return ctx_.replies.send(res, out.failure);
   const RequestLog& log = request_log();
@@ -187,7 +196,7 @@ nlohmann::json RestRoutes::info() const {
           {"formats", {{"request", {"application/json", "model/obj", "text/plain", "model/ply", "model/off", "model/stl",
                                     "application/octet-stream"}},
                        {"response", {"application/json", "model/obj", "model/ply", "model/off", "model/stl",
-                                     "application/octet-stream"}},
+                                     "application/octet-stream", "application/x-ndjson", "text/event-stream"}},
                        {"content_encoding", {"gzip"}}}},
           {"endpoints", {"POST /v1/remesh", "GET /v1/info", "GET /livez", "GET /readyz", "GET /metrics", "GET /",
                          "GET /remesh", "POST /remesh", "POST /solve"}}};

@@ -29,20 +29,25 @@ namespace {
 // by its only neighbour cell).
 HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                      const ParamResult& param, const ExtractOptions& opt, const CancelToken* cancel,
-                     const std::vector<uint8_t>& unusable) {
+                     const std::vector<uint8_t>& unusable, StageProgress& progress) {
   using namespace extract_detail;
   HexMesh out;
   Overlay ov;
-  overlay_pieces(m, t, param, opt, unusable, cancel, ov, out.report);
+  // The overlay, one triangle at a time, takes most of the stage.
+  overlay_pieces(m, t, param, opt, unusable, cancel, ov, out.report, [&](double f) { progress(0.0, 0.8, f); });
   add_fill_faces(m, t, param, unusable, ov, out.report);
   check_cancel(cancel, "extract");  // between phases: each is one linear pass over the pieces
+  progress(0.8);
   stitch_pieces(t, param, ov);
   absorb_fill_regions(ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.85);
   merge_slivers(t, opt, ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.9);
   build_cells(m, t, opt, ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.95);
   build_output_mesh(ov, out);
   set_face_info(m, t, curvature, param, ov, out);
   check_cancel(cancel, "extract");
@@ -101,7 +106,8 @@ void grow_ring(const TriMesh& m, std::vector<uint8_t>& mask) {
 
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt,
-                         const CancelToken* cancel) {
+                         const CancelToken* cancel, const ProgressCallback& progress_callback) {
+  StageProgress progress(progress_callback, "extract");
   const int nf = m.num_faces();
   if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
       static_cast<int>(param.translation.size()) != 3 * nf)
@@ -114,7 +120,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     int negative = 0, dummy = 0;
     for (int f = 0; f < nf; ++f) negative += extract_detail::exact_orientation(param.uv[f], &dummy) < 0;
     if (nf > 0 && negative == nf) {
-      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel);
+      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel, progress_callback);
       for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
       for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
       // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
@@ -131,12 +137,12 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     bad[f] = extract_detail::exact_orientation(param.uv[f], &dummy) <= 0;
     nbad += bad[f];
   }
-  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad);
+  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad, progress);
   std::vector<uint8_t> mask = bad;
   for (int attempt = 0;; ++attempt) {
     grow_ring(m, mask);
     try {
-      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask);
+      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask, progress);
       r.report.unusable_triangles = nbad;
       return r;
     } catch (const SolverError& e) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/option_range.h"
 #include "curvature/metric.h"
 #include "param/param.h"
@@ -94,6 +95,6 @@ struct HexMesh {
 
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt = {},
-                         const CancelToken* cancel = nullptr);
+                         const CancelToken* cancel = nullptr, const ProgressCallback& progress = {});
 
 }  // namespace dupin

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -148,7 +149,8 @@ void update_remaining(Overlay& ov);
 //! chooses; `unusable` triangles produce none. Counts pieces and exact fallbacks in `report`.
 void overlay_pieces(const TriMesh& m, const TriTopology& t, const ParamResult& param,
                     const ExtractOptions& opt, const std::vector<uint8_t>& unusable,
-                    const CancelToken* cancel, Overlay& ov, ExtractReport& report);
+                    const CancelToken* cancel, Overlay& ov, ExtractReport& report,
+                    const std::function<void(double)>& done_fraction = {});
 //! One fill piece per connected region of unusable triangles, bounded by the reversed sides of
 //! the pieces around it and by the region's input-boundary edges.
 void add_fill_faces(const TriMesh& m, const TriTopology& t, const ParamResult& param,

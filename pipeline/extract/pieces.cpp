@@ -231,7 +231,8 @@ std::vector<int> add_fill_pieces(const TriTopology& t, const std::vector<uint8_t
 
 void overlay_pieces(const TriMesh& m, const TriTopology& t, const ParamResult& param,
                     const ExtractOptions& opt, const std::vector<uint8_t>& unusable,
-                    const CancelToken* cancel, Overlay& ov, ExtractReport& report) {
+                    const CancelToken* cancel, Overlay& ov, ExtractReport& report,
+                    const std::function<void(double)>& done_fraction) {
   const int nf = m.num_faces();
   ov.corner_point.assign(m.num_vertices(), -1);
   ov.edge_points.assign(t.num_edges(), {});
@@ -248,6 +249,7 @@ void overlay_pieces(const TriMesh& m, const TriTopology& t, const ParamResult& p
   for (int f = 0; f < nf; ++f) {
     // Every triangle: one triangle can hold thousands of cells when the hex size is small.
     check_cancel(cancel, "extract");
+    if (done_fraction) done_fraction(double(f) / nf);
     cl.P = param.uv[f];
     ov.face_points.clear();
     for (int i = 0; i < 3; ++i)

@@ -94,7 +94,7 @@ void factor_system(const TriTopology& t, const CurvatureShape& shape, const std:
 int solve_free_components(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape,
                           const FieldOptions& opt, const CancelToken* cancel, const FieldSolver& solver,
                           const std::vector<double>& lambda, const std::vector<Cplx>& target,
-                          double mean_area, Eigen::VectorXcd& z) {
+                          double mean_area, Eigen::VectorXcd& z, StageProgress& progress) {
   const int nf = static_cast<int>(lambda.size());
   int ncomp = 0;
   const std::vector<int> comp = face_components(m, t, &ncomp);
@@ -116,6 +116,7 @@ int solve_free_components(const TriMesh& m, const TriTopology& t, const Curvatur
     for (int f = 0; f < nf; ++f)
       if (free_comp[comp[f]] && norm2[comp[f]] > 0) x[f] /= std::sqrt(norm2[comp[f]]);
     check_cancel(cancel, "field");
+    progress(0.6, 0.9, double(it + 1) / opt.eigen_iterations);
   }
   for (int f = 0; f < nf; ++f)
     if (free_comp[comp[f]]) z[f] = x[f];
@@ -225,7 +226,7 @@ void alignment_errors(const MetricResult& metric, const std::vector<CurvatureCla
 
 FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                         const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
-                        const FieldOptions& opt, const CancelToken* cancel) {
+                        const FieldOptions& opt, const CancelToken* cancel, StageProgress& progress) {
   const int nf = m.num_faces(), nv = m.num_vertices();
   auto need = [&](size_t n, size_t want, const char* what) {
     if (n != want)
@@ -257,12 +258,13 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
   FieldSolver solver;
   factor_system(t, shape, lambda, mean_area, edge_w, solver);
   check_cancel(cancel, "field");
+  progress(0.5);  // the factorisation is most of the solve
 
   Eigen::VectorXcd rhs(nf);
   for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
   Eigen::VectorXcd z = solver.solve(rhs);
   res.report.eigen_components =
-      solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z);
+      solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z, progress);
 
   res.power.resize(nf);
   res.angle.resize(nf);
@@ -294,14 +296,17 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape, const FieldOptions& opt,
                                const CancelToken* cancel) {
-  return solve_field(m, t, metric, shape, nullptr, opt, cancel);
+  StageProgress none({}, "field");
+  return solve_field(m, t, metric, shape, nullptr, opt, cancel, none);
 }
 
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape,
                                const std::vector<CurvatureClass>& face_class,
-                               const FieldOptions& opt, const CancelToken* cancel) {
-  return solve_field(m, t, metric, shape, &face_class, opt, cancel);
+                               const FieldOptions& opt, const CancelToken* cancel,
+                               const ProgressCallback& progress_callback) {
+  StageProgress progress(progress_callback, "field");
+  return solve_field(m, t, metric, shape, &face_class, opt, cancel, progress);
 }
 
 }  // namespace dupin

@@ -23,6 +23,7 @@
 #include <complex>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/option_range.h"
 #include "curvature/metric.h"
 
@@ -96,6 +97,7 @@ FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const Met
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape,
                                const std::vector<CurvatureClass>& face_class,
-                               const FieldOptions& opt = {}, const CancelToken* cancel = nullptr);
+                               const FieldOptions& opt = {}, const CancelToken* cancel = nullptr,
+                               const ProgressCallback& progress = {});
 
 }  // namespace dupin

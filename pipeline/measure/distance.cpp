@@ -46,6 +46,7 @@ struct Sided {
 // triangle's samples also goes to (*owner_max)[owner[i]].
 Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>& samples,
                      const std::vector<Vec3>& corners, const Tree& tree, const CancelToken* cancel,
+                     const std::function<void(double)>& done_fraction,
                      const std::vector<int>* owner = nullptr, std::vector<double>* owner_max = nullptr) {
   std::vector<std::vector<Vec3>> bary_by_count;
   Sided s;
@@ -53,7 +54,10 @@ Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>
   for (const auto& p : corners) dmax = std::max(dmax, std::sqrt(tree.squared_distance(to_point(p))));
   for (size_t i = 0; i < source.size(); ++i) {
     // A few thousand distance queries between checks: well under a millisecond.
-    if (i % 256 == 0) check_cancel(cancel, "measure");
+    if (i % 256 == 0) {
+      check_cancel(cancel, "measure");
+      if (done_fraction) done_fraction(double(i) / source.size());
+    }
     const auto& t = source[i];
     const int count = samples[i];
     if (static_cast<int>(bary_by_count.size()) <= count) bary_by_count.resize(count + 1);
@@ -83,7 +87,13 @@ Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>
 }  // namespace
 
 DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face,
-                               const CancelToken* cancel) {
+                               const CancelToken* cancel, const std::function<void(double)>& done_fraction) {
+  // Two passes, each about half of the queries.
+  auto half = [&](double from) {
+    return [&done_fraction, from](double f) {
+      if (done_fraction) done_fraction(from + 0.5 * f);
+    };
+  };
   if (reference.num_faces() == 0) throw InvalidInput("measure: reference mesh has no faces", "reference");
   if (output.num_faces() == 0) throw InvalidInput("measure: output mesh has no faces", "output");
   samples_per_face = std::max(samples_per_face, 1);
@@ -147,7 +157,7 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   // Output corners count for the max, once each: the one-sided max and every face's max.
   std::vector<double> face_max(output.num_faces(), 0.0), corner(output.num_vertices(), 0.0);
   check_cancel(cancel, "measure");
-  Sided o2i = sample_against(out, out_samples, {}, ref_tree, cancel, &out_owner, &face_max);
+  Sided o2i = sample_against(out, out_samples, {}, ref_tree, cancel, half(0.0), &out_owner, &face_max);
   for (int v = 0; v < output.num_vertices(); ++v)
     if (used[v]) o2i.max = std::max(o2i.max, corner[v] = std::sqrt(ref_tree.squared_distance(to_point(output.V[v]))));
   for (int f = 0; f < output.num_faces(); ++f)
@@ -159,7 +169,7 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
     for (int v : f) ref_used[v] = 1;
   for (int v = 0; v < reference.num_vertices(); ++v)
     if (ref_used[v]) ref_corners.push_back(reference.V[v]);
-  const Sided i2o = sample_against(ref, ref_samples, ref_corners, out_tree, cancel);
+  const Sided i2o = sample_against(ref, ref_samples, ref_corners, out_tree, cancel, half(0.5));
 
   const double pct = 100.0 / bbox_diagonal(reference.V);
   DistanceStats s;

@@ -236,11 +236,13 @@ StructureStats measure_structure(const PolyMesh& m) {
 }
 
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt,
-                           const CancelToken* cancel) {
+                           const CancelToken* cancel, const ProgressCallback& progress_callback) {
+  StageProgress progress(progress_callback, "measure");
   MeshStatistics s;
   s.structure = measure_structure(output);
   if (opt.distance) {
-    s.distance = measure_distance(reference, output, opt.samples_per_face, cancel);
+    s.distance =
+        measure_distance(reference, output, opt.samples_per_face, cancel, [&](double f) { progress(0.0, 0.9, f); });
     check_cancel(cancel, "measure");
   }
   s.face_planarity = measure_planarity(output);

@@ -53,9 +53,11 @@ struct DistanceStats {
   //! stand-off from the design surface); 0 for faces with fewer than 3 vertices.
   std::vector<double> face_max;
 };
-//! Throws Cancelled when `cancel` fires (checked every few hundred sampled triangles).
+//! Throws Cancelled when `cancel` fires (checked every few hundred sampled triangles);
+//! `done_fraction` (may be empty) hears the fraction of the samples taken, as often.
 DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output, int samples_per_face = 8,
-                               const CancelToken* cancel = nullptr);
+                               const CancelToken* cancel = nullptr,
+                               const std::function<void(double)>& done_fraction = {});
 
 //! Combinatorics of a polygon mesh. Hexagons are classified in their best-fit plane: concave if
 //! an interior angle exceeds 190°, else rectangular ("brick") if at least two angles are within
@@ -97,6 +99,6 @@ struct MeasureOptions {
 //! Structure, per-face planarity and their summary, and with `distance` the sampled distance
 //! (else `distance` stays zero with an empty face_max). The summary is the same either way.
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt = {},
-                           const CancelToken* cancel = nullptr);
+                           const CancelToken* cancel = nullptr, const ProgressCallback& progress = {});
 
 }  // namespace dupin

@@ -456,18 +456,20 @@ std::vector<uint8_t> fix_gauge(const TriMesh& m, const CutLayout& L, const Integ
 // The integer unknowns: the relaxed optimum (for the report) and the greedy MIQ rounding of the
 // Schur-reduced system.
 Eigen::VectorXd round_integers(Problem& P, int ny, const ParamOptions& opt, const CancelToken* cancel,
-                               ParamReport& rep) {
+                               StageProgress& progress, ParamReport& rep) {
   check_cancel(cancel, "param");
   Eigen::MatrixXd S;
   Eigen::VectorXd r;
   P.schur(&S, &r, cancel);
+  progress(0.4);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(ny);
   if (ny > 0) {
     Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
     const Eigen::VectorXd y_relaxed = ldlt.solve(r);
     rep.energy_relaxed = P.energy(P.wedge_values(P.solve_x(y_relaxed), y_relaxed));
     int steps = 0;
-    const std::vector<long long> yi = greedy_round(S, r, opt.max_rounding_steps, &steps);
+    const std::vector<long long> yi =
+        greedy_round(S, r, opt.max_rounding_steps, &steps, [&](double f) { progress(0.4, 0.8, f); });
     for (int i = 0; i < ny; ++i) y[i] = double(yi[i]);
     rep.rounding_iterations = steps;
   }
@@ -489,8 +491,8 @@ int count_wedge_flips(const CutLayout& L, const std::vector<Vec2>& vals, int nf)
 // Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part;
 // x and wv are replaced whenever a re-solve has fewer flips.
 void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, int nx, double h,
-             const Eigen::VectorXd& y, const CancelToken* cancel, Eigen::VectorXd& x, std::vector<Vec2>& wv,
-             ParamReport& rep) {
+             const Eigen::VectorXd& y, const CancelToken* cancel, StageProgress& progress, Eigen::VectorXd& x,
+             std::vector<Vec2>& wv, ParamReport& rep) {
   int flips = count_wedge_flips(L, wv, nf);
   if (!(opt.stiffening && flips > 0 && nx > 0)) return;
   std::vector<double>& w = P.weights();
@@ -514,6 +516,7 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
       break;  // the remaining flips sit at pinned singularities: weights do not move them
     }
     check_cancel(cancel, "param");
+    progress(0.8, 0.95, double(it + 1) / opt.stiffening_iterations);
   }
 }
 
@@ -602,7 +605,8 @@ void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Prob
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
                                    const MetricResult& metric, const CurvatureShape& shape,
                                    const FieldResult& field, const ParamOptions& opt,
-                                   const CancelToken* cancel) {
+                                   const CancelToken* cancel, const ProgressCallback& progress_callback) {
+  StageProgress progress(progress_callback, "param");
   const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
   if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
     throw InvalidInput("param: curvature shape has " + std::to_string(shape.q.size()) +
@@ -622,6 +626,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
 
   const CutLayout L = compute_cut_layout(m, t, field);
   check_cancel(cancel, "param");
+  progress(0.1);
   IntegerUnknowns U;
   U.nC = static_cast<int>(L.chains.size());
   U.sing_index.assign(nv, -1);
@@ -646,13 +651,14 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   Problem P(m, t, shape, L, Z, U.sing_index, xcol, nx, h);
   P.assemble();
   P.factorize();
-  const Eigen::VectorXd y = round_integers(P, ny, opt, cancel, res.report);
+  progress(0.25);
+  const Eigen::VectorXd y = round_integers(P, ny, opt, cancel, progress, res.report);
   check_cancel(cancel, "param");
   Eigen::VectorXd x = P.solve_x(y);
   std::vector<Vec2> wv = P.wedge_values(x, y);
   if (ny == 0) res.report.energy_relaxed = P.energy(wv);
   res.report.energy_rounded = P.energy(wv);
-  stiffen(P, L, opt, nf, nx, h, y, cancel, x, wv, res.report);
+  stiffen(P, L, opt, nf, nx, h, y, cancel, progress, x, wv, res.report);
 
   std::vector<Vec2> tchain;
   const std::vector<Vec2> exact = exact_wedge_values(L, Z, U, xcol, x, y, opt.snap, &tchain, res);

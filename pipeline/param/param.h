@@ -115,6 +115,6 @@ struct ParamResult {
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
                                    const MetricResult& metric, const CurvatureShape& shape,
                                    const FieldResult& field, const ParamOptions& opt = {},
-                                   const CancelToken* cancel = nullptr);
+                                   const CancelToken* cancel = nullptr, const ProgressCallback& progress = {});
 
 }  // namespace dupin

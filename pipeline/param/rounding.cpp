@@ -133,7 +133,8 @@ void IntegerSpace::finalize() {
 }
 
 std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
-                                    int max_steps, int* steps) {
+                                    int max_steps, int* steps,
+                                    const std::function<void(double)>& done_fraction) {
   const int n = static_cast<int>(r.size());
   std::vector<long long> out(n, 0);
   if (steps) *steps = 0;
@@ -166,6 +167,7 @@ std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::Vecto
     y[best] = v;
     fixed[best] = 1;
     ++taken;
+    if (done_fraction) done_fraction(double(taken) / n);
   }
   for (int i = 0; i < n; ++i) out[i] = static_cast<long long>(std::llround(y[i]));
   if (steps) *steps = taken;

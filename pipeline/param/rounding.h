@@ -2,6 +2,7 @@
 // exact elimination of the integer closure constraints and greedy rounding. Internal to param.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -34,7 +35,9 @@ class IntegerSpace {
 //! Greedy MIQ rounding of min yᵀSy − 2rᵀy (S SPD): repeatedly fixes the variable closest to an
 //! integer and updates the others exactly (rank-one update of S⁻¹). After `max_steps` single
 //! steps (−1: no cap) the rest is rounded at once. Returns integer values; *steps = #steps taken.
+//! `done_fraction` (may be empty) hears the fraction of the variables fixed after each step.
 std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
-                                    int max_steps, int* steps);
+                                    int max_steps, int* steps,
+                                    const std::function<void(double)>& done_fraction = {});
 
 }  // namespace dupin::param_detail

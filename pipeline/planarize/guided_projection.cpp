@@ -347,7 +347,7 @@ double max_relative_plane_distance(const PolyMesh& mesh) {
 
 GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
                                          const GuidedProjectionOptions& opt, const CancelToken* cancel,
-                                         FacePlanes* planes) {
+                                         FacePlanes* planes, const std::function<void(int, double)>& on_iteration) {
   GuidedProjectionReport rep;
   GaussNewton gn(mesh, projector, opt);
   // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
@@ -402,6 +402,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
     worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
     excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
     worst_history.push_back(worst);
+    if (on_iteration) on_iteration(rep.iterations, worst);
     const bool better = best > kMargin ? worst < best : (worst <= kMargin && excess < best_excess);
     if (better) {
       best = worst;

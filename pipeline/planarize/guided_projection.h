@@ -73,9 +73,11 @@ double max_relative_plane_distance(const PolyMesh& mesh);
 
 //! Moves the vertices of `mesh` (in place) until every face is flat to its tolerance or no
 //! progress is made. `projector` is built on the input surface. Throws SolverError if the
-//! system cannot be factorised, Cancelled when `cancel` fires.
+//! system cannot be factorised, Cancelled when `cancel` fires. `on_iteration` (may be empty)
+//! hears each step's number and worst face's plane distance over its tolerance.
 GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
                                          const GuidedProjectionOptions& opt, const CancelToken* cancel,
-                                         FacePlanes* planes = nullptr);
+                                         FacePlanes* planes = nullptr,
+                                         const std::function<void(int iteration, double worst)>& on_iteration = {});
 
 }  // namespace dupin::planarize_detail

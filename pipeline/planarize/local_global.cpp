@@ -434,7 +434,8 @@ namespace planarize_detail {
 
 PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjector& projector,
                                        const PlanarizeOptions& opt, int max_iterations,
-                                       const CancelToken* cancel) {
+                                       const CancelToken* cancel,
+                                       const std::function<void(double)>& done_fraction) {
   PlanarizeResult res;
   auto& rep = res.report;
   res.mesh = mesh;
@@ -484,6 +485,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
     rep.mean_history.push_back(cur.mean);
     if (reached(cur, opt) || rep.iterations >= max_iterations || solver.num_free() == 0) break;
     check_cancel(cancel, "planarize");
+    if (done_fraction) done_fraction(double(rep.iterations) / max_iterations);
 
     const int w = opt.soft_window;
     const bool full_window = int(history.size()) > w;

@@ -1,6 +1,8 @@
 // The soft local/global planarization solver (ShapeUp-style, constant matrix): stage 8's warm
 // start for guided projection, and the whole stage with solver = local_global.
 #pragma once
+#include <functional>
+
 #include "planarize/closest.h"
 #include "planarize/planarize.h"
 
@@ -8,8 +10,10 @@ namespace dupin::planarize_detail {
 
 //! At most `max_iterations` global steps with `opt`'s weights and targets; fills the report's
 //! local/global fields (iterations, strict phase, energies, histories, distance limit).
+//! `done_fraction` (may be empty) hears iterations / max_iterations after each global step.
 PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjector& projector,
                                        const PlanarizeOptions& opt, int max_iterations,
-                                       const CancelToken* cancel);
+                                       const CancelToken* cancel,
+                                       const std::function<void(double)>& done_fraction = {});
 
 }  // namespace dupin::planarize_detail

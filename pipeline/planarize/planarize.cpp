@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -19,6 +20,9 @@
 namespace dupin {
 namespace {
 using namespace planarize_detail;
+
+// The stage's progress: the warm start, then guided projection up to kProjectionEnd.
+constexpr double kWarmShare = 0.1, kProjectionEnd = 0.95;
 
 void validate(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt) {
   check_options(opt);
@@ -123,22 +127,35 @@ void warn_above_tolerance(PlanarizeReport& rep, const PlanarizeOptions& opt) {
 
 // Guided projection from the warm start in `res` (then exact planes when asked), filling the
 // report; falls back on the soft solver alone when the system is over the flop budget.
+// Guided projection's share of the stage: by iterations against the cap, or (usually sooner) by
+// how far the worst face has come, in log scale, from where it started to its tolerance.
+std::function<void(int, double)> projection_progress(StageProgress& progress, const PlanarizeOptions& opt) {
+  return [&progress, &opt, first = 0.0](int iteration, double worst) mutable {
+    if (first == 0) first = std::max(worst, 1.0 + 1e-9);
+    const double by_iterations = double(iteration) / std::max(1, opt.projection_iterations);
+    const double by_flatness = worst <= 1 ? 1.0 : std::log(first / worst) / std::log(first);
+    progress(kWarmShare, kProjectionEnd, std::max(by_iterations, by_flatness));
+  };
+}
+
 void project_flat(PlanarizeResult& res, const PolyMesh& input, const SurfaceProjector& projector,
-                  const PlanarizeOptions& opt, const CancelToken* cancel) {
+                  const PlanarizeOptions& opt, const CancelToken* cancel, StageProgress& progress) {
   const auto t1 = std::chrono::steady_clock::now();
   // The soft solver's limit, and never less than where the input already stands.
   const double distance_limit =
       std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(input),
                 max_distance_to(input, projector)});
   FacePlanes planes;
-  const auto gp = guided_projection(res.mesh, projector, projection_options(opt, distance_limit), cancel, &planes);
+  const auto gp = guided_projection(res.mesh, projector, projection_options(opt, distance_limit), cancel, &planes,
+                                    projection_progress(progress, opt));
   if (gp.too_large) {
     std::ostringstream w;
     w << "planarize: guided projection skipped: one factorisation would take " << gp.factor_flops
       << " flops (budget projection_max_flops " << opt.projection_max_flops
       << "); the soft local/global solver's result is returned, not flat to the tolerance";
     PlanarizeReport warm = std::move(res.report);
-    res = planarize_local_global(input, projector, opt, opt.max_iterations, cancel);
+    res = planarize_local_global(input, projector, opt, opt.max_iterations, cancel,
+                                 [&](double f) { progress(kWarmShare, kProjectionEnd, f); });
     res.report.warnings.insert(res.report.warnings.begin(), w.str());
     res.report.solver = warm.solver;
     res.report.max_relative_distance_before = warm.max_relative_distance_before;
@@ -184,7 +201,8 @@ void project_flat(PlanarizeResult& res, const PolyMesh& input, const SurfaceProj
 }  // namespace
 
 PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt,
-                          const CancelToken* cancel) {
+                          const CancelToken* cancel, const ProgressCallback& progress_callback) {
+  StageProgress progress(progress_callback, "planarize");
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
   validate(mesh, reference, opt);
@@ -194,13 +212,16 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   // starts from the soft solver's own compromise there (and never ends worse than it).
   const int warm_iterations =
       soft_only || !opt.hold_at_distance_limit ? opt.max_iterations : opt.warm_start_iterations;
-  PlanarizeResult res = planarize_local_global(mesh, projector, opt, warm_iterations, cancel);
+  const double warm_end = soft_only ? kProjectionEnd : kWarmShare;
+  PlanarizeResult res = planarize_local_global(mesh, projector, opt, warm_iterations, cancel,
+                                               [&](double f) { progress(0.0, warm_end, f); });
   auto& rep = res.report;
   rep.solver = opt.solver;
   rep.max_relative_distance_before = max_relative_plane_distance(mesh);
   rep.seconds_warm_start = seconds_since(t0);
 
-  if (!soft_only) project_flat(res, mesh, projector, opt, cancel);
+  progress(warm_end);
+  if (!soft_only) project_flat(res, mesh, projector, opt, cancel, progress);
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
   rep.within_tolerance = rep.above_tolerance.empty();
   rep.max_relative_distance_after = max_relative_plane_distance(res.mesh);

@@ -163,6 +163,7 @@ struct PlanarizeResult {
 //! InvalidInput for bad indices or options, SolverError if the system cannot be factorised,
 //! Cancelled when `cancel` fires.
 PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference,
-                          const PlanarizeOptions& opt = {}, const CancelToken* cancel = nullptr);
+                          const PlanarizeOptions& opt = {}, const CancelToken* cancel = nullptr,
+                          const ProgressCallback& progress = {});
 
 }  // namespace dupin
