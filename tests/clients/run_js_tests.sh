@@ -9,7 +9,7 @@ command -v npm >/dev/null || { echo "FAIL: npm not found" >&2; exit 1; }
 major="$(node -p 'process.versions.node.split(".")[0]')"
 [ "$major" -ge 20 ] || { echo "FAIL: node $major found, clients/js needs >= 20" >&2; exit 1; }
 (cd "$REPO/clients/js" && npm ci --no-audit --no-fund --loglevel=error)
-[ "$#" -gt 0 ] || set -- js_client.test.mjs js_flatness.test.mjs
+[ "$#" -gt 0 ] || set -- js_client.test.mjs js_flatness.test.mjs js_progress.test.mjs
 files=()
 for f in "$@"; do files+=("$REPO/tests/clients/$f"); done
 exec node --test "${files[@]}"

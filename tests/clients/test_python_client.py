@@ -1,6 +1,6 @@
 """dupin_client (clients/python) against a real dupin-server started here: remesh from lists and
 from OBJ, OBJ output, typed options from /v1/info, errors, gzip bodies, retry on 503 with
-Retry-After, timeouts and the command line."""
+Retry-After, timeouts, the progress stream and the command line."""
 import json
 import os
 import subprocess
@@ -306,6 +306,118 @@ class BusyServerTest(unittest.TestCase):
             c.remesh(v, f, method="tpi", _test_sleep_ms=2000)
         self.assertEqual(e.exception.code, "timeout")
         time.sleep(2.0)  # let the held worker finish before the next test
+
+
+class ProgressTest(unittest.TestCase):
+    """remesh(progress=callback) reads the server's progress stream; the CLI draws it on stderr."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server = TestServer(workers=1, queue=4, test_hooks=1, retry_after_s=1).__enter__()
+        cls.tmp = tempfile.TemporaryDirectory()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.__exit__(None, None, None)
+        cls.tmp.cleanup()
+
+    def test_progress_callback_hears_every_stage_then_the_same_result(self):
+        v, f = height_field(30, kind="dome")  # 1800 triangles: fractions inside the long stages
+        c = Client(self.server.url, timeout=120, retries=0)
+        events = []
+        streamed = c.remesh(v, f, progress=events.append)
+        plain = c.remesh(v, f)
+        self.assertEqual(streamed.faces, plain.faces)
+        self.assertEqual(streamed.vertices, plain.vertices)
+        self.assertNotIn("event", streamed.raw)
+        starts = [e["stage"] for e in events if e["event"] == "stage" and e["status"] == "start"]
+        self.assertEqual(starts, ["validate", "curvature", "metric", "curvature_shape", "field", "param", "extract",
+                                  "reshape", "planarize", "measure"])
+        last = {}
+        for e in events:
+            if e["event"] == "progress":
+                self.assertTrue(0 < e["fraction"] < 1, e)
+                self.assertGreaterEqual(e["fraction"], last.get(e["stage"], 0))
+                last[e["stage"]] = e["fraction"]
+        self.assertIn("planarize", last)
+
+    def test_an_error_on_the_stream_is_raised(self):
+        v, f = height_field(8)
+        c = Client(self.server.url, timeout=60, retries=0)
+        events = []
+        with self.assertRaises(DupinError) as e:
+            c.remesh(v, f, progress=events.append, _test_fail_stage="param")
+        self.assertEqual(e.exception.status, 500)
+        self.assertEqual(e.exception.code, "internal")
+        self.assertEqual(events[-1], {"event": "stage", "stage": "param", "status": "start"})
+        with self.assertRaises(DupinError) as e:  # before the job: a plain 400, raised as before
+            c.remesh(v, f, progress=events.append, a=-1)
+        self.assertEqual((e.exception.status, e.exception.field), (400, "params.a"))
+
+    def test_retry_waits_reach_the_callback(self):
+        v, f = height_field(4)
+        hold = threading.Thread(target=lambda: Client(self.server.url, timeout=60, retries=0).remesh(
+            v, f, method="tpi", _test_sleep_ms=1500))
+        hold.start()
+        deadline = time.time() + 5
+        while time.time() < deadline and _readyz(self.server.url).get("workers_busy", 0) < 1:
+            time.sleep(0.02)
+        try:
+            # Queue 4 is not full: this one waits in the queue, and says so.
+            events = []
+            Client(self.server.url, timeout=60, retries=0).remesh(v, f, method="tpi", progress=events.append)
+        finally:
+            hold.join()
+        self.assertEqual(events[0]["event"], "queued", events[:3])
+        # A client that may not queue: the server's 503 becomes a retry event before each wait.
+        busy = Client(self.server.url, timeout=60, retries=3, backoff=0.01, max_backoff=0.02)
+        busy.sleep = lambda s: None
+        seen = []
+
+        def fake_once(method, url, body, headers, progress=None):
+            if len(seen) < 2:
+                seen.append(headers["Accept"])
+                return 503, {"Retry-After": "0"}, b'{"error": {"code": "busy", "message": "full"}}'
+            return 200, None, b'{"event": "result", "mesh": {"vertices": [], "faces": []}}'
+        busy._once = fake_once
+        events = []
+        busy.remesh(v, f, progress=events.append)
+        self.assertEqual([e["event"] for e in events], ["retry", "retry"])
+        self.assertEqual(events[0]["status"], 503)
+        self.assertTrue(seen[0].startswith("application/x-ndjson"), seen)
+
+    def test_cli_draws_a_progress_bar_on_stderr(self):
+        v, f = height_field(20, kind="dome")
+        src = os.path.join(self.tmp.name, "progress_in.obj")
+        write_obj(v, src, faces=f)
+        env = dict(os.environ, PYTHONPATH=CLIENT_DIR)
+        p = subprocess.run([sys.executable, "-m", "dupin_client", "--server", self.server.url, "remesh", src],
+                           env=env, capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for stage in ("validate", "field", "planarize", "measure"):
+            self.assertIn("dupin: {}...".format(stage), p.stderr)
+        p = subprocess.run([sys.executable, "-m", "dupin_client", "--server", self.server.url, "remesh", src,
+                            "--no-progress"], env=env, capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("dupin: validate", p.stderr)
+
+    def test_progress_bar_on_a_terminal(self):
+        from dupin_client.progress import ProgressBar
+        import io
+
+        class Tty(io.StringIO):
+            def isatty(self):
+                return True
+        out = Tty()
+        bar = ProgressBar(out, width=10)
+        bar({"event": "stage", "stage": "planarize", "status": "start"})
+        bar({"event": "progress", "stage": "planarize", "fraction": 0.4})
+        bar({"event": "alive"})
+        bar({"event": "retry", "status": 503, "wait": 1.5, "attempt": 1})
+        bar.close()
+        lines = out.getvalue().split("\r\033[K")
+        self.assertEqual(lines[2], "dupin: [####------] planarize 40%")
+        self.assertEqual(lines[3], "dupin: server busy (HTTP 503): retry 1 in 1.5 s\n")
 
 
 class ObjUnitTest(unittest.TestCase):

@@ -1,6 +1,8 @@
 // HTTP client for the dupin service (fetch; Node >= 20 and browsers). Same surface as the Python
 // client: remesh from lists, remesh a mesh file's bytes, info, health; retries 502/503 and refused
 // connections with exponential backoff, never waiting less than Retry-After; gzip above a size.
+// With onProgress, remeshing reads the server's progress stream (application/x-ndjson): stage
+// starts and ends, fractions inside long stages, waits for a worker and before a retry.
 import { DupinError } from './errors.js';
 import { Result } from './result.js';
 
@@ -9,6 +11,7 @@ export const MEDIA_TYPES = {
 };
 
 const RETRY_STATUS = new Set([502, 503]);
+export const STREAM_TYPE = 'application/x-ndjson';
 
 /** Retry-After: delta-seconds or an HTTP date; null when absent or unreadable. */
 export function retryAfterSeconds(value) {
@@ -41,6 +44,43 @@ async function gzip(bytes) {
 
 const sleep = (s) => new Promise((r) => setTimeout(r, s * 1000));
 
+/**
+ * Reads a progress stream (one JSON object a line): every event but the last goes to onProgress;
+ * the last is the result (returned without its "event" member) or an error (thrown).
+ */
+export async function readProgressStream(res, onProgress) {
+  const reader = res.body.getReader();
+  const decoder = new TextDecoder();
+  let buffered = '';
+  for (;;) {
+    const { value, done } = await reader.read();
+    buffered += decoder.decode(value ?? new Uint8Array(), { stream: !done });
+    let nl;
+    while ((nl = buffered.indexOf('\n')) >= 0) {
+      const line = buffered.slice(0, nl).trim();
+      buffered = buffered.slice(nl + 1);
+      if (!line) continue;
+      let event;
+      try {
+        event = JSON.parse(line);
+      } catch (e) {
+        throw new DupinError('bad_response', `server sent an invalid progress line: ${e.message}`, null, res.status);
+      }
+      if (event.event === 'result') {
+        reader.cancel().catch(() => {});
+        delete event.event;
+        return event;
+      }
+      if (event.event === 'error') {
+        const e = event.error ?? {};
+        throw new DupinError(e.code ?? 'error', e.message ?? '', e.field ?? null, event.status ?? 500);
+      }
+      onProgress(event);
+    }
+    if (done) throw new DupinError('connection', 'the progress stream ended without a result');
+  }
+}
+
 export class Client {
   /**
    * @param {string} server base URL (default http://localhost:8080)
@@ -67,8 +107,12 @@ export class Client {
     return u;
   }
 
-  /** One logical request with retries; resolves to the fetch Response (2xx) or throws DupinError. */
-  async request(method, path, { body, contentType, accept = 'application/json', query, retry = true } = {}) {
+  /**
+   * One logical request with retries; resolves to the fetch Response (2xx) or throws DupinError.
+   * signal: an AbortSignal that cancels the request (DupinError code "cancelled"); onProgress
+   * hears {event: "retry", status, wait, attempt} before each retry.
+   */
+  async request(method, path, { body, contentType, accept = 'application/json', query, retry = true, signal, onProgress } = {}) {
     const headers = { Accept: accept };
     if (body !== undefined && body !== null) {
       if (typeof body === 'string') body = new TextEncoder().encode(body);
@@ -86,13 +130,12 @@ export class Client {
       this.lastAttempts = attempt + 1;
       let res;
       try {
-        res = await fetch(url, { method, headers, body, signal: AbortSignal.timeout(this.timeout * 1000) });
+        res = await fetch(url, { method, headers, body, signal: this.signal(signal) });
       } catch (e) {
-        if (e.name === 'TimeoutError' || e.name === 'AbortError') {
-          throw new DupinError('timeout', `no answer from ${this.server} within ${this.timeout} s`);
-        }
+        const known = this.fetchError(e, signal);
+        if (known) throw known;
         if (attempt + 1 < attempts) {
-          await this.wait(attempt, null);
+          await this.wait(attempt, null, onProgress, 0, signal);
           continue;
         }
         throw new DupinError('connection', `cannot reach ${this.server}: ${e.cause?.code ?? e.message}`);
@@ -100,7 +143,7 @@ export class Client {
       if (res.ok) return res;
       if (RETRY_STATUS.has(res.status) && attempt + 1 < attempts) {
         await res.arrayBuffer().catch(() => {});
-        await this.wait(attempt, retryAfterSeconds(res.headers.get('Retry-After')));
+        await this.wait(attempt, retryAfterSeconds(res.headers.get('Retry-After')), onProgress, res.status, signal);
         continue;
       }
       throw await Client.error(res);
@@ -108,11 +151,28 @@ export class Client {
     throw new DupinError('connection', 'no attempt made');
   }
 
-  async wait(attempt, retryAfter) {
+  /** One attempt's signal: its timeout, and the caller's when given. */
+  signal(user) {
+    const timeout = AbortSignal.timeout(this.timeout * 1000);
+    return user ? AbortSignal.any([timeout, user]) : timeout;
+  }
+
+  /** A failed fetch or body read as a DupinError; null for a refused connection (worth a retry). */
+  fetchError(e, user) {
+    if (user?.aborted) return new DupinError('cancelled', 'request cancelled by the caller');
+    if (e.name === 'TimeoutError' || e.name === 'AbortError') {
+      return new DupinError('timeout', `no answer from ${this.server} within ${this.timeout} s`);
+    }
+    return e instanceof DupinError ? e : null;
+  }
+
+  async wait(attempt, retryAfter, onProgress, status = 0, signal = undefined) {
     let delay = Math.min(this.maxBackoff, this.backoff * 2 ** attempt) * (0.5 + Math.random() / 2);
     if (retryAfter !== null) delay = Math.max(delay, Math.min(retryAfter, this.maxBackoff));
     this.lastWaits.push(delay);
+    onProgress?.({ event: 'retry', status, wait: delay, attempt: attempt + 1 });
     await this.sleep(delay);
+    if (signal?.aborted) throw new DupinError('cancelled', 'request cancelled by the caller');
   }
 
   static async error(res) {
@@ -124,8 +184,17 @@ export class Client {
     return new DupinError('http_error', text.trim().slice(0, 300) || `HTTP ${res.status}`, null, res.status);
   }
 
-  async json(method, path, opts) {
+  async json(method, path, opts = {}) {
+    const { onProgress, signal } = opts;
+    if (onProgress) opts = { ...opts, accept: `${STREAM_TYPE}, ${opts.accept ?? 'application/json'}` };
     const res = await this.request(method, path, opts);
+    if (onProgress && (res.headers.get('Content-Type') ?? '').startsWith(STREAM_TYPE)) {
+      try {
+        return await readProgressStream(res, onProgress);
+      } catch (e) {
+        throw this.fetchError(e, signal) ?? new DupinError('connection', `progress stream broken: ${e.message}`);
+      }
+    }
     const text = await res.text();
     try {
       return JSON.parse(text);
@@ -152,24 +221,31 @@ export class Client {
     return out;
   }
 
-  /** Remeshes vertex/face lists (0-based). params: hex_size / hexSize, method, ... → Result. */
-  async remesh(vertices, faces, params = {}) {
+  /**
+   * Remeshes vertex/face lists (0-based). params: hex_size / hexSize, method, ... → Result.
+   * opts.onProgress(event): the server's progress events while it works ({event: "stage", stage,
+   * status: "start"|"done", seconds}, {event: "progress", stage, fraction}, {event: "queued"},
+   * {event: "retry", ...}); opts.signal: an AbortSignal that cancels the request (and the job).
+   */
+  async remesh(vertices, faces, params = {}, { onProgress, signal } = {}) {
     const body = JSON.stringify({ mesh: { vertices, faces }, params: wireParams(params) });
-    return new Result(await this.json('POST', '/v1/remesh', { body, contentType: 'application/json' }));
+    return new Result(await this.json('POST', '/v1/remesh', { body, contentType: 'application/json', onProgress, signal }));
   }
 
   /**
    * Remeshes a mesh file's contents (string or bytes), sent as-is with params in the query string.
    * format: "obj" | "off" | "ply" | "stl" | "drc". accept: "json" → Result, "obj" → OBJ text.
+   * onProgress, signal: as for remesh (onProgress with JSON answers only).
    */
-  async remeshMesh(data, params = {}, { format = 'obj', accept = 'json' } = {}) {
+  async remeshMesh(data, params = {}, { format = 'obj', accept = 'json', onProgress, signal } = {}) {
     const contentType = MEDIA_TYPES[format];
     if (!contentType) throw new DupinError('unsupported_media_type', `unknown mesh format '${format}'`, 'format');
     const query = wireParams(params);
     if (accept === 'obj') {
-      return (await this.request('POST', '/v1/remesh', { body: data, contentType, accept: 'model/obj', query })).text();
+      const res = await this.request('POST', '/v1/remesh', { body: data, contentType, accept: 'model/obj', query, signal, onProgress });
+      return res.text();
     }
-    return new Result(await this.json('POST', '/v1/remesh', { body: data, contentType, query }));
+    return new Result(await this.json('POST', '/v1/remesh', { body: data, contentType, query, onProgress, signal }));
   }
 
   /** Same as remeshMesh for OBJ text. */

@@ -9,6 +9,7 @@ from .client import Client, DEFAULT_SERVER
 from .errors import DupinError
 from .obj import read_obj, write_obj
 from .options import Options
+from .progress import ProgressBar
 
 _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "delta_min": float,
           "delta_max": float, "tau": float, "a": float, "umbilic_anisotropy": float, "lambda": float, "planarity_target": float,
@@ -53,6 +54,8 @@ def _parser():
     r.add_argument("input", help="OBJ (or OFF/PLY/STL/DRC/JSON) file")
     r.add_argument("-o", "--output", help="output OBJ (default: print statistics only)")
     r.add_argument("--report", help="write the full JSON answer (minus the mesh) here")
+    r.add_argument("--no-progress", action="store_true",
+                   help="no progress bar on stderr (stage names, percent done, waits for a busy server)")
     for f in fields(Options):
         name = f.metadata.get("name", f.name)
         flag = "--" + name.replace("_", "-")
@@ -136,7 +139,12 @@ def main(argv=None):
         if refusal:
             print("dupin: " + refusal, file=sys.stderr)
             return 2
-        result = client.remesh_obj(args.input, **params)
+        bar = None if args.no_progress else ProgressBar()
+        try:
+            result = client.remesh_obj(args.input, progress=bar, **params)
+        finally:
+            if bar is not None:
+                bar.close()
         if args.output:
             write_obj(result, args.output)
         if args.report:

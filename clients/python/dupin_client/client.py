@@ -1,7 +1,10 @@
 """HTTP client for the dupin service: POST /v1/remesh, GET /v1/info, /livez, /readyz.
 
 Standard library only. Retries 502/503 and refused connections with exponential backoff,
-waiting at least the server's Retry-After; gzips request bodies above gzip_min_bytes."""
+waiting at least the server's Retry-After; gzips request bodies above gzip_min_bytes. With
+progress=callback, remeshing asks for the server's progress stream (application/x-ndjson) and
+calls back with each event: stage starts and ends, fractions inside long stages, and the waits
+before a retry."""
 import email.utils
 import gzip
 import http.client
@@ -32,6 +35,7 @@ MEDIA_TYPES = {
 }
 
 _RETRY_STATUS = (502, 503)
+STREAM_TYPE = "application/x-ndjson"
 
 
 def _retry_after_seconds(value):
@@ -90,19 +94,47 @@ class Client:
             url += "?" + urllib.parse.urlencode([(k, _query_value(v)) for k, v in query.items()])
         return url
 
-    def _once(self, method, url, body, headers):
+    def _once(self, method, url, body, headers, progress=None):
         req = urllib.request.Request(url, data=body, method=method, headers=headers)
         try:
             with urllib.request.urlopen(req, timeout=self.timeout) as resp:
+                if progress is not None and (resp.headers.get("Content-Type") or "").startswith(STREAM_TYPE):
+                    return resp.status, None, self._read_stream(resp, progress)
                 return resp.status, resp.headers, resp.read()
         except urllib.error.HTTPError as e:
             data = e.read() if e.fp is not None else b""
             return e.code, e.headers, data
 
+    @staticmethod
+    def _read_stream(resp, progress):
+        """Calls progress(event) for each line of a progress stream; returns the last line's bytes
+        (the result) or raises its error."""
+        for line in resp:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                event = json.loads(line.decode("utf-8"))
+            except ValueError as e:
+                raise DupinError("bad_response", "server sent an invalid progress line: {}".format(e), None, 200)
+            kind = event.get("event")
+            if kind == "result":
+                return line
+            if kind == "error":
+                e = event.get("error", {})
+                raise DupinError(e.get("code", "error"), e.get("message", ""), e.get("field"),
+                                 int(event.get("status", 500)))
+            progress(event)
+        raise DupinError("connection", "the progress stream ended without a result", None, 0)
+
     def request(self, method, path, body=None, content_type=None, accept="application/json",
-                query=None, retry=True):
+                query=None, retry=True, progress=None):
         """One logical request with retries. Returns (status, headers, decoded body bytes) for 2xx;
-        raises DupinError for every other outcome."""
+        raises DupinError for every other outcome. With progress=callback the request asks for the
+        progress stream: the callback gets each event (a dict) and {"event": "retry", "status",
+        "wait", "attempt"} before each retry; the body returned is the stream's result line."""
+        if progress is not None:
+            accept = STREAM_TYPE + ", " + accept
         headers = {"Accept": accept, "Accept-Encoding": "gzip", "User-Agent": self.user_agent}
         if body is not None:
             if isinstance(body, str):
@@ -118,20 +150,20 @@ class Client:
             self.last_attempts = attempt + 1
             wait_hint = None
             try:
-                status, rh, data = self._once(method, url, body, headers)
+                status, rh, data = self._once(method, url, body, headers, progress)
             except urllib.error.URLError as e:
                 reason = e.reason
                 if isinstance(reason, (socket.timeout, TimeoutError)):
                     raise DupinError("timeout", "no answer from {} within {} s".format(self.server, self.timeout), None, 0)
                 if attempt + 1 < attempts and isinstance(reason, ConnectionError):
-                    self._wait(attempt, None)
+                    self._wait(attempt, None, progress, 0)
                     continue
                 raise DupinError("connection", "cannot reach {}: {}".format(self.server, reason), None, 0)
             except (socket.timeout, TimeoutError):
                 raise DupinError("timeout", "no answer from {} within {} s".format(self.server, self.timeout), None, 0)
             except (http.client.RemoteDisconnected, ConnectionError) as e:
                 if attempt + 1 < attempts:
-                    self._wait(attempt, None)
+                    self._wait(attempt, None, progress, 0)
                     continue
                 raise DupinError("connection", "connection to {} lost: {}".format(self.server, e), None, 0)
             if rh is not None and (rh.get("Content-Encoding") or "").lower() == "gzip":
@@ -140,16 +172,18 @@ class Client:
                 return status, rh, data
             if status in _RETRY_STATUS and attempt + 1 < attempts:
                 wait_hint = _retry_after_seconds(rh.get("Retry-After") if rh is not None else None)
-                self._wait(attempt, wait_hint)
+                self._wait(attempt, wait_hint, progress, status)
                 continue
             raise self._error(status, data)
         raise DupinError("connection", "no attempt made", None, 0)  # unreachable
 
-    def _wait(self, attempt, retry_after):
+    def _wait(self, attempt, retry_after, progress=None, status=0):
         delay = min(self.max_backoff, self.backoff * (2 ** attempt)) * (0.5 + random.random() / 2)
         if retry_after is not None:
             delay = max(delay, min(retry_after, self.max_backoff))
         self.last_waits.append(delay)
+        if progress is not None:
+            progress({"event": "retry", "status": status, "wait": delay, "attempt": attempt + 1})
         self.sleep(delay)
 
     @staticmethod
@@ -164,9 +198,12 @@ class Client:
     def _json(self, method, path, **kw):
         _, _, data = self.request(method, path, **kw)
         try:
-            return json.loads(data.decode("utf-8"))
+            out = json.loads(data.decode("utf-8"))
         except ValueError as e:
             raise DupinError("bad_response", "server answered invalid JSON: {}".format(e), None, 200)
+        if kw.get("progress") is not None and isinstance(out, dict):
+            out.pop("event", None)  # the stream's last line is the result with "event": "result"
+        return out
 
     # -- API -----------------------------------------------------------------------------------
     def info(self):
@@ -191,18 +228,23 @@ class Client:
                 out[key + "_error"] = str(e)
         return out
 
-    def remesh(self, vertices, faces, options=None, **params):
+    def remesh(self, vertices, faces, options=None, progress=None, **params):
         """Remeshes a polygon mesh given as vertex and face lists (0-based). Keyword params are
-        the server's parameters (hex_size=0.15, method="tpi", ...). Returns a Result."""
+        the server's parameters (hex_size=0.15, method="tpi", ...). Returns a Result.
+        progress: callback(event dict) for the server's progress events while it works, e.g.
+        {"event": "stage", "stage": "field", "status": "start"}, {"event": "progress", "stage":
+        "planarize", "fraction": 0.4}, {"event": "queued"}, and {"event": "retry", ...}."""
         body = {"mesh": {"vertices": [list(map(float, v)) for v in vertices],
                          "faces": [list(map(int, f)) for f in faces]},
                 "params": as_params(options, params)}
         data = json.dumps(body, separators=(",", ":"))
-        return Result(self._json("POST", "/v1/remesh", body=data, content_type="application/json"))
+        return Result(self._json("POST", "/v1/remesh", body=data, content_type="application/json",
+                                 progress=progress))
 
-    def remesh_obj(self, path, options=None, accept="json", **params):
+    def remesh_obj(self, path, options=None, accept="json", progress=None, **params):
         """Remeshes a mesh file (OBJ; also OFF/PLY/STL/Draco by extension), sent as-is with the
-        parameters in the query string. accept="json" returns a Result, accept="obj" the OBJ text."""
+        parameters in the query string. accept="json" returns a Result, accept="obj" the OBJ text.
+        progress: as for remesh (JSON answers only)."""
         ext = os.path.splitext(path)[1].lower()
         ctype = MEDIA_TYPES.get(ext)
         if ctype is None:
@@ -211,22 +253,19 @@ class Client:
             body = f.read()
         if ext == ".json":  # a bare {"vertices", "faces"} file: wrap it in a request
             mesh = json.loads(body.decode("utf-8"))
-            return self.remesh(mesh["vertices"], mesh["faces"], options, **params)
+            return self.remesh(mesh["vertices"], mesh["faces"], options, progress, **params)
         query = as_params(options, params)
         if accept == "obj":
             _, _, data = self.request("POST", "/v1/remesh", body=body, content_type=ctype,
                                       accept="model/obj", query=query)
             return data.decode("utf-8")
-        _, _, data = self.request("POST", "/v1/remesh", body=body, content_type=ctype, query=query)
-        try:
-            return Result(json.loads(data.decode("utf-8")))
-        except ValueError as e:
-            raise DupinError("bad_response", "server answered invalid JSON: {}".format(e), None, 200)
+        return Result(self._json("POST", "/v1/remesh", body=body, content_type=ctype, query=query,
+                                 progress=progress))
 
-    def remesh_obj_via_json(self, path, options=None, **params):
+    def remesh_obj_via_json(self, path, options=None, progress=None, **params):
         """Reads the OBJ locally and sends JSON (useful when a proxy rejects model/obj)."""
         v, f = read_obj(path)
-        return self.remesh(v, f, options, **params)
+        return self.remesh(v, f, options, progress, **params)
 
 
 _default = None
