@@ -260,3 +260,60 @@ test('viewer: cross-origin server with and without CORS, OFF input', async () =>
     await allowed.stop();
   }
 });
+
+// -- progress bar and Cancel (a server of its own: one worker, no queue, test hooks) -----------
+async function busyWorkers(url) {
+  return (await (await fetch(`${url}/readyz`)).json()).workers_busy;
+}
+
+test('viewer: progress bar with stage names, Cancel frees the worker', async () => {
+  const own = await startServer({ workers: 1, queue: 0, test_hooks: 1, cors_origins: frontUrl });
+  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  try {
+    const { vertices, faces } = heightField(40, 10, 'dome');
+    const obj = join(tmp, 'dome.obj');
+    writeFileSync(obj, objText(vertices, faces));
+    // Straight to the server (CORS allowed): closing the request must reach it.
+    await page.goto(`${frontUrl}/viewer/?server=${encodeURIComponent(own.url)}`);
+    await page.setInputFiles('#file', obj);
+    await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+    assert.equal(await page.isVisible('#progress'), false);
+    await page.evaluate(() => {
+      window.seen = [];
+      const label = document.getElementById('progress_stage');
+      new MutationObserver(() => window.seen.push([label.textContent, document.getElementById('progress_bar').value]))
+        .observe(label, { childList: true, characterData: true, subtree: true });
+    });
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    const seen = await page.evaluate(() => window.seen);
+    // Quick stages can come in one read with the next: the long ones must each have been shown.
+    for (const stage of ['extract', 'planarize', 'measure']) {
+      assert.ok(seen.some(([t]) => t.startsWith(`${stage} `)), `${stage} never shown: ${JSON.stringify(seen)}`);
+    }
+    assert.ok(seen.some(([t]) => /^(extract|planarize|measure) ([1-9]\d?) %$/.test(t)), JSON.stringify(seen));
+    for (let i = 1; i < seen.length; i++) assert.ok(seen[i][1] >= seen[i - 1][1], 'the bar went back');
+    assert.equal(await page.isVisible('#progress'), false, 'the bar stays after the result');
+
+    // Cancel: the job would hold the only worker for a minute.
+    await page.route(`${own.url}/v1/remesh*`, (route) => route.continue(
+      route.request().method() === 'POST' ? { url: `${route.request().url()}&_test_sleep_ms=60000` } : {}));
+    await page.click('#remesh');
+    await page.waitForSelector('#progress', { state: 'visible' });
+    for (let w = 0; w < 500 && await busyWorkers(own.url) < 1; w++) await new Promise((r) => setTimeout(r, 10));
+    assert.equal(await busyWorkers(own.url), 1);
+    await page.click('#cancel');
+    await page.waitForFunction(() => document.getElementById('status').textContent === 'cancelled', null, { timeout: 10000 });
+    assert.equal(await page.isVisible('#error'), false, 'a cancel is not an error');
+    assert.equal(await page.isVisible('#progress'), false);
+    let busy = 1;
+    for (let w = 0; w < 1000 && busy > 0; w++) {  // at most 10 s of the minute
+      busy = await busyWorkers(own.url);
+      if (busy > 0) await new Promise((r) => setTimeout(r, 10));
+    }
+    assert.equal(busy, 0, 'the worker still runs the cancelled job');
+  } finally {
+    await page.close();
+    await own.stop();
+  }
+});

@@ -168,6 +168,34 @@ function params() {
 
 function setStatus(t) { $('status').textContent = t; }
 
+// ---- progress: the server's stream of stage events, as a bar over all stages ---------------
+const STAGES = {
+  dupin: ['validate', 'curvature', 'metric', 'curvature_shape', 'field', 'param', 'extract', 'reshape', 'planarize', 'measure'],
+  tpi: ['validate', 'tpi', 'measure'],
+};
+let running = null;  // the AbortController of the remesh in progress
+
+/** Overall fraction done when `stage` is `fraction` done (stages in the method's order). */
+export function overallFraction(method, stage, fraction) {
+  const stages = STAGES[method] ?? STAGES.dupin;
+  const i = stages.indexOf(stage);
+  return i < 0 ? null : (i + Math.min(1, Math.max(0, fraction))) / stages.length;
+}
+
+function showProgress(method, e) {
+  const bar = $('progress_bar'), label = $('progress_stage');
+  if (e.event === 'queued') label.textContent = 'waiting for a worker…';
+  else if (e.event === 'retry') label.textContent = `server busy, retry in ${e.wait.toFixed(1)} s`;
+  if (e.event !== 'stage' && e.event !== 'progress') return;
+  const f = e.event === 'progress' ? e.fraction : e.status === 'done' ? 1 : 0;
+  const overall = overallFraction(method, e.stage, f);
+  if (overall !== null && overall >= bar.value) bar.value = overall;
+  label.textContent = `${e.stage} ${Math.round(100 * f)} %`;
+  label.dataset.stage = e.stage;
+}
+
+$('cancel').addEventListener('click', () => running?.abort());
+
 // A browser hides why a cross-origin call failed. A no-cors probe (an opaque answer, readable by
 // no one) tells "the server is not there" from "it answers, but not to pages from this origin".
 async function connectionFailureCause() {
@@ -206,21 +234,32 @@ $('remesh').addEventListener('click', async () => {
   $('remesh').disabled = true;
   setStatus('remeshing…');
   const t0 = performance.now();
+  const p = params();
+  running = new AbortController();
+  $('progress_bar').value = 0;
+  $('progress_stage').textContent = 'sending…';
+  delete $('progress_stage').dataset.stage;
+  $('progress').hidden = false;
   try {
-    result = await client.remeshMesh(input.bytes, params(), { format: input.format });
+    result = await client.remeshMesh(input.bytes, p, {
+      format: input.format, signal: running.signal, onProgress: (e) => showProgress(p.method, e),
+    });
     setStatus(`done in ${((performance.now() - t0) / 1000).toFixed(2)} s`);
     showResult();
     $('download').disabled = false;
   } catch (e) {
-    setStatus('');
+    const cancelled = e instanceof DupinError && e.code === 'cancelled';
+    setStatus(cancelled ? 'cancelled' : '');
     // The previous result belongs to other parameters: it must not stay on screen as if current.
     result = null;
     showResult();
     $('stats').tBodies[0].replaceChildren();
     $('download').disabled = true;
     const cors = e instanceof DupinError && e.code === 'connection' ? await connectionFailureCause() : null;
-    showError(cors ? new Error(cors) : e);
+    if (!cancelled) showError(cors ? new Error(cors) : e);
   } finally {
+    running = null;
+    $('progress').hidden = true;
     $('remesh').disabled = false;
   }
 });
