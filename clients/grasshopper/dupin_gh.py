@@ -216,11 +216,34 @@ def summarize(result, rhino_failures=None):
     return "\n".join(lines)
 
 
-def remesh_lists(vertices, faces, params, server=None, client=None):
-    """One request; raises dupin_client.DupinError with the server's message."""
+def stage_message(event):
+    """The component message for one progress event ("planarize 40%", "queued", "busy: retry
+    in 2 s"), or None for events that change nothing."""
+    kind = event.get("event")
+    if kind == "stage":
+        return "{} {}".format(event.get("stage", "?"), "done" if event.get("status") == "done" else "...")
+    if kind == "progress":
+        return "{} {:.0f}%".format(event.get("stage", "?"), 100 * float(event.get("fraction", 0)))
+    if kind == "queued":
+        return "queued"
+    if kind == "retry":
+        return "busy: retry in {:.0f} s".format(event.get("wait", 0))
+    return None
+
+
+def remesh_lists(vertices, faces, params, server=None, client=None, on_message=None):
+    """One request; raises dupin_client.DupinError with the server's message. on_message(text)
+    hears the stage the server is in while it works (the component's Message)."""
     dc = _import_client()
     c = client or dc.Client(server or None, timeout=600, retries=3)
-    return c.remesh(vertices, faces, **params)
+    if on_message is None:
+        return c.remesh(vertices, faces, **params)
+
+    def progress(event):
+        text = stage_message(event)
+        if text is not None:
+            on_message(text)
+    return c.remesh(vertices, faces, progress=progress, **params)
 
 
 # ---- RhinoCommon conversions (the only Rhino-specific code) ---------------------------------
@@ -318,7 +341,7 @@ def _request_key(vertices, faces, params, server):
 
 
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
-                  tolerance=None, sticky=None):
+                  tolerance=None, sticky=None, on_message=None):
     out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
            "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": ""}
     sticky = sticky if sticky is not None else {}
@@ -345,7 +368,7 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
             kept["message"] = "stale: press run"
         return kept
     try:
-        result = remesh_lists(vertices, faces, p, server, client)
+        result = remesh_lists(vertices, faces, p, server, client, on_message)
     except dc.DupinError as e:
         out["log"] = "dupin: " + str(e)
         out["message"] = "error"
@@ -389,9 +412,19 @@ if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are 
         _sticky = _sc.sticky
     except (ImportError, AttributeError):
         _sticky = None
+    def _show_stage(text):
+        # The solve runs on Rhino's UI thread: redraw the component and let the canvas paint.
+        try:
+            ghenv.Component.Message = text  # noqa: F821
+            ghenv.Component.OnDisplayExpired(True)  # noqa: F821
+            import Rhino
+            Rhino.RhinoApp.Wait()
+        except (AttributeError, ImportError):
+            pass
+
     _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
                        _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"),
-                       sticky=_sticky)
+                       sticky=_sticky, on_message=_show_stage)
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
     distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]

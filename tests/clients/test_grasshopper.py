@@ -225,6 +225,42 @@ class ComponentTest(unittest.TestCase):
         self.assertIn("faces", out["stats"])
         self.assertIn("  num_non_hex: {}".format(out_structure(self.server.url, v, f)["num_non_hex"]), out["stats"])
 
+    def test_component_message_shows_the_stage_while_the_server_works(self):
+        class Component:
+            def __init__(self):
+                self.messages, self.redraws = [], 0
+
+            @property
+            def Message(self):
+                return self.messages[-1] if self.messages else ""
+
+            @Message.setter
+            def Message(self, text):
+                self.messages.append(text)
+
+            def OnDisplayExpired(self, redraw):
+                self.redraws += 1
+
+        class Env:
+            pass
+        env = Env()
+        env.Component = Component()
+        v, f = height_field(20, kind="dome")
+        script = os.path.join(REPO, "clients", "grasshopper", "dupin_gh.py")
+        with open(script, encoding="utf-8") as fh:
+            code = compile(fh.read(), script, "exec")
+        g = {"__name__": "__grasshopper__", "ghenv": env, "mesh": rhino_mesh(v, f), "server": self.server.url}
+        exec(code, g)  # noqa: S102 (the component as Grasshopper runs it)
+        messages = g["ghenv"].Component.messages
+        self.assertTrue(g["log"].startswith("ok"), g["log"])
+        for stage in ("validate", "extract", "planarize", "measure"):
+            self.assertTrue(any(m.startswith(stage + " ") for m in messages), messages)
+        self.assertTrue(any(re.match(r"^(extract|planarize|measure) \d+%$", m) for m in messages), messages)
+        self.assertTrue(messages[-1].startswith("max "), messages[-1])  # the flatness once done
+        self.assertGreaterEqual(g["ghenv"].Component.redraws, len(messages) - 1)
+        self.assertEqual(gh.stage_message({"event": "retry", "wait": 2.2}), "busy: retry in 2 s")
+        self.assertIsNone(gh.stage_message({"event": "alive"}))
+
     def test_run_on_a_button_keeps_the_last_result_and_marks_it_stale(self):
         v, f = height_field(6, kind="saddle")
         sticky = {}
