@@ -13,7 +13,7 @@ paths:
   /v1/remesh:
     post:
       summary: Remesh a triangle mesh into a planar hex-dominant mesh
-      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped)."
+      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped). Accept application/x-ndjson (or text/event-stream, the same events as SSE data: lines) answers 200 with a chunked stream of ProgressEvent objects, one a line: queued, stage start/done, progress fractions inside long stages, alive every 5 s without others, and last the result (event result, with the JSON answer's members) or the error (event error, with its HTTP status); failures known before the job starts stay plain error answers. A client that closes the stream cancels its job."
       parameters:
         - name: method
           in: query
@@ -79,6 +79,13 @@ paths:
             model/obj:
               schema:
                 type: string
+            application/x-ndjson:
+              schema:
+                $ref: "#/components/schemas/ProgressEvent"
+            text/event-stream:
+              schema:
+                type: string
+                description: "data: <ProgressEvent JSON> lines, each followed by a blank line"
         "400":
           $ref: "#/components/responses/Error"
         "413":
@@ -330,6 +337,33 @@ components:
               type: string
               nullable: true
               description: "the offending element or option: body, params.hex_size, vertices[3], faces[12], Content-Type"
+    ProgressEvent:
+      type: object
+      description: "One line of the progress stream (Accept application/x-ndjson or text/event-stream)."
+      required: [event]
+      properties:
+        event:
+          type: string
+          enum: [queued, stage, progress, alive, result, error]
+        stage:
+          type: string
+          description: "stage and progress events: validate, curvature, metric, curvature_shape, field, param, extract, reshape, planarize, measure (tpi: validate, tpi, measure)"
+        status:
+          description: "stage events: start or done; error events: the HTTP status the plain answer would have had"
+        seconds:
+          type: number
+          description: "stage done: the stage's time"
+        fraction:
+          type: number
+          description: "progress: the fraction of the stage done, strictly between 0 and 1, never decreasing within the stage"
+        workers_busy:
+          type: integer
+          description: "queued: workers running other jobs"
+        queue_depth:
+          type: integer
+          description: "queued: jobs waiting"
+        error:
+          $ref: "#/components/schemas/Error/properties/error"
     Info:
       type: object
       required: [name, version, api, params, limits, formats, endpoints]
