@@ -29,7 +29,8 @@ namespace {
 // by its only neighbour cell).
 HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                      const ParamResult& param, const ExtractOptions& opt, const CancelToken* cancel,
-                     const std::vector<uint8_t>& unusable, const FeatureCurves* features) {
+                     const std::vector<uint8_t>& unusable, StageProgress& progress,
+                     const FeatureCurves* features) {
   using namespace extract_detail;
   HexMesh out;
   Overlay ov;
@@ -39,17 +40,22 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
     for (size_t v = 0; v < features->valence.size(); ++v) ov.feature_vertex[v] = features->valence[v] > 0;
     ov.feature_corner = features->is_corner;
   }
-  overlay_pieces(m, t, param, opt, unusable, cancel, ov, out.report);
+  // The overlay, one triangle at a time, takes most of the stage.
+  overlay_pieces(m, t, param, opt, unusable, cancel, ov, out.report, [&](double f) { progress(0.0, 0.8, f); });
   add_fill_faces(m, t, param, unusable, ov, out.report);
   mark_feature_points(ov);
   check_cancel(cancel, "extract");  // between phases: each is one linear pass over the pieces
+  progress(0.8);
   stitch_pieces(t, param, ov);
   absorb_fill_regions(ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.85);
   merge_slivers(t, opt, ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.9);
   build_cells(m, t, opt, ov, out.report);
   check_cancel(cancel, "extract");
+  progress(0.95);
   build_output_mesh(ov, out);
   set_face_info(m, t, curvature, param, ov, out);
   check_cancel(cancel, "extract");
@@ -108,7 +114,9 @@ void grow_ring(const TriMesh& m, std::vector<uint8_t>& mask) {
 
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt,
-                         const CancelToken* cancel, const FeatureCurves* features) {
+                         const CancelToken* cancel, const ProgressCallback& progress_callback,
+                         const FeatureCurves* features) {
+  StageProgress progress(progress_callback, "extract");
   const int nf = m.num_faces();
   if (static_cast<int>(param.uv.size()) != nf || static_cast<int>(param.rotation.size()) != 3 * nf ||
       static_cast<int>(param.translation.size()) != 3 * nf)
@@ -121,7 +129,7 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     int negative = 0, dummy = 0;
     for (int f = 0; f < nf; ++f) negative += extract_detail::exact_orientation(param.uv[f], &dummy) < 0;
     if (nf > 0 && negative == nf) {
-      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel, features);
+      HexMesh r = extract_hex_mesh(m, t, curvature, swap_lattice_axes(param), opt, cancel, progress_callback, features);
       for (auto& v : r.vertex_info) std::swap(v.lattice[0], v.lattice[1]);
       for (auto& f : r.face_info) std::swap(f.cell[0], f.cell[1]);
       // Faces come out counter-clockwise in the swapped chart, i.e. as the input triangles.
@@ -138,12 +146,12 @@ HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const Curvature
     bad[f] = extract_detail::exact_orientation(param.uv[f], &dummy) <= 0;
     nbad += bad[f];
   }
-  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad, features);
+  if (nbad == 0) return extract_core(m, t, curvature, param, opt, cancel, bad, progress, features);
   std::vector<uint8_t> mask = bad;
   for (int attempt = 0;; ++attempt) {
     grow_ring(m, mask);
     try {
-      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask, features);
+      HexMesh r = extract_core(m, t, curvature, param, opt, cancel, mask, progress, features);
       r.report.unusable_triangles = nbad;
       return r;
     } catch (const SolverError& e) {

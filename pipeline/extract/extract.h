@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/option_range.h"
 #include "curvature/metric.h"
 #include "features/features.h"
@@ -100,6 +101,7 @@ struct HexMesh {
 //! it, so every feature edge is covered by output edges and no face has vertices on both sides.
 HexMesh extract_hex_mesh(const TriMesh& m, const TriTopology& t, const CurvatureResult& curvature,
                          const ParamResult& param, const ExtractOptions& opt = {},
-                         const CancelToken* cancel = nullptr, const FeatureCurves* features = nullptr);
+                         const CancelToken* cancel = nullptr, const ProgressCallback& progress = {},
+                         const FeatureCurves* features = nullptr);
 
 }  // namespace dupin
