@@ -11,12 +11,13 @@ include(GNUInstallDirs)
 # adapters need, and nothing else (tests/package/public_headers.cmake checks it is closed).
 set(DUPIN_PUBLIC_HEADERS
   pipeline.h
-  core/cancel.h core/errors.h core/mesh.h core/option_range.h
+  core/cancel.h core/errors.h core/mesh.h core/option_range.h core/sheets.h
   curvature/curvature.h curvature/metric.h
   extract/extract.h
+  fabricate/fabricate.h
   field/field.h
   generate/generators.h
-  io/arrays.h io/mesh_io.h io/openmesh.h io/validate.h
+  io/arrays.h io/mesh_io.h io/openmesh.h io/sheets.h io/validate.h
   measure/measure.h
   param/param.h
   planarize/planarize.h

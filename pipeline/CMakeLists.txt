@@ -35,6 +35,8 @@ dupin_stage(extract DEPS dupin_param CGAL::CGAL)
 dupin_stage(reshape DEPS dupin_extract dupin_measure)
 # CHOLMOD (cmake/FindCHOLMOD.cmake): supernodal Cholesky for the guided-projection normal equations.
 dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL CHOLMOD::CHOLMOD)
+# Optional, after measure: panel schedule, nodes and beams, panel types, cut sheets.
+dupin_stage(fabricate DEPS dupin_core dupin_measure)
 
 add_library(dupin_pipeline STATIC pipeline.cpp)
 target_include_directories(dupin_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -43,6 +45,6 @@ set_target_properties(dupin_pipeline PROPERTIES EXPORT_NAME pipeline)
 add_library(dupin::pipeline ALIAS dupin_pipeline)
 set_property(GLOBAL APPEND PROPERTY DUPIN_LIBRARY_TARGETS dupin_pipeline)
 target_link_libraries(dupin_pipeline PUBLIC dupin_io dupin_measure dupin_tpi dupin_curvature
-  dupin_field dupin_param dupin_extract dupin_reshape dupin_planarize dupin_generate
+  dupin_field dupin_param dupin_extract dupin_reshape dupin_planarize dupin_fabricate dupin_generate
   Threads::Threads)
 target_link_libraries(dupin_pipeline PRIVATE $<BUILD_INTERFACE:dupin_warnings>)

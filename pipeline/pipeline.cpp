@@ -346,6 +346,7 @@ void validate_options(const PipelineOptions& o) {
   check_options(o.reshape, request("reshape"));
   check_options(o.planarize, request("planarize"));
   check_options(o.tpi, request("tpi"));
+  check_options(o.fabricate, request("fabricate"));
 }
 
 PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
@@ -364,6 +365,10 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   per_face_measures(result, opt.planarize, norm.scale);
 
   to_model_units(merged, norm);
+  if (opt.fabrication) {
+    result.fabrication = stage("fabricate", [&] { return fabricate(merged, opt.fabricate, cancel); });
+    result.warnings.insert(result.warnings.end(), result.fabrication.warnings.begin(), result.fabrication.warnings.end());
+  }
   result.mesh = std::move(merged);
   return result;
 }

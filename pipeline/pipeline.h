@@ -9,6 +9,7 @@
 #include "core/option_range.h"
 #include "curvature/metric.h"
 #include "extract/extract.h"
+#include "fabricate/fabricate.h"
 #include "field/field.h"
 #include "io/validate.h"
 #include "measure/measure.h"
@@ -33,6 +34,7 @@ struct PipelineOptions {
   bool deterministic = true;  //!< stable orders and fixed seeds everywhere
   StopAfter stop_after = StopAfter::Done;
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
+  bool fabrication = false;      //!< run the fabrication stage after stage 9 (PipelineResult::fabrication)
   ValidateOptions validate;
   CurvatureOptions curvature;
   MetricOptions metric;
@@ -42,6 +44,7 @@ struct PipelineOptions {
   ReshapeOptions reshape;
   PlanarizeOptions planarize;
   TpiOptions tpi;
+  FabricateOptions fabricate;
 };
 
 //! Valid values of the driver's own numeric options (core/option_range.h), by request-parameter name.
@@ -103,6 +106,9 @@ struct PipelineResult {
     std::vector<double> k_min, k_max;  //!< 1 / model length
     std::vector<Vec3> d_min, d_max;    //!< unit, tangent
   } analysis;
+  //! Panels, nodes, beams, panel types and cut sheets of `mesh`, model units; empty unless
+  //! PipelineOptions::fabrication.
+  FabricationResult fabrication;
 };
 
 //! Checks every option against its stage's table and rules before any work. Throws InvalidInput
