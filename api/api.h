@@ -41,8 +41,18 @@ PipelineOptions options_from_json(const nlohmann::json& params);
 
 //! JSON response body: mesh (vertices, faces), per-face planarity/type/class, statistics,
 //! validation repairs, per-stage times, warnings; with include_analysis also the input's
-//! per-triangle curvature class, principal curvatures and directions ("analysis").
-nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false);
+//! per-triangle curvature class, principal curvatures and directions ("analysis"); with
+//! include_fabrication, when the fabrication stage ran, what add_fabrication_json adds.
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false,
+                              bool include_fabrication = true);
+
+//! Adds the fabrication stage's output to `j`: "panels" (#F), "nodes" (#V), "beams" (#E),
+//! "panel_types" and "fabrication" {"statistics", "largest_types", "sheets"}; model units,
+//! angles in degrees, null for a boundary beam's missing face and dihedral angle
+//! (docs/fabrication.md "The API").
+void add_fabrication_json(nlohmann::json& j, const FabricationResult& f, const std::vector<FaceType>& face_type);
+//! The same members alone (`dupin remesh --panels`).
+nlohmann::json fabrication_to_json(const PipelineResult& r);
 
 //! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
 //!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",

@@ -13,7 +13,7 @@ paths:
   /v1/remesh:
     post:
       summary: Remesh a triangle mesh into a planar hex-dominant mesh
-      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped)."
+      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped). include=fabrication (query or params) runs the fabrication stage and adds panels, nodes, beams, panel_types and fabrication to the JSON answer; Accept image/svg+xml or application/dxf returns the stage's cut sheets instead (docs/fabrication.md)."
       parameters:
         - name: method
           in: query
@@ -72,11 +72,25 @@ paths:
               description: "queue;dur=<ms waiting for a worker>, pipeline;dur=<ms in run_pipeline>"
               schema:
                 type: string
+            X-Dupin-Panel-Types:
+              description: number of congruent panel types (cut-sheet answers)
+              schema:
+                type: integer
+            X-Dupin-Sheets:
+              description: number of cut sheets (cut-sheet answers)
+              schema:
+                type: integer
           content:
             application/json:
               schema:
                 $ref: "#/components/schemas/RemeshResponse"
             model/obj:
+              schema:
+                type: string
+            image/svg+xml:
+              schema:
+                type: string
+            application/dxf:
               schema:
                 type: string
         "400":
@@ -313,6 +327,89 @@ components:
           type: array
           items:
             type: string
+        panels:
+          type: array
+          description: "with include=fabrication, one per face (model units, angles in degrees)"
+          items:
+            $ref: "#/components/schemas/Panel"
+        nodes:
+          type: array
+          description: "with include=fabrication, one per vertex"
+          items:
+            $ref: "#/components/schemas/Node"
+        beams:
+          type: array
+          description: "with include=fabrication, one per edge"
+          items:
+            $ref: "#/components/schemas/Beam"
+        panel_types:
+          type: array
+          description: "with include=fabrication, congruent panels by type, in the order of their first panel"
+          items:
+            type: object
+            required: [id, representative, count, panels]
+        fabrication:
+          type: object
+          description: "with include=fabrication: statistics {panels, nodes, beams, edge_length_min, edge_length_median, edge_length_max, distinct_lengths, length_tolerance, panel_types, congruence_tolerance}, largest_types [{type, count, representative}], sheets {count, width, height, spacing, text_height}"
+    Panel:
+      type: object
+      required: [id, vertices, normal, offset, origin, x_axis, y_axis, outline, area, perimeter, diameter, max_plane_distance, planarity, type, inner_angles, outer_angles]
+      properties:
+        id:
+          type: integer
+          description: the face index
+        vertices:
+          type: array
+          items:
+            type: integer
+        normal:
+          type: array
+          description: unit normal of the best-fit plane normal . x = offset
+          items:
+            type: number
+        offset:
+          type: number
+        outline:
+          type: array
+          description: "corners in the panel's frame (origin at the area centroid, x along the longest side), counter-clockwise"
+          items:
+            type: array
+            items:
+              type: number
+        area:
+          type: number
+        type:
+          type: integer
+          description: panel type id (congruent within congruence_tolerance, mirror images included)
+        face_type:
+          type: string
+        sheet:
+          type: integer
+          description: "the cut sheet it is on; sheet_offset is where its frame origin sits there"
+    Node:
+      type: object
+      required: [id, valence, boundary, normal, beams, angles]
+      properties:
+        valence:
+          type: integer
+        angles:
+          type: array
+          description: degrees between consecutive beams around the node axis
+          items:
+            type: number
+    Beam:
+      type: object
+      required: [id, vertices, faces, length, dihedral_angle, node_axis_deviation]
+      properties:
+        length:
+          type: number
+        dihedral_angle:
+          type: number
+          nullable: true
+          description: "degrees between the two panels on their back side (180 flat); null on a boundary edge"
+        node_axis_deviation:
+          type: number
+          description: degrees of twist between the planes through the beam and the node axes at its ends
     Error:
       type: object
       required: [error]

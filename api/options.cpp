@@ -126,6 +126,13 @@ const std::vector<Entry>& entries() {
                  [](PipelineOptions& o, const nlohmann::json& v) {
                    o.extract.overlay = v.get<std::string>() == "clipping" ? ExtractOverlay::Clipping : ExtractOverlay::Arrangement;
                  }});
+    // The fabrication stage's (it runs with include=fabrication, or when cut sheets are asked for).
+    t.push_back(number(&P::fabricate, &FabricateOptions::congruence_tolerance, "fabrication: panels whose flat outlines match within this (model units; rotations and mirror images count) are one panel type; 0 = 1e-3 x the mean edge length"));
+    t.push_back(number(&P::fabricate, &FabricateOptions::length_tolerance, "fabrication: beam lengths within this (model units) count as one length; 0 = congruence_tolerance"));
+    t.push_back(number(&P::fabricate, &FabricateOptions::sheet_width, "fabrication: cut-sheet width in model units; 0 = a square sheet of 10 median panel diameters (or the widest part)"));
+    t.push_back(number(&P::fabricate, &FabricateOptions::sheet_height, "fabrication: cut-sheet height in model units; 0 = sheet_width"));
+    t.push_back(number(&P::fabricate, &FabricateOptions::sheet_spacing, "fabrication: gap between parts on a sheet and to its border, model units; 0 = 5 % of the median panel diameter"));
+    t.push_back(number(&P::fabricate, &FabricateOptions::joint_width, "fabrication: gap between neighbouring panels; cut outlines are offset inward by half of it (model units)"));
     t.push_back(number(&P::validate, &ValidateOptions::weld_tolerance, "weld input vertices closer than this fraction of the bbox diagonal"));
     t.push_back(number(&P::validate, &ValidateOptions::max_faces, "largest accepted input (triangles after triangulation)"));
     PipelineOptions defaults;

@@ -73,7 +73,36 @@ bool parse_integer(const std::string& s, long long* out) {
   return true;
 }
 
-bool is_request_param(const std::string& name) { return name == "timeout_s" || name.rfind("_test_", 0) == 0; }
+bool is_request_param(const std::string& name) {
+  return name == "timeout_s" || name == "include" || name.rfind("_test_", 0) == 0;
+}
+
+namespace {
+
+// "include": a comma-separated string (query strings) or an array of strings; turns stages on.
+void apply_include(RemeshRequest& r, const nlohmann::json& v) {
+  std::vector<std::string> items;
+  if (v.is_string()) {
+    std::stringstream ss(v.get<std::string>());
+    for (std::string item; std::getline(ss, item, ',');)
+      if (!trim(item).empty()) items.push_back(trim(item));
+  } else if (v.is_array()) {
+    for (const auto& x : v) {
+      if (!x.is_string()) throw InvalidInput("params: include must list strings", "params.include");
+      items.push_back(x.get<std::string>());
+    }
+  } else {
+    throw InvalidInput("params: include must be a string or an array of strings", "params.include");
+  }
+  for (const auto& item : items) {
+    bool known = false;
+    for (const char* c : kIncludeChoices) known = known || item == c;
+    if (!known) throw InvalidInput("params: include may name fabrication (got '" + item + "')", "params.include");
+    if (item == "fabrication") r.options.fabrication = true;
+  }
+}
+
+}  // namespace
 
 nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query) {
   nlohmann::json p = nlohmann::json::object();
@@ -96,6 +125,7 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params) {
   }
   r.params = pipeline;
   r.options = options_from_json(pipeline);
+  if (r.request_params.contains("include")) apply_include(r, r.request_params["include"]);
   if (r.request_params.contains("timeout_s")) {
     const auto& v = r.request_params["timeout_s"];
     double t = 0;
@@ -186,6 +216,13 @@ ResponseFormat response_format(const std::string& accept) {
     std::string t = media_type(item);
     if (t.empty()) continue;
     if (t == "application/json" || t == "*/*" || t == "application/*" || t == "text/json") return {};
+    if (t == "image/svg+xml" || t == "application/dxf" || t == "image/vnd.dxf" || t == "image/x-dxf") {
+      ResponseFormat r;
+      r.kind = ResponseKind::Sheets;
+      r.sheet_format = t == "image/svg+xml" ? SheetFormat::Svg : SheetFormat::Dxf;
+      r.content_type = t;
+      return r;
+    }
     MeshFormat f = format_from_content_type(t);
     if (f != MeshFormat::Unknown && f != MeshFormat::Json) {
       ResponseFormat r;

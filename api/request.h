@@ -8,12 +8,13 @@
 #include <vector>
 
 #include "io/mesh_io.h"
+#include "io/sheets.h"
 #include "pipeline.h"
 
 namespace dupin::api {
 
 //! Parameters that belong to the request, not to PipelineOptions (they never reach
-//! options_from_json): "timeout_s", and "_test_*" hooks the server honours only when enabled.
+//! options_from_json): "timeout_s", "include", and "_test_*" hooks the server honours only when enabled.
 bool is_request_param(const std::string& name);
 
 //! Smallest per-request deadline "timeout_s" accepted (the server's /v1/info advertises it).
@@ -26,6 +27,10 @@ struct RemeshRequest {
   nlohmann::json request_params = nlohmann::json::object();  //!< timeout_s, _test_* (as given)
   double timeout_s = 0;          //!< requested deadline in seconds; 0 = server default
 };
+
+//! What "include" may name: extra members of the JSON result. "fabrication" runs the
+//! fabrication stage and adds its panels, nodes, beams and panel types.
+inline constexpr const char* kIncludeChoices[] = {"fabrication"};
 
 //! Query-string pairs → params object. Values stay strings: options_from_json coerces them, a
 //! comma-separated fixed_vertices too (parse_vertex_list). A repeated key throws InvalidInput
@@ -63,15 +68,16 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params);
 std::string media_type(const std::string& content_type);
 
 //! What the client asked the response to be, from its Accept header.
-enum class ResponseKind { Json, Mesh };
+enum class ResponseKind { Json, Mesh, Sheets };
 struct ResponseFormat {
   ResponseKind kind = ResponseKind::Json;
   MeshFormat mesh_format = MeshFormat::Unknown;  //!< for Mesh
+  SheetFormat sheet_format = SheetFormat::Unknown;  //!< for Sheets: the fabrication stage's cut sheets
   std::string content_type = "application/json";
 };
 //! First entry of the Accept list (in the order written; q-values are ignored) that names JSON,
-//! */* or a mesh media type (model/obj, application/octet-stream = Draco, ...). Empty or
-//! unrecognised → JSON.
+//! */*, a mesh media type (model/obj, application/octet-stream = Draco, ...) or cut sheets
+//! (image/svg+xml; application/dxf, image/vnd.dxf, image/x-dxf). Empty or unrecognised → JSON.
 ResponseFormat response_format(const std::string& accept);
 
 }  // namespace dupin::api

@@ -4,7 +4,8 @@
 
 namespace dupin::api {
 
-nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool include_analysis) {
+nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool include_analysis,
+                              bool include_fabrication) {
   nlohmann::json j;
   if (include_mesh) j["mesh"] = mesh_to_json(r.mesh);
   nlohmann::json faces = nlohmann::json::array();
@@ -71,6 +72,7 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
     j["analysis"] = {{"face_class", cls}, {"highly_curved", curved}, {"k_min", kmin}, {"k_max", kmax},
                      {"d_min", dmin}, {"d_max", dmax}};
   }
+  if (include_fabrication && !r.fabrication.panels.empty()) add_fabrication_json(j, r.fabrication, r.face_type);
   return j;
 }
 

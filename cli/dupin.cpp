@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
+#include "io/sheets.h"
 #include "pipeline.h"
 
 using namespace dupin;
@@ -63,6 +64,7 @@ void print_usage(std::FILE* out) {
                "dupin %s: planar hex-dominant remeshing (Dupin meshing)\n\n"
                "usage:\n"
                "  dupin remesh IN -o OUT [--report report.json] [--method dupin|tpi] [options]\n"
+               "               [--panels panels.json] [--cut-sheets sheets.svg|sheets.dxf]  (fabrication stage)\n"
                "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] -o OUT\n"
                "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
                "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
@@ -151,10 +153,35 @@ void print_statistics(const PipelineResult& r) {
   for (auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
 }
 
+// --panels / --cut-sheets turn the fabrication stage on; a sheet file's extension is checked
+// before the pipeline runs.
+bool fabrication_requested(const Args& a) {
+  for (const char* k : {"panels", "cut_sheets"})
+    if (a.has(k) && (a.get(k).empty() || a.get(k) == "true")) throw UsageError(std::string("--") + k + " needs a file name");
+  if (a.has("cut_sheets") && sheet_format_from_path(a.get("cut_sheets")) == SheetFormat::Unknown)
+    throw UsageError("--cut-sheets " + a.get("cut_sheets") + ": the file must end in .svg or .dxf");
+  return a.has("panels") || a.has("cut_sheets");
+}
+
+void write_fabrication(const Args& a, const PipelineResult& r) {
+  if (a.has("panels")) {
+    std::ofstream out(a.get("panels"));
+    out << api::fabrication_to_json(r).dump() << "\n";
+    if (!out) throw IOError("cannot write panels " + a.get("panels"));
+  }
+  if (a.has("cut_sheets")) write_sheets(a.get("cut_sheets"), r.fabrication.sheets);
+  if (!a.has("panels") && !a.has("cut_sheets")) return;
+  const auto& s = r.fabrication.statistics;
+  std::printf("fabrication: %zu panels of %d types (tolerance %g), %zu beams of %d lengths (%g to %g), %d sheets\n",
+              r.fabrication.panels.size(), s.panel_types, s.congruence_tolerance, r.fabrication.beams.size(),
+              s.distinct_lengths, s.edge_length_min, s.edge_length_max, r.fabrication.sheets.num_sheets);
+}
+
 int cmd_remesh(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("remesh: expected one input mesh");
   const std::string out = require_output(a);
-  PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet"});
+  PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet", "panels", "cut_sheets"});
+  opt.fabrication = fabrication_requested(a);
   const bool quiet = a.has("quiet");
   PolyMesh raw = read_mesh(a.positional[0]);
   auto progress = [quiet](const std::string& stage, double f) {
@@ -166,9 +193,10 @@ int cmd_remesh(const Args& a) {
   write_mesh(out, r.mesh, attr);
   if (a.has("report")) {
     std::ofstream rep(a.get("report"));
-    rep << api::result_to_json(r, false, true).dump(2) << "\n";
+    rep << api::result_to_json(r, false, true, false).dump(2) << "\n";
     if (!rep) throw IOError("cannot write report " + a.get("report"));
   }
+  write_fabrication(a, r);
   print_statistics(r);
   return kOk;
 }

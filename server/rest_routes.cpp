@@ -8,6 +8,7 @@
 #include "gzip.h"
 #include "io/json_stream.h"
 #include "io/mesh_io.h"
+#include "io/sheets.h"
 #include "media_type.h"
 #include "memory_estimate.h"
 
@@ -19,6 +20,20 @@ namespace dupin::server {
 
 using httplib::Request;
 using httplib::Response;
+
+namespace {
+
+// The fabrication stage's cut sheets as SVG or DXF, with its summary in X-Dupin-* headers.
+void send_sheets(Response& res, const PipelineResult& r, const api::ResponseFormat& want) {
+  res.set_header("X-Dupin-Faces", std::to_string(r.mesh.num_faces()));
+  res.set_header("X-Dupin-Panel-Types", std::to_string(r.fabrication.statistics.panel_types));
+  res.set_header("X-Dupin-Sheets", std::to_string(r.fabrication.sheets.num_sheets));
+  res.set_header("X-Dupin-Warnings", std::to_string(r.warnings.size()));
+  res.status = 200;
+  res.set_content(write_sheets_to_memory(r.fabrication.sheets, want.sheet_format), want.content_type.c_str());
+}
+
+}  // namespace
 
 void RestRoutes::install(HttpServer& http, bool viewer) {
   http.Get("/livez", [](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
@@ -115,12 +130,15 @@ api::RemeshRequest RestRoutes::parse(const Request& req, std::string& body, Rese
     r = api::parse_mesh_request(body, fmt, qp, ctx_.cfg.max_faces);
   }
   std::string().swap(body);  // not held while the pipeline runs
+  // cut sheets are the fabrication stage's output
+  if (api::response_format(req.get_header_value("Accept")).kind == api::ResponseKind::Sheets) r.options.fabrication = true;
   return r;
 }
 
 void RestRoutes::send_result(const Request& req, Response& res, const PipelineResult& r,
                              const api::ResponseFormat& want) const {
   if (want.kind == api::ResponseKind::Json) return send_json(res, 200, api::result_to_json(r));
+  if (want.kind == api::ResponseKind::Sheets) return send_sheets(res, r, want);
   send_mesh(req, res, r, want);
 }
 
@@ -157,6 +175,10 @@ nlohmann::json RestRoutes::info() const {
   nlohmann::json params = api::describe_options();
   params["timeout_s"] = {{"type", "number"}, {"default", cfg.timeout_s}, {"min", api::kMinTimeoutS}, {"max", cfg.timeout_s},
                          {"description", "time limit for this request in seconds (504 and cancelled above; capped by the server)"}};
+  params["include"] = {{"type", "string"}, {"default", ""}, {"choices", api::kIncludeChoices},
+                       {"description", "extra members of the JSON result, comma-separated: fabrication = panels, nodes, "
+                                       "beams and panel types (the fabrication stage; Accept: image/svg+xml or "
+                                       "application/dxf returns its cut sheets instead)"}};
   return {{"name", "dupin"},
           {"version", DUPIN_VERSION},
           {"api", "v1"},
@@ -187,7 +209,7 @@ nlohmann::json RestRoutes::info() const {
           {"formats", {{"request", {"application/json", "model/obj", "text/plain", "model/ply", "model/off", "model/stl",
                                     "application/octet-stream"}},
                        {"response", {"application/json", "model/obj", "model/ply", "model/off", "model/stl",
-                                     "application/octet-stream"}},
+                                     "application/octet-stream", "image/svg+xml", "application/dxf"}},
                        {"content_encoding", {"gzip"}}}},
           {"endpoints", {"POST /v1/remesh", "GET /v1/info", "GET /livez", "GET /readyz", "GET /metrics", "GET /",
                          "GET /remesh", "POST /remesh", "POST /solve"}}};

@@ -30,6 +30,7 @@ void for_each_option(F&& f) {
   each("reshape", [](PipelineOptions& o) -> ReshapeOptions& { return o.reshape; });
   each("planarize", [](PipelineOptions& o) -> PlanarizeOptions& { return o.planarize; });
   each("tpi", [](PipelineOptions& o) -> TpiOptions& { return o.tpi; });
+  each("fabricate", [](PipelineOptions& o) -> FabricateOptions& { return o.fabricate; });
 }
 
 //! Values just outside `option`'s range: the next representable double beyond a finite bound (or
