@@ -201,6 +201,49 @@ void print_planarize_table(const std::vector<Input>& inputs) {
   }
 }
 
+// The fabrication stage on top of the default pipeline: its time against the rest, and the
+// panel types at 1e-3 and 5e-3 model units (1 mm and 5 mm for a model in metres).
+void run_fabrication_row(const Input& in) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      PipelineOptions opt;
+      opt.fabrication = true;
+      opt.fabricate.congruence_tolerance = 1e-3;
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      const double t_fab = stage_seconds(r, {"fabricate"});
+      double total = 0;
+      for (const auto& t : r.times) total += t.seconds;
+      std::vector<Panel> panels = r.fabrication.panels;
+      const size_t types5 = cluster_panels(panels, 5e-3).size();
+      const auto& f = r.fabrication.statistics;
+      std::printf("| %s | %.4g | %d | %d | %.3f | %.3f | %.1f | %d | %zu | %zu | %d | %.4g | %.4g | %d |\n", in.name.c_str(),
+                  bbox_diagonal(r.mesh.V), r.mesh.num_faces(), int(r.fabrication.beams.size()), total - t_fab, t_fab,
+                  100.0 * t_fab / std::max(1e-9, total - t_fab), f.panel_types, types5,
+                  r.fabrication.types.empty() ? 0 : std::max_element(r.fabrication.types.begin(), r.fabrication.types.end(),
+                                                                       [](auto& a, auto& b) { return a.panels.size() < b.panels.size(); })->panels.size(),
+                  f.distinct_lengths, f.edge_length_min, f.edge_length_max, r.fabrication.sheets.num_sheets);
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | failed: %.90s ||||||||||||\n", in.name.c_str(), msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | crashed ||||||||||||\n", in.name.c_str());
+}
+
+void print_fabrication_table(const std::vector<Input>& inputs) {
+  std::printf("\n### Fabrication stage (times in seconds; tolerances in model units)\n\n");
+  std::printf("| mesh | bbox diagonal | #faces | #beams | t_pipeline | t_fabricate | fabricate / pipeline %% | types at 1e-3 | types at 5e-3 | largest type (1e-3) | distinct lengths (1e-3) | edge min | edge max | sheets |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : inputs) run_fabrication_row(in);
+}
+
 // Real meshes made bigger by Loop subdivision (same smooth shape, ×4 triangles per level), for
 // the rows the shared meshes are too small for.
 std::vector<Input> subdivided_inputs(const std::vector<Input>& real) {
@@ -325,6 +368,7 @@ void scaling(const std::string& shape) {
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
   bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
+  bool only_fabrication = false;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -334,8 +378,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--real")) only_real = true;
     else if (!std::strcmp(argv[i], "--no-stages")) stages = false;
     else if (!std::strcmp(argv[i], "--planarize")) only_planarize = true;
+    else if (!std::strcmp(argv[i], "--fabrication")) only_fabrication = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
   }
@@ -352,6 +397,10 @@ int main(int argc, char** argv) {
     print_planarize_table(planarize_inputs);
     return 0;
   }
+  if (only_fabrication) {
+    print_fabrication_table(inputs);
+    return 0;
+  }
   std::printf("\n### dupin vs. TPI (times in seconds, distances in %% of the bbox diagonal)\n\n");
   print_header();
   for (auto& in : inputs) {
@@ -361,6 +410,7 @@ int main(int argc, char** argv) {
     run_row(in, tpi_opt, "tpi");
   }
   print_planarize_table(planarize_inputs);
+  print_fabrication_table(inputs);
   if (stages) {
     print_stage_header();
     for (auto& in : inputs) run_stage_row(in);

@@ -37,52 +37,98 @@ double aligned_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b, 
   return worst;
 }
 
-std::vector<double> sorted_sides(const std::vector<Vec2>& q) {
-  std::vector<double> s;
-  for (size_t i = 0; i < q.size(); ++i) s.push_back((q[(i + 1) % q.size()] - q[i]).norm());
-  std::sort(s.begin(), s.end());
+// What the congruence test compares, computed once per outline.
+struct Shape {
+  const std::vector<Vec2>* outline = nullptr;
+  std::vector<Vec2> mirrored;       // y → −y, reversed: counter-clockwise again
+  std::vector<double> sides;        // side i runs from corner i to i + 1
+  std::vector<double> sorted_sides;
+  double area = 0, perimeter = 0;
+};
+
+Shape make_shape(const std::vector<Vec2>& q) {
+  Shape s;
+  s.outline = &q;
+  const size_t n = q.size();
+  s.mirrored.assign(q.rbegin(), q.rend());
+  for (auto& p : s.mirrored) p.y() = -p.y();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 &a = q[i], &b = q[(i + 1) % n];
+    s.sides.push_back((b - a).norm());
+    s.perimeter += s.sides.back();
+    s.area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+  }
+  s.sorted_sides = s.sides;
+  std::sort(s.sorted_sides.begin(), s.sorted_sides.end());
   return s;
+}
+
+// Moving each corner by at most tol changes a side by at most 2 tol and the area by at most
+// tol × perimeter + n tol²: cheap necessary conditions before any alignment.
+bool may_be_congruent(const Shape& a, const Shape& b, double tol) {
+  const size_t n = a.sides.size();
+  if (n != b.sides.size()) return false;
+  if (std::abs(a.area - b.area) > tol * std::max(a.perimeter, b.perimeter) + double(n) * tol * tol) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::abs(a.sorted_sides[i] - b.sorted_sides[i]) > 2 * tol) return false;
+  return true;
+}
+
+bool congruent_shapes(const Shape& a, const Shape& b, double tol) {
+  if (!may_be_congruent(a, b, tol)) return false;
+  const size_t n = a.sides.size();
+  if (n == 0) return true;
+  // The side lengths in order first; only the matchings that pass are aligned.
+  for (int mirror = 0; mirror < 2; ++mirror) {
+    const std::vector<Vec2>& c = mirror ? b.mirrored : *b.outline;
+    for (size_t shift = 0; shift < n; ++shift) {
+      bool sides_match = true;
+      for (size_t i = 0; i < n && sides_match; ++i) {
+        // mirrored corner k is b's corner n − 1 − k, so its side k is b's side n − 2 − k (cyclic)
+        const size_t k = (i + shift) % n;
+        const double side = mirror ? b.sides[(2 * n - 2 - k) % n] : b.sides[k];
+        sides_match = std::abs(a.sides[i] - side) <= 2 * tol;
+      }
+      if (sides_match && aligned_distance(*a.outline, c, shift, tol) <= tol) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
 
 bool congruent(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double tolerance) {
-  const size_t n = a.size();
-  if (n != b.size()) return false;
-  if (n == 0) return true;
-  // Moving each corner by at most tol changes a side by at most 2 tol: a cheap necessary test.
-  const auto sa = sorted_sides(a), sb = sorted_sides(b);
-  for (size_t i = 0; i < n; ++i)
-    if (std::abs(sa[i] - sb[i]) > 2 * tolerance) return false;
-  // The mirror image (y → −y) reversed stays counter-clockwise.
-  std::vector<Vec2> mirrored(b.rbegin(), b.rend());
-  for (auto& p : mirrored) p.y() = -p.y();
-  const std::vector<Vec2>* candidates[] = {&b, &mirrored};
-  for (const auto* c : candidates)
-    for (size_t shift = 0; shift < n; ++shift)
-      if (aligned_distance(a, *c, shift, tolerance) <= tolerance) return true;
-  return false;
+  return congruent_shapes(make_shape(a), make_shape(b), tolerance);
 }
 
 std::vector<PanelType> cluster_panels(std::vector<Panel>& panels, double tolerance, const CancelToken* cancel) {
   std::vector<PanelType> types;
+  std::vector<Shape> reps;  // by type id
   // Representatives by (corner count, perimeter): a congruent panel's perimeter is within 2 n tol.
   std::map<std::pair<size_t, double>, std::vector<int>> by_perimeter;
+  std::vector<int> candidates;
   for (size_t k = 0; k < panels.size(); ++k) {
     if (k % 256 == 0) check_cancel(cancel, "fabricate");
     Panel& p = panels[k];
+    Shape shape = make_shape(p.outline);
     const size_t n = p.outline.size();
     const double window = 2.0 * double(n) * tolerance;
+    candidates.clear();
+    for (auto it = by_perimeter.lower_bound({n, shape.perimeter - window});
+         it != by_perimeter.end() && it->first.first == n && it->first.second <= shape.perimeter + window; ++it)
+      candidates.insert(candidates.end(), it->second.begin(), it->second.end());
+    std::sort(candidates.begin(), candidates.end());  // the lowest-id match wins
     int found = -1;
-    for (auto it = by_perimeter.lower_bound({n, p.perimeter - window});
-         it != by_perimeter.end() && it->first.first == n && it->first.second <= p.perimeter + window; ++it)
-      for (int t : it->second)
-        if ((found < 0 || t < found) && congruent(panels[types[t].representative].outline, p.outline, tolerance))
-          found = t;
+    for (int t : candidates)
+      if (congruent_shapes(reps[t], shape, tolerance)) {
+        found = t;
+        break;
+      }
     if (found < 0) {
       found = int(types.size());
       types.push_back({found, p.id, {}});
-      by_perimeter[{n, p.perimeter}].push_back(found);
+      by_perimeter[{n, shape.perimeter}].push_back(found);
+      reps.push_back(std::move(shape));
     }
     types[found].panels.push_back(p.id);
     p.type = found;

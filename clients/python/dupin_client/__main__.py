@@ -15,7 +15,9 @@ _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "de
           "planarize_iterations": int, "closeness_weight": float, "fairness_weight": float,
           "surface_distance_limit": float, "planarity_tolerance": float, "planarity_tolerance_relative": float,
           "exact_min_angle": float, "projection_iterations": int, "warm_start_iterations": int,
-          "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float}
+          "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float,
+          "congruence_tolerance": float, "length_tolerance": float, "sheet_width": float, "sheet_height": float,
+          "sheet_spacing": float, "joint_width": float}
 _BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend", "hold_at_distance_limit", "exact_planes")
 
 
@@ -53,6 +55,9 @@ def _parser():
     r.add_argument("input", help="OBJ (or OFF/PLY/STL/DRC/JSON) file")
     r.add_argument("-o", "--output", help="output OBJ (default: print statistics only)")
     r.add_argument("--report", help="write the full JSON answer (minus the mesh) here")
+    # fabrication stage: either flag asks the server for it
+    r.add_argument("--panels", help="write the panel schedule (panels, nodes, beams, panel types) as JSON here")
+    r.add_argument("--cut-sheets", dest="cut_sheets", help="write the cut sheets here (.svg or .dxf)")
     for f in fields(Options):
         name = f.metadata.get("name", f.name)
         flag = "--" + name.replace("_", "-")
@@ -109,6 +114,29 @@ def _hex_size_refusal(path, hex_size):
                 hex_size, 100 * hex_size / diag, diag, diag / 20)
 
 
+def _sheets_format(path):
+    """"svg" or "dxf" by the --cut-sheets file's extension (None without one)."""
+    if not path:
+        return None
+    ext = path.rsplit(".", 1)[-1].lower()
+    if ext not in ("svg", "dxf"):
+        raise OSError("--cut-sheets {}: the file must end in .svg or .dxf".format(path))
+    return ext
+
+
+def _write_fabrication(client, args, result, sheets_fmt, params):
+    if args.panels:
+        result.write_panels(args.panels)
+        st = result.fabrication.get("statistics", {})
+        print("fabrication: {} panels of {} types, {} beams of {} lengths".format(
+            st.get("panels", 0), st.get("panel_types", 0), st.get("beams", 0), st.get("distinct_lengths", 0)))
+    if sheets_fmt:
+        # the same request again, answered as sheets (deterministic: the same panels)
+        sheet_params = {k: v for k, v in params.items() if k != "include"}
+        with open(args.cut_sheets, "w", encoding="utf-8") as fh:
+            fh.write(client.cut_sheets_file(args.input, sheets_fmt, **sheet_params))
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
     client = Client(args.server, timeout=args.timeout, retries=args.retries)
@@ -136,9 +164,13 @@ def main(argv=None):
         if refusal:
             print("dupin: " + refusal, file=sys.stderr)
             return 2
+        if args.panels:
+            params["include"] = "fabrication"
+        sheets_fmt = _sheets_format(args.cut_sheets)
         result = client.remesh_obj(args.input, **params)
         if args.output:
             write_obj(result, args.output)
+        _write_fabrication(client, args, result, sheets_fmt, params)
         if args.report:
             report = dict(result.raw)
             report.pop("mesh", None)

@@ -223,6 +223,33 @@ class Client:
         except ValueError as e:
             raise DupinError("bad_response", "server answered invalid JSON: {}".format(e), None, 200)
 
+    def cut_sheets(self, vertices, faces, fmt="svg", options=None, **params):
+        """The fabrication stage's cut sheets for a remesh of (vertices, faces): every panel's flat
+        outline with its id, as SVG or DXF R12 text (fmt "svg" or "dxf"). Parameters as for
+        remesh (sheet_width, joint_width, ...)."""
+        accept = {"svg": "image/svg+xml", "dxf": "application/dxf"}.get(fmt)
+        if accept is None:
+            raise DupinError("invalid_option", "cut sheets are svg or dxf (got {!r})".format(fmt), "fmt", 0)
+        body = {"mesh": {"vertices": [list(map(float, v)) for v in vertices],
+                         "faces": [list(map(int, f)) for f in faces]},
+                "params": as_params(options, params)}
+        _, _, data = self.request("POST", "/v1/remesh", body=json.dumps(body, separators=(",", ":")),
+                                  content_type="application/json", accept=accept)
+        return data.decode("utf-8")
+
+    def cut_sheets_file(self, path, fmt="svg", options=None, **params):
+        """cut_sheets for a mesh file (OBJ, OFF, PLY, STL, Draco), sent as-is with the parameters
+        in the query string."""
+        accept = {"svg": "image/svg+xml", "dxf": "application/dxf"}.get(fmt)
+        ctype = MEDIA_TYPES.get(os.path.splitext(path)[1].lower())
+        if accept is None or ctype is None or ctype == "application/json":
+            raise DupinError("invalid_option", "cut sheets are svg or dxf, of an OBJ/OFF/PLY/STL/DRC file", "fmt", 0)
+        with open(path, "rb") as f:
+            body = f.read()
+        _, _, data = self.request("POST", "/v1/remesh", body=body, content_type=ctype, accept=accept,
+                                  query=as_params(options, params))
+        return data.decode("utf-8")
+
     def remesh_obj_via_json(self, path, options=None, **params):
         """Reads the OBJ locally and sends JSON (useful when a proxy rejects model/obj)."""
         v, f = read_obj(path)

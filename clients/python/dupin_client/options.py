@@ -44,6 +44,14 @@ class Options:
     weld_tolerance: Optional[float] = None
     max_faces: Optional[int] = None
     timeout_s: Optional[float] = None        # per-request deadline (server caps it)
+    # fabrication stage (runs with include="fabrication" or Client.cut_sheets); model units, 0 = automatic
+    congruence_tolerance: Optional[float] = None  # panels matching within this are one panel type
+    length_tolerance: Optional[float] = None      # beam lengths within this count as one length
+    sheet_width: Optional[float] = None           # cut-sheet width
+    sheet_height: Optional[float] = None          # cut-sheet height
+    sheet_spacing: Optional[float] = None         # gap between parts and to the border
+    joint_width: Optional[float] = None           # cut outlines offset inward by half of it
+    include: Optional[str] = None                 # "fabrication": panels, nodes, beams, panel_types in the answer
     lambda_: Optional[float] = field(default=None, metadata={"name": "lambda"})  # alignment weight
 
     def to_params(self):

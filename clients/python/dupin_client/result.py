@@ -62,6 +62,38 @@ class Result:
             counts[t] = counts.get(t, 0) + 1
         return counts
 
+    # -- fabrication (with include="fabrication"; empty otherwise) -----------------------------
+    @property
+    def panels(self):
+        """Per face: id, vertices, normal, offset, origin, x_axis, y_axis, outline (2D, the panel's
+        frame), area, perimeter, diameter, max_plane_distance, planarity, type, face_type,
+        inner_angles, outer_angles, sheet, sheet_offset (docs/fabrication.md)."""
+        return self.raw.get("panels", [])
+
+    @property
+    def nodes(self):
+        return self.raw.get("nodes", [])
+
+    @property
+    def beams(self):
+        return self.raw.get("beams", [])
+
+    @property
+    def panel_types(self):
+        return self.raw.get("panel_types", [])
+
+    @property
+    def fabrication(self):
+        """{"statistics", "largest_types", "sheets"}, or {} without include="fabrication"."""
+        return self.raw.get("fabrication", {})
+
+    def write_panels(self, path):
+        """Writes the panel schedule (panels, nodes, beams, panel_types, fabrication) as JSON."""
+        import json
+        keys = ("panels", "nodes", "beams", "panel_types", "fabrication")
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump({k: self.raw[k] for k in keys if k in self.raw}, fh, separators=(",", ":"))
+
     def to_obj(self):
         return obj_text(self.vertices, self.faces)
 
