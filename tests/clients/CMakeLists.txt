@@ -17,9 +17,10 @@ add_test(NAME clients_grasshopper
   COMMAND ${DUPIN_PYTHON3} -m unittest -v test_grasshopper
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME clients_js COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_js_tests.sh)
+add_test(NAME clients_js_fabrication COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_js_tests.sh js_fabrication.test.mjs)
 add_test(NAME clients_curl COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/test_curl_scripts.sh)
 add_test(NAME clients_viewer COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh)
-set_tests_properties(clients_python clients_python_fabrication clients_grasshopper clients_js clients_curl clients_viewer PROPERTIES
+set_tests_properties(clients_python clients_python_fabrication clients_grasshopper clients_js clients_js_fabrication clients_curl clients_viewer PROPERTIES
   ENVIRONMENT "${_env}" TIMEOUT 300)
 set_property(TEST clients_viewer APPEND PROPERTY ENVIRONMENT
   "DUPIN_VIEWER_SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/viewer-e2e.png")

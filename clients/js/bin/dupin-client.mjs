@@ -13,6 +13,8 @@ const USAGE = `usage: dupin-client [--server URL] [--timeout S] [--retries N] CO
                                                                   (exit 1 when some failed: the others are
                                                                   written); the flatness tolerance defaults
                                                                   to the file's absolute one
+  fabrication: --include fabrication (panels, nodes, beams, panel types in --report; their outlines, ids
+  and types on their own layers in remesh-3dm's file), --cut-sheets FILE.svg|FILE.dxf (remesh)
   info                                                            GET /v1/info (every parameter)
   health                                                          /livez and /readyz (exit 0 when ready)
 flatness: --planarity-tolerance T (model units: the largest distance of a face's vertex from its
@@ -74,6 +76,7 @@ function parse(argv) {
     else if (t === '-o' || t === '--output') a.output = next();
     else if (t === '--report') a.report = next();
     else if (t === '--force') a.force = true;
+    else if (t === '--cut-sheets') a.cutSheets = next();
     else if (t.startsWith('--')) {
       const [k, inline] = t.slice(2).split('=', 2);
       a.params[k.replace(/-/g, '_')] = inline ?? next();  // the server coerces strings to types
@@ -140,8 +143,16 @@ async function main() {
       console.error(`dupin-client: unknown command ${cmd}\n${USAGE}`);
       return 2;
     }
+    const sheetsFormat = a.cutSheets ? a.cutSheets.split('.').pop().toLowerCase() : null;
+    if (sheetsFormat && !['svg', 'dxf'].includes(sheetsFormat)) throw new Error(`--cut-sheets ${a.cutSheets}: the file must end in .svg or .dxf`);
     const result = await remeshFile(client, input, a.params);
     if (a.output) await writeObjFile(result, a.output);
+    if (sheetsFormat) {
+      // the same request answered as sheets (deterministic: the same panels)
+      const format = input.split('.').pop().toLowerCase();
+      const mesh = format === 'json' ? JSON.parse(await readFile(input, 'utf8')) : { data: new Uint8Array(await readFile(input)), format };
+      await writeFile(a.cutSheets, await client.cutSheets(mesh, a.params, { format: sheetsFormat }));
+    }
     if (a.report) {
       const { mesh, ...report } = result.raw;
       await writeFile(a.report, JSON.stringify(report, null, 1));

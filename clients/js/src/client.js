@@ -174,4 +174,21 @@ export class Client {
 
   /** Same as remeshMesh for OBJ text. */
   remeshObj(text, params = {}, opts = {}) { return this.remeshMesh(text, params, { ...opts, format: 'obj' }); }
+
+  /**
+   * The fabrication stage's cut sheets for a remesh: every panel's flat outline with its id, as SVG
+   * or DXF R12 text. mesh: {vertices, faces} lists, or {data, format} for a mesh file's contents
+   * sent as-is. format: "svg" | "dxf". params as for remesh (sheet_width, joint_width, ...).
+   */
+  async cutSheets(mesh, params = {}, { format = 'svg' } = {}) {
+    const accept = { svg: 'image/svg+xml', dxf: 'application/dxf' }[format];
+    if (!accept) throw new DupinError('invalid_option', `cut sheets are svg or dxf (got '${format}')`, 'format');
+    if (mesh.data !== undefined) {
+      const contentType = MEDIA_TYPES[mesh.format ?? 'obj'];
+      if (!contentType) throw new DupinError('unsupported_media_type', `unknown mesh format '${mesh.format}'`, 'format');
+      return (await this.request('POST', '/v1/remesh', { body: mesh.data, contentType, accept, query: wireParams(params) })).text();
+    }
+    const body = JSON.stringify({ mesh: { vertices: mesh.vertices, faces: mesh.faces }, params: wireParams(params) });
+    return (await this.request('POST', '/v1/remesh', { body, contentType: 'application/json', accept })).text();
+  }
 }

@@ -70,6 +70,17 @@ export class Result {
     return c;
   }
 
+  // Fabrication (with include: 'fabrication'; empty otherwise), docs/fabrication.md.
+  /** Per face: id, vertices, normal, offset, origin, x_axis, y_axis, outline (2D in the panel's
+   *  frame), area, perimeter, diameter, max_plane_distance, planarity, type, face_type,
+   *  inner_angles, outer_angles, sheet, sheet_offset. */
+  get panels() { return this.raw.panels ?? []; }
+  get nodes() { return this.raw.nodes ?? []; }
+  get beams() { return this.raw.beams ?? []; }
+  get panelTypes() { return this.raw.panel_types ?? []; }
+  /** {statistics, largest_types, sheets}, or {} without include: 'fabrication'. */
+  get fabrication() { return this.raw.fabrication ?? {}; }
+
   toObj() {
     return objText(this.vertices, this.faces,
       `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %, max plane distance ${fmt(this.maxPlaneDistance)}`);

@@ -71,6 +71,7 @@ export function hasTolerance(params = {}) {
  *  and one closed polyline per face on "dupin PHex faces" with its planarity, distance, plane
  *  distance and within-tolerance flag as user text; faces above the flatness tolerance go on
  *  "dupin PHex faces above tolerance" (red) instead, so they can be found and fixed in Rhino.
+ *  A result with panels (include: 'fabrication') also gets the layers of addPanels.
  *  settings {absoluteTolerance, unitSystem} (from read3dm) carry over the input's model units. */
 export async function write3dm(path, items, { settings } = {}) {
   const rh = await loadRhino();
@@ -121,9 +122,39 @@ export async function write3dm(path, items, { settings } = {}) {
       fa.setUserString('dupin.type', String(result.faceTypes[i] ?? ''));
       doc.objects().add(pl.toPolylineCurve(), fa);
     });
+    if (result.panels.length) addPanels(rh, doc, layer, name, result);
   }
   await writeFile(path, doc.toByteArray());
   return path;
+}
+
+/** The fabrication stage's panels (a result of include: 'fabrication'): each flat outline in its
+ *  plane on "dupin panel outlines" (user text: id, type, area, perimeter, max plane distance),
+ *  its id and its type as text dots on "dupin panel ids" and "dupin panel types". */
+function addPanels(rh, doc, layer, name, result) {
+  const outlines = layer('dupin panel outlines', [0, 110, 60]);
+  const ids = layer('dupin panel ids', [200, 0, 0]);
+  const types = layer('dupin panel types', [120, 60, 180]);
+  const at = (p, q) => [0, 1, 2].map((k) => p.origin[k] + q[0] * p.x_axis[k] + q[1] * p.y_axis[k]);
+  for (const p of result.panels) {
+    if (!p.outline.length) continue;
+    const pl = new rh.Polyline(p.outline.length + 1);
+    for (const q of p.outline) pl.add(...at(p, q));
+    pl.add(...at(p, p.outline[0]));
+    const a = new rh.ObjectAttributes();
+    a.name = `${name} panel ${p.id}`;
+    a.layerIndex = outlines;
+    for (const k of ['id', 'type', 'face_type', 'area', 'perimeter', 'diameter', 'max_plane_distance']) {
+      if (p[k] !== undefined) a.setUserString(`dupin.panel.${k}`, String(p[k]));
+    }
+    doc.objects().add(pl.toPolylineCurve(), a);
+    for (const [text, index] of [[String(p.id), ids], [`T${p.type}`, types]]) {
+      const d = new rh.ObjectAttributes();
+      d.name = `${name} panel ${p.id}`;
+      d.layerIndex = index;
+      doc.objects().add(new rh.TextDot(text, p.origin), d);
+    }
+  }
 }
 
 /** Reads the meshes of `input`, remeshes each on its own, writes the ones that succeeded to
