@@ -7,13 +7,17 @@
 Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces (int),
                       params (str: extra parameters, JSON or name=value lines), server (str), run (bool),
                       tolerance (float: flatness in model units; unwired = the Rhino document's
-                      absolute tolerance, 0 = relative to each face's diameter)
+                      absolute tolerance, 0 = relative to each face's diameter),
+                      fabrication (bool: also run the fabrication stage, docs/fabrication.md)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
                       face), distance (per face, to the input surface, % of its bbox diagonal),
                       plane_distance (per face, model units: its vertices' largest distance from its
                       plane), within_tolerance (per face, bool), colors (per face, by plane distance
                       over the tolerance), panels (one coloured mesh per face, for preview),
-                      types (per face), stats (text), log (text)
+                      types (per face), stats (text), log (text); with fabrication: outlines (every
+                      panel's flat outline laid out on the cut sheets, z = 0, sheet k shifted right
+                      by k x (sheet width + spacing); without the joint offset), panel_ids, panel_types (per face: the
+                      congruent type's id), beam_lengths (per edge)
 
 Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
 outside Rhino with a stand-in module (tests/clients/test_grasshopper.py)."""
@@ -194,6 +198,29 @@ def flatness_line(result, rhino_failures=None):
     return line
 
 
+def sheet_outlines(result):
+    """Each panel's outline on its cut sheet as [x, y, 0] points (closed: the first repeated), the
+    sheets side by side along x as in the DXF; [] without the fabrication stage's panels."""
+    sheets = result.fabrication.get("sheets", {})
+    pitch = sheets.get("width", 0.0) + sheets.get("spacing", 0.0)
+    out = []
+    for p in result.panels:
+        if not p.get("outline") or "sheet" not in p:
+            continue
+        dx, dy = p["sheet"] * pitch + p["sheet_offset"][0], p["sheet_offset"][1]
+        pts = [[x + dx, y + dy, 0.0] for x, y in p["outline"]]
+        out.append(pts + [pts[0]])
+    return out
+
+
+def fabrication_outputs(result):
+    """The plain-data fabrication outputs: outline points, panel ids and types, beam lengths."""
+    return {"outline_points": sheet_outlines(result),
+            "panel_ids": [p["id"] for p in result.panels],
+            "panel_types": [p["type"] for p in result.panels],
+            "beam_lengths": [b["length"] for b in result.beams]}
+
+
 def summarize(result, rhino_failures=None):
     counts = result.face_type_counts()
     lines = [flatness_line(result, rhino_failures),
@@ -278,6 +305,11 @@ def to_color(rgb):
     return Color.FromArgb(255, rgb[0], rgb[1], rgb[2])
 
 
+def points_curve(points):
+    rg = _rg()
+    return rg.PolylineCurve([rg.Point3d(*q) for q in points])
+
+
 def polyline_curve(vertices, face):
     rg = _rg()
     pts = [rg.Point3d(*vertices[i]) for i in face]
@@ -318,9 +350,10 @@ def _request_key(vertices, faces, params, server):
 
 
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
-                  tolerance=None, sticky=None):
+                  tolerance=None, sticky=None, fabrication=False):
     out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
-           "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": ""}
+           "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": "",
+           "outlines": [], "panel_ids": [], "panel_types": [], "beam_lengths": []}
     sticky = sticky if sticky is not None else {}
     if mesh is None:
         out["log"] = "no input mesh"
@@ -333,6 +366,8 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
         out["log"] = str(e)
         out["message"] = "params error"
         return out
+    if fabrication:
+        p["include"] = "fabrication"
     key = _request_key(vertices, faces, p, server)
     last = sticky.get(_LAST_KEY)
     if not run:
@@ -372,6 +407,10 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     out["types"] = list(result.face_types)
     out["stats"] = summarize(result, rhino_failures)
     out["log"] = "ok: " + out["stats"].splitlines()[0]
+    if result.panels:
+        fab = fabrication_outputs(result)
+        out["outlines"] = [points_curve(pts) for pts in fab.pop("outline_points")]
+        out.update(fab)
     fl = result.flatness
     if "max" in fl:
         above = sum(1 for x in ok if not x)
@@ -391,10 +430,11 @@ if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are 
         _sticky = None
     _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
                        _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"),
-                       sticky=_sticky)
+                       sticky=_sticky, fabrication=bool(_g.get("fabrication")))
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
     distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]
+    outlines, panel_ids, panel_types, beam_lengths = _o["outlines"], _o["panel_ids"], _o["panel_types"], _o["beam_lengths"]
     try:  # the text under the component: flatness at a glance
         ghenv.Component.Message = _o["message"]  # noqa: F821 (ghenv exists inside Grasshopper)
     except AttributeError:

@@ -225,6 +225,25 @@ class ComponentTest(unittest.TestCase):
         self.assertIn("faces", out["stats"])
         self.assertIn("  num_non_hex: {}".format(out_structure(self.server.url, v, f)["num_non_hex"]), out["stats"])
 
+    def test_component_fabrication_outputs(self):
+        v, f = height_field(6, kind="dome")
+        plain = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, self.server.url)
+        self.assertEqual(plain["outlines"], [])
+        out = gh.run_component(rhino_mesh(v, f), None, "tpi", None, None, self.server.url, fabrication=True)
+        n = len(out["polylines"])
+        self.assertEqual(out["panel_ids"], list(range(n)))
+        self.assertEqual(len(out["panel_types"]), n)
+        self.assertEqual(len(out["outlines"]), n)
+        self.assertGreater(len(out["beam_lengths"]), n)
+        for c, poly in zip(out["outlines"], out["polylines"]):
+            self.assertTrue(c.IsClosed)
+            self.assertEqual(c.PointCount, poly.PointCount)
+            self.assertTrue(all(q.Z == 0.0 for q in c.points))
+        # a flat outline keeps its face's side lengths (the face is planar: tpi)
+        a, b = out["outlines"][0].points[:2], out["polylines"][0].points
+        side = lambda p, q: ((p.X - q.X) ** 2 + (p.Y - q.Y) ** 2 + (p.Z - q.Z) ** 2) ** 0.5
+        self.assertAlmostEqual(side(*a), side(b[0], b[1]), delta=1e-6)
+
     def test_run_on_a_button_keeps_the_last_result_and_marks_it_stale(self):
         v, f = height_field(6, kind="saddle")
         sticky = {}
