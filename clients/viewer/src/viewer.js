@@ -7,6 +7,7 @@ import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
 import { PLYLoader } from 'three/addons/loaders/PLYLoader.js';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 import { Client, DupinError, triangulateFace } from '../client/index.js';
+import { installPanelHover, installSheetsDownload } from './fabrication.js';
 
 const $ = (id) => document.getElementById(id);
 const server = new URLSearchParams(location.search).get('server') || location.origin;
@@ -163,6 +164,7 @@ function params() {
   if (!p.hex_size) delete p.hex_size;
   if (!p.target_faces) delete p.target_faces;
   if (!p.planarity_tolerance) delete p.planarity_tolerance;  // the server's relative default
+  if ($('fabrication').checked) p.include = 'fabrication';
   return p;
 }
 
@@ -397,3 +399,10 @@ function fillStats() {
     return tr;
   }));
 }
+
+// ---- fabrication (fabrication.js): panel hover, cut-sheet download ---------------------------
+installPanelHover({ canvas, camera, getResult: () => result, getMesh: () => resultGroup.children[0] });
+installSheetsDownload({ client, getInput: () => input, getParams: params, setStatus, showError });
+// The sheets are of the current result: offered exactly when the OBJ download is.
+new MutationObserver(() => { $('download_svg').disabled = $('download').disabled; })
+  .observe($('download'), { attributes: true, attributeFilter: ['disabled'] });
