@@ -185,6 +185,25 @@ TEST(FabricateClusters, RotatedAndMirroredCopiesAreOneType) {
   EXPECT_FALSE(congruent(panels[0].outline, std::vector<Vec2>(panels[0].outline.begin(), panels[0].outline.end() - 1), 1));
 }
 
+TEST(FabricatePanels, FrameOriginIsTheAreaCentroid) {
+  // an irregular pentagon: its area centroid is not its corner mean
+  const PolyMesh m = pentagon_family(0);
+  for (const Panel& p : compute_panels(m)) {
+    double a = 0;
+    Vec2 c = Vec2::Zero();
+    for (size_t i = 0; i < p.outline.size(); ++i) {
+      const Vec2 &q = p.outline[i], &r = p.outline[(i + 1) % p.outline.size()];
+      const double w = q.x() * r.y() - q.y() * r.x();
+      a += w / 2;
+      c += w * (q + r) / 6;
+    }
+    EXPECT_NEAR(a, p.area, 1e-12);
+    EXPECT_NEAR(c.norm() / a, 0, 1e-12) << "panel " << p.id;
+    for (size_t i = 0; i < p.outline.size(); ++i)
+      EXPECT_NEAR((p.origin + p.outline[i].x() * p.x_axis + p.outline[i].y() * p.y_axis - m.V[p.vertices[i]]).norm(), 0, 1e-12);
+  }
+}
+
 TEST(FabricateClusters, ToleranceFromTheOptions) {
   const PolyMesh m = pentagon_family(1e-3);
   EXPECT_EQ(fabricate(m, {.congruence_tolerance = 1e-4}).statistics.panel_types, 2);
