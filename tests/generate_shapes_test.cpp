@@ -87,6 +87,28 @@ std::vector<Expect> expectations() {
                      -(canopy_z(p.x(), p.y() + e) - canopy_z(p.x(), p.y() - e)) / (2 * e), 1);
        }},
       {"genus2", -2, 0, true, 15, nullptr, nullptr},
+      // Creased shapes (default angle 60°, scale 1): right triangles on square grids.
+      {"folded_plate", 1, 1, false, 30,
+       [=](const Vec3& p) { return p.z() - (std::tan(pi / 6) * std::abs(p.x()) + 0.15 * p.y() * p.y() / w); },
+       [=](const Vec3& p) { return Vec3(-std::tan(pi / 6) * (p.x() > 0 ? 1 : -1), -0.3 * p.y() / w, 1); }},
+      {"box", 1, 1, false, 40,
+       [=](const Vec3& p) {
+         return std::min({std::abs(p.x()), std::abs(p.x() - 2 * w), std::abs(p.y()), std::abs(p.y() - w), std::abs(p.z())});
+       },
+       nullptr},
+      {"cube", 2, 0, true, 40,
+       [=](const Vec3& p) {
+         return std::min({std::abs(p.x()), std::abs(p.x() - w), std::abs(p.y()), std::abs(p.y() - w), std::abs(p.z()),
+                          std::abs(p.z() - w)});
+       },
+       nullptr},
+      {"l_roof", 1, 1, false, 30,
+       [=](const Vec3& p) {
+         const double za = 0.5 * (w / 2 - std::abs(p.y() - w / 2)), zb = 0.5 * (w / 2 - std::abs(p.x() - w / 2));
+         const double z = p.x() <= w && p.y() <= w ? std::max(za, zb) : p.x() <= w ? zb : za;
+         return p.z() - z;
+       },
+       nullptr},
   };
 }
 

@@ -135,7 +135,7 @@ void expect_well_formed(const std::vector<json>& events) {
     }
   }
   EXPECT_EQ(open, "");
-  EXPECT_EQ(stages, 10);  // validate .. measure, one component
+  EXPECT_EQ(stages, 11);  // validate, features .. measure, one component
   EXPECT_GT(fractions, 5) << "long stages report fractions";
 }
 

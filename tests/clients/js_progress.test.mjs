@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { heightField, startServer } from './dupin_test_server.mjs';
 import { Client, DupinError } from '../../clients/js/src/index.js';
 
-const STAGES = ['validate', 'curvature', 'metric', 'curvature_shape', 'field', 'param', 'extract', 'reshape',
+const STAGES = ['validate', 'features', 'curvature', 'metric', 'curvature_shape', 'field', 'param', 'extract', 'reshape',
   'planarize', 'measure'];
 
 async function busyWorkers(url) {

@@ -339,7 +339,7 @@ class ProgressTest(unittest.TestCase):
         self.assertEqual(streamed.vertices, plain.vertices)
         self.assertNotIn("event", streamed.raw)
         starts = [e["stage"] for e in events if e["event"] == "stage" and e["status"] == "start"]
-        self.assertEqual(starts, ["validate", "curvature", "metric", "curvature_shape", "field", "param", "extract",
+        self.assertEqual(starts, ["validate", "features", "curvature", "metric", "curvature_shape", "field", "param", "extract",
                                   "reshape", "planarize", "measure"])
         last = {}
         for e in events:

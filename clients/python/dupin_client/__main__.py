@@ -16,10 +16,10 @@ _TYPES = {"hex_size": float, "target_faces": int, "curvature_radius": float, "de
           "planarize_iterations": int, "closeness_weight": float, "fairness_weight": float,
           "surface_distance_limit": float, "planarity_tolerance": float, "planarity_tolerance_relative": float,
           "exact_min_angle": float, "projection_iterations": int, "warm_start_iterations": int,
-          "weld_tolerance": float, "sliver_fraction": float, "max_faces": int, "timeout_s": float,
+          "weld_tolerance": float, "sliver_fraction": float, "feature_angle": float, "max_faces": int, "timeout_s": float,
           "congruence_tolerance": float, "length_tolerance": float, "sheet_width": float, "sheet_height": float,
           "sheet_spacing": float, "joint_width": float}
-_BOOLS = ("deterministic", "compute_distance", "reshape", "smooth_blend", "hold_at_distance_limit", "exact_planes")
+_BOOLS = ("deterministic", "compute_distance", "detect_features", "reshape", "smooth_blend", "hold_at_distance_limit", "exact_planes")
 
 
 def _bool(s):

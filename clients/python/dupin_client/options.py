@@ -17,6 +17,8 @@ class Options:
     deterministic: Optional[bool] = None     # true: identical input gives identical output
     compute_distance: Optional[bool] = None  # measure output/input distance (true)
     curvature_radius: Optional[float] = None # normal-cycle radius in mean edge lengths
+    detect_features: Optional[bool] = None   # creases sharper than feature_angle: cells split along them (true)
+    feature_angle: Optional[float] = None    # crease threshold: angle between face normals, degrees (30)
     delta_min: Optional[float] = None        # fraction of faces treated as planar (0.2)
     delta_max: Optional[float] = None        # fraction aligned as hard constraints (0.1)
     tau: Optional[float] = None              # parabolic when min|k| < tau max|k|
