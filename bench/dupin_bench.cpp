@@ -363,12 +363,64 @@ void scaling(const std::string& shape) {
   }
 }
 
+// Feature curves on and off, from one run: the generated creased shapes (folded plate at three
+// angles, box, cube, L roof) and every other input, each row a whole pipeline in its own process.
+void run_features_row(const Input& in, bool features) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      PipelineOptions opt;
+      opt.features.detect = features;
+      auto t0 = std::chrono::steady_clock::now();
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = r.statistics;
+      int interior = 0, deg3 = 0;
+      for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
+      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+      std::printf("| %s | %s | %d | %d | %d | %.1f | %.1f | %d | %.4f | %.4f | %.1f | %.3f |\n", in.name.c_str(),
+                  features ? "on" : "off", r.features.edges, r.features.chains, s.structure.num_faces,
+                  100.0 * hex / std::max(1, s.structure.num_faces), 100.0 * deg3 / std::max(1, interior),
+                  r.num_singularities, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, total);
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | %s | failed: %.90s |||||||||\n", in.name.c_str(), features ? "on" : "off", msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | | crashed ||||||||||\n", in.name.c_str());
+}
+
+void print_features_table(const std::vector<Input>& inputs) {
+  std::vector<Input> all;
+  for (double angle : {30.0, 60.0, 90.0})
+    all.push_back({"gen:folded_plate " + std::to_string(int(angle)) + "°", to_poly_mesh(make_folded_plate(1, 40, angle))});
+  all.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
+  all.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
+  all.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  for (const auto& in : inputs)
+    if (in.name.rfind("gen:folded_plate", 0) != 0 && in.name != "gen:box" && in.name != "gen:cube" && in.name != "gen:l_roof")
+      all.push_back(in);
+  std::printf("\n### Feature curves on vs. off (distances in %% of the bbox diagonal)\n\n");
+  std::printf("| mesh | features | crease edges | chains | #faces | hex %% | deg-3 %% | #sing | Hausdorff %% | mean dist %% | faces within tolerance %% | t_total |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : all) {
+    run_features_row(in, true);
+    run_features_row(in, false);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
   bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
-  bool only_fabrication = false;
+  bool only_fabrication = false, only_features = false;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -379,8 +431,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--no-stages")) stages = false;
     else if (!std::strcmp(argv[i], "--planarize")) only_planarize = true;
     else if (!std::strcmp(argv[i], "--fabrication")) only_fabrication = true;
+    else if (!std::strcmp(argv[i], "--features")) only_features = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
   }
@@ -401,6 +454,10 @@ int main(int argc, char** argv) {
     print_fabrication_table(inputs);
     return 0;
   }
+  if (only_features) {
+    print_features_table(inputs);
+    return 0;
+  }
   std::printf("\n### dupin vs. TPI (times in seconds, distances in %% of the bbox diagonal)\n\n");
   print_header();
   for (auto& in : inputs) {
@@ -411,6 +468,7 @@ int main(int argc, char** argv) {
   }
   print_planarize_table(planarize_inputs);
   print_fabrication_table(inputs);
+  print_features_table(inputs);
   if (stages) {
     print_stage_header();
     for (auto& in : inputs) run_stage_row(in);

@@ -85,19 +85,28 @@ TEST(Features, ShortChainsAreNoiseLongOnesStay) {
 }
 
 TEST(Features, CreasesDenserThanTheCellsAreDropped) {
-  // The coarse torus's rings bend by 30.x degrees: creases one ring apart, finer than cells of
-  // three rings, so detection gives way; with cells of a tenth of a ring it keeps them.
-  const TriMesh m = generate_shape("torus");
+  // A corrugated plate: a fold every second grid column (spacing 0.1). Cells of 0.3 cannot follow
+  // them, so detection gives way; cells of 0.01 can, and keep them.
+  TriMesh m = make_folded_plate(1, 40, 1);
+  for (auto& p : m.V) {
+    const int i = int(std::lround((p.x() + 1) / 0.05));
+    p.z() = 0.05 * std::abs(i % 4 - 2);
+  }
   const TriTopology t = build_topology(m);
   FeatureOptions opt;
-  opt.cell_size = 3 * 2 * std::acos(-1.0) * 1.0 / 12;
+  opt.cell_size = 0.3;
   FeatureCurves fc = detect_feature_curves(m, t, opt);
   EXPECT_TRUE(fc.too_dense);
   EXPECT_TRUE(fc.empty());
-  opt.cell_size /= 30;
+  opt.cell_size = 0.01;
   fc = detect_feature_curves(m, t, opt);
   EXPECT_FALSE(fc.too_dense);
-  EXPECT_FALSE(fc.empty());
+  EXPECT_EQ(fc.chains.size(), 19u);  // interior columns 2, 4, ..., 38
+}
+
+TEST(Features, ACoarseTorusIsSmoothNotCreased) {
+  // 12 rings: the edges between them bend by 30.x degrees, as do their neighbours beside them.
+  EXPECT_TRUE(detect(generate_shape("torus")).empty());
 }
 
 TEST(Features, UserEdgesAddToDetectionOrReplaceIt) {

@@ -111,16 +111,28 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
       if (n1.squaredNorm() == 0 || n2.squaredNorm() == 0) continue;
       angle[e] = std::atan2(n1.cross(n2).norm(), n1.dot(n2)) * 180.0 / std::numbers::pi;
     }
-    // A crease stands out from the smooth edges next to it; on a coarse smooth surface (or a
-    // scan) the neighbours bend almost as much.
+    // A crease stands out from the surface next to it: from the smooth edges of its two triangles,
+    // and from the edges beside it (parallel, one triangle over), which on a coarse smooth surface
+    // or a scan bend almost as much. Edges continuing it (sharing a vertex) are the crease itself.
     for (int e = 0; e < ne; ++e) {
       if (!(angle[e] > opt.angle_deg)) continue;
+      const int h0 = t.edge_halfedges[e][0];
+      const int a = tail_vertex(m, h0), b = head_vertex(m, h0);
+      const Vec3 dir = (m.V[b] - m.V[a]).normalized();
       double neighbours = 0;
       for (int h : t.edge_halfedges[e]) {
         if (h < 0) continue;
         for (int k : {next_halfedge(h), prev_halfedge(h)}) {
-          const double a = angle[t.edge_of[k]];
-          if (a <= opt.angle_deg) neighbours = std::max(neighbours, a);
+          const double ak = angle[t.edge_of[k]];
+          if (ak <= opt.angle_deg) neighbours = std::max(neighbours, ak);
+          const int across = t.opposite[k];
+          if (across < 0) continue;
+          for (int j : {across, next_halfedge(across), prev_halfedge(across)}) {
+            const int u = tail_vertex(m, j), w = head_vertex(m, j);
+            if (u == a || u == b || w == a || w == b) continue;
+            const Vec3 d = m.V[w] - m.V[u];
+            if (std::abs(d.normalized().dot(dir)) >= 0.8) neighbours = std::max(neighbours, angle[t.edge_of[j]]);
+          }
         }
       }
       if (angle[e] >= opt.min_contrast * neighbours) fc.is_feature_edge[e] = 1, ++fc.num_detected;

@@ -2,7 +2,7 @@
 import sys
 
 # The stages of the dupin method in the order the server runs them (tpi: validate, tpi, measure).
-STAGES = ("validate", "curvature", "metric", "curvature_shape", "field", "param", "extract", "reshape",
+STAGES = ("validate", "features", "curvature", "metric", "curvature_shape", "field", "param", "extract", "reshape",
           "planarize", "measure")
 
 

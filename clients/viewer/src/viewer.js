@@ -172,7 +172,7 @@ function setStatus(t) { $('status').textContent = t; }
 
 // ---- progress: the server's stream of stage events, as a bar over all stages ---------------
 const STAGES = {
-  dupin: ['validate', 'curvature', 'metric', 'curvature_shape', 'field', 'param', 'extract', 'reshape', 'planarize', 'measure'],
+  dupin: ['validate', 'features', 'curvature', 'metric', 'curvature_shape', 'field', 'param', 'extract', 'reshape', 'planarize', 'measure'],
   tpi: ['validate', 'tpi', 'measure'],
 };
 let running = null;  // the AbortController of the remesh in progress
