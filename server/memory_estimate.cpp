@@ -11,7 +11,8 @@ namespace dupin::server {
 size_t pipeline_estimate(const api::RemeshRequest& r) {
   const api::RequestSize s = api::estimate_request_size(r);
   if (r.options.method == Method::Tpi) return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangleTpi);
-  return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangle + s.output_faces * kPerOutputFace);
+  const size_t per_face = kPerOutputFace + (r.options.fabrication ? kPerOutputFaceFabrication : 0);
+  return kPipelineBase + static_cast<size_t>(s.triangles * kPerTriangle + s.output_faces * per_face);
 }
 
 Failure over_budget(const MemoryBudget& budget, size_t wanted) {

@@ -17,6 +17,9 @@ constexpr size_t kBodyFactor = 2;
 constexpr size_t kMeshPerBodyByte = 8, kHopsDomPerBodyByte = 10;
 //! Pipeline peak: a base, per input triangle and per estimated output face.
 constexpr size_t kPipelineBase = 16 * kMiB, kPerTriangle = 5000, kPerTriangleTpi = 2500, kPerOutputFace = 8000;
+//! The fabrication stage (include=fabrication, cut sheets): panel, node and beam records per output
+//! face and their JSON (DOM and text), about as much again as the face itself.
+constexpr size_t kPerOutputFaceFabrication = 8000;
 
 //! The pipeline's peak for a parsed request, in bytes (includes its mesh).
 size_t pipeline_estimate(const api::RemeshRequest& r);
