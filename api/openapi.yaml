@@ -463,7 +463,7 @@ components:
           enum: [queued, stage, progress, alive, result, error]
         stage:
           type: string
-          description: "stage and progress events: validate, curvature, metric, curvature_shape, field, param, extract, reshape, planarize, measure (tpi: validate, tpi, measure)"
+          description: "stage and progress events: validate, features, curvature, metric, curvature_shape, field, param, extract, reshape, planarize, measure (tpi: validate, tpi, measure)"
         status:
           description: "stage events: start or done; error events: the HTTP status the plain answer would have had"
         seconds:

@@ -87,3 +87,15 @@ export function heightField(n = 10, size = 10, kind = 'saddle') {
   }
   return { vertices, faces };
 }
+
+/** Headless Debian Chromium through the viewer's playwright-core (the viewer tests' browser). */
+export async function launchChromium() {
+  const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
+  const { chromium } = await import(join(REPO, 'clients', 'viewer', 'node_modules', 'playwright-core', 'index.mjs'));
+  return chromium.launch({
+    executablePath,
+    args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+}

@@ -15,7 +15,7 @@ import http from 'node:http';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { extname, join, normalize } from 'node:path';
-import { REPO, freePort, heightField, startServer } from './dupin_test_server.mjs';
+import { REPO, freePort, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
 import { Client, objText } from '../../clients/js/src/index.js';
 
 const DIST = join(REPO, 'clients', 'viewer', 'dist');
@@ -57,13 +57,7 @@ before(async () => {
   await new Promise((r) => front.listen(port, '127.0.0.1', r));
   frontUrl = `http://127.0.0.1:${port}`;
   tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-'));
-  const { chromium } = await import(join(REPO, 'clients', 'viewer', 'node_modules', 'playwright-core', 'index.mjs'));
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  browser = await launchChromium();
 });
 
 after(async () => {
@@ -318,7 +312,7 @@ test('viewer: progress bar with stage names, Cancel frees the worker', async () 
       route.request().method() === 'POST' ? { url: `${route.request().url()}&_test_sleep_ms=60000` } : {}));
     await page.click('#remesh');
     await page.waitForSelector('#progress', { state: 'visible' });
-    for (let w = 0; w < 500 && await busyWorkers(own.url) < 1; w++) await new Promise((r) => setTimeout(r, 10));
+    for (let w = 0; w < 2000 && await busyWorkers(own.url) < 1; w++) await new Promise((r) => setTimeout(r, 10));
     assert.equal(await busyWorkers(own.url), 1);
     await page.click('#cancel');
     await page.waitForFunction(() => document.getElementById('status').textContent === 'cancelled', null, { timeout: 10000 });

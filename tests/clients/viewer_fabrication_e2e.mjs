@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { REPO, heightField, startServer } from './dupin_test_server.mjs';
+import { REPO, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
 import { Client, objText } from '../../clients/js/src/index.js';
 
 const DIST = join(REPO, 'clients', 'viewer', 'dist');
@@ -22,13 +22,7 @@ before(async () => {
   assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
   srv = await startServer({ workers: 1, queue: 4, viewer_dir: DIST });
   tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-fab-'));
-  const { chromium } = await import(join(REPO, 'clients', 'viewer', 'node_modules', 'playwright-core', 'index.mjs'));
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  browser = await launchChromium();
 });
 
 after(async () => {
