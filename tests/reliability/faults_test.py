@@ -67,8 +67,14 @@ class Faults(unittest.TestCase):
                 self.assertIn("id ", e["message"])
                 err_id = e["message"].split("id ")[-1].rstrip(")")
                 self.assertNotIn("injected", e["message"])  # the detail stays in the log
-                time.sleep(0.05)
-                logged = [l for l in self.s.log if err_id in l and "injected into stage " + stage in l]
+                # the log line is written by the server's thread: on a loaded machine it may
+                # come a little after the answer
+                logged = []
+                for _ in range(100):
+                    logged = [l for l in self.s.log if err_id in l and "injected into stage " + stage in l]
+                    if logged:
+                        break
+                    time.sleep(0.05)
                 self.assertTrue(logged, "error id %s not logged with the detail" % err_id)
                 st, _, b = self.s.request("POST", "/v1/remesh", body(SMALL, method="tpi"), JSON)
                 self.assertEqual(st, 200, b[:300])

@@ -411,7 +411,9 @@ class HalfOpen(unittest.TestCase):
                     st, _, b = s.request("GET", path, timeout=10)
                     worst = max(worst, time.time() - t0)
                     self.assertEqual(st, 200, b[:200])
-            self.assertLess(worst, 0.1 * SLOW, "a probe took %.0f ms" % (worst * 1000))
+            # blocked probes wait for a slot (seconds); half a second is well inside a
+            # Kubernetes probe's 1 s timeout and leaves room for a loaded CI machine
+            self.assertLess(worst, 0.5 * SLOW, "a probe took %.0f ms" % (worst * 1000))
             # Another client is served normally meanwhile.
             req = body(GRID, method="tpi").encode()
             out = raw_exchange(s.port, b"POST /v1/remesh HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
