@@ -116,6 +116,29 @@ TEST(FabricateLayout, JointOffsetShrinksARegularHexagon) {
   }
 }
 
+TEST(FabricateLayout, JointOffsetSurvivesTinyAndVanishingSides) {
+  // A unit square with a side of 1e-9 at one corner (as planarization leaves on some boundary
+  // cells): the offset is the square's, inset by the distance.
+  const std::vector<Vec2> tiny{{0, 0}, {1, 0}, {1, 1}, {1e-9, 1}, {0, 1 - 1e-9}};
+  const auto a = offset_outline(tiny, 0.1);
+  ASSERT_EQ(a.size(), 4u);
+  for (const auto& p : a) EXPECT_NEAR(std::max(std::abs(p.x() - 0.5), std::abs(p.y() - 0.5)), 0.4, 1e-6);
+  // A side shorter than the offset can keep (a chamfer of 0.02 between two 45° turns) vanishes:
+  // its neighbours' offsets meet, and the result is a valid polygon inside the original.
+  const std::vector<Vec2> chamfer{{0, 0}, {1, 0}, {1, 0.98}, {0.98, 1}, {0, 1}};
+  const auto b = offset_outline(chamfer, 0.1);
+  ASSERT_GE(b.size(), 4u);
+  double area = 0;
+  for (size_t i = 0; i < b.size(); ++i) {
+    area += 0.5 * (b[i].x() * b[(i + 1) % b.size()].y() - b[i].y() * b[(i + 1) % b.size()].x());
+    EXPECT_GT(b[i].x(), 0.09);
+    EXPECT_GT(b[i].y(), 0.09);
+    EXPECT_LT(b[i].x() + b[i].y(), 1.98);
+  }
+  EXPECT_GT(area, 0.6);
+  EXPECT_LT(area, 0.64);
+}
+
 // ---- SVG: a strict little XML reader (elements, quoted attributes, text), enough to reject a
 // malformed document and read the drawing back.
 struct XmlElement {

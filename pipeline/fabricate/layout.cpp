@@ -16,11 +16,15 @@ Vec2 inward_normal(const Vec2& from, const Vec2& to) {
   return {-d.y(), d.x()};  // left of the side: inside a counter-clockwise polygon
 }
 
-// Consecutive corners that coincide would leave a side without a direction.
+// Consecutive corners that (nearly) coincide would leave a side without a direction; a
+// planarized boundary cell can have a side of 1e-8 of its size.
 std::vector<Vec2> drop_repeated(const std::vector<Vec2>& q) {
+  double size = 0;
+  for (const auto& a : q)
+    for (const auto& b : q) size = std::max(size, (a - b).norm());
   std::vector<Vec2> out;
   for (size_t i = 0; i < q.size(); ++i)
-    if ((q[i] - q[(i + 1) % q.size()]).norm() > 0) out.push_back(q[i]);
+    if ((q[i] - q[(i + 1) % q.size()]).norm() > 1e-6 * size) out.push_back(q[i]);
   return out;
 }
 
@@ -57,25 +61,42 @@ std::vector<Part> cut_parts(const std::vector<Panel>& panels, double inset) {
 
 }  // namespace
 
-std::vector<Vec2> offset_outline(const std::vector<Vec2>& outline, double distance) {
-  const std::vector<Vec2> q = drop_repeated(outline);
+namespace {
+
+// The mitred offset of a polygon, or the index of a side the offset turned around (-1 if none),
+// or -2 when it cannot be offset at all (a hairpin corner, or it turned inside out).
+int mitre_offset(const std::vector<Vec2>& q, double distance, std::vector<Vec2>& out) {
   const size_t n = q.size();
-  if (n < 3) return {};
-  std::vector<Vec2> out(n);
+  out.assign(n, Vec2::Zero());
   for (size_t i = 0; i < n; ++i) {
     const Vec2 a = inward_normal(q[(i + n - 1) % n], q[i]), b = inward_normal(q[i], q[(i + 1) % n]);
     const double c = 1.0 + a.dot(b);
-    if (c < 1e-9) return {};  // a hairpin corner: its mitre runs off to infinity
+    if (c < 1e-9) return -2;  // a hairpin corner: its mitre runs off to infinity
     out[i] = q[i] + distance * (a + b) / c;
   }
   // Every side keeps its direction and the polygon its orientation, or the offset went through it.
   double area = 0;
   for (size_t i = 0; i < n; ++i) {
     const Vec2 d0 = q[(i + 1) % n] - q[i], d1 = out[(i + 1) % n] - out[i];
-    if (d0.dot(d1) <= 0) return {};
+    if (d0.dot(d1) <= 0) return int(i);
     area += out[i].x() * out[(i + 1) % n].y() - out[i].y() * out[(i + 1) % n].x();
   }
-  return area > 0 ? out : std::vector<Vec2>{};
+  return area > 0 ? -1 : -2;
+}
+
+}  // namespace
+
+std::vector<Vec2> offset_outline(const std::vector<Vec2>& outline, double distance) {
+  std::vector<Vec2> q = drop_repeated(outline), out;
+  // A side shorter than the offset eats it (its neighbours' offsets meet before it): drop its
+  // end corner and offset again, as many times as there are such sides.
+  while (q.size() >= 3) {
+    const int turned = mitre_offset(q, distance, out);
+    if (turned == -1) return out;
+    if (turned == -2) return {};
+    q.erase(q.begin() + (turned + 1) % int(q.size()));
+  }
+  return {};
 }
 
 SheetLayout layout_sheets(const std::vector<Panel>& panels, const FabricateOptions& opt,
