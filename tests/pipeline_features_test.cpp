@@ -26,12 +26,6 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + t * ab)).norm();
 }
 
-double diagonal(const TriMesh& m) {
-  Vec3 lo = m.V[0], hi = m.V[0];
-  for (const auto& p : m.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 PipelineResult remesh(const TriMesh& m, bool features = true) {
   PipelineOptions opt;
   opt.features.detect = features;
@@ -100,7 +94,7 @@ std::vector<Plane> box_planes(double a, double b, double c, bool open) {
 
 void expect_flat_and_crease_true(const TriMesh& in, const PipelineResult& r, const std::vector<Plane>& planes,
                                  const std::string& name) {
-  const double diag = diagonal(in), eps = 1e-6 * diag;
+  const double diag = bbox_diagonal(in.V), eps = 1e-6 * diag;
   EXPECT_EQ(uncovered_crease_samples(in, r.mesh, eps), 0) << name;
   EXPECT_EQ(faces_off_every_plane(r.mesh, planes, eps), 0) << name;
   EXPECT_EQ(vertices_off_surface(r.mesh, planes, eps), 0) << name;
@@ -116,7 +110,7 @@ TEST(PipelineFeatures, OpenBoxKeepsItsEdges) {
   expect_flat_and_crease_true(in, r, box_planes(2, 1, 1, true), "open box");
   // Without features the edges are chamfered by bent or off-surface cells.
   const PipelineResult plain = remesh(in, false);
-  EXPECT_GT(faces_off_every_plane(plain.mesh, box_planes(2, 1, 1, true), 1e-6 * diagonal(in)), 0);
+  EXPECT_GT(faces_off_every_plane(plain.mesh, box_planes(2, 1, 1, true), 1e-6 * bbox_diagonal(in.V)), 0);
 }
 
 TEST(PipelineFeatures, ClosedCubeKeepsItsEdgesAndCorners) {
@@ -149,10 +143,10 @@ TEST(PipelineFeatures, FoldedPlateNoFaceStraddlesTheFold) {
     PipelineOptions opt;
     opt.features.angle_deg = std::min(30.0, angle - 5);
     const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
-    const double eps = 1e-6 * diagonal(in);
+    const double eps = 1e-6 * bbox_diagonal(in.V);
     // The fold is a parabola (z = 0.15 y² on x = 0): the output follows it with chords between the
     // cells' crossings, a sagitta of about 1e-4 of the diagonal.
-    EXPECT_EQ(uncovered_crease_samples(in, r.mesh, 1e-3 * diagonal(in)), 0) << angle;
+    EXPECT_EQ(uncovered_crease_samples(in, r.mesh, 1e-3 * bbox_diagonal(in.V)), 0) << angle;
     int straddling = 0;
     for (const auto& f : r.mesh.F) {
       bool neg = false, pos = false;

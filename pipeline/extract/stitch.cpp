@@ -244,7 +244,7 @@ void stitch_pieces(const TriTopology& t, const ParamResult& param, Overlay& ov) 
     if (a.face == b.face) continue;
     const int h = 3 * a.face + ov.seg_support[s];
     if (t.opposite[h] < 0 || t.opposite[h] / 3 != b.face) continue;
-    if (!ov.feature_edge.empty() && ov.feature_edge[t.edge_of[h]]) continue;  // split along features
+    if (on_feature(ov, t, s)) continue;  // cells are split along feature curves
     // Same lattice cell on both sides? (Not when a hex edge runs exactly along the triangle edge.)
     const Vec2i mapped = rot(param.rotation[h], a.cell) + param.translation[h];
     if (mapped == b.cell) ov.uf.unite(ov.seg_piece[s], ov.seg_piece[r]);

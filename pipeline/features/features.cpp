@@ -155,9 +155,7 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
     const int e = edge_between(m, t, a, b);
     if (e >= 0) given[e] = 1;
   }
-  Vec3 lo = m.V.empty() ? Vec3::Zero() : m.V[0], hi = lo;
-  for (const auto& p : m.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const double min_length = opt.min_chain_length * (hi - lo).norm();
+  const double min_length = opt.min_chain_length * bbox_diagonal(m.V);
   bool dropped = false;
   for (const auto& chain : fc.chains) {
     double length = 0;
@@ -169,13 +167,13 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
     }
   }
   if (opt.cell_size > 0) {
-    double length = 0, area = 0;
+    double length = 0;
     for (int e = 0; e < ne; ++e)
       if (fc.is_feature_edge[e] && !given[e]) {
         const int h = t.edge_halfedges[e][0];
         length += (m.V[head_vertex(m, h)] - m.V[tail_vertex(m, h)]).norm();
       }
-    for (int f = 0; f < m.num_faces(); ++f) area += face_area(m, f);
+    const double area = surface_area(m);
     fc.cut_fraction = area > 0 ? length * opt.cell_size / area : 0;
     if (fc.cut_fraction > opt.max_cut_fraction) {
       for (int e = 0; e < ne; ++e)

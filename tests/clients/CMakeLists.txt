@@ -20,7 +20,8 @@ add_test(NAME clients_js COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_j
 add_test(NAME clients_js_fabrication COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_js_tests.sh js_fabrication.test.mjs)
 add_test(NAME clients_curl COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/test_curl_scripts.sh)
 add_test(NAME clients_viewer COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh)
-add_test(NAME clients_viewer_fabrication COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_fabrication_test.sh)
+add_test(NAME clients_viewer_fabrication COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh
+  viewer_fabrication_e2e.mjs)
 set_tests_properties(clients_python clients_python_fabrication clients_grasshopper clients_js clients_js_fabrication clients_curl clients_viewer clients_viewer_fabrication PROPERTIES
   ENVIRONMENT "${_env}" TIMEOUT 300)
 # both build clients/viewer/dist

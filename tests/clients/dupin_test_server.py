@@ -102,3 +102,14 @@ def height_field(n=12, size=10.0, kind="saddle"):
             faces.append([a, b, d])
             faces.append([a, d, c])
     return verts, faces
+
+
+def run_cli(server_url, *args, client_dir=None):
+    """`python -m dupin_client --server URL ARGS...` with the client on PYTHONPATH; the
+    CompletedProcess (text output captured)."""
+    import subprocess
+    import sys
+    client_dir = client_dir or os.path.join(REPO, "clients", "python")
+    env = dict(os.environ, PYTHONPATH=client_dir)
+    return subprocess.run([sys.executable, "-m", "dupin_client", "--server", server_url] + list(args),
+                          env=env, capture_output=True, text=True, timeout=120)

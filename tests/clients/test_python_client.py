@@ -12,7 +12,7 @@ import unittest
 import urllib.error
 import urllib.request
 
-from dupin_test_server import REPO, TestServer, height_field
+from dupin_test_server import run_cli, REPO, TestServer, height_field
 
 import dupin_client
 from dupin_client import Client, DupinError, Options, read_obj, write_obj
@@ -168,9 +168,7 @@ class RemeshTest(unittest.TestCase):
         dst = os.path.join(self.tmp.name, "cli_out.obj")
         rep = os.path.join(self.tmp.name, "cli_report.json")
         write_obj(v, src, faces=f)
-        env = dict(os.environ, PYTHONPATH=CLIENT_DIR)
-        run = lambda *a: subprocess.run([sys.executable, "-m", "dupin_client", "--server", self.server.url] + list(a),
-                                        env=env, capture_output=True, text=True, timeout=120)
+        run = lambda *a: run_cli(self.server.url, *a)
         p = run("remesh", src, "-o", dst, "--method", "tpi", "--report", rep)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("faces", p.stdout)

@@ -9,7 +9,7 @@ import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
-from dupin_test_server import REPO, TestServer, height_field
+from dupin_test_server import run_cli, REPO, TestServer, height_field
 
 from dupin_client import Client, DupinError, write_obj
 
@@ -85,9 +85,7 @@ class FabricationTest(unittest.TestCase):
         panels = os.path.join(self.tmp.name, "panels.json")
         sheets = os.path.join(self.tmp.name, "sheets.svg")
         write_obj(v, src, faces=f)
-        env = dict(os.environ, PYTHONPATH=CLIENT_DIR)
-        run = lambda *a: subprocess.run([sys.executable, "-m", "dupin_client", "--server", self.server.url] + list(a),
-                                        env=env, capture_output=True, text=True, timeout=120)
+        run = lambda *a: run_cli(self.server.url, *a)
         p = run("remesh", src, "--method", "tpi", "--panels", panels, "--cut-sheets", sheets, "--sheet-width", "20")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("fabrication: ", p.stdout)
