@@ -80,7 +80,8 @@ ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const Pipelin
 // the face target and the area (a hexagon of diameter D has area 3√3/8 · D²).
 FeatureOptions feature_options(const FeatureOptions& opt, const TriMesh& m, const ParamOptions& param) {
   FeatureOptions out = opt;
-  const double area = surface_area(m);
+  double area = 0;
+  for (int f = 0; f < m.num_faces(); ++f) area += face_area(m, f);
   out.cell_size = param.hex_size > 0 ? param.hex_size
                   : param.target_faces > 0 ? std::sqrt(area / (0.6495 * param.target_faces)) : 0.0;
   return out;

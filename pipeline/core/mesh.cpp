@@ -171,12 +171,6 @@ double face_area(const TriMesh& m, int f) {
   return 0.5 * (m.V[F[1]] - m.V[F[0]]).cross(m.V[F[2]] - m.V[F[0]]).norm();
 }
 
-double surface_area(const TriMesh& m) {
-  double a = 0;
-  for (int f = 0; f < m.num_faces(); ++f) a += face_area(m, f);
-  return a;
-}
-
 double bbox_diagonal(const std::vector<Vec3>& V) {
   if (V.empty()) return 0.0;
   Vec3 lo = V[0], hi = V[0];

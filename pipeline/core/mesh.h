@@ -75,7 +75,6 @@ std::vector<int> face_components(const TriMesh& m, const TriTopology& t, int* co
 // Small geometry helpers used everywhere.
 Vec3 face_normal(const TriMesh& m, int f);  //!< unit normal (zero vector if degenerate)
 double face_area(const TriMesh& m, int f);
-double surface_area(const TriMesh& m);  //!< sum of the face areas
 double bbox_diagonal(const std::vector<Vec3>& V);
 double mean_edge_length(const TriMesh& m);
 double mean_edge_length(const PolyMesh& m);  //!< mean over face sides (0 without faces)

@@ -173,7 +173,8 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
         const int h = t.edge_halfedges[e][0];
         length += (m.V[head_vertex(m, h)] - m.V[tail_vertex(m, h)]).norm();
       }
-    const double area = surface_area(m);
+    double area = 0;
+    for (int f = 0; f < m.num_faces(); ++f) area += face_area(m, f);
     fc.cut_fraction = area > 0 ? length * opt.cell_size / area : 0;
     if (fc.cut_fraction > opt.max_cut_fraction) {
       for (int e = 0; e < ne; ++e)
