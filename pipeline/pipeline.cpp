@@ -87,6 +87,27 @@ FeatureOptions feature_options(const FeatureOptions& opt, const TriMesh& m, cons
   return out;
 }
 
+// Boundary alignment only means something on a mesh with a boundary.
+FieldOptions field_options(const FieldOptions& opt, const TriTopology& t) {
+  FieldOptions out = opt;
+  out.align_boundary = opt.align_boundary && !t.boundary_loops.empty();
+  return out;
+}
+
+// The edges the parametrization holds on lattice lines: the curves the field was aligned to.
+std::vector<uint8_t> lattice_line_edges(const TriTopology& t, const FeatureCurves& features, const FieldOptions& opt) {
+  std::vector<uint8_t> line(t.num_edges(), 0);
+  bool any = false;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const bool feature = opt.align_features && !features.is_feature_edge.empty() && features.is_feature_edge[e];
+    const bool boundary = opt.align_boundary && t.edge_halfedges[e][1] < 0;
+    line[e] = feature || boundary;
+    any = any || line[e];
+  }
+  if (!any) line.clear();
+  return line;
+}
+
 // Planarization keeps the output vertices on feature curves on them and the corners fixed.
 PlanarizeOptions with_features(const PlanarizeOptions& opt, const FeatureCurves& features, const TriMesh& m,
                                const TriTopology& t, const HexMesh& hex) {
@@ -119,13 +140,19 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
   auto field = stage("field", [&] {
-    return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel, progress);
+    const FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_options(opt.field, t));
+    return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel, progress, &constraints);
   });
-  auto param = stage("param", [&] { return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel, progress); });
+  const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_options(opt.field, t));
+  auto param = stage("param", [&] {
+    return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel, progress, &line_edges);
+  });
   if (param.report.flipped_triangles > 0)
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
                        " triangles have a flipped parametrization");
-  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel, progress, &features); });
+  ExtractOptions extract_opt = opt.extract;
+  extract_opt.boundary_tips = field_options(opt.field, t).align_boundary;
+  auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, extract_opt, cancel, progress, &features); });
 
   ComponentOutput out;
   out.singularities = int(param.singularities.size());

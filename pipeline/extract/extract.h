@@ -32,6 +32,10 @@ struct ExtractOptions {
   double boundary_corner_angle_deg = 30;  //!< input boundary vertices turning by more than this
                                           //!< stay output vertices (so the result follows the
                                           //!< boundary's corners); smoother ones are dropped
+  //! A cell corner a feature curve cuts off as a small triangle goes onto the curve (the cells
+  //! beside a feature become bricks); with boundary_tips, also where the boundary cuts it off.
+  bool collapse_tips = true;
+  bool boundary_tips = false;  //!< the driver sets it with boundary alignment
 };
 
 //! Valid values of ExtractOptions (core/option_range.h), by request-parameter name.
@@ -88,6 +92,7 @@ struct ExtractReport {
   int unusable_triangles = 0;   //!< flipped or degenerate in the map; covered by fill faces
   int filled_regions = 0;       //!< regions of unusable triangles (with a ring around them)
   int absorbed_regions = 0;     //!< of those, merged into their only neighbouring cell(s)
+  int collapsed_tips = 0;       //!< cell corners cut off by a feature (or the boundary) put onto it
 };
 
 struct HexMesh {

@@ -285,8 +285,12 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
     std::vector<double> area(np, 0.0);
     std::vector<uint8_t> bnd(np, 0), touched(np, 0);
     for (int p = 0; p < np; ++p) area[ov.uf.find(p)] += ov.pieces[p].area;
+    // Slivers along a feature (and along the boundary with boundary_tips) are the cells' tips:
+    // collapse_tips puts their corners onto the line instead, which keeps the rows regular.
+    const bool feature_slivers = !opt.collapse_tips, boundary_slivers = !(opt.collapse_tips && opt.boundary_tips);
     for (int s = 0; s < ns; ++s)
-      if (ov.remain[s] && (on_input_boundary(ov, t, s) || on_feature(ov, t, s))) bnd[ov.uf.find(ov.seg_piece[s])] = 1;
+      if (ov.remain[s] && ((boundary_slivers && on_input_boundary(ov, t, s)) || (feature_slivers && on_feature(ov, t, s))))
+        bnd[ov.uf.find(ov.seg_piece[s])] = 1;
     std::vector<int> slivers;
     for (int p = 0; p < np; ++p)
       if (ov.uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction && !ov.is_fill[p]) slivers.push_back(p);

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/errors.h"
@@ -45,6 +46,55 @@ void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, 
                              std::to_string(w),
                          "faces[" + std::to_string(f) + "]");
     lambda[f] = opt.alignment_scale * w * shape.area[f] / mean_area;
+  }
+}
+
+// Hard faces dominate their edges' diamond weights (about √3 each) by six orders of magnitude.
+constexpr double kHardWeight = 1e6;
+
+// A model-space tangent vector of face f in the face's q-frame: the linear map that takes the
+// triangle's edges to its q-edges.
+Vec2 to_q_frame(const TriMesh& m, const CurvatureShape& shape, int f, const Vec3& d) {
+  const Vec3 e1 = m.V[m.F[f][1]] - m.V[m.F[f][0]], e2 = m.V[m.F[f][2]] - m.V[m.F[f][0]];
+  Eigen::Matrix2d G;
+  G << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
+  const double det = G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0);
+  if (!(std::abs(det) > 0)) return Vec2::Zero();
+  const double r1 = e1.dot(d), r2 = e2.dot(d);
+  const Eigen::Vector2d ab((G(1, 1) * r1 - G(0, 1) * r2) / det, (G(0, 0) * r2 - G(1, 0) * r1) / det);
+  return ab.x() * (shape.q[f][1] - shape.q[f][0]) + ab.y() * (shape.q[f][2] - shape.q[f][0]);
+}
+
+// Constrained faces take the direction (a-axis on it: g = e^{6iθ}) and their weight: hard, or
+// `weight` times the mean curvature weight of the faces that have one.
+void apply_constraints(const TriMesh& m, const CurvatureShape& shape, const FieldConstraints& c,
+                       double mean_area, std::vector<double>& lambda, std::vector<Cplx>& target,
+                       std::vector<double>& wanted) {
+  const int nf = static_cast<int>(lambda.size());
+  auto need = [&](size_t n, const char* what) {
+    if (n != size_t(nf))
+      throw InvalidInput(std::string("field: constraints.") + what + " has " + std::to_string(n) +
+                         " entries, expected " + std::to_string(nf));
+  };
+  need(c.direction.size(), "direction");
+  need(c.weight.size(), "weight");
+  need(c.hard.size(), "hard");
+  double sum = 0;
+  int count = 0;
+  for (int f = 0; f < nf; ++f)
+    if (lambda[f] > 0) sum += lambda[f] * mean_area / shape.area[f], ++count;
+  const double mean_lambda = count ? sum / count : 1.0;
+  wanted.assign(nf, std::numeric_limits<double>::quiet_NaN());
+  for (int f = 0; f < nf; ++f) {
+    if (!(c.weight[f] > 0) && !c.hard[f]) continue;
+    if (!std::isfinite(c.weight[f]) || !c.direction[f].allFinite())
+      throw InvalidInput("field: constraint on face " + std::to_string(f) + " is not finite",
+                         "faces[" + std::to_string(f) + "]");
+    const Vec2 dq = to_q_frame(m, shape, f, c.direction[f]);
+    if (!(dq.squaredNorm() > 0)) continue;  // no tangent component: nothing to follow
+    wanted[f] = std::atan2(dq.y(), dq.x());
+    target[f] = std::polar(1.0, 6 * wanted[f]);
+    lambda[f] = c.hard[f] ? kHardWeight : c.weight[f] * mean_lambda * shape.area[f] / mean_area;
   }
 }
 
@@ -224,9 +274,26 @@ void alignment_errors(const MetricResult& metric, const std::vector<CurvatureCla
   }
 }
 
+// Largest error of the a-axis against the constrained directions, hard and soft faces apart.
+void constraint_errors(const FieldConstraints& c, const std::vector<double>& wanted, FieldResult& res) {
+  FieldReport& rep = res.report;
+  for (size_t f = 0; f < wanted.size(); ++f) {
+    if (!std::isfinite(wanted[f])) continue;
+    const double err = std::abs(branch_residual(res.angle[f] - wanted[f])) * 180 / kPi;
+    ++rep.num_constrained_faces;
+    if (c.hard[f]) {
+      ++rep.num_hard_constrained;
+      rep.max_constraint_error_hard_deg = std::max(rep.max_constraint_error_hard_deg, err);
+    } else {
+      rep.max_constraint_error_soft_deg = std::max(rep.max_constraint_error_soft_deg, err);
+    }
+  }
+}
+
 FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                         const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
-                        const FieldOptions& opt, const CancelToken* cancel, StageProgress& progress) {
+                        const FieldOptions& opt, const CancelToken* cancel, StageProgress& progress,
+                        const FieldConstraints* constraints) {
   const int nf = m.num_faces(), nv = m.num_vertices();
   auto need = [&](size_t n, size_t want, const char* what) {
     if (n != want)
@@ -254,6 +321,9 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
   std::vector<double> lambda(nf, 0.0);
   std::vector<Cplx> target(nf);
   alignment_targets(metric, shape, opt, have_hard, mean_area, lambda, target);
+  std::vector<double> wanted;
+  const bool constrained = constraints && !constraints->empty();
+  if (constrained) apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
   std::vector<double> edge_w(3 * nf, 0.0);
   FieldSolver solver;
   factor_system(t, shape, lambda, mean_area, edge_w, solver);
@@ -287,7 +357,15 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
       (idx > 0 ? rep.num_positive : rep.num_negative)++;
     }
   }
-  alignment_errors(metric, face_class, have_hard, lambda, res);
+  if (constrained) {
+    std::vector<double> curvature_lambda = lambda;  // the curvature errors leave constrained faces out
+    for (int f = 0; f < nf; ++f)
+      if (std::isfinite(wanted[f])) curvature_lambda[f] = 0;
+    alignment_errors(metric, face_class, have_hard, curvature_lambda, res);
+    constraint_errors(*constraints, wanted, res);
+  } else {
+    alignment_errors(metric, face_class, have_hard, lambda, res);
+  }
   return res;
 }
 
@@ -297,16 +375,17 @@ FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const Met
                                const CurvatureShape& shape, const FieldOptions& opt,
                                const CancelToken* cancel) {
   StageProgress none({}, "field");
-  return solve_field(m, t, metric, shape, nullptr, opt, cancel, none);
+  return solve_field(m, t, metric, shape, nullptr, opt, cancel, none, nullptr);
 }
 
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape,
                                const std::vector<CurvatureClass>& face_class,
                                const FieldOptions& opt, const CancelToken* cancel,
-                               const ProgressCallback& progress_callback) {
+                               const ProgressCallback& progress_callback,
+                               const FieldConstraints* constraints) {
   StageProgress progress(progress_callback, "field");
-  return solve_field(m, t, metric, shape, &face_class, opt, cancel, progress);
+  return solve_field(m, t, metric, shape, &face_class, opt, cancel, progress, constraints);
 }
 
 }  // namespace dupin

@@ -35,6 +35,12 @@ struct FieldOptions {
   double alignment_scale = 1.0;  //!< multiplies every λ_f (1 = the metric's weights as given)
   int eigen_iterations = 30;     //!< inverse-power iterations for components without alignment
   bool cancel_dipoles = true;    //!< re-match edges joining a +1/6 and a −1/6 so both vanish
+  //! Rows of cells run along the feature curves (FieldConstraints from feature_constraints):
+  //! every face beside a feature edge is a hard constraint with the lattice a-axis on the edge.
+  bool align_features = false;
+  //! Rows of cells run along the boundary of an open mesh (its faces with a boundary edge are hard
+  //! constraints, as beside a feature), so the boundary cells repeat a few shapes.
+  bool align_boundary = false;
 };
 
 //! Valid values of FieldOptions (core/option_range.h), all set by code.
@@ -50,6 +56,17 @@ constexpr std::span<const OptionRange<FieldOptions>> option_ranges<FieldOptions>
 inline void check_options(const FieldOptions& opt, const OptionScope& scope = {"field"}) {
   check_ranges(opt, scope);
 }
+
+//! Directions the field must follow, per face: where weight[f] > 0 the lattice a-axis (a
+//! center-to-center direction, so a row of cells) runs along direction[f], a model-space tangent
+//! vector of the face. weight is relative to an average face's curvature alignment (1 = as
+//! strong as the curvature pull); hard faces are held to it (alignment error ~1e-4 degrees).
+struct FieldConstraints {
+  std::vector<Vec3> direction;  //!< #F (ignored where weight is 0)
+  std::vector<double> weight;   //!< #F ≥ 0
+  std::vector<uint8_t> hard;    //!< #F
+  bool empty() const { return direction.empty(); }
+};
 
 struct Singularity {
   int vertex = -1;
@@ -70,6 +87,10 @@ struct FieldReport {
   int num_aligned_faces = 0, num_hard_faces = 0;
   int eigen_components = 0;  //!< components solved as an eigenproblem (no alignment at all)
   int cancelled_dipoles = 0; //!< adjacent ±1/6 pairs removed by re-matching their edge
+  //! FieldConstraints: faces constrained, of them hard, and the largest angle between the a-axis's
+  //! closest branch and the wanted direction (degrees) over hard and over soft faces.
+  int num_constrained_faces = 0, num_hard_constrained = 0;
+  double max_constraint_error_hard_deg = 0, max_constraint_error_soft_deg = 0;
 };
 
 struct FieldResult {
@@ -93,11 +114,21 @@ FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const Met
                                const CancelToken* cancel = nullptr);
 
 //! Same, and reports the alignment error per curvature class (#F face_class, e.g.
-//! CurvatureResult::face_class).
+//! CurvatureResult::face_class); `constraints` (may be null or empty) override the curvature
+//! target on their faces.
 FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                                const CurvatureShape& shape,
                                const std::vector<CurvatureClass>& face_class,
                                const FieldOptions& opt = {}, const CancelToken* cancel = nullptr,
-                               const ProgressCallback& progress = {});
+                               const ProgressCallback& progress = {},
+                               const FieldConstraints* constraints = nullptr);
+
+//! Hard constraints along the feature edges (opt.align_features; `is_feature_edge` is #E, may be
+//! empty) and the boundary edges (opt.align_boundary): each face beside such an edge gets the
+//! edge's direction; a face with two of them keeps the longer edge, and is soft unless both agree
+//! modulo 60°, as are the faces at a corner vertex (`is_corner`, #V, may be empty).
+FieldConstraints edge_constraints(const TriMesh& m, const TriTopology& t,
+                                  const std::vector<uint8_t>& is_feature_edge,
+                                  const std::vector<uint8_t>& is_corner, const FieldOptions& opt);
 
 }  // namespace dupin

@@ -64,6 +64,14 @@ void sv2(const Eigen::Matrix2d& M, double* s1, double* s2) {
   *s2 = q - r;  // negative when det < 0
 }
 
+// A wedge held on a lattice line: c·(a, b) = target for one of the three line families
+// c ∈ {(0, 1), (1, 0), (1, 1)} (rows along the a-axis, the 60° and the 120° directions).
+struct LineTerm {
+  int wedge;
+  Vec2 c;
+  double target, weight;
+};
+
 class Problem {
  public:
   Problem(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape, const CutLayout& L,
@@ -121,6 +129,8 @@ class Problem {
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   std::vector<double>& weights() { return weight_; }
+  // New terms can couple a and b of a vertex: the pattern is analysed again.
+  void set_line_terms(std::vector<LineTerm> terms) { lines_ = std::move(terms), analyzed_ = false; }
 
   // Assembles A_xx (sparse), A_xy (sparse, nx × ny), A_yy (dense), b_x, b_y.
   void assemble() {
@@ -165,6 +175,7 @@ class Problem {
         }
       }
     }
+    add_line_terms(txx, txy);
     Axx_.resize(nx_, nx_);
     Axx_.setFromTriplets(txx.begin(), txx.end());
     Axy_.resize(nx_, ny_);
@@ -281,6 +292,31 @@ class Problem {
   }
 
  private:
+  // weight·(c·value(wedge) − target)² for every line term, into the same blocks as the faces'.
+  void add_line_terms(std::vector<Eigen::Triplet<double>>& txx, std::vector<Eigen::Triplet<double>>& txy) {
+    for (const LineTerm& lt : lines_) {
+      const std::vector<Coef>& form = wcoef_[lt.wedge];
+      for (const Coef& i : form) {
+        const double ci = lt.c.dot(i.v);
+        if (ci == 0) continue;
+        const double bi = lt.weight * lt.target * ci;
+        if (i.col < nx_) bx_[i.col] += bi;
+        else by_[i.col - nx_] += bi;
+        for (const Coef& j : form) {
+          const double a = lt.weight * ci * lt.c.dot(j.v);
+          if (a == 0) continue;
+          if (i.col < nx_ && j.col < nx_) {
+            if (j.col <= i.col) txx.emplace_back(i.col, j.col, a);
+          } else if (i.col < nx_) {
+            txy.emplace_back(i.col, j.col - nx_, a);
+          } else if (j.col >= nx_) {
+            Ayy_(i.col - nx_, j.col - nx_) += a;
+          }
+        }
+      }
+    }
+  }
+
   const TriMesh& m_;
   const TriTopology& t_;
   const CutLayout& L_;
@@ -288,6 +324,7 @@ class Problem {
   std::vector<FaceGeom> geom_;
   std::vector<std::vector<Coef>> wcoef_;
   std::vector<double> weight_;
+  std::vector<LineTerm> lines_;
   SpMat Axx_, Axy_;
   Eigen::MatrixXd Ayy_;
   Eigen::VectorXd bx_, by_;
@@ -600,12 +637,86 @@ void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Prob
   res.report.mean_distortion = asum > 0 ? dsum / asum : 0;
 }
 
+// Lattice lines for the marked edges (features, the boundary): in the chart of the edge's face,
+// the line family along which the edge runs (the c with the smallest |c·Δ|) and the nearest
+// half-integer of c at the edge's midpoint — the line between two rows of cells, so the cells
+// on either side are cut only at their tips. Each endpoint is pulled onto it with a weight two
+// orders above a face's own stiffness.
+std::vector<LineTerm> lattice_line_terms(const TriMesh& m, const TriTopology& t, const CutLayout& L,
+                                         const std::vector<uint8_t>& line_edges,
+                                         const std::vector<Vec2>& wv) {
+  constexpr double kLineWeight = 100;
+  const Vec2 families[3] = {Vec2(0, 1), Vec2(1, 0), Vec2(1, 1)};
+  std::vector<LineTerm> terms;
+  for (int h = 0; h < 3 * m.num_faces(); ++h) {
+    if (!line_edges[t.edge_of[h]]) continue;
+    if (t.opposite[h] >= 0 && t.opposite[h] < h) continue;  // once per edge, from its first side
+    const int f = face_of(h), i = corner_of(h);
+    const int w0 = L.corner_wedge[3 * f + i], w1 = L.corner_wedge[3 * f + (i + 1) % 3];
+    const Vec2 d = wv[w1] - wv[w0];
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(families[k].dot(d)) < std::abs(families[best].dot(d))) best = k;
+    const Vec2 c = families[best];
+    const double mid = 0.5 * c.dot(wv[w0] + wv[w1]);
+    const double target = std::floor(mid) + 0.5;
+    terms.push_back({w0, c, target, kLineWeight});
+    terms.push_back({w1, c, target, kLineWeight});
+  }
+  return terms;
+}
+
+// Vertices of the triangles folded in `wv`, grown by two rings of faces.
+std::vector<uint8_t> around_flips(const TriMesh& m, const CutLayout& L, const std::vector<Vec2>& wv) {
+  std::vector<uint8_t> near(m.num_vertices(), 0);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec2 a = wv[L.corner_wedge[3 * f + 1]] - wv[L.corner_wedge[3 * f]];
+    const Vec2 b = wv[L.corner_wedge[3 * f + 2]] - wv[L.corner_wedge[3 * f]];
+    if (!(a.x() * b.y() - a.y() * b.x() > 0)) near[m.F[f][0]] = near[m.F[f][1]] = near[m.F[f][2]] = 1;
+  }
+  for (int ring = 0; ring < 2; ++ring) {
+    std::vector<uint8_t> grown = near;
+    for (const auto& F : m.F)
+      if (near[F[0]] || near[F[1]] || near[F[2]]) grown[F[0]] = grown[F[1]] = grown[F[2]] = 1;
+    near = std::move(grown);
+  }
+  return near;
+}
+
+// The re-solve with the marked edges on lattice lines. Where it folds triangles (a line meeting a
+// singularity or a corner at an angle the lattice cannot follow) the lines around them are let go
+// and it is solved once more; if that still folds more than the plain map, the plain map stays.
+void hold_lines(const TriMesh& m, const TriTopology& t, const CutLayout& L, const std::vector<uint8_t>& line_edges,
+                const Eigen::VectorXd& y, Problem& P, Eigen::VectorXd& x, std::vector<Vec2>& wv, ParamReport& rep) {
+  std::vector<LineTerm> terms = lattice_line_terms(m, t, L, line_edges, wv);
+  const int flips_plain = count_wedge_flips(L, wv, m.num_faces());
+  for (int attempt = 0; attempt < 2 && !terms.empty(); ++attempt) {
+    P.set_line_terms(terms);
+    P.assemble();
+    P.factorize();
+    const Eigen::VectorXd x_lines = P.solve_x(y);
+    std::vector<Vec2> wv_lines = P.wedge_values(x_lines, y);
+    if (count_wedge_flips(L, wv_lines, m.num_faces()) <= flips_plain) {
+      x = x_lines, wv = std::move(wv_lines);
+      rep.num_line_edges = int(terms.size() / 2);
+      return;
+    }
+    const std::vector<uint8_t> near = around_flips(m, L, wv_lines);
+    std::erase_if(terms, [&](const LineTerm& lt) { return near[L.wedges[lt.wedge].vertex] != 0; });
+  }
+  P.set_line_terms({});
+  P.assemble();
+  P.factorize();
+  rep.num_line_edges = 0;
+}
+
 }  // namespace
 
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
                                    const MetricResult& metric, const CurvatureShape& shape,
                                    const FieldResult& field, const ParamOptions& opt,
-                                   const CancelToken* cancel, const ProgressCallback& progress_callback) {
+                                   const CancelToken* cancel, const ProgressCallback& progress_callback,
+                                   const std::vector<uint8_t>* line_edges) {
   StageProgress progress(progress_callback, "param");
   const int nf = m.num_faces(), nv = m.num_vertices(), ne = t.num_edges();
   if (shape.q.size() != size_t(nf) || shape.area.size() != size_t(nf))
@@ -658,6 +769,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   std::vector<Vec2> wv = P.wedge_values(x, y);
   if (ny == 0) res.report.energy_relaxed = P.energy(wv);
   res.report.energy_rounded = P.energy(wv);
+  if (line_edges && !line_edges->empty()) hold_lines(m, t, L, *line_edges, y, P, x, wv, res.report);
   stiffen(P, L, opt, nf, nx, h, y, cancel, progress, x, wv, res.report);
 
   std::vector<Vec2> tchain;

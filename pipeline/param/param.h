@@ -96,6 +96,7 @@ struct ParamReport {
   int num_cut_edges = 0, num_chains = 0, num_singularities = 0;
   int stiffening_iterations = 0;  //!< re-solves spent removing flips
   double energy_relaxed = 0, energy_rounded = 0;  //!< Σ_f A_f |∇(a,b) − target|², before/after rounding
+  int num_line_edges = 0;  //!< edges held on a lattice line (the `line_edges` argument)
 };
 
 struct ParamResult {
@@ -112,9 +113,14 @@ struct ParamResult {
   ParamReport report;
 };
 
+//! `line_edges` (#E, may be null): edges held on a line between two rows of cells (a half-integer
+//! line of the lattice family they run along), after rounding, by a penalty re-solve — the
+//! feature curves and, with boundary alignment, the boundary; the field should already run along
+//! them (FieldOptions::align_features / align_boundary).
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
                                    const MetricResult& metric, const CurvatureShape& shape,
                                    const FieldResult& field, const ParamOptions& opt = {},
-                                   const CancelToken* cancel = nullptr, const ProgressCallback& progress = {});
+                                   const CancelToken* cancel = nullptr, const ProgressCallback& progress = {},
+                                   const std::vector<uint8_t>* line_edges = nullptr);
 
 }  // namespace dupin

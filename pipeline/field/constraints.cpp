@@ -1,0 +1,63 @@
+// Field constraints along feature curves and the boundary: the faces beside such an edge hold the
+// lattice a-axis on it, so a row of cells runs along the curve (extraction then cuts the cells
+// there in a regular pattern instead of at random heights).
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "field/field.h"
+
+namespace dupin {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Two directions agree as rows of a hexagonal lattice when they differ by a multiple of 60°.
+bool same_lattice_row(const Vec3& a, const Vec3& b, const Vec3& normal) {
+  const double angle = std::atan2(normal.dot(a.cross(b)), a.dot(b));
+  const double step = kPi / 3;
+  return std::abs(angle - step * std::round(angle / step)) < 5 * kPi / 180;
+}
+}  // namespace
+
+FieldConstraints edge_constraints(const TriMesh& m, const TriTopology& t,
+                                  const std::vector<uint8_t>& is_feature_edge,
+                                  const std::vector<uint8_t>& is_corner, const FieldOptions& opt) {
+  FieldConstraints c;
+  const int nf = m.num_faces();
+  const bool features = opt.align_features && is_feature_edge.size() == size_t(t.num_edges());
+  if (!features && !opt.align_boundary) return c;
+  c.direction.assign(nf, Vec3::Zero());
+  c.weight.assign(nf, 0.0);
+  c.hard.assign(nf, 0);
+  int count = 0;
+  for (int f = 0; f < nf; ++f) {
+    Vec3 best = Vec3::Zero();
+    bool conflict = false;
+    for (int i = 0; i < 3; ++i) {
+      const int h = 3 * f + i;
+      const bool on_feature = features && is_feature_edge[t.edge_of[h]];
+      const bool on_boundary = opt.align_boundary && t.opposite[h] < 0;
+      if (!on_feature && !on_boundary) continue;
+      const Vec3 e = m.V[head_vertex(m, h)] - m.V[tail_vertex(m, h)];
+      if (best.squaredNorm() > 0 && !same_lattice_row(best, e, face_normal(m, f))) conflict = true;
+      if (e.squaredNorm() > best.squaredNorm()) best = e;
+    }
+    if (best.squaredNorm() == 0) continue;
+    c.direction[f] = best;
+    c.weight[f] = 1;
+    // A face at a corner of two edges that no lattice row can follow both is left soft: the
+    // field turns between them over the faces around the corner.
+    c.hard[f] = !conflict;
+    ++count;
+  }
+  // Around a corner the rows of its curves meet at an angle a lattice seldom has: the faces there
+  // are soft, so the field turns (and a singularity settles) without flipping the map.
+  if (is_corner.size() == size_t(m.num_vertices()))
+    for (int f = 0; f < nf; ++f)
+      for (int v : m.F[f])
+        if (is_corner[v]) c.hard[f] = 0;
+  if (count == 0) return {};
+  return c;
+}
+
+}  // namespace dupin
