@@ -13,7 +13,7 @@ namespace dupin::api {
 //! One user-facing parameter of PipelineOptions.
 struct OptionSpec {
   std::string name;         //!< JSON / query / CLI name (snake_case; CLI uses --name with '-' for '_')
-  std::string type;         //!< "number", "integer", "boolean", "string"
+  std::string type;         //!< "number", "integer", "boolean", "string", "array"
   nlohmann::json default_value;
   //! range for numbers/integers: the stage table's (core/option_range.h); exclusive ends excluded
   double min = 0, max = 0;
@@ -34,6 +34,15 @@ nlohmann::json describe_options();
 //! items and empty items are skipped). Each item must be a vertex index in [0, 2147483647]; the
 //! first bad one throws InvalidInput with field "params.<name>[i]", i its position in the list.
 std::vector<int> parse_vertex_list(const nlohmann::json& v, const std::string& name);
+
+//! A per-vertex number list (size_field, size_multiplier): a JSON array of numbers, or a string of
+//! comma-separated decimals (query string, CLI). Every item must be positive and finite; the first
+//! bad one throws InvalidInput with field "params.<name>[i]".
+std::vector<double> parse_number_list(const nlohmann::json& v, const std::string& name);
+//! "attractors": an array of {"points": [[x,y,z],...], "radius", "factor", "falloff"} (a JSON
+//! string of one in a query string). Throws InvalidInput naming the item ("params.attractors[1].radius").
+std::vector<Attractor> parse_attractors(const nlohmann::json& v);
+nlohmann::json attractors_to_json(const std::vector<Attractor>& a);
 
 //! Reads `params` (an object; unknown keys and out-of-range values throw InvalidInput whose field
 //! is "params.<name>"). String values are accepted for numbers/booleans (query strings).

@@ -19,6 +19,7 @@ struct Entry {
   OptionSpec spec;
   std::function<nlohmann::json(const PipelineOptions&)> get;
   std::function<void(PipelineOptions&, const nlohmann::json&)> set;
+  bool parses_itself = false;  //!< `set` reads the value as sent and names the bad item (no coerce)
 };
 
 // A numeric option of `group(options)`: name, type and range are its stage table's entry, so a
@@ -47,6 +48,41 @@ Entry boolean(std::string name, std::string text, T PipelineOptions::*group, boo
   return {{name, "boolean", {}, 0, 1, false, false, {}, text},
           [=](const PipelineOptions& o) { return nlohmann::json((o.*group).*field); },
           [=](PipelineOptions& o, const nlohmann::json& v) { (o.*group).*field = v.get<bool>(); }};
+}
+
+// Size guidance (docs/guidance.md "Panel size"): the per-vertex arrays and attractors parse
+// themselves (guidance_json.cpp), so a bad item is named by its index.
+void add_guidance_entries(std::vector<Entry>& t) {
+  using P = PipelineOptions;
+  auto array_entry = [](const char* name, std::vector<double> GuidanceOptions::*field, const char* text) {
+    return Entry{{name, "array", {}, 0, 0, false, false, {}, text},
+                 [=](const P& o) { return nlohmann::json(o.guidance.*field); },
+                 [=](P& o, const nlohmann::json& v) { o.guidance.*field = parse_number_list(v, name); },
+                 true};
+  };
+  t.push_back(array_entry("size_field", &GuidanceOptions::size_field,
+                          "target hex diameter per input vertex (model units, > 0; an array, or a comma-separated list); "
+                          "sets the global size to its median when hex_size is 0"));
+  t.push_back(array_entry("size_multiplier", &GuidanceOptions::size_multiplier,
+                          "factor on the global hex size per input vertex (> 0, 1 = the global size; an array, or a "
+                          "comma-separated list); not with size_field"));
+  t.push_back({{"attractors", "array", {}, 0, 0, false, false, {},
+                "smaller (or larger) cells near points and polylines: [{\"points\": [[x,y,z],...], \"radius\": r, "
+                "\"factor\": 0.5, \"falloff\": \"linear\"|\"smooth\"}, ...] (model units); the factor at the "
+                "attractor, 1 from the radius on"},
+               [](const P& o) { return attractors_to_json(o.guidance.attractors); },
+               [](P& o, const nlohmann::json& v) { o.guidance.attractors = parse_attractors(v); },
+               true});
+  t.push_back({{"attractor_combine", "string", {}, 0, 0, false, false, {"min", "product"},
+                "how several attractors' factors combine at a vertex (the result multiplies the size field's)"},
+               [](const P& o) { return nlohmann::json(o.guidance.combine == AttractorCombine::Product ? "product" : "min"); },
+               [](P& o, const nlohmann::json& v) {
+                 o.guidance.combine = v.get<std::string>() == "product" ? AttractorCombine::Product : AttractorCombine::Min;
+               }});
+  t.push_back(number(&P::guidance, &GuidanceOptions::max_panel_diameter,
+                     "largest panel diameter wanted (model units, 0 = off): caps the cells' size; faces above it are reported"));
+  t.push_back(number(&P::guidance, &GuidanceOptions::min_panel_diameter,
+                     "smallest panel diameter wanted (model units, 0 = off): floors the cells' size; faces below it are reported"));
 }
 
 const std::vector<Entry>& entries() {
@@ -135,6 +171,7 @@ const std::vector<Entry>& entries() {
     t.push_back(number(&P::fabricate, &FabricateOptions::sheet_height, "fabrication: cut-sheet height in model units; 0 = sheet_width"));
     t.push_back(number(&P::fabricate, &FabricateOptions::sheet_spacing, "fabrication: gap between parts on a sheet and to its border, model units; 0 = 5 % of the median panel diameter"));
     t.push_back(number(&P::fabricate, &FabricateOptions::joint_width, "fabrication: gap between neighbouring panels; cut outlines are offset inward by half of it (model units)"));
+    add_guidance_entries(t);
     t.push_back(number(&P::validate, &ValidateOptions::weld_tolerance, "weld input vertices closer than this fraction of the bbox diagonal"));
     t.push_back(number(&P::validate, &ValidateOptions::max_faces, "largest accepted input (triangles after triangulation)"));
     PipelineOptions defaults;
@@ -278,7 +315,10 @@ PipelineOptions options_from_json(const nlohmann::json& params) {
       for (auto& x : entries()) known += (known.empty() ? "" : ", ") + x.spec.name;
       throw InvalidInput("params: unknown parameter '" + it.key() + "'; known: " + known, field);
     }
-    e->set(o, coerce(e->spec, it.value(), field));
+    if (e->parses_itself)
+      e->set(o, it.value());
+    else
+      e->set(o, coerce(e->spec, it.value(), field));
   }
   validate_options(o);
   return o;

@@ -20,6 +20,7 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
       faces.back()["plane_distance_relative"] = r.plane_distance_relative[f];
       faces.back()["within_tolerance"] = bool(r.within_tolerance[f]);
     }
+    if (f < r.panel_sizes.outside.size()) faces.back()["outside_size_limits"] = bool(r.panel_sizes.outside[f]);
   }
   j["faces"] = std::move(faces);
   j["statistics"] = statistics_to_json(r.statistics, false);
@@ -40,6 +41,18 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
                                  {"exact_vertices", fl.exact_vertices},
                                  {"exact_ill_conditioned", fl.exact_ill_conditioned},
                                  {"exact_over_determined", fl.exact_over_determined}};
+  const PanelSizes& ps = r.panel_sizes;
+  j["statistics"]["panel_size"] = {
+      {"diameter", {{"min", ps.min}, {"p10", ps.p10}, {"median", ps.median}, {"p90", ps.p90}, {"max", ps.max}}},
+      {"faces_above_max", ps.num_above},
+      {"faces_below_min", ps.num_below},
+      {"above_max", ps.above},
+      {"below_min", ps.below},
+      {"size_multiplier", {{"min", r.guidance.min_multiplier},
+                           {"max", r.guidance.max_multiplier},
+                           {"clamped_vertices", r.guidance.clamped_vertices},
+                           {"limited_faces", r.guidance.limited_faces},
+                           {"floor", r.guidance.floor}}}};
   nlohmann::json repairs = nlohmann::json::array();
   for (auto& rep : r.validation.repairs)
     repairs.push_back({{"kind", rep.kind}, {"message", rep.message}, {"count", rep.count}});

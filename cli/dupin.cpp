@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -49,13 +50,16 @@ Args parse_args(int argc, char** argv, int first) {
       for (auto& c : key)
         if (c == '-') c = '_';
       auto eq = key.find('=');
+      std::string value = "true";
       if (eq != std::string::npos) {
-        a.flags[key.substr(0, eq)] = key.substr(eq + 1);
+        value = key.substr(eq + 1);
+        key = key.substr(0, eq);
       } else if (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0 && std::strcmp(argv[i + 1], "-o") != 0) {
-        a.flags[key] = argv[++i];
-      } else {
-        a.flags[key] = "true";
+        value = argv[++i];
       }
+      // --attractor may be repeated: its values are kept in order, ';'-separated
+      if (key == "attractor" && a.has(key)) value = a.flags[key] + ";" + value;
+      a.flags[key] = value;
     } else {
       a.positional.push_back(s);
     }
@@ -69,6 +73,7 @@ void print_usage(std::FILE* out) {
                "usage:\n"
                "  dupin remesh IN -o OUT [--report report.json] [--method dupin|tpi] [options]\n"
                "               [--panels panels.json] [--cut-sheets sheets.svg|sheets.dxf]  (fabrication stage)\n"
+               "               [--attractor x,y,z,radius,factor]...  (smaller cells near a point, linear falloff; repeatable)\n"
                "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] [--angle DEG] -o OUT\n"
                "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
                "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
@@ -126,6 +131,24 @@ std::string require_mesh_path(const std::string& path, const char* what) {
   return path;
 }
 
+// `--attractor x,y,z,radius,factor` (repeatable, linear falloff) → the "attractors" parameter.
+nlohmann::json attractors_from_flag(const std::string& value) {
+  nlohmann::json list = nlohmann::json::array();
+  std::stringstream all(value);
+  for (std::string one; std::getline(all, one, ';');) {
+    std::vector<double> x;
+    std::stringstream ss(one);
+    for (std::string item; std::getline(ss, item, ',');) {
+      double d = 0;
+      if (!api::parse_decimal(item, &d)) throw UsageError("bad value for --attractor " + one + ": '" + item + "' is not a number");
+      x.push_back(d);
+    }
+    if (x.size() != 5) throw UsageError("bad value for --attractor " + one + ": expected x,y,z,radius,factor");
+    list.push_back({{"points", {{x[0], x[1], x[2]}}}, {"radius", x[3]}, {"factor", x[4]}, {"falloff", "linear"}});
+  }
+  return list;
+}
+
 // Every --flag that names a pipeline option goes into the params object.
 PipelineOptions options_from_flags(const Args& a, const std::vector<std::string>& own) {
   nlohmann::json params = nlohmann::json::object();
@@ -133,6 +156,10 @@ PipelineOptions options_from_flags(const Args& a, const std::vector<std::string>
     bool is_own = false;
     for (auto& o : own) is_own |= o == k;
     if (is_own) continue;
+    if (k == "attractor") {
+      params["attractors"] = attractors_from_flag(v);
+      continue;
+    }
     bool known = false;
     for (auto& s : api::option_specs()) known |= s.name == k;
     if (!known) throw UsageError("unknown option --" + k + " (see dupin --help)");

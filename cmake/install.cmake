@@ -17,6 +17,7 @@ set(DUPIN_PUBLIC_HEADERS
   fabricate/fabricate.h
   field/field.h
   generate/generators.h
+  guidance/guidance.h
   io/arrays.h io/mesh_io.h io/openmesh.h io/sheets.h io/validate.h
   measure/measure.h
   param/param.h

@@ -32,6 +32,7 @@ dupin_stage(features DEPS dupin_core)
 dupin_stage(curvature DEPS dupin_core)
 dupin_stage(field DEPS dupin_curvature)
 dupin_stage(param DEPS dupin_field)
+dupin_stage(guidance DEPS dupin_core)
 dupin_stage(extract DEPS dupin_param dupin_features CGAL::CGAL)
 dupin_stage(reshape DEPS dupin_extract dupin_measure)
 # CHOLMOD (cmake/FindCHOLMOD.cmake): supernodal Cholesky for the guided-projection normal equations.
@@ -46,6 +47,6 @@ set_target_properties(dupin_pipeline PROPERTIES EXPORT_NAME pipeline)
 add_library(dupin::pipeline ALIAS dupin_pipeline)
 set_property(GLOBAL APPEND PROPERTY DUPIN_LIBRARY_TARGETS dupin_pipeline)
 target_link_libraries(dupin_pipeline PUBLIC dupin_io dupin_measure dupin_tpi dupin_features dupin_curvature
-  dupin_field dupin_param dupin_extract dupin_reshape dupin_planarize dupin_fabricate dupin_generate
+  dupin_field dupin_guidance dupin_param dupin_extract dupin_reshape dupin_planarize dupin_fabricate dupin_generate
   Threads::Threads)
 target_link_libraries(dupin_pipeline PRIVATE $<BUILD_INTERFACE:dupin_warnings>)

@@ -1,6 +1,7 @@
 // The pipeline driver (paper Fig. 7): reads top to bottom, one line per stage, each timed.
 #include "pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -58,6 +59,8 @@ struct ComponentOutput {
   PipelineResult::Features features;
   CurvatureResult curvature;  //!< of the component's triangles (dupin only)
   PlanarizeReport planarize;  //!< empty unless the planarize stage ran
+  double size_floor = 0;      //!< ParamReport's, with a size field
+  int size_limited = 0;
 };
 
 ComponentOutput remesh_tpi(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
@@ -128,6 +131,8 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, opt.extract, cancel, progress, &features); });
 
   ComponentOutput out;
+  out.size_floor = param.report.size_floor;
+  out.size_limited = param.report.size_limited_faces;
   out.singularities = int(param.singularities.size());
   out.features = {features.num_feature_edges, int(features.chains.size()), features.num_corners, features.num_dropped,
                   features.too_dense};
@@ -212,6 +217,44 @@ void warn_large_hex_size(double hex_size, const Normalization& norm, std::vector
   warnings.push_back(w.str());
 }
 
+// The global hex size in model units: hex_size, or the median of a size field (which is absolute,
+// so it sets the size where hex_size does not).
+double global_hex_size(const PipelineOptions& opt) {
+  const auto& field = opt.guidance.size_field;
+  if (opt.hex_size > 0 || field.empty()) return opt.hex_size;
+  std::vector<double> sorted = field;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  return sorted[sorted.size() / 2];
+}
+
+// Stage "guidance": the size factor of each validated triangle (model units, before the
+// normalisation); all ones when only size limits are set, empty without guidance.
+std::vector<double> size_guidance(const ValidatedMesh& in, const PipelineOptions& opt, StageTimer& stage,
+                                  PipelineResult& r) {
+  const GuidanceOptions& g = opt.guidance;
+  if (opt.method != Method::Dupin) return {};
+  if (!g.has_field())
+    return g.max_panel_diameter > 0 || g.min_panel_diameter > 0 ? std::vector<double>(in.mesh.num_faces(), 1.0)
+                                                                 : std::vector<double>{};
+  return stage("guidance", [&] {
+    const GuidanceResult m = compute_size_multiplier(in.mesh, in.source_vertex, global_hex_size(opt), g);
+    r.guidance.min_multiplier = m.min;
+    r.guidance.max_multiplier = m.max;
+    r.guidance.clamped_vertices = m.clamped;
+    return face_multipliers(in.mesh, m.multiplier);
+  });
+}
+
+// Component c's share of the per-face size factors (component_mesh keeps the face order).
+std::vector<double> component_face_size(const std::vector<double>& size, const ValidatedMesh& in, int c,
+                                        int num_components) {
+  if (size.empty() || num_components == 1) return size;
+  std::vector<double> out;
+  for (size_t f = 0; f < size.size(); ++f)
+    if (in.component[f] == c) out.push_back(size[f]);
+  return out;
+}
+
 // One component's stage options in working units: the hex size and tolerance rescaled, its share
 // of the face target (by triangle count) and of the output faces left.
 struct ComponentOptions {
@@ -221,7 +264,9 @@ struct ComponentOptions {
 ComponentOptions component_options(const PipelineOptions& opt, const Normalization& norm, int component_faces,
                                    int input_faces, int output_faces_so_far) {
   ComponentOptions co{opt.param, opt.planarize};
-  co.param.hex_size = opt.hex_size / norm.scale;
+  co.param.hex_size = global_hex_size(opt) / norm.scale;
+  co.param.max_hex_size = kPlannedDiameterMargin * opt.guidance.max_panel_diameter / norm.scale;
+  co.param.min_hex_size = opt.guidance.min_panel_diameter / norm.scale;
   co.param.max_cells = std::max<long long>(1, opt.max_output_faces - output_faces_so_far);
   co.param.model_scale = norm.scale;
   const int auto_target = std::max(1, int(std::lround(0.4 * input_faces)));
@@ -252,6 +297,8 @@ void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResu
   r.flatness.exact_vertices += out.planarize.exact_vertices;
   r.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
   r.flatness.exact_over_determined += out.planarize.exact_over_determined;
+  r.guidance.floor = std::max(r.guidance.floor, out.size_floor);
+  r.guidance.limited_faces += out.size_limited;
 }
 
 // Copies component c's curvature analysis to the input's triangles, curvatures in model units.
@@ -283,12 +330,14 @@ void copy_analysis(const CurvatureResult& curvature, const ValidatedMesh& in, in
 // Stages 1–8 on every connected component of the input (working units), merged into one mesh.
 // With several components, one that fails is skipped with a warning.
 PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, const PipelineOptions& opt,
-                           StageTimer& stage, PipelineResult& r, const CancelToken* cancel) {
+                           const std::vector<double>& face_size, StageTimer& stage, PipelineResult& r,
+                           const CancelToken* cancel) {
   int num_components = 0;
   face_components(in.mesh, in.topology, &num_components);
   PolyMesh merged;
   for_each_component(in, num_components, [&](int c, const TriMesh& part, const TriTopology& topo) {
-    const ComponentOptions co = component_options(opt, norm, part.num_faces(), in.mesh.num_faces(), merged.num_faces());
+    ComponentOptions co = component_options(opt, norm, part.num_faces(), in.mesh.num_faces(), merged.num_faces());
+    co.param.face_size = component_face_size(face_size, in, c, num_components);
     ComponentOutput out;
     try {
       out = opt.method == Method::Tpi
@@ -344,6 +393,30 @@ void per_face_measures(PipelineResult& r, const PlanarizeOptions& opt, double sc
   if (r.planarity_before.size() != r.planarity.size()) r.planarity_before = r.planarity;
 }
 
+// Panel diameters in model units against the size limits, with a warning naming the faces outside
+// and the guidance's own (the output cap raised the factors).
+void report_panel_sizes(PipelineResult& r, const GuidanceOptions& g, double scale) {
+  std::vector<double> d;
+  for (const auto& fp : r.statistics.face_planarity) d.push_back(fp.diameter * scale);
+  r.panel_sizes = measure_panel_sizes(d, g.min_panel_diameter, g.max_panel_diameter);
+  const PanelSizes& p = r.panel_sizes;
+  if (p.worst_face >= 0) {
+    std::ostringstream w;
+    w << "panel size:";
+    if (p.num_above > 0) w << " " << p.num_above << " faces above max_panel_diameter " << g.max_panel_diameter;
+    if (p.num_above > 0 && p.num_below > 0) w << " and";
+    if (p.num_below > 0) w << " " << p.num_below << " faces below min_panel_diameter " << g.min_panel_diameter;
+    w << " (worst: face " << p.worst_face << ", diameter " << p.worst_diameter << "); see statistics.panel_size";
+    r.warnings.push_back(w.str());
+  }
+  if (r.guidance.floor > 0) {
+    std::ostringstream w;
+    w << "guidance: size factors raised to at least " << r.guidance.floor
+      << " so the output stays under max_output_faces";
+    r.warnings.push_back(w.str());
+  }
+}
+
 void to_model_units(PolyMesh& m, const Normalization& norm) {
   for (auto& p : m.V) p = norm.to_model(p);
 }
@@ -354,6 +427,7 @@ void validate_options(const PipelineOptions& o) {
   auto request = [](std::string_view stage) { return OptionScope{stage, true}; };
   check_ranges(o, request("pipeline"));
   check_options(o.validate, request("validate"));
+  check_options(o.guidance, request("guidance"));
   check_options(o.features, request("features"));
   check_options(o.curvature, request("curvature"));
   check_options(o.metric, request("metric"));
@@ -373,15 +447,18 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   StageTimer stage(result.times, progress, cancel);
 
   // Stage 0, then stages 1-8 per component (remesh_dupin / remesh_tpi), then stage 9.
+  check_vertex_count(opt.guidance, raw.num_vertices(), {"guidance", true});
   ValidatedMesh input = stage("validate", [&] { return validate_mesh(raw, opt.validate, cancel); });
   result.validation = input.report;
+  const std::vector<double> face_size = size_guidance(input, opt, stage, result);
   const Normalization norm = normalize(input.mesh);
-  warn_large_hex_size(opt.hex_size, norm, result.warnings);
-  PolyMesh merged = remesh_components(input, norm, opt, stage, result, cancel);
+  warn_large_hex_size(global_hex_size(opt), norm, result.warnings);
+  PolyMesh merged = remesh_components(input, norm, opt, face_size, stage, result, cancel);
   result.statistics = stage("measure", [&] {
     return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel, progress);
   });
   per_face_measures(result, opt.planarize, norm.scale);
+  report_panel_sizes(result, opt.guidance, norm.scale);
 
   to_model_units(merged, norm);
   if (opt.fabrication) {

@@ -12,6 +12,7 @@
 #include "extract/extract.h"
 #include "fabricate/fabricate.h"
 #include "field/field.h"
+#include "guidance/guidance.h"
 #include "io/validate.h"
 #include "measure/measure.h"
 #include "param/param.h"
@@ -37,6 +38,7 @@ struct PipelineOptions {
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
   bool fabrication = false;      //!< run the fabrication stage after stage 9 (PipelineResult::fabrication)
   ValidateOptions validate;
+  GuidanceOptions guidance;  //!< size field, attractors, panel size limits (method dupin)
   FeatureOptions features;
   CurvatureOptions curvature;
   MetricOptions metric;
@@ -113,6 +115,14 @@ struct PipelineResult {
   //! Panels, nodes, beams, panel types and cut sheets of `mesh`, model units; empty unless
   //! PipelineOptions::fabrication.
   FabricationResult fabrication;
+  //! Panel diameters (model units) and the faces outside max/min_panel_diameter.
+  PanelSizes panel_sizes;
+  //! The size guidance's factor range over the input's vertices (1, 1 without a field), and the
+  //! floor the output cap raised it to (0 when it did not bind).
+  struct Guidance {
+    double min_multiplier = 1, max_multiplier = 1, floor = 0;
+    int clamped_vertices = 0, limited_faces = 0;
+  } guidance;
 };
 
 //! Checks every option against its stage's table and rules before any work. Throws InvalidInput

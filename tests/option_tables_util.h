@@ -22,6 +22,7 @@ void for_each_option(F&& f) {
   };
   each("pipeline", [](PipelineOptions& o) -> PipelineOptions& { return o; });
   each("validate", [](PipelineOptions& o) -> ValidateOptions& { return o.validate; });
+  each("guidance", [](PipelineOptions& o) -> GuidanceOptions& { return o.guidance; });
   each("features", [](PipelineOptions& o) -> FeatureOptions& { return o.features; });
   each("curvature", [](PipelineOptions& o) -> CurvatureOptions& { return o.curvature; });
   each("metric", [](PipelineOptions& o) -> MetricOptions& { return o.metric; });

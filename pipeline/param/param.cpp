@@ -10,10 +10,12 @@
 #include "param/param.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -68,8 +70,8 @@ class Problem {
  public:
   Problem(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape, const CutLayout& L,
           const IntegerSpace& Z, const std::vector<int>& sing_index, const std::vector<int>& xcol,
-          int nx, double h)
-      : m_(m), t_(t), L_(L), nx_(nx), ny_(Z.num_free()) {
+          int nx, double h, const std::vector<double>& size)
+      : m_(m), t_(t), L_(L), nx_(nx), ny_(Z.num_free()), size_(size) {
     const int nf = m.num_faces();
     geom_.resize(nf);
     Eigen::Matrix2d Binv;
@@ -87,6 +89,7 @@ class Problem {
       Eigen::Matrix2d Rm;
       Rm << std::cos(phi), std::sin(phi), -std::sin(phi), std::cos(phi);
       g.J = Binv * Rm;
+      if (!size_.empty()) g.J /= size_[f];  // the lattice spacing follows the size field
     }
     // Wedge forms as linear combinations of the columns [x | y].
     const int nC = static_cast<int>(L.chains.size());
@@ -118,15 +121,24 @@ class Problem {
     weight_.assign(nf, 1.0);
   }
 
+  // New per-face size targets: the targets' Jacobians are rescaled (call assemble(false) after).
+  void rescale_targets(const std::vector<double>& size) {
+    for (size_t f = 0; f < size.size(); ++f) geom_[f].J *= size_[f] / size[f];
+    size_ = size;
+  }
+  const std::vector<double>& size() const { return size_; }
+  const CutLayout& layout() const { return L_; }
+
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   std::vector<double>& weights() { return weight_; }
 
   // Assembles A_xx (sparse), A_xy (sparse, nx × ny), A_yy (dense), b_x, b_y.
-  void assemble() {
+  // With matrix = false only b_x, b_y (the targets moved, the weights did not).
+  void assemble(bool matrix = true) {
     std::vector<Eigen::Triplet<double>> txx, txy;
-    txx.reserve(m_.num_faces() * 40);
-    Ayy_ = Eigen::MatrixXd::Zero(ny_, ny_);
+    if (matrix) txx.reserve(m_.num_faces() * 40);
+    if (matrix) Ayy_ = Eigen::MatrixXd::Zero(ny_, ny_);
     bx_ = Eigen::VectorXd::Zero(nx_);
     by_ = Eigen::VectorXd::Zero(ny_);
     std::vector<int> cols;
@@ -151,7 +163,7 @@ class Problem {
         const double bi = w * (D[i][0].dot(g.J.row(0).transpose()) + D[i][1].dot(g.J.row(1).transpose()));
         if (cols[i] < nx_) bx_[cols[i]] += bi;
         else by_[cols[i] - nx_] += bi;
-        for (int j = 0; j < nc; ++j) {
+        for (int j = 0; j < nc && matrix; ++j) {
           const double a = w * (D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]));
           if (a == 0) continue;  // a and b decouple away from the cuts: keep the pattern sparse
           const int ci = cols[i], cj = cols[j];
@@ -165,6 +177,7 @@ class Problem {
         }
       }
     }
+    if (!matrix) return;
     Axx_.resize(nx_, nx_);
     Axx_.setFromTriplets(txx.begin(), txx.end());
     Axy_.resize(nx_, ny_);
@@ -246,6 +259,12 @@ class Problem {
     *S = 0.5 * (*S + S->transpose());
   }
 
+  // r of schur() alone (S does not depend on the targets).
+  Eigen::VectorXd schur_rhs() const {
+    if (ny_ == 0 || nx_ == 0) return by_;
+    return by_ - Axy_.transpose() * solver_.solve(bx_);
+  }
+
   // Wedge values for z = [x; y].
   std::vector<Vec2> wedge_values(const Eigen::VectorXd& x, const Eigen::VectorXd& y) const {
     std::vector<Vec2> out(wcoef_.size(), Vec2::Zero());
@@ -273,11 +292,11 @@ class Problem {
     return G;
   }
 
-  // B·J per face (q → plane), which is a rotation for a perfect map.
+  // B·J per face (q → plane), which is a rotation for a perfect map (scaled by the face's size).
   Eigen::Matrix2d plane_jacobian(const std::vector<Vec2>& wv, int f, double h) const {
     Eigen::Matrix2d B;
     B << 1.0, 0.5, 0.0, kSqrt3 / 2;
-    return h * B * jacobian(wv, f);
+    return (size_.empty() ? h : h * size_[f]) * B * jacobian(wv, f);
   }
 
  private:
@@ -288,6 +307,7 @@ class Problem {
   std::vector<FaceGeom> geom_;
   std::vector<std::vector<Coef>> wcoef_;
   std::vector<double> weight_;
+  std::vector<double> size_;  // #F factor on h (the targets'), empty = uniform
   SpMat Axx_, Axy_;
   Eigen::MatrixXd Ayy_;
   Eigen::VectorXd bx_, by_;
@@ -338,6 +358,66 @@ double lattice_spacing(const CurvatureShape& shape, const ParamOptions& opt, int
   }
   if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
   *qarea_out = qarea;
+  return h;
+}
+
+// q-area counted with the size field: a face of factor s holds 1 / s² as many cells.
+double field_area(const CurvatureShape& shape, const std::vector<double>& size, double floor = 0) {
+  double a = 0;
+  for (size_t f = 0; f < size.size(); ++f) {
+    const double s = std::max(size[f], floor);
+    a += shape.area[f] / (s * s);
+  }
+  return a;
+}
+
+// Smallest factor floor φ with field_area(max(s, φ)) ≤ `area` (bisection; field_area falls as φ grows).
+double size_floor_for(const CurvatureShape& shape, const std::vector<double>& size, double area) {
+  double lo = *std::min_element(size.begin(), size.end()), hi = 1;
+  while (field_area(shape, size, hi) > area) hi *= 2;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (field_area(shape, size, mid) > area ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// With a size field: h from hex_size, or from the face target counted with the field; the
+// factors clamped to the hex-size bounds (under a face target that moves h, so the two are
+// iterated), then raised to the floor that keeps the cells under max_cells. Refuses as
+// check_output_size does when even the global size (floor 1) is too fine.
+double plan_cell_sizes(const CurvatureShape& shape, const ParamOptions& opt, int nf, std::vector<double>& size,
+                       double* qarea_out, ParamReport& rep) {
+  double qarea = 0;
+  for (int f = 0; f < nf; ++f) qarea += shape.area[f];
+  *qarea_out = qarea;
+  const std::vector<double> wanted = size;
+  const double n = opt.target_faces > 0 ? opt.target_faces : std::max(1.0, 0.4 * nf);
+  auto spacing = [&] {
+    return opt.hex_size > 0 ? opt.hex_size * kSqrt3 / 2 : std::sqrt(field_area(shape, size) / (n * kSqrt3 / 2));
+  };
+  double h = spacing();
+  for (int it = 0; it < 50 && (opt.max_hex_size > 0 || opt.min_hex_size > 0); ++it) {
+    const double D = 2 * h / kSqrt3;
+    const double lo = opt.min_hex_size > 0 ? opt.min_hex_size / D : 0;
+    const double hi = opt.max_hex_size > 0 ? opt.max_hex_size / D : std::numeric_limits<double>::infinity();
+    rep.size_limited_faces = 0;
+    for (int f = 0; f < nf; ++f) {
+      size[f] = std::min(std::max(wanted[f], lo), hi);
+      rep.size_limited_faces += size[f] != wanted[f];
+    }
+    const double h2 = spacing();
+    if (std::abs(h2 - h) <= 1e-9 * h) break;
+    h = h2;
+  }
+  if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
+  const double cell = h * h * kSqrt3 / 2;
+  if (opt.max_cells > 0 && field_area(shape, size) / cell > double(opt.max_cells)) {
+    const double floor = size_floor_for(shape, size, double(opt.max_cells) * cell);
+    if (floor > 1) check_output_size(field_area(shape, size, 1.0), h, opt);  // throws: the global size is too fine
+    for (double& s : size) s = std::max(s, floor);
+    rep.size_floor = floor;
+  }
   return h;
 }
 
@@ -600,6 +680,52 @@ void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Prob
   res.report.mean_distortion = asum > 0 ? dsum / asum : 0;
 }
 
+// A fixed direction field cannot change its spacing without shear, so the Poisson fit of a size
+// field lands between the targets and the global size. A few re-solves of the relaxed problem
+// (same factorisations, new right-hand side) move each face's target by the ratio of wanted to
+// achieved spacing (smoothed over its neighbours) until the relaxed cells have the wanted size.
+// Spacings are compared with the uniform map's, so factors of 1 leave the map as it was.
+void fit_size_targets(Problem& P, const TriTopology& t, const std::vector<double>& wanted, const CancelToken* cancel) {
+  constexpr int kIterations = 4;
+  const int nf = static_cast<int>(wanted.size());
+  Eigen::MatrixXd S;
+  Eigen::VectorXd r;
+  P.schur(&S, &r, cancel);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  // log of each face's relaxed cell spacing (up to a constant), or NaN where it is flipped
+  auto log_spacing = [&](std::vector<double>& out) {
+    const Eigen::VectorXd rhs = P.schur_rhs();
+    const Eigen::VectorXd y = P.ny() > 0 ? Eigen::VectorXd(ldlt.solve(rhs)) : Eigen::VectorXd();
+    const std::vector<Vec2> wv = P.wedge_values(P.solve_x(y), y);
+    for (int f = 0; f < nf; ++f) {
+      const double det = P.jacobian(wv, f).determinant();
+      out[f] = det > 0 ? -0.5 * std::log(det) : std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  std::vector<double> target = P.size(), uniform(nf), ratio(nf);
+  P.rescale_targets(std::vector<double>(nf, 1.0));
+  P.assemble(false);
+  log_spacing(uniform);
+  P.rescale_targets(target);
+  P.assemble(false);
+  for (int it = 0; it < kIterations; ++it) {
+    log_spacing(ratio);
+    for (int f = 0; f < nf; ++f)  // log(wanted / achieved), relative to the uniform map
+      ratio[f] = std::isfinite(ratio[f]) && std::isfinite(uniform[f]) ? std::log(wanted[f]) + uniform[f] - ratio[f] : 0.0;
+    for (int f = 0; f < nf; ++f) {
+      double sum = ratio[f];
+      int n = 1;
+      for (int i = 0; i < 3; ++i)
+        if (const int o = t.opposite[3 * f + i]; o >= 0) sum += ratio[o / 3], ++n;
+      const double step = std::exp(std::clamp(sum / n, -0.7, 0.7));
+      target[f] = std::clamp(target[f] * step, wanted[f] / 4, wanted[f] * 4);
+    }
+    P.rescale_targets(target);
+    P.assemble(false);
+    check_cancel(cancel, "param");
+  }
+}
+
 }  // namespace
 
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
@@ -620,9 +746,14 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   if (nf == 0) return res;
 
   double qarea = 0;
-  const double h = lattice_spacing(shape, opt, nf, &qarea);
+  std::vector<double> size = opt.face_size;
+  if (!size.empty() && size.size() != size_t(nf))
+    throw InvalidInput("param: face_size has " + std::to_string(size.size()) + " values, mesh has " +
+                       std::to_string(nf) + " faces");
+  const double h = size.empty() ? lattice_spacing(shape, opt, nf, &qarea)
+                                : plan_cell_sizes(shape, opt, nf, size, &qarea, res.report);
   res.report.h = h;
-  check_output_size(qarea, h, opt);
+  if (size.empty()) check_output_size(qarea, h, opt);
 
   const CutLayout L = compute_cut_layout(m, t, field);
   check_cancel(cancel, "param");
@@ -648,9 +779,10 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   for (int v = 0; v < nv; ++v)
     if (t.vertex_halfedge[v] >= 0 && !L.singular[v] && !pinned[v]) xcol[v] = nx, nx += 2;
 
-  Problem P(m, t, shape, L, Z, U.sing_index, xcol, nx, h);
+  Problem P(m, t, shape, L, Z, U.sing_index, xcol, nx, h, size);
   P.assemble();
   P.factorize();
+  if (!size.empty()) fit_size_targets(P, t, size, cancel);
   progress(0.25);
   const Eigen::VectorXd y = round_integers(P, ny, opt, cancel, progress, res.report);
   check_cancel(cancel, "param");

@@ -65,6 +65,12 @@ struct ParamOptions {
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
   int stiffening_iterations = 5;  //!< at most this many re-solves (stops after 2 without progress)
   double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
+  //! #F factor on the hex size per face (size guidance): the target Jacobian of face f is divided
+  //! by face_size[f] and a cell counts 1 / face_size[f]² of a uniform one; empty = uniform size.
+  std::vector<double> face_size;
+  //! Bounds on the planned hex diameter hex_size · face_size[f], normalised units (0 = off): the
+  //! factors are clamped to them once h is known.
+  double max_hex_size = 0, min_hex_size = 0;
 };
 
 //! Valid values of ParamOptions (core/option_range.h), all set by code: the request's hex_size and
@@ -76,6 +82,8 @@ inline constexpr OptionRange<ParamOptions> kParamOptionRanges[] = {
     {"max_rounding_steps", &ParamOptions::max_rounding_steps, Range::at_least(-1), OptionUse::Internal},
     {"stiffening_iterations", &ParamOptions::stiffening_iterations, Range::at_least(0), OptionUse::Internal},
     {"snap", &ParamOptions::snap, Range::left_open(0, 1), OptionUse::Internal},
+    {"max_hex_size", &ParamOptions::max_hex_size, Range::at_least(0), OptionUse::Internal},
+    {"min_hex_size", &ParamOptions::min_hex_size, Range::at_least(0), OptionUse::Internal},
 };
 template <>
 constexpr std::span<const OptionRange<ParamOptions>> option_ranges<ParamOptions>() {
@@ -96,6 +104,10 @@ struct ParamReport {
   int num_cut_edges = 0, num_chains = 0, num_singularities = 0;
   int stiffening_iterations = 0;  //!< re-solves spent removing flips
   double energy_relaxed = 0, energy_rounded = 0;  //!< Σ_f A_f |∇(a,b) − target|², before/after rounding
+  //! With face_size: faces whose factor the hex-size bounds clamped, and the smallest factor
+  //! allowed so the cells stay under max_cells (0 when the cap did not bind).
+  int size_limited_faces = 0;
+  double size_floor = 0;
 };
 
 struct ParamResult {
