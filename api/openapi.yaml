@@ -18,7 +18,7 @@ paths:
         - name: method
           in: query
           required: false
-          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list (also accepted in a JSON body). Body params override query params."
+          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices, size_field and size_multiplier as comma-separated lists, attractors as JSON text (all also accepted in a JSON body). Body params override query params."
           schema:
             type: string
       requestBody:
@@ -267,7 +267,50 @@ components:
           $ref: "#/components/schemas/Mesh"
         params:
           type: object
-          description: "Parameters by name as listed by GET /v1/info (unknown names are rejected with 400 naming params.<name>)."
+          description: "Parameters by name as listed by GET /v1/info (unknown names are rejected with 400 naming params.<name>; a bad item of an array parameter names its index: params.size_field[3], params.attractors[1].radius)."
+          properties:
+            size_field:
+              type: array
+              description: "target hex diameter per input vertex, model units (> 0); with hex_size 0 its median is the global size (docs/guidance.md)"
+              items:
+                type: number
+            size_multiplier:
+              type: array
+              description: "factor on the global hex size per input vertex (> 0); not with size_field"
+              items:
+                type: number
+            attractors:
+              type: array
+              description: "smaller (factor < 1) or larger cells near points and polylines, 1 from radius on; several combine by attractor_combine, the result multiplies the size field's and is clamped to [0.1, 10]"
+              items:
+                type: object
+                required: [points, radius]
+                properties:
+                  points:
+                    type: array
+                    description: "one point (a point attractor) or several (a polyline), model units"
+                    items:
+                      type: array
+                      items:
+                        type: number
+                  radius:
+                    type: number
+                    description: "model units, > 0"
+                  factor:
+                    type: number
+                    description: "size factor at the attractor (> 0, default 0.5)"
+                  falloff:
+                    type: string
+                    enum: [linear, smooth]
+            attractor_combine:
+              type: string
+              enum: [min, product]
+            max_panel_diameter:
+              type: number
+              description: "model units, 0 = off: caps the planned cell size; faces above it are reported in statistics.panel_size and warnings"
+            min_panel_diameter:
+              type: number
+              description: "model units, 0 = off: floors the planned cell size; faces below it are reported"
     FaceInfo:
       type: object
       required: [planarity, planarity_before, type, curvature]
@@ -286,6 +329,9 @@ components:
         plane_distance_relative:
           type: number
           description: plane_distance over the face's diameter
+        outside_size_limits:
+          type: boolean
+          description: "the face's diameter is above max_panel_diameter or below min_panel_diameter (present only when one of them is set)"
         within_tolerance:
           type: boolean
           description: "plane_distance is within the flatness tolerance (planarity_tolerance, or planarity_tolerance_relative x the face's diameter); faces above it are also named in warnings"
@@ -307,7 +353,7 @@ components:
             $ref: "#/components/schemas/FaceInfo"
         statistics:
           type: object
-          description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates (planarity_mean/max in percent, plane_distance_max in multiples of a face's mean edge length); flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative (fractions of each face's diameter), faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}"
+          description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates (planarity_mean/max in percent, plane_distance_max in multiples of a face's mean edge length); flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative (fractions of each face's diameter), faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}; panel_size: {diameter: {min, p10, median, p90, max} (model units), faces_above_max, faces_below_min, above_max, below_min (face indices, at most 1000 each), size_multiplier: {min, max, clamped_vertices, limited_faces, floor}}"
           properties:
             structure:
               type: object

@@ -415,12 +415,62 @@ void print_features_table(const std::vector<Input>& inputs) {
   }
 }
 
+// One attractor at the bounding-box centre (radius 0.3 × diagonal, factor 0.5, linear) vs. none.
+void run_guidance_row(const Input& in, bool attractor) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      PipelineOptions opt;
+      if (attractor) {
+        Vec3 lo = in.mesh.V.front(), hi = lo;
+        for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+        opt.guidance.attractors = {{.points = {0.5 * (lo + hi)}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
+      }
+      auto t0 = std::chrono::steady_clock::now();
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = r.statistics;
+      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+      std::printf("| %s | %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
+                  attractor ? "attractor" : "plain", s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
+                  stage_seconds(r, {"validate", "guidance"}),
+                  stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
+                  stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
+                  stage_seconds(r, {"measure"}), total);
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | %s | failed: %.90s ||||||||||\n", in.name.c_str(), attractor ? "attractor" : "plain", msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||\n", in.name.c_str());
+}
+
+void print_guidance_table(const std::vector<Input>& inputs) {
+  std::printf("\n### Size guidance: plain vs. one attractor at the bbox centre (radius 0.3 x diagonal, factor 0.5; seconds)\n\n");
+  if (inputs.empty()) {
+    std::printf("(no shared meshes: nothing to compare)\n");
+    return;
+  }
+  std::printf("| mesh | run | #faces | hex %% | t_validate+guidance | t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : inputs) {
+    run_guidance_row(in, false);
+    run_guidance_row(in, true);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
   bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
-  bool only_fabrication = false, only_features = false;
+  bool only_fabrication = false, only_features = false, only_guidance = false;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -432,10 +482,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--planarize")) only_planarize = true;
     else if (!std::strcmp(argv[i], "--fabrication")) only_fabrication = true;
     else if (!std::strcmp(argv[i], "--features")) only_features = true;
+    else if (!std::strcmp(argv[i], "--guidance")) only_guidance = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--guidance] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
+  }
+  if (only_guidance) {  // the shared meshes only: generated shapes are the tests'
+    print_guidance_table(shared_inputs(meshes));
+    return 0;
   }
   std::vector<Input> inputs, bigger;
   if (!only_real) inputs = generated_inputs();

@@ -66,6 +66,19 @@ class CliOptions : public ::testing::Test {
 
 TEST_F(CliOptions, GoodFixedVerticesRun) { EXPECT_EQ(remesh("--fixed-vertices 0,3,,5").exit_code, 0); }
 
+// --attractor repeats and reaches the pipeline with --max-panel-diameter (the report has the sizes);
+// a malformed one is a usage error.
+TEST_F(CliOptions, AttractorsAndPanelDiameterRun) {
+  const Run ok = run("remesh " + (*dir_ / "in.obj").string() + " -o " + (*dir_ / "out.obj").string() +
+                     " --attractor 0,0,1,0.5,0.5 --attractor 0,0,-1,0.5,0.5 --max-panel-diameter 0.3 --report " +
+                     (*dir_ / "report.json").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.stderr_text;
+  EXPECT_NE(slurp(*dir_ / "report.json").find("\"faces_above_max\""), std::string::npos);
+  const Run bad = remesh("--attractor 0,0,0,0.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("--attractor 0,0,0,0.5"), std::string::npos) << bad.stderr_text;
+}
+
 // It used to exit 4 (std::stoll threw) on a non-number, and read "1e3" as 1.
 TEST_F(CliOptions, BadFixedVertexIsAUsageError) {
   for (const char* list : {"1,x", "1,-2", "0,1e3", "1,99999999999"}) {

@@ -382,33 +382,26 @@ double size_floor_for(const CurvatureShape& shape, const std::vector<double>& si
   return hi;
 }
 
-// With a size field: h from hex_size, or from the face target counted with the field; the
-// factors clamped to the hex-size bounds (under a face target that moves h, so the two are
-// iterated), then raised to the floor that keeps the cells under max_cells. Refuses as
-// check_output_size does when even the global size (floor 1) is too fine.
+// With a size field: h from hex_size, or from the face target counted with the wanted factors;
+// then the factors clamped to the hex-size bounds at that h (a bound wins over the face target),
+// and raised to the floor that keeps the cells under max_cells. Refuses as check_output_size
+// does when even the global size (floor 1) is too fine.
 double plan_cell_sizes(const CurvatureShape& shape, const ParamOptions& opt, int nf, std::vector<double>& size,
                        double* qarea_out, ParamReport& rep) {
   double qarea = 0;
   for (int f = 0; f < nf; ++f) qarea += shape.area[f];
   *qarea_out = qarea;
-  const std::vector<double> wanted = size;
   const double n = opt.target_faces > 0 ? opt.target_faces : std::max(1.0, 0.4 * nf);
-  auto spacing = [&] {
-    return opt.hex_size > 0 ? opt.hex_size * kSqrt3 / 2 : std::sqrt(field_area(shape, size) / (n * kSqrt3 / 2));
-  };
-  double h = spacing();
-  for (int it = 0; it < 50 && (opt.max_hex_size > 0 || opt.min_hex_size > 0); ++it) {
+  const double h = opt.hex_size > 0 ? opt.hex_size * kSqrt3 / 2 : std::sqrt(field_area(shape, size) / (n * kSqrt3 / 2));
+  if (opt.max_hex_size > 0 || opt.min_hex_size > 0) {
     const double D = 2 * h / kSqrt3;
     const double lo = opt.min_hex_size > 0 ? opt.min_hex_size / D : 0;
     const double hi = opt.max_hex_size > 0 ? opt.max_hex_size / D : std::numeric_limits<double>::infinity();
-    rep.size_limited_faces = 0;
-    for (int f = 0; f < nf; ++f) {
-      size[f] = std::min(std::max(wanted[f], lo), hi);
-      rep.size_limited_faces += size[f] != wanted[f];
+    for (double& s : size) {
+      const double c = std::min(std::max(s, lo), hi);
+      rep.size_limited_faces += c != s;
+      s = c;
     }
-    const double h2 = spacing();
-    if (std::abs(h2 - h) <= 1e-9 * h) break;
-    h = h2;
   }
   if (!(h > 0) || !std::isfinite(h)) throw InvalidInput("param: lattice spacing is not positive");
   const double cell = h * h * kSqrt3 / 2;
