@@ -56,7 +56,9 @@ nlohmann::json fabrication_to_json(const PipelineResult& r);
 
 //! {"structure": {...StructureStats fields; degree maps keyed by the degree as a string},
 //!  "distance": {...DistanceStats fields}, "planarity_mean", "planarity_max", "fraction_planar",
-//!  "plane_distance_max", and with per_face "face_planarity": {"mean_percent": [#F],
+//!  "plane_distance_max", "boundary_cells": {"count", "distinct_shapes", "shape_tolerance",
+//!  "full_cell_from", and with a full cell "full_cell_area", "area_fraction": {"min", "p10",
+//!  "median"}, "below_40_percent"; without one a "note"}, and with per_face "face_planarity": {"mean_percent": [#F],
 //!  "rms_percent": [#F], "max_percent": [#F], "plane_distance": [#F]}}.
 nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face = false);
 

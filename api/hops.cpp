@@ -155,6 +155,10 @@ nlohmann::json remesh_metadata() {
   inputs.push_back(param("Vertices", "V", "mesh vertices", "Point", 1, kList));
   inputs.push_back(param("Faces", "F", "mesh faces: one branch per face holding its vertex indices (graft them)",
                          "Integer", -1, -1));
+  inputs.push_back(param("FeaturePolylines", "FP",
+                         "optional feature curves the panels follow like creases: one branch per polyline holding its "
+                         "points (near the surface; each joined to the next along the mesh edges)",
+                         "Point", -1, -1));
   for (auto& [hops_name, name] : exposed()) {
     nlohmann::json in;
     if (name == "timeout_s") {
@@ -262,6 +266,26 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
                        "Faces");
   // Optional parameter items: the first item of the first branch.
   nlohmann::json params = nlohmann::json::object();
+  if (auto fp = trees.find(norm("FeaturePolylines")); fp != trees.end()) {
+    nlohmann::json lines = nlohmann::json::array();
+    for (auto& [path, list] : branches(*fp->second, "FeaturePolylines")) {
+      if (list->empty()) continue;  // an unconnected input sends one empty branch
+      nlohmann::json line = nlohmann::json::array();
+      for (auto& it : *list) {
+        std::string field = "FeaturePolylines";
+        field += path_key(int(lines.size()));
+        field += '[';
+        field += std::to_string(line.size());
+        field += ']';
+        auto p = decode_item(it, field);
+        if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
+          throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
+        line.push_back({as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field)});
+      }
+      lines.push_back(std::move(line));
+    }
+    if (!lines.empty()) params["feature_polylines"] = std::move(lines);
+  }
   for (auto& [hops_name, name] : exposed()) {
     auto it = trees.find(norm(hops_name));
     if (it == trees.end()) it = trees.find(norm(name));
@@ -282,6 +306,19 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
     std::string field = e.field();
     for (auto& [hops_name, name] : exposed())
       if (field == "params." + name) field = hops_name;
+    // params.feature_polylines[k][i] → FeaturePolylines{k}[i]
+    if (const std::string fp = "params.feature_polylines"; field.rfind(fp, 0) == 0) {
+      const std::string rest = field.substr(fp.size());
+      field = "FeaturePolylines";
+      if (const auto close = rest.find(']'); !rest.empty() && rest[0] == '[' && close != std::string::npos) {
+        field += '{';
+        field += rest.substr(1, close - 1);
+        field += '}';
+        field += rest.substr(close + 1);
+      } else {
+        field += rest;
+      }
+    }
     throw InvalidInput(e.what(), field);
   }
   return r;

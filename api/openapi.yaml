@@ -18,7 +18,7 @@ paths:
         - name: method
           in: query
           required: false
-          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list (also accepted in a JSON body). Body params override query params."
+          description: "Any parameter of GET /v1/info params (method, hex_size, target_faces, a, ..., timeout_s) may be given in the query string; fixed_vertices as a comma-separated list (also accepted in a JSON body), feature_edges and feature_polylines as their JSON text. Body params override query params."
           schema:
             type: string
       requestBody:
@@ -267,7 +267,7 @@ components:
           $ref: "#/components/schemas/Mesh"
         params:
           type: object
-          description: "Parameters by name as listed by GET /v1/info (unknown names are rejected with 400 naming params.<name>)."
+          description: "Parameters by name as listed by GET /v1/info (unknown names are rejected with 400 naming params.<name>). feature_edges: [[i, j], ...] input vertex index pairs that must be edges of the welded input (else 400 naming params.feature_edges[k]); feature_polylines: [[[x, y, z], ...], ...] points within 5 % of the bbox diagonal of the surface (else 400 naming params.feature_polylines[k][i]), each snapped to the nearest vertex of its closest triangle and joined to the next along the mesh edges closest to the segment between them. Both are followed like creases, with detect_features or without."
     FaceInfo:
       type: object
       required: [planarity, planarity_before, type, curvature]
@@ -309,6 +309,44 @@ components:
           type: object
           description: "structure, fidelity (distance in percent of the bbox diagonal) and planarity aggregates (planarity_mean/max in percent, plane_distance_max in multiples of a face's mean edge length); flatness: {tolerance, tolerance_relative, max, mean (plane distance, model units), max_relative, mean_relative (fractions of each face's diameter), faces_above_tolerance, fraction_within_tolerance, projection_iterations, exact_vertices, exact_ill_conditioned, exact_over_determined}"
           properties:
+            features:
+              type: object
+              description: "feature curves followed: edges, chains, corners, dropped (detected edges dropped as noise), too_dense, given_edges (mesh edges named by feature_edges and the feature_polylines' chains, each once), given_polylines (polylines mapped)"
+              properties:
+                given_edges:
+                  type: integer
+                given_polylines:
+                  type: integer
+            boundary_cells:
+              type: object
+              required: [count, distinct_shapes, shape_tolerance, full_cell_from]
+              description: "faces with a boundary edge against a full cell (the median interior hexagon's area; full_cell_from nominal: the lattice's cell when there is none): area_fraction {min, p10, median} (nearest rank) and below_40_percent, or a note when no full cell is known; distinct_shapes: classes of boundary cells congruent (rotation, translation, mirror image) within shape_tolerance, the flatness tolerance in model units"
+              properties:
+                count:
+                  type: integer
+                distinct_shapes:
+                  type: integer
+                shape_tolerance:
+                  type: number
+                full_cell_from:
+                  type: string
+                  enum: [interior_hexagons, nominal, none]
+                full_cell_area:
+                  type: number
+                  description: model units squared
+                area_fraction:
+                  type: object
+                  properties:
+                    min:
+                      type: number
+                    p10:
+                      type: number
+                    median:
+                      type: number
+                below_40_percent:
+                  type: integer
+                note:
+                  type: string
             structure:
               type: object
               properties:

@@ -1,6 +1,7 @@
 // The parameter table: one entry per user-facing option, with its meaning; --help, GET /v1/info
 // and request parsing are generated from it. Numeric ranges are the stages' tables
 // (core/option_range.h), looked up by member.
+#include <array>
 #include <climits>
 #include <cmath>
 #include <functional>
@@ -11,6 +12,7 @@
 
 #include "api.h"
 #include "core/errors.h"
+#include "io/json_stream.h"
 
 namespace dupin::api {
 namespace {
@@ -19,7 +21,59 @@ struct Entry {
   OptionSpec spec;
   std::function<nlohmann::json(const PipelineOptions&)> get;
   std::function<void(PipelineOptions&, const nlohmann::json&)> set;
+  //! Reads a value of its own form (a list of pairs or polylines); empty: coerce() by type.
+  std::function<nlohmann::json(const nlohmann::json&, const std::string& field)> parse = {};
 };
+
+// A list param as any channel sends it: a JSON array (body), or that array as JSON text (query
+// string, CLI flag, Hops text).
+nlohmann::json as_list(const nlohmann::json& v, const std::string& name, const std::string& form) {
+  nlohmann::json list = v;
+  bool malformed = false;  // depth-bounded like a body: the text may be as long as a query string
+  if (v.is_string()) list = parse_json_bounded(v.get_ref<const std::string&>(), "params", "params." + name, kMaxJsonDepth, -1, &malformed);
+  if (!list.is_array())
+    throw InvalidInput("params: " + name + " must be a list of " + form + " (a JSON array, or its JSON text)",
+                       "params." + name);
+  return list;
+}
+
+// feature_edges: [[i, j], ...] of input vertex indices.
+nlohmann::json parse_feature_edges(const nlohmann::json& v, const std::string& field) {
+  const nlohmann::json list = as_list(v, "feature_edges", "[i, j] vertex index pairs");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string item = "feature_edges[" + std::to_string(k) + "]";
+    const auto& e = list[k];
+    bool ok = e.is_array() && e.size() == 2;
+    for (size_t i = 0; ok && i < 2; ++i)
+      ok = e[i].is_number_integer() && (e[i].is_number_unsigned() ? e[i].get<uint64_t>() <= uint64_t(INT_MAX)
+                                                                  : e[i].get<long long>() >= 0 && e[i].get<long long>() <= INT_MAX);
+    if (!ok)
+      throw InvalidInput("params: " + item + " must be a pair [i, j] of vertex indices in [0, " +
+                             std::to_string(INT_MAX) + "] (got " + e.dump() + ")",
+                         field + "[" + std::to_string(k) + "]");
+  }
+  return list;
+}
+
+// feature_polylines: [[[x, y, z], ...], ...], finite coordinates, two points or more each.
+nlohmann::json parse_feature_polylines(const nlohmann::json& v, const std::string& field) {
+  const nlohmann::json list = as_list(v, "feature_polylines", "polylines, each a list of [x, y, z] points");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string line = "feature_polylines[" + std::to_string(k) + "]";
+    if (!list[k].is_array() || list[k].size() < 2)
+      throw InvalidInput("params: " + line + " must be a list of at least two [x, y, z] points", field + "[" + std::to_string(k) + "]");
+    for (size_t i = 0; i < list[k].size(); ++i) {
+      const auto& p = list[k][i];
+      bool ok = p.is_array() && p.size() == 3;
+      for (size_t c = 0; ok && c < 3; ++c) ok = p[c].is_number() && std::isfinite(p[c].get<double>());
+      if (!ok)
+        throw InvalidInput("params: " + line + "[" + std::to_string(i) + "] must be a point [x, y, z] of finite numbers (got " +
+                               p.dump() + ")",
+                           field + "[" + std::to_string(k) + "][" + std::to_string(i) + "]");
+    }
+  }
+  return list;
+}
 
 // A numeric option of `group(options)`: name, type and range are its stage table's entry, so a
 // request parameter without one, or with a range an int cannot hold, fails at the table's first use.
@@ -80,6 +134,29 @@ const std::vector<Entry>& entries() {
                  [](PipelineOptions& o, const nlohmann::json& v) { o.compute_distance = v.get<bool>(); }});
     t.push_back(boolean("detect_features", "treat edges sharper than feature_angle as creases: cells are split along them, panels never bend over them, vertices on them stay on them", &P::features, &FeatureOptions::detect));
     t.push_back(number(&P::features, &FeatureOptions::angle_deg, "an edge whose faces' normals differ by more than this many degrees is a crease (with detect_features)"));
+    t.push_back({{"feature_edges", "array", {}, 0, 0, false, false, {},
+                  "feature edges the output follows like creases, as [[i, j], ...]: pairs of input vertex indices that are edges of the (welded) input; with detect_features or without"},
+                 [](const PipelineOptions& o) { return nlohmann::json(o.features.edges); },
+                 [](PipelineOptions& o, const nlohmann::json& v) { o.features.edges = v.get<std::vector<std::array<int, 2>>>(); },
+                 parse_feature_edges});
+    t.push_back({{"feature_polylines", "array", {}, 0, 0, false, false, {},
+                  "feature curves the output follows like creases, as [[[x, y, z], ...], ...] in model units: each point snaps to the nearest vertex of its closest input triangle (at most 5 % of the bbox diagonal away), consecutive ones are joined by the mesh edges closest to the straight segment between them"},
+                 [](const PipelineOptions& o) {
+                   nlohmann::json lines = nlohmann::json::array();
+                   for (const auto& line : o.feature_polylines) {
+                     lines.push_back(nlohmann::json::array());
+                     for (const auto& p : line) lines.back().push_back({p.x(), p.y(), p.z()});
+                   }
+                   return lines;
+                 },
+                 [](PipelineOptions& o, const nlohmann::json& v) {
+                   o.feature_polylines.clear();
+                   for (const auto& line : v) {
+                     o.feature_polylines.emplace_back();
+                     for (const auto& p : line) o.feature_polylines.back().emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+                   }
+                 },
+                 parse_feature_polylines});
     t.push_back(number(&P::curvature, &CurvatureOptions::radius, "normal-cycle neighbourhood radius in mean edge lengths"));
     t.push_back(number(&P::curvature, &CurvatureOptions::delta_min, "delta_min: bottom fraction of faces by curvature magnitude treated as planar"));
     t.push_back(number(&P::curvature, &CurvatureOptions::delta_max, "delta_max: top fraction of faces by curvature magnitude aligned as hard constraints"));
@@ -278,7 +355,7 @@ PipelineOptions options_from_json(const nlohmann::json& params) {
       for (auto& x : entries()) known += (known.empty() ? "" : ", ") + x.spec.name;
       throw InvalidInput("params: unknown parameter '" + it.key() + "'; known: " + known, field);
     }
-    e->set(o, coerce(e->spec, it.value(), field));
+    e->set(o, e->parse ? e->parse(it.value(), field) : coerce(e->spec, it.value(), field));
   }
   validate_options(o);
   return o;

@@ -26,7 +26,9 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
   j["statistics"]["singularities"] = r.num_singularities;
   j["statistics"]["features"] = {{"edges", r.features.edges},     {"chains", r.features.chains},
                                  {"corners", r.features.corners}, {"dropped", r.features.dropped},
-                                 {"too_dense", r.features.too_dense}};
+                                 {"too_dense", r.features.too_dense},
+                                 {"given_edges", r.features.given_edges},
+                                 {"given_polylines", r.features.given_polylines}};
   const auto& fl = r.flatness;
   j["statistics"]["flatness"] = {{"tolerance", fl.tolerance},
                                  {"tolerance_relative", fl.tolerance_relative},

@@ -2,6 +2,25 @@
 #include "api.h"
 
 namespace dupin::api {
+namespace {
+
+// The area fractions only where a full cell is known; else a note says why they are missing.
+nlohmann::json boundary_cells_to_json(const BoundaryCellStats& b) {
+  nlohmann::json j = {{"count", b.count},
+                      {"distinct_shapes", b.distinct_shapes},
+                      {"shape_tolerance", b.shape_tolerance},
+                      {"full_cell_from", to_string(b.full_cell_source)}};
+  if (b.full_cell_source == FullCellSource::None) {
+    j["note"] = "no interior hexagon and no nominal cell size: area fractions left out";
+    return j;
+  }
+  j["full_cell_area"] = b.full_cell_area;
+  j["area_fraction"] = {{"min", b.fraction_min}, {"p10", b.fraction_p10}, {"median", b.fraction_median}};
+  j["below_40_percent"] = b.below_40_percent;
+  return j;
+}
+
+}  // namespace
 
 nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face) {
   using nlohmann::json;
@@ -44,6 +63,7 @@ nlohmann::json statistics_to_json(const MeshStatistics& s, bool per_face) {
       {"fraction_planar", s.fraction_planar},
       {"plane_distance_max", s.plane_distance_max},
   };
+  j["boundary_cells"] = boundary_cells_to_json(s.boundary_cells);
   if (per_face) {
     json mean = json::array(), rms = json::array(), mx = json::array(), pd = json::array();
     for (const auto& p : s.face_planarity) {

@@ -10,6 +10,7 @@
 
 #include "api.h"
 #include "core/errors.h"
+#include "features/given_curves.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
 #include "io/sheets.h"
@@ -71,7 +72,7 @@ void print_usage(std::FILE* out) {
                "               [--panels panels.json] [--cut-sheets sheets.svg|sheets.dxf]  (fabrication stage)\n"
                "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] [--angle DEG] -o OUT\n"
                "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
-               "  dupin analyze IN -o OUT.ply [--directions DIRS.obj]\n"
+               "  dupin analyze IN -o OUT.ply [--directions DIRS.obj] [--features-out FEATURES.obj]\n"
                "  dupin param IN -o OUT.obj\n"
                "  dupin info            (every option as JSON)\n\n"
                "formats: %s (by extension)\n"
@@ -162,6 +163,20 @@ int cmd_generate(const Args& a) {
   return kOk;
 }
 
+// Boundary cells against a full cell (the interior hexagons' median area, measure.h) and their shapes.
+void print_boundary_cells(const BoundaryCellStats& b) {
+  if (b.count == 0) return;
+  std::printf("boundary cells %d", b.count);
+  if (b.full_cell_source == FullCellSource::None)
+    std::printf(" (no full cell to compare with: no interior hexagon)");
+  else
+    std::printf(" (area / %s full cell: min %.2f, p10 %.2f, median %.2f; %d below 40 %%)",
+                b.full_cell_source == FullCellSource::Nominal ? "nominal" : "median interior", b.fraction_min,
+                b.fraction_p10, b.fraction_median, b.below_40_percent);
+  std::printf(", %d distinct shapes (congruent within %.3g, mirror images included)\n", b.distinct_shapes,
+              b.shape_tolerance);
+}
+
 // The summary; every distance carries its unit (model units, or percent of the bbox diagonal).
 void print_statistics(const PipelineResult& r, bool flatness) {
   const auto& s = r.statistics;
@@ -173,6 +188,7 @@ void print_statistics(const PipelineResult& r, bool flatness) {
   if (r.features.edges > 0 || r.features.dropped > 0)
     std::printf("features: %d crease edges in %d chains, %d corners (%d detected edges dropped%s)\n", r.features.edges,
                 r.features.chains, r.features.corners, r.features.dropped, r.features.too_dense ? ": denser than the cells" : "");
+  print_boundary_cells(s.boundary_cells);
   std::printf("faces by degree:");
   for (auto& [d, n] : s.structure.faces_by_degree) std::printf(" %d:%d", d, n);
   std::printf("\ninterior vertices by degree:");
@@ -276,6 +292,8 @@ int cmd_measure(const Args& a) {
   for (auto& p : in.V) p = norm.to_unit(p);
   for (auto& p : out.V) p = norm.to_unit(p);
   MeshStatistics s = measure_all(in, out);
+  s.boundary_cells.full_cell_area *= norm.scale * norm.scale;  // back to model units
+  s.boundary_cells.shape_tolerance *= norm.scale;
   if (a.has("json")) {
     std::printf("%s\n", api::statistics_to_json(s, a.has("per_face")).dump(2).c_str());
   } else {
@@ -286,10 +304,37 @@ int cmd_measure(const Args& a) {
   return kOk;
 }
 
+// The feature curves the features stage follows (creases by --feature-angle unless
+// --detect-features false, and the --feature-edges and --feature-polylines given), as OBJ
+// polylines in model units: one `l` per chain. Detection here has no cell size, so it skips the
+// stage's "creases denser than the cells" check.
+void write_feature_chains(const std::string& path, const PipelineOptions& opt, const ValidatedMesh& v,
+                          const TriMesh& unit, const Normalization& norm) {
+  FeatureOptions fo = opt.features;
+  fo.edges = map_input_edges(unit, v.topology, v.source_vertex, v.welded_onto, opt.features.edges);
+  std::vector<std::vector<Vec3>> lines = opt.feature_polylines;
+  for (auto& line : lines)
+    for (auto& p : line) p = norm.to_unit(p);
+  const MappedPolylines mapped = map_feature_polylines(unit, v.topology, lines);
+  fo.edges.insert(fo.edges.end(), mapped.edges.begin(), mapped.edges.end());
+  const FeatureCurves fc = detect_feature_curves(unit, v.topology, fo);
+  std::vector<std::vector<Vec3>> chains;
+  for (const auto& chain : fc.chains) {
+    chains.emplace_back();
+    for (int k : chain) chains.back().push_back(v.mesh.V[k]);
+  }
+  write_polylines_obj(path, chains);
+  std::printf("features: %d edges in %zu chains (%d detected, %d given; %zu polylines mapped), %d corners -> %s\n",
+              fc.num_feature_edges, fc.chains.size(), fc.num_detected, fc.num_given, mapped.chains.size(),
+              fc.num_corners, path.c_str());
+}
+
 int cmd_analyze(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("analyze: expected one input mesh");
   const std::string out = require_output(a);
-  PipelineOptions opt = options_from_flags(a, {"output", "directions"});
+  PipelineOptions opt = options_from_flags(a, {"output", "directions", "features_out"});
+  if (a.has("features_out") && (a.get("features_out").empty() || a.get("features_out") == "true"))
+    throw UsageError("--features-out needs a file name");
   ValidatedMesh v;
   Normalization norm;
   TriMesh unit = read_unit_mesh(a.positional[0], v, norm);
@@ -306,6 +351,7 @@ int cmd_analyze(const Args& a) {
     }
     write_lines_obj(a.get("directions"), segs);
   }
+  if (a.has("features_out")) write_feature_chains(a.get("features_out"), opt, v, unit, norm);
   int count[4] = {0, 0, 0, 0}, curved = 0;
   for (size_t f = 0; f < c.face_class.size(); ++f) {
     count[int(c.face_class[f])]++;

@@ -18,7 +18,7 @@ set(DUPIN_PUBLIC_HEADERS
   field/field.h
   generate/generators.h
   io/arrays.h io/mesh_io.h io/openmesh.h io/sheets.h io/validate.h
-  measure/measure.h
+  measure/congruence.h measure/measure.h
   param/param.h
   planarize/planarize.h
   reshape/reshape.h

@@ -3,9 +3,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "core/errors.h"
+#include "features/given_curves.h"
 
 namespace dupin {
 
@@ -101,9 +103,10 @@ PlanarizeOptions with_features(const PlanarizeOptions& opt, const FeatureCurves&
 }
 
 ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const PipelineOptions& opt,
-                             const ParamOptions& param_opt, const PlanarizeOptions& planarize_opt, StageTimer& stage,
-                             std::vector<std::string>& warnings, const CancelToken* cancel) {
-  auto features = stage("features", [&] { return detect_feature_curves(m, t, feature_options(opt.features, m, param_opt)); });
+                             const ParamOptions& param_opt, const PlanarizeOptions& planarize_opt,
+                             const FeatureOptions& feature_opt, StageTimer& stage, std::vector<std::string>& warnings,
+                             const CancelToken* cancel) {
+  auto features = stage("features", [&] { return detect_feature_curves(m, t, feature_options(feature_opt, m, param_opt)); });
   if (features.too_dense) {
     std::ostringstream w;
     w << "features: the creases sharper than feature_angle (" << opt.features.angle_deg
@@ -159,10 +162,10 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   return out;
 }
 
-// Faces of one component, re-indexed.
-TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c) {
+// Faces of one component, re-indexed; `map` gets each vertex's index in it (-1: not in it).
+TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c, std::vector<int>& map) {
   TriMesh out;
-  std::vector<int> map(m.num_vertices(), -1);
+  map.assign(m.num_vertices(), -1);
   for (int f = 0; f < m.num_faces(); ++f) {
     if (comp[f] != c) continue;
     std::array<int, 3> nf;
@@ -179,16 +182,47 @@ TriMesh component_mesh(const TriMesh& m, const std::vector<int>& comp, int c) {
   return out;
 }
 
-// Calls f(c, mesh, topology) for every connected component c of the validated input. A single
-// component is the input itself, not a copy.
+// Calls f(c, mesh, topology, vertex map) for every connected component c of the validated input
+// (the map: component_mesh's; empty for a single component, which is the input itself, not a copy).
 template <class F>
 void for_each_component(const ValidatedMesh& in, int count, F&& f) {
-  if (count == 1) return f(0, in.mesh, in.topology);
+  if (count == 1) return f(0, in.mesh, in.topology, std::vector<int>{});
+  std::vector<int> map;
   for (int c = 0; c < count; ++c) {
-    const TriMesh part = component_mesh(in.mesh, in.component, c);
+    const TriMesh part = component_mesh(in.mesh, in.component, c, map);
     const TriTopology topo = build_topology(part);
-    f(c, part, topo);
+    f(c, part, topo, map);
   }
+}
+
+// The user's feature edges and polylines as vertex pairs of the validated input (working units);
+// counts and the polylines' chains (model units) go to r.features.
+std::vector<std::array<int, 2>> given_feature_edges(const ValidatedMesh& in, const Normalization& norm,
+                                                    const PipelineOptions& opt, PipelineResult& r) {
+  auto edges = map_input_edges(in.mesh, in.topology, in.source_vertex, in.welded_onto, opt.features.edges);
+  std::vector<std::vector<Vec3>> unit = opt.feature_polylines;
+  for (auto& line : unit)
+    for (auto& p : line) p = norm.to_unit(p);
+  const MappedPolylines lines = map_feature_polylines(in.mesh, in.topology, unit);
+  edges.insert(edges.end(), lines.edges.begin(), lines.edges.end());
+  std::set<std::array<int, 2>> distinct;
+  for (auto [a, b] : edges) distinct.insert({std::min(a, b), std::max(a, b)});
+  r.features.given_edges = int(distinct.size());
+  r.features.given_polylines = int(lines.chains.size());
+  for (const auto& chain : lines.chains) {
+    r.features.given_chains.emplace_back();
+    for (int v : chain) r.features.given_chains.back().push_back(norm.to_model(in.mesh.V[v]));
+  }
+  return {distinct.begin(), distinct.end()};
+}
+
+// The given edges within one component, in its vertex indices (`map` empty: the input itself).
+std::vector<std::array<int, 2>> component_edges(const std::vector<std::array<int, 2>>& edges, const std::vector<int>& map) {
+  if (map.empty()) return edges;
+  std::vector<std::array<int, 2>> out;
+  for (auto [a, b] : edges)
+    if (map[a] >= 0 && map[b] >= 0) out.push_back({map[a], map[b]});
+  return out;
 }
 
 // Maps the validated input to working units (bbox diagonal 1) in place: nothing after the
@@ -217,10 +251,11 @@ void warn_large_hex_size(double hex_size, const Normalization& norm, std::vector
 struct ComponentOptions {
   ParamOptions param;
   PlanarizeOptions planarize;
+  FeatureOptions features;  //!< edges: the given ones within the component (component_edges)
 };
 ComponentOptions component_options(const PipelineOptions& opt, const Normalization& norm, int component_faces,
                                    int input_faces, int output_faces_so_far) {
-  ComponentOptions co{opt.param, opt.planarize};
+  ComponentOptions co{opt.param, opt.planarize, opt.features};
   co.param.hex_size = opt.hex_size / norm.scale;
   co.param.max_cells = std::max<long long>(1, opt.max_output_faces - output_faces_so_far);
   co.param.model_scale = norm.scale;
@@ -286,14 +321,16 @@ PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, c
                            StageTimer& stage, PipelineResult& r, const CancelToken* cancel) {
   int num_components = 0;
   face_components(in.mesh, in.topology, &num_components);
+  const auto given = given_feature_edges(in, norm, opt, r);
   PolyMesh merged;
-  for_each_component(in, num_components, [&](int c, const TriMesh& part, const TriTopology& topo) {
-    const ComponentOptions co = component_options(opt, norm, part.num_faces(), in.mesh.num_faces(), merged.num_faces());
+  for_each_component(in, num_components, [&](int c, const TriMesh& part, const TriTopology& topo, const std::vector<int>& map) {
+    ComponentOptions co = component_options(opt, norm, part.num_faces(), in.mesh.num_faces(), merged.num_faces());
+    co.features.edges = component_edges(given, map);
     ComponentOutput out;
     try {
       out = opt.method == Method::Tpi
                 ? remesh_tpi(part, topo, opt, stage, r.warnings)
-                : remesh_dupin(part, topo, opt, co.param, co.planarize, stage, r.warnings, cancel);
+                : remesh_dupin(part, topo, opt, co.param, co.planarize, co.features, stage, r.warnings, cancel);
     } catch (const Cancelled&) {
       throw;
     } catch (const Error& e) {
@@ -335,9 +372,27 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
   fl.fraction_within = n ? 1.0 - double(fl.faces_above) / double(n) : 1.0;
 }
 
+// Boundary cells are one shape within the flatness tolerance (working units); with no interior
+// hexagon a full cell is the lattice's nominal one, from hex_size or the face target (a hexagon of
+// diameter D has area 3√3/8 · D²).
+MeasureOptions measure_options(const PipelineOptions& opt, const TriMesh& unit, const Normalization& norm) {
+  MeasureOptions mo;
+  mo.distance = opt.compute_distance;
+  mo.boundary_cells.tolerance = opt.planarize.tolerance / norm.scale;
+  mo.boundary_cells.tolerance_relative = opt.planarize.tolerance_relative;
+  double area = 0;
+  for (int f = 0; f < unit.num_faces(); ++f) area += face_area(unit, f);
+  const double hex = opt.hex_size / norm.scale;
+  const int target = opt.target_faces > 0 ? opt.target_faces : std::max(1, int(std::lround(0.4 * unit.num_faces())));
+  mo.boundary_cells.nominal_cell_area = hex > 0 ? 0.6495 * hex * hex : area / target;
+  return mo;
+}
+
 // The per-face results read off the statistics, in model units.
 void per_face_measures(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
   r.face_type = r.statistics.face_type;
+  r.statistics.boundary_cells.full_cell_area *= scale * scale;
+  r.statistics.boundary_cells.shape_tolerance *= scale;
   for (auto& fp : r.statistics.face_planarity) r.planarity.push_back(fp.mean_percent);
   r.surface_distance = r.statistics.distance.face_max;
   measure_flatness(r, opt, scale);
@@ -379,7 +434,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   warn_large_hex_size(opt.hex_size, norm, result.warnings);
   PolyMesh merged = remesh_components(input, norm, opt, stage, result, cancel);
   result.statistics = stage("measure", [&] {
-    return measure_all(input.mesh, merged, {.distance = opt.compute_distance}, cancel, progress);
+    return measure_all(input.mesh, merged, measure_options(opt, input.mesh, norm), cancel, progress);
   });
   per_face_measures(result, opt.planarize, norm.scale);
 

@@ -37,7 +37,12 @@ struct PipelineOptions {
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
   bool fabrication = false;      //!< run the fabrication stage after stage 9 (PipelineResult::fabrication)
   ValidateOptions validate;
+  //! features.edges are pairs of input vertex indices (into the raw mesh): the driver maps them
+  //! through the validation's welds and the component split (features/given_curves.h).
   FeatureOptions features;
+  //! Feature curves as polylines of points near the surface (model units), each mapped to a
+  //! chain of mesh edges the output follows like a crease (map_feature_polylines).
+  std::vector<std::vector<Vec3>> feature_polylines;
   CurvatureOptions curvature;
   MetricOptions metric;
   FieldOptions field;
@@ -101,6 +106,11 @@ struct PipelineResult {
     int edges = 0, chains = 0, corners = 0;
     int dropped = 0;       //!< detected edges dropped as noise or as denser than the cells
     bool too_dense = false;
+    //! Mesh edges named by features.edges and the feature_polylines' chains (each once), and the
+    //! number of polylines mapped.
+    int given_edges = 0, given_polylines = 0;
+    //! Each polyline's chain as points of the validated input (model units), for drawing.
+    std::vector<std::vector<Vec3>> given_chains{};
   } features;
   //! Curvature analysis of the input (stage 1), per validated input triangle, model units;
   //! empty for method tpi. Same data as `dupin analyze`.

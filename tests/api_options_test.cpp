@@ -198,3 +198,33 @@ TEST(ApiOptions, TimeoutHasOneMinimum) {
     }
   }
 }
+
+// feature_edges / feature_polylines: a JSON array in a body, its JSON text in a query string or a
+// CLI flag; the first bad item is named by its indices.
+TEST(ApiOptions, FeatureCurvesParseOrNameTheBadItem) {
+  using nlohmann::json;
+  PipelineOptions o = api::options_from_json(
+      {{"feature_edges", {{0, 1}, {2, 3}}}, {"feature_polylines", {{{0, 0, 0}, {1, 0, 0.5}}, {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}}}}});
+  ASSERT_EQ(o.features.edges.size(), 2u);
+  EXPECT_EQ(o.features.edges[1], (std::array<int, 2>{2, 3}));
+  ASSERT_EQ(o.feature_polylines.size(), 2u);
+  EXPECT_EQ(o.feature_polylines[0][1], Vec3(1, 0, 0.5));
+  EXPECT_EQ(o.feature_polylines[1].size(), 3u);
+  o = api::options_from_json({{"feature_edges", "[[4, 5]]"}, {"feature_polylines", "[[[0,0,0],[1,1,1]]]"}});
+  EXPECT_EQ(o.features.edges.size(), 1u);
+  EXPECT_EQ(o.feature_polylines.size(), 1u);
+  EXPECT_EQ(field_of({{"feature_edges", {{0, 1}, {2}}}}), "params.feature_edges[1]");
+  EXPECT_EQ(field_of({{"feature_edges", {{0, -1}}}}), "params.feature_edges[0]");
+  EXPECT_EQ(field_of({{"feature_edges", {{0, 1.5}}}}), "params.feature_edges[0]");
+  EXPECT_EQ(field_of({{"feature_edges", "[[0, 1]"}}), "params.feature_edges");
+  EXPECT_EQ(field_of({{"feature_edges", 3}}), "params.feature_edges");
+  EXPECT_EQ(field_of({{"feature_polylines", {{{0, 0, 0}, {1, 0}}}}}), "params.feature_polylines[0][1]");
+  EXPECT_EQ(field_of({{"feature_polylines", {{{0, 0, 0}, {1, 0, "x"}}}}}), "params.feature_polylines[0][1]");
+  EXPECT_EQ(field_of({{"feature_polylines", {{{0, 0, 0}, {1, 1, 1}}, {{0, 0, 0}}}}}), "params.feature_polylines[1]");
+  EXPECT_EQ(field_of({{"feature_polylines", "[[[0,0,0],[1,1,1e999]]]"}}), "params.feature_polylines");
+  const json info = api::describe_options();
+  for (const char* name : {"feature_edges", "feature_polylines"}) {
+    EXPECT_EQ(info[name]["type"], "array") << name;
+    EXPECT_EQ(info[name]["default"], json::array()) << name;
+  }
+}

@@ -45,7 +45,10 @@ TEST(CurvatureMetric, TensorIsSpdWithDocumentedSpectrumOnEveryShape) {
     const Analysed a = analyse(shape(name, 24), mo);
     const int nf = a.m.num_faces();
     ASSERT_EQ(static_cast<int>(a.g.tensor.size()), nf) << name;
-    EXPECT_GT(a.g.kappa, 0) << name;
+    if (name == "disk" || name == "annulus")
+      EXPECT_EQ(a.g.kappa, 0) << name;  // flat: no curvature to scale by
+    else
+      EXPECT_GT(a.g.kappa, 0) << name;
     const double fmax = 1 + mo.a;  // f saturates at κ; interpolation stays inside the data range
     for (int f = 0; f < nf; ++f) {
       const Eigen::Matrix2d& T = a.g.tensor[f];

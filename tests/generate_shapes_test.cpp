@@ -102,6 +102,13 @@ std::vector<Expect> expectations() {
                           std::abs(p.z() - w)});
        },
        nullptr},
+      {"disk", 1, 1, false, 25, [](const Vec3& p) { return p.z(); }, [](const Vec3&) { return Vec3(0, 0, 1); }},
+      {"annulus", 0, 2, false, 25,
+       [=](const Vec3& p) { return std::abs(p.z()) + std::max(0.0, 0.5 * r - 1e-9 - std::hypot(p.x(), p.y())); },
+       [](const Vec3&) { return Vec3(0, 0, 1); }},
+      {"dome", 1, 1, false, 25,  // default angle 60°: the rim at z = 0, the centre r cos 60° below
+       [=](const Vec3& p) { return (p - Vec3(0, 0, -0.5 * r)).norm() - r; },
+       [=](const Vec3& p) { return Vec3(p - Vec3(0, 0, -0.5 * r)); }},
       {"l_roof", 1, 1, false, 30,
        [=](const Vec3& p) {
          const double za = 0.5 * (w / 2 - std::abs(p.y() - w / 2)), zb = 0.5 * (w / 2 - std::abs(p.x() - w / 2));

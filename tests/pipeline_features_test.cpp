@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "features/features.h"
+#include "features/given_curves.h"
 #include "generate/generators.h"
 #include "pipeline.h"
 
@@ -32,11 +34,10 @@ PipelineResult remesh(const TriMesh& m, bool features = true) {
   return run_pipeline(to_poly_mesh(m), opt);
 }
 
-// Input crease edges sampled at 1/4, 1/2, 3/4: each sample lies on an output edge whose both ends
-// are on the creases. Returns the number of samples not covered.
-int uncovered_crease_samples(const TriMesh& in, const PolyMesh& out, double eps) {
-  const TriTopology t = build_topology(in);
-  const auto creases = detect_feature_curves(in, t).edge_list(in, t);
+// Input feature edges (vertex pairs of `in`) sampled at 1/4, 1/2, 3/4: each sample lies on an
+// output edge whose both ends are on the feature edges. Returns the number of samples not covered.
+int uncovered_samples(const TriMesh& in, const std::vector<std::array<int, 2>>& creases, const PolyMesh& out,
+                      double eps) {
   auto on_crease = [&](const Vec3& p) {
     for (auto [a, b] : creases)
       if (segment_distance(p, in.V[a], in.V[b]) < eps) return true;
@@ -57,6 +58,12 @@ int uncovered_crease_samples(const TriMesh& in, const PolyMesh& out, double eps)
       uncovered += !covered;
     }
   return uncovered;
+}
+
+// The same for the creases the features stage detects on `in`.
+int uncovered_crease_samples(const TriMesh& in, const PolyMesh& out, double eps) {
+  const TriTopology t = build_topology(in);
+  return uncovered_samples(in, detect_feature_curves(in, t).edge_list(in, t), out, eps);
 }
 
 // Faces not lying in one of the pieces' planes (a face bent over a crease lies in none).
@@ -171,4 +178,62 @@ TEST(PipelineFeatures, DetectionOffLeavesSmoothShapesUnchanged) {
   const PipelineResult a = run_pipeline(to_poly_mesh(in), on), b = run_pipeline(to_poly_mesh(in), off);
   ASSERT_EQ(a.mesh.num_vertices(), b.mesh.num_vertices());
   for (int v = 0; v < a.mesh.num_vertices(); ++v) EXPECT_EQ(a.mesh.V[v], b.mesh.V[v]);
+}
+
+TEST(PipelineFeatures, UserPolylineAcrossASmoothDomeIsCovered) {
+  // A wavy curve from rim to rim over the apex of a spherical cap (radius 1, half-angle 60°: the
+  // rim at z = 0), its points on the sphere; no crease is detected on it. (A curve that ends inside
+  // the surface leaves the cell it ends in whole: its last stretch is not covered.)
+  const TriMesh in = generate_shape("dome");
+  const double pi = std::numbers::pi;
+  std::vector<Vec3> line;
+  for (int i = 0; i <= 12; ++i) {
+    const double t = -1 + 2.0 * i / 12, theta = t * pi / 3, phi = 0.25 * std::sin(pi * t);
+    line.emplace_back(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta) - 0.5);
+  }
+  const TriTopology t = build_topology(in);
+  const MappedPolylines mapped = map_feature_polylines(in, t, {line});
+  ASSERT_GT(mapped.edges.size(), 12u);
+  PipelineOptions opt;
+  opt.features.detect = false;  // only the given curve
+  opt.feature_polylines = {line};
+  const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
+  EXPECT_EQ(r.features.given_polylines, 1);
+  EXPECT_EQ(r.features.given_edges, int(mapped.edges.size()));
+  ASSERT_EQ(r.features.given_chains.size(), 1u);
+  // The output's edges follow the chain up to the sagitta of a cell-long chord on the sphere.
+  const double eps = 2e-3 * bbox_diagonal(in.V);
+  EXPECT_EQ(uncovered_samples(in, mapped.edges, r.mesh, eps), 0);
+  // Small cells where the curve meets the rim may stay above the tolerance (named in warnings).
+  EXPECT_GE(r.flatness.fraction_within, 0.98);
+  // Without it the cells cross the curve where they fall.
+  PipelineOptions plain;
+  plain.features.detect = false;
+  EXPECT_GT(uncovered_samples(in, mapped.edges, run_pipeline(to_poly_mesh(in), plain).mesh, eps), 0);
+  // The same edges given as input vertex pairs.
+  PipelineOptions pairs;
+  pairs.features.detect = false;
+  pairs.features.edges = mapped.edges;
+  const PipelineResult rp = run_pipeline(to_poly_mesh(in), pairs);
+  EXPECT_EQ(rp.features.given_edges, int(mapped.edges.size()));
+  EXPECT_EQ(uncovered_samples(in, mapped.edges, rp.mesh, eps), 0);
+}
+
+TEST(PipelineFeatures, GivenEdgesReachEveryComponentInItsOwnIndices) {
+  // Two domes side by side: an edge given in the second one's input indices is followed there.
+  const TriMesh one = generate_shape("dome", {.resolution = 24});
+  PolyMesh two = to_poly_mesh(one);
+  const int nv = two.num_vertices();
+  for (int v = 0; v < nv; ++v) two.V.push_back(one.V[v] + Vec3(3, 0, 0));
+  for (int f = 0; f < one.num_faces(); ++f) two.F.push_back({one.F[f][0] + nv, one.F[f][1] + nv, one.F[f][2] + nv});
+  const TriTopology t = build_topology(one);
+  const std::vector<Vec3> line{{-std::sqrt(0.75), 0, 0}, {0, 0, 0.5}, {std::sqrt(0.75), 0, 0}};  // rim to rim
+  const auto edges = map_feature_polylines(one, t, {line}).edges;
+  PipelineOptions opt;
+  opt.features.detect = false;
+  for (auto [a, b] : edges) opt.features.edges.push_back({a + nv, b + nv});
+  const PipelineResult r = run_pipeline(two, opt);
+  EXPECT_EQ(r.features.given_edges, int(edges.size()));
+  EXPECT_EQ(uncovered_samples(to_tri_mesh(two), opt.features.edges, r.mesh, 2e-3 * bbox_diagonal(one.V)), 0);
+  EXPECT_GT(r.features.edges, 0);
 }

@@ -241,6 +241,40 @@ TEST_F(ServerTest, BadFixedVertexIs400NamingItsIndex) {
   EXPECT_EQ(j["error"]["field"], "params.fixed_vertices[1]");
 }
 
+// feature_edges must be edges of the welded input, feature_polylines' points near its surface:
+// else 400 naming the item. A good polyline is counted in statistics.features.
+TEST_F(ServerTest, FeatureCurvesAre400NamingTheBadItemOrCounted) {
+  const PolyMesh m = sphere(8);
+  json j = post_json("/v1/remesh", remesh_body(m, {{"feature_edges", {m.F[0][0], m.F[0][1]}}}), 400);
+  expect_error(j, "invalid_input", "params.feature_edges");  // not a pair
+  int far = 0;  // a vertex not adjacent to vertex 0
+  for (int v = 1; v < m.num_vertices() && !far; ++v)
+    if ((m.V[v] - m.V[0]).norm() > 1.5) far = v;
+  j = post_json("/v1/remesh", remesh_body(m, {{"feature_edges", {{m.F[0][0], m.F[0][1]}, {0, far}}}}), 400);
+  expect_error(j, "invalid_input", "");
+  EXPECT_EQ(j["error"]["field"], "params.feature_edges[1]");
+  const Vec3 a = m.V[m.F[0][0]], b = m.V[m.F[0][1]];
+  j = post_json("/v1/remesh",
+                remesh_body(m, {{"feature_polylines", {{{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, {0, 0, 5}}}}}), 400);
+  expect_error(j, "invalid_input", "");
+  EXPECT_EQ(j["error"]["field"], "params.feature_polylines[0][2]");
+  auto c = client();
+  auto r = c.Post("/v1/remesh?feature_polylines=[[[0,0,0],[1,1]]]", write_mesh_to_memory(m, MeshFormat::Obj), "model/obj");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(json::parse(r->body)["error"]["field"], "params.feature_polylines[0][1]");
+  const PolyMesh big = sphere();
+  const Vec3 p = big.V[big.F[0][0]];  // to the opposite side, over the sphere
+  j = post_json("/v1/remesh",
+                remesh_body(big, {{"detect_features", false},
+                                {"feature_edges", {{big.F[0][0], big.F[0][1]}}},
+                                {"feature_polylines", {{{p.x(), p.y(), p.z()}, {-p.x(), -p.y(), p.z()}}}}}),
+                200);
+  EXPECT_EQ(j["statistics"]["features"]["given_polylines"], 1);
+  EXPECT_GE(j["statistics"]["features"]["given_edges"], 1);
+  EXPECT_TRUE(j["statistics"]["boundary_cells"].contains("distinct_shapes"));
+}
+
 TEST_F(ServerTest, MalformedJsonIs400WithField) {
   auto c = client();
   auto r = c.Post("/v1/remesh", "{\"mesh\": [1, 2", "application/json");

@@ -159,9 +159,11 @@ TEST(Tpi, AllShapesPlanarWhereWellConditioned) {
     const auto planarity = measure_planarity(r.mesh);
     // Creased shapes: a dual face around a crease vertex takes planes from both sides, so TPI
     // (a method for smooth surfaces) promises no flatness there.
-    const bool creased = name == "folded_plate" || name == "box" || name == "cube" || name == "l_roof";
+    // Flat shapes: every tangent plane is the same, so every dual vertex is regularised.
+    const bool skipped = name == "folded_plate" || name == "box" || name == "cube" || name == "l_roof" ||
+                         name == "disk" || name == "annulus";
     int checked = 0;
-    for (int f = 0; f < r.mesh.num_faces() && !creased; ++f) {
+    for (int f = 0; f < r.mesh.num_faces() && !skipped; ++f) {
       bool clean = true;
       for (int k : r.mesh.F[f]) clean &= !bad[r.vertex_triangle[k]];
       if (!clean) continue;
@@ -169,7 +171,7 @@ TEST(Tpi, AllShapesPlanarWhereWellConditioned) {
       EXPECT_LT(planarity[f].max_percent, 1e-9) << "face " << f;
     }
     // The cylinder is developable: every tangent-plane triple is degenerate.
-    if (name != "cylinder" && !creased) { EXPECT_GT(checked, r.mesh.num_faces() / 2); }
+    if (name != "cylinder" && !skipped) { EXPECT_GT(checked, r.mesh.num_faces() / 2); }
     const auto s = measure_structure(r.mesh);
     EXPECT_TRUE(s.manifold);
     EXPECT_EQ(s.euler_characteristic, euler_characteristic(m, t));

@@ -10,6 +10,7 @@
 #include "core/mesh.h"
 #include "core/option_range.h"
 #include "core/sheets.h"
+#include "measure/congruence.h"
 
 namespace dupin {
 
@@ -131,13 +132,8 @@ struct NodesBeams {
 //! when one is used by more than two faces.
 NodesBeams compute_nodes_beams(const PolyMesh& m, const std::vector<Panel>& panels);
 
-//! True when outline b can be moved onto a (rotation, translation, optionally a mirror image; the
-//! corners matched in cyclic order from any start) with no corner farther than `tolerance` from
-//! its match, the motion being the least-squares fit of each correspondence.
-bool congruent(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double tolerance);
-
-//! Groups panels into types (sets Panel::type): each panel joins the lowest-id type whose
-//! representative it is congruent with, else starts a type.
+//! Groups panels into types (sets Panel::type) by group_congruent (measure/congruence.h): each
+//! panel joins the lowest-id type whose representative it is congruent with, else starts a type.
 std::vector<PanelType> cluster_panels(std::vector<Panel>& panels, double tolerance, const CancelToken* cancel = nullptr);
 
 //! Groups of sorted lengths: a group holds the lengths within `tolerance` of its shortest.

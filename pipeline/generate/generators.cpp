@@ -290,6 +290,53 @@ TriMesh make_canopy(double w, int n) {
   return m;
 }
 
+TriMesh make_disk(double r, int n) {
+  std::vector<Vec2> polar;
+  TriMesh m;
+  polar_disk(std::max(1, n / 2), polar, m.F);
+  for (const auto& pa : polar) m.V.emplace_back(r * pa[0] * std::cos(pa[1]), r * pa[0] * std::sin(pa[1]), 0.0);
+  return m;
+}
+
+TriMesh make_annulus(double r_inner, double r_outer, int n) {
+  // The polar disk's rings from the one nearest r_inner / r_outer outward, renumbered.
+  const int rings = std::max(2, n / 2);
+  const int first = std::clamp(int(std::lround(rings * r_inner / r_outer)), 1, rings - 1);
+  std::vector<Vec2> polar;
+  std::vector<std::array<int, 3>> F;
+  polar_disk(rings, polar, F);
+  const double s0 = double(first) / rings - 1e-12;
+  TriMesh m;
+  std::vector<int> id(polar.size(), -1);
+  for (const auto& f : F) {
+    if (polar[f[0]][0] < s0 || polar[f[1]][0] < s0 || polar[f[2]][0] < s0) continue;
+    std::array<int, 3> g;
+    for (int i = 0; i < 3; ++i) {
+      if (id[f[i]] < 0) {
+        id[f[i]] = m.num_vertices();
+        const Vec2& pa = polar[f[i]];
+        m.V.emplace_back(r_outer * pa[0] * std::cos(pa[1]), r_outer * pa[0] * std::sin(pa[1]), 0.0);
+      }
+      g[i] = id[f[i]];
+    }
+    m.F.push_back(g);
+  }
+  return m;
+}
+
+TriMesh make_dome(double r, int n, double half_angle_deg) {
+  std::vector<Vec2> polar;
+  TriMesh m;
+  polar_disk(std::max(1, n / 2), polar, m.F);
+  const double theta0 = half_angle_deg * kPi / 180;
+  for (const auto& pa : polar) {
+    const double th = pa[0] * theta0;
+    m.V.emplace_back(r * std::sin(th) * std::cos(pa[1]), r * std::sin(th) * std::sin(pa[1]),
+                     r * (std::cos(th) - std::cos(theta0)));
+  }
+  return m;
+}
+
 TriMesh make_schwarz_p(int n) {
   // Octant patch in [0, π]³: along d = (1,1,1)/√3 the function f = Σ cos x_i strictly decreases
   // inside the cube (∂f/∂d = −Σ sin x_i / √3 < 0), so the patch is a graph over the plane ⟂ d.
@@ -489,7 +536,7 @@ TriMesh make_l_roof(double w, int n) {
 
 std::vector<std::string> generator_names() {
   return {"sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid", "monkey_saddle",
-          "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof"};
+          "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof", "disk", "annulus", "dome"};
 }
 
 TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
@@ -531,6 +578,12 @@ TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   if (name == "box") return make_box(2 * o.scale, o.scale, o.scale, n, true);
   if (name == "cube") return make_box(o.scale, o.scale, o.scale, n, false);
   if (name == "l_roof") return make_l_roof(o.scale, n);
+  if (name == "disk") return make_disk(o.radius, n);
+  if (name == "annulus") return make_annulus(0.5 * o.radius, o.radius, n);
+  if (name == "dome") {
+    if (!(o.angle > 0 && o.angle <= 90)) throw InvalidInput("generate: dome angle must be in (0, 90] degrees", "angle");
+    return make_dome(o.radius, n, o.angle);
+  }
   std::string known;
   for (const auto& s : generator_names()) known += (known.empty() ? "" : ", ") + s;
   throw InvalidInput("generate: unknown shape '" + name + "' (known: " + known + ")", "shape");

@@ -14,11 +14,11 @@ struct GeneratorOptions {
   double major_radius = 3.0;  //!< torus R
   double height = 2.0;   //!< cylinder height, patch extents
   double scale = 1.0;    //!< patch half-width for saddles / roofs
-  double angle = 60.0;   //!< folded_plate: angle between the two sides' normals at the crease (degrees)
+  double angle = 60.0;   //!< folded_plate: angle between the two sides' normals at the crease; dome: half-angle of the cap (degrees)
 };
 
 //! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
-//! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof. Throws InvalidInput for an unknown name, resolution outside
+//! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof, disk, annulus, dome. Throws InvalidInput for an unknown name, resolution outside
 //! [1, 4096], a non-positive size, or a torus with radius ≥ major_radius. How the options map:
 //!   sphere     make_sphere(radius, resolution)
 //!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
@@ -30,6 +30,9 @@ struct GeneratorOptions {
 //!   box           make_box(2·scale, scale, scale, resolution, open top)
 //!   cube          make_box(scale, scale, scale, resolution, closed)
 //!   l_roof        make_l_roof(scale, resolution)
+//!   disk          make_disk(radius, resolution)
+//!   annulus       make_annulus(radius / 2, radius, resolution)
+//!   dome          make_dome(radius, resolution, angle), angle in (0, 90]
 //! All meshes are manifold, welded, consistently oriented (CCW seen from the side the normal
 //! points to: outward for closed shapes, +z for height fields), with near-equilateral triangles
 //! and valence 6 almost everywhere (so their TPI duals are hexagon-dominant).
@@ -68,6 +71,16 @@ TriMesh make_schwarz_p(int n);
 //! angle: z = w·(0.3 (1 − s²) + 0.1 s⁵ cos 5α) (a polynomial in x, y: smooth). Normal +z, χ = 1,
 //! one boundary loop.
 TriMesh make_canopy(double half_width, int n);
+//! Flat disk ρ ≤ r in the plane z = 0, the polar rings of make_canopy (max(1, n/2) rings, 6k
+//! vertices on ring k). Normal +z, χ = 1, one boundary loop; every curvature 0.
+TriMesh make_disk(double r, int n);
+//! Flat annulus in z = 0: the rings of make_disk(r_outer, n) (at least 2) from the one nearest
+//! r_inner outward (at least one ring dropped, at least one kept). Normal +z, χ = 0, two boundary loops.
+TriMesh make_annulus(double r_inner, double r_outer, int n);
+//! Spherical cap of radius r and half-angle `half_angle_deg` (its rim on z = 0, apex on +z): the
+//! polar rings of make_disk at polar angle θ = ρ·half_angle. Outward normal, χ = 1, one boundary
+//! loop, both principal curvatures 1/r.
+TriMesh make_dome(double r, int n, double half_angle_deg);
 //! Closed genus-2 surface: hull of a 5×3×1 voxel slab with two holes (x ∈ [−2.5, 2.5],
 //! y ∈ [−1.5, 1.5], z ∈ [−0.5, 0.5] before smoothing), Loop-subdivided
 //! clamp(round(log2(resolution/4)), 1, 6) times (resolution 32 → 3 levels, 6400 faces), then bent

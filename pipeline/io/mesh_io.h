@@ -74,5 +74,7 @@ void write_obj_with_uv(const std::string& path, const TriMesh& m,
 
 //! Line set (segments) as OBJ `l` elements, for direction fields.
 void write_lines_obj(const std::string& path, const std::vector<std::pair<Vec3, Vec3>>& segments);
+//! Polylines as OBJ: each one's points as `v` lines, then one `l` line through them in order.
+void write_polylines_obj(const std::string& path, const std::vector<std::vector<Vec3>>& polylines);
 
 }  // namespace dupin

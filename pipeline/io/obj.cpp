@@ -167,4 +167,24 @@ void write_lines_obj(const std::string& path, const std::vector<std::pair<Vec3, 
   write_file(path, out);
 }
 
+void write_polylines_obj(const std::string& path, const std::vector<std::vector<Vec3>>& polylines) {
+  std::string out = "# dupin polylines: " + std::to_string(polylines.size()) + "\n";
+  for (const auto& line : polylines)
+    for (const auto& p : line) {
+      out += "v ";
+      put_vec(out, p);
+      out += '\n';
+    }
+  long long next = 1;
+  for (const auto& line : polylines) {
+    out += 'l';
+    for (size_t i = 0; i < line.size(); ++i) {
+      out += ' ';
+      put_int(out, next++);
+    }
+    out += '\n';
+  }
+  write_file(path, out);
+}
+
 }  // namespace dupin

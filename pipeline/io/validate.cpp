@@ -33,6 +33,7 @@ ValidatedMesh validate_mesh(const PolyMesh& raw, const ValidateOptions& opt, con
   split_nonmanifold_vertices(soup, twins, opt.split_nonmanifold_vertices, rep);
   check_cancel(cancel, "validate");
   compact_vertices(std::move(soup), weld.representative, opt.drop_unreferenced, out);
+  out.welded_onto = weld.representative;
   label_components(out);
   return out;
 }

@@ -55,6 +55,10 @@ struct ValidatedMesh {
   std::vector<int> component;  //!< #F component id
   std::vector<int> source_face;    //!< #F input face (index into raw.F) each triangle comes from
   std::vector<int> source_vertex;  //!< #V input vertex (index into raw.V) each vertex comes from
+  //! #raw.V the input vertex each input vertex was welded onto (itself when kept): input vertex i
+  //! is every vertex v with source_vertex[v] == welded_onto[i] (several after a bow-tie split,
+  //! none when dropped).
+  std::vector<int> welded_onto;
   ValidationReport report;
 };
 

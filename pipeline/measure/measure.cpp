@@ -274,6 +274,7 @@ MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, con
   StageProgress progress(progress_callback, "measure");
   MeshStatistics s;
   s.structure = measure_structure(output, &s.face_type);
+  s.boundary_cells = measure_boundary_cells(output, s.face_type, opt.boundary_cells);
   if (opt.distance) {
     s.distance =
         measure_distance(reference, output, opt.samples_per_face, cancel, [&](double f) { progress(0.0, 0.9, f); });

@@ -98,8 +98,40 @@ struct StructureStats {
 //! With `face_types`, also the #F types the counts were taken from (the per-face types of a result).
 StructureStats measure_structure(const PolyMesh& m, std::vector<FaceType>* face_types = nullptr);
 
+//! What a boundary cell (FaceType::BoundaryCell) is compared with (boundary_cells.cpp).
+struct BoundaryCellOptions {
+  //! Two boundary cells are one shape when their outlines in their best-fit planes are congruent
+  //! (congruence.h: rotation, translation and mirror image allowed) with no corner farther than
+  //! this from its match, in the mesh's units: the flatness tolerance. 0 → tolerance_relative.
+  double tolerance = 0;
+  //! × the boundary cells' median diameter when `tolerance` is 0 (the flatness tolerance's default).
+  double tolerance_relative = 1e-4;
+  //! Area of the lattice's cell in the mesh's units², the full cell when there is no interior
+  //! hexagon; 0 = not known.
+  double nominal_cell_area = 0;
+};
+enum class FullCellSource : uint8_t { None, InteriorHexagons, Nominal };
+const char* to_string(FullCellSource s);  //!< "none", "interior_hexagons", "nominal"
+struct BoundaryCellStats {
+  int count = 0;  //!< faces with a boundary edge (FaceType::BoundaryCell) of ≥ 3 corners
+  //! A full cell's area: the median area of the interior hexagons (each in its best-fit plane),
+  //! else BoundaryCellOptions::nominal_cell_area; 0 when neither is known (no fractions then).
+  double full_cell_area = 0;
+  FullCellSource full_cell_source = FullCellSource::None;
+  //! A boundary cell's area (in its best-fit plane) over full_cell_area: the smallest, the 10th
+  //! percentile and the median (nearest rank), and how many are below 0.4. 0 without a full cell.
+  double fraction_min = 0, fraction_p10 = 0, fraction_median = 0;
+  int below_40_percent = 0;
+  int distinct_shapes = 0;      //!< classes of congruent boundary cells (group_congruent)
+  double shape_tolerance = 0;   //!< the congruence tolerance used, the mesh's units
+};
+//! The boundary cells of `m`, `types` its classify_faces.
+BoundaryCellStats measure_boundary_cells(const PolyMesh& m, const std::vector<FaceType>& types,
+                                         const BoundaryCellOptions& opt = {});
+
 struct MeshStatistics {
   StructureStats structure;
+  BoundaryCellStats boundary_cells;
   DistanceStats distance;
   double planarity_mean = 0, planarity_max = 0;   //!< over faces, paper planarity %
   double fraction_planar = 0;                     //!< faces ≤ 1 %
@@ -111,8 +143,9 @@ struct MeshStatistics {
 struct MeasureOptions {
   bool distance = true;      //!< sample the output/input distance (the slow part: CGAL AABB trees)
   int samples_per_face = 8;  //!< distance samples per reference triangle
+  BoundaryCellOptions boundary_cells{};
 };
-//! Structure, per-face planarity and their summary, and with `distance` the sampled distance
+//! Structure, boundary cells, per-face planarity and their summary, and with `distance` the sampled distance
 //! (else `distance` stays zero with an empty face_max). The summary is the same either way.
 MeshStatistics measure_all(const TriMesh& reference, const PolyMesh& output, const MeasureOptions& opt = {},
                            const CancelToken* cancel = nullptr, const ProgressCallback& progress = {});
