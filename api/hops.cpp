@@ -150,6 +150,32 @@ std::vector<int> parse_path(const std::string& key, const std::string& field) {
   return out;
 }
 
+namespace {
+
+// FeaturePolylines: a point tree, one branch per polyline, as feature_polylines' [[x, y, z], ...].
+nlohmann::json feature_polylines(const nlohmann::json& tree) {
+  nlohmann::json lines = nlohmann::json::array();
+  for (auto& [path, list] : branches(tree, "FeaturePolylines")) {
+    if (list->empty()) continue;  // an unconnected input sends one empty branch
+    nlohmann::json line = nlohmann::json::array();
+    for (auto& it : *list) {
+      std::string field = "FeaturePolylines";
+      field += path_key(int(lines.size()));
+      field += '[';
+      field += std::to_string(line.size());
+      field += ']';
+      auto p = decode_item(it, field);
+      if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
+        throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
+      line.push_back({as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field)});
+    }
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+}  // namespace
+
 nlohmann::json remesh_metadata() {
   nlohmann::json inputs = nlohmann::json::array();
   inputs.push_back(param("Vertices", "V", "mesh vertices", "Point", 1, kList));
@@ -267,23 +293,7 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
   // Optional parameter items: the first item of the first branch.
   nlohmann::json params = nlohmann::json::object();
   if (auto fp = trees.find(norm("FeaturePolylines")); fp != trees.end()) {
-    nlohmann::json lines = nlohmann::json::array();
-    for (auto& [path, list] : branches(*fp->second, "FeaturePolylines")) {
-      if (list->empty()) continue;  // an unconnected input sends one empty branch
-      nlohmann::json line = nlohmann::json::array();
-      for (auto& it : *list) {
-        std::string field = "FeaturePolylines";
-        field += path_key(int(lines.size()));
-        field += '[';
-        field += std::to_string(line.size());
-        field += ']';
-        auto p = decode_item(it, field);
-        if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
-          throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
-        line.push_back({as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field)});
-      }
-      lines.push_back(std::move(line));
-    }
+    nlohmann::json lines = feature_polylines(*fp->second);
     if (!lines.empty()) params["feature_polylines"] = std::move(lines);
   }
   for (auto& [hops_name, name] : exposed()) {

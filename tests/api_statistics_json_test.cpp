@@ -59,6 +59,23 @@ TEST(ApiStatisticsJson, CarriesEveryField) {
   EXPECT_EQ(j["face_planarity"]["max_percent"].size(), 9u);
   EXPECT_EQ(j["face_planarity"]["plane_distance"][4].get<double>(), s.face_planarity[4].plane_distance);
   EXPECT_FALSE(j["distance"].contains("face_max"));  // per-face distances go in the faces list
+  // Eight boundary quads, no interior hexagon and no nominal cell: counted, no fractions, a note.
+  const auto& b = j["boundary_cells"];
+  EXPECT_EQ(b["count"], 8);
+  EXPECT_EQ(b["full_cell_from"], "none");
+  EXPECT_TRUE(b["note"].is_string());
+  EXPECT_FALSE(b.contains("area_fraction"));
+  EXPECT_GE(b["distinct_shapes"].get<int>(), 1);
+  EXPECT_LE(b["distinct_shapes"].get<int>(), 8);
+  EXPECT_GT(b["shape_tolerance"].get<double>(), 0);
+  // With a nominal cell the fractions are there.
+  MeasureOptions nominal;
+  nominal.boundary_cells.nominal_cell_area = 4.0 / 9;  // one of the quads, seen from above
+  const auto n = api::statistics_to_json(measure_all(make_hyperbolic_paraboloid(1, 12), saddle_quads(3), nominal));
+  EXPECT_EQ(n["boundary_cells"]["full_cell_from"], "nominal");
+  EXPECT_FALSE(n["boundary_cells"].contains("note"));
+  EXPECT_GE(n["boundary_cells"]["area_fraction"]["min"].get<double>(), 1.0);  // tilted: bigger than their shadow
+  EXPECT_EQ(n["boundary_cells"]["below_40_percent"], 0);
 }
 
 TEST(ApiStatisticsJson, PerFaceOnlyWhenAsked) {

@@ -156,5 +156,32 @@ TEST_F(CliOptions, SummaryCountsEveryTypeAndNamesUnits) {
     EXPECT_NE(r.stdout_text.find(std::string(" ") + t), std::string::npos) << t;
 }
 
+// `dupin analyze --features-out` draws the chains the features stage follows, given polylines
+// included, as OBJ polylines; a point far from the surface is a usage error naming it. The remesh
+// summary has a boundary-cells line on an open surface.
+TEST_F(CliOptions, AnalyzeDrawsFeatureChainsAndRemeshCountsBoundaryCells) {
+  write_mesh((*dir_ / "dome.obj").string(), to_poly_mesh(generate_shape("dome", {.resolution = 24})));
+  const std::string dome = (*dir_ / "dome.obj").string(), chains = (*dir_ / "chains.obj").string();
+  const std::string line = " --feature-polylines '[[[-0.8,0,0.1],[0,0,0.5],[0.8,0,0.1]]]'";
+  const Run a = run("analyze " + dome + " -o " + (*dir_ / "a.ply").string() + " --features-out " + chains +
+                    " --detect-features false" + line);
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  EXPECT_NE(a.stdout_text.find("1 polylines mapped"), std::string::npos) << a.stdout_text;
+  const std::string obj = slurp(chains);
+  int polylines = 0, vertices = 0;
+  std::istringstream lines(obj);
+  for (std::string l; std::getline(lines, l);) polylines += l.rfind("l ", 0) == 0, vertices += l.rfind("v ", 0) == 0;
+  EXPECT_EQ(polylines, 1) << obj;
+  EXPECT_GE(vertices, 10) << obj;  // rim to rim across 24 rings
+  const Run far = run("analyze " + dome + " -o " + (*dir_ / "a.ply").string() + " --features-out " + chains +
+                      " --feature-polylines '[[[-0.8,0,0.1],[0,0,3]]]'");
+  EXPECT_EQ(far.exit_code, 2) << far.stderr_text;
+  EXPECT_NE(far.stderr_text.find("feature_polylines[0][1]"), std::string::npos) << far.stderr_text;
+  const Run r = remesh("", "dome.obj");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("\nboundary cells "), std::string::npos) << r.stdout_text;
+  EXPECT_NE(r.stdout_text.find("distinct shapes"), std::string::npos) << r.stdout_text;
+}
+
 }  // namespace
 }  // namespace dupin

@@ -473,6 +473,31 @@ TEST_F(ServerTest, HopsSolveWithHopsShapedBody) {
   expect_hops_answer(post_json("/remesh", hops_body(m, false, ""), 200), m);      // component URI
 }
 
+// FeaturePolylines: a point tree, one branch per polyline; a bad point names its branch and index.
+TEST_F(ServerTest, HopsFeaturePolylinesAreAPointTree) {
+  const PolyMesh m = sphere();
+  auto point = [](const Vec3& p) { return hops_item("Rhino.Geometry.Point3d", {{"X", p.x()}, {"Y", p.y()}, {"Z", p.z()}}); };
+  const Vec3 a = m.V[m.F[0][0]], b = m.V[m.F[0][1]], c = m.V[m.F[5][2]];
+  json body = hops_body(m, false, "remesh");
+  body["values"].push_back({{"ParamName", "FeaturePolylines"},
+                            {"InnerTree", {{"{0}", {point(a), point(b)}}, {"{1}", {point(b), point(c)}}, {"{2}", json::array()}}}});
+  const json j = post_json("/solve", body, 200);
+  ASSERT_TRUE(j["errors"].empty()) << j["errors"].dump();
+  std::string stats;
+  for (auto& v : j["values"])
+    if (v["ParamName"] == "StatsJSON") stats = json::parse(v["InnerTree"]["{0}"][0]["data"].get<std::string>()).get<std::string>();
+  EXPECT_EQ(json::parse(stats)["statistics"]["features"]["given_polylines"], 2);
+  body["values"].back()["InnerTree"]["{1}"][1]["data"] = "{\"X\": 1}";
+  const json bad = post_json("/solve", body, 200);
+  ASSERT_FALSE(bad["errors"].empty());
+  EXPECT_NE(bad["errors"][0].get<std::string>().find("FeaturePolylines{1}[1]"), std::string::npos) << bad.dump();
+  json meta = json::parse(client().Get("/remesh")->body);
+  bool declared = false;
+  for (auto& in : meta["Inputs"])
+    declared = declared || (in["Name"] == "FeaturePolylines" && in["ParamType"] == "Point" && in["AtLeast"] == -1);
+  EXPECT_TRUE(declared);
+}
+
 TEST_F(ServerTest, HopsFailureStillAnswersValuesErrorsWarnings) {
   auto check = [](const json& j, const std::string& needle) {
     ASSERT_TRUE(j.contains("values") && j.contains("errors") && j.contains("warnings")) << j.dump();
