@@ -19,7 +19,7 @@ set(DUPIN_PUBLIC_HEADERS
   generate/generators.h
   guidance/guidance.h
   io/arrays.h io/mesh_io.h io/openmesh.h io/sheets.h io/validate.h
-  measure/measure.h
+  measure/congruence.h measure/measure.h
   param/param.h
   planarize/planarize.h
   reshape/reshape.h

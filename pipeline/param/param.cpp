@@ -783,6 +783,8 @@ void hold_lines(const TriMesh& m, const TriTopology& t, const CutLayout& L, cons
   P.assemble();
   P.factorize();
   rep.num_line_edges = 0;
+}
+
 // A fixed direction field cannot change its spacing without shear, so the Poisson fit of a size
 // field lands between the targets and the global size. A few re-solves of the relaxed problem
 // (same factorisations, new right-hand side) move each face's target by the ratio of wanted to

@@ -19,6 +19,16 @@ class Options:
     curvature_radius: Optional[float] = None # normal-cycle radius in mean edge lengths
     detect_features: Optional[bool] = None   # creases sharper than feature_angle: cells split along them (true)
     feature_angle: Optional[float] = None    # crease threshold: angle between face normals, degrees (30)
+    feature_edges: Optional[List[List[int]]] = None  # [[i, j], ...] input vertex pairs followed like creases
+    feature_polylines: Optional[List[List[List[float]]]] = None  # [[[x, y, z], ...], ...] curves followed like creases
+    align_features: Optional[bool] = None    # rows of cells along the feature curves (bricks beside them) (false)
+    align_boundary: Optional[bool] = None    # rows of cells along the boundary of an open mesh (false)
+    size_field: Optional[List[float]] = None       # target hex diameter per input vertex, model units
+    size_multiplier: Optional[List[float]] = None  # factor on the global hex size per input vertex
+    attractors: Optional[List[dict]] = None  # [{"points": [[x,y,z],...], "radius": r, "factor": 0.5, "falloff": "linear"}]
+    attractor_combine: Optional[str] = None  # "min" (default) | "product"
+    max_panel_diameter: Optional[float] = None  # model units, 0 = off: caps the cells; faces above are reported
+    min_panel_diameter: Optional[float] = None  # model units, 0 = off
     delta_min: Optional[float] = None        # fraction of faces treated as planar (0.2)
     delta_max: Optional[float] = None        # fraction aligned as hard constraints (0.1)
     tau: Optional[float] = None              # parabolic when min|k| < tau max|k|
