@@ -415,6 +415,69 @@ void print_features_table(const std::vector<Input>& inputs) {
   }
 }
 
+// Rows of cells along the curves (align_features on the creased shapes, align_boundary on the
+// open ones) against the plain run, one run, each row a whole pipeline in its own process.
+enum class Alignment { Plain, Features, Boundary };
+
+void run_alignment_row(const Input& in, Alignment mode) {
+  static const char* kNames[] = {"plain", "align_features", "align_boundary"};
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      PipelineOptions opt;
+      opt.field.align_features = mode == Alignment::Features;
+      opt.field.align_boundary = mode == Alignment::Boundary;
+      auto t0 = std::chrono::steady_clock::now();
+      PipelineResult r = run_pipeline(in.mesh, opt);
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = r.statistics;
+      int interior = 0, deg3 = 0;
+      for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
+      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+      const auto& b = s.boundary_cells;
+      std::printf("| %s | %s | %d | %.1f | %.1f | %d | %d | %.2f | %.2f | %d | %d | %.4f | %.1f | %.3f |\n", in.name.c_str(),
+                  kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
+                  100.0 * deg3 / std::max(1, interior), r.num_singularities, b.count, b.fraction_min, b.fraction_median,
+                  b.below_40_percent, b.distinct_shapes, s.distance.max, 100.0 * r.flatness.fraction_within, total);
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      std::replace(msg.begin(), msg.end(), '|', '/');
+      std::printf("| %s | %s | failed: %.90s ||||||||||||\n", in.name.c_str(), kNames[int(mode)], msg.c_str());
+    }
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||\n", in.name.c_str());
+}
+
+void print_alignment_table(const std::vector<Input>& inputs) {
+  std::vector<Input> creased;
+  for (double angle : {30.0, 60.0, 90.0})
+    creased.push_back({"gen:folded_plate " + std::to_string(int(angle)) + "°", to_poly_mesh(make_folded_plate(1, 40, angle))});
+  creased.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
+  creased.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
+  creased.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  std::printf("\n### Rows along creases and boundaries vs. plain (distances in %% of the bbox diagonal; boundary-cell "
+              "area as a fraction of the median interior hexagon)\n\n");
+  std::printf("| mesh | run | #faces | hex %% | deg-3 %% | #sing | boundary cells | min area | median area | below 40 %% | "
+              "distinct shapes | Hausdorff %% | faces within tolerance %% | t_total |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : creased) {
+    run_alignment_row(in, Alignment::Plain);
+    run_alignment_row(in, Alignment::Features);
+  }
+  std::vector<Input> open{{"gen:disk", to_poly_mesh(make_disk(1, 16))}, {"gen:annulus", to_poly_mesh(make_annulus(0.5, 1, 16))}};
+  for (const auto& in : inputs)
+    if (in.name.rfind("gen:", 0) != 0) open.push_back(in);
+  for (const auto& in : open) {
+    run_alignment_row(in, Alignment::Plain);
+    run_alignment_row(in, Alignment::Boundary);
+  }
+}
+
 // One attractor at the bounding-box centre (radius 0.3 × diagonal, factor 0.5, linear) vs. none.
 void run_guidance_row(const Input& in, bool attractor) {
   std::fflush(stdout);
@@ -470,7 +533,7 @@ void print_guidance_table(const std::vector<Input>& inputs) {
 int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
   bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
-  bool only_fabrication = false, only_features = false, only_guidance = false;
+  bool only_fabrication = false, only_features = false, only_guidance = false, only_alignment = false;
   std::string scaling_shape = "roof";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
@@ -482,9 +545,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--planarize")) only_planarize = true;
     else if (!std::strcmp(argv[i], "--fabrication")) only_fabrication = true;
     else if (!std::strcmp(argv[i], "--features")) only_features = true;
+    else if (!std::strcmp(argv[i], "--alignment")) only_alignment = true;
     else if (!std::strcmp(argv[i], "--guidance")) only_guidance = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--guidance] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--scaling] [--scaling-shape NAME]\n");
       return 2;
     }
   }
@@ -507,6 +571,10 @@ int main(int argc, char** argv) {
   }
   if (only_fabrication) {
     print_fabrication_table(inputs);
+    return 0;
+  }
+  if (only_alignment) {
+    print_alignment_table(inputs);
     return 0;
   }
   if (only_features) {

@@ -157,6 +157,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
                        " triangles have a flipped parametrization");
   ExtractOptions extract_opt = opt.extract;
+  extract_opt.feature_tips = opt.field.align_features;
   extract_opt.boundary_tips = field_options(opt.field, t).align_boundary;
   auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, extract_opt, cancel, progress, &features); });
 

@@ -62,7 +62,7 @@ HexMesh extract_core(const TriMesh& m, const TriTopology& t, const CurvatureResu
   set_vertex_info(ov, out);
   find_lines_of_motion(t, param, ov, out);
   compute_alternatives(m, t, param, ov, out);
-  if (opt.collapse_tips) collapse_tips(out, opt.boundary_tips);
+  if (opt.feature_tips || opt.boundary_tips) collapse_tips(out, opt.feature_tips, opt.boundary_tips);
   count_output(out);
   return out;
 }

@@ -33,9 +33,10 @@ struct ExtractOptions {
                                           //!< stay output vertices (so the result follows the
                                           //!< boundary's corners); smoother ones are dropped
   //! A cell corner a feature curve cuts off as a small triangle goes onto the curve (the cells
-  //! beside a feature become bricks); with boundary_tips, also where the boundary cuts it off.
-  bool collapse_tips = true;
-  bool boundary_tips = false;  //!< the driver sets it with boundary alignment
+  //! beside a feature become bricks); boundary_tips: the same where the boundary cuts it off.
+  //! The driver sets them with the field's align_features / align_boundary.
+  bool feature_tips = false;
+  bool boundary_tips = false;
 };
 
 //! Valid values of ExtractOptions (core/option_range.h), by request-parameter name.

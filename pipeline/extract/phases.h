@@ -167,9 +167,9 @@ void overlay_pieces(const TriMesh& m, const TriTopology& t, const ParamResult& p
 //! the pieces around it and by the region's input-boundary edges.
 void add_fill_faces(const TriMesh& m, const TriTopology& t, const ParamResult& param,
                     const std::vector<uint8_t>& unusable, Overlay& ov, ExtractReport& report);
-//! Cells whose outermost corner a feature curve (or, with `boundary_tips`, the boundary) cuts off
-//! as a small triangle: the corner goes onto the curve and the triangle away (tips.cpp).
-void collapse_tips(HexMesh& out, bool boundary_tips);
+//! Cells whose outermost corner a feature curve (`feature_tips`) or the boundary (`boundary_tips`)
+//! cuts off as a small triangle: the corner goes onto the curve and the triangle away (tips.cpp).
+void collapse_tips(HexMesh& out, bool feature_tips, bool boundary_tips);
 
 //! Marks the points on feature curves (OverlayPoint::feature).
 void mark_feature_points(Overlay& ov);

@@ -287,7 +287,7 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
     for (int p = 0; p < np; ++p) area[ov.uf.find(p)] += ov.pieces[p].area;
     // Slivers along a feature (and along the boundary with boundary_tips) are the cells' tips:
     // collapse_tips puts their corners onto the line instead, which keeps the rows regular.
-    const bool feature_slivers = !opt.collapse_tips, boundary_slivers = !(opt.collapse_tips && opt.boundary_tips);
+    const bool feature_slivers = !opt.feature_tips, boundary_slivers = !opt.boundary_tips;
     for (int s = 0; s < ns; ++s)
       if (ov.remain[s] && ((boundary_slivers && on_input_boundary(ov, t, s)) || (feature_slivers && on_feature(ov, t, s))))
         bnd[ov.uf.find(ov.seg_piece[s])] = 1;

@@ -54,7 +54,7 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b, doubl
 // Face f is a tip when all its vertices but one lie on the line (feature or boundary, one kind),
 // its base edges all lie on it, and its apex is a free degree-3 hex vertex close to the base.
 bool find_tip(const HexMesh& out, const EdgeMap& edges, const std::vector<int>& degree, int f,
-              bool boundary_tips, Tip* tip) {
+              bool feature_tips, bool boundary_tips, Tip* tip) {
   const auto& F = out.mesh.F[f];
   const int n = static_cast<int>(F.size());
   if (n < 3) return false;
@@ -85,7 +85,7 @@ bool find_tip(const HexMesh& out, const EdgeMap& edges, const std::vector<int>& 
       return false;
     }
   }
-  if (on_boundary == on_feature || (on_boundary && !boundary_tips)) return false;
+  if (on_boundary == on_feature || (on_boundary && !boundary_tips) || (on_feature && !feature_tips)) return false;
   const int first = F[(apex_pos + 1) % n], last = F[(apex_pos + n - 1) % n];
   const Vec3& p = out.mesh.V[apex];
   double t;
@@ -135,6 +135,34 @@ void move_apex_to_boundary(HexMesh& out, const Tip& tip) {
   out.mesh.V[tip.apex] = a + t * (b - a);
 }
 
+// Where two tips on either side of a crease share a base vertex, collapsing both joins their
+// corners by one straight edge and the two faces beside it share three crease points: a fold is
+// only possible if those are collinear. Where the crease bends there (its base vertex farther
+// than kStraight × the new edge from it) both tips stay as they are.
+void keep_curved_creases(const HexMesh& out, const std::vector<Tip>& tips, std::vector<uint8_t>& is_tip) {
+  constexpr double kStraight = 1e-5;
+  std::unordered_map<int, std::vector<int>> tips_at;  // crease base vertex → tips (indices)
+  std::vector<Vec3> apex_at(tips.size());
+  for (size_t k = 0; k < tips.size(); ++k) {
+    const Tip& tip = tips[k];
+    if (tip.owner < 0) continue;
+    const Vec3& a = out.mesh.V[tip.base_first];
+    const Vec3& b = out.mesh.V[tip.base_last];
+    double t;
+    point_segment_distance(out.mesh.V[tip.apex], a, b, &t);
+    apex_at[k] = a + t * (b - a);
+    for (int v : out.mesh.F[tip.face])
+      if (v != tip.apex) tips_at[v].push_back(int(k));
+  }
+  for (const auto& [v, ks] : tips_at) {
+    if (ks.size() != 2) continue;
+    double t;
+    const Vec3 &p = apex_at[ks[0]], &q = apex_at[ks[1]];
+    if (point_segment_distance(out.mesh.V[v], p, q, &t) > kStraight * (p - q).norm())
+      is_tip[tips[ks[0]].face] = is_tip[tips[ks[1]].face] = 0;
+  }
+}
+
 // Drops the vertices no face uses any more and renumbers the rest (and the lines of motion).
 void compact_vertices(HexMesh& out) {
   PolyMesh& pm = out.mesh;
@@ -161,7 +189,7 @@ void compact_vertices(HexMesh& out) {
 
 }  // namespace
 
-void collapse_tips(HexMesh& out, bool boundary_tips) {
+void collapse_tips(HexMesh& out, bool feature_tips, bool boundary_tips) {
   PolyMesh& pm = out.mesh;
   const int nv = pm.num_vertices(), nf = pm.num_faces();
   EdgeMap edges = edge_faces(pm);
@@ -171,11 +199,13 @@ void collapse_tips(HexMesh& out, bool boundary_tips) {
   std::vector<uint8_t> is_tip(nf, 0);
   for (int f = 0; f < nf; ++f) {
     Tip tip;
-    if (find_tip(out, edges, degree, f, boundary_tips, &tip)) tips.push_back(tip), is_tip[f] = 1;
+    if (find_tip(out, edges, degree, f, feature_tips, boundary_tips, &tip)) tips.push_back(tip), is_tip[f] = 1;
   }
+  keep_curved_creases(out, tips, is_tip);
   std::vector<uint8_t> removed(nf, 0);
   std::vector<uint8_t> base_vertex(nv, 0);
   for (const Tip& tip : tips) {
+    if (!is_tip[tip.face]) continue;
     if (tip.owner >= 0 && is_tip[tip.owner]) continue;  // two tips facing each other: leave both
     if (tip.owner >= 0) {
       if (!insert_apex(out, tip)) continue;
