@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -363,37 +364,45 @@ void scaling(const std::string& shape) {
   }
 }
 
-// Feature curves on and off, from one run: the generated creased shapes (folded plate at three
-// angles, box, cube, L roof) and every other input, each row a whole pipeline in its own process.
-void run_features_row(const Input& in, bool features) {
+// One table row printed by a forked child, so a crash or a leak of one mesh cannot touch the
+// next: `row` prints the row's cells after "| name | label"; an exception prints "failed".
+void run_row(const std::string& name, const char* label, const std::function<void()>& row) {
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
     try {
-      PipelineOptions opt;
-      opt.features.detect = features;
-      auto t0 = std::chrono::steady_clock::now();
-      PipelineResult r = run_pipeline(in.mesh, opt);
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& s = r.statistics;
-      int interior = 0, deg3 = 0;
-      for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
-      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
-      std::printf("| %s | %s | %d | %d | %d | %.1f | %.1f | %d | %.4f | %.4f | %.1f | %.3f |\n", in.name.c_str(),
-                  features ? "on" : "off", r.features.edges, r.features.chains, s.structure.num_faces,
-                  100.0 * hex / std::max(1, s.structure.num_faces), 100.0 * deg3 / std::max(1, interior),
-                  r.num_singularities, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, total);
+      row();
     } catch (const std::exception& e) {
       std::string msg = e.what();
       std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s |||||||||\n", in.name.c_str(), features ? "on" : "off", msg.c_str());
+      std::printf("| %s | %s | failed: %.90s |\n", name.c_str(), label, msg.c_str());
     }
     std::fflush(stdout);
     _exit(0);
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | | crashed ||||||||||\n", in.name.c_str());
+  if (!WIFEXITED(status)) std::printf("| %s | %s | crashed |\n", name.c_str(), label);
+}
+
+// Feature curves on and off, from one run: the generated creased shapes (folded plate at three
+// angles, box, cube, L roof) and every other input, each row a whole pipeline in its own process.
+void run_features_row(const Input& in, bool features) {
+  run_row(in.name, features ? "on" : "off", [&] {
+    PipelineOptions opt;
+    opt.features.detect = features;
+    auto t0 = std::chrono::steady_clock::now();
+    PipelineResult r = run_pipeline(in.mesh, opt);
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& s = r.statistics;
+    int interior = 0, deg3 = 0;
+    for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
+    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+    std::printf("| %s | %s | %d | %d | %d | %.1f | %.1f | %d | %.4f | %.4f | %.1f | %.3f |\n", in.name.c_str(),
+                features ? "on" : "off", r.features.edges, r.features.chains, s.structure.num_faces,
+                100.0 * hex / std::max(1, s.structure.num_faces), 100.0 * deg3 / std::max(1, interior),
+                r.num_singularities, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, total);
+  });
 }
 
 void print_features_table(const std::vector<Input>& inputs) {
@@ -421,36 +430,23 @@ enum class Alignment { Plain, Features, Boundary };
 
 void run_alignment_row(const Input& in, Alignment mode) {
   static const char* kNames[] = {"plain", "align_features", "align_boundary"};
-  std::fflush(stdout);
-  pid_t pid = fork();
-  if (pid == 0) {
-    try {
-      PipelineOptions opt;
-      opt.field.align_features = mode == Alignment::Features;
-      opt.field.align_boundary = mode == Alignment::Boundary;
-      auto t0 = std::chrono::steady_clock::now();
-      PipelineResult r = run_pipeline(in.mesh, opt);
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& s = r.statistics;
-      int interior = 0, deg3 = 0;
-      for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
-      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
-      const auto& b = s.boundary_cells;
-      std::printf("| %s | %s | %d | %.1f | %.1f | %d | %d | %.2f | %.2f | %d | %d | %.4f | %.1f | %.3f |\n", in.name.c_str(),
-                  kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
-                  100.0 * deg3 / std::max(1, interior), r.num_singularities, b.count, b.fraction_min, b.fraction_median,
-                  b.below_40_percent, b.distinct_shapes, s.distance.max, 100.0 * r.flatness.fraction_within, total);
-    } catch (const std::exception& e) {
-      std::string msg = e.what();
-      std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s ||||||||||||\n", in.name.c_str(), kNames[int(mode)], msg.c_str());
-    }
-    std::fflush(stdout);
-    _exit(0);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||\n", in.name.c_str());
+  run_row(in.name, kNames[int(mode)], [&] {
+    PipelineOptions opt;
+    opt.field.align_features = mode == Alignment::Features;
+    opt.field.align_boundary = mode == Alignment::Boundary;
+    auto t0 = std::chrono::steady_clock::now();
+    PipelineResult r = run_pipeline(in.mesh, opt);
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& s = r.statistics;
+    int interior = 0, deg3 = 0;
+    for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
+    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+    const auto& b = s.boundary_cells;
+    std::printf("| %s | %s | %d | %.1f | %.1f | %d | %d | %.2f | %.2f | %d | %d | %.4f | %.1f | %.3f |\n", in.name.c_str(),
+                kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
+                100.0 * deg3 / std::max(1, interior), r.num_singularities, b.count, b.fraction_min, b.fraction_median,
+                b.below_40_percent, b.distinct_shapes, s.distance.max, 100.0 * r.flatness.fraction_within, total);
+  });
 }
 
 void print_alignment_table(const std::vector<Input>& inputs) {
@@ -480,38 +476,25 @@ void print_alignment_table(const std::vector<Input>& inputs) {
 
 // One attractor at the bounding-box centre (radius 0.3 × diagonal, factor 0.5, linear) vs. none.
 void run_guidance_row(const Input& in, bool attractor) {
-  std::fflush(stdout);
-  pid_t pid = fork();
-  if (pid == 0) {
-    try {
-      PipelineOptions opt;
-      if (attractor) {
-        Vec3 lo = in.mesh.V.front(), hi = lo;
-        for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-        opt.guidance.attractors = {{.points = {0.5 * (lo + hi)}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
-      }
-      auto t0 = std::chrono::steady_clock::now();
-      PipelineResult r = run_pipeline(in.mesh, opt);
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& s = r.statistics;
-      const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
-      std::printf("| %s | %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
-                  attractor ? "attractor" : "plain", s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
-                  stage_seconds(r, {"validate", "guidance"}),
-                  stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
-                  stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
-                  stage_seconds(r, {"measure"}), total);
-    } catch (const std::exception& e) {
-      std::string msg = e.what();
-      std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s ||||||||||\n", in.name.c_str(), attractor ? "attractor" : "plain", msg.c_str());
+  run_row(in.name, attractor ? "attractor" : "plain", [&] {
+    PipelineOptions opt;
+    if (attractor) {
+      Vec3 lo = in.mesh.V.front(), hi = lo;
+      for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+      opt.guidance.attractors = {{.points = {0.5 * (lo + hi)}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
     }
-    std::fflush(stdout);
-    _exit(0);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||\n", in.name.c_str());
+    auto t0 = std::chrono::steady_clock::now();
+    PipelineResult r = run_pipeline(in.mesh, opt);
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& s = r.statistics;
+    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+    std::printf("| %s | %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
+                attractor ? "attractor" : "plain", s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
+                stage_seconds(r, {"validate", "guidance"}),
+                stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
+                stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
+                stage_seconds(r, {"measure"}), total);
+  });
 }
 
 void print_guidance_table(const std::vector<Input>& inputs) {

@@ -1,5 +1,6 @@
 // User feature curves → mesh edges (given_curves.h): input vertex pairs through the validation's
 // vertex maps, polylines by snapping to the closest triangle and A* along the edges.
+#include "core/geometry.h"
 #include "features/given_curves.h"
 
 #include <algorithm>
@@ -28,27 +29,6 @@ std::unordered_set<uint64_t> edge_set(const TriMesh& m, const TriTopology& t) {
   return s;
 }
 
-// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = va + vb + vc;
-  if (!(denom > 0)) return a;  // a degenerate triangle: any corner
-  return a + ab * (vb / denom) + ac * (vc / denom);
-}
 
 double segment_distance(const Vec3& x, const Vec3& p, const Vec3& q) {
   const Vec3 pq = q - p;
