@@ -305,6 +305,20 @@ components:
             attractor_combine:
               type: string
               enum: [min, product]
+            guide_curves:
+              type: array
+              description: "guide strokes [[[x, y, z], ...], ...], model units: within guide_radius (0 = 1.5 cells) of a curve the rows of cells run along it, pulled with guide_weight (or held, guide_hard); a bad point names params.guide_curves[k][i]"
+              items:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+            orientation:
+              type: array
+              description: "direction [x, y, z] the rows follow where the curvature does not guide (planar or nearly umbilic faces); [0, 0, 0] = none"
+              items:
+                type: number
             max_panel_diameter:
               type: number
               description: "model units, 0 = off: caps the planned cell size; faces above it are reported in statistics.panel_size and warnings"

@@ -56,11 +56,13 @@ nlohmann::json parse_feature_edges(const nlohmann::json& v, const std::string& f
   return list;
 }
 
-// feature_polylines: [[[x, y, z], ...], ...], finite coordinates, two points or more each.
-nlohmann::json parse_feature_polylines(const nlohmann::json& v, const std::string& field) {
-  const nlohmann::json list = as_list(v, "feature_polylines", "polylines, each a list of [x, y, z] points");
+// Polylines (feature_polylines, guide_curves): [[[x, y, z], ...], ...], finite coordinates, two
+// points or more each; `field` is "params.<name>".
+nlohmann::json parse_polylines(const nlohmann::json& v, const std::string& field) {
+  const std::string name = field.rfind("params.", 0) == 0 ? field.substr(7) : field;
+  const nlohmann::json list = as_list(v, name, "polylines, each a list of [x, y, z] points");
   for (size_t k = 0; k < list.size(); ++k) {
-    const std::string line = "feature_polylines[" + std::to_string(k) + "]";
+    const std::string line = name + "[" + std::to_string(k) + "]";
     if (!list[k].is_array() || list[k].size() < 2)
       throw InvalidInput("params: " + line + " must be a list of at least two [x, y, z] points", field + "[" + std::to_string(k) + "]");
     for (size_t i = 0; i < list[k].size(); ++i) {
@@ -74,6 +76,33 @@ nlohmann::json parse_feature_polylines(const nlohmann::json& v, const std::strin
     }
   }
   return list;
+}
+
+// A direction [x, y, z] of finite numbers, or [0, 0, 0] for none.
+nlohmann::json parse_direction(const nlohmann::json& v, const std::string& field) {
+  const nlohmann::json d = v.is_string() ? nlohmann::json::parse(v.get<std::string>(), nullptr, false) : v;
+  bool ok = d.is_array() && d.size() == 3;
+  for (size_t c = 0; ok && c < 3; ++c) ok = d[c].is_number() && std::isfinite(d[c].get<double>());
+  if (!ok) throw InvalidInput("params: " + field.substr(7) + " must be a direction [x, y, z] of finite numbers (got " + v.dump() + ")", field);
+  return d;
+}
+
+std::vector<std::vector<Vec3>> polylines_from_json(const nlohmann::json& v) {
+  std::vector<std::vector<Vec3>> lines;
+  for (const auto& line : v) {
+    lines.emplace_back();
+    for (const auto& p : line) lines.back().emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  }
+  return lines;
+}
+
+nlohmann::json polylines_to_json(const std::vector<std::vector<Vec3>>& lines) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& line : lines) {
+    out.push_back(nlohmann::json::array());
+    for (const auto& p : line) out.back().push_back({p.x(), p.y(), p.z()});
+  }
+  return out;
 }
 
 // A numeric option of `group(options)`: name, type and range are its stage table's entry, so a
@@ -181,22 +210,22 @@ const std::vector<Entry>& entries() {
                  parse_feature_edges});
     t.push_back({{"feature_polylines", "array", {}, 0, 0, false, false, {},
                   "feature curves the output follows like creases, as [[[x, y, z], ...], ...] in model units: each point snaps to the nearest vertex of its closest input triangle (at most 5 % of the bbox diagonal away), consecutive ones are joined by the mesh edges closest to the straight segment between them"},
-                 [](const PipelineOptions& o) {
-                   nlohmann::json lines = nlohmann::json::array();
-                   for (const auto& line : o.feature_polylines) {
-                     lines.push_back(nlohmann::json::array());
-                     for (const auto& p : line) lines.back().push_back({p.x(), p.y(), p.z()});
-                   }
-                   return lines;
-                 },
-                 [](PipelineOptions& o, const nlohmann::json& v) {
-                   o.feature_polylines.clear();
-                   for (const auto& line : v) {
-                     o.feature_polylines.emplace_back();
-                     for (const auto& p : line) o.feature_polylines.back().emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-                   }
-                 },
-                 parse_feature_polylines});
+                 [](const PipelineOptions& o) { return polylines_to_json(o.feature_polylines); },
+                 [](PipelineOptions& o, const nlohmann::json& v) { o.feature_polylines = polylines_from_json(v); },
+                 parse_polylines});
+    t.push_back({{"guide_curves", "array", {}, 0, 0, false, false, {},
+                  "guide strokes [[[x, y, z], ...], ...] in model units: within guide_radius of a curve the rows of cells run along it"},
+                 [](const PipelineOptions& o) { return polylines_to_json(o.field.guide_curves); },
+                 [](PipelineOptions& o, const nlohmann::json& v) { o.field.guide_curves = polylines_from_json(v); },
+                 parse_polylines});
+    t.push_back(number(&P::field, &FieldOptions::guide_radius, "width of a guide curve's band each side, model units; 0 = 1.5 cell diameters"));
+    t.push_back(number(&P::field, &FieldOptions::guide_weight, "pull of a guide curve on the rows, relative to the curvature's on an average face"));
+    t.push_back(boolean("guide_hard", "guide curves are hard constraints inside their band (the rows follow them exactly)", &P::field, &FieldOptions::guide_hard));
+    t.push_back({{"orientation", "array", {}, 0, 0, false, false, {},
+                  "direction [x, y, z] the rows of cells follow where the surface is planar or nearly umbilic (its tangent part); [0, 0, 0] = none"},
+                 [](const PipelineOptions& o) { const Vec3& d = o.field.orientation; return nlohmann::json::array({d.x(), d.y(), d.z()}); },
+                 [](PipelineOptions& o, const nlohmann::json& v) { o.field.orientation = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()); },
+                 parse_direction});
     t.push_back(number(&P::curvature, &CurvatureOptions::radius, "normal-cycle neighbourhood radius in mean edge lengths"));
     t.push_back(number(&P::curvature, &CurvatureOptions::delta_min, "delta_min: bottom fraction of faces by curvature magnitude treated as planar"));
     t.push_back(number(&P::curvature, &CurvatureOptions::delta_max, "delta_max: top fraction of faces by curvature magnitude aligned as hard constraints"));

@@ -130,7 +130,8 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
                              const ParamOptions& param_opt, const PlanarizeOptions& planarize_opt,
                              const FeatureOptions& feature_opt, StageTimer& stage, std::vector<std::string>& warnings,
                              const CancelToken* cancel) {
-  auto features = stage("features", [&] { return detect_feature_curves(m, t, feature_options(feature_opt, m, param_opt)); });
+  const FeatureOptions features_opt = feature_options(feature_opt, m, param_opt);
+  auto features = stage("features", [&] { return detect_feature_curves(m, t, features_opt); });
   if (features.too_dense) {
     std::ostringstream w;
     w << "features: the creases sharper than feature_angle (" << opt.features.angle_deg
@@ -146,7 +147,8 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
   auto field = stage("field", [&] {
-    const FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_options(opt.field, t));
+    FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_options(opt.field, t));
+    add_guide_constraints(m, metric, opt.field, features_opt.cell_size, constraints);
     return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel, progress, &constraints);
   });
   const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_options(opt.field, t));
@@ -390,6 +392,15 @@ void copy_analysis(const CurvatureResult& curvature, const ValidatedMesh& in, in
   }
 }
 
+// The guide curves and their band in working units (the stages never see model units).
+PipelineOptions with_working_guides(const PipelineOptions& opt, const Normalization& norm) {
+  PipelineOptions out = opt;
+  for (auto& line : out.field.guide_curves)
+    for (auto& p : line) p = norm.to_unit(p);
+  out.field.guide_radius = opt.field.guide_radius / norm.scale;
+  return out;
+}
+
 // Stages 1–8 on every connected component of the input (working units), merged into one mesh.
 // With several components, one that fails is skipped with a warning.
 PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, const PipelineOptions& opt,
@@ -536,7 +547,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
   const std::vector<double> face_size = size_guidance(input, opt, stage, result);
   const Normalization norm = normalize(input.mesh);
   warn_large_hex_size(global_hex_size(opt), norm, result.warnings);
-  PolyMesh merged = remesh_components(input, norm, opt, face_size, stage, result, cancel);
+  PolyMesh merged = remesh_components(input, norm, with_working_guides(opt, norm), face_size, stage, result, cancel);
   result.statistics = stage("measure", [&] {
     return measure_all(input.mesh, merged, measure_options(opt, input.mesh, norm), cancel, progress);
   });

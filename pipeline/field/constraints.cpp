@@ -2,6 +2,7 @@
 // lattice a-axis on it, so a row of cells runs along the curve (extraction then cuts the cells
 // there in a regular pattern instead of at random heights).
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "field/field.h"
@@ -58,6 +59,39 @@ FieldConstraints edge_constraints(const TriMesh& m, const TriTopology& t,
         if (is_corner[v]) c.hard[f] = 0;
   if (count == 0) return {};
   return c;
+}
+
+void add_guide_constraints(const TriMesh& m, const MetricResult& metric, const FieldOptions& opt, double cell,
+                           FieldConstraints& c) {
+  const int nf = m.num_faces();
+  const bool orient = opt.orientation.squaredNorm() > 0;
+  if (opt.guide_curves.empty() && !orient) return;
+  if (c.empty()) c = {std::vector<Vec3>(nf, Vec3::Zero()), std::vector<double>(nf, 0.0), std::vector<uint8_t>(nf, 0)};
+  const double radius = opt.guide_radius > 0 ? opt.guide_radius : 1.5 * cell;
+  double mean_weight = 0;
+  for (int f = 0; f < nf; ++f) mean_weight += metric.alignment_weight[f];
+  mean_weight /= std::max(1, nf);
+  for (int f = 0; f < nf; ++f) {
+    if (c.weight[f] > 0 || c.hard[f]) continue;  // features and the boundary come first
+    const Vec3 centre = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3;
+    double best = radius;
+    Vec3 along = Vec3::Zero();
+    for (const auto& line : opt.guide_curves)
+      for (size_t i = 0; i + 1 < line.size(); ++i) {
+        const Vec3 d = line[i + 1] - line[i];
+        const double t = d.squaredNorm() > 0 ? std::clamp((centre - line[i]).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+        const double dist = (centre - (line[i] + t * d)).norm();
+        if (dist <= best) best = dist, along = d;
+      }
+    if (along.squaredNorm() > 0) {
+      c.direction[f] = along;
+      c.weight[f] = opt.guide_weight;
+      c.hard[f] = opt.guide_hard;
+    } else if (orient && metric.alignment_weight[f] <= 0.25 * mean_weight) {
+      c.direction[f] = opt.orientation;
+      c.weight[f] = 1;
+    }
+  }
 }
 
 }  // namespace dupin

@@ -41,12 +41,23 @@ struct FieldOptions {
   //! Rows of cells run along the boundary of an open mesh (its faces with a boundary edge are hard
   //! constraints, as beside a feature), so the boundary cells repeat a few shapes.
   bool align_boundary = false;
+  //! Guide strokes (polylines near the surface; the driver gives them in working units): faces
+  //! whose centroid is within guide_radius of one have their rows along its nearest segment.
+  std::vector<std::vector<Vec3>> guide_curves;
+  double guide_radius = 0;  //!< the band's half-width (the driver: model units → working; 0 = 1.5 cells)
+  double guide_weight = 10; //!< relative to the curvature's pull on an average face
+  bool guide_hard = false;  //!< the band's faces are hard constraints
+  //! Rows along this direction (its tangent part) where the curvature does not guide: planar faces
+  //! and faces whose curvature weight is below a quarter of the mean. Zero = none.
+  Vec3 orientation = Vec3::Zero();
 };
 
 //! Valid values of FieldOptions (core/option_range.h), all set by code.
 inline constexpr OptionRange<FieldOptions> kFieldOptionRanges[] = {
     {"alignment_scale", &FieldOptions::alignment_scale, Range::at_least(0), OptionUse::Internal},
     {"eigen_iterations", &FieldOptions::eigen_iterations, Range::at_least(0), OptionUse::Internal},
+    {"guide_radius", &FieldOptions::guide_radius, Range::closed(0, 1e12)},
+    {"guide_weight", &FieldOptions::guide_weight, Range::closed(0, 1e6)},
 };
 template <>
 constexpr std::span<const OptionRange<FieldOptions>> option_ranges<FieldOptions>() {
@@ -130,5 +141,11 @@ FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const Met
 FieldConstraints edge_constraints(const TriMesh& m, const TriTopology& t,
                                   const std::vector<uint8_t>& is_feature_edge,
                                   const std::vector<uint8_t>& is_corner, const FieldOptions& opt);
+
+//! Adds the guide curves' bands (opt.guide_curves, guide_radius in m's units, `cell` the cell
+//! diameter for a radius of 0) and opt.orientation (where metric.alignment_weight is below a
+//! quarter of its mean) to the faces `c` leaves free.
+void add_guide_constraints(const TriMesh& m, const MetricResult& metric, const FieldOptions& opt, double cell,
+                           FieldConstraints& c);
 
 }  // namespace dupin

@@ -23,6 +23,11 @@ class Options:
     feature_polylines: Optional[List[List[List[float]]]] = None  # [[[x, y, z], ...], ...] curves followed like creases
     align_features: Optional[bool] = None    # rows of cells along the feature curves (bricks beside them) (false)
     align_boundary: Optional[bool] = None    # rows of cells along the boundary of an open mesh (false)
+    guide_curves: Optional[List[List[List[float]]]] = None  # [[[x, y, z], ...], ...] strokes the rows follow in their band
+    guide_radius: Optional[float] = None     # band half-width, model units; 0 = 1.5 cells
+    guide_weight: Optional[float] = None     # pull of a guide relative to the curvature's (10)
+    guide_hard: Optional[bool] = None        # guides as hard constraints (false)
+    orientation: Optional[List[float]] = None  # [x, y, z]: rows along it where the curvature does not guide
     size_field: Optional[List[float]] = None       # target hex diameter per input vertex, model units
     size_multiplier: Optional[List[float]] = None  # factor on the global hex size per input vertex
     attractors: Optional[List[dict]] = None  # [{"points": [[x,y,z],...], "radius": r, "factor": 0.5, "falloff": "linear"}]
