@@ -474,23 +474,32 @@ void print_alignment_table(const std::vector<Input>& inputs) {
   }
 }
 
-// One attractor at the bounding-box centre (radius 0.3 × diagonal, factor 0.5, linear) vs. none.
-void run_guidance_row(const Input& in, bool attractor) {
-  run_row(in.name, attractor ? "attractor" : "plain", [&] {
+// Each control of the guidance against the plain run: an attractor at the bbox centre (radius 0.3
+// × diagonal, factor 0.5), a guide curve along the bbox's long diagonal (band 0.1 × diagonal),
+// an orientation along X.
+enum class Guide { Plain, Attractor, GuideCurve, Orientation };
+
+void run_guidance_row(const Input& in, Guide mode) {
+  static const char* kNames[] = {"plain", "attractor", "guide curve", "orientation"};
+  run_row(in.name, kNames[int(mode)], [&] {
     PipelineOptions opt;
-    if (attractor) {
-      Vec3 lo = in.mesh.V.front(), hi = lo;
-      for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    Vec3 lo = in.mesh.V.front(), hi = lo;
+    for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    if (mode == Guide::Attractor)
       opt.guidance.attractors = {{.points = {0.5 * (lo + hi)}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
+    if (mode == Guide::GuideCurve) {
+      opt.field.guide_curves = {{lo, hi}};
+      opt.field.guide_radius = 0.1 * (hi - lo).norm();
     }
+    if (mode == Guide::Orientation) opt.field.orientation = Vec3(1, 0, 0);
     auto t0 = std::chrono::steady_clock::now();
     PipelineResult r = run_pipeline(in.mesh, opt);
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& s = r.statistics;
     const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
-    std::printf("| %s | %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
-                attractor ? "attractor" : "plain", s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
-                stage_seconds(r, {"validate", "guidance"}),
+    std::printf("| %s | %s | %d | %.1f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
+                kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
+                r.num_singularities, stage_seconds(r, {"validate", "guidance"}),
                 stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
                 stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
                 stage_seconds(r, {"measure"}), total);
@@ -498,17 +507,16 @@ void run_guidance_row(const Input& in, bool attractor) {
 }
 
 void print_guidance_table(const std::vector<Input>& inputs) {
-  std::printf("\n### Size guidance: plain vs. one attractor at the bbox centre (radius 0.3 x diagonal, factor 0.5; seconds)\n\n");
+  std::printf("\n### Guidance: plain vs. each control (attractor at the bbox centre, radius 0.3 x diagonal, factor 0.5; a guide "
+              "curve along the bbox diagonal, band 0.1 x diagonal; orientation along X; seconds)\n\n");
   if (inputs.empty()) {
     std::printf("(no shared meshes: nothing to compare)\n");
     return;
   }
-  std::printf("| mesh | run | #faces | hex %% | t_validate+guidance | t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const auto& in : inputs) {
-    run_guidance_row(in, false);
-    run_guidance_row(in, true);
-  }
+  std::printf("| mesh | run | #faces | hex %% | #sing | t_validate+guidance | t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& in : inputs)
+    for (Guide mode : {Guide::Plain, Guide::Attractor, Guide::GuideCurve, Guide::Orientation}) run_guidance_row(in, mode);
 }
 
 }  // namespace
