@@ -56,13 +56,15 @@ TEST(FeaturesGiven, InputPairsFollowTheWelds) {
   EXPECT_EQ(in.mesh.V[edges[0][0]], Vec3(3, 3, 0));
   EXPECT_EQ(in.mesh.V[edges[0][1]], Vec3(4, 3, 0));
   // Not adjacent; the same vertex twice (welded); out of range.
-  for (const auto& [pair, k] : std::vector<std::pair<std::array<int, 2>, int>>{
-           {{0, 11}, 1}, {{copy, 3 + 9 * 3}, 1}, {{0, 1000}, 1}, {{-1, 0}, 1}})
+  for (const auto& item : std::vector<std::pair<std::array<int, 2>, int>>{
+           {{0, 11}, 1}, {{copy, 3 + 9 * 3}, 1}, {{0, 1000}, 1}, {{-1, 0}, 1}}) {
+    const std::array<int, 2> pair = item.first;  // a plain local: lambdas cannot capture bindings in clang
     EXPECT_EQ(field_of([&] {
                 map_input_edges(in.mesh, in.topology, in.source_vertex, in.welded_onto, {{0, 1}, pair});
               }),
-              "params.feature_edges[" + std::to_string(k) + "]")
+              "params.feature_edges[" + std::to_string(item.second) + "]")
         << pair[0] << " " << pair[1];
+  }
 }
 
 TEST(FeaturesGiven, PolylinesSnapAndRunAlongTheNearestEdges) {
