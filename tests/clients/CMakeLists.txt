@@ -24,7 +24,9 @@ add_test(NAME clients_viewer_fabrication COMMAND ${DUPIN_BASH} ${CMAKE_CURRENT_S
   viewer_fabrication_e2e.mjs)
 set_tests_properties(clients_python clients_python_fabrication clients_grasshopper clients_js clients_js_fabrication clients_curl clients_viewer clients_viewer_fabrication PROPERTIES
   ENVIRONMENT "${_env}" TIMEOUT 300)
-# both build clients/viewer/dist
-set_tests_properties(clients_viewer clients_viewer_fabrication PROPERTIES RESOURCE_LOCK viewer_dist)
+# both build clients/viewer/dist; the viewer copies clients/js/src, and each JS test's `npm ci`
+# wipes and refills clients/js/node_modules under the other's feet: one at a time
+set_tests_properties(clients_viewer clients_viewer_fabrication PROPERTIES RESOURCE_LOCK "viewer_dist;js_node_modules")
+set_tests_properties(clients_js clients_js_fabrication PROPERTIES RESOURCE_LOCK js_node_modules)
 set_property(TEST clients_viewer APPEND PROPERTY ENVIRONMENT
   "DUPIN_VIEWER_SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/viewer-e2e.png")
