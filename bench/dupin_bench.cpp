@@ -385,33 +385,53 @@ void run_row(const std::string& name, const char* label, const std::function<voi
   if (!WIFEXITED(status)) std::printf("| %s | %s | crashed |\n", name.c_str(), label);
 }
 
+// A whole pipeline on `in` and its wall time (seconds).
+std::pair<PipelineResult, double> timed_run(const Input& in, const PipelineOptions& opt) {
+  auto t0 = std::chrono::steady_clock::now();
+  PipelineResult r = run_pipeline(in.mesh, opt);
+  return {std::move(r), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
+// Hexagons among all faces and degree-3 nodes among the interior ones, percent.
+double hex_percent(const MeshStatistics& s) {
+  const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+  return 100.0 * hex / std::max(1, s.structure.num_faces);
+}
+double degree3_percent(const MeshStatistics& s) {
+  int interior = 0, deg3 = 0;
+  for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
+  return 100.0 * deg3 / std::max(1, interior);
+}
+
+// The generated shapes with creases: the folded plate at three angles, the open box, the cube,
+// the L roof.
+std::vector<Input> creased_shapes() {
+  std::vector<Input> out;
+  for (double angle : {30.0, 60.0, 90.0})
+    out.push_back({"gen:folded_plate " + std::to_string(int(angle)) + "°", to_poly_mesh(make_folded_plate(1, 40, angle))});
+  out.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
+  out.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
+  out.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  return out;
+}
+
 // Feature curves on and off, from one run: the generated creased shapes (folded plate at three
 // angles, box, cube, L roof) and every other input, each row a whole pipeline in its own process.
 void run_features_row(const Input& in, bool features) {
   run_row(in.name, features ? "on" : "off", [&] {
     PipelineOptions opt;
     opt.features.detect = features;
-    auto t0 = std::chrono::steady_clock::now();
-    PipelineResult r = run_pipeline(in.mesh, opt);
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto [r, total] = timed_run(in, opt);
     const auto& s = r.statistics;
-    int interior = 0, deg3 = 0;
-    for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
-    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
     std::printf("| %s | %s | %d | %d | %d | %.1f | %.1f | %d | %.4f | %.4f | %.1f | %.3f |\n", in.name.c_str(),
-                features ? "on" : "off", r.features.edges, r.features.chains, s.structure.num_faces,
-                100.0 * hex / std::max(1, s.structure.num_faces), 100.0 * deg3 / std::max(1, interior),
-                r.num_singularities, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, total);
+                features ? "on" : "off", r.features.edges, r.features.chains, s.structure.num_faces, hex_percent(s),
+                degree3_percent(s), r.num_singularities, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within,
+                total);
   });
 }
 
 void print_features_table(const std::vector<Input>& inputs) {
-  std::vector<Input> all;
-  for (double angle : {30.0, 60.0, 90.0})
-    all.push_back({"gen:folded_plate " + std::to_string(int(angle)) + "°", to_poly_mesh(make_folded_plate(1, 40, angle))});
-  all.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
-  all.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
-  all.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  std::vector<Input> all = creased_shapes();
   for (const auto& in : inputs)
     if (in.name.rfind("gen:folded_plate", 0) != 0 && in.name != "gen:box" && in.name != "gen:cube" && in.name != "gen:l_roof")
       all.push_back(in);
@@ -434,28 +454,18 @@ void run_alignment_row(const Input& in, Alignment mode) {
     PipelineOptions opt;
     opt.field.align_features = mode == Alignment::Features;
     opt.field.align_boundary = mode == Alignment::Boundary;
-    auto t0 = std::chrono::steady_clock::now();
-    PipelineResult r = run_pipeline(in.mesh, opt);
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto [r, total] = timed_run(in, opt);
     const auto& s = r.statistics;
-    int interior = 0, deg3 = 0;
-    for (auto& [d, n] : s.structure.interior_vertices_by_degree) interior += n, deg3 += d == 3 ? n : 0;
-    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
     const auto& b = s.boundary_cells;
     std::printf("| %s | %s | %d | %.1f | %.1f | %d | %d | %.2f | %.2f | %d | %d | %.4f | %.1f | %.3f |\n", in.name.c_str(),
-                kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
-                100.0 * deg3 / std::max(1, interior), r.num_singularities, b.count, b.fraction_min, b.fraction_median,
-                b.below_40_percent, b.distinct_shapes, s.distance.max, 100.0 * r.flatness.fraction_within, total);
+                kNames[int(mode)], s.structure.num_faces, hex_percent(s), degree3_percent(s), r.num_singularities, b.count,
+                b.fraction_min, b.fraction_median, b.below_40_percent, b.distinct_shapes, s.distance.max,
+                100.0 * r.flatness.fraction_within, total);
   });
 }
 
 void print_alignment_table(const std::vector<Input>& inputs) {
-  std::vector<Input> creased;
-  for (double angle : {30.0, 60.0, 90.0})
-    creased.push_back({"gen:folded_plate " + std::to_string(int(angle)) + "°", to_poly_mesh(make_folded_plate(1, 40, angle))});
-  creased.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
-  creased.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
-  creased.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  const std::vector<Input> creased = creased_shapes();
   std::printf("\n### Rows along creases and boundaries vs. plain (distances in %% of the bbox diagonal; boundary-cell "
               "area as a fraction of the median interior hexagon)\n\n");
   std::printf("| mesh | run | #faces | hex %% | deg-3 %% | #sing | boundary cells | min area | median area | below 40 %% | "
@@ -492,14 +502,10 @@ void run_guidance_row(const Input& in, Guide mode) {
       opt.field.guide_radius = 0.1 * (hi - lo).norm();
     }
     if (mode == Guide::Orientation) opt.field.orientation = Vec3(1, 0, 0);
-    auto t0 = std::chrono::steady_clock::now();
-    PipelineResult r = run_pipeline(in.mesh, opt);
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto& s = r.statistics;
-    const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
+    const auto [r, total] = timed_run(in, opt);
     std::printf("| %s | %s | %d | %.1f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
-                kNames[int(mode)], s.structure.num_faces, 100.0 * hex / std::max(1, s.structure.num_faces),
-                r.num_singularities, stage_seconds(r, {"validate", "guidance"}),
+                kNames[int(mode)], r.statistics.structure.num_faces, hex_percent(r.statistics), r.num_singularities,
+                stage_seconds(r, {"validate", "guidance"}),
                 stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
                 stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
                 stage_seconds(r, {"measure"}), total);
