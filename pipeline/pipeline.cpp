@@ -146,12 +146,13 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
+  const FieldOptions field_opt = field_options(opt.field, t);
   auto field = stage("field", [&] {
-    FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_options(opt.field, t));
-    add_guide_constraints(m, metric, opt.field, features_opt.cell_size, constraints);
-    return compute_rosy_field(m, t, metric, shape, curvature.face_class, opt.field, cancel, progress, &constraints);
+    FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_opt);
+    add_guide_constraints(m, metric, field_opt, features_opt.cell_size, constraints);
+    return compute_rosy_field(m, t, metric, shape, curvature.face_class, field_opt, cancel, progress, &constraints);
   });
-  const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_options(opt.field, t));
+  const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_opt);
   auto param = stage("param", [&] {
     return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel, progress, &line_edges);
   });
@@ -159,8 +160,8 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
     warnings.push_back("param: " + std::to_string(param.report.flipped_triangles) +
                        " triangles have a flipped parametrization");
   ExtractOptions extract_opt = opt.extract;
-  extract_opt.feature_tips = opt.field.align_features;
-  extract_opt.boundary_tips = field_options(opt.field, t).align_boundary;
+  extract_opt.feature_tips = field_opt.align_features;
+  extract_opt.boundary_tips = field_opt.align_boundary;
   auto hex = stage("extract", [&] { return extract_hex_mesh(m, t, curvature, param, extract_opt, cancel, progress, &features); });
 
   ComponentOutput out;
