@@ -200,7 +200,7 @@ const std::vector<Entry>& entries() {
                  [](const PipelineOptions& o) { return nlohmann::json(o.compute_distance); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.compute_distance = v.get<bool>(); }});
     t.push_back(boolean("detect_features", "treat edges sharper than feature_angle as creases: cells are split along them, panels never bend over them, vertices on them stay on them", &P::features, &FeatureOptions::detect));
-    t.push_back(number(&P::features, &FeatureOptions::angle_deg, "an edge whose faces' normals differ by more than this many degrees is a crease (with detect_features)"));
+    t.push_back(number(&P::features, &FeatureOptions::angle_deg, "an edge whose faces' normals differ by this many degrees (half a degree less counts: a fold drawn at exactly this angle is found) is a crease, and edges continuing a crease join it from 3/4 of this angle (with detect_features)"));
     t.push_back(boolean("align_features", "rows of cells run along the feature curves (the field's lattice axis is held to them), so the cells beside a crease are cut alike", &P::field, &FieldOptions::align_features));
     t.push_back(boolean("align_boundary", "rows of cells run along the boundary of an open mesh (the field's lattice axis is held to it), so the boundary cells repeat a few shapes", &P::field, &FieldOptions::align_boundary));
     t.push_back({{"feature_edges", "array", {}, 0, 0, false, false, {},

@@ -59,6 +59,20 @@ TEST(Features, FoldedPlateHasOneStraightChainAndAngleThreshold) {
   }
 }
 
+TEST(Features, FoldAtExactlyTheFeatureAngleIsFoundWholeByDefault) {
+  // The 30° fold bends by 30° only where it crosses the plate's ridge (y = 0) and by 28.8° at its
+  // ends (the sides' slope across it): the default 30° finds it, from end to end.
+  for (int n : {20, 40}) {
+    const TriMesh m = make_folded_plate(1, n, 30);
+    const FeatureCurves fc = detect(m);
+    ASSERT_EQ(fc.chains.size(), 1u) << n;
+    EXPECT_EQ(fc.num_feature_edges, n) << n;
+    EXPECT_NEAR(feature_length(m, fc), 2.0296, 1e-3) << n;  // the arc of z = 0.15 y² over [-1, 1]
+  }
+  // A fold of 29° is not one at 30°, however long.
+  EXPECT_TRUE(detect(make_folded_plate(1, 40, 29)).empty());
+}
+
 TEST(Features, SmoothShapesHaveNone) {
   EXPECT_TRUE(detect(generate_shape("sphere")).empty());
   EXPECT_TRUE(detect(generate_shape("roof")).empty());

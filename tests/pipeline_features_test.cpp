@@ -147,9 +147,7 @@ TEST(PipelineFeatures, LShapedRoofValleysAndRidges) {
 TEST(PipelineFeatures, FoldedPlateNoFaceStraddlesTheFold) {
   for (double angle : {30.0, 60.0, 90.0}) {
     const TriMesh in = make_folded_plate(1, 40, angle);
-    PipelineOptions opt;
-    opt.features.angle_deg = std::min(30.0, angle - 5);
-    const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
+    const PipelineResult r = run_pipeline(to_poly_mesh(in), PipelineOptions{});  // 30° found by default
     const double eps = 1e-6 * bbox_diagonal(in.V);
     // The fold is a parabola (z = 0.15 y² on x = 0): the output follows it with chords between the
     // cells' crossings, a sagitta of about 1e-4 of the diagonal.

@@ -12,6 +12,12 @@
 namespace dupin {
 namespace {
 
+// A fold drawn at exactly the feature angle counts: its tessellation rounds the angle either way.
+constexpr double kAngleAllowance = 0.5;  // degrees
+// Edges that continue a detected crease join it when they bend by this fraction of the feature
+// angle and stand out from their neighbours as much (hysteresis, as in Canny's edge detector).
+constexpr double kContinuationFraction = 0.75;
+
 int edge_between(const TriMesh& m, const TriTopology& t, int a, int b) {
   if (a < 0 || a >= m.num_vertices() || b < 0 || b >= m.num_vertices() || t.vertex_halfedge[a] < 0) return -1;
   for (int h : outgoing_halfedges(m, t, a)) {
@@ -114,8 +120,7 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
     // A crease stands out from the surface next to it: from the smooth edges of its two triangles,
     // and from the edges beside it (parallel, one triangle over), which on a coarse smooth surface
     // or a scan bend almost as much. Edges continuing it (sharing a vertex) are the crease itself.
-    for (int e = 0; e < ne; ++e) {
-      if (!(angle[e] > opt.angle_deg)) continue;
+    auto stands_out = [&](int e) {
       const int h0 = t.edge_halfedges[e][0];
       const int a = tail_vertex(m, h0), b = head_vertex(m, h0);
       const Vec3 dir = (m.V[b] - m.V[a]).normalized();
@@ -135,7 +140,26 @@ FeatureCurves detect_feature_curves(const TriMesh& m, const TriTopology& t, cons
           }
         }
       }
-      if (angle[e] >= opt.min_contrast * neighbours) fc.is_feature_edge[e] = 1, ++fc.num_detected;
+      return angle[e] >= opt.min_contrast * neighbours;
+    };
+    std::vector<int> frontier;
+    auto mark = [&](int e) {
+      fc.is_feature_edge[e] = 1, ++fc.num_detected;
+      const int h = t.edge_halfedges[e][0];
+      frontier.push_back(tail_vertex(m, h)), frontier.push_back(head_vertex(m, h));
+    };
+    for (int e = 0; e < ne; ++e)
+      if (angle[e] >= opt.angle_deg - kAngleAllowance && stands_out(e)) mark(e);
+    // Hysteresis: a fold across a curved plate is sharpest at one point and a little less sharp
+    // along the rest; the edges continuing a crease need only a fraction of the angle.
+    const double continuation = kContinuationFraction * opt.angle_deg;
+    while (!frontier.empty()) {
+      const int v = frontier.back();
+      frontier.pop_back();
+      if (t.vertex_halfedge[v] < 0) continue;
+      for (int h : outgoing_halfedges(m, t, v))
+        for (int e : {t.edge_of[h], t.edge_of[prev_halfedge(h)]})
+          if (!fc.is_feature_edge[e] && angle[e] >= continuation && stands_out(e)) mark(e);
     }
   }
   for (size_t i = 0; i < opt.edges.size(); ++i) {

@@ -1,4 +1,4 @@
-// Stage 1b: feature curves — the creases of the input (edges whose dihedral angle exceeds the
+// Stage 1b: feature curves — the creases of the input (edges whose dihedral angle reaches the
 // feature angle) and the edges a user names, joined into chains between corners. Later stages
 // read them: curvature takes no crease curvature from them (each side keeps its own shape),
 // extraction splits the cells they cross (so every feature edge is covered by output edges and no
@@ -15,7 +15,10 @@ namespace dupin {
 
 struct FeatureOptions {
   bool detect = true;            //!< creases from the dihedral angle (false: only `edges`)
-  double angle_deg = 30;         //!< an interior edge whose faces' normals differ by more ...
+  //! An interior edge whose faces' normals differ by this much (less half a degree, so that a
+  //! fold drawn at exactly this angle counts) ... Edges continuing a crease join it from 3/4 of
+  //! the angle on (a fold across a curved plate is sharpest at one point).
+  double angle_deg = 30;
   double corner_angle_deg = 30;  //!< a chain vertex turning by more than this is a corner
   //! ... and bends at least this many times more than the smooth edges of its two triangles: a
   //! design crease stands out from its neighbours (a box edge: 90° next to 0°), while a coarse
