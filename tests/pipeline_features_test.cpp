@@ -159,9 +159,9 @@ TEST(PipelineFeatures, FoldedPlateNoFaceStraddlesTheFold) {
       straddling += neg && pos;
     }
     EXPECT_EQ(straddling, 0) << angle;
-    // At 90° one small quad where the curved fold meets the boundary stays at 1.4 × the
-    // tolerance (and is listed in the warnings); every other face is flat to it.
-    EXPECT_LE(r.flatness.faces_above, angle < 90 ? 0 : 1) << angle;
+    // Every face flat to the tolerance, the thin quads beside the fold and the nearly degenerate
+    // boundary cells too (features are no excuse for bent panels).
+    EXPECT_EQ(r.flatness.faces_above, 0) << angle;
     EXPECT_LE(r.statistics.distance.max, 0.5) << angle;
     // Mostly hexagons still.
     EXPECT_GT(r.statistics.structure.faces_by_degree.at(6), 0.8 * r.statistics.structure.num_faces) << angle;

@@ -418,11 +418,15 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
         vertices_near_hot_faces(mesh, worst > kMargin ? face_ratio : face_excess, worst > kMargin ? kMargin : 1.0);
     if (!moving.empty() || !moving_all) gn.select_unknowns(moving.empty() ? nullptr : &moving);
     moving_all = moving.empty();
-    // A worst face that stopped improving will not: stop (unless held vertices are still
-    // gaining weight, which changes the next steps).
+    // When the last kWindow steps brought no worst face below the best one before them, they
+    // will not: stop (unless held vertices are still gaining weight, which changes the next
+    // steps). Gauss–Newton is not monotone, so a step that sets one face back does not stop it.
     constexpr int kWindow = 4;
     const size_t k = worst_history.size();
-    if (worst > kMargin && held == 0 && k > kWindow && worst_history[k - 1] > 0.99 * worst_history[k - 1 - kWindow]) break;
+    if (worst > kMargin && held == 0 && k > kWindow &&
+        *std::min_element(worst_history.end() - kWindow, worst_history.end()) >
+            0.99 * *std::min_element(worst_history.begin(), worst_history.end() - kWindow))
+      break;
   }
   if (!(worst == best && excess == best_excess)) mesh.V = best_positions;
   gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
