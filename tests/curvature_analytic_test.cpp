@@ -430,5 +430,49 @@ TEST(CurvatureErrors, CancelAndBadOptions) {
   EXPECT_THROW(compute_curvature(m, t, {.radius = 0}), InvalidInput);
 }
 
+
+// A crease between a flat side (z = −x) and a curved one (z = x + x²/2): cut open along the
+// crease, each side keeps its own curvature. The flat side has none at all, even next to the
+// crease (a ball reaching across would give it the other side's bending), and the curved side
+// has the curvature of its own surface up to the crease (a ball reaching across would average
+// in the flat side's zero).
+TEST(CurvatureFeatures, EachSideOfACreaseKeepsItsOwnCurvature) {
+  TriMesh m = make_folded_plate(1, 40, 90);
+  for (auto& p : m.V) p.z() = p.x() < 0 ? -p.x() : p.x() + 0.5 * p.x() * p.x();
+  const TriTopology t = build_topology(m);
+  std::vector<uint8_t> crease(t.num_edges(), 0);
+  int creases = 0;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const int h = t.edge_halfedges[e][0];
+    if (m.V[tail_vertex(m, h)].x() == 0 && m.V[head_vertex(m, h)].x() == 0) crease[e] = 1, ++creases;
+  }
+  ASSERT_EQ(creases, 40);
+  const CurvatureResult c = compute_curvature(m, t, {}, nullptr, &crease);
+  expect_well_formed(m, c);
+  const double h = 2.0 / 40;
+  int near_flat = 0, near_curved = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec3 x = centroid(m, f);
+    if (touches_boundary(m, t, f) || std::abs(x.y()) > 0.8) continue;
+    if (x.x() < 0) {
+      EXPECT_NEAR(c.k_max[f], 0.0, 1e-9) << x.transpose();
+      EXPECT_NEAR(c.k_min[f], 0.0, 1e-9) << x.transpose();
+      near_flat += x.x() > -3 * h;
+    } else if (x.x() < 3 * h) {
+      // z'' / (1 + z'²)^{3/2} across the crease direction; none along it. The crease row is
+      // 27 % low, as beside any open edge parallel to the bending (that edge carries none); a
+      // ball reaching across the crease made it 74 % low.
+      const double slope = 1 + x.x(), k = 1 / std::pow(1 + slope * slope, 1.5);
+      const double k_across = std::max(std::abs(c.k_min[f]), std::abs(c.k_max[f]));
+      EXPECT_GT(k_across, 0.7 * k) << x.transpose();
+      EXPECT_LT(k_across, 1.1 * k) << x.transpose();
+      EXPECT_LT(std::min(std::abs(c.k_min[f]), std::abs(c.k_max[f])), 0.2 * k) << x.transpose();
+      ++near_curved;
+    }
+  }
+  EXPECT_GT(near_flat, 50);
+  EXPECT_GT(near_curved, 50);
+}
+
 }  // namespace
 }  // namespace dupin

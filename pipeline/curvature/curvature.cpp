@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <string>
 
 #include "core/errors.h"
@@ -88,8 +89,7 @@ struct SweepGraph {
 
 // Edge data and the vertex → (neighbour, edge) adjacency, then the renumbered sweep graph.
 SweepGraph build_sweep_graph(const TriMesh& m, const TriTopology& t, const std::vector<Vec3>& fn,
-                             const std::vector<double>& fa, const std::vector<Vec3>& vertex_normal,
-                             const std::vector<uint8_t>* feature_edge) {
+                             const std::vector<double>& fa, const std::vector<Vec3>& vertex_normal) {
   const int nv = m.num_vertices(), ne = t.num_edges();
   std::vector<EdgeData> E(ne);
   std::vector<std::array<int, 2>> ends(ne);
@@ -115,7 +115,7 @@ SweepGraph build_sweep_graph(const TriMesh& m, const TriTopology& t, const std::
       double beta = std::atan2(n1.cross(n2).norm(), n1.dot(n2));
       const Vec3 far2 = m.V[m.F[f2][(corner_of(g) + 2) % 3]];
       if ((far2 - m.V[a]).dot(n1) > 0) beta = -beta;
-      d.s = feature_edge && (*feature_edge)[e] ? 0.0 : beta * len;  // a feature: no crease curvature
+      d.s = beta * len;
       const Vec3 ns = n1 + n2;
       if (ns.norm() > 1e-12) d.n = ns.normalized();
     }
@@ -297,13 +297,58 @@ void classify_faces(const CurvatureOptions& opt, CurvatureResult& res) {
   }
 }
 
-}  // namespace
 
-CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
-                                  const CurvatureOptions& opt, const CancelToken* cancel,
-                                  const std::vector<uint8_t>* feature_edge) {
+// The mesh cut open along the feature edges: a crease vertex gets one copy per side (per fan of
+// faces between two creases), so that the ball sweep never reaches across a crease and each side
+// has its own normal there; a crease that ends inside the surface stays joined at its end, where
+// the ball may go round it. Corners of a vertex joined by a smooth edge share a copy.
+struct CutMesh {
+  TriMesh mesh;
+  std::vector<int> source;  // cut vertex → input vertex (the first copy keeps the input's id)
+};
+
+CutMesh cut_along_features(const TriMesh& m, const TriTopology& t, const std::vector<uint8_t>& feature_edge) {
+  const int nh = 3 * m.num_faces();
+  std::vector<int> parent(nh);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int h) {
+    while (parent[h] != h) h = parent[h] = parent[parent[h]];
+    return h;
+  };
+  auto unite = [&](int a, int b) { parent[find(a)] = find(b); };
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const auto [h, g] = t.edge_halfedges[e];
+    if (g < 0 || feature_edge[e]) continue;
+    unite(h, next_halfedge(g));  // the tail of h, in both faces
+    unite(next_halfedge(h), g);  // the head of h, in both faces
+  }
+  CutMesh cut;
+  cut.mesh = m;
+  cut.source.resize(m.num_vertices());
+  std::iota(cut.source.begin(), cut.source.end(), 0);
+  std::vector<int> copy_of(nh, -1);
+  std::vector<uint8_t> taken(m.num_vertices(), 0);
+  for (int h = 0; h < nh; ++h) {
+    const int root = find(h), v = m.F[face_of(h)][corner_of(h)];
+    if (copy_of[root] < 0) {
+      if (!taken[v]) {
+        taken[v] = 1;
+        copy_of[root] = v;
+      } else {
+        copy_of[root] = cut.mesh.num_vertices();
+        cut.mesh.V.push_back(m.V[v]);
+        cut.source.push_back(v);
+      }
+    }
+    cut.mesh.F[face_of(h)][corner_of(h)] = copy_of[root];
+  }
+  return cut;
+}
+
+// Every stage of the analysis on one (possibly cut) mesh; `R` is the ball radius.
+CurvatureResult curvature_of(const TriMesh& m, const TriTopology& t, const CurvatureOptions& opt, double R,
+                             const CancelToken* cancel) {
   const int nv = m.num_vertices(), nf = m.num_faces();
-  check_options(opt);
   CurvatureResult res;
   res.vertex_shape_operator.assign(nv, Eigen::Matrix3d::Zero());
   res.vertex_normal.assign(nv, Vec3::Zero());
@@ -314,8 +359,8 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
   res.face_class.assign(nf, CurvatureClass::Planar);
   res.highly_curved.assign(nf, 0);
   res.rho.assign(nf, 0.0);
+  res.ball_radius = R;
   if (nf == 0) return res;
-
   std::vector<Vec3> fn(nf);
   std::vector<double> fa(nf);
   for (int f = 0; f < nf; ++f) {
@@ -323,15 +368,30 @@ CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
     fa[f] = face_area(m, f);
   }
   angle_weighted_normals(m, fn, res.vertex_normal);
-  const SweepGraph G = build_sweep_graph(m, t, fn, fa, res.vertex_normal, feature_edge);
-
-  const double mel = mean_edge_length(m);
-  if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");
-  const double R = opt.radius * mel, R2 = R * R;
-  res.ball_radius = R;
-  sweep_shape_operators(G, t.num_edges(), R2, cancel, res.vertex_shape_operator);
+  const SweepGraph G = build_sweep_graph(m, t, fn, fa, res.vertex_normal);
+  sweep_shape_operators(G, t.num_edges(), R * R, cancel, res.vertex_shape_operator);
   face_curvatures(m, res);
   classify_faces(opt, res);
+  return res;
+}
+
+}  // namespace
+
+CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
+                                  const CurvatureOptions& opt, const CancelToken* cancel,
+                                  const std::vector<uint8_t>* feature_edge) {
+  check_options(opt);
+  if (m.num_faces() == 0) return curvature_of(m, t, opt, 0, cancel);
+  const double mel = mean_edge_length(m);
+  if (!(mel > 0)) throw InvalidInput("curvature: mesh has zero mean edge length");
+  const double R = opt.radius * mel;
+  if (!feature_edge || std::find(feature_edge->begin(), feature_edge->end(), 1) == feature_edge->end())
+    return curvature_of(m, t, opt, R, cancel);
+  const CutMesh cut = cut_along_features(m, t, *feature_edge);
+  CurvatureResult res = curvature_of(cut.mesh, build_topology(cut.mesh), opt, R, cancel);
+  // Faces keep their ids; a crease vertex reports the side of its first copy.
+  res.vertex_shape_operator.resize(m.num_vertices());
+  res.vertex_normal.resize(m.num_vertices());
   return res;
 }
 

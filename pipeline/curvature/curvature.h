@@ -86,7 +86,10 @@ struct CurvatureResult {
 //! their corners' S, restricted to the face plane. At open edges the ball is cut by the boundary
 //! and normalised by the area it covers (boundary edges bring area, no curvature).
 //! Edges marked in `feature_edge` (#E, features/features.h) are creases between two surfaces:
-//! they add no curvature (as boundary edges), so each side keeps the curvature of its own shape.
+//! the mesh is cut open along them, so they are boundary edges to the sweep (area, no curvature),
+//! no ball reaches across one and each side has its own vertex normals: each side keeps the
+//! curvature of its own shape. A crease vertex's entry in the per-vertex outputs is its first
+//! face's side.
 //! Throws InvalidInput for radius ≤ 0 or zero mean edge length, Cancelled via `cancel`.
 CurvatureResult compute_curvature(const TriMesh& m, const TriTopology& t,
                                   const CurvatureOptions& opt = {},

@@ -13,13 +13,19 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <vector>
 
 #include "core/errors.h"
 
 namespace dupin::planarize_detail {
 namespace {
+// A polyline turning by more than this at a vertex has a corner there (the features stage's
+// corner angle).
+constexpr double kMaxTurnDegrees = 30;
+
 using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Triangle = K::Triangle_3;
@@ -63,7 +69,61 @@ struct SurfaceProjector::Impl {
   std::vector<int> ring_begin, ring;              // CSR: triangles sharing a vertex with each one
   ClosestTree<Triangle, CGAL::AABB_triangle_primitive> triangles;
   ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
+  //! Per segment, the segment continuing it across each end: -1 where the polyline ends, meets
+  //! another one (a crease reaching the boundary) or turns by more than kMaxTurn (a corner).
+  std::vector<std::array<int, 2>> continues;
+
+  void link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends);
+  Vec3 walk_segments(const Vec3& p, ClosestHint& hint) const;
 };
+
+void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends) {
+  const double cos_max_turn = std::cos(kMaxTurnDegrees * std::numbers::pi / 180.0);
+  std::map<int, std::vector<int>> at;  // polyline vertex → segments ending there
+  for (int i = 0; i < int(ends.size()); ++i)
+    for (int v : ends[i]) at[v].push_back(i);
+  continues.assign(ends.size(), {-1, -1});
+  for (int i = 0; i < int(ends.size()); ++i)
+    for (int k = 0; k < 2; ++k) {
+      const int v = ends[i][k];
+      const auto& s = at[v];
+      if (s.size() != 2) continue;
+      const int j = s[0] == i ? s[1] : s[0];
+      const int before = ends[i][1 - k], after = ends[j][0] == v ? ends[j][1] : ends[j][0];
+      const Vec3 in = (points[v] - points[before]).normalized(), out = (points[after] - points[v]).normalized();
+      if (in.dot(out) >= cos_max_turn) continues[i][k] = j;
+    }
+}
+
+// From the hint's segment along its own polyline while a neighbour is closer: a vertex near a
+// crease meeting the boundary stays on its own line instead of jumping to the other one
+// whenever that is a little closer, and one beside a corner does not slide round it (onto the
+// next side, past the vertex held at the corner).
+Vec3 SurfaceProjector::Impl::walk_segments(const Vec3& p, ClosestHint& hint) const {
+  auto closest_on = [&](int i) {
+    const Vec3 a = to_vec(segments.primitives[i].source()), b = to_vec(segments.primitives[i].target());
+    const Vec3 d = b - a;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return Vec3(a + t * d);
+  };
+  int s = hint.primitive;
+  Vec3 best = closest_on(s);
+  double best_d = (p - best).squaredNorm();
+  for (int step = 0; step < 1000; ++step) {
+    int next = -1;
+    for (int n : continues[s]) {
+      if (n < 0) continue;
+      const Vec3 q = closest_on(n);
+      if (const double d = (p - q).squaredNorm(); d < best_d) best_d = d, best = q, next = n;
+    }
+    if (next < 0) break;
+    s = next;
+  }
+  hint.point = best;
+  hint.primitive = s;
+  return best;
+}
 
 SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::array<int, 2>>& feature_edges)
     : impl_(std::make_unique<Impl>()) {
@@ -109,13 +169,19 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       int a = t[i], b = t[(i + 1) % 3];
       ++count[{std::min(a, b), std::max(a, b)}];
     }
+  std::vector<std::array<int, 2>> ends;
   for (const auto& [e, c] : count)
-    if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0)
+    if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0) {
       I.segments.primitives.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
+      ends.push_back({e.first, e.second});
+    }
   for (const auto& [a, b] : feature_edges)
-    if (a >= 0 && b >= 0 && a < m.num_vertices() && b < m.num_vertices() && (m.V[a] - m.V[b]).squaredNorm() > 0)
+    if (a >= 0 && b >= 0 && a < m.num_vertices() && b < m.num_vertices() && (m.V[a] - m.V[b]).squaredNorm() > 0) {
       I.segments.primitives.emplace_back(to_point(m.V[a]), to_point(m.V[b]));
+      ends.push_back({a, b});
+    }
   if (!I.segments.primitives.empty()) I.segments.build();
+  I.link_segments(m.V, ends);
 }
 
 SurfaceProjector::~SurfaceProjector() = default;
@@ -154,6 +220,7 @@ Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool
 }
 
 Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) const {
+  if (hint.primitive >= 0) return impl_->walk_segments(p, hint);
   return impl_->segments.closest(p, hint);
 }
 

@@ -364,10 +364,17 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   double excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
+  auto count_above = [&] { return int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; })); };
+  int above = count_above();
   std::vector<double> worst_history{worst};
-  // Gauss–Newton is not monotone far from a solution: the stage returns the flattest iterate
-  // (among those within the margin, the one best in the paper measure).
+  std::vector<int> above_history{above};
+  // Gauss–Newton is not monotone far from a solution: the stage returns the iterate with the
+  // fewest faces above the tolerance, among those the flattest (among those within the margin,
+  // the one best in the paper measure). One face that a step sets back (where a crease meets
+  // the boundary, say) must not cost the hundreds that it flattened.
   double best = worst, best_excess = excess;
+  int best_above = above;
+  bool at_best = true;
   std::vector<Vec3> best_positions = mesh.V;
   FacePlanes best_planes;
   if (planes) gn.planes(best_planes);
@@ -403,12 +410,17 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
     }
     worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
     excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
+    above = count_above();
     worst_history.push_back(worst);
+    above_history.push_back(above);
     if (on_iteration) on_iteration(rep.iterations, worst);
-    const bool better = best > kMargin ? worst < best : (worst <= kMargin && excess < best_excess);
+    const bool better = best > kMargin ? above < best_above || (above == best_above && worst < best)
+                                       : (worst <= kMargin && excess < best_excess);
+    at_best = better;
     if (better) {
       best = worst;
       best_excess = excess;
+      best_above = above;
       best_positions = mesh.V;
       if (planes) gn.planes(best_planes);
     }
@@ -418,17 +430,19 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
         vertices_near_hot_faces(mesh, worst > kMargin ? face_ratio : face_excess, worst > kMargin ? kMargin : 1.0);
     if (!moving.empty() || !moving_all) gn.select_unknowns(moving.empty() ? nullptr : &moving);
     moving_all = moving.empty();
-    // When the last kWindow steps brought no worst face below the best one before them, they
-    // will not: stop (unless held vertices are still gaining weight, which changes the next
-    // steps). Gauss–Newton is not monotone, so a step that sets one face back does not stop it.
+    // When the last kWindow steps brought neither the worst face below the best one before
+    // them nor fewer faces above the tolerance, they will not: stop (unless held vertices are
+    // still gaining weight, which changes the next steps). Gauss–Newton is not monotone, so a
+    // step that sets one face back does not stop it.
     constexpr int kWindow = 4;
     const size_t k = worst_history.size();
-    if (worst > kMargin && held == 0 && k > kWindow &&
-        *std::min_element(worst_history.end() - kWindow, worst_history.end()) >
-            0.99 * *std::min_element(worst_history.begin(), worst_history.end() - kWindow))
+    auto window_min = [&](const auto& h) { return *std::min_element(h.end() - kWindow, h.end()); };
+    auto before_min = [&](const auto& h) { return *std::min_element(h.begin(), h.end() - kWindow); };
+    if (worst > kMargin && held == 0 && k > kWindow && window_min(worst_history) > 0.99 * before_min(worst_history) &&
+        window_min(above_history) >= before_min(above_history))
       break;
   }
-  if (!(worst == best && excess == best_excess)) mesh.V = best_positions;
+  if (!at_best) mesh.V = best_positions;
   gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
   rep.faces_above_tolerance = int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; }));
   rep.converged = rep.faces_above_tolerance == 0;

@@ -1,0 +1,65 @@
+// Closest points on the boundary and feature polylines (planarize/closest.h): with a hint, a
+// vertex stays on its own run of the polyline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "generate/generators.h"
+#include "planarize/closest.h"
+
+namespace dupin::planarize_detail {
+namespace {
+
+TriMesh flat_square() {  // [-1, 1]² in z = 0, boundary a square
+  TriMesh m = make_folded_plate(1.0, 8, 90);  // a grid with a row of vertices on x = 0
+  for (auto& p : m.V) p.z() = 0;
+  return m;
+}
+
+TEST(SurfaceProjectorBoundary, AVertexDoesNotSlideRoundACorner) {
+  const SurfaceProjector projector(flat_square());
+  ASSERT_TRUE(projector.has_boundary());
+  ClosestHint hint;
+  EXPECT_NEAR((projector.closest_on_boundary(Vec3(0.9, -1.05, 0), hint) - Vec3(0.9, -1, 0)).norm(), 0, 1e-12);
+  // Past the corner (1, -1) the right side is closer (0.2 away), but the vertex came along the
+  // bottom side: it stops at the corner.
+  const Vec3 p(1.2, -0.9, 0);
+  EXPECT_NEAR((projector.closest_on_boundary(p, hint) - Vec3(1, -1, 0)).norm(), 0, 1e-12);
+  // Without a hint the nearest side wins.
+  ClosestHint fresh;
+  EXPECT_NEAR((projector.closest_on_boundary(p, fresh) - Vec3(1, -0.9, 0)).norm(), 0, 1e-12);
+}
+
+TEST(SurfaceProjectorBoundary, AVertexFollowsASmoothBoundaryAnyDistance) {
+  const SurfaceProjector projector(make_disk(1.0, 16));
+  ClosestHint hint;
+  const Vec3 start = projector.closest_on_boundary(Vec3(1.1, 0, 0), hint);
+  EXPECT_NEAR(start.norm(), 1.0, 1e-9);
+  // A quarter turn away, over many short segments that turn a little each: the walk follows.
+  const double a = 0.5 * std::numbers::pi;
+  const Vec3 q = projector.closest_on_boundary(Vec3(1.1 * std::cos(a), 1.1 * std::sin(a), 0), hint);
+  EXPECT_NEAR(q.x(), 0, 0.02);
+  EXPECT_NEAR(q.y(), 1, 0.02);
+}
+
+TEST(SurfaceProjectorBoundary, AFeatureVertexStaysOnItsCrease) {
+  // A fold across the square (x = 0) meets the boundary at (0, ±1): a vertex on the fold near the
+  // boundary stays on the fold, though the boundary is closer.
+  TriMesh m = flat_square();
+  std::vector<std::array<int, 2>> fold;
+  for (const auto& t : m.F)
+    for (int i = 0; i < 3; ++i) {
+      const int a = t[i], b = t[(i + 1) % 3];
+      if (a < b && m.V[a].x() == 0 && m.V[b].x() == 0) fold.push_back({a, b});
+    }
+  ASSERT_EQ(fold.size(), 8u);
+  const SurfaceProjector projector(m, fold);
+  ClosestHint hint;
+  EXPECT_NEAR((projector.closest_on_boundary(Vec3(0.01, -0.5, 0), hint) - Vec3(0, -0.5, 0)).norm(), 0, 1e-12);
+  const Vec3 q = projector.closest_on_boundary(Vec3(0.05, -0.98, 0), hint);
+  EXPECT_NEAR((q - Vec3(0, -0.98, 0)).norm(), 0, 1e-12);
+}
+
+}  // namespace
+}  // namespace dupin::planarize_detail
