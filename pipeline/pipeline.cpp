@@ -92,6 +92,17 @@ FeatureOptions feature_options(const FeatureOptions& opt, const TriMesh& m, cons
   return out;
 }
 
+// Each chain's vertex positions (the mesh's units).
+std::vector<std::vector<Vec3>> chain_points(const TriMesh& m, const std::vector<std::vector<int>>& chains) {
+  std::vector<std::vector<Vec3>> out;
+  out.reserve(chains.size());
+  for (const auto& chain : chains) {
+    out.emplace_back();
+    for (int v : chain) out.back().push_back(m.V[v]);
+  }
+  return out;
+}
+
 // Boundary alignment only means something on a mesh with a boundary.
 FieldOptions field_options(const FieldOptions& opt, const TriTopology& t) {
   FieldOptions out = opt;
@@ -170,6 +181,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   out.singularities = int(param.singularities.size());
   out.features = {features.num_feature_edges, int(features.chains.size()), features.num_corners, features.num_dropped,
                   features.too_dense};
+  out.features.curves = chain_points(m, features.chains);
   PolyMesh shaped;
   if (opt.stop_after == StopAfter::Extract) {
     shaped = std::move(hex.mesh);  // only its face_info is read below
@@ -358,6 +370,7 @@ void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResu
   r.features.corners += out.features.corners;
   r.features.dropped += out.features.dropped;
   r.features.too_dense = r.features.too_dense || out.features.too_dense;
+  r.features.curves.insert(r.features.curves.end(), out.features.curves.begin(), out.features.curves.end());
   r.flatness.projection_iterations += out.planarize.projection_iterations;
   r.flatness.soft_iterations += out.planarize.iterations;
   r.flatness.exact_vertices += out.planarize.exact_vertices;
@@ -428,6 +441,8 @@ PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, c
                            " triangles) skipped: " + e.what());
       return;
     }
+    for (auto& curve : out.features.curves)
+      for (auto& p : curve) p = norm.to_model(p);
     append_component(out, merged, r);
     copy_analysis(out.curvature, in, c, num_components, norm.scale, r.analysis);
   });

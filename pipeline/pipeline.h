@@ -113,6 +113,9 @@ struct PipelineResult {
     int given_edges = 0, given_polylines = 0;
     //! Each polyline's chain as points of the validated input (model units), for drawing.
     std::vector<std::vector<Vec3>> given_chains{};
+    //! Every chain the output follows (detected and given, all components) as points of the
+    //! validated input, model units; a closed chain repeats its first point.
+    std::vector<std::vector<Vec3>> curves{};
   } features;
   //! Curvature analysis of the input (stage 1), per validated input triangle, model units;
   //! empty for method tpi. Same data as `dupin analyze`.
