@@ -48,7 +48,8 @@ nlohmann::json attractors_to_json(const std::vector<Attractor>& a);
 //! is "params.<name>"). String values are accepted for numbers/booleans (query strings).
 PipelineOptions options_from_json(const nlohmann::json& params);
 
-//! JSON response body: mesh (vertices, faces), per-face planarity/type/class, statistics,
+//! JSON response body: mesh (vertices, faces), per-face planarity/type/class, the feature curves
+//! followed ("features": {"curves": [[[x, y, z], ...], ...]}, model units), statistics,
 //! validation repairs, per-stage times, warnings; with include_analysis also the input's
 //! per-triangle curvature class, principal curvatures and directions ("analysis"); with
 //! include_fabrication, when the fabrication stage ran, what add_fabrication_json adds.

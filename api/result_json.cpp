@@ -30,6 +30,13 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
                                  {"too_dense", r.features.too_dense},
                                  {"given_edges", r.features.given_edges},
                                  {"given_polylines", r.features.given_polylines}};
+  nlohmann::json curves = nlohmann::json::array();
+  for (const auto& curve : r.features.curves) {
+    nlohmann::json line = nlohmann::json::array();
+    for (const Vec3& p : curve) line.push_back({p.x(), p.y(), p.z()});
+    curves.push_back(std::move(line));
+  }
+  j["features"] = {{"curves", std::move(curves)}};
   const auto& fl = r.flatness;
   j["statistics"]["flatness"] = {{"tolerance", fl.tolerance},
                                  {"tolerance_relative", fl.tolerance_relative},
