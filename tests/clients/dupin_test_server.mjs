@@ -67,15 +67,17 @@ export async function startServer(env = {}) {
   throw new Error(`dupin-server did not answer /livez within 30 s:\n${log}`);
 }
 
-/** Triangulated (n+1)^2 height field: saddle or dome; {vertices, faces}. */
+/** Triangulated (n+1)^2 height field: saddle, dome or roof; {vertices, faces}. */
 export function heightField(n = 10, size = 10, kind = 'saddle') {
   const vertices = [];
   const faces = [];
   for (let j = 0; j <= n; j++) {
     for (let i = 0; i <= n; i++) {
       const x = size * (i / n - 0.5), y = size * (j / n - 0.5);
+      // roof: a gable of slope 0.5 (a 53 degree crease along y = 0, a grid line for even n)
       const z = kind === 'saddle' ? 0.15 * (x * x - y * y) / size
-        : Math.sqrt(Math.max(0, (1.2 * size) ** 2 - x * x - y * y)) - 1.2 * size;
+        : kind === 'roof' ? 0.5 * (size / 2 - Math.abs(y))
+          : Math.sqrt(Math.max(0, (1.2 * size) ** 2 - x * x - y * y)) - 1.2 * size;
       vertices.push([x, y, z]);
     }
   }

@@ -83,8 +83,9 @@ class TestServer:
 
 
 def height_field(n=12, size=10.0, kind="saddle"):
-    """A triangulated (n+1)^2 grid over [-size/2, size/2]^2 lifted to a saddle or a dome;
-    returns (vertices, faces). 2 n^2 triangles, consistent orientation."""
+    """A triangulated (n+1)^2 grid over [-size/2, size/2]^2 lifted to a saddle, a dome or a roof
+    (a gable of slope 0.5: a 53 degree crease along y = 0, a grid line for even n); returns
+    (vertices, faces). 2 n^2 triangles, consistent orientation."""
     verts, faces = [], []
     for j in range(n + 1):
         for i in range(n + 1):
@@ -92,6 +93,8 @@ def height_field(n=12, size=10.0, kind="saddle"):
             y = size * (j / n - 0.5)
             if kind == "saddle":
                 z = 0.15 * (x * x - y * y) / size
+            elif kind == "roof":
+                z = 0.5 * (size / 2 - abs(y))
             else:
                 z = math.sqrt(max(0.0, (1.2 * size) ** 2 - x * x - y * y)) - 1.2 * size
             verts.append([x, y, z])

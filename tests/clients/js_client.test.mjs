@@ -8,7 +8,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
 import { REPO, heightField, startServer } from './dupin_test_server.mjs';
-import { Client, DupinError, objText, parseObj, retryAfterSeconds, triangulateFace } from '../../clients/js/src/index.js';
+import { Client, DupinError, featureCurves, objText, parseObj, retryAfterSeconds, triangulateFace } from '../../clients/js/src/index.js';
 
 const run = promisify(execFile);
 const CLI = join(REPO, 'clients', 'js', 'bin', 'dupin-client.mjs');
@@ -167,6 +167,42 @@ describe('against a server', () => {
     assert.equal(curves, counts[0] + counts[1]);
     const back = await read3dmMeshes(dst);
     assert.deepEqual(back.map((m) => m.name), ['dome PHex', 'saddle PHex']);
+  });
+
+  test('feature curves: the roof ridge in model units, feature_angle, on their own .3dm layer', async () => {
+    const { vertices, faces } = heightField(12, 10, 'roof');
+    const r = await client.remesh(vertices, faces, { featureAngle: 30, alignFeatures: true, stopAfter: 'extract' });
+    const curves = r.featureCurves;
+    assert.ok(curves.length >= 1, JSON.stringify(r.statistics.features));
+    assert.deepEqual(featureCurves(r.raw), curves);
+    let length = 0;
+    for (const c of curves) {
+      for (const p of c) assert.ok(Math.abs(p[1]) < 1e-9 && Math.abs(p[2] - 2.5) < 1e-9, `${p} is not on the ridge`);
+      for (let i = 1; i < c.length; i++) length += Math.hypot(...[0, 1, 2].map((k) => c[i][k] - c[i - 1][k]));
+    }
+    assert.ok(Math.abs(length - 10) < 1e-9, `ridge length ${length}`);
+    // 53 degrees is below a feature angle of 60: no crease then.
+    assert.deepEqual((await client.remesh(vertices, faces, { feature_angle: 60, stop_after: 'extract' })).featureCurves, []);
+    assert.deepEqual(featureCurves({}), []);
+
+    const { loadRhino, write3dm } = await import('../../clients/js/src/rhino.js');
+    const rh = await loadRhino();
+    const dst = join(tmp, 'features.3dm');
+    await write3dm(dst, [{ name: 'roof', result: r }]);
+    const doc = rh.File3dm.fromByteArray(new Uint8Array(readFileSync(dst)));
+    let layer = -1;
+    for (let i = 0; i < doc.layers().count; i++) if (doc.layers().get(i).name === 'dupin feature curves') layer = i;
+    assert.ok(layer >= 0, 'no feature curve layer');
+    const onLayer = [];
+    for (let i = 0; i < doc.objects().count; i++) {
+      const o = doc.objects().get(i);
+      if (o.attributes().layerIndex === layer) onLayer.push(o.geometry());
+    }
+    assert.equal(onLayer.length, curves.length);
+    for (const [i, g] of onLayer.entries()) {
+      assert.ok(g instanceof rh.PolylineCurve);
+      assert.equal(g.pointCount, curves[i].length);
+    }
   });
 
   test('.3dm: a mesh that fails does not cost the others; progress per mesh', async () => {

@@ -10,6 +10,35 @@ export const MEDIA_TYPES = {
   obj: 'model/obj', off: 'model/off', ply: 'model/ply', stl: 'model/stl', drc: 'model/draco', json: 'application/json',
 };
 
+/**
+ * Remesh parameters, by their wire names (camelCase works too: featureAngle → feature_angle); GET
+ * /v1/info lists every one with its range and default. The common ones:
+ * @typedef {object} RemeshParams
+ * @property {'dupin'|'tpi'} [method] parametrization method (default dupin) or the tangent-plane baseline
+ * @property {number} [hex_size] hex diameter in model units where flat; 0 = target_faces
+ * @property {number} [target_faces] wanted number of hexagons when hex_size is 0 (0 = automatic)
+ * @property {number} [planarity_tolerance] flatness tolerance, model units (0 = planarity_tolerance_relative)
+ * @property {boolean} [detect_features] creases sharper than feature_angle are followed (default true)
+ * @property {number} [feature_angle] degrees between the faces' normals from which an edge is a crease (default 30)
+ * @property {boolean} [align_features] rows of cells run along the feature curves (default false)
+ * @property {boolean} [align_boundary] rows of cells run along the boundary of an open mesh (default false)
+ * @property {number[][]} [feature_edges] [[i, j], ...] input vertex index pairs followed like creases
+ * @property {number[][][]} [feature_polylines] [[[x, y, z], ...], ...] model units, followed like creases
+ *   (JSON bodies only: remesh(), not remeshMesh()'s query string)
+ * @property {number[][][]} [guide_curves] [[[x, y, z], ...], ...] model units: strokes the rows of cells follow
+ * @property {number} [guide_radius] band of a guide curve each side, model units (0 = 1.5 cells)
+ * @property {number} [guide_weight] pull of a guide curve on the rows
+ * @property {boolean} [guide_hard] guide curves are hard constraints inside their band
+ * @property {number[]} [orientation] [x, y, z] direction the rows follow where the surface is planar ([0, 0, 0] = none)
+ * @property {{points: number[][], radius: number, factor?: number, falloff?: 'linear'|'smooth'}[]} [attractors]
+ *   smaller (or larger) cells near points and polylines, model units
+ * @property {'min'|'product'} [attractor_combine] how several attractors' factors combine
+ * @property {number} [max_panel_diameter] model units, 0 = off
+ * @property {number} [min_panel_diameter] model units, 0 = off
+ * @property {'done'|'extract'|'reshape'} [stop_after] stop after this stage
+ * @property {string} [include] "fabrication": panels, nodes, beams, cut sheets
+ */
+
 const RETRY_STATUS = new Set([502, 503]);
 export const STREAM_TYPE = 'application/x-ndjson';
 
@@ -223,6 +252,10 @@ export class Client {
 
   /**
    * Remeshes vertex/face lists (0-based). params: hex_size / hexSize, method, ... → Result.
+   * @param {number[][]} vertices
+   * @param {number[][]} faces
+   * @param {RemeshParams} [params]
+   * @returns {Promise<Result>}
    * opts.onProgress(event): the server's progress events while it works ({event: "stage", stage,
    * status: "start"|"done", seconds}, {event: "progress", stage, fraction}, {event: "queued"},
    * {event: "retry", ...}); opts.signal: an AbortSignal that cancels the request (and the job).
@@ -236,6 +269,8 @@ export class Client {
    * Remeshes a mesh file's contents (string or bytes), sent as-is with params in the query string.
    * format: "obj" | "off" | "ply" | "stl" | "drc". accept: "json" → Result, "obj" → OBJ text.
    * onProgress, signal: as for remesh (onProgress with JSON answers only).
+   * @param {string|Uint8Array} data
+   * @param {RemeshParams} [params]
    */
   async remeshMesh(data, params = {}, { format = 'obj', accept = 'json', onProgress, signal } = {}) {
     const contentType = MEDIA_TYPES[format];

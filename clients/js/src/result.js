@@ -9,6 +9,19 @@ function fmt(x) {
   return String(Number(x.toPrecision(3)));
 }
 
+/**
+ * The feature curves the output follows (detected creases and the given feature edges and
+ * polylines): polylines [[[x, y, z], ...], ...] of points of the input, model units; a closed one
+ * repeats its first point. [] when there are none or the server sent none. `result`: a Result or
+ * the response's JSON.
+ * @param {Result|object} result
+ * @returns {number[][][]}
+ */
+export function featureCurves(result) {
+  const data = result instanceof Result ? result.raw : result;
+  return data?.features?.curves ?? [];
+}
+
 export class Result {
   constructor(data) {
     this.raw = data;
@@ -33,6 +46,9 @@ export class Result {
   }
 
   get numFaces() { return this.faces.length; }
+
+  /** featureCurves(this): polylines of the feature curves the output follows, model units. */
+  get featureCurves() { return featureCurves(this); }
 
   get maxPlanarity() { return this.planarity.length ? Math.max(...this.planarity) : 0; }
 

@@ -5,6 +5,7 @@
 import { readFile, writeFile } from 'node:fs/promises';
 import { triangulateFace } from './triangulate.js';
 import { wireParams } from './client.js';
+import { featureCurves } from './result.js';
 
 let rhinoPromise = null;
 export async function loadRhino() {
@@ -71,6 +72,7 @@ export function hasTolerance(params = {}) {
  *  and one closed polyline per face on "dupin PHex faces" with its planarity, distance, plane
  *  distance and within-tolerance flag as user text; faces above the flatness tolerance go on
  *  "dupin PHex faces above tolerance" (red) instead, so they can be found and fixed in Rhino.
+ *  The feature curves the result follows go as polylines on "dupin feature curves" (orange).
  *  A result with panels (include: 'fabrication') also gets the layers of addPanels.
  *  settings {absoluteTolerance, unitSystem} (from read3dm) carry over the input's model units. */
 export async function write3dm(path, items, { settings } = {}) {
@@ -121,6 +123,14 @@ export async function write3dm(path, items, { settings } = {}) {
       if (result.withinTolerance[i] != null) fa.setUserString('dupin.within_tolerance', String(result.withinTolerance[i]));
       fa.setUserString('dupin.type', String(result.faceTypes[i] ?? ''));
       doc.objects().add(pl.toPolylineCurve(), fa);
+    });
+    featureCurves(result).forEach((c, i) => {
+      const pl = new rh.Polyline(c.length);
+      for (const p of c) pl.add(p[0], p[1], p[2]);
+      const a = new rh.ObjectAttributes();
+      a.name = `${name} feature curve ${i}`;
+      a.layerIndex = layer('dupin feature curves', [255, 140, 0]);
+      doc.objects().add(pl.toPolylineCurve(), a);
     });
     if (result.panels.length) addPanels(rh, doc, layer, name, result);
   }
