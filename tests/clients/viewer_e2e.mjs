@@ -6,8 +6,9 @@
 // every distance row), that the canvas is not blank, the colour modes (plane
 // distance: tolerance and max in the legend, faces above the tolerance drawn in the colour that
 // stands out), that a server error is shown in words (and the old result cleared), that a server
-// on another origin works with DUPIN_CORS_ORIGINS and is named as a CORS refusal without; it
-// saves a screenshot
+// on another origin works with DUPIN_CORS_ORIGINS and is named as a CORS refusal without, that
+// a creased mesh's feature curves are drawn (and hidden by their checkbox) with the feature
+// angle and alignment options sent along; it saves a screenshot
 // ($DUPIN_VIEWER_SCREENSHOT or ./viewer-e2e.png).
 import { test, after, before } from 'node:test';
 import assert from 'node:assert/strict';
@@ -238,6 +239,66 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   assert.ok(await page.isDisabled('#download'));
   assert.deepEqual(consoleErrors, []);
   await page.close();
+});
+
+// Pixels in the feature curves' colour (#0a84ff): a blue no face colour, grey or background has.
+async function featurePixels(page) {
+  return page.evaluate(() => {
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 2] > 200 && d[i] < 90 && d[i + 1] > 90 && d[i + 1] < 180) n++;
+    return n;
+  });
+}
+
+test('viewer: feature curves of a creased mesh, feature angle and alignment sent', async () => {
+  const { vertices, faces } = heightField(12, 10, 'roof');
+  const obj = join(tmp, 'roof.obj');
+  writeFileSync(obj, objText(vertices, faces));
+  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const sent = [];
+  page.on('request', (r) => { if (r.method() === 'POST' && r.url().includes('/v1/remesh')) sent.push(new URL(r.url()).searchParams); });
+  try {
+    await page.goto(`${frontUrl}/viewer/`);
+    await page.setInputFiles('#file', obj);
+    await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+    await page.fill('#feature_angle', '40');
+    await page.check('#align_features');
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    assert.equal(sent.length, 1);
+    assert.equal(sent[0].get('feature_angle'), '40');
+    assert.equal(sent[0].get('align_features'), 'true');
+    assert.equal(sent[0].get('align_boundary'), 'false');
+    const segments = Number(await page.getAttribute('#show_features', 'data-segments'));
+    assert.ok(segments > 0, `no feature curve segments drawn (${segments})`);
+    assert.ok(Number(await page.textContent('#stats tr[data-key="feature curves"] td:last-child')) >= 1);
+    await page.uncheck('#show_input');
+    await page.waitForTimeout(300);
+    const shown = await featurePixels(page);
+    assert.ok(shown > 20, `the feature curves are not on the canvas (${shown} pixels)`);
+    await page.uncheck('#show_features');
+    await page.waitForTimeout(200);
+    assert.ok((await featurePixels(page)) < shown / 10, 'unchecking "feature curves" did not hide them');
+    // The 53-degree ridge is below a feature angle of 60: nothing to draw then.
+    await page.check('#show_features');
+    await page.fill('#feature_angle', '60');
+    await page.evaluate(() => { document.getElementById('stats').tBodies[0].replaceChildren(); });
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    assert.equal(sent[1].get('feature_angle'), '60');
+    assert.equal(await page.getAttribute('#show_features', 'data-segments'), '0');
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
 });
 
 // The page on one origin, the server on another (?server=URL): the call works when the server

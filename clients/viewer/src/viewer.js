@@ -1,6 +1,6 @@
 // dupin web viewer: input mesh and PHex result in three.js, faces coloured by planarity, by plane
 // distance against the flatness tolerance (or curvature class / face type), legend, singularity
-// markers, statistics, OBJ download.
+// markers, the feature curves the result follows, statistics, OBJ download.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
@@ -38,7 +38,9 @@ scene.add(sun);
 const inputGroup = new THREE.Group();
 const resultGroup = new THREE.Group();
 const singGroup = new THREE.Group();
-scene.add(inputGroup, resultGroup, singGroup);
+const featureGroup = new THREE.Group();
+scene.add(inputGroup, resultGroup, singGroup, featureGroup);
+const FEATURE_COLOR = '#0a84ff';
 
 function resize() {
   const r = canvas.parentElement.getBoundingClientRect();
@@ -124,7 +126,7 @@ async function setFile(file) {
     return showError(`cannot read ${file.name}: ${e.message}`);
   }
   input = { name: file.name, format, bytes, geometry };
-  clear(inputGroup); clear(resultGroup); clear(singGroup);
+  clear(inputGroup); clear(resultGroup); clear(singGroup); clear(featureGroup);
   result = null;
   geometry.computeVertexNormals();
   inputGroup.add(new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({
@@ -164,6 +166,10 @@ function params() {
   if (!p.hex_size) delete p.hex_size;
   if (!p.target_faces) delete p.target_faces;
   if (!p.planarity_tolerance) delete p.planarity_tolerance;  // the server's relative default
+  const angle = $('feature_angle').value.trim();
+  if (angle !== '') p.feature_angle = Number(angle);
+  p.align_features = $('align_features').checked;
+  p.align_boundary = $('align_boundary').checked;
   if ($('fabrication').checked) p.include = 'fabrication';
   return p;
 }
@@ -313,9 +319,30 @@ function faceColor(i) {
   return planarityColor(result.planarity[i] ?? 0);
 }
 
+/** The feature curves' polylines as line-segment endpoints [x0, y0, z0, x1, ...] (6 numbers a segment). */
+export function featureSegments(curves) {
+  const out = [];
+  for (const c of curves) for (let i = 1; i < c.length; i++) out.push(...c[i - 1], ...c[i]);
+  return out;
+}
+
+// Drawn over the faces (no depth test): a crease lies on the result's edges and would flicker.
+function showFeatureCurves() {
+  clear(featureGroup);
+  const seg = result ? featureSegments(result.featureCurves) : [];
+  $('show_features').dataset.segments = String(seg.length / 6);
+  if (!seg.length) return;
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(seg, 3));
+  const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: FEATURE_COLOR, depthTest: false }));
+  lines.renderOrder = 1;
+  featureGroup.add(lines);
+}
+
 function showResult() {
   clear(resultGroup);
   clear(singGroup);
+  showFeatureCurves();
   if (!result) return;
   const V = result.vertices;
   ratios = toleranceRatios(result);
@@ -359,8 +386,9 @@ function applyVisibility() {
   inputGroup.visible = $('show_input').checked;
   resultGroup.visible = $('show_result').checked;
   singGroup.visible = $('show_sing').checked;
+  featureGroup.visible = $('show_features').checked;
 }
-for (const id of ['show_input', 'show_result', 'show_sing']) $(id).addEventListener('change', applyVisibility);
+for (const id of ['show_input', 'show_result', 'show_sing', 'show_features']) $(id).addEventListener('change', applyVisibility);
 $('color_by').addEventListener('change', showResult);
 
 function updateLegend() {
@@ -439,6 +467,7 @@ function fillStats() {
     ['max planarity %', result.maxPlanarity],
     ['max plane distance', result.maxPlaneDistance, 'model units'],
     ['faces above tolerance', result.facesAboveTolerance().length],
+    ['feature curves', result.featureCurves.length],
     ...Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => [`faces: ${t}`, n]),
     // structure.face_types repeats the "faces: <type>" rows above (one count, one rule)
     ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces' && !k.startsWith('structure.face_types.'))
