@@ -8,7 +8,11 @@ Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces 
                       params (str: extra parameters, JSON or name=value lines), server (str), run (bool),
                       tolerance (float: flatness in model units; unwired = the Rhino document's
                       absolute tolerance, 0 = relative to each face's diameter),
-                      fabrication (bool: also run the fabrication stage, docs/fabrication.md)
+                      fabrication (bool: also run the fabrication stage, docs/fabrication.md),
+                      feature_angle (float: degrees between the faces' normals from which an edge is a
+                      crease), align_features (bool: rows of cells along the feature curves),
+                      align_boundary (bool: rows of cells along the boundary), feature_polylines
+                      (list of polylines / curves, List Access: followed like creases)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
                       face), distance (per face, to the input surface, % of its bbox diagonal),
                       plane_distance (per face, model units: its vertices' largest distance from its
@@ -17,7 +21,8 @@ Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), pl
                       types (per face), stats (text), log (text); with fabrication: outlines (every
                       panel's flat outline laid out on the cut sheets, z = 0, sheet k shifted right
                       by k x (sheet width + spacing); without the joint offset), panel_ids, panel_types (per face: the
-                      congruent type's id), beam_lengths (per edge)
+                      congruent type's id), beam_lengths (per edge); feature_curves (the creases and
+                      given feature curves the result follows, polylines in model units)
 
 Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
 outside Rhino with a stand-in module (tests/clients/test_grasshopper.py)."""
@@ -68,11 +73,14 @@ def parse_params(text):
     return out
 
 
-def collect_params(hex_size=None, method=None, target_faces=None, params=None, tolerance=None, doc_tolerance=0.0):
+def collect_params(hex_size=None, method=None, target_faces=None, params=None, tolerance=None, doc_tolerance=0.0,
+                   features=None):
     """The request's parameters: the component's typed inputs win over the params panel. The
     flatness tolerance is the tolerance input (0 = relative), else the panel's, else the
-    document's absolute tolerance (doc_tolerance; 0 = none: the server's relative default)."""
+    document's absolute tolerance (doc_tolerance; 0 = none: the server's relative default).
+    features: feature_params' dict (feature_angle, align_features, ...), wired inputs only."""
     p = parse_params(params)
+    p.update(features or {})
     if hex_size:
         p["hex_size"] = float(hex_size)
     if method:
@@ -83,6 +91,23 @@ def collect_params(hex_size=None, method=None, target_faces=None, params=None, t
         p["planarity_tolerance"] = float(tolerance)
     elif not any(k in p for k in TOLERANCE_KEYS) and doc_tolerance and doc_tolerance > 0:
         p["planarity_tolerance"] = float(doc_tolerance)
+    return p
+
+
+def feature_params(feature_angle=None, align_features=None, align_boundary=None, feature_polylines=None):
+    """The feature inputs that are wired (None = unwired: the server's default) as request
+    parameters; feature_polylines are point lists [[x, y, z], ...] (curve_points), empty ones
+    dropped."""
+    p = {}
+    if feature_angle is not None:
+        p["feature_angle"] = float(feature_angle)
+    if align_features is not None:
+        p["align_features"] = bool(align_features)
+    if align_boundary is not None:
+        p["align_boundary"] = bool(align_boundary)
+    lines = [[[float(c) for c in q] for q in line] for line in (feature_polylines or []) if len(line) >= 2]
+    if lines:
+        p["feature_polylines"] = lines
     return p
 
 
@@ -231,6 +256,8 @@ def summarize(result, rhino_failures=None):
     for key, value in (("num_non_hex", structure.get("num_non_hex")), ("singularities", st.get("singularities"))):
         if value is not None:
             lines.append("  {}: {}".format(key, value))
+    if "features" in st:
+        lines.append("  feature curves: {}".format(len(result.feature_curves)))
     if "distance" in st:
         lines.append("  max distance to the input: {:.3g} % of its diagonal".format(st["distance"].get("max", 0.0)))
     fl = result.flatness
@@ -328,6 +355,31 @@ def to_color(rgb):
     return Color.FromArgb(255, rgb[0], rgb[1], rgb[2])
 
 
+CURVE_SAMPLES = 64  # points along a smooth feature curve (the server snaps them to mesh edges)
+
+
+def _xyz(p):
+    return [float(p.X), float(p.Y), float(p.Z)]
+
+
+def curve_points(obj):
+    """A polyline, a polyline curve or any curve (sampled) as [[x, y, z], ...]; [] for None."""
+    if obj is None:
+        return []
+    if hasattr(obj, "TryGetPolyline"):
+        got = obj.TryGetPolyline()  # Python 3 in Rhino 8: (ok, polyline) for the out parameter
+        ok, pl = got if isinstance(got, tuple) else (got is not None, got)
+        if ok and pl is not None:
+            return [_xyz(p) for p in pl]
+    if hasattr(obj, "DivideByCount"):
+        ts = list(obj.DivideByCount(CURVE_SAMPLES, True) or [])
+        pts = [_xyz(obj.PointAt(t)) for t in ts]
+        if pts and getattr(obj, "IsClosed", False):
+            pts.append(pts[0])
+        return pts
+    return [_xyz(p) for p in obj]  # a Polyline: a list of Point3d
+
+
 def points_curve(points):
     rg = _rg()
     return rg.PolylineCurve([rg.Point3d(*q) for q in points])
@@ -373,10 +425,11 @@ def _request_key(vertices, faces, params, server):
 
 
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
-                  tolerance=None, sticky=None, on_message=None, fabrication=False):
+                  tolerance=None, sticky=None, on_message=None, fabrication=False, feature_angle=None,
+                  align_features=None, align_boundary=None, feature_polylines=None):
     out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
            "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": "",
-           "outlines": [], "panel_ids": [], "panel_types": [], "beam_lengths": []}
+           "outlines": [], "panel_ids": [], "panel_types": [], "beam_lengths": [], "feature_curves": []}
     sticky = sticky if sticky is not None else {}
     if mesh is None:
         out["log"] = "no input mesh"
@@ -384,7 +437,11 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     dc = _import_client()
     vertices, faces = mesh_to_lists(mesh)
     try:
-        p = collect_params(hex_size, method, target_faces, params, tolerance, document_tolerance())
+        if hasattr(feature_polylines, "PointAt") or hasattr(feature_polylines, "TryGetPolyline"):
+            feature_polylines = [feature_polylines]  # one curve on an Item Access input
+        features = feature_params(feature_angle, align_features, align_boundary,
+                                  [curve_points(c) for c in (feature_polylines or []) if c is not None])
+        p = collect_params(hex_size, method, target_faces, params, tolerance, document_tolerance(), features)
     except (ValueError, TypeError) as e:  # a malformed params panel: say so, never throw
         out["log"] = str(e)
         out["message"] = "params error"
@@ -430,6 +487,7 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     out["types"] = list(result.face_types)
     out["stats"] = summarize(result, rhino_failures)
     out["log"] = "ok: " + out["stats"].splitlines()[0]
+    out["feature_curves"] = [points_curve(c) for c in result.feature_curves if len(c) >= 2]
     if result.panels:
         fab = fabrication_outputs(result)
         out["outlines"] = [points_curve(pts) for pts in fab.pop("outline_points")]
@@ -463,11 +521,14 @@ if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are 
 
     _o = run_component(_g.get("mesh"), _g.get("hex_size"), _g.get("method"), _g.get("target_faces"),
                        _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"),
-                       sticky=_sticky, on_message=_show_stage, fabrication=bool(_g.get("fabrication")))
+                       sticky=_sticky, on_message=_show_stage, fabrication=bool(_g.get("fabrication")),
+                       feature_angle=_g.get("feature_angle"), align_features=_g.get("align_features"),
+                       align_boundary=_g.get("align_boundary"), feature_polylines=_g.get("feature_polylines"))
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
     distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]
     outlines, panel_ids, panel_types, beam_lengths = _o["outlines"], _o["panel_ids"], _o["panel_types"], _o["beam_lengths"]
+    feature_curves = _o["feature_curves"]
     try:  # the text under the component: flatness at a glance
         ghenv.Component.Message = _o["message"]  # noqa: F821 (ghenv exists inside Grasshopper)
     except AttributeError:

@@ -26,6 +26,10 @@ class PolylineCurve:
     def PointCount(self):
         return len(self.points)
 
+    def TryGetPolyline(self):
+        """Python 3 in Rhino 8 returns the out parameter with the flag: (True, Polyline)."""
+        return True, list(self.points)
+
     def IsPlanar(self, tolerance):
         """Every point within tolerance of one plane: here the centroid's with the Newell normal
         (Rhino fits its own plane; a face flat to the tolerance passes either way)."""
@@ -41,6 +45,27 @@ class PolylineCurve:
             return True  # collinear points lie in many planes
         c = [sum(p[k] for p in pts) / len(pts) for k in range(3)]
         return all(abs(sum((p[k] - c[k]) * n[k] for k in range(3))) / length <= tolerance for p in pts)
+
+
+class NurbsCurve:
+    """A smooth curve, here p(t) for t in [0, 1] given as a function (Rhino builds it from control
+    points): only DivideByCount, PointAt and IsClosed."""
+
+    def __init__(self, f):
+        self.f = f
+
+    @property
+    def IsClosed(self):
+        return sum((a - b) ** 2 for a, b in zip(self.f(0.0), self.f(1.0))) < 1e-24
+
+    def DivideByCount(self, count, include_ends):
+        ts = [i / count for i in range(count + 1)]
+        if self.IsClosed:
+            ts = ts[:-1]  # Rhino's division of a closed curve does not repeat the start
+        return ts if include_ends else ts[1:-1]
+
+    def PointAt(self, t):
+        return Point3d(*self.f(t))
 
 
 class MeshFace:
@@ -133,7 +158,7 @@ def install():
     rhino = types.ModuleType("Rhino")
     rhino.RhinoDoc = RhinoDoc
     geometry = types.ModuleType("Rhino.Geometry")
-    for cls in (Point3d, PolylineCurve, Mesh, MeshNgon, MeshFace):
+    for cls in (Point3d, PolylineCurve, NurbsCurve, Mesh, MeshNgon, MeshFace):
         setattr(geometry, cls.__name__, cls)
     rhino.Geometry = geometry
     system = types.ModuleType("System")

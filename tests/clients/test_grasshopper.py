@@ -1,6 +1,7 @@
 """clients/grasshopper/dupin_gh.py outside Rhino: its plain-Python logic, and the whole component
 run against a real dupin-server with a stand-in for the RhinoCommon calls (rhino_standin.py)."""
 import importlib.util
+import math
 import os
 import re
 import sys
@@ -167,6 +168,39 @@ class LogicTest(unittest.TestCase):
         self.assertTrue(c.IsClosed)
         self.assertEqual(c.PointCount, 7)
 
+    def test_feature_inputs_become_params(self):
+        # Unwired (None): nothing sent, the server's defaults hold; typed inputs win over the panel.
+        self.assertEqual(gh.feature_params(), {})
+        line = rg.PolylineCurve([rg.Point3d(0, 0, 0), rg.Point3d(1, 0, 0), rg.Point3d(2, 0, 1)])
+        circle = rg.NurbsCurve(lambda t: (math.cos(2 * math.pi * t), math.sin(2 * math.pi * t), 0.0))
+        self.assertEqual(gh.curve_points(line), [[0, 0, 0], [1, 0, 0], [2, 0, 1]])
+        self.assertEqual(gh.curve_points([rg.Point3d(0, 0, 0), rg.Point3d(0, 1, 0)]), [[0, 0, 0], [0, 1, 0]])
+        ring = gh.curve_points(circle)
+        self.assertEqual(len(ring), gh.CURVE_SAMPLES + 1)
+        self.assertEqual(ring[0], ring[-1])  # closed: the start repeated
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        fake = FakeClient(face_result(v, [[0, 1, 2]], [0.0], [True]))
+        gh.run_component(rhino_mesh(v, [[0, 1, 2]]), params="feature_angle=10; align_features=false", client=fake,
+                         feature_angle=45, align_features=True, align_boundary=False, feature_polylines=[line, circle, None])
+        self.assertEqual(fake.params["feature_angle"], 45.0)
+        self.assertIs(fake.params["align_features"], True)
+        self.assertIs(fake.params["align_boundary"], False)
+        self.assertEqual(fake.params["feature_polylines"][0], [[0, 0, 0], [1, 0, 0], [2, 0, 1]])
+        self.assertEqual(len(fake.params["feature_polylines"]), 2)
+        gh.run_component(rhino_mesh(v, [[0, 1, 2]]), client=fake, feature_polylines=line)  # one curve, Item Access
+        self.assertEqual(len(fake.params["feature_polylines"]), 1)
+        self.assertNotIn("feature_angle", fake.params)
+
+    def test_feature_curves_output(self):
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        r = face_result(v, [[0, 1, 2]], [0.0], [True])
+        r.raw["features"] = {"curves": [[[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[5, 5, 5]]]}
+        r.statistics["features"] = {"chains": 1}
+        out = gh.run_component(rhino_mesh(v, [[0, 1, 2]]), client=FakeClient(r))
+        self.assertEqual(len(out["feature_curves"]), 1)  # a single point is no polyline
+        self.assertEqual(out["feature_curves"][0].points, [rg.Point3d(0, 0, 0), rg.Point3d(1, 0, 0), rg.Point3d(1, 1, 0)])
+        self.assertIn("feature curves: 2", out["stats"])
+
     def test_not_run(self):
         self.assertEqual(gh.run_component(None, run=False)["log"], "no input mesh")
         v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
@@ -270,6 +304,29 @@ class ComponentTest(unittest.TestCase):
         self.assertGreaterEqual(g["ghenv"].Component.redraws, len(messages) - 1)
         self.assertEqual(gh.stage_message({"event": "retry", "wait": 2.2}), "busy: retry in 2 s")
         self.assertIsNone(gh.stage_message({"event": "alive"}))
+
+    def test_component_feature_curves_against_server(self):
+        # A gable roof's ridge (a 53 degree crease) comes back as polylines along y = 0, z = 2.5.
+        v, f = height_field(12, kind="roof")
+        out = gh.run_component(rhino_mesh(v, f), None, None, None, "stop_after=extract", self.server.url,
+                               feature_angle=30, align_features=True)
+        self.assertTrue(out["log"].startswith("ok"), out["log"])
+        self.assertGreaterEqual(len(out["feature_curves"]), 1)
+        for c in out["feature_curves"]:
+            for q in c.points:
+                self.assertAlmostEqual(q.Y, 0.0, places=9)
+                self.assertAlmostEqual(q.Z, 2.5, places=9)
+        # Above the ridge's angle: no crease; a polyline given across a smooth dome is followed.
+        steep = gh.run_component(rhino_mesh(v, f), None, None, None, "stop_after=extract", self.server.url, feature_angle=60)
+        self.assertEqual(steep["feature_curves"], [])
+        dv, df = height_field(12, kind="dome")
+        z = lambda x: math.sqrt(144 - x * x) - 12
+        across = rg.PolylineCurve([rg.Point3d(x, 0, z(x)) for x in (-4, -2, 0, 2, 4)])
+        given = gh.run_component(rhino_mesh(dv, df), None, None, None, "stop_after=extract", self.server.url,
+                                 feature_polylines=[across])
+        self.assertTrue(given["log"].startswith("ok"), given["log"])
+        self.assertEqual(len(given["feature_curves"]), 1)
+        self.assertAlmostEqual(given["feature_curves"][0].points[0].X, -4.0, delta=0.5)
 
     def test_component_fabrication_outputs(self):
         v, f = height_field(6, kind="dome")

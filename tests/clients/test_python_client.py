@@ -2,6 +2,7 @@
 from OBJ, OBJ output, typed options from /v1/info, errors, gzip bodies, retry on 503 with
 Retry-After, timeouts, the progress stream and the command line."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -101,6 +102,23 @@ class RemeshTest(unittest.TestCase):
         # Every face's distance to the input; the farthest is the one-sided Hausdorff distance.
         self.assertEqual(len(r.distance), r.num_faces)
         self.assertAlmostEqual(max(r.distance), r.statistics["distance"]["max_out_to_in"], places=9)
+
+    def test_feature_curves_of_a_roof(self):
+        # The ridge of a gable roof (a 53 degree crease): one polyline along y = 0, z = 2.5, model units.
+        v, f = height_field(12, kind="roof")
+        r = self.client.remesh(v, f, feature_angle=30, stop_after="extract")
+        self.assertGreaterEqual(len(r.feature_curves), 1, r.statistics.get("features"))
+        length = 0.0
+        for c in r.feature_curves:
+            for p in c:
+                self.assertAlmostEqual(p[1], 0.0, places=9)
+                self.assertAlmostEqual(p[2], 2.5, places=9)
+            length += sum(math.dist(a, b) for a, b in zip(c, c[1:]))
+        self.assertAlmostEqual(length, 10.0, places=9)
+        # Below the feature angle, and on a smooth dome: none.
+        self.assertEqual(self.client.remesh(v, f, feature_angle=60, stop_after="extract").feature_curves, [])
+        dv, df = height_field(8, kind="dome")
+        self.assertEqual(self.client.remesh(dv, df, stop_after="extract").feature_curves, [])
 
     def test_remesh_with_options_object(self):
         v, f = height_field(8, kind="dome")

@@ -10,7 +10,7 @@ class Result:
     face's diameter), within_tolerance (per face, against the requested flatness tolerance),
     flatness (the statistics' summary of those), face_types ("hex_convex", ...),
     curvature (per-face class), statistics, validation, times (seconds per stage), warnings,
-    and raw (the whole JSON answer)."""
+    feature_curves (the polylines the output follows), and raw (the whole JSON answer)."""
 
     def __init__(self, data):
         self.raw = data
@@ -35,6 +35,13 @@ class Result:
     @property
     def num_faces(self):
         return len(self.faces)
+
+    @property
+    def feature_curves(self):
+        """The feature curves the output follows (detected creases, given feature edges and
+        polylines) as polylines [[[x, y, z], ...], ...] of input points, model units; a closed one
+        repeats its first point. [] when there are none."""
+        return (self.raw.get("features") or {}).get("curves", [])
 
     @property
     def max_planarity(self):
