@@ -346,7 +346,8 @@ nlohmann::json solve_answer(const PipelineResult& r) {
   nlohmann::json plan = nlohmann::json::array();
   for (double x : r.planarity) plan.push_back(item("System.Double", x));
   nlohmann::json stats = result_to_json(r, false);
-  stats.erase("faces");  // per-face data is already in Planarity
+  stats.erase("faces");     // per-face data is already in Planarity
+  stats.erase("features");  // the curves are geometry, not a line of text
   std::string text;
   stats_lines(stats, "", text);
   nlohmann::json values = nlohmann::json::array(

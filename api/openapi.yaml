@@ -357,7 +357,7 @@ components:
           type: string
     RemeshResponse:
       type: object
-      required: [mesh, faces, statistics, validation, times, warnings]
+      required: [mesh, faces, features, statistics, validation, times, warnings]
       properties:
         mesh:
           $ref: "#/components/schemas/Mesh"
@@ -371,7 +371,7 @@ components:
           properties:
             features:
               type: object
-              description: "feature curves followed: edges, chains, corners, dropped (detected edges dropped as noise), too_dense, given_edges (mesh edges named by feature_edges and the feature_polylines' chains, each once), given_polylines (polylines mapped)"
+              description: "feature curves followed: edges, chains, corners, dropped (detected edges dropped as noise), too_dense, given_edges (mesh edges named by feature_edges and the feature_polylines' chains, each once), given_polylines (polylines mapped); the curves themselves are in features.curves"
               properties:
                 given_edges:
                   type: integer
@@ -424,6 +424,20 @@ components:
                 concave_hex:
                   type: integer
                   description: face_types.hex_concave (interior hexagons only)
+        features:
+          type: object
+          required: [curves]
+          description: "the feature curves the output follows: the detected creases and the feature_edges / feature_polylines given, of every component"
+          properties:
+            curves:
+              type: array
+              description: "polylines [[[x, y, z], ...], ...] of input points, model units (a closed one repeats its first point); [] when there are none (method tpi, detect_features=false without given curves, a smooth surface)"
+              items:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
         validation:
           type: object
           required: [input_vertices, input_faces, output_vertices, output_faces, repairs]
