@@ -38,7 +38,9 @@ TEST(PipelineFeatureCurves, OpenBoxGivesItsEightCreases) {
 }
 
 TEST(PipelineFeatureCurves, SmoothSphereHasNone) {
-  const PipelineResult r = features_of(generate_shape("sphere", {.resolution = 8}));
+  const PipelineResult r = features_of(generate_shape("sphere", {.resolution = 12}));
+  ASSERT_GT(r.mesh.num_faces(), 0);
+  EXPECT_EQ(r.features.chains, 0);
   EXPECT_TRUE(r.features.curves.empty());
 }
 
