@@ -441,7 +441,7 @@ PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, c
                            " triangles) skipped: " + e.what());
       return;
     }
-    for (auto& curve : out.features.curves)
+    for (auto& curve : out.features.curves)  // the component ran in working units
       for (auto& p : curve) p = norm.to_model(p);
     append_component(out, merged, r);
     copy_analysis(out.curvature, in, c, num_components, norm.scale, r.analysis);
