@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "generate/generators.h"
 #include "planarize/closest.h"
@@ -17,18 +18,43 @@ TriMesh flat_square() {  // [-1, 1]² in z = 0, boundary a square
   return m;
 }
 
-TEST(SurfaceProjectorBoundary, AVertexDoesNotSlideRoundACorner) {
-  const SurfaceProjector projector(flat_square());
-  ASSERT_TRUE(projector.has_boundary());
+// Grid edges of flat_square() on the segment from a to b (axis-parallel, through grid lines).
+std::vector<std::array<int, 2>> grid_edges_on(const TriMesh& m, const Vec3& a, const Vec3& b) {
+  std::vector<std::array<int, 2>> out;
+  auto on = [&](const Vec3& p) {
+    const Vec3 d = b - a;
+    const double t = (p - a).dot(d) / d.squaredNorm();
+    return t >= -1e-12 && t <= 1 + 1e-12 && (a + t * d - p).norm() < 1e-12;
+  };
+  for (const auto& tri : m.F)
+    for (int i = 0; i < 3; ++i) {
+      const int u = tri[i], w = tri[(i + 1) % 3];
+      if (u < w && on(m.V[u]) && on(m.V[w])) out.push_back({u, w});
+    }
+  return out;
+}
+
+TEST(SurfaceProjectorBoundary, AFeatureVertexDoesNotSlideRoundACorner) {
+  // An L-shaped feature curve: down x = 0 to the centre, then along y = 0.
+  const TriMesh m = flat_square();
+  auto curve = grid_edges_on(m, Vec3(0, -1, 0), Vec3(0, 0, 0));
+  const auto leg = grid_edges_on(m, Vec3(0, 0, 0), Vec3(1, 0, 0));
+  curve.insert(curve.end(), leg.begin(), leg.end());
+  ASSERT_EQ(curve.size(), 8u);
+  const SurfaceProjector projector(m, curve);
   ClosestHint hint;
-  EXPECT_NEAR((projector.closest_on_boundary(Vec3(0.9, -1.05, 0), hint) - Vec3(0.9, -1, 0)).norm(), 0, 1e-12);
-  // Past the corner (1, -1) the right side is closer (0.2 away), but the vertex came along the
-  // bottom side: it stops at the corner.
-  const Vec3 p(1.2, -0.9, 0);
-  EXPECT_NEAR((projector.closest_on_boundary(p, hint) - Vec3(1, -1, 0)).norm(), 0, 1e-12);
-  // Without a hint the nearest side wins.
+  EXPECT_NEAR((projector.closest_on_boundary(Vec3(0.02, -0.3, 0), hint) - Vec3(0, -0.3, 0)).norm(), 0, 1e-12);
+  // Past the corner the other leg is closer (0.05 away), but the vertex came down the first: it
+  // stops at the corner.
+  const Vec3 p(0.2, 0.05, 0);
+  EXPECT_NEAR((projector.closest_on_boundary(p, hint) - Vec3(0, 0, 0)).norm(), 0, 1e-12);
+  // Without a hint the nearest leg wins.
   ClosestHint fresh;
-  EXPECT_NEAR((projector.closest_on_boundary(p, fresh) - Vec3(1, -0.9, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((projector.closest_on_boundary(p, fresh) - Vec3(0.2, 0, 0)).norm(), 0, 1e-12);
+  // A boundary vertex slides round the square's corner as the faces need.
+  ClosestHint rim;
+  projector.closest_on_boundary(Vec3(0.9, -1.05, 0), rim);
+  EXPECT_NEAR((projector.closest_on_boundary(Vec3(1.2, -0.9, 0), rim) - Vec3(1, -0.9, 0)).norm(), 0, 1e-12);
 }
 
 TEST(SurfaceProjectorBoundary, AVertexFollowsASmoothBoundaryAnyDistance) {

@@ -70,35 +70,45 @@ struct SurfaceProjector::Impl {
   ClosestTree<Triangle, CGAL::AABB_triangle_primitive> triangles;
   ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
   //! Per segment, the segment continuing it across each end: -1 where the polyline ends, meets
-  //! another one (a crease reaching the boundary) or turns by more than kMaxTurn (a corner).
+  //! another one (a crease reaching the boundary) or, on a feature curve, turns by more than
+  //! kMaxTurnDegrees (a corner).
   std::vector<std::array<int, 2>> continues;
 
-  void link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends);
+  void link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends, int boundary_segments);
   Vec3 walk_segments(const Vec3& p, ClosestHint& hint) const;
 };
 
-void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends) {
+void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends,
+                                           int boundary_segments) {
   const double cos_max_turn = std::cos(kMaxTurnDegrees * std::numbers::pi / 180.0);
   std::map<int, std::vector<int>> at;  // polyline vertex → segments ending there
   for (int i = 0; i < int(ends.size()); ++i)
     for (int v : ends[i]) at[v].push_back(i);
+  std::vector<std::array<int, 2>> next(ends.size(), {-1, -1});  // across each end, where the line goes on
+  for (int i = 0; i < int(ends.size()); ++i)
+    for (int k = 0; k < 2; ++k)
+      if (const auto& s = at[ends[i][k]]; s.size() == 2) next[i][k] = s[0] == i ? s[1] : s[0];
+  auto far_end = [&](int seg, int from) { return ends[seg][0] == from ? ends[seg][1] : ends[seg][0]; };
   continues.assign(ends.size(), {-1, -1});
   for (int i = 0; i < int(ends.size()); ++i)
     for (int k = 0; k < 2; ++k) {
+      const int j = next[i][k];
+      if (j < 0) continue;
       const int v = ends[i][k];
-      const auto& s = at[v];
-      if (s.size() != 2) continue;
-      const int j = s[0] == i ? s[1] : s[0];
-      const int before = ends[i][1 - k], after = ends[j][0] == v ? ends[j][1] : ends[j][0];
-      const Vec3 in = (points[v] - points[before]).normalized(), out = (points[after] - points[v]).normalized();
-      if (in.dot(out) >= cos_max_turn) continues[i][k] = j;
+      // A feature curve is cut where it turns, even at a zigzag of a curve mapped onto mesh
+      // edges: a vertex there would fold the row of cells along it. The boundary is not cut at
+      // its corners: its vertices slide round them as the faces need.
+      const bool feature = i >= boundary_segments && j >= boundary_segments;
+      const Vec3 in = (points[v] - points[ends[i][1 - k]]).normalized(), out = (points[far_end(j, v)] - points[v]).normalized();
+      const bool corner = feature && in.dot(out) < cos_max_turn;
+      if (!corner) continues[i][k] = j;
     }
 }
 
 // From the hint's segment along its own polyline while a neighbour is closer: a vertex near a
 // crease meeting the boundary stays on its own line instead of jumping to the other one
-// whenever that is a little closer, and one beside a corner does not slide round it (onto the
-// next side, past the vertex held at the corner).
+// whenever that is a little closer, and one beside a corner of a feature curve does not slide
+// round it (past the output vertex there, folding the row of cells along the curve).
 Vec3 SurfaceProjector::Impl::walk_segments(const Vec3& p, ClosestHint& hint) const {
   auto closest_on = [&](int i) {
     const Vec3 a = to_vec(segments.primitives[i].source()), b = to_vec(segments.primitives[i].target());
@@ -170,10 +180,12 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       ++count[{std::min(a, b), std::max(a, b)}];
     }
   std::vector<std::array<int, 2>> ends;
+  int boundary_segments = 0;
   for (const auto& [e, c] : count)
     if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0) {
       I.segments.primitives.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
       ends.push_back({e.first, e.second});
+      ++boundary_segments;
     }
   for (const auto& [a, b] : feature_edges)
     if (a >= 0 && b >= 0 && a < m.num_vertices() && b < m.num_vertices() && (m.V[a] - m.V[b]).squaredNorm() > 0) {
@@ -181,7 +193,7 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       ends.push_back({a, b});
     }
   if (!I.segments.primitives.empty()) I.segments.build();
-  I.link_segments(m.V, ends);
+  I.link_segments(m.V, ends, boundary_segments);
 }
 
 SurfaceProjector::~SurfaceProjector() = default;
