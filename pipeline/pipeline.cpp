@@ -111,13 +111,16 @@ FieldOptions field_options(const FieldOptions& opt, const TriTopology& t) {
 }
 
 // The edges the parametrization holds on lattice lines: the curves the field was aligned to.
-std::vector<uint8_t> lattice_line_edges(const TriTopology& t, const FeatureCurves& features, const FieldOptions& opt) {
+std::vector<uint8_t> lattice_line_edges(const TriTopology& t, const FeatureCurves& features, const FieldOptions& opt,
+                                        const std::vector<uint8_t>& rows_across) {
   std::vector<uint8_t> line(t.num_edges(), 0);
   bool any = false;
   for (int e = 0; e < t.num_edges(); ++e) {
     const bool feature = opt.align_features && !features.is_feature_edge.empty() && features.is_feature_edge[e];
+    // Rows that cross a boundary run at 30° cut its cells in zigzag: it goes through cell centres.
     const bool boundary = opt.align_boundary && t.edge_halfedges[e][1] < 0;
-    line[e] = feature || boundary;
+    const bool across = boundary && !feature && !rows_across.empty() && rows_across[e];
+    line[e] = across ? kZigzagLine : (feature || boundary) ? kRowLine : 0;
     any = any || line[e];
   }
   if (!any) line.clear();
@@ -158,12 +161,14 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
   const FieldOptions field_opt = field_options(opt.field, t);
+  const std::vector<uint8_t> rows_across = field_opt.align_boundary ? boundary_rows_across(m, t) : std::vector<uint8_t>{};
   auto field = stage("field", [&] {
-    FieldConstraints constraints = edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_opt);
+    FieldConstraints constraints =
+        edge_constraints(m, t, features.is_feature_edge, features.is_corner, field_opt, rows_across);
     add_guide_constraints(m, metric, field_opt, features_opt.cell_size, constraints);
     return compute_rosy_field(m, t, metric, shape, curvature.face_class, field_opt, cancel, progress, &constraints);
   });
-  const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_opt);
+  const std::vector<uint8_t> line_edges = lattice_line_edges(t, features, field_opt, rows_across);
   auto param = stage("param", [&] {
     return compute_seamless_param(m, t, metric, shape, field, param_opt, cancel, progress, &line_edges);
   });

@@ -45,7 +45,7 @@ TEST(CurvatureMetric, TensorIsSpdWithDocumentedSpectrumOnEveryShape) {
     const Analysed a = analyse(shape(name, 24), mo);
     const int nf = a.m.num_faces();
     ASSERT_EQ(static_cast<int>(a.g.tensor.size()), nf) << name;
-    if (name == "disk" || name == "annulus")
+    if (name == "disk" || name == "annulus" || name == "plate")
       EXPECT_EQ(a.g.kappa, 0) << name;  // flat: no curvature to scale by
     else
       EXPECT_GT(a.g.kappa, 0) << name;

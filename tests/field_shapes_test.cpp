@@ -177,3 +177,30 @@ TEST(Field, SoftConstraintsInCurvedFaces) {
   EXPECT_LE(hard.report.mean_alignment_error_hard_deg, fr.report.mean_alignment_error_hard_deg + 1e-9);
   EXPECT_LT(hard.report.mean_alignment_error_hard_deg, 0.5);
 }
+
+TEST(Field, RowsRunAlongALongSideAndCrossTheShortOnesOfARectangle) {
+  // A hexagonal lattice has rows at 0°, 60° and 120° only: on a rectangle the rows along its long
+  // sides cross the short sides at 90° (30° modulo 60°) and cut them in zigzag.
+  const TriMesh plate = make_plate(2, 1, 16);
+  const TriTopology t = build_topology(plate);
+  const std::vector<uint8_t> across = boundary_rows_across(plate, t);
+  int along_long = 0, across_short = 0, other = 0;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const int h = t.edge_halfedges[e][0];
+    if (t.edge_halfedges[e][1] >= 0) {
+      other += across[e];
+      continue;
+    }
+    const Vec3 a = plate.V[tail_vertex(plate, h)], b = plate.V[head_vertex(plate, h)];
+    const bool short_side = std::abs(a.x() - b.x()) < 1e-12;
+    if (short_side) across_short += across[e];
+    else along_long += !across[e];
+  }
+  EXPECT_EQ(along_long, 2 * 16);
+  EXPECT_EQ(across_short, 2 * 8);
+  EXPECT_EQ(other, 0);
+  // A circle has no corner: rows along it all round.
+  const TriMesh disk = make_disk(1, 16);
+  const std::vector<uint8_t> none = boundary_rows_across(disk, build_topology(disk));
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
+}

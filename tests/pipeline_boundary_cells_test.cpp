@@ -53,3 +53,56 @@ TEST(PipelineBoundaryCells, CountsAgreeOnADiskAndAnAnnulus) {
     EXPECT_LT(b.shape_tolerance, 1e-3);
   }
 }
+
+namespace {
+double area_2d(const PolyMesh& m, const std::vector<int>& f) {
+  double a = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const Vec3 &p = m.V[f[i]], &q = m.V[f[(i + 1) % f.size()]];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return std::abs(a) / 2;
+}
+}  // namespace
+
+TEST(PipelineBoundaryCells, AlignedPlateHasRowsOfAlikeCellsAlongItsSides) {
+  // A flat 2 × 1 plate with align_boundary: a regular lattice, rows of equal cells along the long
+  // sides, halves and whole cells in turn along the short ones, small pieces only at the corners.
+  PipelineOptions opt;
+  opt.field.align_boundary = true;
+  const PipelineResult r = run_pipeline(to_poly_mesh(make_plate(2, 1, 32)), opt);
+  EXPECT_EQ(r.num_singularities, 0);
+  EXPECT_LE(r.statistics.distance.max, 1e-9);
+  std::set<std::pair<int, int>> directed;
+  for (const auto& f : r.mesh.F)
+    for (size_t i = 0; i < f.size(); ++i) directed.insert({f[i], f[(i + 1) % f.size()]});
+  std::vector<double> hexagons;
+  struct Cell {
+    Vec3 centre;
+    double area;
+  };
+  std::vector<Cell> cells;
+  for (const auto& f : r.mesh.F) {
+    bool boundary = false;
+    Vec3 c = Vec3::Zero();
+    for (size_t i = 0; i < f.size(); ++i) {
+      boundary = boundary || !directed.count({f[(i + 1) % f.size()], f[i]});
+      c += r.mesh.V[f[i]] / double(f.size());
+    }
+    if (boundary) cells.push_back({c, area_2d(r.mesh, f)});
+    else if (f.size() == 6) hexagons.push_back(area_2d(r.mesh, f));
+  }
+  ASSERT_GT(hexagons.size(), 100u);
+  std::nth_element(hexagons.begin(), hexagons.begin() + hexagons.size() / 2, hexagons.end());
+  const double full = hexagons[hexagons.size() / 2], diameter = std::sqrt(full / 0.6495);
+  std::vector<double> long_side, short_side;
+  for (const Cell& cell : cells) {
+    const double dx = 1 - std::abs(cell.centre.x()), dy = 0.5 - std::abs(cell.centre.y());
+    if (dx < diameter && dy < diameter) continue;  // a corner
+    (dy < dx ? long_side : short_side).push_back(cell.area / full);
+  }
+  ASSERT_GT(long_side.size(), 40u);
+  ASSERT_GT(short_side.size(), 10u);
+  for (double a : long_side) EXPECT_NEAR(a, 1.0, 0.1);
+  for (double a : short_side) EXPECT_TRUE(std::abs(a - 0.5) < 0.1 || std::abs(a - 1.0) < 0.1) << a;
+}

@@ -286,14 +286,24 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
     std::vector<uint8_t> bnd(np, 0), touched(np, 0);
     for (int p = 0; p < np; ++p) area[ov.uf.find(p)] += ov.pieces[p].area;
     // Slivers along a feature (and along the boundary with boundary_tips) are the cells' tips:
-    // collapse_tips puts their corners onto the line instead, which keeps the rows regular.
-    const bool feature_slivers = !opt.feature_tips, boundary_slivers = !opt.boundary_tips;
-    for (int s = 0; s < ns; ++s)
-      if (ov.remain[s] && ((boundary_slivers && on_input_boundary(ov, t, s)) || (feature_slivers && on_feature(ov, t, s))))
-        bnd[ov.uf.find(ov.seg_piece[s])] = 1;
+    // collapse_tips puts their corners onto the line instead, which keeps the rows regular. What
+    // a line through cell centres leaves of the cells beyond it (a cell whose side lies on the
+    // line) has no area at all: that always joins its neighbour.
+    constexpr double kEmptyFraction = 1e-3;
+    std::vector<uint8_t> tip_line(np, 0);
+    for (int s = 0; s < ns; ++s) {
+      if (!ov.remain[s]) continue;
+      const bool boundary = on_input_boundary(ov, t, s), feature = on_feature(ov, t, s);
+      if (!boundary && !feature) continue;
+      const int root = ov.uf.find(ov.seg_piece[s]);
+      bnd[root] = 1;
+      if ((boundary && opt.boundary_tips) || (feature && opt.feature_tips)) tip_line[root] = 1;
+    }
     std::vector<int> slivers;
     for (int p = 0; p < np; ++p)
-      if (ov.uf.find(p) == p && bnd[p] && area[p] < opt.sliver_fraction && !ov.is_fill[p]) slivers.push_back(p);
+      if (ov.uf.find(p) == p && bnd[p] && area[p] < (tip_line[p] ? kEmptyFraction * opt.sliver_fraction : opt.sliver_fraction) &&
+          !ov.is_fill[p])
+        slivers.push_back(p);
     if (slivers.empty()) break;
     std::stable_sort(slivers.begin(), slivers.end(), [&](int a, int b) { return area[a] < area[b]; });
     std::unordered_map<uint64_t, double> shared;

@@ -92,6 +92,14 @@ bool find_tip(const HexMesh& out, const EdgeMap& edges, const std::vector<int>& 
   const double height = point_segment_distance(p, out.mesh.V[first], out.mesh.V[last], &t);
   const double base = (out.mesh.V[last] - out.mesh.V[first]).norm();
   if (!(base > 0) || height > kMaxTipAspect * base) return false;
+  // A base that turns (a corner of the boundary) stays: the apex on the chord would cut the
+  // corner off. (Bent creases are left by keep_curved_creases.)
+  if (on_boundary)
+    for (int k = 2; k + 1 < n; ++k) {
+      double u;
+      if (point_segment_distance(out.mesh.V[F[(apex_pos + k) % n]], out.mesh.V[first], out.mesh.V[last], &u) > 1e-6 * base)
+        return false;
+    }
   *tip = {f, apex, on_feature ? owner : -1, first, last};
   return true;
 }

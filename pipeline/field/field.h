@@ -134,13 +134,23 @@ FieldResult compute_rosy_field(const TriMesh& m, const TriTopology& t, const Met
                                const ProgressCallback& progress = {},
                                const FieldConstraints* constraints = nullptr);
 
+//! Per edge (#E): the boundary edges that the rows of cells should cross at 30° instead of run
+//! along. A boundary loop is split into runs where it turns by more than 30°; the longest run of
+//! a loop has rows along it, and each next run round the loop the choice (along or across) that
+//! continues the previous run's rows through the corner: the sides of a rectangle alternate,
+//! since a hexagonal lattice has rows at 0°, 60° and 120° but zigzags of cells at 90°. A loop
+//! without such corners (a circle) has rows along it all round.
+std::vector<uint8_t> boundary_rows_across(const TriMesh& m, const TriTopology& t);
+
 //! Hard constraints along the feature edges (opt.align_features; `is_feature_edge` is #E, may be
 //! empty) and the boundary edges (opt.align_boundary): each face beside such an edge gets the
-//! edge's direction; a face with two of them keeps the longer edge, and is soft unless both agree
-//! modulo 60°, as are the faces at a corner vertex (`is_corner`, #V, may be empty).
+//! edge's direction (turned by 30° where `rows_across`, #E or empty, says so); a face with two of
+//! them keeps the longer edge, and is soft unless both agree modulo 60°, as are the faces at a
+//! corner vertex (`is_corner`, #V, may be empty).
 FieldConstraints edge_constraints(const TriMesh& m, const TriTopology& t,
                                   const std::vector<uint8_t>& is_feature_edge,
-                                  const std::vector<uint8_t>& is_corner, const FieldOptions& opt);
+                                  const std::vector<uint8_t>& is_corner, const FieldOptions& opt,
+                                  const std::vector<uint8_t>& rows_across = {});
 
 //! Adds the guide curves' bands (opt.guide_curves, guide_radius in m's units, `cell` the cell
 //! diameter for a radius of 0) and opt.orientation (where metric.alignment_weight is below a

@@ -492,6 +492,13 @@ TriMesh make_folded_plate(double w, int n, double angle_deg) {
   return m;
 }
 
+TriMesh make_plate(double a, double b, int n) {
+  const int nb = std::max(1, int(std::lround(n * b / a)));
+  TriMesh m;
+  add_grid(n, nb, [&](int i, int j) { return Vec3(-a / 2 + a * i / n, -b / 2 + b * j / nb, 0); }, false, m);
+  return m;
+}
+
 TriMesh make_box(double a, double b, double c, int n, bool open) {
   const double h = std::min({a, b, c}) / std::max(1, n);
   const int na = std::max(1, int(std::lround(a / h))), nb = std::max(1, int(std::lround(b / h))),
@@ -536,7 +543,8 @@ TriMesh make_l_roof(double w, int n) {
 
 std::vector<std::string> generator_names() {
   return {"sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid", "monkey_saddle",
-          "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof", "disk", "annulus", "dome"};
+          "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof", "disk", "annulus", "dome",
+          "plate"};
 }
 
 TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
@@ -580,6 +588,7 @@ TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   if (name == "l_roof") return make_l_roof(o.scale, n);
   if (name == "disk") return make_disk(o.radius, n);
   if (name == "annulus") return make_annulus(0.5 * o.radius, o.radius, n);
+  if (name == "plate") return make_plate(2 * o.scale, o.scale, n);
   if (name == "dome") {
     if (!(o.angle > 0 && o.angle <= 90)) throw InvalidInput("generate: dome angle must be in (0, 90] degrees", "angle");
     return make_dome(o.radius, n, o.angle);

@@ -18,7 +18,7 @@ struct GeneratorOptions {
 };
 
 //! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
-//! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof, disk, annulus, dome. Throws InvalidInput for an unknown name, resolution outside
+//! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof, disk, annulus, dome, plate. Throws InvalidInput for an unknown name, resolution outside
 //! [1, 4096], a non-positive size, or a torus with radius ≥ major_radius. How the options map:
 //!   sphere     make_sphere(radius, resolution)
 //!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
@@ -33,6 +33,7 @@ struct GeneratorOptions {
 //!   disk          make_disk(radius, resolution)
 //!   annulus       make_annulus(radius / 2, radius, resolution)
 //!   dome          make_dome(radius, resolution, angle), angle in (0, 90]
+//!   plate         make_plate(2·scale, scale, resolution)
 //! All meshes are manifold, welded, consistently oriented (CCW seen from the side the normal
 //! points to: outward for closed shapes, +z for height fields), with near-equilateral triangles
 //! and valence 6 almost everywhere (so their TPI duals are hexagon-dominant).
@@ -92,6 +93,9 @@ TriMesh make_genus2(int resolution);
 //! z = tan(angle/2)·|x| + 0.15·y²/w on [−w, w]²: one straight crease on x = 0 where the normals
 //! of the two sides differ by `angle` (the y² term curves both sides a little). χ = 1.
 TriMesh make_folded_plate(double half_width, int n, double angle_deg);
+//! The flat rectangle [−a/2, a/2]×[−b/2, b/2] in z = 0 (+z up), n cells along a, round(n·b/a)
+//! along b: straight boundary sides with 90° corners. χ = 1.
+TriMesh make_plate(double a, double b, int n);
 //! The box [0, a]×[0, b]×[0, c], outward normals, 90° creases on its 12 (open: 8) edges; `open`
 //! leaves out the top (z = c): χ = 1 with one boundary loop, else χ = 2. Grid spacing
 //! min(a, b, c)/n, rounded so every side is a whole number of cells.

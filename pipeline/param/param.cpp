@@ -715,26 +715,33 @@ void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Prob
 // Lattice lines for the marked edges (features, the boundary): in the chart of the edge's face,
 // the line family along which the edge runs (the c with the smallest |c·Δ|) and the nearest
 // half-integer of c at the edge's midpoint — the line between two rows of cells, so the cells
-// on either side are cut only at their tips. Each endpoint is pulled onto it with a weight two
-// orders above a face's own stiffness.
+// on either side are cut only at their tips. An edge the rows cross at 30° (kZigzagLine) goes
+// onto the nearest line through cell centres of the family perpendicular to a row (c·(a, b) an
+// integer): the cells along it alternate, halves and whole cells. Each endpoint is pulled onto
+// it with a weight two orders above a face's own stiffness.
 std::vector<LineTerm> lattice_line_terms(const TriMesh& m, const TriTopology& t, const CutLayout& L,
                                          const std::vector<uint8_t>& line_edges,
                                          const std::vector<Vec2>& wv) {
   constexpr double kLineWeight = 100;
-  const Vec2 families[3] = {Vec2(0, 1), Vec2(1, 0), Vec2(1, 1)};
+  const Vec2 rows[3] = {Vec2(0, 1), Vec2(1, 0), Vec2(1, 1)};
+  // Normals of the lines at 90° to the rows along (1, 0), (0, 1) and (1, -1) (the lattice point
+  // a·u + b·v, u and v at 60°): lines along (1, 1), (-1, 2) and (-2, 1).
+  const Vec2 zigzags[3] = {Vec2(1, -1), Vec2(2, 1), Vec2(1, 2)};
   std::vector<LineTerm> terms;
   for (int h = 0; h < 3 * m.num_faces(); ++h) {
-    if (!line_edges[t.edge_of[h]]) continue;
+    const uint8_t kind = line_edges[t.edge_of[h]];
+    if (!kind) continue;
     if (t.opposite[h] >= 0 && t.opposite[h] < h) continue;  // once per edge, from its first side
     const int f = face_of(h), i = corner_of(h);
     const int w0 = L.corner_wedge[3 * f + i], w1 = L.corner_wedge[3 * f + (i + 1) % 3];
     const Vec2 d = wv[w1] - wv[w0];
+    const Vec2* families = kind == kZigzagLine ? zigzags : rows;
     int best = 0;
     for (int k = 1; k < 3; ++k)
-      if (std::abs(families[k].dot(d)) < std::abs(families[best].dot(d))) best = k;
+      if (std::abs(families[k].normalized().dot(d)) < std::abs(families[best].normalized().dot(d))) best = k;
     const Vec2 c = families[best];
     const double mid = 0.5 * c.dot(wv[w0] + wv[w1]);
-    const double target = std::floor(mid) + 0.5;
+    const double target = kind == kZigzagLine ? std::round(mid) : std::floor(mid) + 0.5;
     terms.push_back({w0, c, target, kLineWeight});
     terms.push_back({w1, c, target, kLineWeight});
   }

@@ -126,9 +126,12 @@ struct ParamResult {
 };
 
 //! `line_edges` (#E, may be null): edges held on a line between two rows of cells (a half-integer
-//! line of the lattice family they run along), after rounding, by a penalty re-solve — the
-//! feature curves and, with boundary alignment, the boundary; the field should already run along
-//! them (FieldOptions::align_features / align_boundary).
+//! line of the lattice family they run along; value kRowLine), or on a line through cell centres
+//! crossing the rows at 90° (value kZigzagLine: the lattice's rows cross it at 30°), after
+//! rounding, by a penalty re-solve — the feature curves and, with boundary alignment, the
+//! boundary; the field should already run along them (FieldOptions::align_features /
+//! align_boundary).
+inline constexpr uint8_t kRowLine = 1, kZigzagLine = 2;
 ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
                                    const MetricResult& metric, const CurvatureShape& shape,
                                    const FieldResult& field, const ParamOptions& opt = {},
