@@ -475,7 +475,8 @@ void print_alignment_table(const std::vector<Input>& inputs) {
     run_alignment_row(in, Alignment::Plain);
     run_alignment_row(in, Alignment::Features);
   }
-  std::vector<Input> open{{"gen:disk", to_poly_mesh(make_disk(1, 16))}, {"gen:annulus", to_poly_mesh(make_annulus(0.5, 1, 16))}};
+  std::vector<Input> open{{"gen:disk", to_poly_mesh(make_disk(1, 16))}, {"gen:annulus", to_poly_mesh(make_annulus(0.5, 1, 16))},
+                           {"gen:plate 2x1", to_poly_mesh(make_plate(2, 1, 32))}};
   for (const auto& in : inputs)
     if (in.name.rfind("gen:", 0) != 0) open.push_back(in);
   for (const auto& in : open) {
