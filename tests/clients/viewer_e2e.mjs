@@ -68,10 +68,14 @@ after(async () => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
-async function aboveTolerancePixels(page) {
-  // Fraction of canvas pixels in the viewer's above-tolerance magenta: blue far above green. The
-  // planarity ramp's blue is a constant 0.24, the background and input mesh are grey.
-  return page.evaluate(() => {
+// Canvas pixels of one colour class, and all pixels. 'above': the above-tolerance magenta (blue
+// far above green; the planarity ramp's blue is a constant 0.24, the background and input mesh
+// are grey). 'feature': the feature curves' #0a84ff, a blue no face colour, grey or background has.
+async function canvasPixels(page, kind) {
+  return page.evaluate((which) => {
+    const above = (r, g, b) => b > 100 && b - g > 80 && r - g > 60;
+    const feature = (r, g, b) => b > 200 && r < 90 && g > 90 && g < 180;
+    const match = which === 'feature' ? feature : above;
     const c = document.getElementById('view');
     const t = document.createElement('canvas');
     t.width = c.width; t.height = c.height;
@@ -79,9 +83,14 @@ async function aboveTolerancePixels(page) {
     g.drawImage(c, 0, 0);
     const d = g.getImageData(0, 0, t.width, t.height).data;
     let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i + 2] > 100 && d[i + 2] - d[i + 1] > 80 && d[i] - d[i + 1] > 60) n++;
-    return n / (d.length / 4);
-  });
+    for (let i = 0; i < d.length; i += 4) if (match(d[i], d[i + 1], d[i + 2])) n++;
+    return { n, total: d.length / 4 };
+  }, kind);
+}
+
+async function aboveTolerancePixels(page) {
+  const { n, total } = await canvasPixels(page, 'above');
+  return n / total;
 }
 
 async function canvasInk(page) {
@@ -241,19 +250,8 @@ test('viewer: load, remesh, statistics, canvas, errors, screenshot', async () =>
   await page.close();
 });
 
-// Pixels in the feature curves' colour (#0a84ff): a blue no face colour, grey or background has.
 async function featurePixels(page) {
-  return page.evaluate(() => {
-    const c = document.getElementById('view');
-    const t = document.createElement('canvas');
-    t.width = c.width; t.height = c.height;
-    const g = t.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i + 2] > 200 && d[i] < 90 && d[i + 1] > 90 && d[i + 1] < 180) n++;
-    return n;
-  });
+  return (await canvasPixels(page, 'feature')).n;
 }
 
 test('viewer: feature curves of a creased mesh, feature angle and alignment sent', async () => {
