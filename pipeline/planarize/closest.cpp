@@ -73,13 +73,13 @@ struct SurfaceProjector::Impl {
   //! another one (a crease reaching the boundary) or, on a feature curve, turns by more than
   //! kMaxTurnDegrees (a corner).
   std::vector<std::array<int, 2>> continues;
+  int boundary_segments = 0;  //!< segments [0, this) are the boundary's, the rest feature curves'
 
-  void link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends, int boundary_segments);
+  void link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends);
   Vec3 walk_segments(const Vec3& p, ClosestHint& hint) const;
 };
 
-void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends,
-                                           int boundary_segments) {
+void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, const std::vector<std::array<int, 2>>& ends) {
   const double cos_max_turn = std::cos(kMaxTurnDegrees * std::numbers::pi / 180.0);
   std::map<int, std::vector<int>> at;  // polyline vertex → segments ending there
   for (int i = 0; i < int(ends.size()); ++i)
@@ -193,7 +193,8 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       ends.push_back({a, b});
     }
   if (!I.segments.primitives.empty()) I.segments.build();
-  I.link_segments(m.V, ends, boundary_segments);
+  I.boundary_segments = boundary_segments;
+  I.link_segments(m.V, ends);
 }
 
 SurfaceProjector::~SurfaceProjector() = default;
@@ -232,7 +233,9 @@ Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool
 }
 
 Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) const {
-  if (hint.primitive >= 0) return impl_->walk_segments(p, hint);
+  // A feature vertex walks along its own curve; a boundary vertex takes the nearest point of all
+  // the lines (the boundary is smooth or cornered, it has no turns to be kept from).
+  if (hint.primitive >= impl_->boundary_segments) return impl_->walk_segments(p, hint);
   return impl_->segments.closest(p, hint);
 }
 

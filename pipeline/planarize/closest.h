@@ -31,8 +31,9 @@ class SurfaceProjector {
   //! Closest point on the surface. With `exact` false and a hint, a local walk over neighbouring
   //! triangles from the hint's triangle (fast, exact unless p jumped far); else the AABB tree.
   Vec3 closest_on_surface(const Vec3& p, ClosestHint& hint, bool exact = false) const;
-  //! Closest point on the boundary and feature polylines; with a hint, on the hint's own
-  //! polyline (walking along it up to where it meets another). Requires has_boundary().
+  //! Closest point on the boundary and feature polylines; with a hint on a feature curve, on
+  //! that curve (walking along it up to where it meets another line or turns). Requires
+  //! has_boundary().
   Vec3 closest_on_boundary(const Vec3& p, ClosestHint& hint) const;
   //! Unit normal of the triangle a surface hint points at (its tangent plane there).
   Vec3 surface_normal(const ClosestHint& hint) const;
