@@ -1,8 +1,22 @@
 // Small geometric queries shared by stages.
 #pragma once
+#include <algorithm>
+
 #include "core/mesh.h"
 
 namespace dupin {
+
+//! Parameter t ∈ [0, 1] of the point of segment ab closest to p (0 for a degenerate segment).
+inline double segment_parameter(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double len2 = d.squaredNorm();
+  return len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+}
+
+//! Closest point of segment ab to p.
+inline Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  return a + segment_parameter(p, a, b) * (b - a);
+}
 
 //! Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5); a corner for
 //! a degenerate triangle.

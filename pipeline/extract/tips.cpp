@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "extract/phases.h"
+#include "core/geometry.h"
 
 namespace dupin::extract_detail {
 
@@ -45,10 +46,8 @@ struct Tip {
 };
 
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b, double* t) {
-  const Vec3 d = b - a;
-  const double len2 = d.squaredNorm();
-  *t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + *t * d)).norm();
+  *t = segment_parameter(p, a, b);
+  return (p - (a + *t * (b - a))).norm();
 }
 
 // Face f is a tip when all its vertices but one lie on the line (feature or boundary, one kind),

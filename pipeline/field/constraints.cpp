@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "field/field.h"
+#include "core/geometry.h"
 
 namespace dupin {
 
@@ -133,10 +134,8 @@ void add_guide_constraints(const TriMesh& m, const MetricResult& metric, const F
     Vec3 along = Vec3::Zero();
     for (const auto& line : opt.guide_curves)
       for (size_t i = 0; i + 1 < line.size(); ++i) {
-        const Vec3 d = line[i + 1] - line[i];
-        const double t = d.squaredNorm() > 0 ? std::clamp((centre - line[i]).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-        const double dist = (centre - (line[i] + t * d)).norm();
-        if (dist <= best) best = dist, along = d;
+        const double dist = (centre - closest_on_segment(centre, line[i], line[i + 1])).norm();
+        if (dist <= best) best = dist, along = line[i + 1] - line[i];
       }
     if (along.squaredNorm() > 0) {
       c.direction[f] = along;

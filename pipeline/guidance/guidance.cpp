@@ -1,5 +1,6 @@
 // Size guidance: the per-vertex factor on the global hex size (guidance.h has the rules).
 #include "guidance/guidance.h"
+#include "core/geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +11,7 @@ namespace dupin {
 namespace {
 
 double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
+  return (p - closest_on_segment(p, a, b)).norm();
 }
 
 double distance_to_attractor(const Attractor& a, const Vec3& p) {

@@ -69,9 +69,8 @@ struct SurfaceProjector::Impl {
   std::vector<int> ring_begin, ring;              // CSR: triangles sharing a vertex with each one
   ClosestTree<Triangle, CGAL::AABB_triangle_primitive> triangles;
   ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
-  //! Per segment, the segment continuing it across each end: -1 where the polyline ends, meets
-  //! another one (a crease reaching the boundary) or, on a feature curve, turns by more than
-  //! kMaxTurnDegrees (a corner).
+  //! Per feature segment, the segment continuing it across each end: -1 where the curve ends,
+  //! meets another line (a crease reaching the boundary) or turns by more than kMaxTurnDegrees.
   std::vector<std::array<int, 2>> continues;
   int boundary_segments = 0;  //!< segments [0, this) are the boundary's, the rest feature curves'
 
@@ -90,18 +89,16 @@ void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, cons
       if (const auto& s = at[ends[i][k]]; s.size() == 2) next[i][k] = s[0] == i ? s[1] : s[0];
   auto far_end = [&](int seg, int from) { return ends[seg][0] == from ? ends[seg][1] : ends[seg][0]; };
   continues.assign(ends.size(), {-1, -1});
-  for (int i = 0; i < int(ends.size()); ++i)
+  // Only feature segments are walked (boundary vertices take the nearest point of all lines). A
+  // feature curve is cut where it turns, even at a zigzag of a curve mapped onto mesh edges: a
+  // vertex there would fold the row of cells along it.
+  for (int i = boundary_segments; i < int(ends.size()); ++i)
     for (int k = 0; k < 2; ++k) {
       const int j = next[i][k];
       if (j < 0) continue;
       const int v = ends[i][k];
-      // A feature curve is cut where it turns, even at a zigzag of a curve mapped onto mesh
-      // edges: a vertex there would fold the row of cells along it. The boundary is not cut at
-      // its corners: its vertices slide round them as the faces need.
-      const bool feature = i >= boundary_segments && j >= boundary_segments;
       const Vec3 in = (points[v] - points[ends[i][1 - k]]).normalized(), out = (points[far_end(j, v)] - points[v]).normalized();
-      const bool corner = feature && in.dot(out) < cos_max_turn;
-      if (!corner) continues[i][k] = j;
+      if (in.dot(out) >= cos_max_turn) continues[i][k] = j;
     }
 }
 
@@ -111,11 +108,7 @@ void SurfaceProjector::Impl::link_segments(const std::vector<Vec3>& points, cons
 // round it (past the output vertex there, folding the row of cells along the curve).
 Vec3 SurfaceProjector::Impl::walk_segments(const Vec3& p, ClosestHint& hint) const {
   auto closest_on = [&](int i) {
-    const Vec3 a = to_vec(segments.primitives[i].source()), b = to_vec(segments.primitives[i].target());
-    const Vec3 d = b - a;
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    return Vec3(a + t * d);
+    return closest_on_segment(p, to_vec(segments.primitives[i].source()), to_vec(segments.primitives[i].target()));
   };
   int s = hint.primitive;
   Vec3 best = closest_on(s);
@@ -180,12 +173,11 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       ++count[{std::min(a, b), std::max(a, b)}];
     }
   std::vector<std::array<int, 2>> ends;
-  int boundary_segments = 0;
   for (const auto& [e, c] : count)
     if (c == 1 && (m.V[e.first] - m.V[e.second]).squaredNorm() > 0) {
       I.segments.primitives.emplace_back(to_point(m.V[e.first]), to_point(m.V[e.second]));
       ends.push_back({e.first, e.second});
-      ++boundary_segments;
+      ++I.boundary_segments;
     }
   for (const auto& [a, b] : feature_edges)
     if (a >= 0 && b >= 0 && a < m.num_vertices() && b < m.num_vertices() && (m.V[a] - m.V[b]).squaredNorm() > 0) {
@@ -193,7 +185,6 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
       ends.push_back({a, b});
     }
   if (!I.segments.primitives.empty()) I.segments.build();
-  I.boundary_segments = boundary_segments;
   I.link_segments(m.V, ends);
 }
 
