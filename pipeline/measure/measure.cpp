@@ -45,7 +45,11 @@ void fit_plane(const std::vector<Vec3>& P, Vec3& centroid, Vec3& normal, Vec3& e
   centroid /= static_cast<double>(P.size());
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (const auto& p : P) C += (p - centroid) * (p - centroid).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  // The closed form: a plane fit runs for every face at every solver step; its normal (the
+  // smallest eigenvalue's vector, well apart from the others for any face that is not a
+  // segment) is as accurate as the iterative solver's.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);
   normal = es.eigenvectors().col(0);
   e1 = es.eigenvectors().col(2);
   Vec3 newell = Vec3::Zero();
@@ -149,6 +153,30 @@ HexShape classify_hex_shape(const PolyMesh& m, int face) {
   return classify_polygon(face_points(m, face));
 }
 
+namespace {
+// The run of four vertices from corner i: distance of its diagonals over their mean length, %.
+double run_planarity_percent(const PolyMesh& m, const std::vector<int>& F, int i) {
+  const int n = static_cast<int>(F.size());
+  const Vec3& a = m.V[F[i]];
+  const Vec3& b = m.V[F[(i + 1) % n]];
+  const Vec3& c = m.V[F[(i + 2) % n]];
+  const Vec3& d = m.V[F[(i + 3) % n]];
+  const Vec3 u = c - a, w = d - b;
+  const double mean_diag = 0.5 * (u.norm() + w.norm());
+  return mean_diag > 0 ? 100.0 * line_distance(a, u, b, w) / mean_diag : 0.0;
+}
+
+}  // namespace
+
+double paper_planarity_percent(const PolyMesh& m, int face) {
+  const auto& F = m.F[face];
+  const int n = static_cast<int>(F.size());
+  if (n < 4) return 0.0;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += run_planarity_percent(m, F, i);
+  return sum / n;
+}
+
 FacePlanarity measure_face_planarity(const PolyMesh& m, int face) {
   if (face < 0 || face >= m.num_faces())
     throw InvalidInput("measure: face " + std::to_string(face) + " out of range", "faces[" + std::to_string(face) + "]");
@@ -162,13 +190,7 @@ FacePlanarity measure_face_planarity(const PolyMesh& m, int face) {
                              " out of range", "faces[" + std::to_string(face) + "]");
   double sum = 0, sum2 = 0, mx = 0;
   for (int i = 0; i < n; ++i) {
-    const Vec3& a = m.V[F[i]];
-    const Vec3& b = m.V[F[(i + 1) % n]];
-    const Vec3& c = m.V[F[(i + 2) % n]];
-    const Vec3& d = m.V[F[(i + 3) % n]];
-    const Vec3 u = c - a, w = d - b;
-    const double mean_diag = 0.5 * (u.norm() + w.norm());
-    const double p = mean_diag > 0 ? 100.0 * line_distance(a, u, b, w) / mean_diag : 0.0;
+    const double p = run_planarity_percent(m, F, i);
     sum += p;
     sum2 += p * p;
     mx = std::max(mx, p);

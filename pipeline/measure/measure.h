@@ -37,6 +37,9 @@ struct FacePlaneFit {
 };
 FacePlaneFit fit_face_plane(const PolyMesh& m, int face);
 FacePlanarity measure_face_planarity(const PolyMesh& m, int face);
+//! The paper's figure alone (FacePlanarity::mean_percent), without the plane fit: what the
+//! solvers evaluate at every step. Indices are not checked.
+double paper_planarity_percent(const PolyMesh& m, int face);
 std::vector<FacePlanarity> measure_planarity(const PolyMesh& m);
 
 //! Distance of a polygon mesh to a triangle surface, sampled both ways (CGAL AABB tree),

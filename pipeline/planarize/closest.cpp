@@ -223,6 +223,21 @@ Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool
   return I.triangles.closest(p, hint);
 }
 
+double SurfaceProjector::max_distance_to_surface(const std::vector<Vec3>& points,
+                                                std::vector<ClosestHint>& hints) const {
+  hints.resize(points.size());
+  std::vector<std::pair<double, int>> bound(points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    bound[i] = {(points[i] - closest_on_surface(points[i], hints[i])).norm(), int(i)};
+  std::sort(bound.begin(), bound.end(), std::greater<>());
+  double worst = 0;
+  for (const auto& [upper, i] : bound) {
+    if (upper <= worst) break;  // no later point can be farther
+    worst = std::max(worst, (points[i] - closest_on_surface(points[i], hints[i], true)).norm());
+  }
+  return worst;
+}
+
 Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) const {
   // A feature vertex walks along its own curve; a boundary vertex takes the nearest point of all
   // the lines (the boundary is smooth or cornered, it has no turns to be kept from).

@@ -60,7 +60,7 @@ class GaussNewton {
       bool moves = false;
       for (int v : mesh_.F[f]) moves = moves || col_of_vertex_[v] >= 0;
       if (!moves) continue;
-      col_of_face_[f] = cols, cols += 4;  // n_f (3), d_f (1)
+      col_of_face_[f] = cols, cols += 3;  // n_f's turn in its tangent plane (2), d_f (1)
       if (!was_in) fit_plane(f);
       has_plane_[f] = 1;
     }
@@ -69,6 +69,7 @@ class GaussNewton {
   }
 
   int factorizations() const { return factorizations_; }
+  std::vector<ClosestHint>& surface_hints() { return surface_hint_; }
   double factor_flops() const { return factor_flops_; }
 
   bool has_unknowns() const { return num_unknowns_ > 0; }
@@ -105,6 +106,7 @@ class GaussNewton {
     for (int v = 0; v < mesh_.num_vertices(); ++v) {
       if (col_of_vertex_[v] < 0) continue;
       const Vec3 x = mesh_.V[v];
+      if (within(x, v, limit)) continue;
       const Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v], true);
       const double d = (x - cp).norm();
       if (d <= limit) continue;
@@ -120,7 +122,7 @@ class GaussNewton {
   int boost_beyond(double limit) {
     int beyond = 0;
     for (int v = 0; v < mesh_.num_vertices(); ++v) {
-      if (col_of_vertex_[v] < 0) continue;
+      if (col_of_vertex_[v] < 0 || within(mesh_.V[v], v, limit)) continue;
       const Vec3 cp = projector_.closest_on_surface(mesh_.V[v], surface_hint_[v], true);
       if ((mesh_.V[v] - cp).norm() <= limit) continue;
       boost_[v] = std::min(boost_[v] * 4.0, 1e4);
@@ -129,18 +131,26 @@ class GaussNewton {
     return beyond;
   }
 
-  //! Per face: largest vertex distance to its best-fit plane over its tolerance (≤ 1 passes).
-  double worst_ratio(double tol_abs, double tol_rel, std::vector<double>* ratio = nullptr) const {
+  //! Refits the faces that can have moved since the last call (those of the system; all of
+  //! them when `all`): per face its largest vertex distance to the best-fit plane over its
+  //! tolerance (≤ 1 passes) and over its diameter, and its paper planarity. Returns the worst
+  //! ratio; `ratio` (may be null) receives every face's.
+  double worst_ratio(double tol_abs, double tol_rel, std::vector<double>* ratio = nullptr, bool all = false) {
+    const int nf = mesh_.num_faces();
+    if (int(ratio_.size()) != nf) ratio_.assign(nf, 0.0), relative_.assign(nf, 0.0), paper_.assign(nf, 0.0), all = true;
     double worst = 0;
-    if (ratio) ratio->assign(mesh_.num_faces(), 0.0);
-    for (int f = 0; f < mesh_.num_faces(); ++f) {
+    for (int f = 0; f < nf; ++f) {
       if (mesh_.F[f].size() < 4) continue;
-      const FacePlaneFit fit = fit_face_plane(mesh_, f);
-      const double tol = tol_abs > 0 ? tol_abs : tol_rel * fit.diameter;
-      const double r = tol > 0 ? fit.max_distance / tol : (fit.max_distance > 0 ? 1e30 : 0.0);
-      if (ratio) (*ratio)[f] = r;
-      worst = std::max(worst, r);
+      if (all || col_of_face_[f] >= 0) {
+        const FacePlaneFit fit = fit_face_plane(mesh_, f);
+        const double tol = tol_abs > 0 ? tol_abs : tol_rel * fit.diameter;
+        ratio_[f] = tol > 0 ? fit.max_distance / tol : (fit.max_distance > 0 ? 1e30 : 0.0);
+        relative_[f] = fit.diameter > 0 ? fit.max_distance / fit.diameter : 0.0;
+        paper_[f] = paper_planarity_percent(mesh_, f);
+      }
+      worst = std::max(worst, ratio_[f]);
     }
+    if (ratio) *ratio = ratio_;
     return worst;
   }
 
@@ -154,13 +164,14 @@ class GaussNewton {
     double worst = 0;
     for (int f = 0; f < mesh_.num_faces(); ++f) {
       if (mesh_.F[f].size() < 4) continue;
-      excess[f] = std::max(ratio[f] / margin, measure_face_planarity(mesh_, f).mean_percent / paper_margin);
+      excess[f] = std::max(ratio[f] / margin, paper_[f] / paper_margin);
       worst = std::max(worst, excess[f]);
     }
     return worst;
   }
 
-  double max_relative() const { return max_relative_plane_distance(mesh_); }
+  //! Largest plane distance over diameter, as of the last worst_ratio.
+  double max_relative() const { return relative_.empty() ? 0.0 : *std::max_element(relative_.begin(), relative_.end()); }
 
   void planes(FacePlanes& out) const {
     out.normal.assign(mesh_.num_faces(), Vec3::UnitZ());
@@ -178,6 +189,14 @@ class GaussNewton {
   }
 
  private:
+  // Whether x is within `limit` of the input, judged by the walk from v's last closest point:
+  // that finds a point of the surface, so the exact distance is never larger (only a vertex
+  // that the walk puts beyond the limit needs the exact query).
+  bool within(const Vec3& x, int v, double limit) {
+    ClosestHint walk = surface_hint_[v];
+    return (x - projector_.closest_on_surface(x, walk)).norm() <= limit;
+  }
+
   // A face's starting plane: its best-fit plane, about its centroid.
   void fit_plane(int f) {
     const FacePlaneFit fit = fit_face_plane(mesh_, f);
@@ -225,17 +244,17 @@ class GaussNewton {
       const int cf = col_of_face_[f];
       if (cf < 0) continue;
       const Vec3& n = normal_[f];
+      const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
       for (int v : mesh_.F[f]) {
         const Vec3 rel = mesh_.V[v] - origin_[f];
         rows_.begin_row(-(n.dot(rel) - offset_[f]) * inv_h);
         const int cv = col_of_vertex_[v];
         if (cv >= 0)
           for (int k = 0; k < 3; ++k) rows_.add(cv + k, n[k]);
-        for (int k = 0; k < 3; ++k) rows_.add(cf + k, rel[k] * inv_h);
-        rows_.add(cf + 3, -1.0);
+        rows_.add(cf, t1.dot(rel) * inv_h);
+        rows_.add(cf + 1, t2.dot(rel) * inv_h);
+        rows_.add(cf + 2, -1.0);
       }
-      rows_.begin_row(1.0 - n.squaredNorm());
-      for (int k = 0; k < 3; ++k) rows_.add(cf + k, 2.0 * n[k]);
     }
     for (int v = 0; v < mesh_.num_vertices(); ++v) {
       const int cv = col_of_vertex_[v];
@@ -274,8 +293,9 @@ class GaussNewton {
     for (int f = 0; f < mesh_.num_faces(); ++f) {
       const int cf = col_of_face_[f];
       if (cf < 0) continue;
-      Vec3 n = normal_[f] + Vec3(delta[cf], delta[cf + 1], delta[cf + 2]);
-      double d = offset_[f] + h_ * delta[cf + 3];
+      const Vec3 t1 = normal_[f].unitOrthogonal(), t2 = normal_[f].cross(t1);
+      Vec3 n = normal_[f] + delta[cf] * t1 + delta[cf + 1] * t2;
+      double d = offset_[f] + h_ * delta[cf + 2];
       const double len = n.norm();
       if (!(len > 1e-12)) {  // a collapsed normal: restart this face from its best-fit plane
         const FacePlaneFit fit = fit_face_plane(mesh_, f);
@@ -310,6 +330,7 @@ class GaussNewton {
   std::vector<ClosestHint> surface_hint_, boundary_hint_;
   std::vector<Vec3> normal_, origin_;
   std::vector<double> offset_;
+  std::vector<double> ratio_, relative_, paper_;  // per face, as of the last worst_ratio
   LeastSquaresRows rows_;
   std::unique_ptr<NormalEquations> equations_;
   int factorizations_ = 0;
@@ -349,9 +370,11 @@ double max_relative_plane_distance(const PolyMesh& mesh) {
 
 GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
                                          const GuidedProjectionOptions& opt, const CancelToken* cancel,
-                                         FacePlanes* planes, const std::function<void(int, double)>& on_iteration) {
+                                         FacePlanes* planes, const std::function<void(int, double)>& on_iteration,
+                                         std::vector<ClosestHint>* surface_hints) {
   GuidedProjectionReport rep;
   GaussNewton gn(mesh, projector, opt);
+  if (surface_hints && surface_hints->size() == size_t(mesh.num_vertices())) gn.surface_hints() = *surface_hints;
   // Stop well inside the tolerance: Rhino's IsPlanar(tol) fits its plane differently and was
   // measured to need up to 2.4 × this stage's plane distance, so a quarter leaves it room.
   constexpr double kMargin = 0.25;
@@ -443,13 +466,14 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       break;
   }
   if (!at_best) mesh.V = best_positions;
-  gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
+  gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio, true);
   rep.faces_above_tolerance = int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; }));
   rep.converged = rep.faces_above_tolerance == 0;
   rep.max_relative_after = gn.max_relative();
   rep.factorizations = gn.factorizations();
   if (!rep.too_large) rep.factor_flops = gn.factor_flops();
   if (planes) *planes = std::move(best_planes);
+  if (surface_hints) *surface_hints = gn.surface_hints();
   return rep;
 }
 

@@ -5,6 +5,8 @@
 // written about a reference point o_f (the face's centroid at the iteration's start):
 //   c_fv = n_f·(x_v − o_f) − d_f = 0   for every vertex v of f     (flatness, bilinear)
 //   n_f·n_f − 1 = 0                                                (unit normal, quadratic)
+// The unit normal is kept by construction: a step turns n_f in its tangent plane (two unknowns)
+// and normalises it, so a face has three unknowns and no constraint row for it.
 // Each iteration is one Gauss–Newton step on the constraints linearised at the current iterate,
 // regularised by penalties on the step δ only, which choose among the constraints' solutions
 // without moving where the iteration converges (quadratically, near a solution):
@@ -76,9 +78,12 @@ double max_relative_plane_distance(const PolyMesh& mesh);
 //! progress is made. `projector` is built on the input surface. Throws SolverError if the
 //! system cannot be factorised, Cancelled when `cancel` fires. `on_iteration` (may be empty)
 //! hears each step's number and worst face's plane distance over its tolerance.
+//! `surface_hints` (may be null): the vertices' closest-point hints, used when there is one per
+//! vertex and left at the result's closest points.
 GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector& projector,
                                          const GuidedProjectionOptions& opt, const CancelToken* cancel,
                                          FacePlanes* planes = nullptr,
-                                         const std::function<void(int iteration, double worst)>& on_iteration = {});
+                                         const std::function<void(int iteration, double worst)>& on_iteration = {},
+                                         std::vector<ClosestHint>* surface_hints = nullptr);
 
 }  // namespace dupin::planarize_detail

@@ -37,7 +37,7 @@ PlanarityStats measure(const PolyMesh& m, std::vector<double>* per_face) {
   if (per_face) per_face->assign(m.F.size(), 0.0);
   for (int f = 0; f < m.num_faces(); ++f) {
     if (m.F[f].size() < 4) continue;
-    const double p = measure_face_planarity(m, f).mean_percent;
+    const double p = paper_planarity_percent(m, f);
     if (per_face) (*per_face)[f] = p;
     s.max = std::max(s.max, p);
     s.mean += p;
@@ -87,17 +87,9 @@ class Solver {
   void factorize(double scale, double closeness_scale) {
     scale_ = scale;
     closeness_scale_ = closeness_scale;
+    if (group_matrix_.rows() != n_) build_group_matrix();
     std::vector<Triplet> t;
-    t.reserve(size_t(group_vertices_.size()) * 6 + size_t(n_) * 2);
-    const double wp = opt_.w_planarity * scale;
-    for (const auto& g : groups_) {
-      const double w = wp * g.weight, inv = 1.0 / g.size;
-      for (int i = 0; i < g.size; ++i)
-        for (int j = 0; j < g.size; ++j) {
-          int a = group_vertices_[g.begin + i], b = group_vertices_[g.begin + j];
-          t.emplace_back(a, b, w * ((i == j ? 1.0 : 0.0) - inv));
-        }
-    }
+    t.reserve(size_t(n_));
     for (int v = 0; v < n_; ++v) {
       double d = wc();
       if (use_boundary_ && is_boundary_[v]) d += opt_.w_boundary * scale;
@@ -105,27 +97,33 @@ class Solver {
     }
     SpMat A(n_, n_);
     A.setFromTriplets(t.begin(), t.end());
+    A += (opt_.w_planarity * scale) * group_matrix_;
     if (opt_.w_fairness > 0) A += opt_.w_fairness * LtL_;
 
     // Eliminate the fixed vertices: A_ff x_f = rhs_f − A_fc x_c, the last part constant.
-    std::vector<Triplet> tf;
-    tf.reserve(A.nonZeros());
     fixed_offset_.setZero(num_free_, 3);
-    for (int c = 0; c < A.outerSize(); ++c)
-      for (SpMat::InnerIterator it(A, c); it; ++it) {
-        int r = int(it.row());
-        if (free_index_[r] < 0) continue;
-        if (free_index_[c] >= 0)
-          tf.emplace_back(free_index_[r], free_index_[c], it.value());
-        else
-          fixed_offset_.row(free_index_[r]) -= it.value() * X0_.row(c);
-      }
-    SpMat Aff(num_free_, num_free_);
-    Aff.setFromTriplets(tf.begin(), tf.end());
+    SpMat Aff;
+    if (num_free_ == n_) {
+      Aff = std::move(A);
+    } else {
+      std::vector<Triplet> tf;
+      tf.reserve(A.nonZeros());
+      for (int c = 0; c < A.outerSize(); ++c)
+        for (SpMat::InnerIterator it(A, c); it; ++it) {
+          int r = int(it.row());
+          if (free_index_[r] < 0) continue;
+          if (free_index_[c] >= 0)
+            tf.emplace_back(free_index_[r], free_index_[c], it.value());
+          else
+            fixed_offset_.row(free_index_[r]) -= it.value() * X0_.row(c);
+        }
+      Aff.resize(num_free_, num_free_);
+      Aff.setFromTriplets(tf.begin(), tf.end());
+    }
     // The sparsity pattern is the same in every phase: order and analyse it once.
     if (!analysed_) ldlt_.analyzePattern(Aff), analysed_ = true;
     ldlt_.factorize(Aff);
-    if (ldlt_.info() != Eigen::Success)
+      if (ldlt_.info() != Eigen::Success)
       throw SolverError("planarize: factorisation of the " + std::to_string(num_free_) +
                         "-vertex system failed (is w_closeness zero with nothing fixed?)");
     ++factorizations_;
@@ -253,6 +251,8 @@ class Solver {
     for (int v = 0; v < n_; ++v) {
       if (free_index_[v] < 0) continue;
       const Vec3 x = X_.row(v).transpose();
+      ClosestHint walk = surface_hint_[v];  // a walk's point bounds the distance from above
+      if ((x - projector_.closest_on_surface(x, walk)).norm() <= limit) continue;
       const Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v], true);
       const double d = (x - cp).norm();
       if (d <= limit) continue;
@@ -263,10 +263,10 @@ class Solver {
   }
 
   void distances(double& surface, double& boundary) {
-    surface = boundary = 0;
+    surface = projector_.max_distance_to_surface(positions(), surface_hint_);
+    boundary = 0;
     for (int v = 0; v < n_; ++v) {
       Vec3 x = X_.row(v).transpose();
-      surface = std::max(surface, (x - projector_.closest_on_surface(x, surface_hint_[v], true)).norm());
       if (use_boundary_ && is_boundary_[v])
         boundary = std::max(boundary, (x - projector_.closest_on_boundary(x, boundary_hint_[v])).norm());
     }
@@ -279,6 +279,7 @@ class Solver {
   }
 
   int factorizations() const { return factorizations_; }
+  std::vector<ClosestHint>& surface_hints() { return surface_hint_; }
   void set_use_boundary(bool b) { use_boundary_ = b && num_boundary_ > 0; }
 
  private:
@@ -321,6 +322,23 @@ class Solver {
       if (e.first > e.second) std::swap(e.first, e.second);
     std::sort(neighbours_.begin(), neighbours_.end());
     neighbours_.erase(std::unique(neighbours_.begin(), neighbours_.end()), neighbours_.end());
+  }
+
+  // Σ_groups weight · (I − 11ᵀ/size) on the group's vertices: the planarity term's matrix at
+  // unit weight (phases only rescale it).
+  void build_group_matrix() {
+    std::vector<Triplet> t;
+    t.reserve(size_t(group_vertices_.size()) * 6);
+    for (const auto& g : groups_) {
+      const double inv = 1.0 / g.size;
+      for (int i = 0; i < g.size; ++i)
+        for (int j = 0; j < g.size; ++j) {
+          int a = group_vertices_[g.begin + i], b = group_vertices_[g.begin + j];
+          t.emplace_back(a, b, g.weight * ((i == j ? 1.0 : 0.0) - inv));
+        }
+    }
+    group_matrix_.resize(n_, n_);
+    group_matrix_.setFromTriplets(t.begin(), t.end());
   }
 
   void build_laplacian() {
@@ -367,7 +385,7 @@ class Solver {
   std::vector<std::pair<int, int>> neighbours_;
   std::vector<uint8_t> is_boundary_;
   std::vector<int> free_index_;
-  SpMat L_, LtL_;
+  SpMat L_, LtL_, group_matrix_;
   MatX3 X_, X0_, fair_rhs_, fixed_offset_;
   MatX3 P_, C_, B_;  // local-step targets: planarity (weighted, centred), surface, boundary
   std::vector<ClosestHint> surface_hint_, boundary_hint_;
@@ -437,12 +455,14 @@ namespace planarize_detail {
 PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjector& projector,
                                        const PlanarizeOptions& opt, int max_iterations,
                                        const CancelToken* cancel,
-                                       const std::function<void(double)>& done_fraction) {
+                                       const std::function<void(double)>& done_fraction,
+                                       std::vector<ClosestHint>* surface_hints) {
   PlanarizeResult res;
   auto& rep = res.report;
   res.mesh = mesh;
 
   Solver solver(mesh, projector, opt);
+  if (surface_hints && surface_hints->size() == size_t(mesh.num_vertices())) solver.surface_hints() = *surface_hints;
   if (solver.has_boundary_vertices() && !solver.reference_has_boundary())
     rep.warnings.push_back("planarize: the mesh has boundary vertices but the reference surface is "
                            "closed; boundary vertices are only kept close to the surface");
@@ -560,6 +580,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
   rep.reached_target = after.max < opt.target_planarity;
   solver.distances(rep.max_surface_distance, rep.max_boundary_distance);
   rep.factorizations = solver.factorizations();
+  if (surface_hints) *surface_hints = solver.surface_hints();
   return res;
 }
 

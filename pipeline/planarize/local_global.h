@@ -11,9 +11,12 @@ namespace dupin::planarize_detail {
 //! At most `max_iterations` global steps with `opt`'s weights and targets; fills the report's
 //! local/global fields (iterations, strict phase, energies, histories, distance limit).
 //! `done_fraction` (may be empty) hears iterations / max_iterations after each global step.
+//! `surface_hints` (may be null): the vertices' closest-point hints, used when there is one per
+//! vertex and left at the result's closest points.
 PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjector& projector,
                                        const PlanarizeOptions& opt, int max_iterations,
                                        const CancelToken* cancel,
-                                       const std::function<void(double)>& done_fraction = {});
+                                       const std::function<void(double)>& done_fraction = {},
+                                       std::vector<ClosestHint>* surface_hints = nullptr);
 
 }  // namespace dupin::planarize_detail

@@ -16,7 +16,6 @@ using SpMat = Eigen::SparseMatrix<double>;
 }  // namespace
 
 struct NormalEquations::Factor {
-  // CHOLMOD picks supernodal or simplicial by the factor's density.
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return cholmod.solve(b); }
 };
@@ -25,56 +24,58 @@ NormalEquations::NormalEquations(int unknowns, double max_flops)
     : n_(unknowns), max_flops_(max_flops), factor_(std::make_unique<Factor>()) {}
 NormalEquations::~NormalEquations() = default;
 
-// Column by column (lower triangle): count, fill, then sort and deduplicate each short column;
-// much cheaper than one sort of all pairs as triplets.
+// Column by column through the rows that hold it (the transpose of the row structure, kept
+// for the assembly): the lower-triangle entries of JᵀJ in column c are the columns ≥ c of those
+// rows, deduplicated with a marker and sorted (a column has a few dozen).
 void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
-  auto for_each_pair = [&](auto&& visit) {
-    for (int r = 0; r < rows.rows(); ++r)
-      for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
-        for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
-          if (rows.col[i] >= rows.col[j]) visit(rows.col[i], rows.col[j]);
-  };
-  std::vector<int> start(n_ + 1, 0);
-  for (int c = 0; c < n_; ++c) start[c + 1] = 1;  // the diagonal
-  for_each_pair([&](int, int col) { ++start[col + 1]; });
-  for (int c = 0; c < n_; ++c) start[c + 1] += start[c];
-  std::vector<int> raw(static_cast<size_t>(start[n_]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int c = 0; c < n_; ++c) raw[fill[c]++] = c;
-  for_each_pair([&](int row, int col) { raw[fill[col]++] = row; });
-  std::vector<int> outer(n_ + 1, 0), inner;
-  inner.reserve(raw.size());
+  const int entries = int(rows.col.size());
+  entry_row_.resize(entries);
+  for (int r = 0; r < rows.rows(); ++r)
+    for (int k = rows.row_begin[r]; k < rows.row_begin[r + 1]; ++k) entry_row_[k] = r;
+  column_begin_.assign(n_ + 1, 0);
+  for (int k = 0; k < entries; ++k) ++column_begin_[rows.col[k] + 1];
+  for (int c = 0; c < n_; ++c) column_begin_[c + 1] += column_begin_[c];
+  column_entry_.resize(entries);
+  std::vector<int> fill(column_begin_.begin(), column_begin_.end() - 1);
+  for (int k = 0; k < entries; ++k) column_entry_[fill[rows.col[k]]++] = k;
+
+  std::vector<int> mark(n_, -1), outer(n_ + 1, 0), inner;
+  inner.reserve(size_t(entries) * 4);
   for (int c = 0; c < n_; ++c) {
-    std::sort(raw.begin() + start[c], raw.begin() + start[c + 1]);
-    const auto end = std::unique(raw.begin() + start[c], raw.begin() + start[c + 1]);
-    inner.insert(inner.end(), raw.begin() + start[c], end);
+    const size_t first = inner.size();
+    mark[c] = c;
+    inner.push_back(c);  // the diagonal, damped even when no row holds c
+    for (int q = column_begin_[c]; q < column_begin_[c + 1]; ++q) {
+      const int r = entry_row_[column_entry_[q]];
+      for (int k = rows.row_begin[r]; k < rows.row_begin[r + 1]; ++k) {
+        const int i = rows.col[k];
+        if (i > c && mark[i] != c) mark[i] = c, inner.push_back(i);
+      }
+    }
+    std::sort(inner.begin() + long(first), inner.end());
     outer[c + 1] = int(inner.size());
   }
   const std::vector<double> zeros(inner.size(), 0.0);
   A_ = Eigen::Map<const SpMat>(n_, n_, outer[n_], outer.data(), inner.data(), zeros.data());
   A_.makeCompressed();
-  auto slot = [&](int row, int col) {
-    const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[col];
-    const int* end = A_.innerIndexPtr() + A_.outerIndexPtr()[col + 1];
-    return int(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
-  };
-  pair_position_.clear();
-  pair_position_.reserve(raw.size());
-  for_each_pair([&](int row, int col) { pair_position_.push_back(slot(row, col)); });
-  diagonal_position_.resize(n_);
-  for (int c = 0; c < n_; ++c) diagonal_position_[c] = slot(c, c);
+  slot_of_.assign(n_, 0);
   has_pattern_ = true;
 }
 
 void NormalEquations::assemble(const LeastSquaresRows& rows, double eps2) {
   double* a = A_.valuePtr();
-  std::fill(a, a + A_.nonZeros(), 0.0);
-  size_t p = 0;
-  for (int r = 0; r < rows.rows(); ++r)
-    for (int i = rows.row_begin[r]; i < rows.row_begin[r + 1]; ++i)
-      for (int j = rows.row_begin[r]; j < rows.row_begin[r + 1]; ++j)
-        if (rows.col[i] >= rows.col[j]) a[pair_position_[p++]] += rows.val[i] * rows.val[j];
-  for (int c = 0; c < n_; ++c) a[diagonal_position_[c]] += eps2;
+  const int* outer = A_.outerIndexPtr();
+  const int* inner = A_.innerIndexPtr();
+  for (int c = 0; c < n_; ++c) {
+    for (int p = outer[c]; p < outer[c + 1]; ++p) slot_of_[inner[p]] = p, a[p] = 0.0;
+    a[outer[c]] = eps2;  // the diagonal comes first in its column
+    for (int q = column_begin_[c]; q < column_begin_[c + 1]; ++q) {
+      const int kc = column_entry_[q], r = entry_row_[kc];
+      const double vc = rows.val[kc];
+      for (int k = rows.row_begin[r]; k < rows.row_begin[r + 1]; ++k)
+        if (rows.col[k] >= c) a[slot_of_[rows.col[k]]] += rows.val[k] * vc;
+    }
+  }
 }
 
 Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
@@ -90,6 +91,9 @@ void NormalEquations::factorize() {
     // AMD: a system lives for one to three steps (the unknowns shrink as faces become flat), so
     // an analysis of tens of milliseconds beats METIS's (a third of a second on the dome) and
     // its slightly smaller fill.
+    // Simplicial: a surface mesh's factor has small supernodes, and with a serial BLAS the
+    // supernodal method was measured at half the speed (docs/planarization.md).
+    llt.setMode(Eigen::CholmodSimplicialLLt);
     llt.cholmod().nmethods = 1;
     llt.cholmod().method[0].ordering = CHOLMOD_AMD;
     llt.analyzePattern(A_);

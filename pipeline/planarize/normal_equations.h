@@ -1,7 +1,7 @@
 // The linear algebra of guided projection: the rows of a linearised least-squares problem and
 // its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
-// solved with CHOLMOD (AMD ordering; symbolic analysis once per set of unknowns, a numeric
-// factorisation per step). Reusing an older factor (as a chord step or as a preconditioner)
+// solved with CHOLMOD's simplicial Cholesky (AMD ordering; symbolic analysis once per set of
+// unknowns, a numeric factorisation per step). Reusing an older factor (as a chord step or as a preconditioner)
 // was tried: the step penalties are small, so the factor's near-null space amplifies any
 // change of the Jacobian and those iterations diverge; every step refactorises.
 #pragma once
@@ -73,8 +73,11 @@ class NormalEquations {
   int n_ = 0;
   double max_flops_ = 0;
   Eigen::SparseMatrix<double> A_;  //!< lower triangle of JᵀJ + ε²I
-  std::vector<int> pair_position_;  //!< per (row, entry i ≥ entry j) pair: its slot in A_'s values
-  std::vector<int> diagonal_position_;
+  // The rows' structure by column: column c's entries (indices into the rows' col/val) are
+  // column_entry_[column_begin_[c] .. column_begin_[c + 1]), entry k lies in row entry_row_[k].
+  std::vector<int> column_begin_, column_entry_, entry_row_;
+  std::vector<int> slot_of_;  //!< assembly scratch: row → its slot in the current column
+
   bool has_pattern_ = false;
   std::unique_ptr<Factor> factor_;
   bool has_factor_ = false;

@@ -85,15 +85,6 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
   return g;
 }
 
-double max_distance_to(const PolyMesh& mesh, const SurfaceProjector& projector) {
-  double d = 0;
-  for (const auto& x : mesh.V) {
-    ClosestHint hint;
-    d = std::max(d, (x - projector.closest_on_surface(x, hint, true)).norm());
-  }
-  return d;
-}
-
 // Faces above the tolerance after the stage, worst first.
 std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, const PlanarizeOptions& opt) {
   std::vector<FaceAboveTolerance> out;
@@ -139,24 +130,33 @@ std::function<void(int, double)> projection_progress(StageProgress& progress, co
   };
 }
 
-void project_flat(PlanarizeResult& res, const PolyMesh& input, const SurfaceProjector& projector,
+// The input's closest points on the reference and its largest distance from it.
+struct InputOnSurface {
+  std::vector<ClosestHint> hints;
+  double distance = 0;
+};
+
+// `hints`: the warm start's closest points, left at the result's.
+void project_flat(PlanarizeResult& res, const PolyMesh& input, const InputOnSurface& on_surface,
+                  std::vector<ClosestHint>& hints, const SurfaceProjector& projector,
                   const PlanarizeOptions& opt, const CancelToken* cancel, StageProgress& progress) {
+  const double input_distance = on_surface.distance;
   const auto t1 = std::chrono::steady_clock::now();
   // The soft solver's limit, and never less than where the input already stands.
-  const double distance_limit =
-      std::max({opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(input),
-                max_distance_to(input, projector)});
+  const double distance_limit = std::max(
+      {opt.max_surface_distance, opt.max_surface_distance_edge_fraction * mean_edge_length(input), input_distance});
   FacePlanes planes;
   const auto gp = guided_projection(res.mesh, projector, projection_options(opt, distance_limit), cancel, &planes,
-                                    projection_progress(progress, opt));
+                                    projection_progress(progress, opt), &hints);
   if (gp.too_large) {
     std::ostringstream w;
     w << "planarize: guided projection skipped: one factorisation would take " << gp.factor_flops
       << " flops (budget projection_max_flops " << opt.projection_max_flops
       << "); the soft local/global solver's result is returned, not flat to the tolerance";
     PlanarizeReport warm = std::move(res.report);
+    std::vector<ClosestHint> input_hints = on_surface.hints;
     res = planarize_local_global(input, projector, opt, opt.max_iterations, cancel,
-                                 [&](double f) { progress(kWarmShare, kProjectionEnd, f); });
+                                 [&](double f) { progress(kWarmShare, kProjectionEnd, f); }, &input_hints);
     res.report.warnings.insert(res.report.warnings.begin(), w.str());
     res.report.solver = warm.solver;
     res.report.max_relative_distance_before = warm.max_relative_distance_before;
@@ -189,14 +189,14 @@ void project_flat(PlanarizeResult& res, const PolyMesh& input, const SurfaceProj
   res.planarity_after.clear();
   double mx = 0, mean = 0;
   for (int f = 0; f < res.mesh.num_faces(); ++f) {
-    const double p = res.mesh.F[f].size() < 4 ? 0.0 : measure_face_planarity(res.mesh, f).mean_percent;
+    const double p = res.mesh.F[f].size() < 4 ? 0.0 : paper_planarity_percent(res.mesh, f);
     res.planarity_after.push_back(p);
     mx = std::max(mx, p);
     mean += p / std::max(1, res.mesh.num_faces());
   }
   rep.max_planarity_after = mx;
   rep.mean_planarity_after = mean;
-  rep.max_surface_distance = max_distance_to(res.mesh, projector);
+  rep.max_surface_distance = projector.max_distance_to_surface(res.mesh.V, hints);
 }
 
 }  // namespace
@@ -214,15 +214,23 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   const int warm_iterations =
       soft_only || !opt.hold_at_distance_limit ? opt.max_iterations : opt.warm_start_iterations;
   const double warm_end = soft_only ? kProjectionEnd : kWarmShare;
-  PlanarizeResult res = planarize_local_global(mesh, projector, opt, warm_iterations, cancel,
-                                               [&](double f) { progress(0.0, warm_end, f); });
+  // One exact closest-point pass over the input; both solvers then walk from its answers.
+  InputOnSurface on_surface;
+  on_surface.distance = projector.max_distance_to_surface(mesh.V, on_surface.hints);
+  std::vector<ClosestHint> hints = on_surface.hints;
+  // A warm start hands over to guided projection after a few steps: its strict phase (another
+  // factorisation for the last step or two) would not pay off.
+  PlanarizeOptions warm_opt = opt;
+  if (!soft_only && opt.hold_at_distance_limit) warm_opt.strict_phase = false;
+  PlanarizeResult res = planarize_local_global(mesh, projector, warm_opt, warm_iterations, cancel,
+                                               [&](double f) { progress(0.0, warm_end, f); }, &hints);
   auto& rep = res.report;
   rep.solver = opt.solver;
   rep.max_relative_distance_before = max_relative_plane_distance(mesh);
   rep.seconds_warm_start = seconds_since(t0);
 
   progress(warm_end);
-  if (!soft_only) project_flat(res, mesh, projector, opt, cancel, progress);
+  if (!soft_only) project_flat(res, mesh, on_surface, hints, projector, opt, cancel, progress);
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
   rep.within_tolerance = rep.above_tolerance.empty();
   rep.max_relative_distance_after = max_relative_plane_distance(res.mesh);
