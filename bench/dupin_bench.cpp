@@ -40,6 +40,13 @@ double stage_seconds(const PipelineResult& r, std::initializer_list<const char*>
   return s;
 }
 
+// User + system CPU time of the whole process (all threads), seconds.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 long peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -170,32 +177,34 @@ void run_planarize_row(const Input& in, PlanarizeSolver solver) {
       opt.planarize.solver = solver;
       auto v = validate_mesh(in.mesh, opt.validate);
       auto t0 = std::chrono::steady_clock::now();
+      const double cpu0 = process_cpu_seconds();
       PipelineResult r = run_pipeline(in.mesh, opt);
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double total_cpu = process_cpu_seconds() - cpu0;
       const auto& s = r.statistics;
-      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
+      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
                   in.name.c_str(), name, v.mesh.num_faces(), s.structure.num_faces, r.flatness.soft_iterations,
                   r.flatness.projection_iterations,
-                  stage_seconds(r, {"planarize"}), total, s.planarity_max, s.planarity_mean, r.flatness.max_relative,
+                  stage_seconds(r, {"planarize"}), r.flatness.cpu_seconds, total, total_cpu, s.planarity_max, s.planarity_mean, r.flatness.max_relative,
                   r.flatness.mean_relative, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within,
                   peak_rss_mb());
     } catch (const std::exception& e) {
       std::string msg = e.what();
       std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s ||||||||||||||\n", in.name.c_str(), name, msg.c_str());
+      std::printf("| %s | %s | failed: %.90s ||||||||||||||||\n", in.name.c_str(), name, msg.c_str());
     }
     std::fflush(stdout);
     _exit(0);
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||\n", in.name.c_str());
+  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||||\n", in.name.c_str());
 }
 
 void print_planarize_table(const std::vector<Input>& inputs) {
   std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline\n\n");
-  std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | t_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | cpu_planarize | t_total | cpu_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& in : inputs) {
     run_planarize_row(in, PlanarizeSolver::LocalGlobal);
     run_planarize_row(in, PlanarizeSolver::GuidedProjection);

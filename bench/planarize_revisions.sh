@@ -12,8 +12,9 @@ old_label=${3:-old}; new_label=${4:-new}
 meshes=${DUPIN_MESHES:-$(dirname "$0")/../../shared/data/meshes}
 if [ ! -d "$meshes" ]; then echo "planarize_revisions: no meshes at $meshes; nothing to compare" >&2; exit 0; fi
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-echo "| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | t_total | paper max % | paper mean % | plane dist max (× diameter) | plane dist mean | Hausdorff % | mean dist % | faces within 1e-4 % | peak MB |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+# The header is the new build's (both builds must print the same columns).
+"$new/bench/dupin-bench" --real --planarize --meshes "$tmp/none" | grep -m1 '^| mesh | solver |' || true
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for m in "$meshes"/*.off "$meshes"/*.obj; do
   [ -e "$m" ] || continue
   rm -rf "$tmp/one"; mkdir "$tmp/one"; ln -s "$(realpath "$m")" "$tmp/one/"

@@ -378,6 +378,7 @@ void append_component(const ComponentOutput& out, PolyMesh& merged, PipelineResu
   r.features.curves.insert(r.features.curves.end(), out.features.curves.begin(), out.features.curves.end());
   r.flatness.projection_iterations += out.planarize.projection_iterations;
   r.flatness.soft_iterations += out.planarize.iterations;
+  r.flatness.cpu_seconds += out.planarize.cpu_seconds;
   r.flatness.exact_vertices += out.planarize.exact_vertices;
   r.flatness.exact_ill_conditioned += out.planarize.exact_ill_conditioned;
   r.flatness.exact_over_determined += out.planarize.exact_over_determined;

@@ -93,6 +93,7 @@ struct PipelineResult {
     double fraction_within = 0;     //!< of all faces
     int projection_iterations = 0;  //!< guided-projection steps (summed over components)
     int soft_iterations = 0;        //!< local/global steps (warm start, or the whole stage), summed
+    double cpu_seconds = 0;         //!< the stage's CPU time on its thread, summed (robust under load)
     //! exact_planes: vertices put on their planes' intersection, and those left in place
     int exact_vertices = 0, exact_ill_conditioned = 0, exact_over_determined = 0;
   } flatness;
