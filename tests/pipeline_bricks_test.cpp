@@ -76,4 +76,16 @@ TEST(PipelineBricks, LRoofCreasesAreLinedWithBricks) {
   EXPECT_LE(r.statistics.distance.max, 1e-4);
 }
 
+// Where the rows along the 90° fold meet the plate's rim, reshaping leaves the apex of a rim
+// sliver on the rim without a boundary edge of its own. Planarization keeps it there like the
+// rim's vertices; left free, it was pushed off the plate up to the distance limit (0.5 %).
+TEST(PipelineBricks, SliverApexOnTheRimStaysOnTheSurface) {
+  const TriMesh in = make_folded_plate(1, 40, 90);
+  PipelineOptions opt;
+  opt.field.align_features = true;
+  const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
+  EXPECT_EQ(r.flatness.faces_above, 0);
+  EXPECT_LE(r.statistics.distance.max, 0.1);  // % of the diagonal
+}
+
 }  // namespace

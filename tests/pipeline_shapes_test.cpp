@@ -84,7 +84,8 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
   // 53 hexagons on an 864-triangle canopy and 96 on a Schwarz P cell: a planar panel this big
   // stands off the surface by more than the absolute 0.5 % distance limit. Two things give it
   // room: the limit's share of the edge length, and holding the vertices that reach the limit
-  // on it while the others go on flattening. With neither, the panels stay bent.
+  // on it while the others go on flattening. With neither, the panels stay bent (the soft
+  // solver alone, at least ten times the held result's worst face).
   for (const char* name : {"canopy", "schwarz_p"}) {
     GeneratorOptions g;
     g.resolution = 24;
@@ -104,7 +105,7 @@ TEST(Pipeline, BigPanelsBecomePlanar) {
     if (absolute.flatness.faces_above > 0) { EXPECT_FALSE(absolute.warnings.empty()) << name; }
     opt.planarize.solver = PlanarizeSolver::LocalGlobal;
     const PipelineResult soft = run_pipeline(to_poly_mesh(m), opt);
-    EXPECT_GT(soft.statistics.planarity_max, 1.0) << name;
+    EXPECT_GT(soft.statistics.planarity_max, 10 * held.statistics.planarity_max) << name;
     EXPECT_LE(absolute.flatness.max_relative, soft.flatness.max_relative) << name;
   }
 }

@@ -85,6 +85,35 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
   return g;
 }
 
+// Vertices without a boundary edge that lie on the input boundary (the apex of a boundary sliver
+// that reshaping projected onto the rim, say). They stay on it like the boundary's own vertices:
+// left free, flattening their faces pushes them off the surface, up to the distance limit.
+std::vector<int> interior_vertices_on_boundary(const PolyMesh& mesh, const SurfaceProjector& projector) {
+  std::vector<int> out;
+  if (!projector.has_boundary()) return out;
+  std::vector<std::pair<int, int>> edges;
+  for (const auto& face : mesh.F)
+    for (size_t i = 0; i < face.size(); ++i) {
+      const int a = face[i], b = face[(i + 1) % face.size()];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint8_t> on_edge_boundary(mesh.num_vertices(), 0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) on_edge_boundary[edges[i].first] = on_edge_boundary[edges[i].second] = 1;
+    i = j;
+  }
+  const double tol = 1e-9 * mean_edge_length(mesh);
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (on_edge_boundary[v]) continue;
+    ClosestHint hint;
+    if ((projector.closest_on_boundary(mesh.V[v], hint) - mesh.V[v]).norm() <= tol) out.push_back(v);
+  }
+  return out;
+}
+
 // Faces above the tolerance after the stage, worst first.
 std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, const PlanarizeOptions& opt) {
   std::vector<FaceAboveTolerance> out;
@@ -201,13 +230,20 @@ void project_flat(PlanarizeResult& res, const PolyMesh& input, const InputOnSurf
 
 }  // namespace
 
-PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt,
+PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const PlanarizeOptions& opt_in,
                           const CancelToken* cancel, const ProgressCallback& progress_callback) {
   StageProgress progress(progress_callback, "planarize");
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
-  validate(mesh, reference, opt);
-  const SurfaceProjector projector(reference, opt.feature_segments);
+  validate(mesh, reference, opt_in);
+  const SurfaceProjector projector(reference, opt_in.feature_segments);
+  PlanarizeOptions opt_on_rim;
+  const std::vector<int> on_rim = interior_vertices_on_boundary(mesh, projector);
+  if (!on_rim.empty()) {
+    opt_on_rim = opt_in;
+    opt_on_rim.feature_vertices.insert(opt_on_rim.feature_vertices.end(), on_rim.begin(), on_rim.end());
+  }
+  const PlanarizeOptions& opt = on_rim.empty() ? opt_in : opt_on_rim;
   const bool soft_only = opt.solver == PlanarizeSolver::LocalGlobal;
   // Without holding, guided projection can only undo steps that leave the distance limit, so it
   // starts from the soft solver's own compromise there (and never ends worse than it).
