@@ -103,10 +103,12 @@ std::vector<std::vector<Vec3>> chain_points(const TriMesh& m, const std::vector<
   return out;
 }
 
-// Boundary alignment only means something on a mesh with a boundary.
-FieldOptions field_options(const FieldOptions& opt, const TriTopology& t) {
-  FieldOptions out = opt;
-  out.align_boundary = opt.align_boundary && !t.boundary_loops.empty();
+// Boundary alignment only means something on a mesh with a boundary; a layout alternative
+// turns the free field (variant 0 leaves the stage's option as given).
+FieldOptions field_options(const PipelineOptions& opt, const TriTopology& t) {
+  FieldOptions out = opt.field;
+  out.align_boundary = opt.field.align_boundary && !t.boundary_loops.empty();
+  if (opt.variant != 0) out.free_rotation_deg = variant_choices(opt.variant).rotation_deg;
   return out;
 }
 
@@ -160,7 +162,7 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
-  const FieldOptions field_opt = field_options(opt.field, t);
+  const FieldOptions field_opt = field_options(opt, t);
   const std::vector<uint8_t> rows_across = field_opt.align_boundary ? boundary_rows_across(m, t) : std::vector<uint8_t>{};
   auto field = stage("field", [&] {
     FieldConstraints constraints =
@@ -356,6 +358,11 @@ ComponentOptions component_options(const PipelineOptions& opt, const Normalizati
   const int total_target = opt.target_faces > 0 ? opt.target_faces : auto_target;
   co.param.target_faces = std::max(1, int(std::lround(double(total_target) * component_faces / input_faces)));
   co.planarize.tolerance = opt.planarize.tolerance / norm.scale;  // model units → working units
+  if (opt.variant != 0) {  // a layout alternative moves the lattice
+    const VariantChoices variant = variant_choices(opt.variant);
+    co.param.lattice_offset_a = variant.lattice_offset_a;
+    co.param.lattice_offset_b = variant.lattice_offset_b;
+  }
   return co;
 }
 
@@ -537,6 +544,16 @@ void to_model_units(PolyMesh& m, const Normalization& norm) {
 }
 
 }  // namespace
+
+VariantChoices variant_choices(int variant) {
+  if (variant == 0) return {};
+  // R2: the inverses of the plastic number g (g³ = g + 1) and of g²; a third, independent turn
+  // from the golden ratio.
+  constexpr double kG = 1.32471795724474602596, kPhi = 1.61803398874989484820;
+  auto frac = [](double x) { return x - std::floor(x); };
+  const double n = variant;
+  return {frac(n / kG), frac(n / (kG * kG)), 60 * frac(n / kPhi)};
+}
 
 void validate_options(const PipelineOptions& o) {
   auto request = [](std::string_view stage) { return OptionScope{stage, true}; };

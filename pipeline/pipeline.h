@@ -37,6 +37,13 @@ struct PipelineOptions {
   StopAfter stop_after = StopAfter::Done;
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
   bool fabrication = false;      //!< run the fabrication stage after stage 9 (PipelineResult::fabrication)
+  //! Layout alternative (request parameter variant_seed): changes only the choices the method
+  //! leaves free, by the seed's point of a low-discrepancy sequence (variant_choices): the
+  //! lattice's translation in the parametrization where no singularity pins it
+  //! (ParamOptions::lattice_offset_a/_b) and the field's direction in components no face aligns
+  //! (FieldOptions::free_rotation_deg; a given orientation aligns them). Cell size and shape stay;
+  //! 0 = the plain layout, bit for bit. The field and the rounding have no random choice to seed.
+  int variant = 0;
   ValidateOptions validate;
   GuidanceOptions guidance;  //!< size field, attractors, panel size limits (method dupin)
   //! features.edges are pairs of input vertex indices (into the raw mesh): the driver maps them
@@ -56,11 +63,26 @@ struct PipelineOptions {
   FabricateOptions fabricate;
 };
 
+//! Largest layout-alternative seed (PipelineOptions::variant): the sequence stays well spread in
+//! double precision far beyond it.
+inline constexpr int kMaxVariantSeed = 1'000'000'000;
+
+//! What layout alternative `variant` changes (PipelineOptions::variant): the lattice's translation
+//! in lattice steps along a and b, the R2 sequence's point n (fractional parts of n/g and n/g²,
+//! g³ = g + 1), and the free field's turn, 60° times the fractional part of n/φ (golden ratio).
+//! All zero for variant 0.
+struct VariantChoices {
+  double lattice_offset_a = 0, lattice_offset_b = 0;  //!< in [0, 1)
+  double rotation_deg = 0;                            //!< in [0, 60)
+};
+VariantChoices variant_choices(int variant);
+
 //! Valid values of the driver's own numeric options (core/option_range.h), by request-parameter name.
 inline constexpr OptionRange<PipelineOptions> kPipelineOptionRanges[] = {
     {"hex_size", &PipelineOptions::hex_size, Range::closed(0, 1e12)},
     {"target_faces", &PipelineOptions::target_faces, Range::closed(0, 1e6)},
     {"max_output_faces", &PipelineOptions::max_output_faces, Range::at_least(1), OptionUse::Internal},
+    {"variant_seed", &PipelineOptions::variant, Range::closed(0, kMaxVariantSeed)},
 };
 template <>
 constexpr std::span<const OptionRange<PipelineOptions>> option_ranges<PipelineOptions>() {

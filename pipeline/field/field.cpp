@@ -157,6 +157,10 @@ int solve_free_components(const TriMesh& m, const TriTopology& t, const Curvatur
   Eigen::VectorXcd x = Eigen::VectorXcd::Zero(nf);
   for (int f = 0; f < nf; ++f)  // start from the (normalised) guide: deterministic, sensible
     if (free_comp[comp[f]]) x[f] = target[f];
+  if (opt.free_rotation_deg != 0) {  // u turned by θ is z = u⁶ turned by 6θ
+    const Cplx turn = std::polar(1.0, 6 * opt.free_rotation_deg * kPi / 180);
+    for (int f = 0; f < nf; ++f) x[f] *= turn;
+  }
   for (int it = 0; it < opt.eigen_iterations; ++it) {
     Eigen::VectorXcd mx(nf);
     for (int f = 0; f < nf; ++f) mx[f] = free_comp[comp[f]] ? x[f] * (shape.area[f] / mean_area) : Cplx(0);

@@ -50,6 +50,11 @@ struct FieldOptions {
   //! Rows along this direction (its tangent part) where the curvature does not guide: planar faces
   //! and faces whose curvature weight is below a quarter of the mean. Zero = none.
   Vec3 orientation = Vec3::Zero();
+  //! A component that no face aligns (all planar or umbilic, no constraint) takes the smoothest
+  //! field, whose direction only the eigen-solve's start decides: that start is turned by this
+  //! (degrees), and the solve being linear, so is the field. A layout alternative's free choice
+  //! (PipelineOptions::variant); 0 = the start as it is.
+  double free_rotation_deg = 0;
 };
 
 //! Valid values of FieldOptions (core/option_range.h), all set by code.
@@ -58,6 +63,7 @@ inline constexpr OptionRange<FieldOptions> kFieldOptionRanges[] = {
     {"eigen_iterations", &FieldOptions::eigen_iterations, Range::at_least(0), OptionUse::Internal},
     {"guide_radius", &FieldOptions::guide_radius, Range::closed(0, 1e12)},
     {"guide_weight", &FieldOptions::guide_weight, Range::closed(0, 1e6)},
+    {"free_rotation_deg", &FieldOptions::free_rotation_deg, Range::half_open(0, 60), OptionUse::Internal},
 };
 template <>
 constexpr std::span<const OptionRange<FieldOptions>> option_ranges<FieldOptions>() {

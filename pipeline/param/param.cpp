@@ -565,6 +565,29 @@ std::vector<uint8_t> fix_gauge(const TriMesh& m, const CutLayout& L, const Integ
   return pinned;
 }
 
+// Per vertex (#V), the lattice offset where the gauge pinned a regular vertex: there no chain
+// rotates, so every wedge is its vertex's value plus integer translations, and moving all of
+// them by one vector keeps the seams exact and the energy as it was. Empty without an offset.
+std::vector<Vec2> lattice_shift(const TriMesh& m, const CutLayout& L, const std::vector<uint8_t>& pinned,
+                                const ParamOptions& opt) {
+  if (opt.lattice_offset_a == 0 && opt.lattice_offset_b == 0) return {};
+  const double inv = 1.0 / opt.snap;
+  const Vec2 offset(std::round(opt.lattice_offset_a * inv) * opt.snap, std::round(opt.lattice_offset_b * inv) * opt.snap);
+  const int nv = m.num_vertices();
+  std::vector<int> comp_of_vertex(nv, -1);
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i) comp_of_vertex[m.F[f][i]] = L.face_component[f];
+  std::vector<uint8_t> free_comp(L.num_components, 0);
+  for (int v = 0; v < nv; ++v)
+    if (pinned[v] && comp_of_vertex[v] >= 0) free_comp[comp_of_vertex[v]] = 1;
+  for (const WedgeForm& wf : L.wedges)  // a turned wedge would not move by the same vector
+    if (wf.K % 6 != 0 && comp_of_vertex[wf.vertex] >= 0) free_comp[comp_of_vertex[wf.vertex]] = 0;
+  std::vector<Vec2> shift(nv, Vec2::Zero());
+  for (int v = 0; v < nv; ++v)
+    if (comp_of_vertex[v] >= 0 && free_comp[comp_of_vertex[v]]) shift[v] = offset;
+  return shift;
+}
+
 // The integer unknowns: the relaxed optimum (for the report) and the greedy MIQ rounding of the
 // Schur-reduced system.
 Eigen::VectorXd round_integers(Problem& P, int ny, const ParamOptions& opt, const CancelToken* cancel,
@@ -637,8 +660,8 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
 // values and, in *tchain, each chain's integer translation.
 std::vector<Vec2> exact_wedge_values(const CutLayout& L, const IntegerSpace& Z, const IntegerUnknowns& U,
                                      const std::vector<int>& xcol, const Eigen::VectorXd& x,
-                                     const Eigen::VectorXd& y, double snap_grid, std::vector<Vec2>* tchain,
-                                     ParamResult& res) {
+                                     const Eigen::VectorXd& y, double snap_grid, const std::vector<Vec2>& shift,
+                                     std::vector<Vec2>* tchain, ParamResult& res) {
   const int nv = static_cast<int>(L.singular.size()), nf = static_cast<int>(res.uv.size()), nC = U.nC;
   const double inv = 1.0 / snap_grid;
   auto snap = [&](double a) { return std::round(a * inv) * snap_grid; };
@@ -654,6 +677,7 @@ std::vector<Vec2> exact_wedge_values(const CutLayout& L, const IntegerSpace& Z, 
   for (int v = 0; v < nv; ++v) {
     if (L.singular[v]) base[v] = Vec2(double(int_value(U.s(v, 0))), double(int_value(U.s(v, 1))));
     else if (xcol[v] >= 0) base[v] = Vec2(snap(x[xcol[v]]), snap(x[xcol[v] + 1]));
+    if (!shift.empty()) base[v] += shift[v];  // dyadic: the sums stay exact
     if (std::abs(base[v].x()) > 1e9 || std::abs(base[v].y()) > 1e9)
       throw SolverError("param: vertex " + std::to_string(v) + " maps far outside the lattice range");
   }
@@ -718,10 +742,11 @@ void report_distortion(const TriMesh& m, const CurvatureShape& shape, const Prob
 // on either side are cut only at their tips. An edge the rows cross at 30° (kZigzagLine) goes
 // onto the nearest line through cell centres of the family perpendicular to a row (c·(a, b) an
 // integer): the cells along it alternate, halves and whole cells. Each endpoint is pulled onto
-// it with a weight two orders above a face's own stiffness.
+// it with a weight two orders above a face's own stiffness. The lines are the moved lattice's
+// (`shift`, #V or empty: lattice_shift), their targets in the unmoved values `wv`.
 std::vector<LineTerm> lattice_line_terms(const TriMesh& m, const TriTopology& t, const CutLayout& L,
                                          const std::vector<uint8_t>& line_edges,
-                                         const std::vector<Vec2>& wv) {
+                                         const std::vector<Vec2>& wv, const std::vector<Vec2>& shift) {
   constexpr double kLineWeight = 100;
   const Vec2 rows[3] = {Vec2(0, 1), Vec2(1, 0), Vec2(1, 1)};
   // Normals of the lines at 90° to the rows along (1, 0), (0, 1) and (1, -1) (the lattice point
@@ -740,8 +765,11 @@ std::vector<LineTerm> lattice_line_terms(const TriMesh& m, const TriTopology& t,
     for (int k = 1; k < 3; ++k)
       if (std::abs(families[k].normalized().dot(d)) < std::abs(families[best].normalized().dot(d))) best = k;
     const Vec2 c = families[best];
-    const double mid = 0.5 * c.dot(wv[w0] + wv[w1]);
-    const double target = kind == kZigzagLine ? std::round(mid) : std::floor(mid) + 0.5;
+    const double moved = shift.empty() ? 0.0 : c.dot(shift[L.wedges[w0].vertex]);
+    double mid = 0.5 * c.dot(wv[w0] + wv[w1]);
+    if (!shift.empty()) mid += moved;
+    double target = kind == kZigzagLine ? std::round(mid) : std::floor(mid) + 0.5;
+    if (!shift.empty()) target -= moved;
     terms.push_back({w0, c, target, kLineWeight});
     terms.push_back({w1, c, target, kLineWeight});
   }
@@ -769,8 +797,9 @@ std::vector<uint8_t> around_flips(const TriMesh& m, const CutLayout& L, const st
 // singularity or a corner at an angle the lattice cannot follow) the lines around them are let go
 // and it is solved once more; if that still folds more than the plain map, the plain map stays.
 void hold_lines(const TriMesh& m, const TriTopology& t, const CutLayout& L, const std::vector<uint8_t>& line_edges,
-                const Eigen::VectorXd& y, Problem& P, Eigen::VectorXd& x, std::vector<Vec2>& wv, ParamReport& rep) {
-  std::vector<LineTerm> terms = lattice_line_terms(m, t, L, line_edges, wv);
+                const std::vector<Vec2>& shift, const Eigen::VectorXd& y, Problem& P, Eigen::VectorXd& x,
+                std::vector<Vec2>& wv, ParamReport& rep) {
+  std::vector<LineTerm> terms = lattice_line_terms(m, t, L, line_edges, wv, shift);
   const int flips_plain = count_wedge_flips(L, wv, m.num_faces());
   for (int attempt = 0; attempt < 2 && !terms.empty(); ++attempt) {
     P.set_line_terms(terms);
@@ -884,6 +913,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   IntegerSpace Z(2 * U.nC + 2 * nS);
   add_closure_constraints(t, L, U, Z);
   const std::vector<uint8_t> pinned = fix_gauge(m, L, U, Z);
+  const std::vector<Vec2> shift = lattice_shift(m, L, pinned, opt);
   Z.finalize();
   const int ny = Z.num_free();
 
@@ -903,11 +933,11 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   std::vector<Vec2> wv = P.wedge_values(x, y);
   if (ny == 0) res.report.energy_relaxed = P.energy(wv);
   res.report.energy_rounded = P.energy(wv);
-  if (line_edges && !line_edges->empty()) hold_lines(m, t, L, *line_edges, y, P, x, wv, res.report);
+  if (line_edges && !line_edges->empty()) hold_lines(m, t, L, *line_edges, shift, y, P, x, wv, res.report);
   stiffen(P, L, opt, nf, nx, h, y, cancel, progress, x, wv, res.report);
 
   std::vector<Vec2> tchain;
-  const std::vector<Vec2> exact = exact_wedge_values(L, Z, U, xcol, x, y, opt.snap, &tchain, res);
+  const std::vector<Vec2> exact = exact_wedge_values(L, Z, U, xcol, x, y, opt.snap, shift, &tchain, res);
   store_transitions(t, L, tchain, res);
   res.report.num_chains = U.nC;
   res.report.num_singularities = nS;

@@ -71,6 +71,13 @@ struct ParamOptions {
   //! Bounds on the planned hex diameter hex_size · face_size[f], normalised units (0 = off): the
   //! factors are clamped to them once h is known.
   double max_hex_size = 0, min_hex_size = 0;
+  //! The lattice's translation, in lattice steps along a and b ([0, 1) each, snapped to the
+  //! dyadic grid), in the components whose translation the method leaves free: those without a
+  //! singular vertex or a rotating cut (elsewhere the singularities sit on lattice points). It
+  //! moves which cells are cut where, not their size or shape; the lines held by `line_edges`
+  //! are the nearest ones to the moved lattice. A layout alternative's free choice
+  //! (PipelineOptions::variant); (0, 0) = the gauge's own.
+  double lattice_offset_a = 0, lattice_offset_b = 0;
 };
 
 //! Valid values of ParamOptions (core/option_range.h), all set by code: the request's hex_size and
@@ -84,6 +91,8 @@ inline constexpr OptionRange<ParamOptions> kParamOptionRanges[] = {
     {"snap", &ParamOptions::snap, Range::left_open(0, 1), OptionUse::Internal},
     {"max_hex_size", &ParamOptions::max_hex_size, Range::at_least(0), OptionUse::Internal},
     {"min_hex_size", &ParamOptions::min_hex_size, Range::at_least(0), OptionUse::Internal},
+    {"lattice_offset_a", &ParamOptions::lattice_offset_a, Range::half_open(0, 1), OptionUse::Internal},
+    {"lattice_offset_b", &ParamOptions::lattice_offset_b, Range::half_open(0, 1), OptionUse::Internal},
 };
 template <>
 constexpr std::span<const OptionRange<ParamOptions>> option_ranges<ParamOptions>() {
