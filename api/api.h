@@ -56,6 +56,14 @@ PipelineOptions options_from_json(const nlohmann::json& params);
 nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh = true, bool include_analysis = false,
                               bool include_fabrication = true);
 
+//! The "variants" member of an answer with several layout alternatives: per result, in order,
+//! {"seed", "mesh", "faces", "statistics", "warnings"} as result_to_json writes them; the seeds
+//! are first_seed, first_seed + 1, ...
+nlohmann::json variants_to_json(const std::vector<const PipelineResult*>& results, int first_seed);
+//! The JSON answer to a request for layout alternatives: result_to_json(first) (seed `seed`), and
+//! when there are `more` (seeds seed + 1, ...) the "variants" of all of them, the first included.
+nlohmann::json answer_to_json(const PipelineResult& first, const std::vector<PipelineResult>& more, int seed);
+
 //! Adds the fabrication stage's output to `j`: "panels" (#F), "nodes" (#V), "beams" (#E),
 //! "panel_types" and "fabrication" {"statistics", "largest_types", "sheets"}; model units,
 //! angles in degrees, null for a boundary beam's missing face and dihedral angle

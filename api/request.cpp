@@ -74,7 +74,7 @@ bool parse_integer(const std::string& s, long long* out) {
 }
 
 bool is_request_param(const std::string& name) {
-  return name == "timeout_s" || name == "include" || name.rfind("_test_", 0) == 0;
+  return name == "timeout_s" || name == "include" || name == "variants" || name.rfind("_test_", 0) == 0;
 }
 
 namespace {
@@ -102,6 +102,29 @@ void apply_include(RemeshRequest& r, const nlohmann::json& v) {
   }
 }
 
+// "variants": an integer in [1, kMaxVariants] (a decimal string from a query string); the seeds
+// variant_seed ... variant_seed + variants - 1 must all be valid seeds.
+void apply_variants(RemeshRequest& r, const nlohmann::json& v) {
+  long long n = 0;
+  bool integer = false;
+  if (v.is_number_unsigned()) {  // read as unsigned: above 2^63 a signed read wraps
+    integer = v.get<uint64_t>() <= uint64_t(kMaxVariants);
+    if (integer) n = static_cast<long long>(v.get<uint64_t>());
+  } else if (v.is_number_integer()) {
+    integer = true, n = v.get<long long>();
+  } else if (v.is_string()) {
+    integer = parse_integer(v.get_ref<const std::string&>(), &n);
+  }
+  if (!integer || n < 1 || n > kMaxVariants)
+    throw InvalidInput("params: variants must be an integer in [1, " + std::to_string(kMaxVariants) + "] (got " +
+                           v.dump() + ")",
+                       "params.variants");
+  if (r.options.variant + n - 1 > kMaxVariantSeed)
+    throw InvalidInput("params: variant_seed + variants - 1 must be at most " + std::to_string(kMaxVariantSeed),
+                       "params.variant_seed");
+  r.variants = static_cast<int>(n);
+}
+
 }  // namespace
 
 nlohmann::json params_from_query(const std::multimap<std::string, std::string>& query) {
@@ -126,6 +149,7 @@ void apply_params(RemeshRequest& r, const nlohmann::json& params) {
   r.params = pipeline;
   r.options = options_from_json(pipeline);
   if (r.request_params.contains("include")) apply_include(r, r.request_params["include"]);
+  if (r.request_params.contains("variants")) apply_variants(r, r.request_params["variants"]);
   if (r.request_params.contains("timeout_s")) {
     const auto& v = r.request_params["timeout_s"];
     double t = 0;

@@ -14,11 +14,15 @@
 namespace dupin::api {
 
 //! Parameters that belong to the request, not to PipelineOptions (they never reach
-//! options_from_json): "timeout_s", "include", and "_test_*" hooks the server honours only when enabled.
+//! options_from_json): "timeout_s", "include", "variants", and "_test_*" hooks the server honours
+//! only when enabled.
 bool is_request_param(const std::string& name);
 
 //! Smallest per-request deadline "timeout_s" accepted (the server's /v1/info advertises it).
 constexpr double kMinTimeoutS = 0.001;
+
+//! Most layout alternatives one request may ask for ("variants"): each is a whole pipeline run.
+constexpr int kMaxVariants = 8;
 
 struct RemeshRequest {
   PolyMesh mesh;                 //!< raw polygon soup as sent (validated later by the pipeline)
@@ -26,6 +30,9 @@ struct RemeshRequest {
   nlohmann::json params = nlohmann::json::object();          //!< pipeline params as given
   nlohmann::json request_params = nlohmann::json::object();  //!< timeout_s, _test_* (as given)
   double timeout_s = 0;          //!< requested deadline in seconds; 0 = server default
+  //! Layout alternatives wanted ("variants", 1..kMaxVariants): pipeline runs with
+  //! options.variant, options.variant + 1, ... (variant_seed is the first).
+  int variants = 1;
 };
 
 //! What "include" may name: extra members of the JSON result. "fabrication" runs the

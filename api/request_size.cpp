@@ -24,7 +24,7 @@ RequestSize estimate_request_size(const RemeshRequest& r) {
   double out = o.hex_size > 0 ? area / (o.hex_size * o.hex_size * 3 * std::sqrt(3.0) / 8)
                               : o.target_faces > 0 ? o.target_faces : 0.4 * tri;
   out = std::min(out, double(o.max_output_faces));
-  return {.triangles = tri, .output_faces = out};
+  return {.triangles = tri, .output_faces = out * std::max(1, r.variants)};
 }
 
 }  // namespace dupin::api

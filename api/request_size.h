@@ -9,7 +9,8 @@ struct RequestSize {
   double triangles = 0;  //!< after fan triangulation (faces with fewer than 3 corners skipped)
   //! Faces the dupin method would output: planar area over one hexagon of hex_size (the
   //! parametrization's own check uses the metric's area), else target_faces, else 0.4 × triangles;
-  //! at most options.max_output_faces.
+  //! at most options.max_output_faces; times the layout alternatives asked for (each is a run, and
+  //! the answer holds them all).
   double output_faces = 0;
 };
 

@@ -101,4 +101,26 @@ nlohmann::json result_to_json(const PipelineResult& r, bool include_mesh, bool i
   return j;
 }
 
+nlohmann::json variants_to_json(const std::vector<const PipelineResult*>& results, int first_seed) {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t i = 0; i < results.size(); ++i) {
+    nlohmann::json full = result_to_json(*results[i], true, false, false);
+    out.push_back({{"seed", first_seed + static_cast<long long>(i)},
+                   {"mesh", std::move(full["mesh"])},
+                   {"faces", std::move(full["faces"])},
+                   {"statistics", std::move(full["statistics"])},
+                   {"warnings", std::move(full["warnings"])}});
+  }
+  return out;
+}
+
+nlohmann::json answer_to_json(const PipelineResult& first, const std::vector<PipelineResult>& more, int seed) {
+  nlohmann::json j = result_to_json(first);
+  if (more.empty()) return j;
+  std::vector<const PipelineResult*> all{&first};
+  for (const auto& r : more) all.push_back(&r);
+  j["variants"] = variants_to_json(all, seed);
+  return j;
+}
+
 }  // namespace dupin::api

@@ -1,6 +1,7 @@
 // The worker-pool hand-off of dupin-server: limits, memory, deadline, disconnect, failures.
 #include "pipeline_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
@@ -28,6 +29,7 @@ struct PipelineRunner::Job {
   std::condition_variable cv;
   bool done = false;
   std::optional<PipelineResult> result;
+  std::vector<PipelineResult> more;  //!< the further layout alternatives (request.variants > 1)
   std::exception_ptr error;
   Clock::time_point submitted = Clock::now(), started, finished;
   std::unique_ptr<Reservation> memory;  //!< the pipeline's estimate, held until the job ends (not the answer)
@@ -79,7 +81,7 @@ PipelineRunner::Outcome PipelineRunner::parse_and_run(const httplib::Request& re
   try {
     api::RemeshRequest r = parse();
     Submission s = submit_request(std::move(r), parse_mem, {});
-    if (!s.job) return {std::nullopt, std::move(s.failure)};
+    if (!s.job) return {std::nullopt, std::move(s.failure), {}, 0};
     int fd = -2;  // looked up on the first tick: most requests finish before
     return finish(*s.job, s.timeout, [&] {
       if (fd == -2) fd = find_connection_fd(req);
@@ -102,7 +104,7 @@ PipelineRunner::Submission PipelineRunner::parse_and_submit(const httplib::Reque
 }
 
 PipelineRunner::Outcome PipelineRunner::finish(Job& job, double timeout, const std::function<bool()>& client_there) {
-  if (auto f = wait(job, timeout, client_there)) return {std::nullopt, std::move(*f)};
+  if (auto f = wait(job, timeout, client_there)) return {std::nullopt, std::move(*f), {}, 0};
   return collect(job);
 }
 
@@ -159,7 +161,8 @@ PipelineRunner::Submission PipelineRunner::submit_request(api::RemeshRequest&& r
   const TestHooks hooks = test_hooks(request);
   auto job = std::make_shared<Job>();
   job->request = std::move(request);
-  job->request.options.max_output_faces = cfg_.max_output_faces;
+  // The answer holds every variant: together they stay within the server's output limit.
+  job->request.options.max_output_faces = std::max(1, cfg_.max_output_faces / job->request.variants);
   job->progress = std::move(progress);
   // The job holds its pipeline's estimate (which includes its mesh) until it ends, even after
   // a 504: a cancelled stage still holds its memory until it notices.
@@ -212,8 +215,16 @@ void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     auto r = run_pipeline(job.request.mesh, job.request.options, progress, &job.token);
+    // Layout alternatives run one after the other under the same token: the deadline covers all.
+    std::vector<PipelineResult> more;
+    for (int i = 1; i < job.request.variants; ++i) {
+      PipelineOptions variant = job.request.options;
+      variant.variant += i;
+      more.push_back(run_pipeline(job.request.mesh, variant, progress, &job.token));
+    }
     std::lock_guard<std::mutex> lock(job.mutex);
     job.result = std::move(r);
+    job.more = std::move(more);
   } catch (...) {
     std::lock_guard<std::mutex> lock(job.mutex);
     job.error = std::current_exception();
@@ -271,7 +282,11 @@ PipelineRunner::Outcome PipelineRunner::collect(Job& job) {
   Outcome out;
   if (job.result) {
     out.result = std::move(job.result);
+    out.more = std::move(job.more);
+    out.seed = job.request.options.variant;
     for (auto& t : out.result->times) metrics_.stage(t.stage, t.seconds);
+    for (const auto& r : out.more)
+      for (auto& t : r.times) metrics_.stage(t.stage, t.seconds);
     RequestLog& log = request_log();
     log.faces_out = out.result->mesh.num_faces();
     log.queue_s = std::chrono::duration<double>(job.started - job.submitted).count();

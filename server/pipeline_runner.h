@@ -26,6 +26,10 @@ class PipelineRunner {
   struct Outcome {
     std::optional<PipelineResult> result;
     Failure failure;  //!< when there is no result
+    //! A request for several layout alternatives (variants): the ones after `result`, whose seed
+    //! is `seed`, in seed order.
+    std::vector<PipelineResult> more;
+    int seed = 0;
   };
 
   struct Job;

@@ -82,7 +82,7 @@ class LineWriter {
 std::string last_line(StreamState& st, PipelineRunner::Outcome& out) {
   if (out.result) {
     try {
-      return result_event(api::result_to_json(*out.result), st.sse);
+      return result_event(api::answer_to_json(*out.result, out.more, out.seed), st.sse);
     } catch (const Error& e) {
       out.failure = failure_from(e);
     } catch (const std::exception& e) {

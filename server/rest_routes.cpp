@@ -111,7 +111,7 @@ void RestRoutes::remesh(const Request& req, Response& res, const httplib::Conten
   std::snprintf(timing, sizeof timing, "queue;dur=%.1f, pipeline;dur=%.1f", log.queue_s * 1e3, log.pipeline_s * 1e3);
   res.set_header("Server-Timing", timing);
   try {
-    send_result(req, res, *out.result, want);
+    send_result(req, res, out, want);
   } catch (const Error& e) {
     ctx_.replies.send(res, failure_from(e));
   } catch (const std::exception& e) {
@@ -139,14 +139,20 @@ api::RemeshRequest RestRoutes::parse(const Request& req, std::string& body, Rese
     r = api::parse_mesh_request(body, fmt, qp, ctx_.cfg.max_faces);
   }
   std::string().swap(body);  // not held while the pipeline runs
+  const api::ResponseKind kind = api::response_format(req.get_header_value("Accept")).kind;
   // cut sheets are the fabrication stage's output
-  if (api::response_format(req.get_header_value("Accept")).kind == api::ResponseKind::Sheets) r.options.fabrication = true;
+  if (kind == api::ResponseKind::Sheets) r.options.fabrication = true;
+  if (r.variants > 1 && kind != api::ResponseKind::Json && kind != api::ResponseKind::Progress)
+    throw InvalidInput("params: variants above 1 need a JSON answer (Accept: application/json, or a progress "
+                       "stream): a mesh file or a cut sheet holds one layout",
+                       "params.variants");
   return r;
 }
 
-void RestRoutes::send_result(const Request& req, Response& res, const PipelineResult& r,
+void RestRoutes::send_result(const Request& req, Response& res, const PipelineRunner::Outcome& out,
                              const api::ResponseFormat& want) const {
-  if (want.kind == api::ResponseKind::Json) return send_json(res, 200, api::result_to_json(r));
+  const PipelineResult& r = *out.result;
+  if (want.kind == api::ResponseKind::Json) return send_json(res, 200, api::answer_to_json(r, out.more, out.seed));
   if (want.kind == api::ResponseKind::Sheets) return send_sheets(res, r, want);
   send_mesh(req, res, r, want);
 }
@@ -184,6 +190,12 @@ nlohmann::json RestRoutes::info() const {
   nlohmann::json params = api::describe_options();
   params["timeout_s"] = {{"type", "number"}, {"default", cfg.timeout_s}, {"min", api::kMinTimeoutS}, {"max", cfg.timeout_s},
                          {"description", "time limit for this request in seconds (504 and cancelled above; capped by the server)"}};
+  params["variants"] = {{"type", "integer"}, {"default", 1}, {"min", 1}, {"max", api::kMaxVariants},
+                        {"description", "layout alternatives: the pipeline runs this many times with seeds variant_seed, "
+                                        "variant_seed + 1, ... (only the choices the method leaves free change); above 1 "
+                                        "the answer adds variants [{seed, mesh, faces, statistics, warnings}], the first "
+                                        "also at the top level; all share timeout_s and max_output_faces (each gets its "
+                                        "share); JSON answers only"}};
   params["include"] = {{"type", "string"}, {"default", ""}, {"choices", api::kIncludeChoices},
                        {"description", "extra members of the JSON result, comma-separated: fabrication = panels, nodes, "
                                        "beams and panel types (the fabrication stage; Accept: image/svg+xml or "

@@ -24,7 +24,7 @@ class RestRoutes {
   void readyz(httplib::Response& res) const;
   void remesh(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   api::RemeshRequest parse(const httplib::Request& req, std::string& body, Reservation& mem) const;
-  void send_result(const httplib::Request& req, httplib::Response& res, const PipelineResult& r,
+  void send_result(const httplib::Request& req, httplib::Response& res, const PipelineRunner::Outcome& out,
                    const api::ResponseFormat& want) const;
   void send_mesh(const httplib::Request& req, httplib::Response& res, const PipelineResult& r,
                  const api::ResponseFormat& want) const;
