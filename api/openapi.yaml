@@ -13,7 +13,7 @@ paths:
   /v1/remesh:
     post:
       summary: Remesh a triangle mesh into a planar hex-dominant mesh
-      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped). Accept application/x-ndjson (or text/event-stream, the same events as SSE data: lines) answers 200 with a chunked stream of ProgressEvent objects, one a line: queued, stage start/done, progress fractions inside long stages, alive every 5 s without others, and last the result (event result, with the JSON answer's members) or the error (event error, with its HTTP status); failures known before the job starts stay plain error answers. A client that closes the stream cancels its job. include=fabrication (query or params) runs the fabrication stage and adds panels, nodes, beams, panel_types and fabrication to the JSON answer; Accept image/svg+xml or application/dxf returns the stage's cut sheets instead (docs/fabrication.md)."
+      description: "Body is a JSON request (application/json) or a raw mesh with parameters in the query string. Content-Encoding gzip is accepted; Accept-Encoding gzip compresses the answer. Accept model/obj (or model/ply, model/off, model/stl, application/octet-stream for Draco) returns the mesh alone with statistics in X-Dupin-* headers (Draco and STL hold triangles only: their n-gons are ear-clipped). Accept application/x-ndjson (or text/event-stream, the same events as SSE data: lines) answers 200 with a chunked stream of ProgressEvent objects, one a line: queued, stage start/done, progress fractions inside long stages, alive every 5 s without others, and last the result (event result, with the JSON answer's members) or the error (event error, with its HTTP status); failures known before the job starts stay plain error answers. A client that closes the stream cancels its job. include=fabrication (query or params) runs the fabrication stage and adds panels, nodes, beams, panel_types and fabrication to the JSON answer; Accept image/svg+xml or application/dxf returns the stage's cut sheets instead (docs/fabrication.md). variants=N (1 to 8, JSON and progress answers only) runs N layout alternatives, seeds variant_seed to variant_seed + N - 1: the first stays at the top level, all N are listed under variants (docs/guidance.md \"Layout alternatives\")."
       parameters:
         - name: method
           in: query
@@ -325,6 +325,12 @@ components:
             min_panel_diameter:
               type: number
               description: "model units, 0 = off: floors the planned cell size; faces below it are reported"
+            variants:
+              type: integer
+              description: "layout alternatives, 1 to 8 (default 1: the answer as without it); outside, or above 1 with a mesh or cut-sheet Accept, 400 naming params.variants. The N runs share timeout_s and max_output_faces (each gets max_output_faces / N) and count N times in the memory estimate"
+            variant_seed:
+              type: integer
+              description: "seed of the first layout (default 0, the plain layout; at most 1000000000 - variants + 1): another seed moves the lattice where no singularity pins it and turns the rows where nothing guides them"
     FaceInfo:
       type: object
       required: [planarity, planarity_before, type, curvature]
@@ -465,6 +471,11 @@ components:
           type: array
           items:
             type: string
+        variants:
+          type: array
+          description: "with variants above 1, one per layout alternative in seed order, the first being the layout at the top level"
+          items:
+            $ref: "#/components/schemas/Variant"
         panels:
           type: array
           description: "with include=fabrication, one per face (model units, angles in degrees)"
@@ -489,6 +500,26 @@ components:
         fabrication:
           type: object
           description: "with include=fabrication: statistics {panels, nodes, beams, edge_length_min, edge_length_median, edge_length_max, distinct_lengths, length_tolerance, panel_types, congruence_tolerance}, largest_types [{type, count, representative}], sheets {count, width, height, spacing, text_height}"
+    Variant:
+      type: object
+      required: [seed, mesh, faces, statistics, warnings]
+      properties:
+        seed:
+          type: integer
+          description: the variant_seed this layout was made with
+        mesh:
+          $ref: "#/components/schemas/Mesh"
+        faces:
+          type: array
+          items:
+            $ref: "#/components/schemas/FaceInfo"
+        statistics:
+          type: object
+          description: as the answer's statistics
+        warnings:
+          type: array
+          items:
+            type: string
     Panel:
       type: object
       required: [id, vertices, normal, offset, origin, x_axis, y_axis, outline, area, perimeter, diameter, max_plane_distance, planarity, type, inner_angles, outer_angles]

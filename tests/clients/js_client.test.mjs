@@ -68,6 +68,19 @@ describe('against a server', () => {
     assert.ok(Math.abs(Math.max(...r.distance) - r.statistics.distance.max_out_to_in) < 1e-9);
   });
 
+  test('layout alternatives: variants lists each with its seed, the first is the answer', async () => {
+    const { vertices, faces } = heightField(10, 10, 'roof');  // two planar halves: nothing guides the rows
+    const r = await client.remesh(vertices, faces, { variants: 2, variantSeed: 3 });
+    assert.deepEqual(r.variants.map((v) => v.seed), [3, 4]);
+    assert.deepEqual(r.variants[0].faces, r.faces);
+    for (const v of r.variants) {
+      checkMesh(v);
+      assert.equal(v.flatness.faces_above_tolerance, 0);
+    }
+    assert.notDeepEqual(r.variants[1].vertices, r.variants[0].vertices);
+    assert.deepEqual((await client.remesh(vertices, faces, { method: 'tpi' })).variants, []);
+  });
+
   test('camelCase params, OBJ in, JSON and OBJ out', async () => {
     const { vertices, faces } = heightField(9, 10, 'dome');
     const text = objText(vertices, faces);

@@ -126,6 +126,17 @@ class RemeshTest(unittest.TestCase):
         r2 = self.client.remesh(v, f, method="tpi")
         self.assertEqual(r1.faces, r2.faces)  # deterministic by default
 
+    def test_variants_list_each_layout_with_its_seed(self):
+        v, f = height_field(10, kind="roof")  # two planar halves: nothing guides the rows
+        r = self.client.remesh(v, f, Options(variants=2, variant_seed=3))
+        self.assertEqual([x.seed for x in r.variants], [3, 4])
+        self.assertEqual(r.variants[0].faces, r.faces)
+        for x in r.variants:
+            check_mesh(self, x)
+            self.assertEqual(x.flatness["faces_above_tolerance"], 0)
+        self.assertNotEqual(r.variants[1].vertices, r.variants[0].vertices)
+        self.assertEqual(self.client.remesh(v, f, method="tpi").variants, [])
+
     def test_remesh_obj_json_and_obj(self):
         v, f = height_field(9, kind="dome")
         path = os.path.join(self.tmp.name, "dome.obj")

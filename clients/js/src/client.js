@@ -37,6 +37,8 @@ export const MEDIA_TYPES = {
  * @property {number} [min_panel_diameter] model units, 0 = off
  * @property {'done'|'extract'|'reshape'} [stop_after] stop after this stage
  * @property {string} [include] "fabrication": panels, nodes, beams, cut sheets
+ * @property {number} [variants] layout alternatives, 1 to 8 (JSON answers): Result.variants lists them
+ * @property {number} [variant_seed] seed of the first layout (0 = the plain one); the others follow it
  */
 
 const RETRY_STATUS = new Set([502, 503]);

@@ -99,6 +99,13 @@ export class Result {
   /** {statistics, largest_types, sheets}, or {} without include: 'fabrication'. */
   get fabrication() { return this.raw.fabrication ?? {}; }
 
+  /** With params.variants above 1: one Result per layout alternative, in seed order (the first is
+   *  this answer's layout), each with its `seed`, mesh, per-face values, statistics and warnings;
+   *  [] otherwise. */
+  get variants() {
+    return (this.raw.variants ?? []).map((v) => Object.assign(new Result(v), { seed: v.seed }));
+  }
+
   toObj() {
     return objText(this.vertices, this.faces,
       `dupin PHex mesh: ${this.numFaces} faces, max planarity ${this.maxPlanarity.toPrecision(4)} %, max plane distance ${fmt(this.maxPlaneDistance)} model units`);

@@ -69,6 +69,8 @@ class Options:
     sheet_spacing: Optional[float] = None         # gap between parts and to the border
     joint_width: Optional[float] = None           # cut outlines offset inward by half of it
     include: Optional[str] = None                 # "fabrication": panels, nodes, beams, panel_types in the answer
+    variants: Optional[int] = None                # layout alternatives, 1 to 8 (JSON answers): Result.variants
+    variant_seed: Optional[int] = None            # seed of the first layout (0 = the plain one)
     lambda_: Optional[float] = field(default=None, metadata={"name": "lambda"})  # alignment weight
 
     def to_params(self):

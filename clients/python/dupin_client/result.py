@@ -71,6 +71,18 @@ class Result:
             counts[t] = counts.get(t, 0) + 1
         return counts
 
+    @property
+    def variants(self):
+        """With variants above 1: one Result per layout alternative, in seed order (the first is
+        this answer's layout), each with its `seed`, mesh, per-face values, statistics and
+        warnings; [] otherwise."""
+        out = []
+        for v in self.raw.get("variants") or []:
+            r = Result(v)
+            r.seed = v.get("seed")
+            out.append(r)
+        return out
+
     # -- fabrication (with include="fabrication"; empty otherwise) -----------------------------
     @property
     def panels(self):
