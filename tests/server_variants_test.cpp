@@ -119,3 +119,17 @@ TEST(ServerVariantsLimit, TheVariantsShareTheOutputLimit) {
   EXPECT_EQ(status({{"target_faces", 60}, {"variants", 2}}), 422);
   EXPECT_EQ(status({{"target_faces", 40}, {"variants", 2}}), 200);
 }
+
+// A progress stream's last line carries the same variants as the JSON answer.
+TEST_F(VariantsServer, AProgressStreamEndsWithTheVariants) {
+  auto c = server_->client();
+  const json body = {{"mesh", mesh_to_json(plate())}, {"params", {{"variants", 2}}}};
+  auto r = c.Post("/v1/remesh", {{"Accept", "application/x-ndjson"}}, body.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const std::string last = r->body.substr(r->body.rfind('\n', r->body.size() - 2) + 1);
+  const json j = json::parse(last);
+  EXPECT_EQ(j["event"], "result");
+  ASSERT_EQ(j["variants"].size(), 2u);
+  EXPECT_EQ(j["variants"][1]["seed"], 1);
+}
