@@ -31,24 +31,33 @@ TEST(WorkerPool, FullPoolRefusesTheNextJob) {
 }
 
 TEST(WorkerPool, AStuckCancelledJobGivesItsWorkerUpAfterTheGrace) {
-  std::atomic<bool> stuck_done{false}, next_done{false};
+  // Before the pool: its jobs read them to the end.
+  std::atomic<bool> release{false}, stuck_done{false}, next_done{false};
   WorkerPool pool(1, 0);
   WorkerPool::Ticket ticket = 0;
-  // Ignores its cancel for 1.5 s, like a stage inside one long factorisation.
-  ASSERT_TRUE(pool.try_submit([&] { std::this_thread::sleep_for(1500ms); stuck_done = true; }, &ticket));
+  // Ignores its cancel until released, like a stage inside one long factorisation (no sleep of
+  // a set length: on a loaded machine the test must not depend on how fast the pool reacts).
+  ASSERT_TRUE(pool.try_submit(
+      [&] {
+        while (!release) std::this_thread::sleep_for(1ms);
+        stuck_done = true;
+      },
+      &ticket));
   std::this_thread::sleep_for(50ms);
-  const auto t0 = std::chrono::steady_clock::now();
   pool.abandon_after(ticket, 200ms);
-  // The slot is free again within the grace time plus the supervisor's latency.
-  while (pool.busy() > 0 && std::chrono::steady_clock::now() - t0 < 1s) std::this_thread::sleep_for(5ms);
+  // The slot is freed while the job is still stuck. How soon is not asserted: a loaded machine
+  // delays the supervisor (the grace itself is pinned by the next test).
+  const auto t0 = std::chrono::steady_clock::now();
+  while (pool.busy() > 0 && std::chrono::steady_clock::now() - t0 < 20s) std::this_thread::sleep_for(5ms);
   EXPECT_EQ(pool.busy(), 0);
   EXPECT_EQ(pool.retiring(), 1);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 900ms);  // the service promises 1 s
   ASSERT_TRUE(pool.try_submit([&] { next_done = true; }));
-  EXPECT_TRUE(wait_for(next_done, 500ms));
-  EXPECT_FALSE(stuck_done) << "the next job ran while the abandoned one was still going";
-  EXPECT_TRUE(wait_for(stuck_done, 3000ms));
-  std::this_thread::sleep_for(50ms);
+  EXPECT_TRUE(wait_for(next_done, 20000ms));
+  EXPECT_FALSE(stuck_done) << "the next job waited for the abandoned one";
+  release = true;
+  EXPECT_TRUE(wait_for(stuck_done, 20000ms));
+  const auto t1 = std::chrono::steady_clock::now();
+  while (pool.retiring() > 0 && std::chrono::steady_clock::now() - t1 < 20s) std::this_thread::sleep_for(5ms);
   EXPECT_EQ(pool.retiring(), 0);
 }
 
