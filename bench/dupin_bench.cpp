@@ -404,7 +404,7 @@ double degree3_percent(const MeshStatistics& s) {
 }
 
 // The generated shapes with creases: the folded plate at three angles, the open box, the cube,
-// the L roof.
+// the L roof, the capped cylinder.
 std::vector<Input> creased_shapes() {
   std::vector<Input> out;
   for (double angle : {30.0, 60.0, 90.0})
@@ -412,11 +412,12 @@ std::vector<Input> creased_shapes() {
   out.push_back({"gen:box 2x1x1 (open)", to_poly_mesh(make_box(2, 1, 1, 24, true))});
   out.push_back({"gen:cube", to_poly_mesh(make_box(1, 1, 1, 24, false))});
   out.push_back({"gen:l_roof", to_poly_mesh(make_l_roof(1, 24))});
+  out.push_back({"gen:capped_cylinder", to_poly_mesh(generate_shape("capped_cylinder", {}))});
   return out;
 }
 
 // Feature curves on and off, from one run: the generated creased shapes (folded plate at three
-// angles, box, cube, L roof) and every other input, each row a whole pipeline in its own process.
+// angles, box, cube, L roof, capped cylinder) and every other input, each row a whole pipeline in its own process.
 void run_features_row(const Input& in, bool features) {
   run_row(in.name, features ? "on" : "off", [&] {
     PipelineOptions opt;
@@ -433,7 +434,8 @@ void run_features_row(const Input& in, bool features) {
 void print_features_table(const std::vector<Input>& inputs) {
   std::vector<Input> all = creased_shapes();
   for (const auto& in : inputs)
-    if (in.name.rfind("gen:folded_plate", 0) != 0 && in.name != "gen:box" && in.name != "gen:cube" && in.name != "gen:l_roof")
+    if (in.name.rfind("gen:folded_plate", 0) != 0 && in.name != "gen:box" && in.name != "gen:cube" && in.name != "gen:l_roof" &&
+        in.name != "gen:capped_cylinder")
       all.push_back(in);
   std::printf("\n### Feature curves on vs. off (distances in %% of the bbox diagonal)\n\n");
   std::printf("| mesh | features | crease edges | chains | #faces | hex %% | deg-3 %% | #sing | Hausdorff %% | mean dist %% | faces within tolerance %% | t_total |\n");

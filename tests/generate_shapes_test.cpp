@@ -74,6 +74,15 @@ std::vector<Expect> expectations() {
        }},
       {"cylinder", 0, 2, false, 45, [=](const Vec3& p) { return std::hypot(p.x(), p.y()) - r; },
        [](const Vec3& p) { return Vec3(p.x(), p.y(), 0); }},
+      {"capped_cylinder", 2, 0, true, 30,
+       [=](const Vec3& p) {
+         const double rho = std::hypot(p.x(), p.y()), h = kOpt.height / 2;
+         return std::min(std::abs(rho - r) + std::max(0.0, std::abs(p.z()) - h),
+                         std::abs(std::abs(p.z()) - h) + std::max(0.0, rho - r));
+       },
+       [=](const Vec3& p) {  // a face centroid lies on a cap exactly, or strictly between them
+         return std::abs(std::abs(p.z()) - kOpt.height / 2) < 1e-12 ? Vec3(0, 0, p.z()) : Vec3(p.x(), p.y(), 0);
+       }},
       {"hyperbolic_paraboloid", 1, 1, false, 10, hp.first, hp.second},
       {"monkey_saddle", 1, 1, false, 4, ms.first, ms.second},
       {"roof", 1, 1, false, 15, roof.first, roof.second},

@@ -161,7 +161,7 @@ TEST(Tpi, AllShapesPlanarWhereWellConditioned) {
     // (a method for smooth surfaces) promises no flatness there.
     // Flat shapes: every tangent plane is the same, so every dual vertex is regularised.
     const bool skipped = name == "folded_plate" || name == "box" || name == "cube" || name == "l_roof" ||
-                         name == "disk" || name == "annulus" || name == "plate";
+                         name == "capped_cylinder" || name == "disk" || name == "annulus" || name == "plate";
     int checked = 0;
     for (int f = 0; f < r.mesh.num_faces() && !skipped; ++f) {
       bool clean = true;

@@ -245,10 +245,12 @@ TriMesh make_torus(double R, double r, int n_major, int n_minor) {
   return m;
 }
 
-TriMesh make_cylinder(double r, double height, int n_around, int n_along) {
+namespace {
+
+// The open cylinder's rings into `m`, zipped; returns the rings (bottom first) for the caps.
+std::vector<Row> add_cylinder_side(TriMesh& m, double r, double height, int n_around, int n_along) {
   n_around = std::max(n_around, 3);
   n_along = std::max(n_along, 1);
-  TriMesh m;
   std::vector<Row> rings(n_along + 1);
   for (int j = 0; j <= n_along; ++j) {
     const double z = -0.5 * height + height * j / n_along, shift = 0.5 * (j % 2);
@@ -260,6 +262,58 @@ TriMesh make_cylinder(double r, double height, int n_around, int n_along) {
     }
   }
   zip_ring_strips(rings, false, m.F);
+  return rings;
+}
+
+}  // namespace
+
+TriMesh make_cylinder(double r, double height, int n_around, int n_along) {
+  TriMesh m;
+  add_cylinder_side(m, r, height, n_around, n_along);
+  return m;
+}
+
+namespace {
+
+// A flat cap of radius r at height z closing `rim` (a ring of the side, its vertices at radius r):
+// rings k = 1..n_rings−1 of radius r·k/n_rings with about |rim|·k/n_rings vertices each, zipped
+// inward to a centre vertex. CCW seen from +z when `up`, else from −z.
+void add_cap(TriMesh& m, const Row& rim, double r, double z, int n_rings, bool up) {
+  std::vector<Row> rings(n_rings + 1);
+  rings[n_rings] = rim;
+  const int n = static_cast<int>(rim.idx.size());
+  for (int k = 1; k < n_rings; ++k) {
+    const int count = std::max(3, static_cast<int>(std::lround(double(n) * k / n_rings)));
+    for (int i = 0; i < count; ++i) {
+      const double phi = 2 * kPi * (i + 0.5 * (k % 2)) / count;
+      rings[k].idx.push_back(m.num_vertices());
+      rings[k].s.push_back(phi);
+      m.V.emplace_back(r * k / n_rings * std::cos(phi), r * k / n_rings * std::sin(phi), z);
+    }
+  }
+  const int centre = m.num_vertices();
+  m.V.emplace_back(0.0, 0.0, z);
+  std::vector<std::array<int, 3>> F;
+  const Row& first = rings[1];
+  const size_t n1 = first.idx.size();
+  for (size_t i = 0; i < n1; ++i) F.push_back({centre, first.idx[i], first.idx[(i + 1) % n1]});
+  // The outer ring is the "lower" row, as in polar_disk: CCW seen from +z.
+  for (int k = 2; k <= n_rings; ++k) zip_rows(rings[k], rings[k - 1], true, 2 * kPi, F);
+  for (auto& t : F) {
+    if (!up) std::swap(t[1], t[2]);
+    m.F.push_back(t);
+  }
+}
+
+}  // namespace
+
+TriMesh make_capped_cylinder(double r, double height, int n_around, int n_along, int n_rings) {
+  n_rings = std::max(n_rings, 1);
+  TriMesh m;
+  const std::vector<Row> rings = add_cylinder_side(m, r, height, n_around, n_along);
+  // The caps share the side's end rings: watertight without welding.
+  add_cap(m, rings.front(), r, -0.5 * height, n_rings, false);
+  add_cap(m, rings.back(), r, 0.5 * height, n_rings, true);
   return m;
 }
 
@@ -542,7 +596,7 @@ TriMesh make_l_roof(double w, int n) {
 }
 
 std::vector<std::string> generator_names() {
-  return {"sphere", "ellipsoid", "torus", "cylinder", "hyperbolic_paraboloid", "monkey_saddle",
+  return {"sphere", "ellipsoid", "torus", "cylinder", "capped_cylinder", "hyperbolic_paraboloid", "monkey_saddle",
           "roof", "schwarz_p", "canopy", "genus2", "folded_plate", "box", "cube", "l_roof", "disk", "annulus", "dome",
           "plate"};
 }
@@ -572,6 +626,11 @@ TriMesh generate_shape(const std::string& name, const GeneratorOptions& o) {
   if (name == "cylinder") {
     const double step = 2 * kPi * o.radius / n;
     return make_cylinder(o.radius, o.height, n, static_cast<int>(std::lround(o.height / (row * step))));
+  }
+  if (name == "capped_cylinder") {
+    const double step = 2 * kPi * o.radius / n;
+    return make_capped_cylinder(o.radius, o.height, n, static_cast<int>(std::lround(o.height / (row * step))),
+                                static_cast<int>(std::lround(o.radius / (row * step))));
   }
   if (name == "hyperbolic_paraboloid") return make_hyperbolic_paraboloid(o.scale, n);
   if (name == "monkey_saddle") return make_monkey_saddle(o.scale, n);

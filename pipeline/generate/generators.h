@@ -17,13 +17,14 @@ struct GeneratorOptions {
   double angle = 60.0;   //!< folded_plate: angle between the two sides' normals at the crease; dome: half-angle of the cap (degrees)
 };
 
-//! Names: sphere, ellipsoid, torus, cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
+//! Names: sphere, ellipsoid, torus, cylinder, capped_cylinder, hyperbolic_paraboloid, monkey_saddle, roof,
 //! schwarz_p, canopy, genus2, folded_plate, box, cube, l_roof, disk, annulus, dome, plate. Throws InvalidInput for an unknown name, resolution outside
 //! [1, 4096], a non-positive size, or a torus with radius ≥ major_radius. How the options map:
 //!   sphere     make_sphere(radius, resolution)
 //!   ellipsoid  make_ellipsoid(radius, 0.8·radius, 0.6·radius, resolution)
 //!   torus      make_torus(major_radius, radius, resolution, round(resolution·r/(R·√3/2)))
 //!   cylinder   make_cylinder(radius, height, resolution, rows so triangles are near-equilateral)
+//!   capped_cylinder  make_capped_cylinder(radius, height, resolution, rows and cap rings likewise)
 //!   hyperbolic_paraboloid, monkey_saddle, roof, canopy: (scale, resolution)
 //!   schwarz_p, genus2: (resolution)
 //!   folded_plate  make_folded_plate(scale, resolution, angle)
@@ -54,6 +55,11 @@ TriMesh make_torus(double R, double r, int n_major, int n_minor);
 //! Open cylinder p(φ, z) = (r cos φ, r sin φ, z), z ∈ [−height/2, height/2], n_around vertices per
 //! ring, n_along + 1 rings (odd rings shifted half a step). Outward normal, χ = 0, two boundary loops.
 TriMesh make_cylinder(double r, double height, int n_around, int n_along);
+//! Closed cylinder: make_cylinder's side and two flat disk caps z = ±height/2, ρ ≤ r, each of
+//! n_rings concentric rings (ring k at radius r·k/n_rings with about n_around·k/n_rings vertices,
+//! the outermost the side's end ring itself) around a centre vertex. Watertight, outward normals
+//! (±z on the caps), χ = 2; a 90° crease along each rim.
+TriMesh make_capped_cylinder(double r, double height, int n_around, int n_along, int n_rings);
 //! Height fields on [−w, w]² sampled on a triangular lattice (n cells along x, round(2n/√3) rows
 //! along y, odd rows shifted half a cell): normal points to +z, χ = 1, one boundary loop.
 //! z = x·y (K = −1/(1 + x² + y²)²).
