@@ -3,12 +3,12 @@
 // 90° and 150° to the wanted direction, i.e. a row of cells follows it.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "generate/generators.h"
 #include "pipeline.h"
+#include "rows_test_util.h"
 
 using namespace dupin;
 
@@ -20,24 +20,11 @@ constexpr double kDeg = std::numbers::pi / 180;
 // hexagons whose centre lies within `band` of the line through the origin at θ (and 0.8 of it).
 double worst_row_error(const PolyMesh& out, double theta_deg, double band) {
   const Vec3 d(std::cos(theta_deg * kDeg), std::sin(theta_deg * kDeg), 0);
-  double worst = 0;
-  int counted = 0;
-  for (const auto& f : out.F) {
-    if (f.size() != 6) continue;
-    Vec3 c = Vec3::Zero();
-    for (int v : f) c += out.V[v] / 6;
-    if (c.head<2>().norm() > 0.8 || std::abs(d.x() * c.y() - d.y() * c.x()) > band) continue;
-    double sum = 0;
-    for (size_t i = 0; i < 6; ++i) {
-      const Vec3 e = out.V[f[(i + 1) % 6]] - out.V[f[i]];
-      const double a = std::fmod(std::atan2(e.y(), e.x()) / kDeg - theta_deg - 30 + 720, 60.0);
-      sum += std::min(a, 60 - a);
-    }
-    worst = std::max(worst, sum / 6);
-    ++counted;
-  }
-  EXPECT_GT(counted, 10);
-  return worst;
+  const auto r = dupin::testing::row_error(out, Vec3::UnitZ(), d, [&](const std::vector<int>&, const Vec3& c) {
+    return c.head<2>().norm() <= 0.8 && std::abs(d.x() * c.y() - d.y() * c.x()) <= band;
+  });
+  EXPECT_GT(r.counted, 10);
+  return r.worst;
 }
 
 TEST(PipelineGuides, RowsFollowAGuideCurveInsideItsBand) {
@@ -62,6 +49,35 @@ TEST(PipelineGuides, OrientationSetsTheRowsOfAFlatSurface) {
   EXPECT_LE(worst_row_error(r.mesh, 45, 2.0), 2.0);
   opt.field.orientation = Vec3(1, 0, 0);
   EXPECT_LE(worst_row_error(run_pipeline(to_poly_mesh(in), opt).mesh, 0, 2.0), 2.0);
+}
+
+// The flat top cap of a closed cylinder (a 90° crease at its rim): the hexagons inside it are cut
+// along the orientation's projection into the cap's plane (z · [1, 0, 0] = 0: the x axis itself);
+// unoriented, the cap takes whatever rows the side's field hands it across the rim. The metric is
+// near-isotropic (a = 0.1): at the default a = 5 the side's anisotropy is interpolated into the
+// flat cap and holds its rows about 10° off the orientation.
+TEST(PipelineGuides, OrientationSetsTheRowsOnACylindersFlatCap) {
+  const TriMesh in = generate_shape("capped_cylinder", {.resolution = 64});
+  const double top = 1.0;  // half the default height: the cap's plane
+  // Hexagons whose every vertex is on the cap, centred within 0.6 of its radius (about three
+  // cells or more from the rim).
+  auto cap_rows = [&](const PipelineResult& r) {
+    auto inside = [&](const std::vector<int>& f, const Vec3& c) {
+      bool on_cap = c.head<2>().norm() <= 0.6;
+      for (int v : f) on_cap = on_cap && std::abs(r.mesh.V[v].z() - top) < 1e-4;
+      return on_cap;
+    };
+    return dupin::testing::row_error(r.mesh, Vec3::UnitZ(), Vec3(1, 0, 0), inside);
+  };
+  PipelineOptions opt;
+  opt.metric.a = 0.1;
+  const auto plain = cap_rows(run_pipeline(to_poly_mesh(in), opt));
+  opt.field.orientation = Vec3(1, 0, 0);
+  const auto oriented = cap_rows(run_pipeline(to_poly_mesh(in), opt));
+  EXPECT_GT(oriented.counted, 50);
+  EXPECT_LE(oriented.worst, 2.0) << oriented.counted << " cap hexagons";
+  EXPECT_GT(plain.counted, 50);
+  EXPECT_GT(plain.worst, 2.0) << plain.counted << " cap hexagons";
 }
 
 }  // namespace
