@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -27,6 +28,12 @@ const std::vector<std::pair<std::string, std::string>>& exposed() {
       {"Reshape", "reshape"},
       {"Deterministic", "deterministic"},
       {"TimeoutS", "timeout_s"},
+      {"AttractorCombine", "attractor_combine"},
+      {"GuideRadius", "guide_radius"},
+      {"GuideWeight", "guide_weight"},
+      {"GuideHard", "guide_hard"},
+      {"MaxPanelDiameter", "max_panel_diameter"},
+      {"MinPanelDiameter", "min_panel_diameter"},
   };
   return e;
 }
@@ -55,6 +62,7 @@ std::string norm(const std::string& s) {
 // The .NET type of one item of a Hops parameter (what its "type" fields carry).
 std::string result_type(const std::string& param_type) {
   if (param_type == "Point") return "Rhino.Geometry.Point3d";
+  if (param_type == "Vector") return "Rhino.Geometry.Vector3d";
   if (param_type == "Integer") return "System.Int32";
   if (param_type == "Number") return "System.Double";
   if (param_type == "Boolean") return "System.Boolean";
@@ -152,26 +160,109 @@ std::vector<int> parse_path(const std::string& key, const std::string& field) {
 
 namespace {
 
-// FeaturePolylines: a point tree, one branch per polyline, as feature_polylines' [[x, y, z], ...].
-nlohmann::json feature_polylines(const nlohmann::json& tree) {
+// A point or vector item {"X", "Y", "Z"} as [x, y, z]; `what` names it in the error.
+nlohmann::json xyz(const nlohmann::json& item, const std::string& field, const char* what) {
+  auto p = decode_item(item, field);
+  if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
+    throw InvalidInput("hops: " + field + " must be a " + what + " {\"X\", \"Y\", \"Z\"}", field);
+  return nlohmann::json::array({as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field)});
+}
+
+// A point tree (FeaturePolylines, GuideCurves, AttractorPoints), one branch per polyline, as
+// [[[x, y, z], ...], ...]; empty branches (an unconnected input sends one) are left out.
+nlohmann::json point_tree(const nlohmann::json& tree, const std::string& name) {
   nlohmann::json lines = nlohmann::json::array();
-  for (auto& [path, list] : branches(tree, "FeaturePolylines")) {
-    if (list->empty()) continue;  // an unconnected input sends one empty branch
+  for (auto& [path, list] : branches(tree, name)) {
+    if (list->empty()) continue;
     nlohmann::json line = nlohmann::json::array();
     for (auto& it : *list) {
-      std::string field = "FeaturePolylines";
+      std::string field = name;
       field += path_key(int(lines.size()));
       field += '[';
       field += std::to_string(line.size());
       field += ']';
-      auto p = decode_item(it, field);
-      if (!p.is_object() || !p.contains("X") || !p.contains("Y") || !p.contains("Z"))
-        throw InvalidInput("hops: " + field + " must be a point {\"X\", \"Y\", \"Z\"}", field);
-      line.push_back({as_number(p["X"], field), as_number(p["Y"], field), as_number(p["Z"], field)});
+      line.push_back(xyz(it, field, "point"));
     }
     lines.push_back(std::move(line));
   }
   return lines;
+}
+
+// Every item of every branch, in path order.
+std::vector<nlohmann::json> tree_items(const nlohmann::json& tree, const std::string& name) {
+  std::vector<nlohmann::json> out;
+  for (auto& [path, list] : branches(tree, name))
+    for (auto& it : *list) out.push_back(decode_item(it, name + "[" + std::to_string(out.size()) + "]"));
+  return out;
+}
+
+// The guidance inputs as request params: GuideCurves, Orientation, and AttractorPoints (one branch
+// an attractor: one point, or a polyline through several) with AttractorRadius, AttractorFactor,
+// AttractorFalloff, each a list whose k-th item is the k-th attractor's (the last one repeated).
+void guidance_params(const std::function<const nlohmann::json*(const char*)>& find, nlohmann::json& params) {
+  if (const auto* gc = find("GuideCurves")) {
+    nlohmann::json lines = point_tree(*gc, "GuideCurves");
+    if (!lines.empty()) params["guide_curves"] = std::move(lines);
+  }
+  if (const auto* o = find("Orientation")) {
+    auto br = branches(*o, "Orientation");
+    if (!br.empty() && !br.front().second->empty())
+      params["orientation"] = xyz(br.front().second->front(), "Orientation", "vector");
+  }
+  const auto* ap = find("AttractorPoints");
+  if (!ap) return;
+  const nlohmann::json lines = point_tree(*ap, "AttractorPoints");
+  if (lines.empty()) return;
+  auto list = [&](const char* name) {
+    const auto* t = find(name);
+    return t ? tree_items(*t, name) : std::vector<nlohmann::json>{};
+  };
+  const auto radius = list("AttractorRadius"), factor = list("AttractorFactor"), falloff = list("AttractorFalloff");
+  if (radius.empty())
+    throw InvalidInput("hops: AttractorRadius is required with AttractorPoints (model units, one per attractor)",
+                       "AttractorRadius");
+  auto pick = [](const std::vector<nlohmann::json>& v, size_t k) -> const nlohmann::json& {
+    return v[std::min(k, v.size() - 1)];
+  };
+  nlohmann::json attractors = nlohmann::json::array();
+  for (size_t k = 0; k < lines.size(); ++k) {
+    nlohmann::json a = {{"points", lines[k]}, {"radius", as_number(pick(radius, k), "AttractorRadius")}};
+    if (!factor.empty()) a["factor"] = as_number(pick(factor, k), "AttractorFactor");
+    if (!falloff.empty()) a["falloff"] = pick(falloff, k);
+    attractors.push_back(std::move(a));
+  }
+  params["attractors"] = std::move(attractors);
+}
+
+// A request param's error field as the Hops input it came from: "params.hex_size" → "HexSize",
+// "params.guide_curves[1][2]" → "GuideCurves{1}[2]", "params.attractors[0].radius" → "AttractorRadius".
+std::string hops_field(const std::string& field) {
+  for (auto& [hops_name, name] : exposed())
+    if (field == "params." + name) return hops_name;
+  if (field == "params.orientation") return "Orientation";
+  for (auto [param, hops_name] : {std::pair{"params.feature_polylines", "FeaturePolylines"},
+                                  std::pair{"params.guide_curves", "GuideCurves"}}) {
+    const std::string prefix = param;
+    if (field.rfind(prefix, 0) != 0) continue;
+    const std::string rest = field.substr(prefix.size());
+    std::string out = hops_name;
+    if (const auto close = rest.find(']'); !rest.empty() && rest[0] == '[' && close != std::string::npos) {
+      out += '{';
+      out += rest.substr(1, close - 1);
+      out += '}';
+      out += rest.substr(close + 1);
+    } else {
+      out += rest;
+    }
+    return out;
+  }
+  if (const std::string a = "params.attractors"; field.rfind(a, 0) == 0) {
+    for (auto [member, hops_name] : {std::pair{"].radius", "AttractorRadius"}, std::pair{"].factor", "AttractorFactor"},
+                                     std::pair{"].falloff", "AttractorFalloff"}})
+      if (field.find(member) != std::string::npos) return hops_name;
+    return "AttractorPoints";
+  }
+  return field;
 }
 
 }  // namespace
@@ -185,6 +276,26 @@ nlohmann::json remesh_metadata() {
                          "optional feature curves the panels follow like creases: one branch per polyline holding its "
                          "points (near the surface; each joined to the next along the mesh edges)",
                          "Point", -1, -1));
+  inputs.push_back(param("GuideCurves", "GC",
+                         "optional guide strokes the rows of cells follow within GuideRadius: one branch per polyline "
+                         "holding its points (model units)",
+                         "Point", -1, -1));
+  inputs.push_back(param("Orientation", "O",
+                         "optional direction the rows of cells follow where the surface is planar or nearly umbilic",
+                         "Vector", 0, 1));
+  inputs.push_back(param("AttractorPoints", "AP",
+                         "optional attractors: one branch each, one point (a point attractor) or several (a "
+                         "polyline through them); cells are AttractorFactor times the size there, the size from "
+                         "AttractorRadius on",
+                         "Point", -1, -1));
+  inputs.push_back(param("AttractorRadius", "AR",
+                         "per attractor (the last repeated): radius in model units, required with AttractorPoints",
+                         "Number", 0, kList));
+  inputs.push_back(param("AttractorFactor", "AF",
+                         "per attractor (the last repeated): size factor at the attractor (default 0.5)", "Number", 0,
+                         kList));
+  inputs.push_back(param("AttractorFalloff", "AFo",
+                         "per attractor (the last repeated): linear or smooth (default linear)", "Text", 0, kList));
   for (auto& [hops_name, name] : exposed()) {
     nlohmann::json in;
     if (name == "timeout_s") {
@@ -292,10 +403,15 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
                        "Faces");
   // Optional parameter items: the first item of the first branch.
   nlohmann::json params = nlohmann::json::object();
-  if (auto fp = trees.find(norm("FeaturePolylines")); fp != trees.end()) {
-    nlohmann::json lines = feature_polylines(*fp->second);
+  auto find = [&](const char* name) -> const nlohmann::json* {
+    auto it = trees.find(norm(name));
+    return it == trees.end() ? nullptr : it->second;
+  };
+  if (const auto* fp = find("FeaturePolylines")) {
+    nlohmann::json lines = point_tree(*fp, "FeaturePolylines");
     if (!lines.empty()) params["feature_polylines"] = std::move(lines);
   }
+  guidance_params(find, params);
   for (auto& [hops_name, name] : exposed()) {
     auto it = trees.find(norm(hops_name));
     if (it == trees.end()) it = trees.find(norm(name));
@@ -312,24 +428,7 @@ RemeshRequest parse_solve(const nlohmann::json& body) {
   try {
     apply_params(r, params);
   } catch (const Error& e) {
-    // Name the Hops input, not the JSON param.
-    std::string field = e.field();
-    for (auto& [hops_name, name] : exposed())
-      if (field == "params." + name) field = hops_name;
-    // params.feature_polylines[k][i] → FeaturePolylines{k}[i]
-    if (const std::string fp = "params.feature_polylines"; field.rfind(fp, 0) == 0) {
-      const std::string rest = field.substr(fp.size());
-      field = "FeaturePolylines";
-      if (const auto close = rest.find(']'); !rest.empty() && rest[0] == '[' && close != std::string::npos) {
-        field += '{';
-        field += rest.substr(1, close - 1);
-        field += '}';
-        field += rest.substr(close + 1);
-      } else {
-        field += rest;
-      }
-    }
-    throw InvalidInput(e.what(), field);
+    throw InvalidInput(e.what(), hops_field(e.field()));  // name the Hops input, not the JSON param
   }
   return r;
 }

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
 #include <set>
 #include <thread>
@@ -420,7 +421,8 @@ TEST_F(ServerTest, HopsMetadata) {
   EXPECT_EQ(j["Outputs"][3]["ParamType"], "Text");
   // Every parameter as the reference Hops server describes one: the item's .NET type, a
   // description and the access (item 1/1, list 1/2^31-1, tree -1/-1; optional inputs 0/1).
-  const std::map<std::string, std::string> dotnet = {{"Point", "Rhino.Geometry.Point3d"}, {"Integer", "System.Int32"},
+  const std::map<std::string, std::string> dotnet = {{"Point", "Rhino.Geometry.Point3d"},
+                                                     {"Vector", "Rhino.Geometry.Vector3d"}, {"Integer", "System.Int32"},
                                                      {"Number", "System.Double"}, {"Boolean", "System.Boolean"},
                                                      {"Text", "System.String"}};
   for (const char* side : {"Inputs", "Outputs"})
@@ -496,6 +498,94 @@ TEST_F(ServerTest, HopsFeaturePolylinesAreAPointTree) {
   for (auto& in : meta["Inputs"])
     declared = declared || (in["Name"] == "FeaturePolylines" && in["ParamType"] == "Point" && in["AtLeast"] == -1);
   EXPECT_TRUE(declared);
+}
+
+// Guidance as Hops geometry: GuideCurves and AttractorPoints are point trees (one branch a polyline;
+// an attractor branch of one point is a point attractor), Orientation a vector, the attractors'
+// radius / factor / falloff lists matched to the branches (the last item repeated).
+TEST_F(ServerTest, HopsGuidanceInputsArePointTreesAndAVector) {
+  const PolyMesh m = sphere();
+  auto point = [](double x, double y, double z) { return hops_item("Rhino.Geometry.Point3d", {{"X", x}, {"Y", y}, {"Z", z}}); };
+  auto tree = [](const char* name, const json& inner) { return json{{"ParamName", name}, {"InnerTree", inner}}; };
+  json body = hops_body(m, false, "remesh");
+  body["values"][2]["InnerTree"]["{0}"][0] = hops_item("System.String", "dupin");
+  for (const json& v :
+       {tree("GuideCurves", {{"{0}", {point(-1, 0, 0), point(0, 0, 1), point(1, 0, 0)}}, {"{1}", json::array()}}),
+        tree("Orientation", {{"{0}", {hops_item("Rhino.Geometry.Vector3d", {{"X", 1}, {"Y", 0}, {"Z", 0}})}}}),
+        tree("AttractorPoints", {{"{0}", {point(0, 0, 1)}}, {"{1}", {point(0, 0, -1), point(1, 0, 0)}}}),
+        tree("AttractorRadius", {{"{0}", {hops_item("System.Double", 0.8)}}}),
+        tree("AttractorFactor", {{"{0}", {hops_item("System.Double", 0.5), hops_item("System.Double", 0.7)}}}),
+        tree("AttractorFalloff", {{"{0}", {hops_item("System.String", "smooth")}}}),
+        tree("GuideWeight", {{"{0}", {hops_item("System.Double", 20)}}}),
+        tree("MaxPanelDiameter", {{"{0}", {hops_item("System.Double", 0.5)}}})})
+    body["values"].push_back(v);
+  const api::RemeshRequest r = api::hops::parse_solve(body);
+  ASSERT_EQ(r.options.field.guide_curves.size(), 1u);
+  EXPECT_EQ(r.options.field.guide_curves[0], (std::vector<Vec3>{{-1, 0, 0}, {0, 0, 1}, {1, 0, 0}}));
+  EXPECT_EQ(r.options.field.orientation, Vec3(1, 0, 0));
+  EXPECT_EQ(r.options.field.guide_weight, 20);
+  EXPECT_EQ(r.options.guidance.max_panel_diameter, 0.5);
+  const auto& a = r.options.guidance.attractors;
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].points, (std::vector<Vec3>{{0, 0, 1}}));
+  EXPECT_EQ(a[1].points, (std::vector<Vec3>{{0, 0, -1}, {1, 0, 0}}));
+  EXPECT_EQ(a[0].radius, 0.8);
+  EXPECT_EQ(a[1].radius, 0.8);  // the last radius repeated
+  EXPECT_EQ(a[0].factor, 0.5);
+  EXPECT_EQ(a[1].factor, 0.7);
+  EXPECT_EQ(a[1].falloff, Falloff::Smooth);
+
+  // The solve runs with them: the attractors shrink the cells, the size limit is reported.
+  const json j = post_json("/solve", body, 200);
+  ASSERT_TRUE(j["errors"].empty()) << j["errors"].dump();
+  std::string stats;
+  for (auto& v : j["values"])
+    if (v["ParamName"] == "StatsJSON") stats = json::parse(v["InnerTree"]["{0}"][0]["data"].get<std::string>()).get<std::string>();
+  const json ps = json::parse(stats)["statistics"]["panel_size"];
+  EXPECT_LE(ps["size_multiplier"]["min"].get<double>(), 0.7) << ps.dump();
+  EXPECT_TRUE(ps.contains("faces_above_max")) << ps.dump();
+
+  // Errors name the Hops input.
+  auto error_of = [&](const std::function<void(json&)>& edit) {
+    json b = body;
+    edit(b);
+    try {
+      api::hops::parse_solve(b);
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+    return std::string("(accepted)");
+  };
+  auto find = [](json& b, const char* name) -> json& {
+    for (auto& v : b["values"])
+      if (v["ParamName"] == name) return v["InnerTree"];
+    throw std::logic_error(name);
+  };
+  EXPECT_EQ(error_of([&](json& b) { find(b, "GuideCurves")["{0}"][1]["data"] = "{\"X\": 1}"; }), "GuideCurves{0}[1]");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "GuideCurves")["{0}"].erase(1); find(b, "GuideCurves")["{0}"].erase(1); }),
+            "GuideCurves{0}");  // one point is no polyline
+  EXPECT_EQ(error_of([&](json& b) { find(b, "Orientation")["{0}"][0]["data"] = "[1, 0, 0]"; }), "Orientation");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorPoints")["{1}"][0]["data"] = "{\"Y\": 1}"; }), "AttractorPoints{1}[0]");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorRadius")["{0}"] = json::array(); }), "AttractorRadius");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorRadius")["{0}"][0] = hops_item("System.Double", -1); }), "AttractorRadius");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorFactor")["{0}"][1] = hops_item("System.Double", 0); }), "AttractorFactor");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorFalloff")["{0}"][0] = hops_item("System.String", "cubic"); }), "AttractorFalloff");
+  EXPECT_EQ(error_of([&](json& b) { find(b, "MaxPanelDiameter")["{0}"][0] = hops_item("System.Double", -1); }), "MaxPanelDiameter");
+
+  const json meta = json::parse(client().Get("/remesh")->body);
+  std::map<std::string, json> in;
+  for (auto& p : meta["Inputs"]) in[p["Name"]] = p;
+  for (const char* name : {"GuideCurves", "AttractorPoints"}) {
+    EXPECT_EQ(in[name]["ParamType"], "Point") << name;
+    EXPECT_EQ(in[name]["AtLeast"], -1) << name;  // a tree
+  }
+  EXPECT_EQ(in["Orientation"]["ParamType"], "Vector");
+  EXPECT_EQ(in["Orientation"]["ResultType"], "Rhino.Geometry.Vector3d");
+  for (const char* name : {"AttractorRadius", "AttractorFactor", "GuideRadius", "GuideWeight", "MaxPanelDiameter", "MinPanelDiameter"})
+    EXPECT_EQ(in[name]["ParamType"], "Number") << name;
+  EXPECT_EQ(in["GuideHard"]["ParamType"], "Boolean");
+  EXPECT_EQ(in["AttractorFalloff"]["ParamType"], "Text");
+  EXPECT_EQ(in["AttractorCombine"]["ParamType"], "Text");
 }
 
 TEST_F(ServerTest, HopsFailureStillAnswersValuesErrorsWarnings) {
