@@ -12,7 +12,13 @@ Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces 
                       feature_angle (float: degrees between the faces' normals from which an edge is a
                       crease), align_features (bool: rows of cells along the feature curves),
                       align_boundary (bool: rows of cells along the boundary), feature_polylines
-                      (list of polylines / curves, List Access: followed like creases)
+                      (list of polylines / curves, List Access: followed like creases);
+                      guidance (docs/guidance.md): attractor_points (Point3d, List Access),
+                      attractor_curves (polylines / curves, List Access), attractor_radius,
+                      attractor_factor (float, or one per attractor: points first, then curves),
+                      attractor_falloff (str: linear | smooth), guide_curves (polylines / curves,
+                      List Access), guide_radius, guide_weight (float), guide_hard (bool),
+                      orientation (Vector3d), max_panel_diameter, min_panel_diameter (float)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
                       face), distance (per face, to the input surface, % of its bbox diagonal),
                       plane_distance (per face, model units: its vertices' largest distance from its
@@ -22,7 +28,9 @@ Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), pl
                       panel's flat outline laid out on the cut sheets, z = 0, sheet k shifted right
                       by k x (sheet width + spacing); without the joint offset), panel_ids, panel_types (per face: the
                       congruent type's id), beam_lengths (per edge); feature_curves (the creases and
-                      given feature curves the result follows, polylines in model units)
+                      given feature curves the result follows, polylines in model units);
+                      panel_sizes (text: the panel diameters and the faces above / below the
+                      limits), above_max, below_min (face indices), outside_limits (per face, bool)
 
 Only the functions under "RhinoCommon conversions" touch Rhino; the rest is plain Python, tested
 outside Rhino with a stand-in module (tests/clients/test_grasshopper.py)."""
@@ -109,6 +117,73 @@ def feature_params(feature_angle=None, align_features=None, align_boundary=None,
     if lines:
         p["feature_polylines"] = lines
     return p
+
+
+def _per_item(value, k):
+    """The k-th attractor's value of an input that is one value or a list (the last repeated)."""
+    if isinstance(value, (list, tuple)):
+        return value[min(k, len(value) - 1)] if value else None
+    return value
+
+
+def guidance_params(attractor_points=None, attractor_curves=None, attractor_radius=None, attractor_factor=None,
+                    attractor_falloff=None, guide_curves=None, guide_radius=None, guide_weight=None, guide_hard=None,
+                    orientation=None, max_panel_diameter=None, min_panel_diameter=None):
+    """The guidance inputs that are wired (None = unwired: the server's default) as request
+    parameters (docs/guidance.md). attractor_points are [x, y, z] points (each a point attractor),
+    attractor_curves and guide_curves point lists [[x, y, z], ...] (curve_points; a curve of one
+    point is dropped); radius, factor and falloff are one value, or a list with one per attractor
+    (points first, then curves; the last repeated). orientation is [x, y, z] ([0, 0, 0] = none)."""
+    p = {}
+    lines = [[[float(c) for c in q]] for q in (attractor_points or []) if q is not None]
+    lines += [[[float(c) for c in q] for q in line] for line in (attractor_curves or []) if len(line) >= 2]
+    if lines:
+        if _per_item(attractor_radius, 0) is None:
+            raise ValueError("attractor_radius is required with attractor points or curves (model units)")
+        attractors = []
+        for k, pts in enumerate(lines):
+            a = {"points": pts, "radius": float(_per_item(attractor_radius, k))}
+            if _per_item(attractor_factor, k) is not None:
+                a["factor"] = float(_per_item(attractor_factor, k))
+            if _per_item(attractor_falloff, k):
+                a["falloff"] = str(_per_item(attractor_falloff, k)).strip().lower()
+            attractors.append(a)
+        p["attractors"] = attractors
+    guides = [[[float(c) for c in q] for q in line] for line in (guide_curves or []) if len(line) >= 2]
+    if guides:
+        p["guide_curves"] = guides
+    for name, value in (("guide_radius", guide_radius), ("guide_weight", guide_weight),
+                        ("max_panel_diameter", max_panel_diameter), ("min_panel_diameter", min_panel_diameter)):
+        if value is not None:
+            p[name] = float(value)
+    if guide_hard is not None:
+        p["guide_hard"] = bool(guide_hard)
+    if orientation is not None and any(float(c) != 0.0 for c in orientation):
+        p["orientation"] = [float(c) for c in orientation]
+    return p
+
+
+def panel_size_report(result, max_panel_diameter=None, min_panel_diameter=None):
+    """The server's panel-size report: {"text", "above_max", "below_min", "outside_limits"}. The
+    text gives the face diameters (largest vertex-to-vertex distance, model units) and how many
+    faces are above / below the limits that were set; the lists are face indices (the server sends
+    at most 1,000 each; the text counts them all) and one bool per face (empty without a limit)."""
+    ps = result.statistics.get("panel_size") or {}
+    d = ps.get("diameter") or {}
+    out = {"text": "", "above_max": list(ps.get("above_max", [])), "below_min": list(ps.get("below_min", [])),
+           "outside_limits": [bool(f["outside_size_limits"]) for f in result.raw.get("faces", [])
+                              if "outside_size_limits" in f]}
+    if not d:
+        out["text"] = "panel sizes: not reported by the server"
+        return out
+    lines = ["panel diameter (model units): min {:.3g}, median {:.3g}, max {:.3g}".format(
+        d.get("min", 0.0), d.get("median", 0.0), d.get("max", 0.0))]
+    if max_panel_diameter:
+        lines.append("{} faces above max_panel_diameter {:.3g}".format(ps.get("faces_above_max", 0), max_panel_diameter))
+    if min_panel_diameter:
+        lines.append("{} faces below min_panel_diameter {:.3g}".format(ps.get("faces_below_min", 0), min_panel_diameter))
+    out["text"] = "\n".join(lines)
+    return out
 
 
 def _diameter(points):
@@ -380,6 +455,31 @@ def curve_points(obj):
     return [_xyz(p) for p in obj]  # a Polyline: a list of Point3d
 
 
+def vector_xyz(obj):
+    """A Vector3d (or Point3d, or [x, y, z]) as [x, y, z]; None for None."""
+    if obj is None:
+        return None
+    if hasattr(obj, "X"):
+        return _xyz(obj)
+    return [float(c) for c in obj]
+
+
+def _curves(obj):
+    """A List Access curve input as point lists; one curve on an Item Access input is a list of one."""
+    if hasattr(obj, "PointAt") or hasattr(obj, "TryGetPolyline"):
+        obj = [obj]
+    return [curve_points(c) for c in (obj or []) if c is not None]
+
+
+def _points(obj):
+    """A List Access point input as [x, y, z] lists; one point on an Item Access input too."""
+    if obj is None:
+        return []
+    if hasattr(obj, "X"):
+        obj = [obj]
+    return [_xyz(q) if hasattr(q, "X") else [float(c) for c in q] for q in obj if q is not None]
+
+
 def points_curve(points):
     rg = _rg()
     return rg.PolylineCurve([rg.Point3d(*q) for q in points])
@@ -424,12 +524,20 @@ def _request_key(vertices, faces, params, server):
     return json.dumps([vertices, faces, params, server or ""], sort_keys=True)
 
 
+GUIDANCE_INPUTS = ("attractor_points", "attractor_curves", "attractor_radius", "attractor_factor", "attractor_falloff",
+                   "guide_curves", "guide_radius", "guide_weight", "guide_hard", "orientation",
+                   "max_panel_diameter", "min_panel_diameter")
+
+
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,
                   tolerance=None, sticky=None, on_message=None, fabrication=False, feature_angle=None,
-                  align_features=None, align_boundary=None, feature_polylines=None):
+                  align_features=None, align_boundary=None, feature_polylines=None, guidance=None):
+    """guidance: the wired GUIDANCE_INPUTS by name, as Grasshopper hands them (Point3d, curves,
+    Vector3d, numbers)."""
     out = {"polylines": [], "phex": None, "planarity": [], "distance": [], "plane_distance": [], "within_tolerance": [],
            "colors": [], "panels": [], "types": [], "stats": "", "log": "", "message": "",
-           "outlines": [], "panel_ids": [], "panel_types": [], "beam_lengths": [], "feature_curves": []}
+           "outlines": [], "panel_ids": [], "panel_types": [], "beam_lengths": [], "feature_curves": [],
+           "panel_sizes": "", "above_max": [], "below_min": [], "outside_limits": []}
     sticky = sticky if sticky is not None else {}
     if mesh is None:
         out["log"] = "no input mesh"
@@ -437,10 +545,13 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     dc = _import_client()
     vertices, faces = mesh_to_lists(mesh)
     try:
-        if hasattr(feature_polylines, "PointAt") or hasattr(feature_polylines, "TryGetPolyline"):
-            feature_polylines = [feature_polylines]  # one curve on an Item Access input
-        features = feature_params(feature_angle, align_features, align_boundary,
-                                  [curve_points(c) for c in (feature_polylines or []) if c is not None])
+        features = feature_params(feature_angle, align_features, align_boundary, _curves(feature_polylines))
+        g = dict(guidance or {})
+        for name in ("attractor_curves", "guide_curves"):
+            g[name] = _curves(g.get(name))
+        g["attractor_points"] = _points(g.get("attractor_points"))
+        g["orientation"] = vector_xyz(g.get("orientation"))
+        features.update(guidance_params(**g))
         p = collect_params(hex_size, method, target_faces, params, tolerance, document_tolerance(), features)
     except (ValueError, TypeError) as e:  # a malformed params panel: say so, never throw
         out["log"] = str(e)
@@ -485,7 +596,12 @@ def run_component(mesh, hex_size=None, method=None, target_faces=None, params=No
     out["colors"] = [to_color(c) for c in rgb]
     out["panels"] = [face_panel(result.vertices, f, c) for f, c in zip(result.faces, out["colors"])]
     out["types"] = list(result.face_types)
+    sizes = panel_size_report(result, p.get("max_panel_diameter"), p.get("min_panel_diameter"))
+    out["panel_sizes"], out["above_max"], out["below_min"] = sizes["text"], sizes["above_max"], sizes["below_min"]
+    out["outside_limits"] = sizes["outside_limits"]
     out["stats"] = summarize(result, rhino_failures)
+    if p.get("max_panel_diameter") or p.get("min_panel_diameter"):
+        out["stats"] += "\n" + sizes["text"]
     out["log"] = "ok: " + out["stats"].splitlines()[0]
     out["feature_curves"] = [points_curve(c) for c in result.feature_curves if len(c) >= 2]
     if result.panels:
@@ -523,12 +639,15 @@ if "ghenv" in globals():  # inside Grasshopper: inputs are globals, outputs are 
                        _g.get("params"), _g.get("server"), _g.get("run", True), tolerance=_g.get("tolerance"),
                        sticky=_sticky, on_message=_show_stage, fabrication=bool(_g.get("fabrication")),
                        feature_angle=_g.get("feature_angle"), align_features=_g.get("align_features"),
-                       align_boundary=_g.get("align_boundary"), feature_polylines=_g.get("feature_polylines"))
+                       align_boundary=_g.get("align_boundary"), feature_polylines=_g.get("feature_polylines"),
+                       guidance={k: _g.get(k) for k in GUIDANCE_INPUTS})
     polylines, phex, planarity, colors = _o["polylines"], _o["phex"], _o["planarity"], _o["colors"]
     panels, types, stats, log = _o["panels"], _o["types"], _o["stats"], _o["log"]
     distance, plane_distance, within_tolerance = _o["distance"], _o["plane_distance"], _o["within_tolerance"]
     outlines, panel_ids, panel_types, beam_lengths = _o["outlines"], _o["panel_ids"], _o["panel_types"], _o["beam_lengths"]
     feature_curves = _o["feature_curves"]
+    panel_sizes, above_max, below_min, outside_limits = (_o["panel_sizes"], _o["above_max"], _o["below_min"],
+                                                         _o["outside_limits"])
     try:  # the text under the component: flatness at a glance
         ghenv.Component.Message = _o["message"]  # noqa: F821 (ghenv exists inside Grasshopper)
     except AttributeError:

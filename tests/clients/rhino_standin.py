@@ -14,6 +14,10 @@ class Point3d:
         return (self.X, self.Y, self.Z) == (o.X, o.Y, o.Z)
 
 
+class Vector3d(Point3d):
+    """Rhino.Geometry.Vector3d: only X, Y, Z."""
+
+
 class PolylineCurve:
     def __init__(self, points):
         self.points = list(points)
@@ -158,7 +162,7 @@ def install():
     rhino = types.ModuleType("Rhino")
     rhino.RhinoDoc = RhinoDoc
     geometry = types.ModuleType("Rhino.Geometry")
-    for cls in (Point3d, PolylineCurve, NurbsCurve, Mesh, MeshNgon, MeshFace):
+    for cls in (Point3d, Vector3d, PolylineCurve, NurbsCurve, Mesh, MeshNgon, MeshFace):
         setattr(geometry, cls.__name__, cls)
     rhino.Geometry = geometry
     system = types.ModuleType("System")

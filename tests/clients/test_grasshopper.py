@@ -191,6 +191,64 @@ class LogicTest(unittest.TestCase):
         self.assertEqual(len(fake.params["feature_polylines"]), 1)
         self.assertNotIn("feature_angle", fake.params)
 
+    def test_guidance_inputs_become_params(self):
+        self.assertEqual(gh.guidance_params(), {})
+        # Points first, then curves; one value for all, or one per attractor with the last repeated.
+        p = gh.guidance_params(attractor_points=[[0, 0, 0], [1, 0, 0]], attractor_curves=[[[0, 1, 0], [2, 1, 0]], [[5, 5, 5]]],
+                               attractor_radius=[0.5, 0.7], attractor_factor=0.4, attractor_falloff="Smooth",
+                               guide_curves=[[[0, 0, 0], [1, 1, 0]], []], guide_radius=0.2, guide_weight=5, guide_hard=False,
+                               orientation=[1, 0, 0], max_panel_diameter=0.3, min_panel_diameter=0)
+        self.assertEqual(p["attractors"], [
+            {"points": [[0, 0, 0]], "radius": 0.5, "factor": 0.4, "falloff": "smooth"},
+            {"points": [[1, 0, 0]], "radius": 0.7, "factor": 0.4, "falloff": "smooth"},
+            {"points": [[0, 1, 0], [2, 1, 0]], "radius": 0.7, "factor": 0.4, "falloff": "smooth"}])
+        self.assertEqual(p["guide_curves"], [[[0, 0, 0], [1, 1, 0]]])
+        self.assertEqual((p["guide_radius"], p["guide_weight"], p["guide_hard"]), (0.2, 5.0, False))
+        self.assertEqual(p["orientation"], [1.0, 0.0, 0.0])
+        self.assertEqual((p["max_panel_diameter"], p["min_panel_diameter"]), (0.3, 0.0))
+        self.assertNotIn("orientation", gh.guidance_params(orientation=[0, 0, 0]))  # the zero vector: none
+        with self.assertRaises(ValueError):
+            gh.guidance_params(attractor_points=[[0, 0, 0]])  # no radius
+
+    def test_component_sends_rhino_guidance_inputs(self):
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        fake = FakeClient(face_result(v, [[0, 1, 2]], [0.0], [True]))
+        stroke = rg.PolylineCurve([rg.Point3d(0, 0, 0), rg.Point3d(1, 0, 0)])
+        gh.run_component(rhino_mesh(v, [[0, 1, 2]]), client=fake, guidance={
+            "attractor_points": [rg.Point3d(0.2, 0.2, 0), None], "attractor_curves": stroke, "attractor_radius": 0.5,
+            "guide_curves": [stroke, None], "guide_hard": True, "orientation": rg.Vector3d(0, 1, 0),
+            "max_panel_diameter": 0.4})
+        self.assertEqual([a["points"] for a in fake.params["attractors"]], [[[0.2, 0.2, 0]], [[0, 0, 0], [1, 0, 0]]])
+        self.assertEqual(fake.params["guide_curves"], [[[0, 0, 0], [1, 0, 0]]])
+        self.assertIs(fake.params["guide_hard"], True)
+        self.assertEqual(fake.params["orientation"], [0, 1, 0])
+        self.assertEqual(fake.params["max_panel_diameter"], 0.4)
+        self.assertNotIn("guide_radius", fake.params)  # unwired: the server's default
+        out = gh.run_component(rhino_mesh(v, [[0, 1, 2]]), client=fake, guidance={"attractor_points": [rg.Point3d(0, 0, 0)]})
+        self.assertIn("attractor_radius is required", out["log"])
+        self.assertEqual(out["message"], "params error")
+
+    def test_panel_size_report(self):
+        v = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [3, 0, 0]]
+        r = face_result(v, [[0, 1, 2], [1, 3, 2]], [0.0, 0.0], [True, True])
+        self.assertEqual(gh.panel_size_report(r)["text"], "panel sizes: not reported by the server")
+        r.statistics["panel_size"] = {"diameter": {"min": 1.0, "p10": 1.0, "median": 2.0, "p90": 3.0, "max": 3.16},
+                                      "faces_above_max": 1, "faces_below_min": 0, "above_max": [1], "below_min": []}
+        r.raw["faces"][0]["outside_size_limits"] = False
+        r.raw["faces"][1]["outside_size_limits"] = True
+        rep = gh.panel_size_report(r, max_panel_diameter=2.5)
+        self.assertEqual(rep["above_max"], [1])
+        self.assertEqual(rep["below_min"], [])
+        self.assertEqual(rep["outside_limits"], [False, True])
+        self.assertEqual(rep["text"], "panel diameter (model units): min 1, median 2, max 3.16\n"
+                                      "1 faces above max_panel_diameter 2.5")
+        self.assertIn("0 faces below min_panel_diameter 0.5", gh.panel_size_report(r, None, 0.5)["text"])
+        fake = FakeClient(r)
+        out = gh.run_component(rhino_mesh(v[:3], [[0, 1, 2]]), client=fake, guidance={"max_panel_diameter": 2.5})
+        self.assertEqual(out["above_max"], [1])
+        self.assertEqual(out["outside_limits"], [False, True])
+        self.assertIn("1 faces above max_panel_diameter 2.5", out["stats"])
+
     def test_feature_curves_output(self):
         v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
         r = face_result(v, [[0, 1, 2]], [0.0], [True])
@@ -327,6 +385,51 @@ class ComponentTest(unittest.TestCase):
         self.assertTrue(given["log"].startswith("ok"), given["log"])
         self.assertEqual(len(given["feature_curves"]), 1)
         self.assertAlmostEqual(given["feature_curves"][0].points[0].X, -4.0, delta=0.5)
+
+    def test_component_guidance_against_server(self):
+        # A gable roof (two flat sides, where the cells are the size planned) with an attractor on
+        # its ridge, a guide stroke, an orientation and panel-size limits: the server takes them
+        # all, and the faces it reports above / below the limits are the wide / narrow ones
+        # (clipped boundary cells are narrow whatever is planned).
+        from dupin_client import Client
+
+        class Recording(Client):
+            def remesh(self, vertices, faces, **params):
+                self.params = params
+                self.result = Client.remesh(self, vertices, faces, **params)
+                return self.result
+
+        v, f = height_field(16, kind="roof")
+        z = lambda x, y: 0.5 * (5 - abs(y))
+        c = Recording(self.server.url, timeout=120)
+        top, bottom = 1.2, 0.6
+        out = gh.run_component(rhino_mesh(v, f), 1.0, None, None, None, client=c, guidance={
+            "attractor_points": [rg.Point3d(0, 0, z(0, 0))], "attractor_radius": 3.0, "attractor_factor": 0.6,
+            "attractor_falloff": "smooth",
+            "guide_curves": [rg.PolylineCurve([rg.Point3d(x, 2, z(x, 2)) for x in (-4, 0, 4)])], "guide_radius": 1.0,
+            "orientation": rg.Vector3d(1, 0, 0), "max_panel_diameter": top, "min_panel_diameter": bottom})
+        self.assertTrue(out["log"].startswith("ok"), out["log"])
+        self.assertEqual(c.params["attractors"][0]["falloff"], "smooth")
+        self.assertEqual(len(c.params["guide_curves"][0]), 3)
+        self.assertEqual(c.params["orientation"], [1.0, 0.0, 0.0])
+        ps = c.result.statistics["panel_size"]
+        self.assertLess(ps["size_multiplier"]["min"], 0.9)  # the attractor shrank the cells near it
+        self.assertEqual(out["above_max"], ps["above_max"])
+        self.assertEqual(out["below_min"], ps["below_min"])
+        self.assertGreater(len(out["above_max"]), 0)
+        self.assertGreater(len(out["below_min"]), 0)
+        n = len(out["polylines"])
+        self.assertEqual(len(out["outside_limits"]), n)
+        diameter = lambda poly: max(((a.X - b.X) ** 2 + (a.Y - b.Y) ** 2 + (a.Z - b.Z) ** 2) ** 0.5
+                                    for a in poly.points for b in poly.points)
+        for i, poly in enumerate(out["polylines"]):
+            d = diameter(poly)
+            self.assertEqual(i in out["above_max"], d > top * (1 + 1e-9), (i, d))
+            self.assertEqual(i in out["below_min"], d < bottom * (1 - 1e-9), (i, d))
+            self.assertEqual(out["outside_limits"][i], i in out["above_max"] or i in out["below_min"], i)
+        self.assertIn("{} faces above max_panel_diameter 1.2".format(len(out["above_max"])), out["panel_sizes"])
+        self.assertIn("{} faces below min_panel_diameter 0.6".format(len(out["below_min"])), out["panel_sizes"])
+        self.assertIn(out["panel_sizes"], out["stats"])
 
     def test_component_fabrication_outputs(self):
         v, f = height_field(6, kind="dome")
