@@ -18,6 +18,7 @@ import { tmpdir } from 'node:os';
 import { extname, join, normalize } from 'node:path';
 import { REPO, freePort, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
 import { Client, objText } from '../../clients/js/src/index.js';
+import { canvasPixels } from './viewer_test_util.mjs';
 
 const DIST = join(REPO, 'clients', 'viewer', 'dist');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -68,46 +69,15 @@ after(async () => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
-// Canvas pixels of one colour class, and all pixels. 'above': the above-tolerance magenta (blue
-// far above green; the planarity ramp's blue is a constant 0.24, the background and input mesh
-// are grey). 'feature': the feature curves' #0a84ff, a blue no face colour, grey or background has.
-async function canvasPixels(page, kind) {
-  return page.evaluate((which) => {
-    const above = (r, g, b) => b > 100 && b - g > 80 && r - g > 60;
-    const feature = (r, g, b) => b > 200 && r < 90 && g > 90 && g < 180;
-    const match = which === 'feature' ? feature : above;
-    const c = document.getElementById('view');
-    const t = document.createElement('canvas');
-    t.width = c.width; t.height = c.height;
-    const g = t.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (match(d[i], d[i + 1], d[i + 2])) n++;
-    return { n, total: d.length / 4 };
-  }, kind);
-}
-
 async function aboveTolerancePixels(page) {
   const { n, total } = await canvasPixels(page, 'above');
   return n / total;
 }
 
+// Fraction of canvas pixels that differ from the background colour.
 async function canvasInk(page) {
-  // Fraction of canvas pixels that differ from the background colour (#f4f5f7).
-  return page.evaluate(() => {
-    const c = document.getElementById('view');
-    const t = document.createElement('canvas');
-    t.width = c.width; t.height = c.height;
-    const g = t.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    let ink = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - 244) + Math.abs(d[i + 1] - 245) + Math.abs(d[i + 2] - 247) > 30) ink++;
-    }
-    return ink / (d.length / 4);
-  });
+  const { n, total } = await canvasPixels(page, 'ink');
+  return n / total;
 }
 
 // Opens the viewer at `url` in a new page, loads `file` through the file picker, picks `method`

@@ -1,6 +1,7 @@
 // dupin web viewer: input mesh and PHex result in three.js, faces coloured by planarity, by plane
 // distance against the flatness tolerance (or curvature class / face type), legend, singularity
-// markers, the feature curves the result follows, statistics, OBJ download.
+// markers, the feature curves the result follows, statistics, OBJ download; guidance
+// (attractors, guide strokes, orientation, panel-size limits) in guidance.js.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
@@ -8,6 +9,7 @@ import { PLYLoader } from 'three/addons/loaders/PLYLoader.js';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 import { Client, DupinError, triangulateFace } from '../client/index.js';
 import { installPanelHover, installSheetsDownload } from './fabrication.js';
+import { MAX_GUIDANCE_QUERY, installGuidance } from './guidance.js';
 
 const $ = (id) => document.getElementById(id);
 const server = new URLSearchParams(location.search).get('server') || location.origin;
@@ -39,7 +41,8 @@ const inputGroup = new THREE.Group();
 const resultGroup = new THREE.Group();
 const singGroup = new THREE.Group();
 const featureGroup = new THREE.Group();
-scene.add(inputGroup, resultGroup, singGroup, featureGroup);
+const guidanceGroup = new THREE.Group();
+scene.add(inputGroup, resultGroup, singGroup, featureGroup, guidanceGroup);
 const FEATURE_COLOR = '#0a84ff';
 
 function resize() {
@@ -134,6 +137,8 @@ async function setFile(file) {
   inputGroup.add(new THREE.LineSegments(new THREE.WireframeGeometry(geometry),
     new THREE.LineBasicMaterial({ color: '#8a9099', transparent: true, opacity: 0.35 })));
   frame(inputGroup);
+  geometry.computeBoundingBox();
+  guidance.reset(geometry.boundingBox.getSize(new THREE.Vector3()).length());
   $('filename').textContent = `${file.name} (${(bytes.length / 1024).toFixed(1)} kB, ${geometry.attributes.position.count / (geometry.index ? 1 : 3) | 0} triangles)`;
   $('remesh').disabled = false;
   $('download').disabled = true;
@@ -171,7 +176,14 @@ function params() {
   p.align_features = $('align_features').checked;
   p.align_boundary = $('align_boundary').checked;
   if ($('fabrication').checked) p.include = 'fabrication';
+  if (p.method === 'dupin') Object.assign(p, guidance.params());  // tpi has no lattice to steer
   return p;
+}
+
+// The guidance travels in the query string: refuse what the server's request line cannot hold.
+function guidanceTooLong(p) {
+  const text = new URLSearchParams(['attractors', 'guide_curves', 'orientation'].filter((k) => p[k]).map((k) => [k, p[k]])).toString();
+  return text.length > MAX_GUIDANCE_QUERY;
 }
 
 function setStatus(t) { $('status').textContent = t; }
@@ -243,6 +255,11 @@ $('remesh').addEventListener('click', async () => {
   setStatus('remeshing…');
   const t0 = performance.now();
   const p = params();
+  if (guidanceTooLong(p)) {
+    $('remesh').disabled = false;
+    setStatus('');
+    return showError(new Error('The guide strokes and attractors are too many for one request: clear some strokes (or draw shorter ones) and remesh.'));
+  }
   running = new AbortController();
   $('progress_bar').value = 0;
   $('progress_stage').textContent = 'sending…';
@@ -469,8 +486,10 @@ function fillStats() {
     ['faces above tolerance', result.facesAboveTolerance().length],
     ['feature curves', result.featureCurves.length],
     ...Object.entries(result.faceTypeCounts()).sort().map(([t, n]) => [`faces: ${t}`, n]),
-    // structure.face_types repeats the "faces: <type>" rows above (one count, one rule)
-    ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces' && !k.startsWith('structure.face_types.'))
+    // structure.face_types repeats the "faces: <type>" rows above (one count, one rule); the
+    // panel-size index lists (up to 1,000 each) have their counts in faces_above_max / below_min
+    ...flatten(result.statistics).filter(([k]) => k !== 'structure.num_faces' && !k.startsWith('structure.face_types.')
+      && k !== 'panel_size.above_max' && k !== 'panel_size.below_min')
       .map(([k, v]) => [k, v, statUnit(k)]),
     ['time total s', result.times.total ?? 0],
     ...result.warnings.map((w, i) => [`warning ${i + 1}`, w]),
@@ -484,6 +503,12 @@ function fillStats() {
     return tr;
   }));
 }
+
+// ---- guidance (guidance.js): attractors and strokes on the input, drawn over everything -------
+const guidance = installGuidance({
+  canvas, camera, controls, overlay: guidanceGroup, getTarget: () => inputGroup.children[0] ?? null,
+  onChange: () => { if (result) setStatus('guidance changed: remesh to apply it'); },
+});
 
 // ---- fabrication (fabrication.js): panel hover, cut-sheet download ---------------------------
 installPanelHover({ canvas, camera, getResult: () => result, getMesh: () => resultGroup.children[0] });

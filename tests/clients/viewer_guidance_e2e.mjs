@@ -1,0 +1,140 @@
+// The web viewer's guidance panel in headless Debian Chromium (playwright-core), served by a real
+// dupin-server at /viewer/: a click on the input mesh places an attractor (listed, removable), a
+// press-drag and successive clicks draw guide strokes on the surface, the orientation and a
+// panel-size limit are typed in; all are drawn over the mesh, sent with the remesh request (its
+// query string, read here as the page sent it) and the result is the server's answer to them.
+import { test, after, before } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { REPO, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
+import { Client, objText } from '../../clients/js/src/index.js';
+import { canvasPixels } from './viewer_test_util.mjs';
+
+const DIST = join(REPO, 'clients', 'viewer', 'dist');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+// heightField's saddle (size 10): a point the page placed must lie on it.
+const saddleZ = (x, y) => 0.15 * (x * x - y * y) / 10;
+
+let srv, browser, tmp;
+
+before(async () => {
+  assert.ok(existsSync(join(DIST, 'index.html')), `viewer not built: ${DIST}/index.html missing (npm run build in clients/viewer)`);
+  assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
+  srv = await startServer({ workers: 1, queue: 4, viewer_dir: DIST });
+  tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-guidance-'));
+  browser = await launchChromium();
+});
+
+after(async () => {
+  await browser?.close();
+  await srv?.stop();
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+function assertOnSaddle(p, what) {
+  assert.equal(p.length, 3, what);
+  assert.ok(Math.abs(p[2] - saddleZ(p[0], p[1])) < 0.02, `${what} ${JSON.stringify(p)} is not on the surface`);
+}
+
+test('viewer: attractors and guide strokes placed on the mesh, sent with the remesh, result drawn', async () => {
+  const { vertices, faces } = heightField(12, 10, 'saddle');
+  const obj = join(tmp, 'saddle.obj');
+  writeFileSync(obj, objText(vertices, faces));
+  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const sent = [];
+  page.on('request', (r) => { if (r.method() === 'POST' && r.url().includes('/v1/remesh')) sent.push(new URL(r.url()).searchParams); });
+  const data = (key) => page.getAttribute('#guidance', `data-${key}`);
+  const pixels = async (kind) => { await page.waitForTimeout(250); return (await canvasPixels(page, kind)).n; };
+  try {
+    await page.goto(`${srv.url}/viewer/`);
+    await page.setInputFiles('#file', obj);
+    await page.waitForFunction(() => !document.getElementById('remesh').disabled);
+    const box = await page.locator('#view').boundingBox();
+    const at = (fx, fy) => [box.x + fx * box.width, box.y + fy * box.height];
+    assert.equal(await pixels('attractor'), 0);
+    assert.equal(await pixels('stroke'), 0);
+
+    // Attractors: a click places one where the mesh is under the pointer; a drag orbits instead.
+    await page.selectOption('#guide_mode', 'attractor');
+    await page.fill('#attractor_factor', '0.4');
+    await page.selectOption('#attractor_falloff', 'smooth');
+    await page.mouse.click(...at(0.5, 0.5));
+    await page.mouse.click(...at(0.6, 0.55));
+    assert.equal(await data('attractors'), '2');
+    await page.mouse.move(...at(0.3, 0.3));
+    await page.mouse.down();
+    await page.mouse.move(...at(0.35, 0.3), { steps: 5 });
+    await page.mouse.up();
+    assert.equal(await data('attractors'), '2', 'a drag placed an attractor');
+    assert.equal(await page.locator('#attractor_list li').count(), 2);
+    await page.click('#attractor_list li[data-index="1"] button.remove');
+    assert.equal(await data('attractors'), '1');
+    const radius = Number(await page.inputValue('#attractor_radius'));
+    assert.ok(radius > 0, 'no default attractor radius');
+
+    // Guide strokes: a press-drag across the mesh, then one clicked point by point.
+    await page.selectOption('#guide_mode', 'stroke');
+    await page.mouse.move(...at(0.35, 0.5));
+    await page.mouse.down();
+    await page.mouse.move(...at(0.65, 0.5), { steps: 40 });
+    await page.mouse.up();
+    assert.equal(await data('strokes'), '1');
+    for (const fy of [0.35, 0.4, 0.45]) await page.mouse.click(...at(0.45, fy));
+    await page.click('#finish_stroke');
+    assert.equal(await data('strokes'), '2');
+    assert.ok((await pixels('attractor')) > 20, 'the attractor is not drawn');
+    assert.ok((await pixels('stroke')) > 50, 'the strokes are not drawn');
+
+    await page.fill('#orient_x', '1');
+    await page.fill('#max_panel_diameter', '1.2');
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    assert.equal(sent.length, 1);
+    const q = sent[0];
+    const attractors = JSON.parse(q.get('attractors'));
+    assert.equal(attractors.length, 1);
+    assert.deepEqual([attractors[0].radius, attractors[0].factor, attractors[0].falloff], [radius, 0.4, 'smooth']);
+    assertOnSaddle(attractors[0].points[0], 'the attractor');
+    assert.ok(Math.hypot(attractors[0].points[0][0], attractors[0].points[0][1]) < 2, 'the centre click landed far from the centre');
+    const strokes = JSON.parse(q.get('guide_curves'));
+    assert.equal(strokes.length, 2);
+    assert.ok(strokes[0].length >= 3 && strokes[0].length <= 32, `${strokes[0].length} points in the drawn stroke`);
+    assert.equal(strokes[1].length, 3);
+    strokes.flat().forEach((p, i) => assertOnSaddle(p, `stroke point ${i}`));
+    assert.equal(q.get('orientation'), '[1,0,0]');
+    assert.equal(q.get('max_panel_diameter'), '1.2');
+
+    // The result on screen is the server's answer to these parameters.
+    const cell = async (key) => page.textContent(`#stats tr[data-key="${key}"] td:last-child`);
+    const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), Object.fromEntries(q));
+    assert.equal(Number(await cell('faces')), expected.numFaces);
+    const ps = expected.statistics.panel_size;
+    assert.ok(ps.size_multiplier.min < 1, 'the attractor made no cell smaller');
+    assert.equal(Number(await cell('panel_size.size_multiplier.min')), Number(ps.size_multiplier.min.toPrecision(4)));
+    assert.equal(Number(await cell('panel_size.faces_above_max')), ps.faces_above_max);
+    assert.equal(await page.$('#stats tr[data-key="panel_size.above_max"]'), null, 'the index list fills the table');
+    await page.uncheck('#show_input');
+    assert.ok((await pixels('ink')) > 0.05 * box.width * box.height, 'the result is not drawn');
+    assert.ok(!(await page.isDisabled('#download')));
+
+    // Cleared, nothing is drawn or sent; a new mesh starts without guidance.
+    await page.selectOption('#guide_mode', 'view');
+    await page.click('#clear_attractors');
+    await page.click('#clear_strokes');
+    assert.equal(await pixels('attractor'), 0);
+    assert.equal(await pixels('stroke'), 0);
+    await page.fill('#orient_x', '0');
+    await page.fill('#max_panel_diameter', '0');
+    await page.evaluate(() => { document.getElementById('stats').tBodies[0].replaceChildren(); });
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    for (const k of ['attractors', 'guide_curves', 'orientation', 'max_panel_diameter']) assert.equal(sent[1].get(k), null, k);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});

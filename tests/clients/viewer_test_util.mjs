@@ -1,0 +1,28 @@
+// Shared by the viewer's end-to-end tests: canvas pixels of one colour class, counted in the page.
+// Classes: 'above' the above-tolerance magenta (blue far above green; the planarity ramp's blue is
+// a constant 0.24, the background and input mesh are grey); 'feature' the feature curves' #0a84ff,
+// a blue no face colour, grey or background has; 'attractor' the attractor markers' #ff7800
+// (no blue, which every lit face colour has); 'stroke' the guide strokes' #00e5ff (no red, green
+// and blue both high: no face colour, grey or feature blue); 'ink' anything off the background
+// (#f4f5f7).
+export async function canvasPixels(page, kind) {
+  return page.evaluate((which) => {
+    const classes = {
+      above: (r, g, b) => b > 100 && b - g > 80 && r - g > 60,
+      feature: (r, g, b) => b > 200 && r < 90 && g > 90 && g < 180,
+      attractor: (r, g, b) => r > 200 && g > 80 && g < 170 && b < 20,
+      stroke: (r, g, b) => r < 60 && g > 200 && b > 200,
+      ink: (r, g, b) => Math.abs(r - 244) + Math.abs(g - 245) + Math.abs(b - 247) > 30,
+    };
+    const match = classes[which];
+    const c = document.getElementById('view');
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (match(d[i], d[i + 1], d[i + 2])) n++;
+    return { n, total: d.length / 4 };
+  }, kind);
+}
