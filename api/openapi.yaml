@@ -682,7 +682,7 @@ components:
           type: string
         ParamType:
           type: string
-          enum: [Point, Integer, Number, Boolean, Text]
+          enum: [Point, Vector, Integer, Number, Boolean, Text]
         AtLeast:
           type: integer
         AtMost:
