@@ -78,9 +78,15 @@ nlohmann::json parse_polylines(const nlohmann::json& v, const std::string& field
   return list;
 }
 
-// A direction [x, y, z] of finite numbers, or [0, 0, 0] for none.
+// A direction [x, y, z] of finite numbers, or [0, 0, 0] for none; as text (query strings, the
+// CLI), its JSON or the bare comma-separated list "x,y,z" like the other number lists.
 nlohmann::json parse_direction(const nlohmann::json& v, const std::string& field) {
-  const nlohmann::json d = v.is_string() ? nlohmann::json::parse(v.get<std::string>(), nullptr, false) : v;
+  nlohmann::json d = v;
+  if (v.is_string()) {
+    const std::string& text = v.get_ref<const std::string&>();
+    const size_t first = text.find_first_not_of(" \t");
+    d = nlohmann::json::parse(first != std::string::npos && text[first] == '[' ? text : "[" + text + "]", nullptr, false);
+  }
   bool ok = d.is_array() && d.size() == 3;
   for (size_t c = 0; ok && c < 3; ++c) ok = d[c].is_number() && std::isfinite(d[c].get<double>());
   if (!ok) throw InvalidInput("params: " + field.substr(7) + " must be a direction [x, y, z] of finite numbers (got " + v.dump() + ")", field);

@@ -92,6 +92,21 @@ describe('against a server', () => {
     assert.deepEqual(parseObj(r.toObj()).faces, r.faces);
   });
 
+  test('list params in a query string: numbers at full precision, nested lists and objects as JSON', async () => {
+    const { vertices, faces } = heightField(12, 10, 'dome');
+    const params = {
+      orientation: [1, 0.5, 0],
+      attractors: [{ points: [[1.5, -0.5, 0]], radius: 4, factor: 0.5 }],
+      guideCurves: [[[-4, -4, -1], [4, 4, -1]]],
+    };
+    const viaQuery = await client.remeshObj(objText(vertices, faces), params);  // mesh body, params in the URL
+    const viaBody = await client.remesh(vertices, faces, params);  // the same params as JSON
+    checkMesh(viaQuery);
+    assert.deepEqual(viaQuery.faces, viaBody.faces);
+    const plain = await client.remesh(vertices, faces, {});
+    assert.notDeepEqual(viaQuery.faces, plain.faces, 'the guidance changed the layout');
+  });
+
   test('gzip body gives the same answer', async () => {
     const { vertices, faces } = heightField(10);
     const gz = new Client(srv.url, { gzipMinBytes: 1 });

@@ -53,8 +53,12 @@ export function retryAfterSeconds(value) {
   return Number.isNaN(t) ? null : Math.max(0, (t - Date.now()) / 1000);
 }
 
+// A flat list of numbers as the comma-separated list every list parameter takes (full precision:
+// orientation, size_field, fixed_vertices); nested lists and objects (guide curves, attractors)
+// as their JSON text.
 function queryValue(v) {
-  if (Array.isArray(v)) return v.map((x) => String(Math.trunc(x))).join(',');
+  if (Array.isArray(v) && v.every((x) => typeof x === 'number')) return v.map(String).join(',');
+  if (typeof v === 'object') return JSON.stringify(v);
   return String(v);
 }
 
