@@ -18,7 +18,7 @@ import { tmpdir } from 'node:os';
 import { extname, join, normalize } from 'node:path';
 import { REPO, freePort, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
 import { Client, objText } from '../../clients/js/src/index.js';
-import { canvasPixels } from './viewer_test_util.mjs';
+import { canvasPixels, viewerPageWithMesh } from './viewer_test_util.mjs';
 
 const DIST = join(REPO, 'clients', 'viewer', 'dist');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -225,14 +225,7 @@ async function featurePixels(page) {
 }
 
 test('viewer: feature curves of a creased mesh, feature angle and alignment sent', async () => {
-  const { vertices, faces } = heightField(12, 10, 'roof');
-  const obj = join(tmp, 'roof.obj');
-  writeFileSync(obj, objText(vertices, faces));
-  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(String(e)));
-  const sent = [];
-  page.on('request', (r) => { if (r.method() === 'POST' && r.url().includes('/v1/remesh')) sent.push(new URL(r.url()).searchParams); });
+  const { obj, page, errors, sent } = await viewerPageWithMesh(browser, tmp, 'roof');
   try {
     await page.goto(`${frontUrl}/viewer/`);
     await page.setInputFiles('#file', obj);

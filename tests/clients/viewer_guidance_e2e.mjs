@@ -5,12 +5,12 @@
 // query string, read here as the page sent it) and the result is the server's answer to them.
 import { test, after, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { REPO, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
-import { Client, objText } from '../../clients/js/src/index.js';
-import { canvasPixels } from './viewer_test_util.mjs';
+import { REPO, launchChromium, startServer } from './dupin_test_server.mjs';
+import { Client } from '../../clients/js/src/index.js';
+import { canvasPixels, viewerPageWithMesh } from './viewer_test_util.mjs';
 
 const DIST = join(REPO, 'clients', 'viewer', 'dist');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -39,14 +39,7 @@ function assertOnSaddle(p, what) {
 }
 
 test('viewer: attractors and guide strokes placed on the mesh, sent with the remesh, result drawn', async () => {
-  const { vertices, faces } = heightField(12, 10, 'saddle');
-  const obj = join(tmp, 'saddle.obj');
-  writeFileSync(obj, objText(vertices, faces));
-  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(String(e)));
-  const sent = [];
-  page.on('request', (r) => { if (r.method() === 'POST' && r.url().includes('/v1/remesh')) sent.push(new URL(r.url()).searchParams); });
+  const { obj, page, errors, sent } = await viewerPageWithMesh(browser, tmp, 'saddle');
   const data = (key) => page.getAttribute('#guidance', `data-${key}`);
   const pixels = async (kind) => { await page.waitForTimeout(250); return (await canvasPixels(page, kind)).n; };
   try {

@@ -1,4 +1,24 @@
-// Shared by the viewer's end-to-end tests: canvas pixels of one colour class, counted in the page.
+// Shared by the viewer's end-to-end tests: a page opened on a generated mesh, and canvas pixels of
+// one colour class, counted in the page.
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { heightField } from './dupin_test_server.mjs';
+import { objText } from '../../clients/js/src/index.js';
+
+// A height field of `kind` written as OBJ into `dir`, and a new page of the viewer's size that
+// collects its errors and the query strings of its remesh requests.
+export async function viewerPageWithMesh(browser, dir, kind) {
+  const { vertices, faces } = heightField(12, 10, kind);
+  const obj = join(dir, `${kind}.obj`);
+  writeFileSync(obj, objText(vertices, faces));
+  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const sent = [];
+  page.on('request', (r) => { if (r.method() === 'POST' && r.url().includes('/v1/remesh')) sent.push(new URL(r.url()).searchParams); });
+  return { obj, page, errors, sent };
+}
+
 // Classes: 'above' the above-tolerance magenta (blue far above green; the planarity ramp's blue is
 // a constant 0.24, the background and input mesh are grey); 'feature' the feature curves' #0a84ff,
 // a blue no face colour, grey or background has; 'attractor' the attractor markers' #ff7800
