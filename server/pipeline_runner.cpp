@@ -58,6 +58,29 @@ void PipelineRunner::cancel_all() {
 
 namespace {
 
+// An alternative that repeats an earlier layout says so, in its warnings and the answer's: where
+// singularities pin the lattice's position and the curvature its direction, a seed has nothing
+// left to change (docs/guidance.md).
+void flag_repeated_layouts(PipelineResult& first, std::vector<PipelineResult>& more, int first_seed) {
+  std::vector<int> repeated;
+  for (size_t i = 0; i < more.size(); ++i) {
+    const PipelineResult* same = more[i].mesh.V == first.mesh.V && more[i].mesh.F == first.mesh.F ? &first : nullptr;
+    int same_seed = first_seed;
+    for (size_t k = 0; !same && k < i; ++k)
+      if (more[i].mesh.V == more[k].mesh.V && more[i].mesh.F == more[k].mesh.F) same = &more[k], same_seed = first_seed + int(k) + 1;
+    if (!same) continue;
+    const int seed = first_seed + int(i) + 1;
+    more[i].warnings.push_back("variants: seed " + std::to_string(seed) + " gives the same layout as seed " +
+                               std::to_string(same_seed) +
+                               ": on this surface the singularities fix the lattice and the curvature its direction");
+    repeated.push_back(seed);
+  }
+  if (repeated.empty()) return;
+  std::string seeds;
+  for (int s : repeated) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  first.warnings.push_back("variants: seed(s) " + seeds + " repeat an earlier layout (nothing on this surface is left to vary)");
+}
+
 // Every way parsing and submitting a request can fail, as the failure it answers.
 Failure request_failure(std::exception_ptr ep) {
   try {
@@ -222,6 +245,7 @@ void PipelineRunner::execute(Job& job, const TestHooks& hooks) {
       variant.variant += i;
       more.push_back(run_pipeline(job.request.mesh, variant, progress, &job.token));
     }
+    flag_repeated_layouts(r, more, job.request.options.variant);
     std::lock_guard<std::mutex> lock(job.mutex);
     job.result = std::move(r);
     job.more = std::move(more);

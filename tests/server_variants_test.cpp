@@ -25,14 +25,16 @@ class VariantsServer : public ::testing::Test {
   }
 
   // POSTs {"mesh", "params"} (a flat plate) and returns status and body.
-  static std::pair<int, json> remesh(const json& params, const std::string& accept = "application/json") {
+  static std::pair<int, json> remesh(const json& params, const std::string& accept = "application/json",
+                                     const std::string& shape = "plate") {
     auto c = server_->client();
-    const json body = {{"mesh", mesh_to_json(plate())}, {"params", params}};
+    const json body = {{"mesh", mesh_to_json(shape_mesh(shape))}, {"params", params}};
     auto r = c.Post("/v1/remesh", {{"Accept", accept}}, body.dump(), "application/json");
     if (!r) return {-1, json()};
     return {r->status, json::parse(r->body, nullptr, false)};
   }
-  static PolyMesh plate() { return to_poly_mesh(generate_shape("plate", {.resolution = 12})); }
+
+  static PolyMesh shape_mesh(const std::string& shape) { return to_poly_mesh(generate_shape(shape, {.resolution = 12})); }
 
   static test::LocalServer* server_;
 };
@@ -123,7 +125,7 @@ TEST(ServerVariantsLimit, TheVariantsShareTheOutputLimit) {
 // A progress stream's last line carries the same variants as the JSON answer.
 TEST_F(VariantsServer, AProgressStreamEndsWithTheVariants) {
   auto c = server_->client();
-  const json body = {{"mesh", mesh_to_json(plate())}, {"params", {{"variants", 2}}}};
+  const json body = {{"mesh", mesh_to_json(shape_mesh("plate"))}, {"params", {{"variants", 2}}}};
   auto r = c.Post("/v1/remesh", {{"Accept", "application/x-ndjson"}}, body.dump(), "application/json");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200);
@@ -132,4 +134,22 @@ TEST_F(VariantsServer, AProgressStreamEndsWithTheVariants) {
   EXPECT_EQ(j["event"], "result");
   ASSERT_EQ(j["variants"].size(), 2u);
   EXPECT_EQ(j["variants"][1]["seed"], 1);
+}
+
+// Where nothing is left to vary (a curved roof: its singularities pin the lattice, its curvature
+// the direction) the repeated layout is named, not returned silently; the plate's differ.
+TEST_F(VariantsServer, ARepeatedLayoutIsNamedInTheWarnings) {
+  auto has = [](const json& warnings, const std::string& text) {
+    for (const auto& w : warnings)
+      if (w.get<std::string>().find(text) != std::string::npos) return true;
+    return false;
+  };
+  auto [status, roof] = remesh({{"variants", 2}}, "application/json", "roof");
+  ASSERT_EQ(status, 200) << roof.dump().substr(0, 300);
+  ASSERT_EQ(roof["variants"][1]["mesh"], roof["variants"][0]["mesh"]) << "the roof was expected to repeat";
+  EXPECT_TRUE(has(roof["variants"][1]["warnings"], "seed 1 gives the same layout as seed 0"));
+  EXPECT_TRUE(has(roof["warnings"], "repeat an earlier layout"));
+  auto [plate_status, plate] = remesh({{"variants", 3}});
+  ASSERT_EQ(plate_status, 200);
+  EXPECT_FALSE(has(plate["warnings"], "repeat an earlier layout"));
 }
