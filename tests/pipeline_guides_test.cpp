@@ -27,34 +27,23 @@ double worst_row_error(const PolyMesh& out, double theta_deg, double band) {
   return r.worst;
 }
 
-TEST(PipelineGuides, RowsFollowAGuideCurveInsideItsBand) {
-  const TriMesh in = make_disk(1, 24);
-  const double theta = 45;
+// A straight guide through the origin at θ (band 0.3) on the flat `in`: the rows inside the band
+// follow it; unguided, the rows take whatever direction the field's eigenvector has.
+void expect_rows_follow_guide(const TriMesh& in, double theta) {
   PipelineOptions opt;
   opt.field.guide_curves = {{Vec3(-std::cos(theta * kDeg), -std::sin(theta * kDeg), 0),
                              Vec3(std::cos(theta * kDeg), std::sin(theta * kDeg), 0)}};
   opt.field.guide_radius = 0.3;
   const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
   EXPECT_LE(worst_row_error(r.mesh, theta, 0.2), 2.0);
-  // Unguided, the flat disk's rows take whatever direction the field's eigenvector has.
   EXPECT_GT(worst_row_error(run_pipeline(to_poly_mesh(in), {}).mesh, theta, 0.2), 2.0);
   EXPECT_EQ(r.flatness.faces_above, 0);
 }
 
-// The same at 30° on a rectangular plate; unguided, its rows take the field's own direction,
-// more than 2° off the guide's.
-TEST(PipelineGuides, RowsFollowAThirtyDegreeGuideOnAPlate) {
-  const TriMesh in = make_plate(2.4, 1.6, 30);
-  const double theta = 30;
-  PipelineOptions opt;
-  opt.field.guide_curves = {{Vec3(-std::cos(theta * kDeg), -std::sin(theta * kDeg), 0),
-                             Vec3(std::cos(theta * kDeg), std::sin(theta * kDeg), 0)}};
-  opt.field.guide_radius = 0.3;
-  const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
-  EXPECT_LE(worst_row_error(r.mesh, theta, 0.2), 2.0);
-  EXPECT_GT(worst_row_error(run_pipeline(to_poly_mesh(in), {}).mesh, theta, 0.2), 2.0);
-  EXPECT_EQ(r.flatness.faces_above, 0);
-}
+TEST(PipelineGuides, RowsFollowAGuideCurveInsideItsBand) { expect_rows_follow_guide(make_disk(1, 24), 45); }
+
+// The same at 30° on a rectangular plate.
+TEST(PipelineGuides, RowsFollowAThirtyDegreeGuideOnAPlate) { expect_rows_follow_guide(make_plate(2.4, 1.6, 30), 30); }
 
 TEST(PipelineGuides, OrientationSetsTheRowsOfAFlatSurface) {
   const TriMesh in = make_disk(1, 24);

@@ -206,20 +206,7 @@ class GaussNewton {
   }
 
   void build_boundary() {
-    std::vector<std::pair<int, int>> directed;
-    for (const auto& face : mesh_.F)
-      for (size_t i = 0; i < face.size(); ++i) directed.emplace_back(face[i], face[(i + 1) % face.size()]);
-    std::vector<std::pair<int, int>> undirected;
-    undirected.reserve(directed.size());
-    for (auto [a, b] : directed) undirected.emplace_back(std::min(a, b), std::max(a, b));
-    std::sort(undirected.begin(), undirected.end());
-    is_boundary_.assign(mesh_.num_vertices(), 0);
-    for (size_t i = 0; i < undirected.size();) {
-      size_t j = i;
-      while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
-      if (j - i == 1) is_boundary_[undirected[i].first] = is_boundary_[undirected[i].second] = 1;
-      i = j;
-    }
+    is_boundary_ = boundary_vertices(mesh_);
     for (int v : opt_.feature_vertices)
       if (v >= 0 && v < mesh_.num_vertices()) is_boundary_[v] = 1;
     const bool any = std::find(is_boundary_.begin(), is_boundary_.end(), 1) != is_boundary_.end();
@@ -358,6 +345,24 @@ std::vector<uint8_t> vertices_near_hot_faces(const PolyMesh& mesh, const std::ve
 }
 
 }  // namespace
+
+std::vector<uint8_t> boundary_vertices(const PolyMesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  for (const auto& face : mesh.F)
+    for (size_t i = 0; i < face.size(); ++i) {
+      const int a = face[i], b = face[(i + 1) % face.size()];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint8_t> out(mesh.num_vertices(), 0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) out[edges[i].first] = out[edges[i].second] = 1;
+    i = j;
+  }
+  return out;
+}
 
 double max_relative_plane_distance(const PolyMesh& mesh) {
   double worst = 0;

@@ -71,6 +71,9 @@ struct FacePlanes {
   std::vector<double> offset;
 };
 
+//! Per vertex: 1 when it ends an edge that only one face uses (the polygon mesh's boundary).
+std::vector<uint8_t> boundary_vertices(const PolyMesh& mesh);
+
 //! Largest plane distance over diameter among the faces of `mesh` (the stage's flatness figure).
 double max_relative_plane_distance(const PolyMesh& mesh);
 

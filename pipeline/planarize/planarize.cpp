@@ -91,20 +91,7 @@ GuidedProjectionOptions projection_options(const PlanarizeOptions& opt, double d
 std::vector<int> interior_vertices_on_boundary(const PolyMesh& mesh, const SurfaceProjector& projector) {
   std::vector<int> out;
   if (!projector.has_boundary()) return out;
-  std::vector<std::pair<int, int>> edges;
-  for (const auto& face : mesh.F)
-    for (size_t i = 0; i < face.size(); ++i) {
-      const int a = face[i], b = face[(i + 1) % face.size()];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  std::vector<uint8_t> on_edge_boundary(mesh.num_vertices(), 0);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) on_edge_boundary[edges[i].first] = on_edge_boundary[edges[i].second] = 1;
-    i = j;
-  }
+  const std::vector<uint8_t> on_edge_boundary = boundary_vertices(mesh);
   const double tol = 1e-9 * mean_edge_length(mesh);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     if (on_edge_boundary[v]) continue;
