@@ -4,7 +4,6 @@
 #include "planarize/local_global.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -17,10 +16,12 @@
 #include "core/errors.h"
 #include "measure/measure.h"
 #include "planarize/closest.h"
+#include "planarize/sparse_cholesky.h"
 
 namespace dupin {
 namespace {
 using planarize_detail::ClosestHint;
+using planarize_detail::SparseCholesky;
 using planarize_detail::SurfaceProjector;
 using SpMat = Eigen::SparseMatrix<double>;
 using Triplet = Eigen::Triplet<double>;
@@ -121,9 +122,9 @@ class Solver {
       Aff.setFromTriplets(tf.begin(), tf.end());
     }
     // The sparsity pattern is the same in every phase: order and analyse it once.
-    if (!analysed_) ldlt_.analyzePattern(Aff), analysed_ = true;
-    ldlt_.factorize(Aff);
-      if (ldlt_.info() != Eigen::Success)
+    // AMD: one or two factorisations do not repay a nested dissection's analysis.
+    if (!analysed_) analysed_ = cholesky_.analyze(Aff);
+    if (!analysed_ || !cholesky_.factorize(Aff))
       throw SolverError("planarize: factorisation of the " + std::to_string(num_free_) +
                         "-vertex system failed (is w_closeness zero with nothing fixed?)");
     ++factorizations_;
@@ -199,30 +200,7 @@ class Solver {
     return sol;
   }
 
-  //! x = A⁻¹ b for the three coordinates in one sweep over the factor per triangular solve
-  //! (Eigen's solve sweeps the factor once per right-hand-side column; the factor is the
-  //! largest array here, so touching it twice instead of six times is what counts).
-  MatX3 solve3(const MatX3& b) const {
-    using RowX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-    const auto& L = ldlt_.matrixL().nestedExpression();  // strictly lower, unit diagonal implied
-    const auto& D = ldlt_.vectorD();
-    RowX3 y = ldlt_.permutationP() * b;
-    const int n = int(L.outerSize());
-    const auto* outer = L.outerIndexPtr();
-    const auto* inner = L.innerIndexPtr();
-    const double* val = L.valuePtr();
-    for (int j = 0; j < n; ++j) {
-      const Eigen::RowVector3d yj = y.row(j);
-      for (auto p = outer[j]; p < outer[j + 1]; ++p) y.row(inner[p]) -= val[p] * yj;
-    }
-    for (int j = 0; j < n; ++j) y.row(j) /= D(j);
-    for (int j = n - 1; j >= 0; --j) {
-      Eigen::RowVector3d acc = y.row(j);
-      for (auto p = outer[j]; p < outer[j + 1]; ++p) acc -= val[p] * y.row(inner[p]);
-      y.row(j) = acc;
-    }
-    return ldlt_.permutationPinv() * y;
-  }
+  MatX3 solve3(const MatX3& b) const { return cholesky_.solve(b); }
 
   MatX3 free_positions() const {
     MatX3 x(num_free_, 3);
@@ -389,7 +367,7 @@ class Solver {
   MatX3 X_, X0_, fair_rhs_, fixed_offset_;
   MatX3 P_, C_, B_;  // local-step targets: planarity (weighted, centred), surface, boundary
   std::vector<ClosestHint> surface_hint_, boundary_hint_;
-  Eigen::SimplicialLDLT<SpMat> ldlt_;
+  SparseCholesky cholesky_;
 };
 
 // Anderson acceleration of the fixed-point map x ↦ G(x) = global(local(x)) (Peng et al. 2018,

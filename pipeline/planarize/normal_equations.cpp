@@ -3,25 +3,13 @@
 
 #include "planarize/normal_equations.h"
 
-#include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <string>
 
 #include "core/errors.h"
 
 namespace dupin::planarize_detail {
-namespace {
-using SpMat = Eigen::SparseMatrix<double>;
-
-}  // namespace
-
-struct NormalEquations::Factor {
-  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return cholmod.solve(b); }
-};
-
-NormalEquations::NormalEquations(int unknowns, double max_flops)
-    : n_(unknowns), max_flops_(max_flops), factor_(std::make_unique<Factor>()) {}
+NormalEquations::NormalEquations(int unknowns, double max_flops) : n_(unknowns), max_flops_(max_flops) {}
 NormalEquations::~NormalEquations() = default;
 
 // Column by column through the rows that hold it (the transpose of the row structure, kept
@@ -56,7 +44,7 @@ void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
     outer[c + 1] = int(inner.size());
   }
   const std::vector<double> zeros(inner.size(), 0.0);
-  A_ = Eigen::Map<const SpMat>(n_, n_, outer[n_], outer.data(), inner.data(), zeros.data());
+  A_ = Eigen::Map<const Eigen::SparseMatrix<double>>(n_, n_, outer[n_], outer.data(), inner.data(), zeros.data());
   A_.makeCompressed();
   slot_of_.assign(n_, 0);
   has_pattern_ = true;
@@ -86,23 +74,21 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 }
 
 void NormalEquations::factorize() {
-  auto& llt = factor_->cholmod;
   if (!has_factor_) {
-    // AMD: a system lives for one to three steps (the unknowns shrink as faces become flat), so
-    // an analysis of tens of milliseconds beats METIS's (a third of a second on the dome) and
-    // its slightly smaller fill.
-    // Simplicial: a surface mesh's factor has small supernodes, and with a serial BLAS the
-    // supernodal method was measured at half the speed (docs/planarization.md).
-    llt.setMode(Eigen::CholmodSimplicialLLt);
-    llt.cholmod().nmethods = 1;
-    llt.cholmod().method[0].ordering = CHOLMOD_AMD;
-    llt.analyzePattern(A_);
-    if (max_flops_ > 0 && llt.cholmod().fl > max_flops_) throw SystemTooLarge(llt.cholmod().fl, llt.cholmod().lnz);
+    // Below 30k blocks AMD's order is nearly as good (9 % more flops on the dome's 12k, 60 % more
+    // on a 50k-triangle mesh's 58k) for a tenth of the analysis. A vertex's three coordinates
+    // and a face's three plane unknowns share their pattern.
+    CholeskyOptions order;
+    order.block = 3;
+    order.nested_dissection = n_ / 3 >= 30000;
+    if (!cholesky_.analyze(A_, order))
+      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                        " unknowns) could not be analysed");
+    stats_.flops_per_factorization = cholesky_.flops();
+    stats_.factor_nonzeros = cholesky_.nonzeros();
+    if (max_flops_ > 0 && cholesky_.flops() > max_flops_) throw SystemTooLarge(cholesky_.flops(), cholesky_.nonzeros());
   }
-  llt.factorize(A_);
-  stats_.flops_per_factorization = llt.cholmod().fl;
-  stats_.factor_nonzeros = llt.cholmod().lnz;
-  if (llt.info() != Eigen::Success)
+  if (!cholesky_.factorize(A_))
     throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
                       " unknowns) could not be factorised");
   has_factor_ = true;
@@ -114,7 +100,9 @@ Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damp
   assemble(rows, damping * damping);
   const Eigen::VectorXd b = gradient(rows);
   factorize();
-  return factor_->solve(b);
+  Eigen::VectorXd delta = cholesky_.solve(b);
+  if (delta.size() != n_) throw SolverError("planarize: the guided-projection solve failed");
+  return delta;
 }
 
 }  // namespace dupin::planarize_detail

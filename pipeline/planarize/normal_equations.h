@@ -1,14 +1,16 @@
 // The linear algebra of guided projection: the rows of a linearised least-squares problem and
 // its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
-// solved with CHOLMOD's simplicial Cholesky (AMD ordering; symbolic analysis once per set of
-// unknowns, a numeric factorisation per step). Reusing an older factor (as a chord step or as a preconditioner)
-// was tried: the step penalties are small, so the factor's near-null space amplifies any
-// change of the Jacobian and those iterations diverge; every step refactorises.
+// solved with CHOLMOD's simplicial Cholesky (symbolic analysis once per set of unknowns, a
+// numeric factorisation per step). Large systems are ordered by nested dissection, small ones
+// by AMD. Reusing an older factor (as a chord step or as a preconditioner) was tried: the step
+// penalties are small, so the factor's near-null space amplifies any change of the Jacobian
+// and those iterations diverge; every step refactorises.
 #pragma once
 #include <Eigen/SparseCore>
-#include <memory>
 #include <stdexcept>
 #include <vector>
+
+#include "planarize/sparse_cholesky.h"
 
 namespace dupin::planarize_detail {
 
@@ -69,7 +71,6 @@ class NormalEquations {
   Eigen::VectorXd gradient(const LeastSquaresRows& rows) const;
   void factorize();
 
-  struct Factor;
   int n_ = 0;
   double max_flops_ = 0;
   Eigen::SparseMatrix<double> A_;  //!< lower triangle of JᵀJ + ε²I
@@ -79,7 +80,7 @@ class NormalEquations {
   std::vector<int> slot_of_;  //!< assembly scratch: row → its slot in the current column
 
   bool has_pattern_ = false;
-  std::unique_ptr<Factor> factor_;
+  SparseCholesky cholesky_;
   bool has_factor_ = false;
   NormalEquationsStats stats_;
 };

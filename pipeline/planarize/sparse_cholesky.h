@@ -1,0 +1,46 @@
+// Sparse Cholesky factorisation A = LLᵀ of the planarization stage's symmetric positive definite
+// systems, with CHOLMOD's simplicial method. Not supernodal: its BLAS calls round differently
+// with the alignment of their blocks, so the same input could give different output (and with
+// Debian's serial OpenBLAS it was no faster on the guided projection's factors). Large blocks of memory go on transparent huge pages: touching a 100 MB
+// factor for the first time on 4 KiB pages cost 0.15–0.2 s per new factor (a page fault per page).
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+namespace dupin::planarize_detail {
+
+struct CholeskyOptions {
+  //! Order by nested dissection (CHOLMOD's: METIS bisection, CAMD inside the parts) on the graph
+  //! of the unknowns' blocks instead of AMD: fewer flops on large systems (40 % on a
+  //! 50k-triangle mesh's guided projection), for an analysis ten times as long.
+  bool nested_dissection = false;
+  //! Unknowns come in blocks of this many consecutive columns with a common pattern (3 for a
+  //! vertex's coordinates); the dissection works on the blocks' graph.
+  int block = 1;
+};
+
+class SparseCholesky {
+ public:
+  SparseCholesky();
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  //! Symbolic analysis of the lower triangle of `A` (compressed columns, sorted); false on failure.
+  bool analyze(Eigen::SparseMatrix<double>& A, const CholeskyOptions& opt = {});
+  //! Numeric factorisation of `A` (the analysed pattern); false when A is not positive definite.
+  bool factorize(Eigen::SparseMatrix<double>& A);
+  //! x = A⁻¹ b for every column of b; an empty matrix on failure.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+
+  double flops() const;      //!< of one factorisation, from the analysis
+  double nonzeros() const;   //!< of the factor, from the analysis
+  bool analyzed() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace dupin::planarize_detail

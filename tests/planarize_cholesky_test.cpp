@@ -1,0 +1,110 @@
+// The planarization stage's sparse Cholesky (planarize/sparse_cholesky.h): both orders solve the
+// same systems, nested dissection saves flops on a large surface-like system, the result is the
+// same to the bit on every call, and a matrix that is not positive definite is refused.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCore>
+#include <cstring>
+#include <vector>
+
+#include "planarize/sparse_cholesky.h"
+
+namespace dupin::planarize_detail {
+namespace {
+using SpMat = Eigen::SparseMatrix<double>;
+
+// Block-grid system of an n × n grid of nodes with three unknowns each (like a vertex's
+// coordinates): (grid Laplacian + shift) ⊗ B with B symmetric positive definite, lower triangle.
+SpMat block_grid(int n, double shift = 0.1) {
+  const Eigen::Matrix3d B = (Eigen::Matrix3d() << 2, 0.5, 0.1, 0.5, 1.5, 0.2, 0.1, 0.2, 1).finished();
+  std::vector<Eigen::Triplet<double>> t;
+  auto node = [n](int i, int j) { return i * n + j; };
+  auto add_block = [&](int a, int b, double w) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        if (3 * a + r >= 3 * b + c) t.emplace_back(3 * a + r, 3 * b + c, w * B(r, c));
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int v = node(i, j);
+      int degree = 0;
+      for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int a = i + di, b = j + dj;
+        if (a < 0 || b < 0 || a >= n || b >= n) continue;
+        ++degree;
+        if (node(a, b) > v) add_block(node(a, b), v, -1.0);
+      }
+      add_block(v, v, degree + shift);
+    }
+  SpMat A(3 * n * n, 3 * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+Eigen::VectorXd lower_times(const SpMat& lower, const Eigen::VectorXd& x) {
+  return lower.selfadjointView<Eigen::Lower>() * x;
+}
+
+Eigen::VectorXd solve_with(SpMat& A, const Eigen::VectorXd& b, const CholeskyOptions& opt, double* flops = nullptr) {
+  SparseCholesky cholesky;
+  EXPECT_TRUE(cholesky.analyze(A, opt));
+  EXPECT_TRUE(cholesky.factorize(A));
+  if (flops) *flops = cholesky.flops();
+  return cholesky.solve(b);
+}
+
+TEST(PlanarizeCholesky, BothOrdersSolveTheSystem) {
+  SpMat A = block_grid(40);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+  const Eigen::VectorXd x_amd = solve_with(A, b, {});
+  const Eigen::VectorXd x_nd = solve_with(A, b, {.nested_dissection = true, .block = 3});
+  ASSERT_EQ(x_amd.size(), b.size());
+  ASSERT_EQ(x_nd.size(), b.size());
+  EXPECT_LT((lower_times(A, x_amd) - b).norm(), 1e-10 * b.norm());
+  EXPECT_LT((lower_times(A, x_nd) - b).norm(), 1e-10 * b.norm());
+  EXPECT_LT((x_nd - x_amd).norm(), 1e-9 * x_amd.norm());
+}
+
+TEST(PlanarizeCholesky, SeveralRightHandSidesAtOnce) {
+  SpMat A = block_grid(12);
+  Eigen::MatrixXd B(A.rows(), 3);
+  for (int c = 0; c < 3; ++c) B.col(c) = Eigen::VectorXd::LinSpaced(A.rows(), -1.0 - c, 1.0 + 2 * c);
+  SparseCholesky cholesky;
+  ASSERT_TRUE(cholesky.analyze(A));
+  ASSERT_TRUE(cholesky.factorize(A));
+  const Eigen::MatrixXd X = cholesky.solve(B);
+  ASSERT_EQ(X.cols(), 3);
+  for (int c = 0; c < 3; ++c) EXPECT_LT((lower_times(A, X.col(c)) - B.col(c)).norm(), 1e-10 * B.col(c).norm());
+}
+
+TEST(PlanarizeCholesky, NestedDissectionNeedsFewerFlopsOnALargeGrid) {
+  SpMat A = block_grid(160);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  double amd = 0, nd = 0;
+  solve_with(A, b, {}, &amd);
+  solve_with(A, b, {.nested_dissection = true, .block = 3}, &nd);
+  EXPECT_GT(amd, 0);
+  EXPECT_LT(nd, 0.9 * amd) << "nested dissection " << nd << " flops, AMD " << amd;
+}
+
+TEST(PlanarizeCholesky, SameBitsOnEveryCall) {
+  SpMat A = block_grid(60);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.5, -3.0);
+  const Eigen::VectorXd first = solve_with(A, b, {.nested_dissection = true, .block = 3});
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd again = solve_with(A, b, {.nested_dissection = true, .block = 3});
+    ASSERT_EQ(again.size(), first.size());
+    EXPECT_EQ(0, std::memcmp(again.data(), first.data(), sizeof(double) * size_t(first.size())));
+  }
+}
+
+TEST(PlanarizeCholesky, RefusesAMatrixThatIsNotPositiveDefinite) {
+  SpMat A = block_grid(10, -0.5);  // the shift makes the smallest eigenvalue negative
+  SparseCholesky cholesky;
+  ASSERT_TRUE(cholesky.analyze(A));
+  EXPECT_FALSE(cholesky.factorize(A));
+}
+
+}  // namespace
+}  // namespace dupin::planarize_detail
