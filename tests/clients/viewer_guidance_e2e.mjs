@@ -1,7 +1,7 @@
 // The web viewer's guidance panel in headless Debian Chromium (playwright-core), served by a real
 // dupin-server at /viewer/: a click on the input mesh places an attractor (listed, removable), a
-// press-drag and successive clicks draw guide strokes on the surface, the orientation and a
-// panel-size limit are typed in; all are drawn over the mesh, sent with the remesh request (its
+// press-drag and successive clicks draw guide strokes on the surface, a press-drag in the other
+// drawing mode a feature curve, the orientation and a panel-size limit are typed in; all are drawn over the mesh, sent with the remesh request (its
 // query string, read here as the page sent it) and the result is the server's answer to them.
 import { test, after, before } from 'node:test';
 import assert from 'node:assert/strict';
@@ -50,6 +50,7 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     const at = (fx, fy) => [box.x + fx * box.width, box.y + fy * box.height];
     assert.equal(await pixels('attractor'), 0);
     assert.equal(await pixels('stroke'), 0);
+    assert.equal(await pixels('featureStroke'), 0);
 
     // Attractors: a click places one where the mesh is under the pointer; a drag orbits instead.
     await page.selectOption('#guide_mode', 'attractor');
@@ -82,6 +83,16 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     assert.ok((await pixels('attractor')) > 20, 'the attractor is not drawn');
     assert.ok((await pixels('stroke')) > 50, 'the strokes are not drawn');
 
+    // A feature curve: drawn like a stroke, in its own colour, sent as a feature polyline.
+    await page.selectOption('#guide_mode', 'feature');
+    await page.mouse.move(...at(0.5, 0.3));
+    await page.mouse.down();
+    await page.mouse.move(...at(0.5, 0.7), { steps: 40 });
+    await page.mouse.up();
+    assert.equal(await data('features'), '1');
+    assert.equal(await data('strokes'), '2', 'the feature curve counted as a guide stroke');
+    assert.ok((await pixels('featureStroke')) > 50, 'the feature curve is not drawn');
+
     await page.fill('#orient_x', '1');
     await page.fill('#max_panel_diameter', '1.2');
     await page.click('#remesh');
@@ -98,6 +109,10 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     assert.ok(strokes[0].length >= 3 && strokes[0].length <= 32, `${strokes[0].length} points in the drawn stroke`);
     assert.equal(strokes[1].length, 3);
     strokes.flat().forEach((p, i) => assertOnSaddle(p, `stroke point ${i}`));
+    const features = JSON.parse(q.get('feature_polylines'));
+    assert.equal(features.length, 1);
+    assert.ok(features[0].length >= 3 && features[0].length <= 32, `${features[0].length} points in the feature curve`);
+    features[0].forEach((p, i) => assertOnSaddle(p, `feature point ${i}`));
     assert.equal(q.get('orientation'), '[1,0,0]');
     assert.equal(q.get('max_panel_diameter'), '1.2');
 
@@ -105,6 +120,7 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     const cell = async (key) => page.textContent(`#stats tr[data-key="${key}"] td:last-child`);
     const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), Object.fromEntries(q));
     assert.equal(Number(await cell('faces')), expected.numFaces);
+    assert.equal(expected.statistics.features.given_polylines, 1, 'the server did not take the feature curve');
     const ps = expected.statistics.panel_size;
     assert.ok(ps.size_multiplier.min < 1, 'the attractor made no cell smaller');
     assert.equal(Number(await cell('panel_size.size_multiplier.min')), Number(ps.size_multiplier.min.toPrecision(4)));
@@ -120,12 +136,13 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     await page.click('#clear_strokes');
     assert.equal(await pixels('attractor'), 0);
     assert.equal(await pixels('stroke'), 0);
+    assert.equal(await pixels('featureStroke'), 0);
     await page.fill('#orient_x', '0');
     await page.fill('#max_panel_diameter', '0');
     await page.evaluate(() => { document.getElementById('stats').tBodies[0].replaceChildren(); });
     await page.click('#remesh');
     await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
-    for (const k of ['attractors', 'guide_curves', 'orientation', 'max_panel_diameter']) assert.equal(sent[1].get(k), null, k);
+    for (const k of ['attractors', 'guide_curves', 'feature_polylines', 'orientation', 'max_panel_diameter']) assert.equal(sent[1].get(k), null, k);
     assert.deepEqual(errors, []);
   } finally {
     await page.close();

@@ -23,7 +23,9 @@ export async function viewerPageWithMesh(browser, dir, kind) {
 // a constant 0.24, the background and input mesh are grey); 'feature' the feature curves' #0a84ff,
 // a blue no face colour, grey or background has; 'attractor' the attractor markers' #ff7800
 // (no blue, which every lit face colour has); 'stroke' the guide strokes' #00e5ff (no red, green
-// and blue both high: no face colour, grey or feature blue); 'ink' anything off the background
+// and blue both high: no face colour, grey or feature blue); 'featureStroke' the drawn feature
+// curves' #2020ff (deep blue: the feature curves' blue has more green, no face colour has it);
+// 'ink' anything off the background
 // (#f4f5f7).
 export async function canvasPixels(page, kind) {
   return page.evaluate((which) => {
@@ -32,6 +34,7 @@ export async function canvasPixels(page, kind) {
       feature: (r, g, b) => b > 200 && r < 90 && g > 90 && g < 180,
       attractor: (r, g, b) => r > 200 && g > 80 && g < 170 && b < 20,
       stroke: (r, g, b) => r < 60 && g > 200 && b > 200,
+      featureStroke: (r, g, b) => r < 80 && g < 80 && b > 180,
       ink: (r, g, b) => Math.abs(r - 244) + Math.abs(g - 245) + Math.abs(b - 247) > 30,
     };
     const match = classes[which];

@@ -1,12 +1,15 @@
 // The viewer's guidance panel (docs/guidance.md): attractors placed by clicking the input mesh,
-// guide strokes drawn on it (press and drag, or successive clicks), a global orientation and the
-// panel-size limits. They are drawn over the meshes and sent with the remesh request.
+// guide strokes and feature curves drawn on it (press and drag, or successive clicks), a global
+// orientation and the panel-size limits. They are drawn over the meshes and sent with the remesh
+// request: guide strokes as guide_curves (rows follow them), feature curves as
+// feature_polylines (the output's edges follow them, like a crease).
 import * as THREE from 'three';
 
 const $ = (id) => document.getElementById(id);
 
 export const ATTRACTOR_COLOR = '#ff7800';
 export const STROKE_COLOR = '#00e5ff';
+export const FEATURE_STROKE_COLOR = '#2020ff';
 const MAX_STROKE_POINTS = 32;  // per stroke, resampled: the band follows a stroke, not its jitter
 const CLICK_PX = 4;            // a press that moves less than this is a click, not a drag
 // The query string carries the guidance, and the server reads a request line of at most 8 KiB.
@@ -45,9 +48,12 @@ export function guidanceParams(g) {
       points: a.points.map(pt), radius: a.radius, factor: a.factor, falloff: a.falloff })));
     if (g.combine && g.combine !== 'min') p.attractor_combine = g.combine;
   }
-  const strokes = g.strokes.filter((s) => s.length >= 2);
+  const drawn = (kind) => g.strokes.filter((s) => s.kind === kind && s.points.length >= 2).map((s) => resample(s.points).map(pt));
+  const features = drawn('feature');
+  if (features.length) p.feature_polylines = JSON.stringify(features);
+  const strokes = drawn('guide');
   if (strokes.length) {
-    p.guide_curves = JSON.stringify(strokes.map((s) => resample(s).map(pt)));
+    p.guide_curves = JSON.stringify(strokes);
     if (g.guideRadius > 0) p.guide_radius = g.guideRadius;
     if (g.guideWeight > 0) p.guide_weight = g.guideWeight;
     if (g.guideHard) p.guide_hard = true;
@@ -69,7 +75,8 @@ const num = (id, fallback = 0) => {
  * Returns {params() → the request's guidance params, reset(diagonal) for a new input}.
  */
 export function installGuidance({ canvas, camera, controls, overlay, getTarget, onChange }) {
-  const state = { attractors: [], strokes: [], open: null };  // open: the stroke clicks extend
+  // strokes: {kind: 'guide' | 'feature', points}; open: the index of the stroke clicks extend
+  const state = { attractors: [], strokes: [], open: null };
   let scale = 1;  // the input's bounding-box diagonal
   const ray = new THREE.Raycaster();
 
@@ -98,13 +105,14 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
       reach.renderOrder = 1;
       overlay.add(reach, marker);
     }
-    for (const s of state.strokes) {
+    for (const { kind, points: s } of state.strokes) {
       if (s.length < 2) continue;
       // A tube, not a line: WebGL draws lines one pixel wide, too thin to see over the mesh.
       const path = new THREE.CurvePath();
       for (let i = 1; i < s.length; i++) path.add(new THREE.LineCurve3(new THREE.Vector3(...s[i - 1]), new THREE.Vector3(...s[i])));
+      const color = kind === 'feature' ? FEATURE_STROKE_COLOR : STROKE_COLOR;
       const tube = new THREE.Mesh(new THREE.TubeGeometry(path, 2 * s.length, scale / 400, 6, false),
-        new THREE.MeshBasicMaterial({ color: STROKE_COLOR, transparent: true, depthTest: false }));
+        new THREE.MeshBasicMaterial({ color, transparent: true, depthTest: false }));
       tube.renderOrder = 2;
       overlay.add(tube);
     }
@@ -118,11 +126,14 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
       li.append(rm);
       return li;
     }));
-    const strokes = state.strokes.filter((s) => s.length >= 2).length;
-    $('stroke_count').textContent = `${strokes} stroke${strokes === 1 ? '' : 's'}${state.open !== null ? ' (clicking: Finish to end it)' : ''}`;
+    const count = (kind) => state.strokes.filter((s) => s.kind === kind && s.points.length >= 2).length;
+    const strokes = count('guide'), features = count('feature');
+    $('stroke_count').textContent = `${strokes} stroke${strokes === 1 ? '' : 's'}, ${features} feature curve${features === 1 ? '' : 's'}` +
+      `${state.open !== null ? ' (clicking: Finish to end it)' : ''}`;
     const panel = $('guidance');
     panel.dataset.attractors = String(state.attractors.length);
     panel.dataset.strokes = String(strokes);
+    panel.dataset.features = String(features);
   }
 
   function changed() { draw(); onChange(); }
@@ -136,31 +147,35 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
   }
 
   function finishStroke() {
-    if (state.open !== null && state.strokes[state.open].length < 2) state.strokes.splice(state.open, 1);
+    if (state.open !== null && state.strokes[state.open].points.length < 2) state.strokes.splice(state.open, 1);
     state.open = null;
   }
 
-  // A press on the mesh in stroke mode draws instead of orbiting: it turns the orbit off first
+  // A press on the mesh in a drawing mode draws instead of orbiting: it turns the orbit off first
   // (a capture listener runs before the controls' own on the canvas).
+  const KIND_OF_MODE = { stroke: 'guide', feature: 'feature' };
   let press = null;
   canvas.addEventListener('pointerdown', (e) => {
     const mode = $('guide_mode').value;
     if (mode === 'view' || e.button !== 0) return;
     const p = hit(e);
     press = { x: e.clientX, y: e.clientY, mode, points: p ? [p] : [], moved: false };
-    if (mode === 'stroke' && p) {
+    if (KIND_OF_MODE[mode] && p) {
       controls.enabled = false;
       canvas.setPointerCapture(e.pointerId);
     }
   }, { capture: true });
   canvas.addEventListener('pointermove', (e) => {
-    if (!press || press.mode !== 'stroke' || controls.enabled) return;
+    if (!press || !KIND_OF_MODE[press.mode] || controls.enabled) return;
     if (Math.hypot(e.clientX - press.x, e.clientY - press.y) >= CLICK_PX) press.moved = true;
     const p = hit(e);
     const last = press.points[press.points.length - 1];
     if (p && (!last || Math.hypot(...p.map((c, k) => c - last[k])) > scale / 400)) press.points.push(p);
     if (press.moved && press.points.length >= 2) {
-      if (press.index === undefined) { finishStroke(); press.index = state.strokes.push(press.points) - 1; }
+      if (press.index === undefined) {
+        finishStroke();
+        press.index = state.strokes.push({ kind: KIND_OF_MODE[press.mode], points: press.points }) - 1;
+      }
       draw();
     }
   });
@@ -171,11 +186,13 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
     controls.enabled = true;
     const click = Math.hypot(e.clientX - p.x, e.clientY - p.y) < CLICK_PX && !p.moved;
     if (p.mode === 'attractor' && click && p.points.length) return addAttractor(p.points[0]);
-    if (p.mode !== 'stroke') return;
+    const kind = KIND_OF_MODE[p.mode];
+    if (!kind) return;
     if (p.index !== undefined) return changed();  // a drawn stroke: done
-    if (click && p.points.length) {  // a click: the next point of the open stroke
-      if (state.open === null) state.open = state.strokes.push([]) - 1;
-      state.strokes[state.open].push(p.points[0]);
+    if (click && p.points.length) {  // a click: the next point of the open stroke (of this kind)
+      if (state.open !== null && state.strokes[state.open].kind !== kind) finishStroke();
+      if (state.open === null) state.open = state.strokes.push({ kind, points: [] }) - 1;
+      state.strokes[state.open].points.push(p.points[0]);
       changed();
     }
   };
@@ -186,7 +203,7 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
   $('clear_strokes').addEventListener('click', () => { state.strokes = []; state.open = null; changed(); });
   $('clear_attractors').addEventListener('click', () => { state.attractors = []; changed(); });
   $('guide_mode').addEventListener('change', () => {
-    if ($('guide_mode').value !== 'stroke') finishStroke();
+    if (!KIND_OF_MODE[$('guide_mode').value]) finishStroke();
     canvas.style.cursor = $('guide_mode').value === 'view' ? '' : 'crosshair';
     draw();
   });
