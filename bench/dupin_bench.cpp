@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -20,6 +21,7 @@
 #include "generate/generators.h"
 #include "io/mesh_io.h"
 #include "pipeline.h"
+#include "scaling_real.h"
 
 using namespace dupin;
 namespace fs = std::filesystem;
@@ -543,11 +545,15 @@ int main(int argc, char** argv) {
   fs::path meshes = fs::path(DUPIN_SOURCE_DIR) / ".." / "shared" / "data" / "meshes";
   bool do_scaling = false, only_generated = false, only_real = false, stages = true, only_planarize = false;
   bool only_fabrication = false, only_features = false, only_guidance = false, only_alignment = false;
-  std::string scaling_shape = "roof";
+  std::string scaling_shape = "roof", scaling_mesh;
+  long scaling_max_triangles = 1100000;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
     else if (!std::strcmp(argv[i], "--scaling")) do_scaling = true;
     else if (!std::strcmp(argv[i], "--scaling-shape") && i + 1 < argc) scaling_shape = argv[++i], do_scaling = true;
+    else if (!std::strcmp(argv[i], "--scaling-real")) scaling_mesh = "Interior_welded";
+    else if (!std::strcmp(argv[i], "--scaling-mesh") && i + 1 < argc) scaling_mesh = argv[++i];
+    else if (!std::strcmp(argv[i], "--max-triangles") && i + 1 < argc) scaling_max_triangles = std::atol(argv[++i]);
     else if (!std::strcmp(argv[i], "--generated")) only_generated = true;
     else if (!std::strcmp(argv[i], "--real")) only_real = true;
     else if (!std::strcmp(argv[i], "--no-stages")) stages = false;
@@ -557,9 +563,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--alignment")) only_alignment = true;
     else if (!std::strcmp(argv[i], "--guidance")) only_guidance = true;
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--scaling] [--scaling-shape NAME]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--scaling] [--scaling-shape NAME] [--scaling-real] [--scaling-mesh NAME] [--max-triangles N]\n");
       return 2;
     }
+  }
+  if (!scaling_mesh.empty()) {  // the real-geometry scaling protocol alone
+    bench::print_real_scaling(meshes, scaling_mesh, scaling_max_triangles);
+    return 0;
   }
   if (only_guidance) {  // the shared meshes only: generated shapes are the tests'
     print_guidance_table(shared_inputs(meshes));

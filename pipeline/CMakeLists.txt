@@ -23,7 +23,9 @@ function(dupin_stage name)
   set_property(GLOBAL APPEND PROPERTY DUPIN_LIBRARY_TARGETS dupin_${name})
 endfunction()
 
-dupin_stage(core DEPS Eigen3::Eigen)
+# CHOLMOD (cmake/FindCHOLMOD.cmake) behind core/sparse_cholesky.h, the factorisation the solver
+# stages share (today planarization's two solvers).
+dupin_stage(core DEPS Eigen3::Eigen CHOLMOD::CHOLMOD)
 dupin_stage(io DEPS dupin_core OpenMeshCore draco::draco nlohmann_json::nlohmann_json)
 dupin_stage(measure DEPS dupin_core CGAL::CGAL)
 dupin_stage(generate DEPS dupin_core)
@@ -35,8 +37,7 @@ dupin_stage(param DEPS dupin_field)
 dupin_stage(guidance DEPS dupin_core)
 dupin_stage(extract DEPS dupin_param dupin_features CGAL::CGAL)
 dupin_stage(reshape DEPS dupin_extract dupin_measure)
-# CHOLMOD (cmake/FindCHOLMOD.cmake): supernodal Cholesky for the guided-projection normal equations.
-dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL CHOLMOD::CHOLMOD)
+dupin_stage(planarize DEPS dupin_core dupin_measure CGAL::CGAL)
 # Optional, after measure: panel schedule, nodes and beams, panel types, cut sheets.
 dupin_stage(fabricate DEPS dupin_core dupin_measure)
 

@@ -16,12 +16,12 @@
 #include "core/errors.h"
 #include "measure/measure.h"
 #include "planarize/closest.h"
-#include "planarize/sparse_cholesky.h"
+#include "core/sparse_cholesky.h"
 
 namespace dupin {
 namespace {
 using planarize_detail::ClosestHint;
-using planarize_detail::SparseCholesky;
+
 using planarize_detail::SurfaceProjector;
 using SpMat = Eigen::SparseMatrix<double>;
 using Triplet = Eigen::Triplet<double>;

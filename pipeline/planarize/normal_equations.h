@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "planarize/sparse_cholesky.h"
+#include "core/sparse_cholesky.h"
 
 namespace dupin::planarize_detail {
 

@@ -1,14 +1,15 @@
-// Sparse Cholesky factorisation A = LLᵀ of the planarization stage's symmetric positive definite
+// Sparse Cholesky factorisation A = LLᵀ of the solver stages' symmetric positive definite
 // systems, with CHOLMOD's simplicial method. Not supernodal: its BLAS calls round differently
 // with the alignment of their blocks, so the same input could give different output (and with
-// Debian's serial OpenBLAS it was no faster on the guided projection's factors). Large blocks of memory go on transparent huge pages: touching a 100 MB
-// factor for the first time on 4 KiB pages cost 0.15–0.2 s per new factor (a page fault per page).
+// Debian's serial OpenBLAS it was no faster on the guided projection's factors). Large blocks of
+// memory go on transparent huge pages: touching a 100 MB factor for the first time on 4 KiB pages
+// cost 0.15–0.2 s per new factor (a page fault per page).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
 
-namespace dupin::planarize_detail {
+namespace dupin {
 
 struct CholeskyOptions {
   //! Order by nested dissection (CHOLMOD's: METIS bisection, CAMD inside the parts) on the graph
@@ -43,4 +44,4 @@ class SparseCholesky {
   std::unique_ptr<State> state_;
 };
 
-}  // namespace dupin::planarize_detail
+}  // namespace dupin

@@ -1,4 +1,4 @@
-// The planarization stage's sparse Cholesky (planarize/sparse_cholesky.h): both orders solve the
+// The sparse Cholesky of the solver stages (core/sparse_cholesky.h): both orders solve the
 // same systems, nested dissection saves flops on a large surface-like system, the result is the
 // same to the bit on every call, and a matrix that is not positive definite is refused.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cstring>
 #include <vector>
 
-#include "planarize/sparse_cholesky.h"
+#include "core/sparse_cholesky.h"
 
-namespace dupin::planarize_detail {
+namespace dupin {
 namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 
@@ -54,7 +54,7 @@ Eigen::VectorXd solve_with(SpMat& A, const Eigen::VectorXd& b, const CholeskyOpt
   return cholesky.solve(b);
 }
 
-TEST(PlanarizeCholesky, BothOrdersSolveTheSystem) {
+TEST(SparseCholesky, BothOrdersSolveTheSystem) {
   SpMat A = block_grid(40);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
   const Eigen::VectorXd x_amd = solve_with(A, b, {});
@@ -66,7 +66,7 @@ TEST(PlanarizeCholesky, BothOrdersSolveTheSystem) {
   EXPECT_LT((x_nd - x_amd).norm(), 1e-9 * x_amd.norm());
 }
 
-TEST(PlanarizeCholesky, SeveralRightHandSidesAtOnce) {
+TEST(SparseCholesky, SeveralRightHandSidesAtOnce) {
   SpMat A = block_grid(12);
   Eigen::MatrixXd B(A.rows(), 3);
   for (int c = 0; c < 3; ++c) B.col(c) = Eigen::VectorXd::LinSpaced(A.rows(), -1.0 - c, 1.0 + 2 * c);
@@ -78,7 +78,7 @@ TEST(PlanarizeCholesky, SeveralRightHandSidesAtOnce) {
   for (int c = 0; c < 3; ++c) EXPECT_LT((lower_times(A, X.col(c)) - B.col(c)).norm(), 1e-10 * B.col(c).norm());
 }
 
-TEST(PlanarizeCholesky, NestedDissectionNeedsFewerFlopsOnALargeGrid) {
+TEST(SparseCholesky, NestedDissectionNeedsFewerFlopsOnALargeGrid) {
   SpMat A = block_grid(160);
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
   double amd = 0, nd = 0;
@@ -88,7 +88,7 @@ TEST(PlanarizeCholesky, NestedDissectionNeedsFewerFlopsOnALargeGrid) {
   EXPECT_LT(nd, 0.9 * amd) << "nested dissection " << nd << " flops, AMD " << amd;
 }
 
-TEST(PlanarizeCholesky, SameBitsOnEveryCall) {
+TEST(SparseCholesky, SameBitsOnEveryCall) {
   SpMat A = block_grid(60);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.5, -3.0);
   const Eigen::VectorXd first = solve_with(A, b, {.nested_dissection = true, .block = 3});
@@ -99,7 +99,7 @@ TEST(PlanarizeCholesky, SameBitsOnEveryCall) {
   }
 }
 
-TEST(PlanarizeCholesky, RefusesAMatrixThatIsNotPositiveDefinite) {
+TEST(SparseCholesky, RefusesAMatrixThatIsNotPositiveDefinite) {
   SpMat A = block_grid(10, -0.5);  // the shift makes the smallest eigenvalue negative
   SparseCholesky cholesky;
   ASSERT_TRUE(cholesky.analyze(A));
@@ -107,4 +107,4 @@ TEST(PlanarizeCholesky, RefusesAMatrixThatIsNotPositiveDefinite) {
 }
 
 }  // namespace
-}  // namespace dupin::planarize_detail
+}  // namespace dupin

@@ -1,5 +1,5 @@
 // CHOLMOD behind SparseCholesky (see sparse_cholesky.h).
-#include "planarize/sparse_cholesky.h"
+#include "core/sparse_cholesky.h"
 
 #include <SuiteSparse_config.h>
 #include <cholmod.h>
@@ -10,7 +10,7 @@
 #include <mutex>
 #include <vector>
 
-namespace dupin::planarize_detail {
+namespace dupin {
 namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 
@@ -171,4 +171,4 @@ double SparseCholesky::flops() const { return state_->common.fl; }
 double SparseCholesky::nonzeros() const { return state_->common.lnz; }
 bool SparseCholesky::analyzed() const { return state_->L != nullptr; }
 
-}  // namespace dupin::planarize_detail
+}  // namespace dupin
