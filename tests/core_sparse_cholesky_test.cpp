@@ -99,6 +99,26 @@ TEST(SparseCholesky, SameBitsOnEveryCall) {
   }
 }
 
+TEST(SparseCholesky, LowerSolveGivesTheSchurComplementTerm) {
+  SpMat A = block_grid(15);
+  const int n = int(A.rows());
+  std::vector<Eigen::Triplet<double>> t;  // sparse columns, like the parametrization's chains
+  for (int j = 0; j < 5; ++j)
+    for (int k = 0; k < 4; ++k) t.emplace_back((97 * j + 31 * k + 7) % n, j, 1.0 + 0.25 * k - 0.5 * j);
+  SpMat B(n, 5);
+  B.setFromTriplets(t.begin(), t.end());
+  for (const bool nd : {false, true}) {
+    SparseCholesky cholesky;
+    ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = nd, .block = 3}));
+    ASSERT_TRUE(cholesky.factorize(A));
+    const SpMat W = cholesky.lower_solve(B);
+    const Eigen::MatrixXd expected = Eigen::MatrixXd(B).transpose() * cholesky.solve(Eigen::MatrixXd(B));
+    const Eigen::MatrixXd got = Eigen::MatrixXd(SpMat(W.transpose() * W));
+    EXPECT_LT((got - expected).norm(), 1e-10 * expected.norm()) << (nd ? "nested dissection" : "AMD");
+    EXPECT_LT(W.nonZeros(), 5 * n) << "the solve filled every column";
+  }
+}
+
 TEST(SparseCholesky, RefusesAMatrixThatIsNotPositiveDefinite) {
   SpMat A = block_grid(10, -0.5);  // the shift makes the smallest eigenvalue negative
   SparseCholesky cholesky;

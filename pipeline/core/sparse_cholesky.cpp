@@ -5,6 +5,8 @@
 #include <cholmod.h>
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -165,6 +167,52 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& b) const {
   Eigen::MatrixXd out = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), b.rows(), b.cols());
   cholmod_free_dense(&x, &s.common);
   return out;
+}
+
+Eigen::SparseMatrix<double> SparseCholesky::lower_solve(const SpMat& B) const {
+  const cholmod_factor* L = state_->L;
+  const int n = int(B.rows());
+  SpMat W(n, B.cols());
+  if (!L || L->is_super || !L->is_ll || int(L->n) != n) return W;
+  const int* perm = static_cast<const int*>(L->Perm);  // row k of P B is row perm[k] of B
+  const int* col_begin = static_cast<const int*>(L->p);
+  const int* col_count = static_cast<const int*>(L->nz);
+  const int* row = static_cast<const int*>(L->i);
+  const double* value = static_cast<const double*>(L->x);
+  std::vector<int> position_of(static_cast<size_t>(n));  // row of B → its row in P B
+  for (int k = 0; k < n; ++k) position_of[size_t(perm[k])] = k;
+  std::vector<Eigen::Triplet<double>> out;
+  std::vector<double> x(static_cast<size_t>(n), 0.0);
+  std::vector<uint8_t> touched(static_cast<size_t>(n), 0);
+  std::vector<int> rows;
+  for (int j = 0; j < B.cols(); ++j) {
+    rows.clear();
+    int first = n;
+    for (SpMat::InnerIterator it(B, j); it; ++it) {
+      const int k = position_of[size_t(it.row())];
+      x[size_t(k)] += it.value();
+      if (!touched[size_t(k)]) touched[size_t(k)] = 1, rows.push_back(k);
+      first = std::min(first, k);
+    }
+    // Forward substitution in column order; a simplicial column starts with its diagonal.
+    for (int k = first; k < n; ++k) {
+      if (!touched[size_t(k)] || x[size_t(k)] == 0.0) continue;
+      const int p0 = col_begin[k], p1 = p0 + col_count[k];
+      const double xk = x[size_t(k)] /= value[p0];
+      for (int p = p0 + 1; p < p1; ++p) {
+        const int i = row[p];
+        x[size_t(i)] -= value[p] * xk;
+        if (!touched[size_t(i)]) touched[size_t(i)] = 1, rows.push_back(i);
+      }
+    }
+    for (int i : rows) {
+      if (x[size_t(i)] != 0.0) out.emplace_back(i, j, x[size_t(i)]);
+      x[size_t(i)] = 0.0;
+      touched[size_t(i)] = 0;
+    }
+  }
+  W.setFromTriplets(out.begin(), out.end());
+  return W;
 }
 
 double SparseCholesky::flops() const { return state_->common.fl; }

@@ -34,6 +34,10 @@ class SparseCholesky {
   bool factorize(Eigen::SparseMatrix<double>& A);
   //! x = A⁻¹ b for every column of b; an empty matrix on failure.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  //! W = L⁻¹ P B for the factor P A Pᵀ = L Lᵀ and a sparse B (#A by k), so that
+  //! Bᵀ A⁻¹ B = Wᵀ W. Column by column, each visiting only the columns of L its non-zeros reach
+  //! (their elimination-tree paths): far cheaper than dense solves when B's columns are sparse.
+  Eigen::SparseMatrix<double> lower_solve(const Eigen::SparseMatrix<double>& B) const;
 
   double flops() const;      //!< of one factorisation, from the analysis
   double nonzeros() const;   //!< of the factor, from the analysis
