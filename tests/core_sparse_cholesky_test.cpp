@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
+#include <complex>
 #include <cstring>
 #include <vector>
 
@@ -116,6 +117,32 @@ TEST(SparseCholesky, LowerSolveGivesTheSchurComplementTerm) {
     const Eigen::MatrixXd got = Eigen::MatrixXd(SpMat(W.transpose() * W));
     EXPECT_LT((got - expected).norm(), 1e-10 * expected.norm()) << (nd ? "nested dissection" : "AMD");
     EXPECT_LT(W.nonZeros(), 5 * n) << "the solve filled every column";
+  }
+}
+
+TEST(SparseCholesky, SolvesAHermitianSystem) {
+  // A connection Laplacian on a ring of n faces (a rotation ρ across every edge) plus a shift.
+  const int n = 400;
+  std::vector<Eigen::Triplet<std::complex<double>>> t;
+  for (int f = 0; f < n; ++f) {
+    const int g = (f + 1) % n;
+    const std::complex<double> rho = std::polar(1.0, 0.3 + 0.01 * f);
+    if (g > f) t.emplace_back(g, f, -rho);
+    else t.emplace_back(f, g, -std::conj(rho));
+    t.emplace_back(f, f, 2.0 + 1e-3);
+  }
+  Eigen::SparseMatrix<std::complex<double>> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXcd b(n);
+  for (int f = 0; f < n; ++f) b[f] = std::polar(1.0 + 0.1 * (f % 7), 0.5 * f);
+  for (const bool nd : {false, true}) {
+    SparseCholesky cholesky;
+    ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = nd}));
+    ASSERT_TRUE(cholesky.factorize(A));
+    const Eigen::VectorXcd x = cholesky.solve_complex(b);
+    ASSERT_EQ(x.size(), n);
+    const Eigen::VectorXcd Ax = A.selfadjointView<Eigen::Lower>() * x;
+    EXPECT_LT((Ax - b).norm(), 1e-9 * b.norm()) << (nd ? "nested dissection" : "AMD");
   }
 }
 

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <type_traits>
 #include <vector>
 
 namespace dupin {
@@ -47,8 +48,10 @@ void use_huge_pages() {
   });
 }
 
-// A CHOLMOD view of the lower triangle of A (no copy).
-cholmod_sparse lower_view(SpMat& A) {
+// A CHOLMOD view of the lower triangle of A (no copy); complex entries as CHOLMOD's interleaved
+// complex (std::complex<double>'s layout), the matrix Hermitian.
+template <class Scalar>
+cholmod_sparse lower_view(Eigen::SparseMatrix<Scalar>& A) {
   cholmod_sparse s{};
   s.nrow = size_t(A.rows());
   s.ncol = size_t(A.cols());
@@ -58,11 +61,24 @@ cholmod_sparse lower_view(SpMat& A) {
   s.x = A.valuePtr();
   s.stype = -1;
   s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
+  s.xtype = std::is_same_v<Scalar, double> ? CHOLMOD_REAL : CHOLMOD_COMPLEX;
   s.dtype = CHOLMOD_DOUBLE;
   s.sorted = 1;
   s.packed = 1;
   return s;
+}
+
+// A CHOLMOD view of a dense column-major matrix (no copy).
+cholmod_dense dense_view(const void* data, Eigen::Index rows, Eigen::Index cols, int xtype) {
+  cholmod_dense d{};
+  d.nrow = size_t(rows);
+  d.ncol = size_t(cols);
+  d.nzmax = d.nrow * d.ncol;
+  d.d = d.nrow;
+  d.x = const_cast<void*>(data);
+  d.xtype = xtype;
+  d.dtype = CHOLMOD_DOUBLE;
+  return d;
 }
 
 }  // namespace
@@ -82,13 +98,12 @@ struct SparseCholesky::State {
     cholmod_finish(&common);
   }
 
-  // The order of A's columns by nested dissection of its graph of blocks (a block's columns
-  // share their pattern, so its first column stands for it); empty when that fails.
-  std::vector<int> nested_dissection_order(const SpMat& A, int block) {
-    const int blocks = int(A.cols()) / block;
+  // The order of the columns of a matrix (its compressed pattern a_outer, a_inner; n columns) by
+  // nested dissection of its graph of blocks (a block's columns share their pattern, so its
+  // first column stands for it); empty when that fails.
+  std::vector<int> nested_dissection_order(int n, const int* a_outer, const int* a_inner, int block) {
+    const int blocks = n / block;
     std::vector<int> outer(static_cast<size_t>(blocks) + 1, 0), inner, mark(static_cast<size_t>(blocks), -1);
-    const int* a_outer = A.outerIndexPtr();
-    const int* a_inner = A.innerIndexPtr();
     for (int b = 0; b < blocks; ++b) {
       for (int p = a_outer[block * b]; p < a_outer[block * b + 1]; ++p) {
         const int r = a_inner[p] / block;
@@ -120,53 +135,65 @@ struct SparseCholesky::State {
       for (int k = 0; k < block; ++k) column_order.push_back(block * b + k);
     return column_order;
   }
+
+  template <class Scalar>
+  bool analyze(Eigen::SparseMatrix<Scalar>& A, const CholeskyOptions& opt) {
+    if (L) cholmod_free_factor(&L, &common);
+    cholmod_sparse view = lower_view(A);
+    common.nmethods = 1;
+    std::vector<int> order;
+    if (opt.nested_dissection && opt.block > 0 && A.cols() % opt.block == 0)
+      order = nested_dissection_order(int(A.cols()), A.outerIndexPtr(), A.innerIndexPtr(), opt.block);
+    if (!order.empty()) {
+      common.method[0].ordering = CHOLMOD_GIVEN;
+      L = cholmod_analyze_p(&view, order.data(), nullptr, 0, &common);
+    } else {
+      common.method[0].ordering = CHOLMOD_AMD;
+      L = cholmod_analyze(&view, &common);
+    }
+    return L != nullptr;
+  }
+
+  template <class Scalar>
+  bool factorize(Eigen::SparseMatrix<Scalar>& A) {
+    if (!L) return false;
+    cholmod_sparse view = lower_view(A);
+    cholmod_factorize(&view, L, &common);
+    return common.status == CHOLMOD_OK && L->minor >= L->n;
+  }
+
+  // x = A⁻¹ b for b of `rows` × `cols` (column-major, CHOLMOD's `xtype`); false on failure.
+  bool solve(const void* b, Eigen::Index rows, Eigen::Index cols, int xtype, void* x_out, size_t scalar_bytes) {
+    if (!L) return false;
+    cholmod_dense rhs = dense_view(b, rows, cols, xtype);
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, L, &rhs, &common);
+    if (!x) return false;
+    std::memcpy(x_out, x->x, size_t(rows) * size_t(cols) * scalar_bytes);
+    cholmod_free_dense(&x, &common);
+    return true;
+  }
 };
 
 SparseCholesky::SparseCholesky() : state_(std::make_unique<State>()) {}
 SparseCholesky::~SparseCholesky() = default;
 
-bool SparseCholesky::analyze(SpMat& A, const CholeskyOptions& opt) {
-  auto& s = *state_;
-  if (s.L) cholmod_free_factor(&s.L, &s.common);
-  cholmod_sparse view = lower_view(A);
-  s.common.nmethods = 1;
-  std::vector<int> order;
-  if (opt.nested_dissection && opt.block > 0 && A.cols() % opt.block == 0)
-    order = s.nested_dissection_order(A, opt.block);
-  if (!order.empty()) {
-    s.common.method[0].ordering = CHOLMOD_GIVEN;
-    s.L = cholmod_analyze_p(&view, order.data(), nullptr, 0, &s.common);
-  } else {
-    s.common.method[0].ordering = CHOLMOD_AMD;
-    s.L = cholmod_analyze(&view, &s.common);
-  }
-  return s.L != nullptr;
+bool SparseCholesky::analyze(SpMat& A, const CholeskyOptions& opt) { return state_->analyze(A, opt); }
+bool SparseCholesky::analyze(Eigen::SparseMatrix<std::complex<double>>& A, const CholeskyOptions& opt) {
+  return state_->analyze(A, opt);
 }
-
-bool SparseCholesky::factorize(SpMat& A) {
-  auto& s = *state_;
-  if (!s.L) return false;
-  cholmod_sparse view = lower_view(A);
-  cholmod_factorize(&view, s.L, &s.common);
-  return s.common.status == CHOLMOD_OK && s.L->minor >= s.L->n;
-}
+bool SparseCholesky::factorize(SpMat& A) { return state_->factorize(A); }
+bool SparseCholesky::factorize(Eigen::SparseMatrix<std::complex<double>>& A) { return state_->factorize(A); }
 
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& b) const {
-  auto& s = *state_;
-  if (!s.L) return {};
-  cholmod_dense rhs{};
-  rhs.nrow = size_t(b.rows());
-  rhs.ncol = size_t(b.cols());
-  rhs.nzmax = rhs.nrow * rhs.ncol;
-  rhs.d = rhs.nrow;
-  rhs.x = const_cast<double*>(b.data());
-  rhs.xtype = CHOLMOD_REAL;
-  rhs.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* x = cholmod_solve(CHOLMOD_A, s.L, &rhs, &s.common);
-  if (!x) return {};
-  Eigen::MatrixXd out = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), b.rows(), b.cols());
-  cholmod_free_dense(&x, &s.common);
-  return out;
+  Eigen::MatrixXd x(b.rows(), b.cols());
+  if (!state_->solve(b.data(), b.rows(), b.cols(), CHOLMOD_REAL, x.data(), sizeof(double))) return {};
+  return x;
+}
+
+Eigen::VectorXcd SparseCholesky::solve_complex(const Eigen::VectorXcd& b) const {
+  Eigen::VectorXcd x(b.size());
+  if (!state_->solve(b.data(), b.size(), 1, CHOLMOD_COMPLEX, x.data(), sizeof(std::complex<double>))) return {};
+  return x;
 }
 
 Eigen::SparseMatrix<double> SparseCholesky::lower_solve(const SpMat& B) const {

@@ -7,6 +7,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <complex>
 #include <memory>
 
 namespace dupin {
@@ -28,12 +29,17 @@ class SparseCholesky {
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  //! Symbolic analysis of the lower triangle of `A` (compressed columns, sorted); false on failure.
+  //! Symbolic analysis of the lower triangle of `A` (compressed columns, sorted); false on
+  //! failure. A complex A is Hermitian (its upper triangle the conjugate of the lower).
   bool analyze(Eigen::SparseMatrix<double>& A, const CholeskyOptions& opt = {});
+  bool analyze(Eigen::SparseMatrix<std::complex<double>>& A, const CholeskyOptions& opt = {});
   //! Numeric factorisation of `A` (the analysed pattern); false when A is not positive definite.
   bool factorize(Eigen::SparseMatrix<double>& A);
-  //! x = A⁻¹ b for every column of b; an empty matrix on failure.
+  bool factorize(Eigen::SparseMatrix<std::complex<double>>& A);
+  //! x = A⁻¹ b for every column of b (of the matrix last factorised, real or complex as b); an
+  //! empty result on failure.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  Eigen::VectorXcd solve_complex(const Eigen::VectorXcd& b) const;
   //! W = L⁻¹ P B for the factor P A Pᵀ = L Lᵀ and a sparse B (#A by k), so that
   //! Bᵀ A⁻¹ B = Wᵀ W. Column by column, each visiting only the columns of L its non-zeros reach
   //! (their elimination-tree paths): far cheaper than dense solves when B's columns are sparse.

@@ -3,13 +3,13 @@
 #include "field/field.h"
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "core/errors.h"
+#include "core/sparse_cholesky.h"
 
 namespace dupin {
 
@@ -21,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
 double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
 
-using FieldSolver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cplx>, Eigen::Lower>;
+using FieldSolver = SparseCholesky;
 
 // Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}.
 void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, const FieldOptions& opt,
@@ -133,8 +133,8 @@ void factor_system(const TriTopology& t, const CurvatureShape& shape, const std:
     trip.emplace_back(f, f, Cplx(diag[f] + lambda[f] + eps * shape.area[f] / mean_area, 0.0));
   Eigen::SparseMatrix<Cplx> A(nf, nf);
   A.setFromTriplets(trip.begin(), trip.end());
-  solver.compute(A);
-  if (solver.info() != Eigen::Success)
+  // Nested dissection from 30k faces: its analysis is repaid by the factor's smaller fill there.
+  if (!solver.analyze(A, {.nested_dissection = nf >= 30000}) || !solver.factorize(A))
     throw SolverError("field: factorisation of the connection Laplacian failed (" +
                       std::to_string(nf) + " faces)");
 }
@@ -164,7 +164,8 @@ int solve_free_components(const TriMesh& m, const TriTopology& t, const Curvatur
   for (int it = 0; it < opt.eigen_iterations; ++it) {
     Eigen::VectorXcd mx(nf);
     for (int f = 0; f < nf; ++f) mx[f] = free_comp[comp[f]] ? x[f] * (shape.area[f] / mean_area) : Cplx(0);
-    x = solver.solve(mx);
+    x = solver.solve_complex(mx);
+    if (x.size() != nf) throw SolverError("field: the inverse iteration's solve failed");
     std::vector<double> norm2(ncomp, 0.0);
     for (int f = 0; f < nf; ++f) norm2[comp[f]] += std::norm(x[f]) * shape.area[f] / mean_area;
     for (int f = 0; f < nf; ++f)
@@ -336,7 +337,8 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
 
   Eigen::VectorXcd rhs(nf);
   for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
-  Eigen::VectorXcd z = solver.solve(rhs);
+  Eigen::VectorXcd z = solver.solve_complex(rhs);
+  if (z.size() != nf) throw SolverError("field: the alignment solve failed (" + std::to_string(nf) + " faces)");
   res.report.eigen_components =
       solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z, progress);
 
