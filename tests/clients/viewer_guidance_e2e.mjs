@@ -48,6 +48,14 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     await page.waitForFunction(() => !document.getElementById('remesh').disabled);
     const box = await page.locator('#view').boundingBox();
     const at = (fx, fy) => [box.x + fx * box.width, box.y + fy * box.height];
+    // A press-drag in `mode` from one point of the view to another (fractions of its size).
+    const drag = async (mode, from, to) => {
+      await page.selectOption('#guide_mode', mode);
+      await page.mouse.move(...at(...from));
+      await page.mouse.down();
+      await page.mouse.move(...at(...to), { steps: 40 });
+      await page.mouse.up();
+    };
     assert.equal(await pixels('attractor'), 0);
     assert.equal(await pixels('stroke'), 0);
     assert.equal(await pixels('featureStroke'), 0);
@@ -71,11 +79,7 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     assert.ok(radius > 0, 'no default attractor radius');
 
     // Guide strokes: a press-drag across the mesh, then one clicked point by point.
-    await page.selectOption('#guide_mode', 'stroke');
-    await page.mouse.move(...at(0.35, 0.5));
-    await page.mouse.down();
-    await page.mouse.move(...at(0.65, 0.5), { steps: 40 });
-    await page.mouse.up();
+    await drag('stroke', [0.35, 0.5], [0.65, 0.5]);
     assert.equal(await data('strokes'), '1');
     for (const fy of [0.35, 0.4, 0.45]) await page.mouse.click(...at(0.45, fy));
     await page.click('#finish_stroke');
@@ -84,11 +88,7 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     assert.ok((await pixels('stroke')) > 50, 'the strokes are not drawn');
 
     // A feature curve: drawn like a stroke, in its own colour, sent as a feature polyline.
-    await page.selectOption('#guide_mode', 'feature');
-    await page.mouse.move(...at(0.5, 0.3));
-    await page.mouse.down();
-    await page.mouse.move(...at(0.5, 0.7), { steps: 40 });
-    await page.mouse.up();
+    await drag('feature', [0.5, 0.3], [0.5, 0.7]);
     assert.equal(await data('features'), '1');
     assert.equal(await data('strokes'), '2', 'the feature curve counted as a guide stroke');
     assert.ok((await pixels('featureStroke')) > 50, 'the feature curve is not drawn');
