@@ -52,6 +52,7 @@ void use_huge_pages() {
 // complex (std::complex<double>'s layout), the matrix Hermitian.
 template <class Scalar>
 cholmod_sparse lower_view(Eigen::SparseMatrix<Scalar>& A) {
+  A.makeCompressed();  // CHOLMOD reads packed columns (a no-op on the usual setFromTriplets result)
   cholmod_sparse s{};
   s.nrow = size_t(A.rows());
   s.ncol = size_t(A.cols());
