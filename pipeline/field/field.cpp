@@ -133,8 +133,9 @@ void factor_system(const TriTopology& t, const CurvatureShape& shape, const std:
     trip.emplace_back(f, f, Cplx(diag[f] + lambda[f] + eps * shape.area[f] / mean_area, 0.0));
   Eigen::SparseMatrix<Cplx> A(nf, nf);
   A.setFromTriplets(trip.begin(), trip.end());
-  // Nested dissection from 30k faces: its analysis is repaid by the factor's smaller fill there.
-  if (!solver.analyze(A, {.nested_dissection = nf >= 30000}) || !solver.factorize(A))
+  // Nested dissection from 100k faces: one factorisation repays its analysis only there (on 50k
+  // faces AMD was 0.07 s faster, on 200k nested dissection 0.4 s).
+  if (!solver.analyze(A, {.nested_dissection = nf >= 100000}) || !solver.factorize(A))
     throw SolverError("field: factorisation of the connection Laplacian failed (" +
                       std::to_string(nf) + " faces)");
 }
