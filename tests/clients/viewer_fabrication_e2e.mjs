@@ -2,34 +2,18 @@
 // real dupin-server at /viewer/: with "panel schedule" on, hovering a face shows its panel's id
 // and numbers as the server computed them; without it, the face's own; "Download cut sheets
 // (SVG)" saves the server's sheets, one polygon per face.
-import { test, after, before } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { REPO, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
+import { heightField } from './dupin_test_server.mjs';
 import { Client, objText } from '../../clients/js/src/index.js';
+import { viewerSuite } from './viewer_test_util.mjs';
 
-const DIST = join(REPO, 'clients', 'viewer', 'dist');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // The hover box's number format (4 significant digits, small values as exponents).
 const num = (x) => (x !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : String(Number(x.toPrecision(4))));
 
-let srv, browser, tmp;
-
-before(async () => {
-  assert.ok(existsSync(join(DIST, 'index.html')), `viewer not built: ${DIST}/index.html missing (npm run build in clients/viewer)`);
-  assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
-  srv = await startServer({ workers: 1, queue: 4, viewer_dir: DIST });
-  tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-fab-'));
-  browser = await launchChromium();
-});
-
-after(async () => {
-  await browser?.close();
-  await srv?.stop();
-  if (tmp) rmSync(tmp, { recursive: true, force: true });
-});
+const suite = viewerSuite('fab');
 
 // Moves the pointer over the canvas, centre first, until the hover box shows; its rows by key.
 async function hoverAFace(page) {
@@ -50,15 +34,15 @@ async function hoverAFace(page) {
 
 test('viewer: panel hover and cut-sheet download', async () => {
   const { vertices, faces } = heightField(10, 10, 'dome');
-  const obj = join(tmp, 'dome.obj');
+  const obj = join(suite.tmp, 'dome.obj');
   writeFileSync(obj, objText(vertices, faces));
-  const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), { method: 'tpi', include: 'fabrication' });
+  const expected = await new Client(suite.srv.url).remeshObj(readFileSync(obj, 'utf8'), { method: 'tpi', include: 'fabrication' });
   assert.equal(expected.panels.length, expected.numFaces);
 
-  const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+  const page = await suite.browser.newPage({ viewport: { width: 1200, height: 800 } });
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(String(e)));
-  await page.goto(`${srv.url}/viewer/`);
+  await page.goto(`${suite.srv.url}/viewer/`);
   await page.setInputFiles('#file', obj);
   await page.waitForFunction(() => !document.getElementById('remesh').disabled);
   await page.selectOption('#method', 'tpi');
@@ -85,7 +69,7 @@ test('viewer: panel hover and cut-sheet download', async () => {
   assert.ok(!(await page.isDisabled('#download_svg')));
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download_svg')]);
   assert.equal(download.suggestedFilename(), 'dome_sheets.svg');
-  const saved = join(tmp, 'sheets.svg');
+  const saved = join(suite.tmp, 'sheets.svg');
   await download.saveAs(saved);
   const svg = readFileSync(saved, 'utf8');
   assert.ok(svg.startsWith('<?xml'));

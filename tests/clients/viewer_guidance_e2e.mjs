@@ -1,37 +1,19 @@
 // The web viewer's guidance panel in headless Debian Chromium (playwright-core), served by a real
 // dupin-server at /viewer/: a click on the input mesh places an attractor (listed, removable), a
 // press-drag and successive clicks draw guide strokes on the surface, a press-drag in the other
-// drawing mode a feature curve, the orientation and a panel-size limit are typed in; all are drawn over the mesh, sent with the remesh request (its
-// query string, read here as the page sent it) and the result is the server's answer to them.
-import { test, after, before } from 'node:test';
+// drawing mode a feature curve, the orientation and a panel-size limit are typed in; all are
+// drawn over the mesh, sent with the remesh request (its query string, read here as the page
+// sent it) and the result is the server's answer to them.
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { REPO, launchChromium, startServer } from './dupin_test_server.mjs';
+import { readFileSync } from 'node:fs';
 import { Client } from '../../clients/js/src/index.js';
-import { canvasPixels, viewerPageWithMesh } from './viewer_test_util.mjs';
+import { canvasPixels, viewerPageWithMesh, viewerSuite } from './viewer_test_util.mjs';
 
-const DIST = join(REPO, 'clients', 'viewer', 'dist');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // heightField's saddle (size 10): a point the page placed must lie on it.
 const saddleZ = (x, y) => 0.15 * (x * x - y * y) / 10;
 
-let srv, browser, tmp;
-
-before(async () => {
-  assert.ok(existsSync(join(DIST, 'index.html')), `viewer not built: ${DIST}/index.html missing (npm run build in clients/viewer)`);
-  assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
-  srv = await startServer({ workers: 1, queue: 4, viewer_dir: DIST });
-  tmp = mkdtempSync(join(tmpdir(), 'dupin-viewer-guidance-'));
-  browser = await launchChromium();
-});
-
-after(async () => {
-  await browser?.close();
-  await srv?.stop();
-  if (tmp) rmSync(tmp, { recursive: true, force: true });
-});
+const suite = viewerSuite('guidance');
 
 function assertOnSaddle(p, what) {
   assert.equal(p.length, 3, what);
@@ -39,11 +21,11 @@ function assertOnSaddle(p, what) {
 }
 
 test('viewer: attractors and guide strokes placed on the mesh, sent with the remesh, result drawn', async () => {
-  const { obj, page, errors, sent } = await viewerPageWithMesh(browser, tmp, 'saddle');
+  const { obj, page, errors, sent } = await viewerPageWithMesh(suite.browser, suite.tmp, 'saddle');
   const data = (key) => page.getAttribute('#guidance', `data-${key}`);
   const pixels = async (kind) => { await page.waitForTimeout(250); return (await canvasPixels(page, kind)).n; };
   try {
-    await page.goto(`${srv.url}/viewer/`);
+    await page.goto(`${suite.srv.url}/viewer/`);
     await page.setInputFiles('#file', obj);
     await page.waitForFunction(() => !document.getElementById('remesh').disabled);
     const box = await page.locator('#view').boundingBox();
@@ -118,7 +100,7 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
 
     // The result on screen is the server's answer to these parameters.
     const cell = async (key) => page.textContent(`#stats tr[data-key="${key}"] td:last-child`);
-    const expected = await new Client(srv.url).remeshObj(readFileSync(obj, 'utf8'), Object.fromEntries(q));
+    const expected = await new Client(suite.srv.url).remeshObj(readFileSync(obj, 'utf8'), Object.fromEntries(q));
     assert.equal(Number(await cell('faces')), expected.numFaces);
     assert.equal(expected.statistics.features.given_polylines, 1, 'the server did not take the feature curve');
     const ps = expected.statistics.panel_size;

@@ -1,9 +1,35 @@
-// Shared by the viewer's end-to-end tests: a page opened on a generated mesh, and canvas pixels of
-// one colour class, counted in the page.
-import { writeFileSync } from 'node:fs';
+// Shared by the viewer's end-to-end tests: the suite's server, browser and scratch directory, a
+// page opened on a generated mesh, and canvas pixels of one colour class, counted in the page.
+import { after, before } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { heightField } from './dupin_test_server.mjs';
+import { REPO, heightField, launchChromium, startServer } from './dupin_test_server.mjs';
 import { objText } from '../../clients/js/src/index.js';
+
+export const DIST = join(REPO, 'clients', 'viewer', 'dist');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+
+// A dupin-server serving the built viewer, a headless Chromium and a scratch directory, started
+// before the file's tests and stopped after them: the returned object's srv, browser and tmp are
+// set once `before` has run.
+export function viewerSuite(label) {
+  const suite = {};
+  before(async () => {
+    assert.ok(existsSync(join(DIST, 'index.html')), `viewer not built: ${DIST}/index.html missing (npm run build in clients/viewer)`);
+    assert.ok(existsSync(CHROMIUM), `Chromium not found at ${CHROMIUM} (Debian package chromium)`);
+    suite.srv = await startServer({ workers: 1, queue: 4, viewer_dir: DIST });
+    suite.tmp = mkdtempSync(join(tmpdir(), `dupin-viewer-${label}-`));
+    suite.browser = await launchChromium();
+  });
+  after(async () => {
+    await suite.browser?.close();
+    await suite.srv?.stop();
+    if (suite.tmp) rmSync(suite.tmp, { recursive: true, force: true });
+  });
+  return suite;
+}
 
 // A height field of `kind` written as OBJ into `dir`, and a new page of the viewer's size that
 // collects its errors and the query strings of its remesh requests.
