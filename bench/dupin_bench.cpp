@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "api.h"
+#include "bench_util.h"
 #include "core/errors.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
@@ -24,6 +25,7 @@
 #include "scaling_real.h"
 
 using namespace dupin;
+using bench::peak_rss_mb;
 namespace fs = std::filesystem;
 
 namespace {
@@ -47,12 +49,6 @@ double process_cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-long peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024;
 }
 
 // Runs one pipeline in a child process; the child prints one table row (or an error row).
@@ -327,7 +323,7 @@ std::vector<Input> shared_inputs(const fs::path& dir) {
 void scaling(const std::string& shape) {
   std::printf("\n### Scaling (%s)\n\n", shape.c_str());
   std::printf("| #tri | t_curv+metric | t_field+param | t_extract+reshape | t_planarize | t_total | peak MB |\n|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::vector<std::pair<double, double>> points;
+  std::vector<double> sizes, totals;
   for (int target : {2000, 5000, 20000, 50000, 100000, 200000}) {
     GeneratorOptions g;
     // Resolution for roughly `target` triangles (each generator documents #tri ≈ c·resolution²).
@@ -364,15 +360,9 @@ void scaling(const std::string& shape) {
     if (read(fds[0], &total, sizeof total) != sizeof total) total = -1;
     close(fds[0]);
     waitpid(pid, nullptr, 0);
-    if (total > 0) points.push_back({std::log(double(m.num_faces())), std::log(total)});
+    if (total > 0) sizes.push_back(m.num_faces()), totals.push_back(total);
   }
-  if (points.size() >= 2) {
-    double mx = 0, my = 0;
-    for (auto& [x, y] : points) mx += x / points.size(), my += y / points.size();
-    double sxy = 0, sxx = 0;
-    for (auto& [x, y] : points) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
-    std::printf("\nfitted growth: time ∝ n^%.2f\n", sxy / sxx);
-  }
+  if (sizes.size() >= 2) std::printf("\nfitted growth: time ∝ n^%.2f\n", bench::growth_exponent(sizes, totals));
 }
 
 // One table row printed by a forked child, so a crash or a leak of one mesh cannot touch the

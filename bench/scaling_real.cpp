@@ -2,16 +2,15 @@
 // its peak RSS is its own.
 #include "scaling_real.h"
 
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <vector>
 
+#include "bench_util.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
 #include "memory_estimate.h"
@@ -34,12 +33,6 @@ struct SizeRow {
   bool ok = false;
 };
 
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;
-}
-
 // One run in a child; the row comes back through a pipe (the child's stdout carries nothing).
 SizeRow run_size(const TriMesh& m) {
   SizeRow row;
@@ -61,7 +54,7 @@ SizeRow run_size(const TriMesh& m) {
       for (const auto& t : r.times)
         for (int s = 0; s < kNumStages; ++s)
           if (t.stage == kStages[s]) out.seconds[s] += t.seconds;
-      out.peak_mb = peak_rss_mb();
+      out.peak_mb = double(peak_rss_mb());
       out.ok = true;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "scaling-real: %d triangles failed: %s\n", row.triangles, e.what());
@@ -76,19 +69,6 @@ SizeRow run_size(const TriMesh& m) {
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status)) row.ok = false;
   return row;
-}
-
-// Least-squares slope of log y against log x over the points with y > 0.
-double growth_exponent(const std::vector<double>& x, const std::vector<double>& y) {
-  std::vector<std::pair<double, double>> p;
-  for (size_t i = 0; i < x.size(); ++i)
-    if (y[i] > 0) p.push_back({std::log(x[i]), std::log(y[i])});
-  if (p.size() < 2) return NAN;
-  double mx = 0, my = 0;
-  for (auto& [a, b] : p) mx += a / double(p.size()), my += b / double(p.size());
-  double sxy = 0, sxx = 0;
-  for (auto& [a, b] : p) sxy += (a - mx) * (b - my), sxx += (a - mx) * (a - mx);
-  return sxx > 0 ? sxy / sxx : NAN;
 }
 
 }  // namespace

@@ -21,8 +21,6 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
 double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
 
-using FieldSolver = SparseCholesky;
-
 // Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}.
 void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, const FieldOptions& opt,
                        bool have_hard, double mean_area, std::vector<double>& lambda,
@@ -101,7 +99,7 @@ void apply_constraints(const TriMesh& m, const CurvatureShape& shape, const Fiel
 // Connection Laplacian (Hermitian) plus the alignment diagonal, factorised into `solver`;
 // edge_w gets the diamond weight of every interior half-edge.
 void factor_system(const TriTopology& t, const CurvatureShape& shape, const std::vector<double>& lambda,
-                   double mean_area, std::vector<double>& edge_w, FieldSolver& solver) {
+                   double mean_area, std::vector<double>& edge_w, SparseCholesky& solver) {
   const int nf = static_cast<int>(lambda.size());
   std::vector<Eigen::Triplet<Cplx>> trip;
   trip.reserve(7 * nf);
@@ -143,7 +141,7 @@ void factor_system(const TriTopology& t, const CurvatureShape& shape, const std:
 // Components without any alignment: smallest eigenvector by inverse iteration (the other
 // components decouple in A, so masking keeps them untouched). Returns their number.
 int solve_free_components(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape,
-                          const FieldOptions& opt, const CancelToken* cancel, const FieldSolver& solver,
+                          const FieldOptions& opt, const CancelToken* cancel, const SparseCholesky& solver,
                           const std::vector<double>& lambda, const std::vector<Cplx>& target,
                           double mean_area, Eigen::VectorXcd& z, StageProgress& progress) {
   const int nf = static_cast<int>(lambda.size());
@@ -331,7 +329,7 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
   const bool constrained = constraints && !constraints->empty();
   if (constrained) apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
   std::vector<double> edge_w(3 * nf, 0.0);
-  FieldSolver solver;
+  SparseCholesky solver;
   factor_system(t, shape, lambda, mean_area, edge_w, solver);
   check_cancel(cancel, "field");
   progress(0.5);  // the factorisation is most of the solve

@@ -194,13 +194,11 @@ class Solver {
       if (opt_.w_fairness > 0) rhs.row(i) += opt_.w_fairness * fair_rhs_.row(v);
       if (use_boundary_ && is_boundary_[v]) rhs.row(i) += wb * B_.row(v);
     }
-    MatX3 sol = solve3(rhs);
-    if (!sol.allFinite())
+    MatX3 sol = cholesky_.solve(rhs);  // the three coordinates in one call
+    if (sol.rows() != num_free_ || !sol.allFinite())
       throw SolverError("planarize: the global step produced non-finite positions");
     return sol;
   }
-
-  MatX3 solve3(const MatX3& b) const { return cholesky_.solve(b); }
 
   MatX3 free_positions() const {
     MatX3 x(num_free_, 3);
