@@ -594,7 +594,6 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
   int flips = count_wedge_flips(L, wv, nf);
   if (!(opt.stiffening && flips > 0 && nx > 0)) return;
   std::vector<double>& w = P.weights();
-  int stale = 0;
   for (int it = 0; it < opt.stiffening_iterations && flips > 0; ++it) {
     for (int f = 0; f < nf; ++f) {
       double s1, s2;
@@ -608,11 +607,10 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
     std::vector<Vec2> wv2 = P.wedge_values(x2, y);
     const int f2 = count_wedge_flips(L, wv2, nf);
     rep.stiffening_iterations = it + 1;
-    if (f2 < flips) {
-      x = x2, wv = std::move(wv2), flips = f2, stale = 0;
-    } else if (++stale >= 2) {
-      break;  // the remaining flips sit at pinned singularities: weights do not move them
-    }
+    // A re-solve that removes no flip ends it: the remaining flips sit at pinned singularities,
+    // and on the shared meshes a second try never removed one (it costs a factorisation).
+    if (!(f2 < flips)) break;
+    x = x2, wv = std::move(wv2), flips = f2;
     check_cancel(cancel, "param");
     progress(0.8, 0.95, double(it + 1) / opt.stiffening_iterations);
   }
