@@ -65,10 +65,15 @@ Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>
     const auto& bary = bary_by_count[count];
     const double area = std::sqrt(t.squared_area());
     const double w = area / bary.size();
-    for (const auto& b : bary) {
+    // A triangle's first sample asks the tree's own hint search; the next ones start from the
+    // previous sample's closest point, a tight bound that prunes most of the traversal.
+    Tree::Point_and_primitive_id hint;
+    for (size_t k = 0; k < bary.size(); ++k) {
+      const Vec3& b = bary[k];
       const Point q(b[0] * t[0].x() + b[1] * t[1].x() + b[2] * t[2].x(), b[0] * t[0].y() + b[1] * t[1].y() + b[2] * t[2].y(),
                     b[0] * t[0].z() + b[1] * t[1].z() + b[2] * t[2].z());
-      const double d2 = tree.squared_distance(q), d = std::sqrt(d2);
+      hint = k == 0 ? tree.closest_point_and_primitive(q) : tree.closest_point_and_primitive(q, hint);
+      const double d2 = CGAL::squared_distance(q, hint.first), d = std::sqrt(d2);
       wsum += w;
       dsum += w * d;
       d2sum += w * d2;
