@@ -332,11 +332,11 @@ int cmd_measure(const Args& a) {
 }
 
 // The feature curves the features stage follows (creases by --feature-angle unless
-// --detect-features false, and the --feature-edges and --feature-polylines given), as OBJ
-// polylines in model units: one `l` per chain. Detection here has no cell size, so it skips the
+// --detect-features false, and the --feature-edges and --feature-polylines given); `mapped`
+// receives how many polylines were mapped. Detection here has no cell size, so it skips the
 // stage's "creases denser than the cells" check.
-void write_feature_chains(const std::string& path, const PipelineOptions& opt, const ValidatedMesh& v,
-                          const TriMesh& unit, const Normalization& norm) {
+FeatureCurves analysis_features(const PipelineOptions& opt, const ValidatedMesh& v, const TriMesh& unit,
+                                const Normalization& norm, size_t* mapped_count) {
   FeatureOptions fo = opt.features;
   fo.edges = map_input_edges(unit, v.topology, v.source_vertex, v.welded_onto, opt.features.edges);
   std::vector<std::vector<Vec3>> lines = opt.feature_polylines;
@@ -344,7 +344,13 @@ void write_feature_chains(const std::string& path, const PipelineOptions& opt, c
     for (auto& p : line) p = norm.to_unit(p);
   const MappedPolylines mapped = map_feature_polylines(unit, v.topology, lines);
   fo.edges.insert(fo.edges.end(), mapped.edges.begin(), mapped.edges.end());
-  const FeatureCurves fc = detect_feature_curves(unit, v.topology, fo);
+  *mapped_count = mapped.chains.size();
+  return detect_feature_curves(unit, v.topology, fo);
+}
+
+// The feature curves as OBJ polylines in model units: one `l` per chain.
+void write_feature_chains(const std::string& path, const FeatureCurves& fc, size_t mapped_count,
+                          const ValidatedMesh& v) {
   std::vector<std::vector<Vec3>> chains;
   for (const auto& chain : fc.chains) {
     chains.emplace_back();
@@ -352,7 +358,7 @@ void write_feature_chains(const std::string& path, const PipelineOptions& opt, c
   }
   write_polylines_obj(path, chains);
   std::printf("features: %d edges in %zu chains (%d detected, %d given; %zu polylines mapped), %d corners -> %s\n",
-              fc.num_feature_edges, fc.chains.size(), fc.num_detected, fc.num_given, mapped.chains.size(),
+              fc.num_feature_edges, fc.chains.size(), fc.num_detected, fc.num_given, mapped_count,
               fc.num_corners, path.c_str());
 }
 
@@ -365,8 +371,12 @@ int cmd_analyze(const Args& a) {
   ValidatedMesh v;
   Normalization norm;
   TriMesh unit = read_unit_mesh(a.positional[0], v, norm);
-  auto c = compute_curvature(unit, v.topology, opt.curvature);
-  auto metric = compute_metric(unit, v.topology, c, opt.metric);
+  // Classes and metric as the pipeline computes them: per side of every crease.
+  size_t mapped_count = 0;
+  const FeatureCurves fc = analysis_features(opt, v, unit, norm, &mapped_count);
+  const std::vector<uint8_t>* creases = fc.empty() ? nullptr : &fc.is_feature_edge;
+  auto c = compute_curvature(unit, v.topology, opt.curvature, nullptr, creases);
+  auto metric = compute_metric(unit, v.topology, c, opt.metric, creases);
   FaceAttributes attr;
   attr.color = class_colors(c);
   write_mesh(out, to_poly_mesh(v.mesh), attr);
@@ -378,7 +388,7 @@ int cmd_analyze(const Args& a) {
     }
     write_lines_obj(a.get("directions"), segs);
   }
-  if (a.has("features_out")) write_feature_chains(a.get("features_out"), opt, v, unit, norm);
+  if (a.has("features_out")) write_feature_chains(a.get("features_out"), fc, mapped_count, v);
   int count[4] = {0, 0, 0, 0}, curved = 0;
   for (size_t f = 0; f < c.face_class.size(); ++f) {
     count[int(c.face_class[f])]++;

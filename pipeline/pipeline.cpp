@@ -159,7 +159,9 @@ ComponentOutput remesh_dupin(const TriMesh& m, const TriTopology& t, const Pipel
   auto curvature = stage("curvature", [&] {
     return compute_curvature(m, t, opt.curvature, cancel, features.empty() ? nullptr : &features.is_feature_edge);
   });
-  auto metric = stage("metric", [&] { return compute_metric(m, t, curvature, opt.metric); });
+  auto metric = stage("metric", [&] {
+    return compute_metric(m, t, curvature, opt.metric, features.empty() ? nullptr : &features.is_feature_edge);
+  });
   auto shape = stage("curvature_shape", [&] { return compute_curvature_shape(m, t, metric); });
   const ProgressCallback& progress = stage.progress();
   const FieldOptions field_opt = field_options(opt, t);

@@ -120,10 +120,18 @@ int face_log_metrics(const TriMesh& m, const CurvatureResult& c, const F& f_of, 
 // Planar faces: harmonic interpolation over the dual graph of (a) the log-metric and (b) the
 // guide's line tensor d dᵀ, both as ambient 3×3 tensors so that neighbouring face frames need
 // no explicit transport; Dirichlet data from the non-planar faces. A planar region touching
-// no non-planar face keeps the identity metric.
+// no non-planar face keeps the identity metric. Crease edges (`feature_edge`, may be null) join
+// nothing: a flat panel beside a crease is not stretched by the curvature across it.
 void fill_planar_faces(const TriTopology& t, const CurvatureResult& c, const std::vector<FaceFrame>& frame,
-                       int n_planar, std::vector<Eigen::Matrix2d>& logt, std::vector<Eigen::Vector2d>& dir2) {
+                       int n_planar, const std::vector<uint8_t>* feature_edge, std::vector<Eigen::Matrix2d>& logt,
+                       std::vector<Eigen::Vector2d>& dir2) {
   const int nf = static_cast<int>(frame.size());
+  // The face across half-edge h, or −1 across the boundary and creases.
+  auto across = [&](int h) {
+    const int o = t.opposite[h];
+    if (o < 0 || (feature_edge && (*feature_edge)[t.edge_of[h]])) return -1;
+    return face_of(o);
+  };
   std::vector<int> idx(nf, -1);
   std::vector<int> planar;
   planar.reserve(n_planar);
@@ -146,9 +154,8 @@ void fill_planar_faces(const TriTopology& t, const CurvatureResult& c, const std
       const int f = planar[stack.back()];
       stack.pop_back();
       for (int i = 0; i < 3; ++i) {
-        const int o = t.opposite[3 * f + i];
-        if (o < 0) continue;
-        const int g = face_of(o);
+        const int g = across(3 * f + i);
+        if (g < 0) continue;
         if (idx[g] < 0) {
           touches[id] = 1;
         } else if (comp[idx[g]] < 0) {
@@ -179,9 +186,8 @@ void fill_planar_faces(const TriTopology& t, const CurvatureResult& c, const std
     const int f = planar[s];
     double diag = 0;
     for (int i = 0; i < 3; ++i) {
-      const int o = t.opposite[3 * f + i];
-      if (o < 0) continue;
-      const int g = face_of(o);
+      const int g = across(3 * f + i);
+      if (g < 0) continue;
       diag += 1;
       if (idx[g] >= 0) {
         trip.emplace_back(r, unk[idx[g]], -1.0);
@@ -256,7 +262,7 @@ void finish_faces(const CurvatureResult& c, const MetricOptions& opt,
 }  // namespace
 
 MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const CurvatureResult& c,
-                            const MetricOptions& opt) {
+                            const MetricOptions& opt, const std::vector<uint8_t>* feature_edge) {
   const int nf = m.num_faces();
   if (static_cast<int>(c.k_min.size()) != nf || static_cast<int>(c.face_class.size()) != nf)
     throw InvalidInput("metric: curvature result has " + std::to_string(c.k_min.size()) +
@@ -281,7 +287,7 @@ MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const Curvat
   std::vector<Eigen::Matrix2d> logt(nf, Eigen::Matrix2d::Zero());
   std::vector<Eigen::Vector2d> dir2(nf);
   const int n_planar = face_log_metrics(m, c, f_of, res, logt, dir2);
-  if (n_planar > 0) fill_planar_faces(t, c, res.frame, n_planar, logt, dir2);
+  if (n_planar > 0) fill_planar_faces(t, c, res.frame, n_planar, feature_edge, logt, dir2);
   finish_faces(c, opt, logt, dir2, res);
   return res;
 }

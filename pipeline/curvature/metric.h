@@ -84,8 +84,10 @@ struct CurvatureShape {
   std::vector<double> angle_defect;        //!< #V 2π − Σ q-angles (π − Σ at boundary vertices)
 };
 
+//! `feature_edge` (#E, may be null): crease edges, across which planar faces take no metric
+//! or direction from their neighbours.
 MetricResult compute_metric(const TriMesh& m, const TriTopology& t, const CurvatureResult& c,
-                            const MetricOptions& opt = {});
+                            const MetricOptions& opt = {}, const std::vector<uint8_t>* feature_edge = nullptr);
 
 CurvatureShape compute_curvature_shape(const TriMesh& m, const TriTopology& t,
                                        const MetricResult& metric);
