@@ -364,6 +364,7 @@ ComponentOptions component_options(const PipelineOptions& opt, const Normalizati
     const VariantChoices variant = variant_choices(opt.variant);
     co.param.lattice_offset_a = variant.lattice_offset_a;
     co.param.lattice_offset_b = variant.lattice_offset_b;
+    co.param.rounding_flip = variant.rounding_flip;
   }
   return co;
 }
@@ -555,7 +556,7 @@ VariantChoices variant_choices(int variant) {
   constexpr double kG = 1.32471795724474602596, kPhi = 1.61803398874989484820;
   auto frac = [](double x) { return x - std::floor(x); };
   const double n = variant;
-  return {frac(n / kG), frac(n / (kG * kG)), 60 * frac(n / kPhi)};
+  return {frac(n / kG), frac(n / (kG * kG)), 60 * frac(n / kPhi), (variant - 1) % kRoundingChoices};
 }
 
 void validate_options(const PipelineOptions& o) {

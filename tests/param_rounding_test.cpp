@@ -84,3 +84,17 @@ TEST(GreedyRound, CoupledSystemUpdatesTheOthers) {
   EXPECT_EQ(steps, 0);
   EXPECT_EQ(z, (std::vector<long long>{0, 0}));
 }
+
+TEST(GreedyRound, FirstFlipTakesTheOtherSideOfTheMostAmbiguousUnknown) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(3, 3) * 2;
+  Eigen::VectorXd r(3);
+  r << 2.4, -5.2, 0.9;  // y* = (1.2, −2.6, 0.45): by nearness to a half-integer 2, 1, 0
+  int steps = 0;
+  // The nearest (y2 = 0.45, plainly 0) goes to 1; the others round as before.
+  EXPECT_EQ(greedy_round(S, r, -1, &steps, {}, 0), (std::vector<long long>{1, -3, 1}));
+  EXPECT_EQ(steps, 3);
+  // The second (y1 = −2.6, plainly −3) goes to −2; the index wraps around the unknowns.
+  EXPECT_EQ(greedy_round(S, r, -1, &steps, {}, 1), (std::vector<long long>{1, -2, 0}));
+  EXPECT_EQ(greedy_round(S, r, -1, &steps, {}, 4), (std::vector<long long>{1, -2, 0}));
+  EXPECT_EQ(greedy_round(S, r, -1, &steps, {}, 2), (std::vector<long long>{2, -3, 0}));
+}

@@ -1,6 +1,7 @@
 // Layout alternatives (PipelineOptions::variant): on a flat plate, whose lattice translation and
-// field direction the method leaves free, each seed gives its own layout, the same seed the same
-// one, variant 0 the plain run; every layout is as flat and as hexagonal as the plain one.
+// field direction the method leaves free, and on a closed curved surface, where only the integer
+// rounding is free, each seed gives its own layout, the same seed the same one, variant 0 the
+// plain run; every layout is as flat and as hexagonal as the plain one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,6 +49,7 @@ TEST(PipelineVariants, ChoicesAreZeroForVariantZeroAndSpreadOtherwise) {
   EXPECT_EQ(zero.lattice_offset_a, 0);
   EXPECT_EQ(zero.lattice_offset_b, 0);
   EXPECT_EQ(zero.rotation_deg, 0);
+  EXPECT_EQ(zero.rounding_flip, -1);
   for (int n : {1, 2, 3, 7, kMaxVariantSeed}) {
     const VariantChoices c = variant_choices(n);
     EXPECT_GE(c.lattice_offset_a, 0);
@@ -56,6 +58,8 @@ TEST(PipelineVariants, ChoicesAreZeroForVariantZeroAndSpreadOtherwise) {
     EXPECT_LT(c.lattice_offset_b, 1);
     EXPECT_GE(c.rotation_deg, 0);
     EXPECT_LT(c.rotation_deg, 60);
+    EXPECT_GE(c.rounding_flip, 0);
+    EXPECT_LT(c.rounding_flip, kRoundingChoices);
   }
   // Neighbouring seeds are far apart (a low-discrepancy sequence, not a slow drift).
   const VariantChoices one = variant_choices(1), two = variant_choices(2);
@@ -105,6 +109,31 @@ TEST(PipelineVariants, OffsetAndTurnEachMoveTheCells) {
   PipelineOptions oriented_turned = oriented;
   oriented_turned.field.free_rotation_deg = 30;
   EXPECT_TRUE(same_mesh(run_pipeline(plate(), oriented).mesh, run_pipeline(plate(), oriented_turned).mesh));
+}
+
+// On a closed curved surface its 12 singularities pin the lattice (no translation is free) and
+// the curvature aligns every face (no turn is free): the seeds differ by the integer rounding,
+// one unknown taken the other way, with the same singularities and as flat as the plain layout.
+TEST(PipelineVariants, SeedsDifferWhereSingularitiesPinTheLattice) {
+  const PolyMesh ellipsoid = to_poly_mesh(generate_shape("ellipsoid", GeneratorOptions{}));
+  auto run_seed = [&](int seed) {
+    PipelineOptions opt;
+    opt.variant = seed;
+    return run_pipeline(ellipsoid, opt);
+  };
+  const PipelineResult plain = run_seed(0), v1 = run_seed(1), v2 = run_seed(2), v1_again = run_seed(1);
+  ASSERT_GT(plain.num_singularities, 0);
+  EXPECT_FALSE(same_mesh(v1.mesh, plain.mesh));
+  EXPECT_FALSE(same_mesh(v2.mesh, plain.mesh));
+  EXPECT_FALSE(same_mesh(v1.mesh, v2.mesh));
+  EXPECT_TRUE(same_mesh(v1.mesh, v1_again.mesh)) << "the same seed gives the same layout";
+  const int hex = faces_of_degree(plain, 6);
+  for (const PipelineResult* r : {&v1, &v2}) {
+    EXPECT_EQ(r->num_singularities, plain.num_singularities);
+    EXPECT_EQ(r->flatness.faces_above, 0);
+    EXPECT_TRUE(r->statistics.structure.manifold);
+    EXPECT_NEAR(faces_of_degree(*r, 6), hex, 0.05 * hex);
+  }
 }
 
 TEST(PipelineVariants, SeedOutsideItsRangeNamesTheParameter) {

@@ -136,19 +136,20 @@ TEST_F(VariantsServer, AProgressStreamEndsWithTheVariants) {
   EXPECT_EQ(j["variants"][1]["seed"], 1);
 }
 
-// Where nothing is left to vary (a curved roof: its singularities pin the lattice, its curvature
-// the direction) the repeated layout is named, not returned silently; the plate's differ.
+// Where nothing is left to vary the repeated layout is named, not returned silently; the plate's
+// differ. The monkey saddle's one singularity pins the lattice and its curvature the direction,
+// and seeds 1 and 2 round its few integer unknowns alike.
 TEST_F(VariantsServer, ARepeatedLayoutIsNamedInTheWarnings) {
   auto has = [](const json& warnings, const std::string& text) {
     for (const auto& w : warnings)
       if (w.get<std::string>().find(text) != std::string::npos) return true;
     return false;
   };
-  auto [status, roof] = remesh({{"variants", 2}}, "application/json", "roof");
-  ASSERT_EQ(status, 200) << roof.dump().substr(0, 300);
-  ASSERT_EQ(roof["variants"][1]["mesh"], roof["variants"][0]["mesh"]) << "the roof was expected to repeat";
-  EXPECT_TRUE(has(roof["variants"][1]["warnings"], "seed 1 gives the same layout as seed 0"));
-  EXPECT_TRUE(has(roof["warnings"], "repeat an earlier layout"));
+  auto [status, saddle] = remesh({{"variants", 2}, {"variant_seed", 1}}, "application/json", "monkey_saddle");
+  ASSERT_EQ(status, 200) << saddle.dump().substr(0, 300);
+  ASSERT_EQ(saddle["variants"][1]["mesh"], saddle["variants"][0]["mesh"]) << "the saddle was expected to repeat";
+  EXPECT_TRUE(has(saddle["variants"][1]["warnings"], "seed 2 gives the same layout as seed 1"));
+  EXPECT_TRUE(has(saddle["warnings"], "repeat an earlier layout"));
   auto [plate_status, plate] = remesh({{"variants", 3}});
   ASSERT_EQ(plate_status, 200);
   EXPECT_FALSE(has(plate["warnings"], "repeat an earlier layout"));

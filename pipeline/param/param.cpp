@@ -553,8 +553,9 @@ std::vector<Vec2> lattice_shift(const TriMesh& m, const CutLayout& L, const std:
 
 // The integer unknowns: the relaxed optimum (for the report) and the greedy MIQ rounding of the
 // Schur-reduced system.
-Eigen::VectorXd round_integers(Problem& P, int ny, const ParamOptions& opt, const CancelToken* cancel,
-                               StageProgress& progress, ParamReport& rep) {
+// `pinned_by_singularities`: the rounding alternative applies (ParamOptions::rounding_flip).
+Eigen::VectorXd round_integers(Problem& P, int ny, bool pinned_by_singularities, const ParamOptions& opt,
+                               const CancelToken* cancel, StageProgress& progress, ParamReport& rep) {
   check_cancel(cancel, "param");
   Eigen::MatrixXd S;
   Eigen::VectorXd r;
@@ -567,7 +568,8 @@ Eigen::VectorXd round_integers(Problem& P, int ny, const ParamOptions& opt, cons
     rep.energy_relaxed = P.energy(P.wedge_values(P.solve_x(y_relaxed), y_relaxed));
     int steps = 0;
     const std::vector<long long> yi =
-        greedy_round(S, r, opt.max_rounding_steps, &steps, [&](double f) { progress(0.4, 0.8, f); });
+        greedy_round(S, r, opt.max_rounding_steps, &steps, [&](double f) { progress(0.4, 0.8, f); },
+                     pinned_by_singularities ? opt.rounding_flip : -1);
     for (int i = 0; i < ny; ++i) y[i] = double(yi[i]);
     rep.rounding_iterations = steps;
   }
@@ -888,7 +890,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   P.factorize();
   if (!size.empty()) fit_size_targets(P, t, size, cancel);
   progress(0.25);
-  const Eigen::VectorXd y = round_integers(P, ny, opt, cancel, progress, res.report);
+  const Eigen::VectorXd y = round_integers(P, ny, nS > 0, opt, cancel, progress, res.report);
   check_cancel(cancel, "param");
   Eigen::VectorXd x = P.solve_x(y);
   std::vector<Vec2> wv = P.wedge_values(x, y);

@@ -78,6 +78,12 @@ struct ParamOptions {
   //! are the nearest ones to the moved lattice. A layout alternative's free choice
   //! (PipelineOptions::variant); (0, 0) = the gauge's own.
   double lattice_offset_a = 0, lattice_offset_b = 0;
+  //! Where singular vertices pin the lattice (no offset is free): ≥ 0 rounds one integer unknown
+  //! the other way before the greedy rounding, the rounding_flip-th nearest a half-integer (mod
+  //! their number), which moves a singularity or a cut's translation by one lattice step and the
+  //! cells around it with it. A layout alternative's choice (PipelineOptions::variant); −1 = the
+  //! plain greedy rounding.
+  int rounding_flip = -1;
 };
 
 //! Valid values of ParamOptions (core/option_range.h), all set by code: the request's hex_size and
@@ -93,6 +99,7 @@ inline constexpr OptionRange<ParamOptions> kParamOptionRanges[] = {
     {"min_hex_size", &ParamOptions::min_hex_size, Range::at_least(0), OptionUse::Internal},
     {"lattice_offset_a", &ParamOptions::lattice_offset_a, Range::half_open(0, 1), OptionUse::Internal},
     {"lattice_offset_b", &ParamOptions::lattice_offset_b, Range::half_open(0, 1), OptionUse::Internal},
+    {"rounding_flip", &ParamOptions::rounding_flip, Range::at_least(-1), OptionUse::Internal},
 };
 template <>
 constexpr std::span<const OptionRange<ParamOptions>> option_ranges<ParamOptions>() {

@@ -134,7 +134,7 @@ void IntegerSpace::finalize() {
 
 std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
                                     int max_steps, int* steps,
-                                    const std::function<void(double)>& done_fraction) {
+                                    const std::function<void(double)>& done_fraction, int first_flip) {
   const int n = static_cast<int>(r.size());
   std::vector<long long> out(n, 0);
   if (steps) *steps = 0;
@@ -148,7 +148,32 @@ std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::Vecto
   Eigen::VectorXd y = ldlt.solve(r);
   std::vector<uint8_t> fixed(n, 0);
   int taken = 0;
-  for (int left = n; left > 0; --left) {
+  // y_i := v and the others their exact optimum given it (rank-one update of S⁻¹).
+  auto fix = [&](int i, double v) {
+    const double cii = C(i, i);
+    if (cii > 1e-300) {
+      const Eigen::VectorXd col = C.col(i);
+      y += col * ((v - y[i]) / cii);
+      C.noalias() -= col * (col.transpose() / cii);
+    }
+    y[i] = v;
+    fixed[i] = 1;
+    ++taken;
+    if (done_fraction) done_fraction(double(taken) / n);
+  };
+  if (first_flip >= 0) {
+    // Unknowns by how near a half-integer their relaxed value is (ties by index): for the first
+    // ones both roundings cost about the same energy. The chosen one takes the integer on the
+    // other side of its relaxed value from where the plain rounding puts it.
+    const std::vector<long long> plain = greedy_round(S, r, max_steps, nullptr, {}, -1);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    auto ambiguity = [&](int i) { return std::abs(y[i] - std::floor(y[i]) - 0.5); };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return ambiguity(a) < ambiguity(b); });
+    const int i = order[first_flip % n];
+    fix(i, double(plain[i]) + (y[i] > double(plain[i]) ? 1.0 : -1.0));
+  }
+  while (taken < n) {
     if (max_steps >= 0 && taken >= max_steps) break;
     int best = -1;
     double best_d = 2;
@@ -157,17 +182,7 @@ std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::Vecto
       const double d = std::abs(y[i] - std::round(y[i]));
       if (d < best_d) best_d = d, best = i;
     }
-    const double v = std::round(y[best]);
-    const double cii = C(best, best);
-    if (cii > 1e-300) {
-      const Eigen::VectorXd col = C.col(best);
-      y += col * ((v - y[best]) / cii);
-      C.noalias() -= col * (col.transpose() / cii);
-    }
-    y[best] = v;
-    fixed[best] = 1;
-    ++taken;
-    if (done_fraction) done_fraction(double(taken) / n);
+    fix(best, std::round(y[best]));
   }
   for (int i = 0; i < n; ++i) out[i] = static_cast<long long>(std::llround(y[i]));
   if (steps) *steps = taken;

@@ -36,8 +36,11 @@ class IntegerSpace {
 //! integer and updates the others exactly (rank-one update of S⁻¹). After `max_steps` single
 //! steps (−1: no cap) the rest is rounded at once. Returns integer values; *steps = #steps taken.
 //! `done_fraction` (may be empty) hears the fraction of the variables fixed after each step.
+//! `first_flip` ≥ 0 (a layout alternative): before the greedy steps, the unknown whose relaxed
+//! value is the first_flip-th nearest a half-integer (mod n) is fixed at the integer on the other
+//! side of that value from where the plain rounding puts it, so the result always differs.
 std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
                                     int max_steps, int* steps,
-                                    const std::function<void(double)>& done_fraction = {});
+                                    const std::function<void(double)>& done_fraction = {}, int first_flip = -1);
 
 }  // namespace dupin::param_detail
