@@ -277,7 +277,7 @@ const std::vector<Entry>& entries() {
                  [](PipelineOptions& o, const nlohmann::json& v) { o.planarize.fixed_vertices = v.get<std::vector<int>>(); }});
     t.push_back(number(&P::extract, &ExtractOptions::sliver_fraction, "boundary cells smaller than this fraction of a full cell are merged into a neighbour"));
     t.push_back({{"extract_overlay", "string", {}, 0, 0, false, false, {"arrangement", "clipping"},
-                  "extraction overlay: arrangement = CGAL Arrangement_2 per triangle (paper); clipping = same faces by exact clipping, faster"},
+                  "extraction overlay: clipping = exact clipping of each triangle by the cells near it (default); arrangement = CGAL Arrangement_2 per triangle (the paper's way): the same faces, 4-6x slower"},
                  [](const PipelineOptions& o) {
                    return nlohmann::json(o.extract.overlay == ExtractOverlay::Clipping ? "clipping" : "arrangement");
                  },

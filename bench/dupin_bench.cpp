@@ -131,11 +131,12 @@ void run_stage_row(const Input& in) {
       ParamOptions po = opt.param;
       po.target_faces = std::max(1, int(std::lround(0.4 * m.num_faces())));
       auto param = timed(ms_p, [&] { return compute_seamless_param(m, t, metric, shape, field, po); });
-      auto hex = timed(ms_e, [&] { return extract_hex_mesh(m, t, c, param, opt.extract); });
-      ExtractOptions clip_opt = opt.extract;  // the same faces by exact clipping, for comparison
+      ExtractOptions clip_opt = opt.extract, arrangement_opt = opt.extract;  // the same faces both ways
       clip_opt.overlay = ExtractOverlay::Clipping;
+      arrangement_opt.overlay = ExtractOverlay::Arrangement;
       double ms_ec;
-      timed(ms_ec, [&] { return extract_hex_mesh(m, t, c, param, clip_opt); });
+      auto hex = timed(ms_ec, [&] { return extract_hex_mesh(m, t, c, param, clip_opt); });
+      timed(ms_e, [&] { return extract_hex_mesh(m, t, c, param, arrangement_opt); });
       auto shaped = timed(ms_r, [&] { return reshape_hexes(m, hex, c, metric, opt.reshape); });
       auto plane = timed(ms_pl, [&] { return planarize(shaped.mesh, m, opt.planarize); });
       PlanarizeOptions qo = opt.planarize;

@@ -457,8 +457,8 @@ TEST(ExtractHex, FoldedParametrizationsGiveManifoldMeshes) {
   EXPECT_GT(with_thin_cells, 3);
 }
 
-TEST(ExtractHex, DefaultOverlayIsTheArrangement) {
-  EXPECT_EQ(ExtractOptions{}.overlay, ExtractOverlay::Arrangement);
+TEST(ExtractHex, DefaultOverlayIsTheClipper) {
+  EXPECT_EQ(ExtractOptions{}.overlay, ExtractOverlay::Clipping);
 }
 
 TEST(ExtractHex, ArrangementAndClippingAgree) {

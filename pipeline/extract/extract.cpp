@@ -1,10 +1,10 @@
 // Stage 6: exact hex extraction (paper §6 "Hex-Mesh Generation", docs/method.md "Extraction").
 //
-// Overlay: every triangle's (a, b) image with the hexagonal tiling. By default the paper's CGAL
-// Arrangement_2 over an exact kernel (arrangement.cpp), whose faces inside the triangle are the
-// (triangle ∩ cell) pieces. The exact clipper (clip.h) computes the same faces without an
-// arrangement (ExtractOverlay::Clipping, ~10x faster; tests check both agree): each triangle is
-// clipped against the six bisector half-planes of every cell near it.
+// Overlay: every triangle's (a, b) image with the hexagonal tiling. By default the exact clipper
+// (clip.h): each triangle is clipped against the six bisector half-planes of every cell near it,
+// giving the (triangle ∩ cell) pieces. ExtractOverlay::Arrangement computes the same faces the
+// paper's way, as a CGAL Arrangement_2 over an exact kernel (arrangement.cpp), 4–6× slower;
+// tests check both agree.
 //
 // Either way every polygon vertex gets a symbolic, chart-independent key, so crossings seen
 // from the two sides of an edge (also across cuts) coincide (pieces.cpp). Stitching: pieces of

@@ -57,7 +57,7 @@ class Options:
     planarize_method: Optional[str] = None   # "plane" | "quad_runs"
     fixed_vertices: Optional[List[int]] = None
     sliver_fraction: Optional[float] = None  # merge boundary cells below this fraction of a cell (0.05)
-    extract_overlay: Optional[str] = None    # "arrangement" (CGAL Arrangement_2) | "clipping" (faster)
+    extract_overlay: Optional[str] = None    # "clipping" (default) | "arrangement" (CGAL Arrangement_2, slower)
     weld_tolerance: Optional[float] = None
     max_faces: Optional[int] = None
     timeout_s: Optional[float] = None        # per-request deadline (server caps it)
