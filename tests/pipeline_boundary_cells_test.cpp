@@ -1,8 +1,13 @@
 // Boundary-cell statistics of whole remeshes of flat shapes with boundaries (a disk, an annulus):
 // the count is the faces with a boundary edge, every fraction is positive, the quantiles are in
-// order, and the shapes are no more than the cells.
+// order, and the shapes are no more than the cells; and a rim that bends within a cell keeps its
+// corners on the output's boundary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <set>
 
 #include "generate/generators.h"
@@ -105,4 +110,70 @@ TEST(PipelineBoundaryCells, AlignedPlateHasRowsOfAlikeCellsAlongItsSides) {
   ASSERT_GT(short_side.size(), 10u);
   for (double a : long_side) EXPECT_NEAR(a, 1.0, 0.1);
   for (double a : short_side) EXPECT_TRUE(std::abs(a - 0.5) < 0.1 || std::abs(a - 1.0) < 0.1) << a;
+}
+
+namespace {
+
+// A flat regular polygon with `sides` corners (radius 1), each sector (centre, corner, next
+// corner) split into n² triangles: its rim is straight between the corners.
+TriMesh flat_polygon(int sides, int n) {
+  TriMesh m;
+  std::map<std::array<long, 2>, int> index;  // welds the sectors' shared points
+  auto vertex = [&](const Vec3& p) {
+    const std::array<long, 2> key{std::lround(p.x() * 1e9), std::lround(p.y() * 1e9)};
+    auto [it, added] = index.emplace(key, int(m.V.size()));
+    if (added) m.V.push_back(p);
+    return it->second;
+  };
+  auto corner = [&](int k) {
+    const double t = 2 * M_PI * k / sides;
+    return Vec3(std::cos(t), std::sin(t), 0);
+  };
+  for (int s = 0; s < sides; ++s) {
+    const Vec3 a = corner(s), b = corner(s + 1);
+    auto at = [&](int i, int j) { return vertex((double(i) * a + double(j) * b) / n); };  // i + j ≤ n
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; i + j < n; ++j) {
+        m.F.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+        if (i + j + 2 <= n) m.F.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  return m;
+}
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + s * ab)).norm();
+}
+
+}  // namespace
+
+// A nonagon's corners turn by 40°; with the corner angle raised to 60° the corner rule lets them
+// go, and a boundary cell whose stretch of the rim holds one cuts it off with its chord: all nine
+// by 0.021–0.030 of the radius at 0.25 cells without the rim-bend rule. The rule keeps the
+// farthest rim vertex of a stretch that its chord passes farther than 12 % of its length from;
+// the corners it leaves lie near one end of a long chord.
+TEST(PipelineBoundaryCells, ARimThatBendsWithinACellKeepsItsCorner) {
+  const int sides = 9;
+  const TriMesh in = flat_polygon(sides, 24);
+  PipelineOptions opt;
+  opt.hex_size = 0.25;
+  opt.extract.boundary_corner_angle_deg = 60;
+  const PipelineResult r = run_pipeline(to_poly_mesh(in), opt);
+  std::set<std::pair<int, int>> directed;
+  for (const auto& f : r.mesh.F)
+    for (size_t i = 0; i < f.size(); ++i) directed.insert({f[i], f[(i + 1) % f.size()]});
+  int on_boundary = 0;
+  double worst = 0;
+  for (int k = 0; k < sides; ++k) {
+    const Vec3 c(std::cos(2 * M_PI * k / sides), std::sin(2 * M_PI * k / sides), 0);
+    double nearest = 1e30;
+    for (auto [a, b] : directed)
+      if (!directed.count({b, a})) nearest = std::min(nearest, distance_to_segment(c, r.mesh.V[a], r.mesh.V[b]));
+    on_boundary += nearest < 1e-6;
+    worst = std::max(worst, nearest);
+  }
+  EXPECT_GE(on_boundary, 2 * sides / 3);
+  EXPECT_LT(worst, 0.025);
 }

@@ -115,8 +115,54 @@ void trace_loops(Overlay& ov) {
   }
 }
 
-// Which points survive: ≥ 3 cells meet (≥ 2 on the input boundary), or a boundary corner
-// turning by more than the corner angle (bnext / bprev: the boundary neighbours of a vertex).
+// A chord is allowed to cut a bending rim short by this fraction of its length (the sagitta of
+// a 54° arc): beyond it the rim's farthest vertex stays. At 0.05 it kept nearly straight rim
+// vertices that the paper's planarity measure scores badly (gitter: max 0.0061 → 0.13 %).
+constexpr double kRimSagitta = 0.12;
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + s * ab)).norm();
+}
+
+// Douglas–Peucker along each cell's stretch of the input boundary: where the output edge between
+// two kept points would pass farther than kRimSagitta of its length from an input boundary vertex
+// between them, the farthest such vertex is kept too, until none is. A rim that bends within a
+// cell by less than the corner angle at every vertex can still bend a lot over the cell.
+void keep_rim_bends(Overlay& ov) {
+  auto point_at = [&](const std::vector<int>& loop, int k) { return ov.seg_point[loop[k]]; };
+  std::vector<int> kept;
+  for (const std::vector<int>& loop : ov.loops) {
+    const int n = static_cast<int>(loop.size());
+    for (bool changed = true; changed;) {
+      changed = false;
+      kept.clear();
+      for (int k = 0; k < n; ++k)
+        if (ov.keep[point_at(loop, k)]) kept.push_back(k);
+      if (kept.size() < 2) break;  // such cells keep their boundary points (collect_all_corners)
+      for (size_t i = 0; i < kept.size(); ++i) {
+        const int k0 = kept[i], k1 = kept[(i + 1) % kept.size()];
+        const Vec3& a = ov.points[point_at(loop, k0)].pos;
+        const Vec3& b = ov.points[point_at(loop, k1)].pos;
+        double farthest = kRimSagitta * (b - a).norm();
+        int far_point = -1;
+        for (int k = (k0 + 1) % n; k != k1; k = (k + 1) % n) {
+          const OverlayPoint& g = ov.points[point_at(loop, k)];
+          if (!g.boundary || g.kind != kCorner) continue;
+          const double d = distance_to_segment(g.pos, a, b);
+          if (d > farthest) farthest = d, far_point = point_at(loop, k);
+        }
+        if (far_point >= 0) ov.keep[far_point] = 1, changed = true;
+      }
+    }
+  }
+}
+
+// Which points survive: ≥ 3 cells meet (≥ 2 on the input boundary), a boundary corner turning
+// by more than the corner angle (bnext / bprev: the boundary neighbours of a vertex), or the
+// farthest point of a rim stretch that a chord would cut short (keep_rim_bends).
 void choose_kept_points(const TriMesh& m, double cos_corner, const std::vector<int>& bnext,
                         const std::vector<int>& bprev, Overlay& ov) {
   const int npt = static_cast<int>(ov.points.size());
@@ -150,6 +196,7 @@ void choose_kept_points(const TriMesh& m, double cos_corner, const std::vector<i
       ov.keep[p] = a.dot(b) < cos_corner;
     }
   }
+  keep_rim_bends(ov);
 }
 
 // corners[c]: the positions in loops[c] of kept points.
