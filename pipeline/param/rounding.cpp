@@ -132,24 +132,17 @@ void IntegerSpace::finalize() {
   }
 }
 
-std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
-                                    int max_steps, int* steps,
-                                    const std::function<void(double)>& done_fraction, int first_flip) {
-  const int n = static_cast<int>(r.size());
-  std::vector<long long> out(n, 0);
-  if (steps) *steps = 0;
-  if (n == 0) return out;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
-    throw SolverError("param: the reduced integer system is singular (" + std::to_string(n) +
-                      " integer unknowns)");
-  Eigen::MatrixXd C = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
-  C = 0.5 * (C + C.transpose());
-  Eigen::VectorXd y = ldlt.solve(r);
-  std::vector<uint8_t> fixed(n, 0);
+namespace {
+
+// Greedy rounding's state: S⁻¹ over the unknowns (C), their optimum given the fixed ones (y).
+struct GreedyState {
+  Eigen::MatrixXd C;
+  Eigen::VectorXd y;
+  std::vector<uint8_t> fixed;
   int taken = 0;
+
   // y_i := v and the others their exact optimum given it (rank-one update of S⁻¹).
-  auto fix = [&](int i, double v) {
+  void fix(int i, double v, const std::function<void(double)>& done_fraction) {
     const double cii = C(i, i);
     if (cii > 1e-300) {
       const Eigen::VectorXd col = C.col(i);
@@ -159,33 +152,60 @@ std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::Vecto
     y[i] = v;
     fixed[i] = 1;
     ++taken;
-    if (done_fraction) done_fraction(double(taken) / n);
-  };
+    if (done_fraction) done_fraction(double(taken) / double(y.size()));
+  }
+
+  // Fixes the unknown nearest an integer, one at a time, up to max_steps in all (−1: no cap);
+  // returns every value rounded.
+  std::vector<long long> round_rest(int max_steps, const std::function<void(double)>& done_fraction) {
+    const int n = static_cast<int>(y.size());
+    while (taken < n && !(max_steps >= 0 && taken >= max_steps)) {
+      int best = -1;
+      double best_d = 2;
+      for (int i = 0; i < n; ++i) {
+        if (fixed[i]) continue;
+        const double d = std::abs(y[i] - std::round(y[i]));
+        if (d < best_d) best_d = d, best = i;
+      }
+      fix(best, std::round(y[best]), done_fraction);
+    }
+    std::vector<long long> out(n);
+    for (int i = 0; i < n; ++i) out[i] = static_cast<long long>(std::llround(y[i]));
+    return out;
+  }
+};
+
+}  // namespace
+
+std::vector<long long> greedy_round(const Eigen::MatrixXd& S, const Eigen::VectorXd& r,
+                                    int max_steps, int* steps,
+                                    const std::function<void(double)>& done_fraction, int first_flip) {
+  const int n = static_cast<int>(r.size());
+  if (steps) *steps = 0;
+  if (n == 0) return {};
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
+    throw SolverError("param: the reduced integer system is singular (" + std::to_string(n) +
+                      " integer unknowns)");
+  GreedyState g;
+  g.C = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  g.C = 0.5 * (g.C + g.C.transpose());
+  g.y = ldlt.solve(r);
+  g.fixed.assign(n, 0);
   if (first_flip >= 0) {
     // Unknowns by how near a half-integer their relaxed value is (ties by index): for the first
     // ones both roundings cost about the same energy. The chosen one takes the integer on the
     // other side of its relaxed value from where the plain rounding puts it.
-    const std::vector<long long> plain = greedy_round(S, r, max_steps, nullptr, {}, -1);
+    const std::vector<long long> plain = GreedyState(g).round_rest(max_steps, {});
     std::vector<int> order(n);
     for (int i = 0; i < n; ++i) order[i] = i;
-    auto ambiguity = [&](int i) { return std::abs(y[i] - std::floor(y[i]) - 0.5); };
+    auto ambiguity = [&](int i) { return std::abs(g.y[i] - std::floor(g.y[i]) - 0.5); };
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return ambiguity(a) < ambiguity(b); });
     const int i = order[first_flip % n];
-    fix(i, double(plain[i]) + (y[i] > double(plain[i]) ? 1.0 : -1.0));
+    g.fix(i, double(plain[i]) + (g.y[i] > double(plain[i]) ? 1.0 : -1.0), done_fraction);
   }
-  while (taken < n) {
-    if (max_steps >= 0 && taken >= max_steps) break;
-    int best = -1;
-    double best_d = 2;
-    for (int i = 0; i < n; ++i) {
-      if (fixed[i]) continue;
-      const double d = std::abs(y[i] - std::round(y[i]));
-      if (d < best_d) best_d = d, best = i;
-    }
-    fix(best, std::round(y[best]));
-  }
-  for (int i = 0; i < n; ++i) out[i] = static_cast<long long>(std::llround(y[i]));
-  if (steps) *steps = taken;
+  std::vector<long long> out = g.round_rest(max_steps, done_fraction);
+  if (steps) *steps = g.taken;
   return out;
 }
 
