@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "core/geometry.h"
 #include "generate/generators.h"
 #include "pipeline.h"
 
@@ -141,12 +142,6 @@ TriMesh flat_polygon(int sides, int n) {
   return m;
 }
 
-double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + s * ab)).norm();
-}
-
 }  // namespace
 
 // A nonagon's corners turn by 40°; with the corner angle raised to 60° the corner rule lets them
@@ -170,7 +165,7 @@ TEST(PipelineBoundaryCells, ARimThatBendsWithinACellKeepsItsCorner) {
     const Vec3 c(std::cos(2 * M_PI * k / sides), std::sin(2 * M_PI * k / sides), 0);
     double nearest = 1e30;
     for (auto [a, b] : directed)
-      if (!directed.count({b, a})) nearest = std::min(nearest, distance_to_segment(c, r.mesh.V[a], r.mesh.V[b]));
+      if (!directed.count({b, a})) nearest = std::min(nearest, (c - closest_on_segment(c, r.mesh.V[a], r.mesh.V[b])).norm());
     on_boundary += nearest < 1e-6;
     worst = std::max(worst, nearest);
   }

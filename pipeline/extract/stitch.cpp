@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/geometry.h"
 #include "extract/phases.h"
 
 namespace dupin::extract_detail {
@@ -120,13 +121,6 @@ void trace_loops(Overlay& ov) {
 // vertices that the paper's planarity measure scores badly (gitter: max 0.0061 → 0.13 %).
 constexpr double kRimSagitta = 0.12;
 
-double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + s * ab)).norm();
-}
-
 // Douglas–Peucker along each cell's stretch of the input boundary: where the output edge between
 // two kept points would pass farther than kRimSagitta of its length from an input boundary vertex
 // between them, the farthest such vertex is kept too, until none is. A rim that bends within a
@@ -151,7 +145,7 @@ void keep_rim_bends(Overlay& ov) {
         for (int k = (k0 + 1) % n; k != k1; k = (k + 1) % n) {
           const OverlayPoint& g = ov.points[point_at(loop, k)];
           if (!g.boundary || g.kind != kCorner) continue;
-          const double d = distance_to_segment(g.pos, a, b);
+          const double d = (g.pos - closest_on_segment(g.pos, a, b)).norm();
           if (d > farthest) farthest = d, far_point = point_at(loop, k);
         }
         if (far_point >= 0) ov.keep[far_point] = 1, changed = true;
