@@ -1,11 +1,13 @@
-// The sparse Cholesky of the solver stages (core/sparse_cholesky.h): both orders solve the
-// same systems, nested dissection saves flops on a large surface-like system, the result is the
-// same to the bit on every call, and a matrix that is not positive definite is refused.
+// The sparse Cholesky of the solver stages (core/sparse_cholesky.h): both orders and both
+// methods (simplicial, supernodal) solve the same systems, nested dissection saves flops on a
+// large surface-like system, the result is the same to the bit on every call (also from
+// several threads at once), and a matrix that is not positive definite is refused.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
 #include <complex>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "core/sparse_cholesky.h"
@@ -98,6 +100,51 @@ TEST(SparseCholesky, SameBitsOnEveryCall) {
     ASSERT_EQ(again.size(), first.size());
     EXPECT_EQ(0, std::memcmp(again.data(), first.data(), sizeof(double) * size_t(first.size())));
   }
+}
+
+TEST(SparseCholesky, SupernodalSolvesTheSameSystem) {
+  SpMat A = block_grid(60);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+  SparseCholesky cholesky;
+  ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = true, .block = 3, .supernodal = true}));
+  ASSERT_TRUE(cholesky.factorize(A));
+  EXPECT_TRUE(cholesky.supernodal()) << "CHOLMOD chose a simplicial factor: the test does not reach BLAS";
+  const Eigen::VectorXd x = cholesky.solve(b);
+  ASSERT_EQ(x.size(), b.size());
+  EXPECT_LT((lower_times(A, x) - b).norm(), 1e-10 * b.norm());
+  const Eigen::VectorXd simplicial = solve_with(A, b, {.nested_dissection = true, .block = 3});
+  EXPECT_LT((x - simplicial).norm(), 1e-9 * simplicial.norm());
+}
+
+// The server factorises in several workers at once. A supernodal factor works through BLAS,
+// whose serial OpenBLAS build shares work buffers between threads, and nested dissection
+// draws from METIS's one random generator: without the lock around either, most of these
+// threads got an answer that differs from the reference.
+TEST(SparseCholesky, SupernodalFactorisationsInParallelGiveTheSameBits) {
+  SpMat A = block_grid(70);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.5, -3.0);
+  const CholeskyOptions opt{.nested_dissection = true, .block = 3, .supernodal = true};
+  const Eigen::VectorXd reference = solve_with(A, b, opt);
+  constexpr int kThreads = 4, kRepeats = 6;
+  std::vector<int> differing(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < kThreads; ++k)
+    threads.emplace_back([&, k] {
+      SpMat Ak = A;
+      for (int r = 0; r < kRepeats; ++r) {
+        SparseCholesky cholesky;
+        if (!cholesky.analyze(Ak, opt) || !cholesky.factorize(Ak)) {
+          ++differing[size_t(k)];
+          continue;
+        }
+        const Eigen::VectorXd x = cholesky.solve(b);
+        if (x.size() != reference.size() ||
+            std::memcmp(x.data(), reference.data(), sizeof(double) * size_t(x.size())) != 0)
+          ++differing[size_t(k)];
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < kThreads; ++k) EXPECT_EQ(differing[size_t(k)], 0) << "thread " << k;
 }
 
 TEST(SparseCholesky, LowerSolveGivesTheSchurComplementTerm) {

@@ -48,6 +48,14 @@ void use_huge_pages() {
   });
 }
 
+// A supernodal factor works through BLAS, and Debian's serial OpenBLAS shares its work buffers
+// between threads: two factorisations at once were measured to give wrong results now and then.
+// So BLAS is entered by one thread at a time; a simplicial factor calls no BLAS and takes no lock.
+std::unique_lock<std::mutex> blas_lock(const cholmod_factor* L) {
+  static std::mutex blas;
+  return L && L->is_super ? std::unique_lock<std::mutex>(blas) : std::unique_lock<std::mutex>();
+}
+
 // A CHOLMOD view of the lower triangle of A (no copy); complex entries as CHOLMOD's interleaved
 // complex (std::complex<double>'s layout), the matrix Hermitian.
 template <class Scalar>
@@ -128,8 +136,15 @@ struct SparseCholesky::State {
     common.method[0].nd_small = 1000;
     const size_t nb = size_t(blocks);
     std::vector<int> block_order(nb), parent(nb), member(nb);
-    if (cholmod_nested_dissection(&graph, nullptr, 0, block_order.data(), parent.data(), member.data(), &common) < 0)
-      return {};
+    {
+      // METIS draws its bisections from one random generator per process, reseeded on every
+      // call: two orderings at once interleave its draws and come out different (and so do
+      // the results, to the last bits), which the server's identical requests must not.
+      static std::mutex metis;
+      const std::lock_guard<std::mutex> lock(metis);
+      if (cholmod_nested_dissection(&graph, nullptr, 0, block_order.data(), parent.data(), member.data(), &common) < 0)
+        return {};
+    }
     std::vector<int> column_order;
     column_order.reserve(nb * size_t(block));
     for (int b : block_order)
@@ -142,6 +157,7 @@ struct SparseCholesky::State {
     if (L) cholmod_free_factor(&L, &common);
     cholmod_sparse view = lower_view(A);
     common.nmethods = 1;
+    common.supernodal = opt.supernodal ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
     std::vector<int> order;
     if (opt.nested_dissection && opt.block > 0 && A.cols() % opt.block == 0)
       order = nested_dissection_order(int(A.cols()), A.outerIndexPtr(), A.innerIndexPtr(), opt.block);
@@ -159,7 +175,10 @@ struct SparseCholesky::State {
   bool factorize(Eigen::SparseMatrix<Scalar>& A) {
     if (!L) return false;
     cholmod_sparse view = lower_view(A);
-    cholmod_factorize(&view, L, &common);
+    {
+      const auto lock = blas_lock(L);
+      cholmod_factorize(&view, L, &common);
+    }
     return common.status == CHOLMOD_OK && L->minor >= L->n;
   }
 
@@ -167,7 +186,11 @@ struct SparseCholesky::State {
   bool solve(const void* b, Eigen::Index rows, Eigen::Index cols, int xtype, void* x_out, size_t scalar_bytes) {
     if (!L) return false;
     cholmod_dense rhs = dense_view(b, rows, cols, xtype);
-    cholmod_dense* x = cholmod_solve(CHOLMOD_A, L, &rhs, &common);
+    cholmod_dense* x = nullptr;
+    {
+      const auto lock = blas_lock(L);
+      x = cholmod_solve(CHOLMOD_A, L, &rhs, &common);
+    }
     if (!x) return false;
     std::memcpy(x_out, x->x, size_t(rows) * size_t(cols) * scalar_bytes);
     cholmod_free_dense(&x, &common);
@@ -246,5 +269,6 @@ Eigen::SparseMatrix<double> SparseCholesky::lower_solve(const SpMat& B) const {
 double SparseCholesky::flops() const { return state_->common.fl; }
 double SparseCholesky::nonzeros() const { return state_->common.lnz; }
 bool SparseCholesky::analyzed() const { return state_->L != nullptr; }
+bool SparseCholesky::supernodal() const { return state_->L && state_->L->is_super; }
 
 }  // namespace dupin

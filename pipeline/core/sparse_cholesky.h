@@ -1,7 +1,5 @@
 // Sparse Cholesky factorisation A = LLᵀ of the solver stages' symmetric positive definite
-// systems, with CHOLMOD's simplicial method. Not supernodal: its BLAS calls round differently
-// with the alignment of their blocks, so the same input could give different output (and with
-// Debian's serial OpenBLAS it was no faster on the guided projection's factors). Large blocks of
+// systems, with CHOLMOD's simplicial method, or its supernodal one on request. Large blocks of
 // memory go on transparent huge pages: touching a 100 MB factor for the first time on 4 KiB pages
 // cost 0.15–0.2 s per new factor (a page fault per page).
 #pragma once
@@ -20,6 +18,10 @@ struct CholeskyOptions {
   //! Unknowns come in blocks of this many consecutive columns with a common pattern (3 for a
   //! vertex's coordinates); the dissection works on the blocks' graph.
   int block = 1;
+  //! Let CHOLMOD choose a supernodal factorisation (dense kernels through BLAS) where its
+  //! supernodes are large enough (flops per factor entry ≥ 40), else simplicial. lower_solve
+  //! needs a simplicial factor. BLAS is entered by one thread at a time (see the .cpp).
+  bool supernodal = false;
 };
 
 class SparseCholesky {
@@ -48,6 +50,7 @@ class SparseCholesky {
   double flops() const;      //!< of one factorisation, from the analysis
   double nonzeros() const;   //!< of the factor, from the analysis
   bool analyzed() const;
+  bool supernodal() const;   //!< whether the analysis chose a supernodal factor
 
  private:
   struct State;

@@ -53,6 +53,7 @@ class GaussNewton {
     int cols = 0;
     for (int v = 0; v < nv; ++v)
       if (!user_fixed_[v] && (!moving || (*moving)[v])) col_of_vertex_[v] = cols, cols += 3;
+    const int vertex_cols = cols;
     for (int f = 0; f < mesh_.num_faces(); ++f) {
       const bool was_in = col_of_face_[f] >= 0;
       col_of_face_[f] = -1;
@@ -65,7 +66,8 @@ class GaussNewton {
       has_plane_[f] = 1;
     }
     num_unknowns_ = cols;
-    equations_ = std::make_unique<NormalEquations>(cols, opt_.max_factor_flops);
+    // No row holds two vertices: their blocks are eliminated, and the planes' system factorised.
+    equations_ = std::make_unique<NormalEquations>(cols, opt_.max_factor_flops, vertex_cols);
   }
 
   int factorizations() const { return factorizations_; }
@@ -324,23 +326,37 @@ class GaussNewton {
   double factor_flops_ = 0;
 };
 
-// The vertices of faces above `margin` and of the faces around them; empty when that is most
-// of the mesh (then every vertex moves). After the first steps few faces are left, and a system
-// over their neighbourhood factorises in a fraction of the time of the whole one.
+// The vertices of faces above `margin` and of two rings of faces around them; empty when that
+// is most of the mesh (then every vertex moves). After the first steps the faces left are
+// scattered, and a system over their neighbourhoods factorises in a fraction of the time of
+// the whole one (on a 50k-triangle mesh, 60 % of its unknowns in a fifth of its flops).
+//
+// Two rings, not one: a vertex of a face around a hot face whose other faces hold fixed
+// vertices sits on planes pinned by them, and when they are nearly parallel the hot face's
+// plane meets them far away: such a vertex was pushed off the surface to the distance limit
+// (a sliver cell on a folded plate's rim). With a second ring of free vertices those planes
+// turn instead.
 std::vector<uint8_t> vertices_near_hot_faces(const PolyMesh& mesh, const std::vector<double>& ratio, double margin) {
+  // Above this share of the vertices the whole mesh moves: the neighbourhood's factor is then
+  // nearly as large, and the fixed rest could only hold the step back.
+  constexpr double kMaxLocalShare = 0.8;
+  constexpr int kRings = 2;
   const int nv = mesh.num_vertices();
-  std::vector<uint8_t> hot(nv, 0), moving(nv, 0);
+  std::vector<uint8_t> reached(nv, 0), moving(nv, 0);
   for (int f = 0; f < mesh.num_faces(); ++f)
     if (ratio[f] > margin)
-      for (int v : mesh.F[f]) hot[v] = 1;
-  for (const auto& face : mesh.F) {
-    bool touches = false;
-    for (int v : face) touches = touches || hot[v];
-    if (touches)
-      for (int v : face) moving[v] = 1;
+      for (int v : mesh.F[f]) moving[v] = 1;
+  for (int ring = 0; ring < kRings; ++ring) {
+    reached = moving;
+    for (const auto& face : mesh.F) {
+      bool touches = false;
+      for (int v : face) touches = touches || reached[v];
+      if (touches)
+        for (int v : face) moving[v] = 1;
+    }
   }
   const long count = std::count(moving.begin(), moving.end(), uint8_t(1));
-  if (2 * count > nv) moving.clear();
+  if (double(count) > kMaxLocalShare * nv) moving.clear();
   return moving;
 }
 

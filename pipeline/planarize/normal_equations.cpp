@@ -9,7 +9,8 @@
 #include "core/errors.h"
 
 namespace dupin::planarize_detail {
-NormalEquations::NormalEquations(int unknowns, double max_flops) : n_(unknowns), max_flops_(max_flops) {}
+NormalEquations::NormalEquations(int unknowns, double max_flops, int eliminated)
+    : n_(unknowns), max_flops_(max_flops), eliminated_(eliminated) {}
 NormalEquations::~NormalEquations() = default;
 
 // Column by column through the rows that hold it (the transpose of the row structure, kept
@@ -48,6 +49,7 @@ void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
   A_.makeCompressed();
   slot_of_.assign(n_, 0);
   has_pattern_ = true;
+  if (eliminated_ > 0 && !schur_.build_pattern(A_, eliminated_)) eliminated_ = 0;
 }
 
 void NormalEquations::assemble(const LeastSquaresRows& rows, double eps2) {
@@ -73,23 +75,26 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
   return g;
 }
 
-void NormalEquations::factorize() {
+void NormalEquations::factorize(Eigen::SparseMatrix<double>& M) {
+  const int n = int(M.cols());
   if (!has_factor_) {
-    // Below 30k blocks AMD's order is nearly as good (9 % more flops on the dome's 12k, 60 % more
-    // on a 50k-triangle mesh's 58k) for a tenth of the analysis. A vertex's three coordinates
-    // and a face's three plane unknowns share their pattern.
+    // Below 5k blocks AMD's order is nearly as good for a tenth of the analysis; on the planes'
+    // system of a 50k-triangle mesh (19k blocks) nested dissection needs 1.18e9 flops against
+    // AMD's 1.82e9. A face's three plane unknowns (a vertex's three coordinates) share their
+    // pattern. Supernodal where CHOLMOD finds it pays: 2.3× faster on that system.
     CholeskyOptions order;
     order.block = 3;
-    order.nested_dissection = n_ / 3 >= 30000;
-    if (!cholesky_.analyze(A_, order))
-      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+    order.supernodal = true;
+    order.nested_dissection = n / 3 >= 5000;
+    if (!cholesky_.analyze(M, order))
+      throw SolverError("planarize: the guided-projection system (" + std::to_string(n) +
                         " unknowns) could not be analysed");
     stats_.flops_per_factorization = cholesky_.flops();
     stats_.factor_nonzeros = cholesky_.nonzeros();
     if (max_flops_ > 0 && cholesky_.flops() > max_flops_) throw SystemTooLarge(cholesky_.flops(), cholesky_.nonzeros());
   }
-  if (!cholesky_.factorize(A_))
-    throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+  if (!cholesky_.factorize(M))
+    throw SolverError("planarize: the guided-projection system (" + std::to_string(n) +
                       " unknowns) could not be factorised");
   has_factor_ = true;
   ++stats_.factorizations;
@@ -99,8 +104,18 @@ Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damp
   if (!has_pattern_) build_pattern(rows);
   assemble(rows, damping * damping);
   const Eigen::VectorXd b = gradient(rows);
-  factorize();
-  Eigen::VectorXd delta = cholesky_.solve(b);
+  Eigen::VectorXd delta;
+  if (eliminated_ > 0) {
+    if (!schur_.assemble(A_))
+      throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
+                        " unknowns) could not be factorised");
+    factorize(schur_.matrix());
+    const Eigen::VectorXd reduced = cholesky_.solve(schur_.reduce(b));
+    if (reduced.size() == n_ - eliminated_) delta = schur_.expand(b, reduced);
+  } else {
+    factorize(A_);
+    delta = cholesky_.solve(b);
+  }
   if (delta.size() != n_) throw SolverError("planarize: the guided-projection solve failed");
   return delta;
 }

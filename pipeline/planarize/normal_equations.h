@@ -1,8 +1,8 @@
 // The linear algebra of guided projection: the rows of a linearised least-squares problem and
-// its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern and
-// solved with CHOLMOD's simplicial Cholesky (symbolic analysis once per set of unknowns, a
-// numeric factorisation per step). Large systems are ordered by nested dissection, small ones
-// by AMD. Reusing an older factor (as a chord step or as a preconditioner) was tried: the step
+// its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern,
+// reduced to the planes' unknowns by eliminating the vertices' independent 3×3 blocks, and
+// solved with CHOLMOD's Cholesky (symbolic analysis once per set of unknowns, a numeric
+// factorisation per step). Large systems are ordered by nested dissection, small ones by AMD. Reusing an older factor (as a chord step or as a preconditioner) was tried: the step
 // penalties are small, so the factor's near-null space amplifies any change of the Jacobian
 // and those iterations diverge; every step refactorises.
 #pragma once
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/sparse_cholesky.h"
+#include "planarize/schur_complement.h"
 
 namespace dupin::planarize_detail {
 
@@ -55,7 +56,9 @@ struct NormalEquationsStats {
 class NormalEquations {
  public:
   //! `max_flops` > 0: throw SystemTooLarge before the first factorisation would exceed it.
-  NormalEquations(int unknowns, double max_flops);
+  //! The first `eliminated` unknowns, when they form 3×3 blocks that no row couples to each
+  //! other (guided projection's vertices), are eliminated before the factorisation.
+  NormalEquations(int unknowns, double max_flops, int eliminated = 0);
   ~NormalEquations();
   NormalEquations(const NormalEquations&) = delete;
   NormalEquations& operator=(const NormalEquations&) = delete;
@@ -69,7 +72,7 @@ class NormalEquations {
   void build_pattern(const LeastSquaresRows& rows);
   void assemble(const LeastSquaresRows& rows, double eps2);
   Eigen::VectorXd gradient(const LeastSquaresRows& rows) const;
-  void factorize();
+  void factorize(Eigen::SparseMatrix<double>& M);
 
   int n_ = 0;
   double max_flops_ = 0;
@@ -80,6 +83,8 @@ class NormalEquations {
   std::vector<int> slot_of_;  //!< assembly scratch: row → its slot in the current column
 
   bool has_pattern_ = false;
+  int eliminated_ = 0;       //!< leading unknowns eliminated block by block (0: none)
+  SchurComplement schur_;
   SparseCholesky cholesky_;
   bool has_factor_ = false;
   NormalEquationsStats stats_;
