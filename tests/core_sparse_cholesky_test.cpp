@@ -7,6 +7,7 @@
 #include <Eigen/SparseCore>
 #include <complex>
 #include <cstring>
+#include <filesystem>
 #include <thread>
 #include <vector>
 
@@ -145,6 +146,23 @@ TEST(SparseCholesky, SupernodalFactorisationsInParallelGiveTheSameBits) {
     });
   for (auto& t : threads) t.join();
   for (int k = 0; k < kThreads; ++k) EXPECT_EQ(differing[size_t(k)], 0) << "thread " << k;
+}
+
+// CHOLMOD's supernodal factorisation asks OpenMP for teams of four threads, which would stay
+// in the process (and compete with the server's workers) after the first factor.
+TEST(SparseCholesky, SupernodalFactorisationStartsNoThreads) {
+  auto threads = [] {
+    int n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) n += entry.is_directory();
+    return n;
+  };
+  const int before = threads();
+  SpMat A = block_grid(70);
+  SparseCholesky cholesky;
+  ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = true, .block = 3, .supernodal = true}));
+  ASSERT_TRUE(cholesky.factorize(A));
+  ASSERT_TRUE(cholesky.supernodal());
+  EXPECT_EQ(threads(), before);
 }
 
 TEST(SparseCholesky, LowerSolveGivesTheSchurComplementTerm) {

@@ -3,6 +3,7 @@
 
 #include <SuiteSparse_config.h>
 #include <cholmod.h>
+#include <dlfcn.h>
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -39,12 +40,19 @@ void* huge_calloc(size_t count, size_t size) {
   return p;
 }
 
-// SuiteSparse's allocator table is global: set once per process, before the first factor.
-void use_huge_pages() {
+// Once per process, before the first factor: SuiteSparse's allocator table is global, and so is
+// OpenMP's limit on active parallel regions. CHOLMOD's supernodal factorisation scatters its
+// updates in OpenMP teams of a fixed four threads; on these factors that was slower than the
+// calling thread alone (a 50k-triangle mesh's planarization 2.1 s against 1.7 s, on two cores),
+// and the server's workers already use the cores. With no active level allowed every parallel
+// region runs on its calling thread. (Looked up at run time: libgomp comes with CHOLMOD.)
+void configure_process() {
   static std::once_flag once;
   std::call_once(once, [] {
     SuiteSparse_config.malloc_func = huge_malloc;
     SuiteSparse_config.calloc_func = huge_calloc;
+    if (auto* set_levels = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")))
+      set_levels(0);
   });
 }
 
@@ -96,7 +104,7 @@ struct SparseCholesky::State {
   cholmod_common common{};
   cholmod_factor* L = nullptr;
   State() {
-    use_huge_pages();
+    configure_process();
     cholmod_start(&common);
     common.supernodal = CHOLMOD_SIMPLICIAL;
     common.final_ll = 1;
