@@ -78,14 +78,15 @@ Eigen::VectorXd NormalEquations::gradient(const LeastSquaresRows& rows) const {
 void NormalEquations::factorize(Eigen::SparseMatrix<double>& M) {
   const int n = int(M.cols());
   if (!has_factor_) {
-    // Below 5k blocks AMD's order is nearly as good for a tenth of the analysis; on the planes'
-    // system of a 50k-triangle mesh (19k blocks) nested dissection needs 1.18e9 flops against
-    // AMD's 1.82e9. A face's three plane unknowns (a vertex's three coordinates) share their
-    // pattern. Supernodal where CHOLMOD finds it pays: 2.3× faster on that system.
+    // On the planes' system of a 50k-triangle mesh (19k blocks) nested dissection needs 1.18e9
+    // flops against AMD's 1.82e9; below 15k blocks (and on the scattered local systems) its
+    // analysis costs about what it saves. A face's three plane unknowns (a vertex's three
+    // coordinates) share their pattern. Supernodal where CHOLMOD finds it pays: 2.3× faster
+    // than simplicial on that system.
     CholeskyOptions order;
     order.block = 3;
     order.supernodal = true;
-    order.nested_dissection = n / 3 >= 5000;
+    order.nested_dissection = n / 3 >= 15000;
     if (!cholesky_.analyze(M, order))
       throw SolverError("planarize: the guided-projection system (" + std::to_string(n) +
                         " unknowns) could not be analysed");
