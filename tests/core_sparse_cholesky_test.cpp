@@ -8,6 +8,7 @@
 #include <complex>
 #include <cstring>
 #include <filesystem>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -166,23 +167,26 @@ TEST(SparseCholesky, SupernodalFactorisationStartsNoThreads) {
 }
 
 TEST(SparseCholesky, LowerSolveGivesTheSchurComplementTerm) {
-  SpMat A = block_grid(15);
+  SpMat A = block_grid(40);
   const int n = int(A.rows());
   std::vector<Eigen::Triplet<double>> t;  // sparse columns, like the parametrization's chains
   for (int j = 0; j < 5; ++j)
     for (int k = 0; k < 4; ++k) t.emplace_back((97 * j + 31 * k + 7) % n, j, 1.0 + 0.25 * k - 0.5 * j);
   SpMat B(n, 5);
   B.setFromTriplets(t.begin(), t.end());
-  for (const bool nd : {false, true}) {
-    SparseCholesky cholesky;
-    ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = nd, .block = 3}));
-    ASSERT_TRUE(cholesky.factorize(A));
-    const SpMat W = cholesky.lower_solve(B);
-    const Eigen::MatrixXd expected = Eigen::MatrixXd(B).transpose() * cholesky.solve(Eigen::MatrixXd(B));
-    const Eigen::MatrixXd got = Eigen::MatrixXd(SpMat(W.transpose() * W));
-    EXPECT_LT((got - expected).norm(), 1e-10 * expected.norm()) << (nd ? "nested dissection" : "AMD");
-    EXPECT_LT(W.nonZeros(), 5 * n) << "the solve filled every column";
-  }
+  for (const bool nd : {false, true})
+    for (const bool supernodal : {false, true}) {
+      const std::string what = std::string(nd ? "nested dissection" : "AMD") + (supernodal ? ", supernodal" : "");
+      SparseCholesky cholesky;
+      ASSERT_TRUE(cholesky.analyze(A, {.nested_dissection = nd, .block = 3, .supernodal = supernodal}));
+      ASSERT_TRUE(cholesky.factorize(A));
+      ASSERT_EQ(cholesky.supernodal(), supernodal) << what;
+      const SpMat W = cholesky.lower_solve(B);
+      const Eigen::MatrixXd expected = Eigen::MatrixXd(B).transpose() * cholesky.solve(Eigen::MatrixXd(B));
+      const Eigen::MatrixXd got = Eigen::MatrixXd(SpMat(W.transpose() * W));
+      EXPECT_LT((got - expected).norm(), 1e-10 * expected.norm()) << what;
+      EXPECT_LT(W.nonZeros(), 5 * n) << "the solve filled every column: " << what;
+    }
 }
 
 TEST(SparseCholesky, SolvesAHermitianSystem) {

@@ -116,13 +116,13 @@ struct SparseCholesky::State {
   }
 
   // The order of the columns of a matrix (its compressed pattern a_outer, a_inner; n columns) by
-  // nested dissection of its graph of blocks (a block's columns share their pattern, so its
-  // first column stands for it); empty when that fails.
+  // nested dissection of its graph of blocks (two blocks are joined where any of their columns
+  // meet); empty when that fails.
   std::vector<int> nested_dissection_order(int n, const int* a_outer, const int* a_inner, int block) {
     const int blocks = n / block;
     std::vector<int> outer(static_cast<size_t>(blocks) + 1, 0), inner, mark(static_cast<size_t>(blocks), -1);
     for (int b = 0; b < blocks; ++b) {
-      for (int p = a_outer[block * b]; p < a_outer[block * b + 1]; ++p) {
+      for (int p = a_outer[block * b]; p < a_outer[block * (b + 1)]; ++p) {
         const int r = a_inner[p] / block;
         if (mark[size_t(r)] != b) mark[size_t(r)] = b, inner.push_back(r);
       }
@@ -228,16 +228,52 @@ Eigen::VectorXcd SparseCholesky::solve_complex(const Eigen::VectorXcd& b) const 
   return x;
 }
 
+namespace {
+// Column k of a factor L, from its diagonal down: rows[0] = k, values[0] = L(k, k).
+struct FactorColumn {
+  const int* rows;
+  const double* values;
+  int count;
+};
+
+// The columns of a simplicial or a supernodal LLᵀ factor (a supernode is a dense block of
+// consecutive columns, column-major, over one list of rows).
+class FactorColumns {
+ public:
+  explicit FactorColumns(const cholmod_factor* L) : L_(L) {
+    if (!L->is_super) return;
+    const int* super = static_cast<const int*>(L->super);
+    supernode_of_.resize(L->n);
+    for (size_t s = 0; s < L->nsuper; ++s)
+      for (int k = super[s]; k < super[s + 1]; ++k) supernode_of_[size_t(k)] = int(s);
+  }
+  FactorColumn operator[](int k) const {
+    if (!L_->is_super) {
+      const int p = static_cast<const int*>(L_->p)[k];
+      return {static_cast<const int*>(L_->i) + p, static_cast<const double*>(L_->x) + p,
+              static_cast<const int*>(L_->nz)[k]};
+    }
+    const int s = supernode_of_[size_t(k)];
+    const int c = k - static_cast<const int*>(L_->super)[s];  // column within the supernode
+    const int* pi = static_cast<const int*>(L_->pi);
+    const int nsrow = pi[s + 1] - pi[s];
+    const double* block = static_cast<const double*>(L_->x) + static_cast<const int*>(L_->px)[s];
+    return {static_cast<const int*>(L_->s) + pi[s] + c, block + size_t(c) * size_t(nsrow) + size_t(c), nsrow - c};
+  }
+
+ private:
+  const cholmod_factor* L_;
+  std::vector<int> supernode_of_;
+};
+}  // namespace
+
 Eigen::SparseMatrix<double> SparseCholesky::lower_solve(const SpMat& B) const {
   const cholmod_factor* L = state_->L;
   const int n = int(B.rows());
   SpMat W(n, B.cols());
-  if (!L || L->is_super || !L->is_ll || int(L->n) != n) return W;
+  if (!L || !L->is_ll || int(L->n) != n || L->xtype != CHOLMOD_REAL) return W;
   const int* perm = static_cast<const int*>(L->Perm);  // row k of P B is row perm[k] of B
-  const int* col_begin = static_cast<const int*>(L->p);
-  const int* col_count = static_cast<const int*>(L->nz);
-  const int* row = static_cast<const int*>(L->i);
-  const double* value = static_cast<const double*>(L->x);
+  const FactorColumns column(L);
   std::vector<int> position_of(static_cast<size_t>(n));  // row of B → its row in P B
   for (int k = 0; k < n; ++k) position_of[size_t(perm[k])] = k;
   std::vector<Eigen::Triplet<double>> out;
@@ -253,14 +289,14 @@ Eigen::SparseMatrix<double> SparseCholesky::lower_solve(const SpMat& B) const {
       if (!touched[size_t(k)]) touched[size_t(k)] = 1, rows.push_back(k);
       first = std::min(first, k);
     }
-    // Forward substitution in column order; a simplicial column starts with its diagonal.
+    // Forward substitution in column order.
     for (int k = first; k < n; ++k) {
       if (!touched[size_t(k)] || x[size_t(k)] == 0.0) continue;
-      const int p0 = col_begin[k], p1 = p0 + col_count[k];
-      const double xk = x[size_t(k)] /= value[p0];
-      for (int p = p0 + 1; p < p1; ++p) {
-        const int i = row[p];
-        x[size_t(i)] -= value[p] * xk;
+      const FactorColumn col = column[k];
+      const double xk = x[size_t(k)] /= col.values[0];
+      for (int p = 1; p < col.count; ++p) {
+        const int i = col.rows[p];
+        x[size_t(i)] -= col.values[p] * xk;
         if (!touched[size_t(i)]) touched[size_t(i)] = 1, rows.push_back(i);
       }
     }

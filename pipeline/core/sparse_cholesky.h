@@ -15,12 +15,12 @@ struct CholeskyOptions {
   //! of the unknowns' blocks instead of AMD: fewer flops on large systems (40 % on a
   //! 50k-triangle mesh's guided projection), for an analysis ten times as long.
   bool nested_dissection = false;
-  //! Unknowns come in blocks of this many consecutive columns with a common pattern (3 for a
+  //! Unknowns come in blocks of this many consecutive columns that couple alike (3 for a
   //! vertex's coordinates); the dissection works on the blocks' graph.
   int block = 1;
   //! Let CHOLMOD choose a supernodal factorisation (dense kernels through BLAS) where its
-  //! supernodes are large enough (flops per factor entry ≥ 40), else simplicial. lower_solve
-  //! needs a simplicial factor. BLAS is entered by one thread at a time (see the .cpp).
+  //! supernodes are large enough (flops per factor entry ≥ 40), else simplicial. BLAS is
+  //! entered by one thread at a time (see the .cpp).
   bool supernodal = false;
 };
 
