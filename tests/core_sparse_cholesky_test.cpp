@@ -20,14 +20,15 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 // Block-grid system of an n × n grid of nodes with three unknowns each (like a vertex's
 // coordinates): (grid Laplacian + shift) ⊗ B with B symmetric positive definite, lower triangle.
-SpMat block_grid(int n, double shift = 0.1) {
-  const Eigen::Matrix3d B = (Eigen::Matrix3d() << 2, 0.5, 0.1, 0.5, 1.5, 0.2, 0.1, 0.2, 1).finished();
+SpMat block_grid(int n, double shift = 0.1, bool diagonal_blocks = false) {
+  Eigen::Matrix3d B = (Eigen::Matrix3d() << 2, 0.5, 0.1, 0.5, 1.5, 0.2, 0.1, 0.2, 1).finished();
+  if (diagonal_blocks) B = Eigen::Matrix3d(B.diagonal().asDiagonal());
   std::vector<Eigen::Triplet<double>> t;
   auto node = [n](int i, int j) { return i * n + j; };
   auto add_block = [&](int a, int b, double w) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
-        if (3 * a + r >= 3 * b + c) t.emplace_back(3 * a + r, 3 * b + c, w * B(r, c));
+        if (3 * a + r >= 3 * b + c && B(r, c) != 0) t.emplace_back(3 * a + r, 3 * b + c, w * B(r, c));
   };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
@@ -91,6 +92,24 @@ TEST(SparseCholesky, NestedDissectionNeedsFewerFlopsOnALargeGrid) {
   solve_with(A, b, {.nested_dissection = true, .block = 3}, &nd);
   EXPECT_GT(amd, 0);
   EXPECT_LT(nd, 0.9 * amd) << "nested dissection " << nd << " flops, AMD " << amd;
+}
+
+// The parametrization's line terms couple a vertex's own unknowns: its analysis then keeps
+// the vertices' order and redoes only the symbolic part.
+TEST(SparseCholesky, ReusedOrderSolvesAPatternChangedWithinBlocks) {
+  SpMat before = block_grid(40, 0.1, true), after = block_grid(40);
+  ASSERT_LT(before.nonZeros(), after.nonZeros());
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(after.rows(), -1.0, 2.0);
+  for (const bool nd : {false, true}) {
+    SparseCholesky cholesky;
+    ASSERT_TRUE(cholesky.analyze(before, {.nested_dissection = nd, .block = 3, .supernodal = true}));
+    ASSERT_TRUE(cholesky.factorize(before));
+    ASSERT_TRUE(cholesky.analyze(after, {.nested_dissection = nd, .block = 3, .supernodal = true, .reuse_order = true}));
+    ASSERT_TRUE(cholesky.factorize(after));
+    const Eigen::VectorXd x = cholesky.solve(b);
+    ASSERT_EQ(x.size(), b.size());
+    EXPECT_LT((lower_times(after, x) - b).norm(), 1e-10 * b.norm()) << (nd ? "nested dissection" : "AMD");
+  }
 }
 
 TEST(SparseCholesky, SameBitsOnEveryCall) {

@@ -162,12 +162,16 @@ struct SparseCholesky::State {
 
   template <class Scalar>
   bool analyze(Eigen::SparseMatrix<Scalar>& A, const CholeskyOptions& opt) {
+    std::vector<int> order;
+    if (opt.reuse_order && L && L->n == size_t(A.cols())) {
+      const int* perm = static_cast<const int*>(L->Perm);
+      order.assign(perm, perm + L->n);
+    }
     if (L) cholmod_free_factor(&L, &common);
     cholmod_sparse view = lower_view(A);
     common.nmethods = 1;
     common.supernodal = opt.supernodal ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
-    std::vector<int> order;
-    if (opt.nested_dissection && opt.block > 0 && A.cols() % opt.block == 0)
+    if (order.empty() && opt.nested_dissection && opt.block > 0 && A.cols() % opt.block == 0)
       order = nested_dissection_order(int(A.cols()), A.outerIndexPtr(), A.innerIndexPtr(), opt.block);
     if (!order.empty()) {
       common.method[0].ordering = CHOLMOD_GIVEN;

@@ -22,6 +22,10 @@ struct CholeskyOptions {
   //! supernodes are large enough (flops per factor entry ≥ 40), else simplicial. BLAS is
   //! entered by one thread at a time (see the .cpp).
   bool supernodal = false;
+  //! Analyse with the fill-reducing order of this factor's previous analysis (same size), for a
+  //! pattern that changed only within the blocks the order was made for: the symbolic analysis
+  //! is redone, the ordering (most of the analysis's time) is not.
+  bool reuse_order = false;
 };
 
 class SparseCholesky {

@@ -554,7 +554,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
 
   res.mesh.V = solver.positions();
   const PlanarityStats after = measure(res.mesh, &res.planarity_after);
-  rep.energy = solver.soft_energy(solver.local_step());
+  rep.energy = solver.soft_energy(e);  // every exit above leaves e at the current positions
   rep.max_planarity_after = after.max;
   rep.mean_planarity_after = after.mean;
   rep.reached_target = after.max < opt.target_planarity;
