@@ -135,11 +135,12 @@ class GaussNewton {
 
   //! Refits the faces that can have moved since the last call (those of the system; all of
   //! them when `all`): per face its largest vertex distance to the best-fit plane over its
-  //! tolerance (≤ 1 passes) and over its diameter, and its paper planarity. Returns the worst
-  //! ratio; `ratio` (may be null) receives every face's.
+  //! tolerance (≤ 1 passes) and over its diameter. Returns the worst ratio; `ratio` (may be
+  //! null) receives every face's.
   double worst_ratio(double tol_abs, double tol_rel, std::vector<double>* ratio = nullptr, bool all = false) {
     const int nf = mesh_.num_faces();
     if (int(ratio_.size()) != nf) ratio_.assign(nf, 0.0), relative_.assign(nf, 0.0), paper_.assign(nf, 0.0), all = true;
+    if (int(paper_stale_.size()) != nf) paper_stale_.assign(nf, 1);
     double worst = 0;
     for (int f = 0; f < nf; ++f) {
       if (mesh_.F[f].size() < 4) continue;
@@ -148,7 +149,7 @@ class GaussNewton {
         const double tol = tol_abs > 0 ? tol_abs : tol_rel * fit.diameter;
         ratio_[f] = tol > 0 ? fit.max_distance / tol : (fit.max_distance > 0 ? 1e30 : 0.0);
         relative_[f] = fit.diameter > 0 ? fit.max_distance / fit.diameter : 0.0;
-        paper_[f] = paper_planarity_percent(mesh_, f);
+        paper_stale_[f] = 1;
       }
       worst = std::max(worst, ratio_[f]);
     }
@@ -159,17 +160,23 @@ class GaussNewton {
   //! Per face: how far it is from done, ≤ 1 when done: its `ratio` (from worst_ratio) over
   //! `margin`, or its paper planarity (percent) over `paper_margin`, whichever is larger. The
   //! paper measure divides by a diagonal, so a nearly degenerate boundary cell can be flat to
-  //! the tolerance and still score high; such a face takes another (cheap, local) step.
-  double worst_excess(const std::vector<double>& ratio, double margin, double paper_margin,
-                      std::vector<double>& excess) const {
+  //! the tolerance and still score high; such a face takes another (cheap, local) step. While
+  //! some face is above `margin` (worst ratio `worst`) only the ratios count, and the paper
+  //! measure of the faces that moved is left to be computed when it does.
+  double worst_excess(const std::vector<double>& ratio, double worst, double margin, double paper_margin,
+                      std::vector<double>& excess) {
     excess = ratio;
-    double worst = 0;
+    double most = 0;
     for (int f = 0; f < mesh_.num_faces(); ++f) {
       if (mesh_.F[f].size() < 4) continue;
-      excess[f] = std::max(ratio[f] / margin, paper_[f] / paper_margin);
-      worst = std::max(worst, excess[f]);
+      excess[f] = ratio[f] / margin;
+      if (worst <= margin) {
+        if (paper_stale_[f]) paper_[f] = paper_planarity_percent(mesh_, f), paper_stale_[f] = 0;
+        excess[f] = std::max(excess[f], paper_[f] / paper_margin);
+      }
+      most = std::max(most, excess[f]);
     }
-    return worst;
+    return most;
   }
 
   //! Largest plane distance over diameter, as of the last worst_ratio.
@@ -193,10 +200,10 @@ class GaussNewton {
  private:
   // Whether x is within `limit` of the input, judged by the walk from v's last closest point:
   // that finds a point of the surface, so the exact distance is never larger (only a vertex
-  // that the walk puts beyond the limit needs the exact query).
+  // that the walk puts beyond the limit needs the exact query). The walk's answer becomes v's
+  // hint, so the next step's query starts where it ended.
   bool within(const Vec3& x, int v, double limit) {
-    ClosestHint walk = surface_hint_[v];
-    return (x - projector_.closest_on_surface(x, walk)).norm() <= limit;
+    return (x - projector_.closest_on_surface(x, surface_hint_[v])).norm() <= limit;
   }
 
   // A face's starting plane: its best-fit plane, about its centroid.
@@ -320,6 +327,7 @@ class GaussNewton {
   std::vector<Vec3> normal_, origin_;
   std::vector<double> offset_;
   std::vector<double> ratio_, relative_, paper_;  // per face, as of the last worst_ratio
+  std::vector<uint8_t> paper_stale_;             // per face: moved since its paper_ was computed
   LeastSquaresRows rows_;
   std::unique_ptr<NormalEquations> equations_;
   int factorizations_ = 0;
@@ -405,7 +413,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
   constexpr int kPaperSteps = 3;
   std::vector<double> face_ratio, face_excess;
   double worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
-  double excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
+  double excess = gn.worst_excess(face_ratio, worst, kMargin, kPaperMargin, face_excess);
   rep.max_relative_before = gn.max_relative();
   rep.max_relative_history.push_back(rep.max_relative_before);
   auto count_above = [&] { return int(std::count_if(face_ratio.begin(), face_ratio.end(), [](double r) { return r > 1; })); };
@@ -453,7 +461,7 @@ GuidedProjectionReport guided_projection(PolyMesh& mesh, const SurfaceProjector&
       continue;
     }
     worst = gn.worst_ratio(opt.tolerance_absolute, opt.tolerance_relative, &face_ratio);
-    excess = gn.worst_excess(face_ratio, kMargin, kPaperMargin, face_excess);
+    excess = gn.worst_excess(face_ratio, worst, kMargin, kPaperMargin, face_excess);
     above = count_above();
     worst_history.push_back(worst);
     above_history.push_back(above);
