@@ -66,6 +66,13 @@ struct ClosestTree {
 
 struct SurfaceProjector::Impl {
   std::vector<std::array<Vec3, 3>> corners;       // per usable triangle
+  //! Per usable triangle its plane (unit normal, offset) and a slack for the normal's rounding:
+  //! no point of the triangle is nearer to p than |normal·p − offset| − slack.
+  struct Plane {
+    Vec3 normal;
+    double offset, slack;
+  };
+  std::vector<Plane> planes;
   std::vector<int> ring_begin, ring;              // CSR: triangles sharing a vertex with each one
   ClosestTree<Triangle, CGAL::AABB_triangle_primitive> triangles;
   ClosestTree<Segment, CGAL::AABB_segment_primitive> segments;
@@ -144,6 +151,12 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
     if (face_area(m, f) <= 0) continue;
     for (int i = 0; i < 3; ++i) vertex_triangles[t[i]].push_back(int(I.triangles.primitives.size()));
     I.corners.push_back({m.V[t[0]], m.V[t[1]], m.V[t[2]]});
+    {
+      const Vec3& a = m.V[t[0]];
+      const Vec3 n = (m.V[t[1]] - a).cross(m.V[t[2]] - a).normalized();
+      const double longest = std::max({(m.V[t[1]] - a).norm(), (m.V[t[2]] - a).norm(), (m.V[t[2]] - m.V[t[1]]).norm()});
+      I.planes.push_back({n, n.dot(a), 1e-9 * (longest + a.norm())});
+    }
     I.triangles.primitives.emplace_back(to_point(m.V[t[0]]), to_point(m.V[t[1]]), to_point(m.V[t[2]]));
   }
   I.ring_begin.push_back(0);
@@ -202,14 +215,18 @@ Vec3 SurfaceProjector::closest_on_surface(const Vec3& p, ClosestHint& hint, bool
     int t = hint.primitive;
     const auto& c0 = I.corners[t];
     Vec3 best = closest_on_triangle(p, c0[0], c0[1], c0[2]);
-    double best_d = (p - best).squaredNorm();
+    double best_d = (p - best).squaredNorm(), best_norm = std::sqrt(best_d);
     for (int step = 0; step < 8; ++step) {
       int next = -1;
       for (int k = I.ring_begin[t]; k < I.ring_begin[t + 1]; ++k) {
+        // A triangle whose plane is farther than the best point cannot be nearer (most of a
+        // ring, where the surface bends away from p): no projection needed.
+        const auto& plane = I.planes[I.ring[k]];
+        if (std::abs(plane.normal.dot(p) - plane.offset) > best_norm + plane.slack) continue;
         const auto& c = I.corners[I.ring[k]];
         Vec3 q = closest_on_triangle(p, c[0], c[1], c[2]);
         double d = (p - q).squaredNorm();
-        if (d < best_d) best_d = d, best = q, next = I.ring[k];
+        if (d < best_d) best_d = d, best_norm = std::sqrt(d), best = q, next = I.ring[k];
       }
       if (next < 0) {
         hint.point = best;
