@@ -48,8 +48,6 @@ void NormalEquations::build_pattern(const LeastSquaresRows& rows) {
   A_ = Eigen::Map<const Eigen::SparseMatrix<double>>(n_, n_, outer[n_], outer.data(), inner.data(), zeros.data());
   A_.makeCompressed();
   slot_of_.assign(n_, 0);
-  has_pattern_ = true;
-  if (eliminated_ > 0 && !schur_.build_pattern(A_, eliminated_)) eliminated_ = 0;
 }
 
 void NormalEquations::assemble(const LeastSquaresRows& rows, double eps2) {
@@ -102,18 +100,22 @@ void NormalEquations::factorize(Eigen::SparseMatrix<double>& M) {
 }
 
 Eigen::VectorXd NormalEquations::solve(const LeastSquaresRows& rows, double damping) {
-  if (!has_pattern_) build_pattern(rows);
-  assemble(rows, damping * damping);
+  if (!has_pattern_) {
+    if (eliminated_ > 0 && !schur_.build_pattern(rows, n_, eliminated_)) eliminated_ = 0;
+    if (eliminated_ == 0) build_pattern(rows);
+    has_pattern_ = true;
+  }
   const Eigen::VectorXd b = gradient(rows);
   Eigen::VectorXd delta;
   if (eliminated_ > 0) {
-    if (!schur_.assemble(A_))
+    if (!schur_.assemble(rows, damping * damping))
       throw SolverError("planarize: the guided-projection system (" + std::to_string(n_) +
                         " unknowns) could not be factorised");
     factorize(schur_.matrix());
     const Eigen::VectorXd reduced = cholesky_.solve(schur_.reduce(b));
     if (reduced.size() == n_ - eliminated_) delta = schur_.expand(b, reduced);
   } else {
+    assemble(rows, damping * damping);
     factorize(A_);
     delta = cholesky_.solve(b);
   }

@@ -11,34 +11,10 @@
 #include <vector>
 
 #include "core/sparse_cholesky.h"
+#include "planarize/least_squares_rows.h"
 #include "planarize/schur_complement.h"
 
 namespace dupin::planarize_detail {
-
-//! Rows of |J δ − b|², appended one at a time (compressed rows). The same sequence of rows and
-//! columns must be produced at every step: the matrix pattern is derived once from it.
-struct LeastSquaresRows {
-  std::vector<int> row_begin{0}, col;
-  std::vector<double> val, rhs;
-  void begin_row(double b) {
-    if (!rhs.empty()) row_begin.push_back(int(col.size()));
-    rhs.push_back(b);
-  }
-  void add(int c, double value) {
-    col.push_back(c);
-    val.push_back(value);
-  }
-  void finish() {
-    if (!rhs.empty()) row_begin.push_back(int(col.size()));
-  }
-  void clear() {
-    row_begin.assign(1, 0);
-    col.clear();
-    val.clear();
-    rhs.clear();
-  }
-  int rows() const { return int(rhs.size()); }
-};
 
 //! The symbolic analysis predicts a factorisation above the caller's flop budget.
 struct SystemTooLarge : std::runtime_error {

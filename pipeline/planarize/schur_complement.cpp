@@ -6,105 +6,82 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <utility>
 
 namespace dupin::planarize_detail {
-namespace {
 
-// The index of row `row` among column `col`'s values, or -1.
-int find_slot(const Eigen::SparseMatrix<double>& A, int col, int row) {
-  const int* inner = A.innerIndexPtr();
-  const int* begin = inner + A.outerIndexPtr()[col];
-  const int* end = inner + A.outerIndexPtr()[col + 1];
-  const int* it = std::lower_bound(begin, end, row);
-  return it != end && *it == row ? int(it - inner) : -1;
-}
-
-}  // namespace
-
-bool SchurComplement::build_pattern(const Eigen::SparseMatrix<double>& A, int eliminated) {
-  const int n = int(A.cols());
-  if (eliminated <= 0 || eliminated % 3 != 0 || (n - eliminated) % 3 != 0 || eliminated >= n) return false;
+bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, int eliminated) {
+  if (eliminated <= 0 || eliminated % 3 != 0 || (unknowns - eliminated) % 3 != 0 || eliminated >= unknowns) return false;
   eliminated_ = eliminated;
-  kept_ = n - eliminated;
-  const int blocks = eliminated / 3;
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
+  kept_ = unknowns - eliminated;
+  const int blocks = eliminated / 3, kept_blocks = kept_ / 3, nr = rows.rows();
+  auto kept_block = [&](int col) { return (col - eliminated) / 3; };
 
-  // Each eliminated column holds its block's own rows, then whole 3-row blocks of kept rows,
-  // the same ones in the block's three columns.
+  // Each row's eliminated block (at most one), and each eliminated block's kept blocks.
+  row_block_.assign(size_t(nr), -1);
+  std::vector<int> pairs_e, pairs_k;  // (eliminated block, kept block) of every row entry
+  for (int r = 0; r < nr; ++r) {
+    for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p) {
+      const int c = rows.col[p];
+      if (c >= eliminated) continue;
+      if (row_block_[r] >= 0 && row_block_[r] != c / 3) return false;  // two vertices in a row
+      row_block_[r] = c / 3;
+    }
+    if (row_block_[r] < 0) continue;
+    for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
+      if (rows.col[p] >= eliminated) pairs_e.push_back(row_block_[r]), pairs_k.push_back(kept_block(rows.col[p]));
+  }
   coupling_begin_.assign(size_t(blocks) + 1, 0);
-  couplings_.clear();
-  diagonal_slot_.assign(size_t(blocks) * 6, -1);
-  for (int e = 0; e < blocks; ++e) {
-    int first_kept[3];
-    for (int k = 0; k < 3; ++k) {
-      const int c = 3 * e + k;
-      int p = outer[c];
-      while (p < outer[c + 1] && inner[p] < 3 * e + 3) ++p;
-      first_kept[k] = p;
-      if (p < outer[c + 1] && inner[p] < eliminated) return false;  // coupled to another block
+  {
+    std::vector<std::vector<int>> of(static_cast<size_t>(blocks));
+    for (size_t i = 0; i < pairs_e.size(); ++i) of[size_t(pairs_e[i])].push_back(pairs_k[i]);
+    coupling_block_.clear();
+    for (int e = 0; e < blocks; ++e) {
+      auto& list = of[size_t(e)];
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      coupling_block_.insert(coupling_block_.end(), list.begin(), list.end());
+      coupling_begin_[size_t(e) + 1] = int(coupling_block_.size());
     }
-    const int count = outer[3 * e + 1] - first_kept[0];
-    for (int k = 1; k < 3; ++k)
-      if (outer[3 * e + k + 1] - first_kept[k] != count) return false;
-    if (count % 3 != 0) return false;
-    for (int q = 0; q < count; q += 3) {
-      Coupling cp{};
-      const int row = inner[first_kept[0] + q];
-      if ((row - eliminated) % 3 != 0) return false;
-      cp.kept_block = (row - eliminated) / 3;
-      for (int k = 0; k < 3; ++k) {
-        cp.slot[k] = first_kept[k] + q;
-        for (int i = 0; i < 3; ++i)
-          if (inner[cp.slot[k] + i] != row + i) return false;
-      }
-      couplings_.push_back(cp);
-    }
-    coupling_begin_[e + 1] = int(couplings_.size());
-    int d = 0;
-    for (int k = 0; k < 3; ++k)
-      for (int i = k; i < 3; ++i) diagonal_slot_[size_t(6 * e + d++)] = find_slot(A, 3 * e + k, 3 * e + i);
+  }
+  entry_coupling_.assign(rows.col.size(), -1);
+  for (int r = 0; r < nr; ++r) {
+    const int e = row_block_[r];
+    if (e < 0) continue;
+    const int* first = coupling_block_.data() + coupling_begin_[size_t(e)];
+    const int* last = coupling_block_.data() + coupling_begin_[size_t(e) + 1];
+    for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
+      if (rows.col[p] >= eliminated)
+        entry_coupling_[size_t(p)] = int(std::lower_bound(first, last, kept_block(rows.col[p])) - coupling_block_.data());
   }
 
-  // The complement's pattern in 3×3 blocks: per kept block j, the blocks i ≥ j that the kept
-  // part of A or a pair of couplings of one eliminated block joins to it (sorted, j first).
-  const int kept_blocks = kept_ / 3;
-  std::vector<int> touch_begin(size_t(kept_blocks) + 1, 0), touching(couplings_.size());
-  for (const Coupling& cp : couplings_) ++touch_begin[size_t(cp.kept_block) + 1];
-  for (int j = 0; j < kept_blocks; ++j) touch_begin[size_t(j) + 1] += touch_begin[size_t(j)];
-  {
-    std::vector<int> fill(touch_begin.begin(), touch_begin.end() - 1);
-    for (int e = 0; e < blocks; ++e)
-      for (int q = coupling_begin_[e]; q < coupling_begin_[e + 1]; ++q) touching[size_t(fill[size_t(couplings_[q].kept_block)]++)] = e;
-  }
-  std::vector<int> row_block_begin(size_t(kept_blocks) + 1, 0), row_blocks, mark(size_t(kept_blocks), -1);
-  for (int j = 0; j < kept_blocks; ++j) {
-    const size_t first = row_blocks.size();
-    mark[size_t(j)] = j;
-    row_blocks.push_back(j);
-    auto add = [&](int i) {
-      if (i > j && mark[size_t(i)] != j) mark[size_t(i)] = j, row_blocks.push_back(i);
-    };
-    for (int c = eliminated + 3 * j; c < eliminated + 3 * j + 3; ++c)
-      for (int p = outer[c]; p < outer[c + 1]; ++p) add((inner[p] - eliminated) / 3);
-    for (int t = touch_begin[size_t(j)]; t < touch_begin[size_t(j) + 1]; ++t) {
-      const int e = touching[size_t(t)];
-      for (int q = coupling_begin_[e]; q < coupling_begin_[e + 1]; ++q) add(couplings_[q].kept_block);
-    }
-    std::sort(row_blocks.begin() + long(first) + 1, row_blocks.end());
-    row_block_begin[size_t(j) + 1] = int(row_blocks.size());
+  // The complement's pattern in 3×3 blocks: per kept block j, the blocks i ≥ j that a row or a
+  // pair of couplings of one eliminated block joins to it (sorted, j first).
+  std::vector<std::vector<int>> joined(static_cast<size_t>(kept_blocks));
+  for (int j = 0; j < kept_blocks; ++j) joined[size_t(j)].push_back(j);
+  for (int r = 0; r < nr; ++r)
+    for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
+      for (int q = rows.row_begin[r]; q < rows.row_begin[r + 1]; ++q)
+        if (rows.col[p] >= eliminated && rows.col[q] >= eliminated && kept_block(rows.col[p]) > kept_block(rows.col[q]))
+          joined[size_t(kept_block(rows.col[q]))].push_back(kept_block(rows.col[p]));
+  for (int e = 0; e < blocks; ++e)
+    for (int a = coupling_begin_[size_t(e)]; a < coupling_begin_[size_t(e) + 1]; ++a)
+      for (int b = coupling_begin_[size_t(e)]; b < coupling_begin_[size_t(e) + 1]; ++b)
+        if (coupling_block_[size_t(a)] > coupling_block_[size_t(b)])
+          joined[size_t(coupling_block_[size_t(b)])].push_back(coupling_block_[size_t(a)]);
+  for (auto& list : joined) {
+    std::sort(list.begin() + 1, list.end());
+    list.erase(std::unique(list.begin() + 1, list.end()), list.end());
   }
   // Scalar columns: column 3j+k holds rows 3j+k..3j+2, then each further block's three rows.
   std::vector<int> s_outer(size_t(kept_) + 1, 0), s_inner;
   for (int j = 0; j < kept_blocks; ++j) {
-    const int m = row_block_begin[size_t(j) + 1] - row_block_begin[size_t(j)];
+    const int m = int(joined[size_t(j)].size());
     for (int k = 0; k < 3; ++k) {
       const int c = 3 * j + k;
       s_outer[size_t(c) + 1] = s_outer[size_t(c)] + (3 - k) + 3 * (m - 1);
       for (int i = k; i < 3; ++i) s_inner.push_back(3 * j + i);
-      for (int b = row_block_begin[size_t(j)] + 1; b < row_block_begin[size_t(j) + 1]; ++b)
-        for (int i = 0; i < 3; ++i) s_inner.push_back(3 * row_blocks[size_t(b)] + i);
+      for (int b = 1; b < m; ++b)
+        for (int i = 0; i < 3; ++i) s_inner.push_back(3 * joined[size_t(j)][size_t(b)] + i);
     }
   }
   const std::vector<double> zeros(s_inner.size(), 0.0);
@@ -115,71 +92,80 @@ bool SchurComplement::build_pattern(const Eigen::SparseMatrix<double>& A, int el
   auto block_slot = [&](int i, int j, int k) {
     const int base = s_outer[size_t(3 * j + k)];
     if (i == j) return base;
-    const int* list = row_blocks.data() + row_block_begin[size_t(j)];
-    const int pos = int(std::lower_bound(list + 1, list + (row_block_begin[size_t(j) + 1] - row_block_begin[size_t(j)]), i) - list);
+    const auto& list = joined[size_t(j)];
+    const int pos = int(std::lower_bound(list.begin() + 1, list.end(), i) - list.begin());
     return base + (3 - k) + 3 * (pos - 1);
   };
+  // The value index in S of the scalar entry (r, c), r ≥ c, of the kept columns.
+  auto slot = [&](int r, int c) {
+    const int i = r / 3, j = c / 3, k = c % 3;
+    return block_slot(i, j, k) + (i == j ? r - c : r - 3 * i);
+  };
 
-  kept_slot_.assign(size_t(outer[n] - outer[eliminated]), -1);
-  for (int c = eliminated; c < n; ++c) {
-    const int j = (c - eliminated) / 3, k = (c - eliminated) % 3;
-    for (int p = outer[c]; p < outer[c + 1]; ++p) {
-      const int r = inner[p] - eliminated, i = r / 3;
-      kept_slot_[size_t(p - outer[eliminated])] = block_slot(i, j, k) + (i == j ? r - 3 * j - k : r - 3 * i);
-    }
-  }
+  row_pair_slot_.clear();
+  for (int r = 0; r < nr; ++r)
+    for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
+      for (int q = rows.row_begin[r]; q < rows.row_begin[r + 1]; ++q)
+        if (rows.col[p] >= eliminated && rows.col[q] >= eliminated && rows.col[p] >= rows.col[q])
+          row_pair_slot_.push_back(slot(rows.col[p] - eliminated, rows.col[q] - eliminated));
 
-  // Where each pair's block lies in S, per column of the lower block.
   pair_begin_.assign(size_t(blocks) + 1, 0);
   pair_slot_.clear();
   for (int e = 0; e < blocks; ++e) {
-    for (int a = coupling_begin_[e]; a < coupling_begin_[e + 1]; ++a)
-      for (int b = coupling_begin_[e]; b < coupling_begin_[e + 1]; ++b) {
-        const int hi = couplings_[a].kept_block, lo = couplings_[b].kept_block;
+    for (int a = coupling_begin_[size_t(e)]; a < coupling_begin_[size_t(e) + 1]; ++a)
+      for (int b = coupling_begin_[size_t(e)]; b < coupling_begin_[size_t(e) + 1]; ++b) {
+        const int hi = coupling_block_[size_t(a)], lo = coupling_block_[size_t(b)];
         if (hi < lo) continue;
         for (int k = 0; k < 3; ++k) pair_slot_.push_back(block_slot(hi, lo, k));
       }
-    pair_begin_[e + 1] = int(pair_slot_.size());
+    pair_begin_[size_t(e) + 1] = int(pair_slot_.size());
   }
-  factor_.resize(size_t(blocks));
-  scaled_.resize(couplings_.size());
+  diagonal_.resize(size_t(blocks));
+  coupling_.resize(coupling_block_.size());
   return true;
 }
 
-bool SchurComplement::assemble(const Eigen::SparseMatrix<double>& A) {
-  const double* a = A.valuePtr();
+bool SchurComplement::assemble(const LeastSquaresRows& rows, double eps2) {
   double* s = S_.valuePtr();
   std::fill(s, s + S_.nonZeros(), 0.0);
-  const int first = A.outerIndexPtr()[eliminated_];
-  for (size_t p = 0; p < kept_slot_.size(); ++p) s[kept_slot_[p]] = a[size_t(first) + p];
+  for (int c = 0; c < kept_; ++c) s[S_.outerIndexPtr()[c]] = eps2;  // a column starts at its diagonal
+  for (auto& D : diagonal_) D = eps2 * Eigen::Matrix3d::Identity();
+  for (auto& B : coupling_) B.setZero();
 
+  // JᵀJ row by row: A_ee (per eliminated block), A_er (per coupling), A_rr (into S).
+  size_t pair = 0;
+  for (int r = 0; r < rows.rows(); ++r) {
+    const int begin = rows.row_begin[r], end = rows.row_begin[r + 1], e = row_block_[size_t(r)];
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    if (e >= 0)
+      for (int p = begin; p < end; ++p)
+        if (rows.col[p] < eliminated_) a[rows.col[p] - 3 * e] += rows.val[p];
+    if (e >= 0) diagonal_[size_t(e)] += a * a.transpose();
+    for (int p = begin; p < end; ++p) {
+      if (rows.col[p] < eliminated_) continue;
+      if (e >= 0) coupling_[size_t(entry_coupling_[size_t(p)])].col((rows.col[p] - eliminated_) % 3) += rows.val[p] * a;
+      for (int q = begin; q < end; ++q)
+        if (rows.col[q] >= eliminated_ && rows.col[p] >= rows.col[q]) s[row_pair_slot_[pair++]] += rows.val[p] * rows.val[q];
+    }
+  }
+
+  // Elimination: S −= (L⁻¹ A_er)ᵀ (L⁻¹ A_er) over each block's pairs of couplings.
   const int blocks = eliminated_ / 3;
   for (int e = 0; e < blocks; ++e) {
-    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
-    int d = 0;
-    for (int k = 0; k < 3; ++k)
-      for (int i = k; i < 3; ++i, ++d) {
-        const int slot = diagonal_slot_[size_t(6 * e + d)];
-        D(i, k) = D(k, i) = slot >= 0 ? a[slot] : 0.0;
-      }
-    const Eigen::LLT<Eigen::Matrix3d> llt(D);
+    const Eigen::LLT<Eigen::Matrix3d> llt(diagonal_[size_t(e)]);
     if (llt.info() != Eigen::Success) return false;
-    factor_[size_t(e)] = llt.matrixL();
-    for (int q = coupling_begin_[e]; q < coupling_begin_[e + 1]; ++q) {
-      Eigen::Matrix3d Bt;  // A_er: rows of block e, columns of the kept block
-      for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) Bt(k, i) = a[couplings_[q].slot[k] + i];
-      scaled_[size_t(q)] = llt.matrixL().solve(Bt);
-    }
-    int pair = pair_begin_[e];
-    for (int ia = coupling_begin_[e]; ia < coupling_begin_[e + 1]; ++ia)
-      for (int ib = coupling_begin_[e]; ib < coupling_begin_[e + 1]; ++ib) {
-        const int hi = couplings_[ia].kept_block, lo = couplings_[ib].kept_block;
+    diagonal_[size_t(e)] = llt.matrixL();
+    for (int q = coupling_begin_[size_t(e)]; q < coupling_begin_[size_t(e) + 1]; ++q)
+      coupling_[size_t(q)] = llt.matrixL().solve(coupling_[size_t(q)]);
+    int slot = pair_begin_[size_t(e)];
+    for (int ia = coupling_begin_[size_t(e)]; ia < coupling_begin_[size_t(e) + 1]; ++ia)
+      for (int ib = coupling_begin_[size_t(e)]; ib < coupling_begin_[size_t(e) + 1]; ++ib) {
+        const int hi = coupling_block_[size_t(ia)], lo = coupling_block_[size_t(ib)];
         if (hi < lo) continue;
-        const Eigen::Matrix3d block = scaled_[size_t(ia)].transpose() * scaled_[size_t(ib)];  // (row of hi, column of lo)
-        for (int k = 0; k < 3; ++k, ++pair) {
-          double* col = s + pair_slot_[size_t(pair)];
-          for (int i = (hi == lo ? k : 0), r = 0; i < 3; ++i, ++r) col[r] -= block(i, k);
+        const Eigen::Matrix3d block = coupling_[size_t(ia)].transpose() * coupling_[size_t(ib)];  // (row of hi, column of lo)
+        for (int k = 0; k < 3; ++k, ++slot) {
+          double* col = s + pair_slot_[size_t(slot)];
+          for (int i = (hi == lo ? k : 0), j = 0; i < 3; ++i, ++j) col[j] -= block(i, k);
         }
       }
   }
@@ -190,9 +176,9 @@ Eigen::VectorXd SchurComplement::reduce(const Eigen::VectorXd& b) const {
   Eigen::VectorXd r = b.tail(kept_);
   const int blocks = eliminated_ / 3;
   for (int e = 0; e < blocks; ++e) {
-    const Eigen::Vector3d y = factor_[size_t(e)].triangularView<Eigen::Lower>().solve(b.segment<3>(3 * e));
-    for (int q = coupling_begin_[e]; q < coupling_begin_[e + 1]; ++q)
-      r.segment<3>(3 * couplings_[q].kept_block) -= scaled_[size_t(q)].transpose() * y;
+    const Eigen::Vector3d y = diagonal_[size_t(e)].triangularView<Eigen::Lower>().solve(b.segment<3>(3 * e));
+    for (int q = coupling_begin_[size_t(e)]; q < coupling_begin_[size_t(e) + 1]; ++q)
+      r.segment<3>(3 * coupling_block_[size_t(q)]) -= coupling_[size_t(q)].transpose() * y;
   }
   return r;
 }
@@ -202,10 +188,10 @@ Eigen::VectorXd SchurComplement::expand(const Eigen::VectorXd& b, const Eigen::V
   x.tail(kept_) = x_reduced;
   const int blocks = eliminated_ / 3;
   for (int e = 0; e < blocks; ++e) {
-    const auto L = factor_[size_t(e)].triangularView<Eigen::Lower>();
+    const auto L = diagonal_[size_t(e)].triangularView<Eigen::Lower>();
     Eigen::Vector3d y = L.solve(b.segment<3>(3 * e));
-    for (int q = coupling_begin_[e]; q < coupling_begin_[e + 1]; ++q)
-      y -= scaled_[size_t(q)] * x_reduced.segment<3>(3 * couplings_[q].kept_block);
+    for (int q = coupling_begin_[size_t(e)]; q < coupling_begin_[size_t(e) + 1]; ++q)
+      y -= coupling_[size_t(q)] * x_reduced.segment<3>(3 * coupling_block_[size_t(q)]);
     x.segment<3>(3 * e) = L.transpose().solve(y);
   }
   return x;

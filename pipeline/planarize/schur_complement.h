@@ -1,29 +1,30 @@
-// Elimination of independent 3×3 blocks from a sparse symmetric positive definite system.
+// Elimination of independent 3×3 blocks from the normal equations of a least-squares problem.
 //
-// In guided projection's normal equations no row holds two vertices: a vertex's three
-// coordinates couple only to themselves and to the planes of its faces. So the vertex blocks
-// can be eliminated exactly, one 3×3 Cholesky each, leaving the Schur complement over the
-// planes alone: a third of the unknowns, coupled face to face wherever two faces share a
-// vertex (the dual mesh's graph). Its factor needs a fraction of the full system's flops
-// (a face row separates the mesh with fewer unknowns than a vertex path does).
+// In guided projection's rows no row holds two vertices: a vertex's three coordinates couple
+// only to themselves and to the planes of its faces. So the vertex blocks of JᵀJ can be
+// eliminated exactly, one 3×3 Cholesky each, leaving the Schur complement over the planes
+// alone: a third of the unknowns, coupled face to face wherever two faces share a vertex (the
+// dual mesh's graph). It is assembled straight from the rows (JᵀJ itself is never formed), and
+// its factor has dense blocks that a supernodal factorisation uses.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>
 
+#include "planarize/least_squares_rows.h"
+
 namespace dupin::planarize_detail {
 
 class SchurComplement {
  public:
-  //! The pattern of the complement of A's first `eliminated` columns (3×3 blocks) in A, the
-  //! lower triangle of a symmetric matrix (compressed columns, sorted). False when those
-  //! blocks couple to each other, or `eliminated` is not a multiple of 3: then nothing can be
-  //! eliminated this way.
-  bool build_pattern(const Eigen::SparseMatrix<double>& A, int eliminated);
+  //! The pattern of the complement, in JᵀJ + ε²I for `rows` over `unknowns` columns, of its
+  //! first `eliminated` columns (3×3 blocks). False when a row holds two of those blocks, or
+  //! the columns do not come in whole blocks: then nothing can be eliminated this way.
+  bool build_pattern(const LeastSquaresRows& rows, int unknowns, int eliminated);
 
-  //! The complement's values from A's (same pattern as at build_pattern); false when an
-  //! eliminated block is not positive definite.
-  bool assemble(const Eigen::SparseMatrix<double>& A);
+  //! The complement's values for rows of the same structure as at build_pattern (new values);
+  //! false when an eliminated block is not positive definite.
+  bool assemble(const LeastSquaresRows& rows, double eps2);
 
   //! The lower triangle of S = A_rr − A_re A_ee⁻¹ A_er (compressed columns, sorted).
   Eigen::SparseMatrix<double>& matrix() { return S_; }
@@ -35,22 +36,20 @@ class SchurComplement {
   Eigen::VectorXd expand(const Eigen::VectorXd& b, const Eigen::VectorXd& x_reduced) const;
 
  private:
-  // One coupling of an eliminated block e to a kept block: its 3×3 entries A(r, e) sit in
-  // A's columns 3e..3e+2 at `slot` + k·(column offset); see the .cpp.
-  struct Coupling {
-    int kept_block;       //!< index of the kept block (0-based in the reduced system)
-    int slot[3];          //!< A's value index of the block's first row, per column of e
-  };
-  int eliminated_ = 0, kept_ = 0;  // columns
-  std::vector<int> coupling_begin_;  // per eliminated block, into couplings_
-  std::vector<Coupling> couplings_;
-  std::vector<int> diagonal_slot_;   // per eliminated block and column: A's value index of its diagonal
-  // Per eliminated block: the value index in S of each pair (i ≥ j) of its couplings' blocks,
+  int eliminated_ = 0, kept_ = 0;       // columns
+  std::vector<int> row_block_;          // per row: its eliminated block, or -1
+  // Couplings of the eliminated blocks to kept blocks, by eliminated block:
+  // coupling_block_[coupling_begin_[e] .. coupling_begin_[e + 1]) (kept block indices).
+  std::vector<int> coupling_begin_, coupling_block_;
+  std::vector<int> entry_coupling_;     // per entry of the rows in a kept column: its coupling, or -1
+  // Per row, the value index in S of each product of two of its kept entries (column of the
+  // first ≥ the second's), in the order of a double loop over the row's entries.
+  std::vector<int> row_pair_slot_;
+  // Per eliminated block, the value index in S of each pair (i ≥ j) of its couplings' blocks,
   // per column of block j: pair_slot_[pair_begin_[e] + 3·p + k].
   std::vector<int> pair_begin_, pair_slot_;
-  std::vector<int> kept_slot_;       // per value of A in the kept columns: its value index in S
-  std::vector<Eigen::Matrix3d> factor_;  // per eliminated block: L of its 3×3 Cholesky
-  std::vector<Eigen::Matrix3d> scaled_;  // per coupling: L⁻¹ A_er (3×3)
+  std::vector<Eigen::Matrix3d> diagonal_;  // per eliminated block: A_ee, then its Cholesky factor L
+  std::vector<Eigen::Matrix3d> coupling_;  // per coupling: A_er (3×3), then L⁻¹ A_er
   Eigen::SparseMatrix<double> S_;
 };
 
