@@ -242,15 +242,7 @@ class Solver {
     return held;
   }
 
-  void distances(double& surface, double& boundary) {
-    surface = projector_.max_distance_to_surface(positions(), surface_hint_);
-    boundary = 0;
-    for (int v = 0; v < n_; ++v) {
-      Vec3 x = X_.row(v).transpose();
-      if (use_boundary_ && is_boundary_[v])
-        boundary = std::max(boundary, (x - projector_.closest_on_boundary(x, boundary_hint_[v])).norm());
-    }
-  }
+  double max_surface_distance() { return projector_.max_distance_to_surface(positions(), surface_hint_); }
 
   std::vector<Vec3> positions() const {
     std::vector<Vec3> V(n_);
@@ -436,7 +428,7 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
                                        const PlanarizeOptions& opt, int max_iterations,
                                        const CancelToken* cancel,
                                        const std::function<void(double)>& done_fraction,
-                                       std::vector<ClosestHint>* surface_hints) {
+                                       std::vector<ClosestHint>* surface_hints, bool final_measures) {
   PlanarizeResult res;
   auto& rep = res.report;
   res.mesh = mesh;
@@ -553,12 +545,14 @@ PlanarizeResult planarize_local_global(const PolyMesh& mesh, const SurfaceProjec
   }
 
   res.mesh.V = solver.positions();
-  const PlanarityStats after = measure(res.mesh, &res.planarity_after);
   rep.energy = solver.soft_energy(e);  // every exit above leaves e at the current positions
-  rep.max_planarity_after = after.max;
-  rep.mean_planarity_after = after.mean;
-  rep.reached_target = after.max < opt.target_planarity;
-  solver.distances(rep.max_surface_distance, rep.max_boundary_distance);
+  rep.max_planarity_after = cur.max;   // measured at the loop's last check, at these positions
+  rep.mean_planarity_after = cur.mean;
+  rep.reached_target = cur.max < opt.target_planarity;
+  if (final_measures) {
+    measure(res.mesh, &res.planarity_after);
+    rep.max_surface_distance = solver.max_surface_distance();
+  }
   rep.factorizations = solver.factorizations();
   if (surface_hints) *surface_hints = solver.surface_hints();
   return res;

@@ -102,11 +102,15 @@ std::vector<int> interior_vertices_on_boundary(const PolyMesh& mesh, const Surfa
 }
 
 // Faces above the tolerance after the stage, worst first.
-std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, const PlanarizeOptions& opt) {
+// `max_relative` receives the largest plane distance over diameter (the same fits).
+std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, const PlanarizeOptions& opt,
+                                                      double& max_relative) {
   std::vector<FaceAboveTolerance> out;
+  max_relative = 0;
   for (int f = 0; f < mesh.num_faces(); ++f) {
     if (mesh.F[f].size() < 4) continue;
     const FacePlaneFit fit = fit_face_plane(mesh, f);
+    if (fit.diameter > 0) max_relative = std::max(max_relative, fit.max_distance / fit.diameter);
     const double tol = opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * fit.diameter;
     if (fit.max_distance > tol) out.push_back({f, fit.max_distance, tol});
   }
@@ -246,7 +250,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   PlanarizeOptions warm_opt = opt;
   if (!soft_only && opt.hold_at_distance_limit) warm_opt.strict_phase = false;
   PlanarizeResult res = planarize_local_global(mesh, projector, warm_opt, warm_iterations, cancel,
-                                               [&](double f) { progress(0.0, warm_end, f); }, &hints);
+                                               [&](double f) { progress(0.0, warm_end, f); }, &hints, soft_only);
   auto& rep = res.report;
   rep.solver = opt.solver;
   rep.max_relative_distance_before = max_relative_plane_distance(mesh);
@@ -254,9 +258,8 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
 
   progress(warm_end);
   if (!soft_only) project_flat(res, mesh, on_surface, hints, projector, opt, cancel, progress);
-  rep.above_tolerance = faces_above_tolerance(res.mesh, opt);
+  rep.above_tolerance = faces_above_tolerance(res.mesh, opt, rep.max_relative_distance_after);
   rep.within_tolerance = rep.above_tolerance.empty();
-  rep.max_relative_distance_after = max_relative_plane_distance(res.mesh);
   if (!soft_only && !rep.projection_too_large) rep.reached_target = rep.within_tolerance;
   warn_above_tolerance(rep, opt);
   rep.cpu_seconds = thread_cpu_seconds() - cpu0;

@@ -146,7 +146,6 @@ struct PlanarizeReport {
   double max_planarity_before = 0, max_planarity_after = 0;    //!< paper planarity, percent
   double mean_planarity_before = 0, mean_planarity_after = 0;
   double max_surface_distance = 0;   //!< max vertex distance to the input surface (normalised units)
-  double max_boundary_distance = 0;  //!< max boundary-vertex distance to the input boundary polyline
   double seconds = 0;                //!< wall time of the whole stage
   double cpu_seconds = 0;            //!< CPU time of the calling thread (robust on a loaded machine)
   bool reached_target = false;       //!< every face below target_planarity (the mean target is a wish)
