@@ -307,9 +307,10 @@ test('viewer: progress bar with stage names, Cancel frees the worker', async () 
   const own = await startServer({ workers: 1, queue: 0, test_hooks: 1, cors_origins: frontUrl });
   const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
   try {
-    // Big enough (about 10k triangles, a second's run) that the stages' events do not all arrive
-    // in one read: a 3k-triangle dome ran in 0.3 s and showed only "measure" on a loaded machine.
-    const { vertices, faces } = heightField(70, 10, 'dome');
+    // Big enough (about 29k triangles, a second's run or more) that the stages' events do not
+    // all arrive in one read: a 3k-triangle dome ran in 0.3 s and showed only "measure" on a
+    // loaded machine, and so did a 10k one once the pipeline took half a second for it.
+    const { vertices, faces } = heightField(120, 10, 'dome');
     const obj = join(tmp, 'dome.obj');
     writeFileSync(obj, objText(vertices, faces));
     // Straight to the server (CORS allowed): closing the request must reach it.
