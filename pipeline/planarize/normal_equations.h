@@ -1,10 +1,11 @@
-// The linear algebra of guided projection: the rows of a linearised least-squares problem and
-// its normal equations (JᵀJ + ε²I) δ = Jᵀb, assembled straight into a fixed sparse pattern,
-// reduced to the planes' unknowns by eliminating the vertices' independent 3×3 blocks, and
-// solved with CHOLMOD's Cholesky (symbolic analysis once per set of unknowns, a numeric
-// factorisation per step). Large systems are ordered by nested dissection, small ones by AMD. Reusing an older factor (as a chord step or as a preconditioner) was tried: the step
-// penalties are small, so the factor's near-null space amplifies any change of the Jacobian
-// and those iterations diverge; every step refactorises.
+// The linear algebra of guided projection: the normal equations (JᵀJ + ε²I) δ = Jᵀb of a
+// linearised least-squares problem, reduced to the planes' unknowns by eliminating the
+// vertices' independent 3×3 blocks (or, should a row hold two vertices, assembled whole into a
+// fixed sparse pattern), and solved with CHOLMOD's Cholesky (symbolic analysis once per set of
+// unknowns, a numeric factorisation per step). Large systems are ordered by nested dissection,
+// small ones by AMD. Reusing an older factor (as a chord step or as a preconditioner) was
+// tried: the step penalties are small, so the factor's near-null space amplifies any change of
+// the Jacobian and those iterations diverge; every step refactorises.
 #pragma once
 #include <Eigen/SparseCore>
 #include <stdexcept>

@@ -39,7 +39,7 @@ struct PlanarizeOptions {
   double exact_min_angle = 1.0;
   int warm_start_iterations = 8;  //!< local/global steps before guided projection (0: none)
   //! Budget of one guided-projection factorisation (flops, predicted by the symbolic analysis;
-  //! 2e10 is some 7 s on one core, reached near 250k input triangles). Above it the stage
+  //! 2e10 is some 3 s on one core, reached near 300k input triangles). Above it the stage
   //! runs the soft solver alone and warns: a bounded request beats a flat one that takes minutes.
   double projection_max_flops = 2e10;
   int projection_iterations = 60;  //!< cap on guided-projection (Gauss–Newton) iterations
