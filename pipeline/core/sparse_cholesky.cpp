@@ -106,7 +106,6 @@ struct SparseCholesky::State {
   State() {
     configure_process();
     cholmod_start(&common);
-    common.supernodal = CHOLMOD_SIMPLICIAL;
     common.final_ll = 1;
     common.print = 0;
   }

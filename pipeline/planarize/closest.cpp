@@ -150,14 +150,11 @@ SurfaceProjector::SurfaceProjector(const TriMesh& m, const std::vector<std::arra
     // Degenerate triangles break CGAL's projection and carry no surface anyway.
     if (face_area(m, f) <= 0) continue;
     for (int i = 0; i < 3; ++i) vertex_triangles[t[i]].push_back(int(I.triangles.primitives.size()));
-    I.corners.push_back({m.V[t[0]], m.V[t[1]], m.V[t[2]]});
-    {
-      const Vec3& a = m.V[t[0]];
-      const Vec3 n = (m.V[t[1]] - a).cross(m.V[t[2]] - a).normalized();
-      const double longest = std::max({(m.V[t[1]] - a).norm(), (m.V[t[2]] - a).norm(), (m.V[t[2]] - m.V[t[1]]).norm()});
-      I.planes.push_back({n, n.dot(a), 1e-9 * (longest + a.norm())});
-    }
-    I.triangles.primitives.emplace_back(to_point(m.V[t[0]]), to_point(m.V[t[1]]), to_point(m.V[t[2]]));
+    const Vec3 &a = m.V[t[0]], &b = m.V[t[1]], &c = m.V[t[2]];
+    I.corners.push_back({a, b, c});
+    const Vec3 normal = (b - a).cross(c - a).normalized();
+    I.planes.push_back({normal, normal.dot(a), 1e-9 * (std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) + a.norm())});
+    I.triangles.primitives.emplace_back(to_point(a), to_point(b), to_point(c));
   }
   I.ring_begin.push_back(0);
   for (int f = 0, k = 0; f < m.num_faces(); ++f) {
@@ -263,8 +260,7 @@ Vec3 SurfaceProjector::closest_on_boundary(const Vec3& p, ClosestHint& hint) con
 }
 
 Vec3 SurfaceProjector::surface_normal(const ClosestHint& hint) const {
-  const auto& c = impl_->corners.at(size_t(hint.primitive));
-  return (c[1] - c[0]).cross(c[2] - c[0]).normalized();
+  return impl_->planes.at(size_t(hint.primitive)).normal;
 }
 
 Vec3 SurfaceProjector::boundary_direction(const ClosestHint& hint) const {
