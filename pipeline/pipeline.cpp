@@ -492,6 +492,38 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
   fl.fraction_within = n ? 1.0 - double(fl.faces_above) / double(n) : 1.0;
 }
 
+// Every output face above the flatness tolerance, worst first by its ratio to the tolerance:
+// index (of the returned mesh), plane distance and tolerance, both in model units.
+void warn_faces_above_tolerance(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
+  if (r.flatness.faces_above == 0) return;
+  const auto& fp = r.statistics.face_planarity;
+  struct Above {
+    int face;
+    double distance, tolerance;
+  };
+  std::vector<Above> above;
+  for (size_t f = 0; f < r.within_tolerance.size(); ++f)
+    if (!r.within_tolerance[f]) {
+      const double tolerance = opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * fp[f].diameter * scale;
+      above.push_back({int(f), r.plane_distance[f], tolerance});
+    }
+  std::stable_sort(above.begin(), above.end(), [](const Above& a, const Above& b) {
+    return a.distance * b.tolerance > b.distance * a.tolerance;
+  });
+  std::ostringstream w;
+  w << "planarize: " << above.size() << " face(s) above the flatness tolerance (";
+  if (opt.tolerance > 0)
+    w << opt.tolerance << " model units";
+  else
+    w << opt.tolerance_relative << " x each face's diameter";
+  w << "); face: plane distance (model units, x tolerance), worst first:";
+  w.precision(3);
+  for (size_t i = 0; i < above.size(); ++i)
+    w << (i ? "," : "") << " " << above[i].face << ": " << above[i].distance << " ("
+      << above[i].distance / std::max(above[i].tolerance, 1e-300) << ")";
+  r.warnings.push_back(w.str());
+}
+
 // Boundary cells are one shape within the flatness tolerance (working units); with no interior
 // hexagon a full cell is the lattice's nominal one, from hex_size or the face target (a hexagon of
 // diameter D has area 3√3/8 · D²).
@@ -594,6 +626,7 @@ PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
     return measure_all(input.mesh, merged, measure_options(opt, input.mesh, norm), cancel, progress);
   });
   per_face_measures(result, opt.planarize, norm.scale);
+  if (opt.method == Method::Dupin && opt.stop_after == StopAfter::Done) warn_faces_above_tolerance(result, opt.planarize, norm.scale);
   report_panel_sizes(result, opt.guidance, norm.scale);
 
   to_model_units(merged, norm);

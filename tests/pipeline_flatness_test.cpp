@@ -138,3 +138,49 @@ TEST(FlatnessUnits, SoftSolverAloneMissesTheTolerance) {
   EXPECT_GT(worst_relative(r.mesh), 1e-3);
   EXPECT_GT(r.flatness.faces_above, 0);
 }
+
+// Every face left above the tolerance is named in the warnings by its index in the returned mesh,
+// with its plane distance in model units: two components (the second's faces come after the
+// first's) in millimetres, flattened by the soft solver alone so that many faces stay above.
+TEST(FlatnessUnits, EveryFaceAboveTheToleranceIsWarnedByIndex) {
+  TriMesh m = make("roof", 24);
+  const int first_vertices = m.num_vertices();
+  TriMesh two = m;
+  for (const auto& p : m.V) two.V.push_back(p + Vec3(3.0, 0.0, 0.0));
+  for (const auto& f : m.F) two.F.push_back({f[0] + first_vertices, f[1] + first_vertices, f[2] + first_vertices});
+  for (auto& p : two.V) p *= 1000.0;
+  PipelineOptions opt;
+  opt.planarize.solver = PlanarizeSolver::LocalGlobal;
+  opt.planarize.tolerance = 1e-5 * bbox_diagonal(two.V);
+  const PipelineResult r = run_pipeline(to_poly_mesh(two), opt);
+  ASSERT_GT(r.flatness.faces_above, 0);
+  const std::string head = "planarize: " + std::to_string(r.flatness.faces_above) + " face(s) above the flatness tolerance";
+  const auto it = std::find_if(r.warnings.begin(), r.warnings.end(), [&](const std::string& w) { return w.rfind(head, 0) == 0; });
+  ASSERT_NE(it, r.warnings.end()) << "no warning starting with '" << head << "'";
+  std::vector<int> listed;
+  double previous_ratio = 1e300;
+  for (size_t at = it->find("worst first:") + 12; at < it->size();) {
+    size_t used = 0;
+    const int face = std::stoi(it->substr(at), &used);
+    at += used + 2;  // ": "
+    const double distance = std::stod(it->substr(at), &used);
+    at += used + 2;  // " ("
+    const double ratio = std::stod(it->substr(at), &used);
+    at += used + 2;  // ")," or ")"
+    ASSERT_GE(face, 0);
+    ASSERT_LT(face, r.mesh.num_faces());
+    EXPECT_FALSE(r.within_tolerance[face]) << "face " << face << " is within the tolerance";
+    EXPECT_NEAR(distance, r.plane_distance[face], 1e-2 * r.plane_distance[face]) << "face " << face;
+    EXPECT_NEAR(distance, flatness_of(r.mesh, face).distance, 0.05 * distance) << "face " << face;
+    EXPECT_NEAR(ratio, r.plane_distance[face] / opt.planarize.tolerance, 1e-2 * ratio) << "face " << face;
+    EXPECT_LE(ratio, previous_ratio * (1 + 1e-2)) << "worst first";
+    previous_ratio = ratio;
+    listed.push_back(face);
+  }
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(std::unique(listed.begin(), listed.end()), listed.end()) << "a face listed twice";
+  EXPECT_EQ(int(listed.size()), r.flatness.faces_above);
+  int second_component = 0;
+  for (int f : listed) second_component += f >= r.mesh.num_faces() / 2;
+  EXPECT_GT(second_component, 0) << "the second component's faces by their index in the returned mesh";
+}

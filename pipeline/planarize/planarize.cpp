@@ -120,23 +120,6 @@ std::vector<FaceAboveTolerance> faces_above_tolerance(const PolyMesh& mesh, cons
   return out;
 }
 
-void warn_above_tolerance(PlanarizeReport& rep, const PlanarizeOptions& opt) {
-  if (rep.above_tolerance.empty()) return;
-  std::ostringstream w;
-  w << "planarize: " << rep.above_tolerance.size() << " face(s) above the flatness tolerance (";
-  if (opt.tolerance > 0)
-    w << opt.tolerance << " model units";
-  else
-    w << opt.tolerance_relative << " x diameter";
-  w << "); worst first:";
-  const size_t shown = std::min<size_t>(rep.above_tolerance.size(), 10);
-  for (size_t i = 0; i < shown; ++i)
-    w << (i ? "," : "") << " face " << rep.above_tolerance[i].face << " ("
-      << rep.above_tolerance[i].distance / rep.above_tolerance[i].tolerance << " x tolerance)";
-  if (shown < rep.above_tolerance.size()) w << ", ...";
-  rep.warnings.push_back(w.str());
-}
-
 // Guided projection from the warm start in `res` (then exact planes when asked), filling the
 // report; falls back on the soft solver alone when the system is over the flop budget.
 // Guided projection's share of the stage: by iterations against the cap, or (usually sooner) by
@@ -261,7 +244,6 @@ PlanarizeResult planarize(const PolyMesh& mesh, const TriMesh& reference, const 
   rep.above_tolerance = faces_above_tolerance(res.mesh, opt, rep.max_relative_distance_after);
   rep.within_tolerance = rep.above_tolerance.empty();
   if (!soft_only && !rep.projection_too_large) rep.reached_target = rep.within_tolerance;
-  warn_above_tolerance(rep, opt);
   rep.cpu_seconds = thread_cpu_seconds() - cpu0;
   rep.seconds = seconds_since(t0);
   return res;
