@@ -241,8 +241,12 @@ double SurfaceProjector::max_distance_to_surface(const std::vector<Vec3>& points
                                                 std::vector<ClosestHint>& hints) const {
   hints.resize(points.size());
   std::vector<std::pair<double, int>> bound(points.size());
-  for (size_t i = 0; i < points.size(); ++i)
-    bound[i] = {(points[i] - closest_on_surface(points[i], hints[i])).norm(), int(i)};
+  // A hint's point lies on the surface, so its distance bounds the point's from above without a
+  // walk (and is exact where the hint was found for this very point); without a hint, the tree.
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (hints[i].primitive < 0) closest_on_surface(points[i], hints[i], true);
+    bound[i] = {(points[i] - hints[i].point).norm(), int(i)};
+  }
   std::sort(bound.begin(), bound.end(), std::greater<>());
   double worst = 0;
   for (const auto& [upper, i] : bound) {

@@ -35,9 +35,10 @@ class SurfaceProjector {
   //! that curve (walking along it up to where it meets another line or turns). Requires
   //! has_boundary().
   Vec3 closest_on_boundary(const Vec3& p, ClosestHint& hint) const;
-  //! Largest distance of `points` from the surface, exact; `hints` (one per point, updated)
-  //! make it cheap: a walk from each hint bounds its point's distance from above, and only the
-  //! points whose bound exceeds the largest exact distance found so far ask the tree.
+  //! Largest distance of `points` from the surface, exact; `hints` (one per point) make it cheap:
+  //! each hint's point bounds its point's distance from above, and only the points whose bound
+  //! exceeds the largest exact distance found so far ask the tree (their hints move to the
+  //! answer; a missing hint is filled from the tree).
   double max_distance_to_surface(const std::vector<Vec3>& points, std::vector<ClosestHint>& hints) const;
   //! Unit normal of the triangle a surface hint points at (its tangent plane there).
   Vec3 surface_normal(const ClosestHint& hint) const;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/errors.h"
 #include "measure/measure.h"
@@ -36,6 +37,9 @@ class GaussNewton {
     boost_.assign(nv, 1.0);
     surface_hint_.assign(nv, {});
     boundary_hint_.assign(nv, {});
+    const Vec3 nowhere = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    surface_hint_at_.assign(nv, nowhere);
+    boundary_hint_at_.assign(nv, nowhere);
     normal_.assign(mesh.num_faces(), Vec3::UnitZ());
     origin_.assign(mesh.num_faces(), Vec3::Zero());
     offset_.assign(mesh.num_faces(), 0.0);
@@ -98,7 +102,7 @@ class GaussNewton {
     if (!use_boundary_) return;
     for (int v = 0; v < mesh_.num_vertices(); ++v)
       if (is_boundary_[v] && col_of_vertex_[v] >= 0)
-        mesh_.V[v] = projector_.closest_on_boundary(mesh_.V[v], boundary_hint_[v]);
+        boundary_hint_at_[v] = mesh_.V[v] = projector_.closest_on_boundary(mesh_.V[v], boundary_hint_[v]);
   }
 
   //! Vertices beyond `limit` from the input go back onto that offset and weigh more from now on;
@@ -203,6 +207,7 @@ class GaussNewton {
   // that the walk puts beyond the limit needs the exact query). The walk's answer becomes v's
   // hint, so the next step's query starts where it ended.
   bool within(const Vec3& x, int v, double limit) {
+    surface_hint_at_[v] = x;
     return (x - projector_.closest_on_surface(x, surface_hint_[v])).norm() <= limit;
   }
 
@@ -222,11 +227,15 @@ class GaussNewton {
     use_boundary_ = opt_.use_boundary && any && projector_.has_boundary() && opt_.w_boundary > 0;
   }
 
+  // Each moving vertex's closest points, except where its hint was found at its very position
+  // (by the last step's distance check or boundary snap): a walk from there ends where it starts.
   void query_closest() {
     for (int v = 0; v < mesh_.num_vertices(); ++v) {
       if (col_of_vertex_[v] < 0) continue;
-      projector_.closest_on_surface(mesh_.V[v], surface_hint_[v]);
-      if (use_boundary_ && is_boundary_[v]) projector_.closest_on_boundary(mesh_.V[v], boundary_hint_[v]);
+      const Vec3& x = mesh_.V[v];
+      if (x != surface_hint_at_[v]) projector_.closest_on_surface(x, surface_hint_[v]), surface_hint_at_[v] = x;
+      if (use_boundary_ && is_boundary_[v] && x != boundary_hint_at_[v])
+        projector_.closest_on_boundary(x, boundary_hint_[v]), boundary_hint_at_[v] = x;
     }
   }
 
@@ -324,6 +333,7 @@ class GaussNewton {
   bool use_boundary_ = false;
   std::vector<double> boost_;
   std::vector<ClosestHint> surface_hint_, boundary_hint_;
+  std::vector<Vec3> surface_hint_at_, boundary_hint_at_;  // the positions the hints were found for
   std::vector<Vec3> normal_, origin_;
   std::vector<double> offset_;
   std::vector<double> ratio_, relative_, paper_;  // per face, as of the last worst_ratio
