@@ -165,48 +165,78 @@ void run_stage_row(const Input& in) {
 
 // Planarization, old vs. new from one run: the soft local/global solver alone (stopped at the
 // paper's 1 % measure) and guided projection (flat to the default tolerance, 1e-4 of each face's
-// diameter), each as a whole pipeline in its own child process.
-void run_planarize_row(const Input& in, PlanarizeSolver solver) {
-  std::fflush(stdout);
-  pid_t pid = fork();
-  if (pid == 0) {
-    const char* name = solver == PlanarizeSolver::LocalGlobal ? "local/global (old)" : "guided projection (new)";
-    try {
-      PipelineOptions opt;
-      opt.planarize.solver = solver;
-      auto v = validate_mesh(in.mesh, opt.validate);
-      auto t0 = std::chrono::steady_clock::now();
-      const double cpu0 = process_cpu_seconds();
-      PipelineResult r = run_pipeline(in.mesh, opt);
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double total_cpu = process_cpu_seconds() - cpu0;
-      const auto& s = r.statistics;
-      std::printf("| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
+// diameter), each as a whole pipeline in its own child process. The row and its t_total.
+std::pair<std::string, double> planarize_row(const Input& in, PlanarizeSolver solver) {
+  const char* name = solver == PlanarizeSolver::LocalGlobal ? "local/global (old)" : "guided projection (new)";
+  char row[1024];
+  try {
+    PipelineOptions opt;
+    opt.planarize.solver = solver;
+    auto v = validate_mesh(in.mesh, opt.validate);
+    auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_seconds();
+    PipelineResult r = run_pipeline(in.mesh, opt);
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double total_cpu = process_cpu_seconds() - cpu0;
+    const auto& s = r.statistics;
+    std::snprintf(row, sizeof row, "| %s | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f | %.2e | %.2e | %.4f | %.4f | %.1f | %ld |\n",
                   in.name.c_str(), name, v.mesh.num_faces(), s.structure.num_faces, r.flatness.soft_iterations,
-                  r.flatness.projection_iterations,
-                  stage_seconds(r, {"planarize"}), r.flatness.cpu_seconds, total, total_cpu, s.planarity_max, s.planarity_mean, r.flatness.max_relative,
-                  r.flatness.mean_relative, s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within,
-                  peak_rss_mb());
-    } catch (const std::exception& e) {
-      std::string msg = e.what();
-      std::replace(msg.begin(), msg.end(), '|', '/');
-      std::printf("| %s | %s | failed: %.90s ||||||||||||||||\n", in.name.c_str(), name, msg.c_str());
-    }
-    std::fflush(stdout);
-    _exit(0);
+                  r.flatness.projection_iterations, stage_seconds(r, {"planarize"}), r.flatness.cpu_seconds, total,
+                  total_cpu, s.planarity_max, s.planarity_mean, r.flatness.max_relative, r.flatness.mean_relative,
+                  s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, peak_rss_mb());
+    return {row, total};
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    std::replace(msg.begin(), msg.end(), '|', '/');
+    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s ||||||||||||||||\n", in.name.c_str(), name, msg.c_str());
+    return {row, 0.0};
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status)) std::printf("| %s | | crashed |||||||||||||||\n", in.name.c_str());
 }
 
-void print_planarize_table(const std::vector<Input>& inputs) {
-  std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline\n\n");
+// The fastest of `repeats` runs, each a fresh child process (the machine's load varies by tens
+// of percent from run to run; the fastest is the code's speed): its whole row.
+void run_planarize_row(const Input& in, PlanarizeSolver solver, int repeats) {
+  std::string best_row;
+  double best = 1e300;
+  for (int k = 0; k < std::max(1, repeats); ++k) {
+    int fd[2];
+    if (pipe(fd) != 0) return;
+    std::fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+      close(fd[0]);
+      const auto [row, total] = planarize_row(in, solver);
+      const std::string message = std::to_string(total) + "\t" + row;
+      if (write(fd[1], message.data(), message.size()) < 0) _exit(1);
+      _exit(0);
+    }
+    close(fd[1]);
+    std::string message;
+    char buffer[4096];
+    for (ssize_t n; (n = read(fd[0], buffer, sizeof buffer)) > 0;) message.append(buffer, size_t(n));
+    close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const size_t tab = message.find('\t');
+    if (!WIFEXITED(status) || tab == std::string::npos) {
+      if (best_row.empty()) best_row = "| " + in.name + " | | crashed |||||||||||||||\n";
+      continue;
+    }
+    const double total = std::atof(message.substr(0, tab).c_str());
+    if (total < best || best_row.empty()) best = total, best_row = message.substr(tab + 1);
+  }
+  std::fputs(best_row.c_str(), stdout);
+  std::fflush(stdout);
+}
+
+void print_planarize_table(const std::vector<Input>& inputs, int repeats) {
+  std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline%s\n\n",
+              repeats > 1 ? (" (fastest of " + std::to_string(repeats) + " runs)").c_str() : "");
   std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | cpu_planarize | t_total | cpu_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& in : inputs) {
-    run_planarize_row(in, PlanarizeSolver::LocalGlobal);
-    run_planarize_row(in, PlanarizeSolver::GuidedProjection);
+    run_planarize_row(in, PlanarizeSolver::LocalGlobal, repeats);
+    run_planarize_row(in, PlanarizeSolver::GuidedProjection, repeats);
   }
 }
 
@@ -538,6 +568,7 @@ int main(int argc, char** argv) {
   bool only_fabrication = false, only_features = false, only_guidance = false, only_alignment = false;
   std::string scaling_shape = "roof", scaling_mesh;
   long scaling_max_triangles = 1100000;
+  int repeats = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
     else if (!std::strcmp(argv[i], "--scaling")) do_scaling = true;
@@ -553,8 +584,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--features")) only_features = true;
     else if (!std::strcmp(argv[i], "--alignment")) only_alignment = true;
     else if (!std::strcmp(argv[i], "--guidance")) only_guidance = true;
+    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--scaling] [--scaling-shape NAME] [--scaling-real] [--scaling-mesh NAME] [--max-triangles N]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--repeats N] [--scaling] [--scaling-shape NAME] [--scaling-real] [--scaling-mesh NAME] [--max-triangles N]\n");
       return 2;
     }
   }
@@ -576,7 +608,7 @@ int main(int argc, char** argv) {
   std::vector<Input> planarize_inputs = inputs;
   planarize_inputs.insert(planarize_inputs.end(), bigger.begin(), bigger.end());
   if (only_planarize) {
-    print_planarize_table(planarize_inputs);
+    print_planarize_table(planarize_inputs, repeats);
     return 0;
   }
   if (only_fabrication) {
@@ -599,7 +631,7 @@ int main(int argc, char** argv) {
     run_row(in, dupin_opt, "dupin");
     run_row(in, tpi_opt, "tpi");
   }
-  print_planarize_table(planarize_inputs);
+  print_planarize_table(planarize_inputs, repeats);
   print_fabrication_table(inputs);
   print_features_table(inputs);
   if (stages) {
