@@ -75,6 +75,7 @@ void print_usage(std::FILE* out) {
                "  dupin remesh IN -o OUT [--report report.json] [--method dupin|tpi] [options]\n"
                "               [--panels panels.json] [--cut-sheets sheets.svg|sheets.dxf]  (fabrication stage)\n"
                "               [--attractor x,y,z,radius,factor]...  (smaller cells near a point, linear falloff; repeatable)\n"
+               "               [--threads N]  (threads of the run: 0 = every core, the default; 1 = serial; same output)\n"
                "  dupin generate SHAPE [--resolution N] [--radius R] [--major-radius R] [--height H] [--scale S] [--angle DEG] -o OUT\n"
                "  dupin measure INPUT_TRI OUTPUT_POLY [--json]\n"
                "  dupin analyze IN -o OUT.ply [--directions DIRS.obj] [--features-out FEATURES.obj]\n"
@@ -270,11 +271,20 @@ void write_fabrication(const Args& a, const PipelineResult& r) {
               s.distinct_lengths, s.edge_length_min, s.edge_length_max, r.fabrication.sheets.num_sheets);
 }
 
+// --threads N: the threads one run may use (0 = every free core, 1 = serial).
+int threads_flag(const std::string& v) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 0 || n > 1024) throw UsageError("--threads " + v + ": expected 0 to 1024");
+  return int(n);
+}
+
 int cmd_remesh(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("remesh: expected one input mesh");
   const std::string out = require_output(a);
-  PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet", "panels", "cut_sheets"});
+  PipelineOptions opt = options_from_flags(a, {"output", "report", "quiet", "panels", "cut_sheets", "threads"});
   opt.fabrication = fabrication_requested(a);
+  if (a.has("threads")) opt.threads = threads_flag(a.get("threads"));
   const bool quiet = a.has("quiet");
   PolyMesh raw = read_mesh(require_mesh_path(a.positional[0], "input"));
   auto progress = [quiet](const std::string& stage, double f) {

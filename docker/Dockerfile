@@ -57,6 +57,7 @@ COPY --from=viewer /src/clients/viewer/dist /usr/local/share/dupin/viewer
 ENV DUPIN_HOST=0.0.0.0 \
     DUPIN_PORT=8080 \
     DUPIN_WORKERS=0 \
+    DUPIN_CORES=0 \
     DUPIN_QUEUE=16 \
     DUPIN_HTTP_THREADS=0 \
     DUPIN_MAX_BODY_MB=64 \

@@ -15,6 +15,7 @@ services:
     environment:
       DUPIN_PORT: "8080"
       DUPIN_WORKERS: "2"          # = limits.cpus: one pipeline per core (0 would count the host's cores)
+      DUPIN_CORES: "2"            # = limits.cpus: what a lone request's parallel loops may use
       DUPIN_QUEUE: "16"
       DUPIN_MAX_BODY_MB: "64"     # keep equal to client_max_body_size in nginx.conf
       DUPIN_MAX_FACES: "1000000"  # 2 workers x 4 kB/triangle + 100 MB within limits.memory (docker/k8s/README.md)

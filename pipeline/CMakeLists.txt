@@ -25,7 +25,7 @@ endfunction()
 
 # CHOLMOD (cmake/FindCHOLMOD.cmake) behind core/sparse_cholesky.h, the factorisation the solver
 # stages share (today planarization's two solvers).
-dupin_stage(core DEPS Eigen3::Eigen CHOLMOD::CHOLMOD)
+dupin_stage(core DEPS Eigen3::Eigen CHOLMOD::CHOLMOD Threads::Threads)
 dupin_stage(io DEPS dupin_core OpenMeshCore draco::draco nlohmann_json::nlohmann_json)
 dupin_stage(measure DEPS dupin_core CGAL::CGAL)
 dupin_stage(generate DEPS dupin_core)

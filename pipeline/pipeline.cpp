@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "features/given_curves.h"
 
 namespace dupin {
@@ -611,6 +612,7 @@ void validate_options(const PipelineOptions& o) {
 PipelineResult run_pipeline(const PolyMesh& raw, const PipelineOptions& opt,
                             const ProgressCallback& progress, const CancelToken* cancel) {
   validate_options(opt);
+  const ParallelScope threads(opt.threads);
   PipelineResult result;
   StageTimer stage(result.times, progress, cancel);
 

@@ -34,6 +34,9 @@ struct PipelineOptions {
   int target_faces = 0;     //!< wanted #hexagons; 0 → automatic (about 0.4 × #triangles, as in the paper's Table 1)
   int max_output_faces = 2'000'000;  //!< refuse (422) before the parametrization when the estimate is above (the server sets it)
   bool deterministic = true;  //!< stable orders and fixed seeds everywhere
+  //! Threads this run may use (core/parallel.h): 0 = every core that other runs leave free,
+  //! 1 = this thread alone. The output is the same bits whatever the number.
+  int threads = 0;
   StopAfter stop_after = StopAfter::Done;
   bool compute_distance = true;  //!< sample the output/input distance (stage 9)
   bool fabrication = false;      //!< run the fabrication stage after stage 9 (PipelineResult::fabrication)
@@ -88,6 +91,7 @@ inline constexpr OptionRange<PipelineOptions> kPipelineOptionRanges[] = {
     {"hex_size", &PipelineOptions::hex_size, Range::closed(0, 1e12)},
     {"target_faces", &PipelineOptions::target_faces, Range::closed(0, 1e6)},
     {"max_output_faces", &PipelineOptions::max_output_faces, Range::at_least(1), OptionUse::Internal},
+    {"threads", &PipelineOptions::threads, Range::closed(0, 1024), OptionUse::Internal},
     {"variant_seed", &PipelineOptions::variant, Range::closed(0, kMaxVariantSeed)},
 };
 template <>

@@ -51,6 +51,7 @@ const std::vector<Setting>& settings() {
       {"host", {}, [](ServerConfig& c, const std::string& v, const std::string&) { c.host = v; }},
       {"port", {"DUPIN_PORT"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.port = to_int(v, n, 0, 65535); }},
       {"workers", {"DUPIN_WORKERS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.workers = to_int(v, n, 0, 1024); }},
+      {"cores", {"DUPIN_CORES"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.cores = to_int(v, n, 0, 1024); }},
       {"queue", {"DUPIN_QUEUE"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.queue = to_int(v, n, 0, 100000); }},
       {"http-threads", {"DUPIN_HTTP_THREADS"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.http_threads = to_int(v, n, 0, 10000); }},
       {"max-body-mb", {"DUPIN_MAX_BODY_MB"}, [](ServerConfig& c, const std::string& v, const std::string& n) { c.max_body_mb = to_double(v, n, 0); }},
@@ -182,6 +183,8 @@ usage: dupin-server [flags]        every flag also reads from the environment va
   --port N               DUPIN_PORT            listen port (default 8080; 0 = any free port)
   --bind ADDR            DUPIN_BIND/DUPIN_HOST  listen address (default 0.0.0.0)
   --workers N            DUPIN_WORKERS         pipeline worker threads (default: number of cores)
+  --cores N              DUPIN_CORES           cores the requests use together, workers and the helper threads of their
+                         parallel loops (default: number of cores; one request alone takes the idle workers' cores)
   --queue N              DUPIN_QUEUE           jobs waiting for a worker before 503 (default 16)
   --http-threads N       DUPIN_HTTP_THREADS    connection threads kept ready (default 2*(workers+queue)+8; up to max(8x, 128) under slow clients)
   --max-body-mb X        DUPIN_MAX_BODY_MB     largest request body (default 64; 413 above)

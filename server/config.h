@@ -13,6 +13,9 @@ struct ServerConfig {
   std::string host = "0.0.0.0";  //!< --bind / --host, DUPIN_BIND / DUPIN_HOST
   int port = 8080;               //!< --port, DUPIN_PORT; 0 = any free port
   int workers = 0;               //!< --workers, DUPIN_WORKERS: pipeline threads; 0 = #cores
+  //! --cores, DUPIN_CORES: cores the running pipelines use together, their own threads and the
+  //! helpers of their parallel loops (a lone request takes the cores idle workers leave); 0 = #cores
+  int cores = 0;
   int queue = 16;                //!< --queue, DUPIN_QUEUE: jobs waiting for a worker before 503
   int http_threads = 0;          //!< --http-threads, DUPIN_HTTP_THREADS: connection threads; 0 = 2·(workers+queue)+8
   double max_body_mb = 64;       //!< --max-body-mb, DUPIN_MAX_BODY_MB: request body as sent (413 above)

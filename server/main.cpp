@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "config.h"
+#include "core/parallel.h"
 #include "server.h"
 #include "viewer_dir.h"
 
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   // Fewer malloc arenas than glibc's 8 per core: connections run on up to hundreds of threads,
   // and every arena keeps its own freed memory (see the malloc_trim after big requests).
   if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 4);
+  if (cfg.cores > 0) dupin::set_parallel_cores(cfg.cores);
   // Block the signals in every thread (the pool threads inherit the mask); one thread waits for them.
   sigset_t set;
   sigemptyset(&set);

@@ -50,6 +50,7 @@ spec:
           env:
             - {name: DUPIN_PORT, value: "8080"}
             - {name: DUPIN_WORKERS, value: "2"}       # = CPU limit: one pipeline per core
+            - {name: DUPIN_CORES, value: "2"}         # = CPU limit: a lone request's parallel loops use the rest
             - {name: DUPIN_QUEUE, value: "4"}         # small: let the Service spread load, 503 early
             - {name: DUPIN_MAX_BODY_MB, value: "64"}
             - {name: DUPIN_MAX_FACES, value: "1000000"}  # 2 workers x 4 kB/triangle + 100 MB within 8Gi (README.md)

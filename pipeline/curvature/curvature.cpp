@@ -1,6 +1,7 @@
 // Stage 1: normal-cycle shape operator (Cohen-Steiner & Morvan 2003), principal curvatures and
 // directions per face, curvature classes (paper §6 "Curvature computation and classification").
 #include "curvature/curvature.h"
+
 #include "core/algorithms.h"
 
 #include <Eigen/Geometry>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "curvature/metric.h"
 #include "curvature/sym2.h"
 
@@ -189,62 +191,66 @@ void sweep_shape_operators(const SweepGraph& G, int ne, double R2, const CancelT
   const std::vector<int>& off = G.off;
   const std::vector<Adj>& adj = G.adj;
   const std::vector<Vec3>& P = G.P;
-  std::vector<int> vstamp(nv, -1), estamp(ne, -1), queue;
-  queue.reserve(256);
-  for (int v = 0; v < nv; ++v) {
-    if ((v & 1023) == 0) check_cancel(cancel, "curvature");
-    if (off[v + 1] == off[v]) continue;  // isolated vertex: no neighbourhood, zero curvature
-    const Vec3 c = P[v];
-    const Vec3 nv_v = G.N[v];
-    double acc[6] = {0, 0, 0, 0, 0, 0}, area = 0;
-    queue.clear();
-    queue.push_back(v);
-    vstamp[v] = v;
-    for (size_t qi = 0; qi < queue.size(); ++qi) {
-      const int u = queue[qi];
-      for (int k = off[u]; k < off[u + 1]; ++k) {
-        const Adj& a = adj[k];
-        const int w = a.w;
-        const bool w_in = (P[w] - c).squaredNorm() <= R2;
-        if (w_in && vstamp[w] != v) {
-          vstamp[w] = v;
-          queue.push_back(w);
+  // Vertices in parallel chunks; each vertex's result is its own, so the chunks (eight at most,
+  // each with its own marks: the vertex whose ball saw the item) do not change it.
+  parallel_for(nv, std::max(1024, (nv + 7) / 8), [&](int, int first, int end) {
+    std::vector<int> vstamp(size_t(nv), -1), estamp(size_t(ne), -1), queue;
+    queue.reserve(256);
+    for (int v = first; v < end; ++v) {
+      if (((v - first) & 1023) == 0) check_cancel(cancel, "curvature");
+      if (off[v + 1] == off[v]) continue;  // isolated vertex: no neighbourhood, zero curvature
+      const Vec3 c = P[v];
+      const Vec3 nv_v = G.N[v];
+      double acc[6] = {0, 0, 0, 0, 0, 0}, area = 0;
+      queue.clear();
+      queue.push_back(v);
+      vstamp[v] = v;
+      for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const int u = queue[qi];
+        for (int k = off[u]; k < off[u + 1]; ++k) {
+          const Adj& a = adj[k];
+          const int w = a.w;
+          const bool w_in = (P[w] - c).squaredNorm() <= R2;
+          if (w_in && vstamp[w] != v) {
+            vstamp[w] = v;
+            queue.push_back(w);
+          }
+          if (estamp[a.e] == v) continue;
+          estamp[a.e] = v;
+          const EdgeData& d = a.d;
+          // u is inside; the edge is whole when w is inside too (ball is convex).
+          const double frac = w_in ? 1.0 : inside_fraction(P[u], P[w], c, R2);
+          if (frac <= 0) continue;
+          // Transport the edge direction into the tangent plane at v by the minimal rotation
+          // n_e → n_v instead of projecting it: projection loses the tilted edges' weight
+          // (a whole-sphere ball would keep only 2/3 of the trace), rotation keeps |ē| = 1.
+          const double cth = d.n.dot(nv_v);
+          if (cth <= -0.5) continue;  // the ball wrapped around to a back side: not this sheet
+          // Rodrigues with axis·sin = n_e × n_v: R u = cos·u + (ax × u) + ax (ax·u) / (1 + cos).
+          const Vec3 ax = d.n.cross(nv_v);
+          const Vec3 ut = cth * d.u + ax.cross(d.u) + (ax.dot(d.u) / (1.0 + cth)) * ax;
+          const double s = frac * d.s;
+          acc[0] += s * ut.x() * ut.x();
+          acc[1] += s * ut.x() * ut.y();
+          acc[2] += s * ut.x() * ut.z();
+          acc[3] += s * ut.y() * ut.y();
+          acc[4] += s * ut.y() * ut.z();
+          acc[5] += s * ut.z() * ut.z();
+          area += frac * d.dual_area;
         }
-        if (estamp[a.e] == v) continue;
-        estamp[a.e] = v;
-        const EdgeData& d = a.d;
-        // u is inside; the edge is whole when w is inside too (ball is convex).
-        const double frac = w_in ? 1.0 : inside_fraction(P[u], P[w], c, R2);
-        if (frac <= 0) continue;
-        // Transport the edge direction into the tangent plane at v by the minimal rotation
-        // n_e → n_v instead of projecting it: projection loses the tilted edges' weight
-        // (a whole-sphere ball would keep only 2/3 of the trace), rotation keeps |ē| = 1.
-        const double cth = d.n.dot(nv_v);
-        if (cth <= -0.5) continue;  // the ball wrapped around to a back side: not this sheet
-        // Rodrigues with axis·sin = n_e × n_v: R u = cos·u + (ax × u) + ax (ax·u) / (1 + cos).
-        const Vec3 ax = d.n.cross(nv_v);
-        const Vec3 ut = cth * d.u + ax.cross(d.u) + (ax.dot(d.u) / (1.0 + cth)) * ax;
-        const double s = frac * d.s;
-        acc[0] += s * ut.x() * ut.x();
-        acc[1] += s * ut.x() * ut.y();
-        acc[2] += s * ut.x() * ut.z();
-        acc[3] += s * ut.y() * ut.y();
-        acc[4] += s * ut.y() * ut.z();
-        acc[5] += s * ut.z() * ut.z();
-        area += frac * d.dual_area;
       }
+      if (area <= 0) continue;
+      Eigen::Matrix3d T;
+      T << acc[0], acc[1], acc[2], acc[1], acc[3], acc[4], acc[2], acc[4], acc[5];
+      T /= area;
+      // The normal-cycle tensor has the principal curvatures on swapped axes (an edge along the
+      // min-curvature direction carries the bending across it); the quarter turn n× swaps them
+      // back and also removes the normal component: S = [n]× T [n]×ᵀ.
+      const Eigen::Matrix3d K = cross_matrix(nv_v);
+      Eigen::Matrix3d S = K * T * K.transpose();
+      shape_operator[G.order[v]] = 0.5 * (S + S.transpose());
     }
-    if (area <= 0) continue;
-    Eigen::Matrix3d T;
-    T << acc[0], acc[1], acc[2], acc[1], acc[3], acc[4], acc[2], acc[4], acc[5];
-    T /= area;
-    // The normal-cycle tensor has the principal curvatures on swapped axes (an edge along the
-    // min-curvature direction carries the bending across it); the quarter turn n× swaps them
-    // back and also removes the normal component: S = [n]× T [n]×ᵀ.
-    const Eigen::Matrix3d K = cross_matrix(nv_v);
-    Eigen::Matrix3d S = K * T * K.transpose();
-    shape_operator[G.order[v]] = 0.5 * (S + S.transpose());
-  }
+  });
 }
 
 // Faces: mean of the corners' shape operators, restricted to the face plane.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "measure/measure.h"
 
 namespace dupin {
@@ -40,52 +41,78 @@ struct Sided {
   double mean = 0, rms = 0, max = 0;
 };
 
+// Sums and max of one chunk of source triangles.
+struct Partial {
+  double wsum = 0, dsum = 0, d2sum = 0, dmax = 0;
+};
+
+// Source triangles per chunk of the parallel loops: a few thousand distance queries, well under a
+// millisecond between cancellation checks.
+constexpr int kTrianglesPerChunk = 256;
+
 // Samples `source` triangles (their corners, for the max, and area-weighted interior samples, for
-// mean and RMS) against the tree of the other surface.
+// mean and RMS) against the tree of the other surface, in parallel chunks whose sums are added in
+// chunk order (the same bits with any number of threads).
 // `samples[i]` is the number of samples of source triangle i. With `owner`, the max over each
 // triangle's samples also goes to (*owner_max)[owner[i]].
 Sided sample_against(const std::vector<Triangle>& source, const std::vector<int>& samples,
                      const std::vector<Vec3>& corners, const Tree& tree, const CancelToken* cancel,
                      const std::function<void(double)>& done_fraction,
                      const std::vector<int>* owner = nullptr, std::vector<double>* owner_max = nullptr) {
-  std::vector<std::vector<Vec3>> bary_by_count;
-  Sided s;
-  double wsum = 0, dsum = 0, d2sum = 0, dmax = 0;
-  for (const auto& p : corners) dmax = std::max(dmax, std::sqrt(tree.squared_distance(to_point(p))));
-  for (size_t i = 0; i < source.size(); ++i) {
-    // A few thousand distance queries between checks: well under a millisecond.
-    if (i % 256 == 0) {
-      check_cancel(cancel, "measure");
-      if (done_fraction) done_fraction(double(i) / source.size());
-    }
-    const auto& t = source[i];
-    const int count = samples[i];
+  std::vector<std::vector<Vec3>> bary_by_count;  // filled before the loop: the chunks only read it
+  for (int count : samples) {
     if (static_cast<int>(bary_by_count.size()) <= count) bary_by_count.resize(count + 1);
     if (bary_by_count[count].empty()) bary_by_count[count] = barycentric_samples(count);
-    const auto& bary = bary_by_count[count];
-    const double area = std::sqrt(t.squared_area());
-    const double w = area / bary.size();
-    // A triangle's first sample asks the tree's own hint search; the next ones start from the
-    // previous sample's closest point, a tight bound that prunes most of the traversal.
-    Tree::Point_and_primitive_id hint;
-    for (size_t k = 0; k < bary.size(); ++k) {
-      const Vec3& b = bary[k];
-      const Point q(b[0] * t[0].x() + b[1] * t[1].x() + b[2] * t[2].x(), b[0] * t[0].y() + b[1] * t[1].y() + b[2] * t[2].y(),
-                    b[0] * t[0].z() + b[1] * t[1].z() + b[2] * t[2].z());
-      hint = k == 0 ? tree.closest_point_and_primitive(q) : tree.closest_point_and_primitive(q, hint);
-      const double d2 = CGAL::squared_distance(q, hint.first), d = std::sqrt(d2);
-      wsum += w;
-      dsum += w * d;
-      d2sum += w * d2;
-      dmax = std::max(dmax, d);
-      if (owner) (*owner_max)[(*owner)[i]] = std::max((*owner_max)[(*owner)[i]], d);
+  }
+  const int n = int(source.size());
+  std::vector<Partial> part(size_t(parallel_chunks(n, kTrianglesPerChunk)));
+  std::vector<double> triangle_max(owner ? source.size() : 0, 0.0);
+  parallel_for(n, kTrianglesPerChunk, [&](int chunk, int begin, int end) {
+    check_cancel(cancel, "measure");
+    Partial& q = part[size_t(chunk)];
+    for (int i = begin; i < end; ++i) {
+      const auto& t = source[i];
+      const auto& bary = bary_by_count[samples[i]];
+      const double w = std::sqrt(t.squared_area()) / bary.size();
+      // A triangle's first sample asks the tree's own hint search; the next ones start from the
+      // previous sample's closest point, a tight bound that prunes most of the traversal.
+      Tree::Point_and_primitive_id hint;
+      for (size_t k = 0; k < bary.size(); ++k) {
+        const Vec3& b = bary[k];
+        const Point p(b[0] * t[0].x() + b[1] * t[1].x() + b[2] * t[2].x(), b[0] * t[0].y() + b[1] * t[1].y() + b[2] * t[2].y(),
+                      b[0] * t[0].z() + b[1] * t[1].z() + b[2] * t[2].z());
+        hint = k == 0 ? tree.closest_point_and_primitive(p) : tree.closest_point_and_primitive(p, hint);
+        const double d2 = CGAL::squared_distance(p, hint.first), d = std::sqrt(d2);
+        q.wsum += w;
+        q.dsum += w * d;
+        q.d2sum += w * d2;
+        q.dmax = std::max(q.dmax, d);
+        if (owner) triangle_max[size_t(i)] = std::max(triangle_max[size_t(i)], d);
+      }
     }
+  }, done_fraction);
+  std::vector<double> corner_max(size_t(parallel_chunks(int(corners.size()), 16 * kTrianglesPerChunk)), 0.0);
+  parallel_for(int(corners.size()), 16 * kTrianglesPerChunk, [&](int chunk, int begin, int end) {
+    check_cancel(cancel, "measure");
+    for (int i = begin; i < end; ++i)
+      corner_max[size_t(chunk)] = std::max(corner_max[size_t(chunk)], std::sqrt(tree.squared_distance(to_point(corners[size_t(i)]))));
+  });
+  Partial all;
+  for (const Partial& q : part) {
+    all.wsum += q.wsum;
+    all.dsum += q.dsum;
+    all.d2sum += q.d2sum;
+    all.dmax = std::max(all.dmax, q.dmax);
   }
-  if (wsum > 0) {
-    s.mean = dsum / wsum;
-    s.rms = std::sqrt(d2sum / wsum);
+  for (double d : corner_max) all.dmax = std::max(all.dmax, d);
+  if (owner)
+    for (size_t i = 0; i < source.size(); ++i) (*owner_max)[(*owner)[i]] = std::max((*owner_max)[(*owner)[i]], triangle_max[i]);
+  Sided s;
+  if (all.wsum > 0) {
+    s.mean = all.dsum / all.wsum;
+    s.rms = std::sqrt(all.d2sum / all.wsum);
   }
-  s.max = dmax;
+  s.max = all.dmax;
   return s;
 }
 
@@ -163,8 +190,12 @@ DistanceStats measure_distance(const TriMesh& reference, const PolyMesh& output,
   std::vector<double> face_max(output.num_faces(), 0.0), corner(output.num_vertices(), 0.0);
   check_cancel(cancel, "measure");
   Sided o2i = sample_against(out, out_samples, {}, ref_tree, cancel, half(0.0), &out_owner, &face_max);
-  for (int v = 0; v < output.num_vertices(); ++v)
-    if (used[v]) o2i.max = std::max(o2i.max, corner[v] = std::sqrt(ref_tree.squared_distance(to_point(output.V[v]))));
+  parallel_for(output.num_vertices(), 16 * kTrianglesPerChunk, [&](int, int begin, int end) {
+    check_cancel(cancel, "measure");
+    for (int v = begin; v < end; ++v)
+      if (used[v]) corner[v] = std::sqrt(ref_tree.squared_distance(to_point(output.V[v])));
+  });
+  for (int v = 0; v < output.num_vertices(); ++v) o2i.max = std::max(o2i.max, corner[v]);
   for (int f = 0; f < output.num_faces(); ++f)
     if (output.F[f].size() >= 3)
       for (int v : output.F[f]) face_max[f] = std::max(face_max[f], corner[v]);

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "measure/measure.h"
 
 namespace dupin::planarize_detail {
@@ -23,6 +24,9 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+// Vertices or faces per chunk of the parallel loops.
+constexpr int kItemsPerChunk = 512;
 
 class GaussNewton {
  public:
@@ -108,33 +112,29 @@ class GaussNewton {
   //! Vertices beyond `limit` from the input go back onto that offset and weigh more from now on;
   //! returns how many moved.
   int hold_within(double limit) {
-    int held = 0;
-    for (int v = 0; v < mesh_.num_vertices(); ++v) {
-      if (col_of_vertex_[v] < 0) continue;
+    return count_in_parallel(mesh_.num_vertices(), [&](int v) {
+      if (col_of_vertex_[v] < 0) return false;
       const Vec3 x = mesh_.V[v];
-      if (within(x, v, limit)) continue;
+      if (within(x, v, limit)) return false;
       const Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v], true);
       const double d = (x - cp).norm();
-      if (d <= limit) continue;
+      if (d <= limit) return false;
       mesh_.V[v] = cp + (x - cp) * (limit / d);
       boost_[v] = std::min(boost_[v] * 4.0, 1e4);
-      ++held;
-    }
-    return held;
+      return true;
+    });
   }
 
   //! Vertices beyond `limit` from the input weigh more from now on (they stay where they are);
   //! returns how many there are.
   int boost_beyond(double limit) {
-    int beyond = 0;
-    for (int v = 0; v < mesh_.num_vertices(); ++v) {
-      if (col_of_vertex_[v] < 0 || within(mesh_.V[v], v, limit)) continue;
+    return count_in_parallel(mesh_.num_vertices(), [&](int v) {
+      if (col_of_vertex_[v] < 0 || within(mesh_.V[v], v, limit)) return false;
       const Vec3 cp = projector_.closest_on_surface(mesh_.V[v], surface_hint_[v], true);
-      if ((mesh_.V[v] - cp).norm() <= limit) continue;
+      if ((mesh_.V[v] - cp).norm() <= limit) return false;
       boost_[v] = std::min(boost_[v] * 4.0, 1e4);
-      ++beyond;
-    }
-    return beyond;
+      return true;
+    });
   }
 
   //! Refits the faces that can have moved since the last call (those of the system; all of
@@ -145,18 +145,19 @@ class GaussNewton {
     const int nf = mesh_.num_faces();
     if (int(ratio_.size()) != nf) ratio_.assign(nf, 0.0), relative_.assign(nf, 0.0), paper_.assign(nf, 0.0), all = true;
     if (int(paper_stale_.size()) != nf) paper_stale_.assign(nf, 1);
-    double worst = 0;
-    for (int f = 0; f < nf; ++f) {
-      if (mesh_.F[f].size() < 4) continue;
-      if (all || col_of_face_[f] >= 0) {
+    parallel_for(nf, kItemsPerChunk, [&](int, int begin, int end) {
+      for (int f = begin; f < end; ++f) {
+        if (mesh_.F[f].size() < 4 || !(all || col_of_face_[f] >= 0)) continue;
         const FacePlaneFit fit = fit_face_plane(mesh_, f);
         const double tol = tol_abs > 0 ? tol_abs : tol_rel * fit.diameter;
         ratio_[f] = tol > 0 ? fit.max_distance / tol : (fit.max_distance > 0 ? 1e30 : 0.0);
         relative_[f] = fit.diameter > 0 ? fit.max_distance / fit.diameter : 0.0;
         paper_stale_[f] = 1;
       }
-      worst = std::max(worst, ratio_[f]);
-    }
+    });
+    double worst = 0;
+    for (int f = 0; f < nf; ++f)
+      if (mesh_.F[f].size() >= 4) worst = std::max(worst, ratio_[f]);
     if (ratio) *ratio = ratio_;
     return worst;
   }
@@ -230,13 +231,28 @@ class GaussNewton {
   // Each moving vertex's closest points, except where its hint was found at its very position
   // (by the last step's distance check or boundary snap): a walk from there ends where it starts.
   void query_closest() {
-    for (int v = 0; v < mesh_.num_vertices(); ++v) {
-      if (col_of_vertex_[v] < 0) continue;
-      const Vec3& x = mesh_.V[v];
-      if (x != surface_hint_at_[v]) projector_.closest_on_surface(x, surface_hint_[v]), surface_hint_at_[v] = x;
-      if (use_boundary_ && is_boundary_[v] && x != boundary_hint_at_[v])
-        projector_.closest_on_boundary(x, boundary_hint_[v]), boundary_hint_at_[v] = x;
-    }
+    parallel_for(mesh_.num_vertices(), kItemsPerChunk, [&](int, int begin, int end) {
+      for (int v = begin; v < end; ++v) {
+        if (col_of_vertex_[v] < 0) continue;
+        const Vec3& x = mesh_.V[v];
+        if (x != surface_hint_at_[v]) projector_.closest_on_surface(x, surface_hint_[v]), surface_hint_at_[v] = x;
+        if (use_boundary_ && is_boundary_[v] && x != boundary_hint_at_[v])
+          projector_.closest_on_boundary(x, boundary_hint_[v]), boundary_hint_at_[v] = x;
+      }
+    });
+  }
+
+  // How many of [0, n) `test` holds for, each tested once in parallel chunks (`test` may change
+  // only its own item's state).
+  template <class Test>
+  static int count_in_parallel(int n, const Test& test) {
+    std::vector<int> part(size_t(parallel_chunks(n, kItemsPerChunk)), 0);
+    parallel_for(n, kItemsPerChunk, [&](int chunk, int begin, int end) {
+      for (int i = begin; i < end; ++i) part[size_t(chunk)] += test(i) ? 1 : 0;
+    });
+    int count = 0;
+    for (int c : part) count += c;
+    return count;
   }
 
   // Rows in the scaled unknowns u_v = δx_v / h, δn_f, e_f = δd_f / h; right-hand sides in edge

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "measure/measure.h"
 #include "planarize/closest.h"
 #include "core/sparse_cholesky.h"
@@ -135,21 +136,37 @@ class Solver {
   }
 
   //! Local step at the current X: best-fit planes, closest points; returns the soft energy.
+  //! Planes and closest points in parallel chunks (each group's plane and each vertex's point on
+  //! its own), the planes' projections gathered and the sums added in order: the same bits with
+  //! any number of threads.
   EnergyTerms local_step() {
     EnergyTerms e;
-    P_.setZero();
-    for (const auto& g : groups_) {
-      Vec3 c = Vec3::Zero();
-      for (int i = 0; i < g.size; ++i) c += X_.row(group_vertices_[g.begin + i]).transpose();
-      c /= g.size;
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int i = 0; i < g.size; ++i) {
-        Vec3 d = X_.row(group_vertices_[g.begin + i]).transpose() - c;
-        cov.noalias() += d * d.transpose();
+    constexpr int kGroupsPerChunk = 512, kVerticesPerChunk = 512;
+    const int ng = int(groups_.size());
+    group_centroid_.resize(size_t(ng));
+    group_normal_.resize(size_t(ng));
+    parallel_for(ng, kGroupsPerChunk, [&](int, int begin, int end) {
+      for (int k = begin; k < end; ++k) {
+        const Group& g = groups_[size_t(k)];
+        Vec3 c = Vec3::Zero();
+        for (int i = 0; i < g.size; ++i) c += X_.row(group_vertices_[g.begin + i]).transpose();
+        c /= g.size;
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < g.size; ++i) {
+          Vec3 d = X_.row(group_vertices_[g.begin + i]).transpose() - c;
+          cov.noalias() += d * d.transpose();
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+        es.computeDirect(cov);
+        group_centroid_[size_t(k)] = c;
+        group_normal_[size_t(k)] = es.eigenvectors().col(0);  // smallest eigenvalue first
       }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(cov);
-      const Vec3 nrm = es.eigenvectors().col(0);  // smallest eigenvalue first
+    });
+    P_.setZero();
+    for (int k = 0; k < ng; ++k) {
+      const Group& g = groups_[size_t(k)];
+      const Vec3& c = group_centroid_[size_t(k)];
+      const Vec3& nrm = group_normal_[size_t(k)];
       for (int i = 0; i < g.size; ++i) {
         int v = group_vertices_[g.begin + i];
         Vec3 d = X_.row(v).transpose() - c;
@@ -158,18 +175,30 @@ class Solver {
         e.planarity += g.weight * h * h;
       }
     }
-    for (int v = 0; v < n_; ++v) {
-      Vec3 x = X_.row(v).transpose();
-      Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v]);
-      C_.row(v) = cp.transpose();
-      const double d2 = (x - cp).squaredNorm();
-      e.closeness += d2;
-      e.max_distance = std::max(e.max_distance, d2);
-      if (use_boundary_ && is_boundary_[v]) {
-        Vec3 bp = projector_.closest_on_boundary(x, boundary_hint_[v]);
-        B_.row(v) = bp.transpose();
-        e.boundary += (x - bp).squaredNorm();
+    struct Partial {
+      double closeness = 0, max_distance = 0, boundary = 0;
+    };
+    std::vector<Partial> part(size_t(parallel_chunks(n_, kVerticesPerChunk)));
+    parallel_for(n_, kVerticesPerChunk, [&](int chunk, int begin, int end) {
+      Partial& q = part[size_t(chunk)];
+      for (int v = begin; v < end; ++v) {
+        Vec3 x = X_.row(v).transpose();
+        Vec3 cp = projector_.closest_on_surface(x, surface_hint_[v]);
+        C_.row(v) = cp.transpose();
+        const double d2 = (x - cp).squaredNorm();
+        q.closeness += d2;
+        q.max_distance = std::max(q.max_distance, d2);
+        if (use_boundary_ && is_boundary_[v]) {
+          Vec3 bp = projector_.closest_on_boundary(x, boundary_hint_[v]);
+          B_.row(v) = bp.transpose();
+          q.boundary += (x - bp).squaredNorm();
+        }
       }
+    });
+    for (const Partial& q : part) {
+      e.closeness += q.closeness;
+      e.max_distance = std::max(e.max_distance, q.max_distance);
+      e.boundary += q.boundary;
     }
     if (opt_.w_fairness > 0) e.fairness = ((L_ * X_) - (L_ * X0_)).squaredNorm();
     e.max_distance = std::sqrt(e.max_distance);
@@ -353,6 +382,7 @@ class Solver {
   double scale_ = 1, closeness_scale_ = 1;
   int factorizations_ = 0;
   std::vector<Group> groups_;
+  std::vector<Vec3> group_centroid_, group_normal_;  // local-step scratch: each group's plane
   std::vector<int> group_vertices_;
   std::vector<std::pair<int, int>> neighbours_;
   std::vector<uint8_t> is_boundary_;

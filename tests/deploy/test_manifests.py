@@ -91,6 +91,8 @@ def check_deployment(dep, rule, image_env):
     check(workers > 0, "k8s DUPIN_WORKERS > 0 (got %d; 0 counts the node's cores, not the pod's)" % workers)
     check(k8s_quantity(res["limits"]["cpu"]) == workers == k8s_quantity(res["requests"]["cpu"]),
           "k8s requests.cpu = limits.cpu = DUPIN_WORKERS (%s, %s, %d)" % (res["requests"]["cpu"], res["limits"]["cpu"], workers))
+    check(int(env.get("DUPIN_CORES", "0")) == k8s_quantity(res["limits"]["cpu"]),
+          "k8s DUPIN_CORES = limits.cpu (%s, %s; 0 counts the node's cores)" % (env.get("DUPIN_CORES"), res["limits"]["cpu"]))
     need = memory_needed(rule, workers, faces)
     have = k8s_quantity(res["limits"]["memory"])
     check(have is not None and have >= need, "k8s limits.memory %s >= %d workers x %d B x %d faces + %d MiB = %s"
@@ -203,6 +205,8 @@ def check_compose(compose, rule, image_env, nginx_conf):
     check(workers > 0, "compose DUPIN_WORKERS > 0 (got %d; 0 counts the host's cores, not the container's)" % workers)
     cpus = float(limits["cpus"]) if "cpus" in limits else None
     check(cpus == workers, "compose limits.cpus = DUPIN_WORKERS (%s, %d)" % (limits.get("cpus"), workers))
+    check(cpus == int(env.get("DUPIN_CORES", "0")),
+          "compose limits.cpus = DUPIN_CORES (%s, %s; 0 counts the host's cores)" % (limits.get("cpus"), env.get("DUPIN_CORES")))
     need = memory_needed(rule, workers, faces)
     have = docker_bytes(limits.get("memory", ""))
     check(have is not None and have >= need, "compose limits.memory %s >= %d workers x %d B x %d faces + %d MiB = %s"
