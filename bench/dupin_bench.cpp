@@ -19,6 +19,7 @@
 #include "api.h"
 #include "bench_util.h"
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "generate/generators.h"
 #include "io/mesh_io.h"
 #include "pipeline.h"
@@ -569,6 +570,7 @@ int main(int argc, char** argv) {
   std::string scaling_shape = "roof", scaling_mesh;
   long scaling_max_triangles = 1100000;
   int repeats = 1;
+  int threads = 1;  // one core unless asked: the tables' timings stay comparable across sessions
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--meshes") && i + 1 < argc) meshes = argv[++i];
     else if (!std::strcmp(argv[i], "--scaling")) do_scaling = true;
@@ -585,11 +587,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--alignment")) only_alignment = true;
     else if (!std::strcmp(argv[i], "--guidance")) only_guidance = true;
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--repeats N] [--scaling] [--scaling-shape NAME] [--scaling-real] [--scaling-mesh NAME] [--max-triangles N]\n");
+      std::fprintf(stderr, "usage: dupin-bench [--meshes DIR] [--generated|--real] [--no-stages] [--planarize] [--fabrication] [--features] [--alignment] [--guidance] [--repeats N] [--threads N] [--scaling] [--scaling-shape NAME] [--scaling-real] [--scaling-mesh NAME] [--max-triangles N]\n");
       return 2;
     }
   }
+  set_parallel_cores(threads);
+  if (threads > 1) std::printf("Every run on %d threads (core/parallel.h).\n", threads);
   if (!scaling_mesh.empty()) {  // the real-geometry scaling protocol alone
     bench::print_real_scaling(meshes, scaling_mesh, scaling_max_triangles);
     return 0;
