@@ -150,3 +150,21 @@ TEST(Parallel, AForkedChildLoopsOnItsOwn) {
   ASSERT_TRUE(WIFEXITED(status)) << "the child hung or crashed";
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
+
+TEST(Parallel, AFailingProgressHookIsRethrownOnceTheHelpersAreDone) {
+  TwoCores two;
+  const ParallelScope scope;
+  std::atomic<int> running{0};
+  EXPECT_THROW(parallel_for(
+                   200, 1,
+                   [&](int, int, int) {
+                     ++running;
+                     std::this_thread::sleep_for(std::chrono::microseconds(200));
+                     --running;
+                   },
+                   [](double done) {
+                     if (done > 0.1) throw std::runtime_error("cancelled");
+                   }),
+               std::runtime_error);
+  EXPECT_EQ(running.load(), 0) << "a chunk was still running after the loop returned";
+}

@@ -54,7 +54,13 @@ struct Loop {
       const int done = finished.fetch_add(1) + 1;
       if (between && *between) {
         t_in_chunk = outer;
-        (*between)(double(done) / chunks);
+        try {
+          (*between)(double(done) / chunks);
+        } catch (...) {  // kept for the caller: the helpers still use the loop
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          failed.store(true);
+        }
         t_in_chunk = true;
       }
     }
@@ -65,8 +71,11 @@ struct Loop {
 
 class Pool {
  public:
-  explicit Pool(int threads) {
-    for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
+  //! Starts threads until there are `threads` (never fewer than before).
+  void grow(int threads) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    while (int(threads_.size()) < threads) threads_.emplace_back([this] { work(); });
+    size_.store(int(threads_.size()));
   }
   ~Pool() {
     {
@@ -76,7 +85,7 @@ class Pool {
     wake_.notify_all();
     for (auto& t : threads_) t.join();
   }
-  int size() const { return int(threads_.size()); }
+  int size() const { return size_.load(); }
   void post(const std::shared_ptr<Loop>& loop, int helpers) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -108,6 +117,7 @@ class Pool {
   std::condition_variable wake_;
   std::deque<std::shared_ptr<Loop>> queue_;
   std::vector<std::thread> threads_;
+  std::atomic<int> size_{0};
   bool stop_ = false;
 };
 
@@ -123,13 +133,15 @@ void reset_after_fork() {
   g_busy.store(t_scopes > 0 ? 1 : 0);
 }
 
+// The pool, with a helper for every planned core but the caller's (more when the plan grew).
 Pool& pool() {
   const std::lock_guard<std::mutex> lock(g_pool_mutex);
   if (!g_pool) {
     static const bool registered = pthread_atfork(nullptr, nullptr, reset_after_fork) == 0;
     (void)registered;
-    g_pool = std::make_unique<Pool>(std::max(0, g_cores.load() - 1));
+    g_pool = std::make_unique<Pool>();
   }
+  if (g_pool->size() < g_cores.load() - 1) g_pool->grow(g_cores.load() - 1);
   return *g_pool;
 }
 
