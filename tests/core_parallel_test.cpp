@@ -9,6 +9,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -167,4 +168,23 @@ TEST(Parallel, AFailingProgressHookIsRethrownOnceTheHelpersAreDone) {
                    }),
                std::runtime_error);
   EXPECT_EQ(running.load(), 0) << "a chunk was still running after the loop returned";
+}
+
+// Several failing chunks: the lowest one's exception, whichever thread failed first, as a
+// serial loop would report it.
+TEST(Parallel, TheLowestFailingChunksExceptionWins) {
+  TwoCores two;
+  const ParallelScope scope;
+  for (int round = 0; round < 20; ++round) {
+    try {
+      parallel_for(64, 1, [&](int chunk, int, int) {
+        // Chunk 5 fails late, chunks 6 and up at once: a helper usually fails first.
+        if (chunk == 5) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+        if (chunk >= 5) throw std::runtime_error("chunk " + std::to_string(chunk));
+      });
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "chunk 5") << "round " << round;
+    }
+  }
 }

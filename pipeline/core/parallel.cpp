@@ -34,7 +34,16 @@ struct Loop {
   std::mutex mutex;
   std::condition_variable helpers_done;
   int helpers_running = 0;  // guarded by mutex
-  std::exception_ptr error;  // the first, guarded by mutex
+  // The failure of the lowest failing chunk, guarded by mutex. Chunks are claimed in order, so
+  // every chunk below it has run: it is the failure a serial loop would have met first.
+  std::exception_ptr error;
+  int error_chunk = 0;
+
+  void fail(int chunk) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!error || chunk < error_chunk) error = std::current_exception(), error_chunk = chunk;
+    failed.store(true);
+  }
 
   // Claims and runs chunks until none is left (or one failed); returns how many it ran.
   int run_chunks(const std::function<void(double)>* between) {
@@ -46,9 +55,7 @@ struct Loop {
         const int begin = c * grain;
         (*body)(c, begin, std::min(n, begin + grain));
       } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        failed.store(true);
+        fail(c);
       }
       ++ran;
       const int done = finished.fetch_add(1) + 1;
@@ -57,9 +64,7 @@ struct Loop {
         try {
           (*between)(double(done) / chunks);
         } catch (...) {  // kept for the caller: the helpers still use the loop
-          const std::lock_guard<std::mutex> lock(mutex);
-          if (!error) error = std::current_exception();
-          failed.store(true);
+          fail(c);
         }
         t_in_chunk = true;
       }

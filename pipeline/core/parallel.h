@@ -39,9 +39,10 @@ int parallel_chunks(int n, int grain);
 //! body(chunk, begin, end) for every chunk [begin, end) of [0, n) (grain items each, the last
 //! shorter), on the calling thread and on free helpers, in any order; returns when all are
 //! done. `between`, when given, runs on the calling thread only, between its chunks, with the
-//! fraction of chunks finished (for progress callbacks that must stay on one thread). The first
-//! exception a chunk throws is rethrown here once the running chunks have finished (chunks not
-//! yet started are skipped). A loop inside a chunk runs serially.
+//! fraction of chunks finished (for progress callbacks that must stay on one thread). When chunks
+//! throw, the exception of the lowest of them (the one a serial loop would have met first) is
+//! rethrown here once the running chunks have finished; chunks not yet started are skipped. A
+//! loop inside a chunk runs serially.
 void parallel_for(int n, int grain, const std::function<void(int chunk, int begin, int end)>& body,
                   const std::function<void(double done)>& between = {});
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 
 namespace dupin {
 namespace {
@@ -225,7 +226,9 @@ FacePlaneFit fit_face_plane(const PolyMesh& m, int face) {
 
 std::vector<FacePlanarity> measure_planarity(const PolyMesh& m) {
   std::vector<FacePlanarity> out(m.num_faces());
-  for (int f = 0; f < m.num_faces(); ++f) out[f] = measure_face_planarity(m, f);
+  parallel_for(m.num_faces(), 1024, [&](int, int begin, int end) {
+    for (int f = begin; f < end; ++f) out[f] = measure_face_planarity(m, f);
+  });
   return out;
 }
 
