@@ -34,16 +34,23 @@ struct PlanarityStats {
 
 // The paper's per-face planarity (measure stage, so the reported and the optimised figures are
 // the same function) aggregated over faces.
+// Faces in parallel chunks, each chunk's max and sum added in chunk order.
 PlanarityStats measure(const PolyMesh& m, std::vector<double>* per_face) {
-  PlanarityStats s;
+  constexpr int kFacesPerChunk = 1024;
   if (per_face) per_face->assign(m.F.size(), 0.0);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    if (m.F[f].size() < 4) continue;
-    const double p = paper_planarity_percent(m, f);
-    if (per_face) (*per_face)[f] = p;
-    s.max = std::max(s.max, p);
-    s.mean += p;
-  }
+  std::vector<PlanarityStats> part(size_t(parallel_chunks(m.num_faces(), kFacesPerChunk)));
+  parallel_for(m.num_faces(), kFacesPerChunk, [&](int chunk, int begin, int end) {
+    PlanarityStats& q = part[size_t(chunk)];
+    for (int f = begin; f < end; ++f) {
+      if (m.F[f].size() < 4) continue;
+      const double p = paper_planarity_percent(m, f);
+      if (per_face) (*per_face)[f] = p;
+      q.max = std::max(q.max, p);
+      q.mean += p;
+    }
+  });
+  PlanarityStats s;
+  for (const PlanarityStats& q : part) s.max = std::max(s.max, q.max), s.mean += q.mean;
   if (!m.F.empty()) s.mean /= double(m.F.size());
   return s;
 }
