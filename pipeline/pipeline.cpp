@@ -468,6 +468,12 @@ PolyMesh remesh_components(const ValidatedMesh& in, const Normalization& norm, c
   return merged;
 }
 
+// A face's flatness tolerance in model units: the absolute one, else the relative one times the
+// face's diameter (model units).
+double face_tolerance(const PlanarizeOptions& opt, double diameter) {
+  return opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * diameter;
+}
+
 // Per-face plane distances in model units and the summary against the flatness tolerance.
 void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
   auto& fl = r.flatness;
@@ -482,8 +488,7 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
     const double d = fp[f].plane_distance_abs * scale, diameter = fp[f].diameter * scale;
     r.plane_distance[f] = d;
     r.plane_distance_relative[f] = fp[f].plane_distance_relative;
-    const double tol = opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * diameter;
-    r.within_tolerance[f] = d <= tol;
+    r.within_tolerance[f] = d <= face_tolerance(opt, diameter);
     fl.max = std::max(fl.max, d);
     fl.mean += d / double(n);
     fl.max_relative = std::max(fl.max_relative, fp[f].plane_distance_relative);
@@ -504,10 +509,7 @@ void warn_faces_above_tolerance(PipelineResult& r, const PlanarizeOptions& opt, 
   };
   std::vector<Above> above;
   for (size_t f = 0; f < r.within_tolerance.size(); ++f)
-    if (!r.within_tolerance[f]) {
-      const double tolerance = opt.tolerance > 0 ? opt.tolerance : opt.tolerance_relative * fp[f].diameter * scale;
-      above.push_back({int(f), r.plane_distance[f], tolerance});
-    }
+    if (!r.within_tolerance[f]) above.push_back({int(f), r.plane_distance[f], face_tolerance(opt, fp[f].diameter * scale)});
   std::stable_sort(above.begin(), above.end(), [](const Above& a, const Above& b) {
     return a.distance * b.tolerance > b.distance * a.tolerance;
   });

@@ -33,8 +33,8 @@ struct PlanarityStats {
 };
 
 // The paper's per-face planarity (measure stage, so the reported and the optimised figures are
-// the same function) aggregated over faces.
-// Faces in parallel chunks, each chunk's max and sum added in chunk order.
+// the same function) aggregated over faces, in parallel chunks whose max and sum are combined in
+// chunk order.
 PlanarityStats measure(const PolyMesh& m, std::vector<double>* per_face) {
   constexpr int kFacesPerChunk = 1024;
   if (per_face) per_face->assign(m.F.size(), 0.0);
