@@ -174,8 +174,11 @@ class Problem {
         if (cols[i] < nx_) bx_[cols[i]] += bi;
         else by_[cols[i] - nx_] += bi;
         for (int j = 0; j < nc && matrix; ++j) {
-          const double a = w * (D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]));
-          if (a == 0) continue;  // a and b decouple away from the cuts: keep the pattern sparse
+          // a and b decouple away from the cuts: keep the pattern sparse (and independent of
+          // the weights, so that re-assemblies scatter into it).
+          const double dd = D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]);
+          if (dd == 0) continue;
+          const double a = w * dd;
           const int ci = cols[i], cj = cols[j];
           if (ci < nx_ && cj < nx_) {
             if (cj <= ci) txx.emplace_back(ci, cj, a);
@@ -189,10 +192,8 @@ class Problem {
     }
     add_line_terms(txx, txy, matrix);
     if (!matrix) return;
-    Axx_.resize(nx_, nx_);
-    Axx_.setFromTriplets(txx.begin(), txx.end());
-    Axy_.resize(nx_, ny_);
-    Axy_.setFromTriplets(txy.begin(), txy.end());
+    if (!scatter(txx, Axx_, xx_slot_)) set_pattern(txx, nx_, Axx_, xx_slot_);
+    if (!scatter(txy, Axy_, xy_slot_)) set_pattern(txy, ny_, Axy_, xy_slot_);
   }
 
   void factorize() {
@@ -309,6 +310,34 @@ class Problem {
     }
   }
 
+  // The matrix from its triplets, and where each triplet's value lands in its value array.
+  void set_pattern(const std::vector<Eigen::Triplet<double>>& tr, int cols, SpMat& A, std::vector<int>& slot) const {
+    A.resize(nx_, cols);
+    A.setFromTriplets(tr.begin(), tr.end());
+    slot.resize(tr.size());
+    for (size_t k = 0; k < tr.size(); ++k) {
+      const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[tr[k].col()];
+      const int* end = A.innerIndexPtr() + A.outerIndexPtr()[tr[k].col() + 1];
+      slot[k] = int(std::lower_bound(begin, end, tr[k].row()) - A.innerIndexPtr());
+    }
+  }
+
+  // Re-assembly into the pattern of the last set_pattern (the stiffening re-solves change the
+  // weights only): the triplets' values summed in their order, as setFromTriplets sums
+  // duplicates, at a fraction of its cost. False when the triplets are not that pattern's.
+  static bool scatter(const std::vector<Eigen::Triplet<double>>& tr, SpMat& A, const std::vector<int>& slot) {
+    if (slot.size() != tr.size() || A.nonZeros() == 0) return false;
+    const int* inner = A.innerIndexPtr();
+    const int* outer = A.outerIndexPtr();
+    for (size_t k = 0; k < tr.size(); ++k)
+      if (inner[slot[k]] != tr[k].row() || slot[k] < outer[tr[k].col()] || slot[k] >= outer[tr[k].col() + 1])
+        return false;
+    double* value = A.valuePtr();
+    std::fill(value, value + A.nonZeros(), 0.0);
+    for (size_t k = 0; k < tr.size(); ++k) value[slot[k]] += tr[k].value();
+    return true;
+  }
+
   const TriMesh& m_;
   const TriTopology& t_;
   const CutLayout& L_;
@@ -319,6 +348,7 @@ class Problem {
   std::vector<LineTerm> lines_;
   std::vector<double> size_;  // #F factor on h (the targets'), empty = uniform
   SpMat Axx_, Axy_;
+  std::vector<int> xx_slot_, xy_slot_;  // set_pattern's
   Eigen::MatrixXd Ayy_;
   Eigen::VectorXd bx_, by_;
   SparseCholesky solver_;
@@ -617,8 +647,7 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
     std::vector<Vec2> wv2 = P.wedge_values(x2, y);
     const int f2 = count_wedge_flips(L, wv2, nf);
     rep.stiffening_iterations = it + 1;
-    // A re-solve that removes no flip ends it: the remaining flips sit at pinned singularities,
-    // and on the shared meshes a second try never removed one (it costs a factorisation).
+    // A re-solve that removes no flip ends it: the remaining flips sit at pinned singularities.
     if (!(f2 < flips)) break;
     x = x2, wv = std::move(wv2), flips = f2;
     check_cancel(cancel, "param");

@@ -63,7 +63,9 @@ struct ParamOptions {
   double model_scale = 1;   //!< model units per normalised unit (the refusal names hex_size in model units)
   int max_rounding_steps = -1;  //!< cap on greedy rounding iterations (-1 = all integer unknowns)
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
-  int stiffening_iterations = 5;  //!< at most this many re-solves (stops at the first that removes no flip)
+  //! At most this many re-solves (stops at the first that removes no flip). One: on every shared
+  //! and generated mesh with flips, and on 50k and 200k-triangle ones, a second never removed one.
+  int stiffening_iterations = 1;
   double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
   //! #F factor on the hex size per face (size guidance): the target Jacobian of face f is divided
   //! by face_size[f] and a cell counts 1 / face_size[f]² of a uniform one; empty = uniform size.
