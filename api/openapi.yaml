@@ -330,7 +330,7 @@ components:
               description: "layout alternatives, 1 to 8 (default 1: the answer as without it); outside, or above 1 with a mesh or cut-sheet Accept, 400 naming params.variants. The N runs share timeout_s and max_output_faces (each gets max_output_faces / N) and count N times in the memory estimate"
             variant_seed:
               type: integer
-              description: "seed of the first layout (default 0, the plain layout; at most 1000000000 - variants + 1): another seed moves the lattice where no singularity pins it, turns the rows where nothing guides them and, where singularities pin the lattice, rounds one of its integer choices the other way"
+              description: "seed of the first layout (default 0, the plain layout; at most 1000000000 - variants + 1): another seed moves the lattice where no singularity pins it, turns the rows where nothing guides them, turns the hexagons of elliptic parts where that adds no singularity and, where singularities pin the lattice, rounds one of its integer choices the other way"
     FaceInfo:
       type: object
       required: [planarity, planarity_before, type, curvature]

@@ -188,10 +188,11 @@ const std::vector<Entry>& entries() {
     using P = PipelineOptions;
     t.push_back(number(&P::hex_size, "hex diameter (vertex to vertex) in model units where the surface is flat; 0 = use target_faces"));
     t.push_back(number(&P::target_faces, "wanted number of hexagons when hex_size = 0; 0 = automatic (about 0.4 x #triangles)"));
-    t.push_back(number(&P::variant, "layout alternative: another seed moves the lattice and turns the rows where nothing "
-                                    "guides them (flat or umbilic parts without orientation) and, where singularities pin "
-                                    "the lattice, rounds one of its integer choices the other way; cell size and shape stay; "
-                                    "0 = the plain layout; with variants, the first seed"));
+    t.push_back(number(&P::variant, "layout alternative: another seed moves the lattice, turns the rows where nothing "
+                                    "guides them (flat or umbilic parts without orientation), turns the hexagons of "
+                                    "elliptic (dome-like) parts where that adds no singularity and, where singularities "
+                                    "pin the lattice, rounds one of its integer choices the other way; cell size and "
+                                    "shape class stay; 0 = the plain layout; with variants, the first seed"));
     t.push_back({{"stop_after", "string", {}, 0, 0, false, false, {"done", "extract", "reshape"},
                   "stop after this stage and return its (unplanarized) mesh"},
                  [](const PipelineOptions& o) {

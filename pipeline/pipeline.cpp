@@ -105,11 +105,12 @@ std::vector<std::vector<Vec3>> chain_points(const TriMesh& m, const std::vector<
 }
 
 // Boundary alignment only means something on a mesh with a boundary; a layout alternative
-// turns the free field (variant 0 leaves the stage's option as given).
+// turns the field where its direction is free: components nothing aligns, and elliptic faces
+// (variant 0 leaves the stage's options as given).
 FieldOptions field_options(const PipelineOptions& opt, const TriTopology& t) {
   FieldOptions out = opt.field;
   out.align_boundary = opt.field.align_boundary && !t.boundary_loops.empty();
-  if (opt.variant != 0) out.free_rotation_deg = variant_choices(opt.variant).rotation_deg;
+  if (opt.variant != 0) out.free_rotation_deg = out.elliptic_rotation_deg = variant_choices(opt.variant).rotation_deg;
   return out;
 }
 

@@ -44,9 +44,11 @@ struct PipelineOptions {
   //! leaves free, by the seed's point of a low-discrepancy sequence (variant_choices): the
   //! lattice's translation in the parametrization where no singularity pins it
   //! (ParamOptions::lattice_offset_a/_b) and the field's direction in components no face aligns
-  //! (FieldOptions::free_rotation_deg; a given orientation aligns them); where singularities pin
-  //! the lattice, one integer unknown of the rounding that is nearly a half-integer goes the other
-  //! way (ParamOptions::rounding_flip), which moves the cells around a singularity or a cut.
+  //! (FieldOptions::free_rotation_deg; a given orientation aligns them), the turn of the hexagons
+  //! on elliptic faces where it costs no singularity (FieldOptions::elliptic_rotation_deg, the
+  //! same angle); where singularities pin the lattice, one integer unknown of the rounding that is
+  //! nearly a half-integer goes the other way (ParamOptions::rounding_flip), which moves the cells
+  //! around a singularity or a cut.
   //! 0 = the plain layout, bit for bit. The field and the rounding have no random choice to seed.
   int variant = 0;
   ValidateOptions validate;
@@ -74,8 +76,8 @@ inline constexpr int kMaxVariantSeed = 1'000'000'000;
 
 //! What layout alternative `variant` changes (PipelineOptions::variant): the lattice's translation
 //! in lattice steps along a and b, the R2 sequence's point n (fractional parts of n/g and n/g²,
-//! g³ = g + 1), the free field's turn, 60° times the fractional part of n/φ (golden ratio), and
-//! which rounding goes the other way. All zero (no flip) for variant 0.
+//! g³ = g + 1), the free field's and the elliptic faces' turn, 60° times the fractional part of
+//! n/φ (golden ratio), and which rounding goes the other way. All zero (no flip) for variant 0.
 struct VariantChoices {
   double lattice_offset_a = 0, lattice_offset_b = 0;  //!< in [0, 1)
   double rotation_deg = 0;                            //!< in [0, 60)

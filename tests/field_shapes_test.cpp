@@ -204,3 +204,51 @@ TEST(Field, RowsRunAlongALongSideAndCrossTheShortOnesOfARectangle) {
   const std::vector<uint8_t> none = boundary_rows_across(disk, build_topology(disk));
   EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
 }
+
+// Layout alternatives turn elliptic faces' hexagons (a regular hexagon discretises the curvature
+// shape's circle at any turn). Where every aligned face is elliptic the field is linear in its
+// targets, so the whole field turns by exactly that angle and keeps its singularities.
+TEST(Field, EllipticTurnTurnsAWhollyEllipticFieldByThatAngle) {
+  auto in = make_isotropic_input(make_torus(3.0, 1.0, 48, 16), torus_phi_direction);
+  const FieldResult plain = run_field(in);
+  FieldOptions opt;
+  opt.elliptic_rotation_deg = 30;
+  const FieldResult turned = run_field(in, opt);
+  EXPECT_EQ(turned.report.elliptic_rotation_deg, 30);
+  EXPECT_EQ(turned.singularities.size(), plain.singularities.size());
+  double worst = 0;
+  for (size_t f = 0; f < plain.angle.size(); ++f) {
+    const double d = turned.angle[f] - plain.angle[f] - kPi / 6;
+    worst = std::max(worst, std::abs(d - (kPi / 3) * std::round(d / (kPi / 3))));
+  }
+  EXPECT_LT(worst, 1e-6) << "radians off the 30° turn (modulo the lattice's 60°)";
+  // The report measures alignment against the turned target.
+  EXPECT_NEAR(turned.report.mean_alignment_error_all_deg, plain.report.mean_alignment_error_all_deg, 1e-6);
+}
+
+// On surfaces with parabolic or hyperbolic parts the turn stays only when it costs no
+// singularity; otherwise the field is the plain one, bit for bit.
+TEST(Field, EllipticTurnNeverAddsASingularity) {
+  int kept = 0, declined = 0;
+  for (const char* name : {"torus", "canopy", "dome", "roof", "hyperbolic_paraboloid", "monkey_saddle", "schwarz_p"}) {
+    auto in = make_real_input(generate_shape(name, GeneratorOptions{}));
+    const FieldResult plain = run_field(in);
+    for (double turn : {20.0, 30.0, 45.0}) {
+      FieldOptions opt;
+      opt.elliptic_rotation_deg = turn;
+      const FieldResult r = run_field(in, opt);
+      EXPECT_LE(r.singularities.size(), plain.singularities.size()) << name << " turned by " << turn;
+      if (r.report.elliptic_rotation_deg == 0) {
+        ++declined;
+        EXPECT_EQ(r.angle, plain.angle) << name << ": a declined turn leaves the plain field";
+      } else {
+        ++kept;
+        std::printf("%s: turn %g kept\n", name, turn);
+        EXPECT_EQ(r.report.elliptic_rotation_deg, turn);
+        EXPECT_NE(r.angle, plain.angle) << name;
+      }
+    }
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(declined, 0);
+}

@@ -112,8 +112,9 @@ TEST(PipelineVariants, OffsetAndTurnEachMoveTheCells) {
 }
 
 // On a closed curved surface its 12 singularities pin the lattice (no translation is free) and
-// the curvature aligns every face (no turn is free): the seeds differ by the integer rounding,
-// one unknown taken the other way, with the same singularities and as flat as the plain layout.
+// the curvature aligns every face (no free field to turn): the seeds differ by the integer
+// rounding, one unknown taken the other way, and by the turn of the elliptic faces' hexagons,
+// with the same singularities and as flat as the plain layout.
 TEST(PipelineVariants, SeedsDifferWhereSingularitiesPinTheLattice) {
   const PolyMesh ellipsoid = to_poly_mesh(generate_shape("ellipsoid", GeneratorOptions{}));
   auto run_seed = [&](int seed) {
@@ -134,6 +135,26 @@ TEST(PipelineVariants, SeedsDifferWhereSingularitiesPinTheLattice) {
     EXPECT_TRUE(r->statistics.structure.manifold);
     EXPECT_NEAR(faces_of_degree(*r, 6), hex, 0.05 * hex);
   }
+}
+
+// Elliptic faces may take their hexagons turned (a regular hexagon discretises the curvature
+// shape's circle at any turn): on a canopy, whose field keeps the turn, the cells move and stay
+// as flat, with no more singularities and about as many hexagons.
+TEST(PipelineVariants, EllipticTurnMovesTheCellsOfACanopy) {
+  const PolyMesh canopy = to_poly_mesh(generate_shape("canopy", GeneratorOptions{}));
+  const PipelineResult plain = run_pipeline(canopy, PipelineOptions{});
+  PipelineOptions opt;
+  opt.field.elliptic_rotation_deg = 45;
+  const PipelineResult turned = run_pipeline(canopy, opt);
+  EXPECT_FALSE(same_mesh(turned.mesh, plain.mesh));
+  EXPECT_LE(turned.num_singularities, plain.num_singularities);
+  EXPECT_EQ(turned.flatness.faces_above, 0);
+  EXPECT_TRUE(turned.statistics.structure.manifold);
+  const int hex = faces_of_degree(plain, 6);
+  ASSERT_GT(hex, 100);
+  EXPECT_NEAR(faces_of_degree(turned, 6), hex, 0.1 * hex);
+  // Within the distance limit (0.5 % of the diagonal), where the plain canopy's seeds also end.
+  EXPECT_LE(turned.statistics.distance.max, 0.5 + 1e-9) << "Hausdorff, % of the diagonal";
 }
 
 TEST(PipelineVariants, SeedOutsideItsRangeNamesTheParameter) {

@@ -21,16 +21,20 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
 double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
 
-// Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}.
-void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, const FieldOptions& opt,
+// Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}, turned by
+// elliptic_rotation_deg on elliptic faces (by class, when `face_class` is given).
+void alignment_targets(const MetricResult& metric, const CurvatureShape& shape,
+                       const std::vector<CurvatureClass>* face_class, const FieldOptions& opt,
                        bool have_hard, double mean_area, std::vector<double>& lambda,
                        std::vector<Cplx>& target) {
   const int nf = static_cast<int>(lambda.size());
+  const double elliptic_turn = opt.elliptic_rotation_deg * kPi / 180;
   double soft_sum = 0;
   int soft_count = 0;
   for (int f = 0; f < nf; ++f) {
     const Vec2& g = metric.guide_q[f];
-    const double th = std::atan2(g.y(), g.x()) + kPi / 2;
+    double th = std::atan2(g.y(), g.x()) + kPi / 2;
+    if (face_class && (*face_class)[f] == CurvatureClass::Elliptic) th += elliptic_turn;
     target[f] = std::polar(1.0, 6 * th);
     const bool hard = have_hard && metric.hard[f];
     if (!hard && metric.alignment_weight[f] > 0) soft_sum += metric.alignment_weight[f], ++soft_count;
@@ -240,9 +244,11 @@ void cancel_dipoles(const TriMesh& m, const TriTopology& t, FieldResult& res) {
   }
 }
 
-// Alignment error: closest branch of u against the target direction θ_G + π/2.
+// Alignment error: closest branch of u against the target direction θ_G + π/2 (turned as the
+// target is: the sixth of its argument is that direction up to the lattice's 60°).
 void alignment_errors(const MetricResult& metric, const std::vector<CurvatureClass>* face_class,
-                      bool have_hard, const std::vector<double>& lambda, FieldResult& res) {
+                      bool have_hard, const std::vector<double>& lambda, const std::vector<Cplx>& target,
+                      FieldResult& res) {
   const int nf = static_cast<int>(lambda.size());
   FieldReport& rep = res.report;
   std::array<double, 4> sum{}, mx{};
@@ -250,8 +256,7 @@ void alignment_errors(const MetricResult& metric, const std::vector<CurvatureCla
   double sum_all = 0, sum_hard = 0;
   for (int f = 0; f < nf; ++f) {
     if (!(lambda[f] > 0)) continue;
-    const Vec2& g = metric.guide_q[f];
-    const double th = std::atan2(g.y(), g.x()) + kPi / 2;
+    const double th = std::arg(target[f]) / 6;
     const double err = std::abs(branch_residual(res.angle[f] - th)) * 180 / kPi;
     ++rep.num_aligned_faces;
     sum_all += err;
@@ -294,6 +299,44 @@ void constraint_errors(const FieldConstraints& c, const std::vector<double>& wan
   }
 }
 
+// The field for the targets: the solve on the factorised system, free components, matching,
+// indices, dipoles; fills res (but for the alignment errors) and returns its singular vertices.
+int field_from_targets(const TriMesh& m, const TriTopology& t, const CurvatureShape& shape, const FieldOptions& opt,
+                       const CancelToken* cancel, const SparseCholesky& solver, const std::vector<double>& lambda,
+                       const std::vector<Cplx>& target, double mean_area, const std::vector<double>& edge_w,
+                       StageProgress& progress, FieldResult& res) {
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  Eigen::VectorXcd rhs(nf);
+  for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
+  Eigen::VectorXcd z = solver.solve_complex(rhs);
+  if (z.size() != nf) throw SolverError("field: the alignment solve failed (" + std::to_string(nf) + " faces)");
+  res.report.eigen_components =
+      solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z, progress);
+
+  res.power.resize(nf);
+  res.angle.resize(nf);
+  for (int f = 0; f < nf; ++f) {
+    const double a = std::abs(z[f]);
+    const Cplx u = (a > 1e-300 && std::isfinite(a)) ? z[f] / a : target[f];
+    res.power[f] = u;
+    res.angle[f] = std::arg(u) / 6;
+  }
+
+  match_and_measure(t, shape, edge_w, lambda, target, res);
+  vertex_indices(m, t, shape, res);
+  if (opt.cancel_dipoles) cancel_dipoles(m, t, res);
+  FieldReport& rep = res.report;
+  for (int v = 0; v < nv; ++v) {
+    const int idx = res.vertex_index_sixths[v];
+    rep.index_sum_sixths += idx;
+    if (idx != 0) {
+      res.singularities.push_back({v, idx});
+      (idx > 0 ? rep.num_positive : rep.num_negative)++;
+    }
+  }
+  return rep.num_positive + rep.num_negative;
+}
+
 FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResult& metric,
                         const CurvatureShape& shape, const std::vector<CurvatureClass>* face_class,
                         const FieldOptions& opt, const CancelToken* cancel, StageProgress& progress,
@@ -324,52 +367,56 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
 
   std::vector<double> lambda(nf, 0.0);
   std::vector<Cplx> target(nf);
-  alignment_targets(metric, shape, opt, have_hard, mean_area, lambda, target);
+  FieldOptions plain_opt = opt;
+  plain_opt.elliptic_rotation_deg = 0;
+  alignment_targets(metric, shape, face_class, plain_opt, have_hard, mean_area, lambda, target);
+  bool turned = false;  // some aligned face is elliptic and the options turn those
+  for (int f = 0; face_class && opt.elliptic_rotation_deg != 0 && f < nf && !turned; ++f)
+    turned = (*face_class)[f] == CurvatureClass::Elliptic && lambda[f] > 0;
+  std::vector<Cplx> plain_target;
+  if (turned) {
+    plain_target = target;
+    alignment_targets(metric, shape, face_class, opt, have_hard, mean_area, lambda, target);
+  }
+  std::vector<Cplx> curvature_target = target;  // before the constraints override it
+  const std::vector<Cplx> plain_target_curvature = plain_target;
   std::vector<double> wanted;
   const bool constrained = constraints && !constraints->empty();
-  if (constrained) apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
+  if (constrained) {
+    std::vector<double> lambda_plain = lambda;
+    std::vector<double> wanted_plain;
+    if (turned) apply_constraints(m, shape, *constraints, mean_area, lambda_plain, plain_target, wanted_plain);
+    apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
+  }
   std::vector<double> edge_w(3 * nf, 0.0);
   SparseCholesky solver;
   factor_system(t, shape, lambda, mean_area, edge_w, solver);
   check_cancel(cancel, "field");
   progress(0.5);  // the factorisation is most of the solve
 
-  Eigen::VectorXcd rhs(nf);
-  for (int f = 0; f < nf; ++f) rhs[f] = lambda[f] * target[f];
-  Eigen::VectorXcd z = solver.solve_complex(rhs);
-  if (z.size() != nf) throw SolverError("field: the alignment solve failed (" + std::to_string(nf) + " faces)");
-  res.report.eigen_components =
-      solve_free_components(m, t, shape, opt, cancel, solver, lambda, target, mean_area, z, progress);
-
-  res.power.resize(nf);
-  res.angle.resize(nf);
-  for (int f = 0; f < nf; ++f) {
-    const double a = std::abs(z[f]);
-    const Cplx u = (a > 1e-300 && std::isfinite(a)) ? z[f] / a : target[f];
-    res.power[f] = u;
-    res.angle[f] = std::arg(u) / 6;
-  }
-
-  match_and_measure(t, shape, edge_w, lambda, target, res);
-  vertex_indices(m, t, shape, res);
-  if (opt.cancel_dipoles) cancel_dipoles(m, t, res);
-  FieldReport& rep = res.report;
-  for (int v = 0; v < nv; ++v) {
-    const int idx = res.vertex_index_sixths[v];
-    rep.index_sum_sixths += idx;
-    if (idx != 0) {
-      res.singularities.push_back({v, idx});
-      (idx > 0 ? rep.num_positive : rep.num_negative)++;
+  const int num_singular = field_from_targets(m, t, shape, opt, cancel, solver, lambda, target, mean_area, edge_w,
+                                              progress, res);
+  if (turned) {
+    // The elliptic turn is free only where it costs no singularity: next to parabolic or
+    // hyperbolic regions the field must twist back, and may do so through new ones. Then the
+    // paper's guide stays (the same factorisation, another right-hand side).
+    FieldResult plain;
+    if (field_from_targets(m, t, shape, opt, cancel, solver, lambda, plain_target, mean_area, edge_w, progress,
+                           plain) < num_singular) {
+      res = std::move(plain);
+      curvature_target = plain_target_curvature;
+    } else {
+      res.report.elliptic_rotation_deg = opt.elliptic_rotation_deg;
     }
   }
   if (constrained) {
     std::vector<double> curvature_lambda = lambda;  // the curvature errors leave constrained faces out
     for (int f = 0; f < nf; ++f)
       if (std::isfinite(wanted[f])) curvature_lambda[f] = 0;
-    alignment_errors(metric, face_class, have_hard, curvature_lambda, res);
+    alignment_errors(metric, face_class, have_hard, curvature_lambda, curvature_target, res);
     constraint_errors(*constraints, wanted, res);
   } else {
-    alignment_errors(metric, face_class, have_hard, lambda, res);
+    alignment_errors(metric, face_class, have_hard, lambda, curvature_target, res);
   }
   return res;
 }

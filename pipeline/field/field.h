@@ -55,6 +55,14 @@ struct FieldOptions {
   //! (degrees), and the solve being linear, so is the field. A layout alternative's free choice
   //! (PipelineOptions::variant); 0 = the start as it is.
   double free_rotation_deg = 0;
+  //! Elliptic faces (with a face_class) take the target turned by this (degrees): the curvature
+  //! shape maps their Dupin ellipse to a circle, which a regular hexagon discretises at any turn
+  //! (paper §4, Fig. 8), so the hexagons on such a face stay Dupin hexagons; parabolic and
+  //! hyperbolic faces have no such freedom and keep theirs. Kept only when the turned field has
+  //! no more singularities than the plain one (the regions between must twist back, and may do
+  //! so through new ones). A layout alternative's free choice (PipelineOptions::variant); 0 = the
+  //! paper's guide.
+  double elliptic_rotation_deg = 0;
 };
 
 //! Valid values of FieldOptions (core/option_range.h), all set by code.
@@ -64,6 +72,7 @@ inline constexpr OptionRange<FieldOptions> kFieldOptionRanges[] = {
     {"guide_radius", &FieldOptions::guide_radius, Range::closed(0, 1e12)},
     {"guide_weight", &FieldOptions::guide_weight, Range::closed(0, 1e6)},
     {"free_rotation_deg", &FieldOptions::free_rotation_deg, Range::half_open(0, 60), OptionUse::Internal},
+    {"elliptic_rotation_deg", &FieldOptions::elliptic_rotation_deg, Range::half_open(0, 60), OptionUse::Internal},
 };
 template <>
 constexpr std::span<const OptionRange<FieldOptions>> option_ranges<FieldOptions>() {
@@ -108,6 +117,9 @@ struct FieldReport {
   //! closest branch and the wanted direction (degrees) over hard and over soft faces.
   int num_constrained_faces = 0, num_hard_constrained = 0;
   double max_constraint_error_hard_deg = 0, max_constraint_error_soft_deg = 0;
+  //! The turn the elliptic faces took (FieldOptions::elliptic_rotation_deg), or 0 when the
+  //! turned field had more singularities than the plain one and the plain one was kept.
+  double elliptic_rotation_deg = 0;
 };
 
 struct FieldResult {
