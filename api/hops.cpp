@@ -196,7 +196,8 @@ std::vector<nlohmann::json> tree_items(const nlohmann::json& tree, const std::st
   return out;
 }
 
-// The guidance inputs as request params: GuideCurves, Orientation, and AttractorPoints (one branch
+// The guidance inputs as request params: GuideCurves, Orientation (or OrientationAngle, degrees in
+// plan), and AttractorPoints (one branch
 // an attractor: one point, or a polyline through several) with AttractorRadius, AttractorFactor,
 // AttractorFalloff, each a list whose k-th item is the k-th attractor's (the last one repeated).
 void guidance_params(const std::function<const nlohmann::json*(const char*)>& find, nlohmann::json& params) {
@@ -208,6 +209,14 @@ void guidance_params(const std::function<const nlohmann::json*(const char*)>& fi
     auto br = branches(*o, "Orientation");
     if (!br.empty() && !br.front().second->empty())
       params["orientation"] = xyz(br.front().second->front(), "Orientation", "vector");
+  }
+  if (const auto* o = find("OrientationAngle")) {
+    const std::vector<nlohmann::json> items = tree_items(*o, "OrientationAngle");
+    if (!items.empty()) {
+      if (params.contains("orientation"))
+        throw InvalidInput("hops: give Orientation or OrientationAngle, not both", "OrientationAngle");
+      params["orientation"] = as_number(items.front(), "OrientationAngle");  // an angle in plan
+    }
   }
   const auto* ap = find("AttractorPoints");
   if (!ap) return;
@@ -239,7 +248,7 @@ void guidance_params(const std::function<const nlohmann::json*(const char*)>& fi
 std::string hops_field(const std::string& field) {
   for (auto& [hops_name, name] : exposed())
     if (field == "params." + name) return hops_name;
-  if (field == "params.orientation") return "Orientation";
+  if (field == "params.orientation") return "Orientation";  // an angle's errors are as_number's, named there
   for (auto [param, hops_name] : {std::pair{"params.feature_polylines", "FeaturePolylines"},
                                   std::pair{"params.guide_curves", "GuideCurves"}}) {
     const std::string prefix = param;
@@ -283,6 +292,9 @@ nlohmann::json remesh_metadata() {
   inputs.push_back(param("Orientation", "O",
                          "optional direction the rows of cells follow where the surface is planar or nearly umbilic",
                          "Vector", 0, 1));
+  inputs.push_back(param("OrientationAngle", "OA",
+                         "optional instead of Orientation: the rows' angle in plan, degrees from +X towards +Y",
+                         "Number", 0, 1));
   inputs.push_back(param("AttractorPoints", "AP",
                          "optional attractors: one branch each, one point (a point attractor) or several (a "
                          "polyline through them); cells are AttractorFactor times the size there, the size from "

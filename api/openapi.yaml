@@ -315,10 +315,14 @@ components:
                   items:
                     type: number
             orientation:
-              type: array
-              description: "direction [x, y, z] the rows follow where the curvature does not guide (planar or nearly umbilic faces); [0, 0, 0] = none"
-              items:
-                type: number
+              description: "direction [x, y, z] the rows follow where the curvature does not guide (planar or nearly umbilic faces), or one number: their angle in plan, degrees from +X towards +Y seen from +Z (90 = [0, 1, 0]); [0, 0, 0] = none; anything else is a 400 naming params.orientation"
+              oneOf:
+                - type: array
+                  items:
+                    type: number
+                  minItems: 3
+                  maxItems: 3
+                - type: number
             max_panel_diameter:
               type: number
               description: "model units, 0 = off: caps the planned cell size; faces above it are reported in statistics.panel_size and warnings"

@@ -80,6 +80,20 @@ nlohmann::json parse_polylines(const nlohmann::json& v, const std::string& field
 
 // A direction [x, y, z] of finite numbers, or [0, 0, 0] for none; as text (query strings, the
 // CLI), its JSON or the bare comma-separated list "x,y,z" like the other number lists.
+// The plan direction at `degrees` from +X towards +Y: [cos, sin, 0], exact at multiples of 90°
+// (so that 90 and [0, 1, 0] are one request).
+nlohmann::json plan_direction(double degrees) {
+  const double turn = std::fmod(degrees, 360.0) + (degrees < 0 ? 360.0 : 0.0);
+  if (turn == 0 || turn == 360) return nlohmann::json::array({1.0, 0.0, 0.0});
+  if (turn == 90) return nlohmann::json::array({0.0, 1.0, 0.0});
+  if (turn == 180) return nlohmann::json::array({-1.0, 0.0, 0.0});
+  if (turn == 270) return nlohmann::json::array({0.0, -1.0, 0.0});
+  const double a = turn * (3.14159265358979323846 / 180);
+  return nlohmann::json::array({std::cos(a), std::sin(a), 0.0});
+}
+
+// orientation: a direction [x, y, z], or an angle in degrees in plan (one number: the rows at that
+// angle from +X towards +Y, seen from +Z); as JSON or as text ("1, 0, 0", "[1, 0, 0]", "30").
 nlohmann::json parse_direction(const nlohmann::json& v, const std::string& field) {
   nlohmann::json d = v;
   if (v.is_string()) {
@@ -87,9 +101,13 @@ nlohmann::json parse_direction(const nlohmann::json& v, const std::string& field
     const size_t first = text.find_first_not_of(" \t");
     d = nlohmann::json::parse(first != std::string::npos && text[first] == '[' ? text : "[" + text + "]", nullptr, false);
   }
+  if (d.is_array() && d.size() == 1) d = d[0];
+  if (d.is_number() && std::isfinite(d.get<double>())) return plan_direction(d.get<double>());
   bool ok = d.is_array() && d.size() == 3;
   for (size_t c = 0; ok && c < 3; ++c) ok = d[c].is_number() && std::isfinite(d[c].get<double>());
-  if (!ok) throw InvalidInput("params: " + field.substr(7) + " must be a direction [x, y, z] of finite numbers (got " + v.dump() + ")", field);
+  if (!ok)
+    throw InvalidInput("params: " + field.substr(7) + " must be a direction [x, y, z] of finite numbers or an angle in "
+                       "degrees in plan (got " + v.dump() + ")", field);
   return d;
 }
 
@@ -233,7 +251,8 @@ const std::vector<Entry>& entries() {
     t.push_back(number(&P::field, &FieldOptions::guide_weight, "pull of a guide curve on the rows, relative to the curvature's on an average face"));
     t.push_back(boolean("guide_hard", "guide curves are hard constraints inside their band (the rows follow them exactly)", &P::field, &FieldOptions::guide_hard));
     t.push_back({{"orientation", "array", {}, 0, 0, false, false, {},
-                  "direction [x, y, z] the rows of cells follow where the surface is planar or nearly umbilic (its tangent part); [0, 0, 0] = none"},
+                  "direction [x, y, z] the rows of cells follow where the surface is planar or nearly umbilic (its tangent part), or "
+                  "one number: an angle in degrees in plan, the rows at that angle from +X towards +Y seen from +Z (90 = [0, 1, 0]); [0, 0, 0] = none"},
                  [](const PipelineOptions& o) { const Vec3& d = o.field.orientation; return nlohmann::json::array({d.x(), d.y(), d.z()}); },
                  [](PipelineOptions& o, const nlohmann::json& v) { o.field.orientation = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()); },
                  parse_direction});

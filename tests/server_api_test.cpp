@@ -571,6 +571,18 @@ TEST_F(ServerTest, HopsGuidanceInputsArePointTreesAndAVector) {
   EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorFactor")["{0}"][1] = hops_item("System.Double", 0); }), "AttractorFactor");
   EXPECT_EQ(error_of([&](json& b) { find(b, "AttractorFalloff")["{0}"][0] = hops_item("System.String", "cubic"); }), "AttractorFalloff");
   EXPECT_EQ(error_of([&](json& b) { find(b, "MaxPanelDiameter")["{0}"][0] = hops_item("System.Double", -1); }), "MaxPanelDiameter");
+  // OrientationAngle: the rows' angle in plan instead of the vector, never both.
+  json by_angle = body;
+  for (auto& v : by_angle["values"])
+    if (v["ParamName"] == "Orientation") v = tree("OrientationAngle", {{"{0}", {hops_item("System.Double", 90)}}});
+  EXPECT_EQ(api::hops::parse_solve(by_angle).options.field.orientation, Vec3(0, 1, 0));
+  EXPECT_EQ(error_of([&](json& b) { b["values"].push_back(tree("OrientationAngle", {{"{0}", {hops_item("System.Double", 30)}}})); }),
+            "OrientationAngle");
+  EXPECT_EQ(error_of([&](json& b) {
+              for (auto& v : b["values"])
+                if (v["ParamName"] == "Orientation") v = tree("OrientationAngle", {{"{0}", {hops_item("System.String", "east")}}});
+            }),
+            "OrientationAngle");
 
   const json meta = json::parse(client().Get("/remesh")->body);
   std::map<std::string, json> in;
@@ -581,7 +593,7 @@ TEST_F(ServerTest, HopsGuidanceInputsArePointTreesAndAVector) {
   }
   EXPECT_EQ(in["Orientation"]["ParamType"], "Vector");
   EXPECT_EQ(in["Orientation"]["ResultType"], "Rhino.Geometry.Vector3d");
-  for (const char* name : {"AttractorRadius", "AttractorFactor", "GuideRadius", "GuideWeight", "MaxPanelDiameter", "MinPanelDiameter"})
+  for (const char* name : {"OrientationAngle", "AttractorRadius", "AttractorFactor", "GuideRadius", "GuideWeight", "MaxPanelDiameter", "MinPanelDiameter"})
     EXPECT_EQ(in[name]["ParamType"], "Number") << name;
   EXPECT_EQ(in["GuideHard"]["ParamType"], "Boolean");
   EXPECT_EQ(in["AttractorFalloff"]["ParamType"], "Text");

@@ -18,7 +18,8 @@ Inputs  (type hints): mesh (Mesh), hex_size (float), method (str), target_faces 
                       attractor_factor (float, or one per attractor: points first, then curves),
                       attractor_falloff (str: linear | smooth), guide_curves (polylines / curves,
                       List Access), guide_radius, guide_weight (float), guide_hard (bool),
-                      orientation (Vector3d), max_panel_diameter, min_panel_diameter (float)
+                      orientation (Vector3d) or orientation_angle (float: the rows' angle in plan,
+                      degrees from +X towards +Y), max_panel_diameter, min_panel_diameter (float)
 Outputs:              polylines (closed PHex faces), phex (Mesh with n-gons), planarity (percent per
                       face), distance (per face, to the input surface, % of its bbox diagonal),
                       plane_distance (per face, model units: its vertices' largest distance from its
@@ -128,12 +129,13 @@ def _per_item(value, k):
 
 def guidance_params(attractor_points=None, attractor_curves=None, attractor_radius=None, attractor_factor=None,
                     attractor_falloff=None, guide_curves=None, guide_radius=None, guide_weight=None, guide_hard=None,
-                    orientation=None, max_panel_diameter=None, min_panel_diameter=None):
+                    orientation=None, max_panel_diameter=None, min_panel_diameter=None, orientation_angle=None):
     """The guidance inputs that are wired (None = unwired: the server's default) as request
     parameters (docs/guidance.md). attractor_points are [x, y, z] points (each a point attractor),
     attractor_curves and guide_curves point lists [[x, y, z], ...] (curve_points; a curve of one
     point is dropped); radius, factor and falloff are one value, or a list with one per attractor
-    (points first, then curves; the last repeated). orientation is [x, y, z] ([0, 0, 0] = none)."""
+    (points first, then curves; the last repeated). orientation is [x, y, z] ([0, 0, 0] = none);
+    orientation_angle instead, the rows' angle in plan (degrees from +X towards +Y)."""
     p = {}
     lines = [[[float(c) for c in q]] for q in (attractor_points or []) if q is not None]
     lines += [[[float(c) for c in q] for q in line] for line in (attractor_curves or []) if len(line) >= 2]
@@ -160,6 +162,10 @@ def guidance_params(attractor_points=None, attractor_curves=None, attractor_radi
         p["guide_hard"] = bool(guide_hard)
     if orientation is not None and any(float(c) != 0.0 for c in orientation):
         p["orientation"] = [float(c) for c in orientation]
+    if orientation_angle is not None:
+        if "orientation" in p:
+            raise ValueError("give orientation or orientation_angle, not both")
+        p["orientation"] = float(orientation_angle)  # the server reads one number as an angle in plan
     return p
 
 
@@ -526,7 +532,7 @@ def _request_key(vertices, faces, params, server):
 
 GUIDANCE_INPUTS = ("attractor_points", "attractor_curves", "attractor_radius", "attractor_factor", "attractor_falloff",
                    "guide_curves", "guide_radius", "guide_weight", "guide_hard", "orientation",
-                   "max_panel_diameter", "min_panel_diameter")
+                   "max_panel_diameter", "min_panel_diameter", "orientation_angle")
 
 
 def run_component(mesh, hex_size=None, method=None, target_faces=None, params=None, server=None, run=True, client=None,

@@ -207,6 +207,11 @@ class LogicTest(unittest.TestCase):
         self.assertEqual(p["orientation"], [1.0, 0.0, 0.0])
         self.assertEqual((p["max_panel_diameter"], p["min_panel_diameter"]), (0.3, 0.0))
         self.assertNotIn("orientation", gh.guidance_params(orientation=[0, 0, 0]))  # the zero vector: none
+        # An angle in plan goes as one number (the server's other orientation form); never both.
+        self.assertEqual(gh.guidance_params(orientation_angle=30)["orientation"], 30.0)
+        self.assertEqual(gh.guidance_params(orientation=[0, 0, 0], orientation_angle=0)["orientation"], 0.0)
+        with self.assertRaises(ValueError):
+            gh.guidance_params(orientation=[1, 0, 0], orientation_angle=30)
         with self.assertRaises(ValueError):
             gh.guidance_params(attractor_points=[[0, 0, 0]])  # no radius
 
@@ -430,6 +435,19 @@ class ComponentTest(unittest.TestCase):
         self.assertIn("{} faces above max_panel_diameter 1.2".format(len(out["above_max"])), out["panel_sizes"])
         self.assertIn("{} faces below min_panel_diameter 0.6".format(len(out["below_min"])), out["panel_sizes"])
         self.assertIn(out["panel_sizes"], out["stats"])
+
+    def test_component_orientation_angle_against_server(self):
+        # On a gable roof's flat sides the rows follow the orientation: the angle 0 is the
+        # direction [1, 0, 0] (the same panels), 90 turns them.
+        v, f = height_field(16, kind="roof")
+        run = lambda g: gh.run_component(rhino_mesh(v, f), 1.0, None, None, None, self.server.url, guidance=g)
+        along_x = run({"orientation": rg.Vector3d(1, 0, 0)})
+        by_angle, turned = run({"orientation_angle": 0}), run({"orientation_angle": 90})
+        for out in (along_x, by_angle, turned):
+            self.assertTrue(out["log"].startswith("ok"), out["log"])
+        corners = lambda out: [[(p.X, p.Y, p.Z) for p in poly.points] for poly in out["polylines"]]
+        self.assertEqual(corners(by_angle), corners(along_x))
+        self.assertNotEqual(corners(turned), corners(along_x))
 
     def test_component_fabrication_outputs(self):
         v, f = height_field(6, kind="dome")

@@ -125,6 +125,13 @@ test('viewer: attractors and guide strokes placed on the mesh, sent with the rem
     await page.click('#remesh');
     await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
     for (const k of ['attractors', 'guide_curves', 'feature_polylines', 'orientation', 'max_panel_diameter']) assert.equal(sent[1].get(k), null, k);
+
+    // Without a direction, the angle in plan is sent as the orientation (one number), and taken.
+    await page.fill('#orient_angle', '30');
+    await page.evaluate(() => { document.getElementById('stats').tBodies[0].replaceChildren(); });
+    await page.click('#remesh');
+    await page.waitForSelector('#stats tr[data-key="faces"]', { timeout: 60000 });
+    assert.equal(sent[2].get('orientation'), '30');
     assert.deepEqual(errors, []);
   } finally {
     await page.close();

@@ -2,7 +2,7 @@
 time from the server's GET /v1/info (so a newer server's parameters are usable without a new
 client). A field left at None is not sent: the server's default applies."""
 from dataclasses import dataclass, field, fields, make_dataclass, asdict
-from typing import List, Optional
+from typing import List, Optional, Union
 
 from .errors import DupinError
 
@@ -27,7 +27,9 @@ class Options:
     guide_radius: Optional[float] = None     # band half-width, model units; 0 = 1.5 cells
     guide_weight: Optional[float] = None     # pull of a guide relative to the curvature's (10)
     guide_hard: Optional[bool] = None        # guides as hard constraints (false)
-    orientation: Optional[List[float]] = None  # [x, y, z]: rows along it where the curvature does not guide
+    # [x, y, z]: rows along it where the curvature does not guide; or one number, their angle in
+    # plan (degrees from +X towards +Y)
+    orientation: Optional[Union[List[float], float]] = None
     size_field: Optional[List[float]] = None       # target hex diameter per input vertex, model units
     size_multiplier: Optional[List[float]] = None  # factor on the global hex size per input vertex
     attractors: Optional[List[dict]] = None  # [{"points": [[x,y,z],...], "radius": r, "factor": 0.5, "falloff": "linear"}]

@@ -58,7 +58,9 @@ export function guidanceParams(g) {
     if (g.guideWeight > 0) p.guide_weight = g.guideWeight;
     if (g.guideHard) p.guide_hard = true;
   }
+  // The direction wins; without one, the angle in plan (one number, degrees from +X towards +Y).
   if (g.orientation.some((c) => c !== 0)) p.orientation = JSON.stringify(g.orientation);
+  else if (Number.isFinite(g.orientationAngle)) p.orientation = String(g.orientationAngle);
   if (g.maxDiameter > 0) p.max_panel_diameter = g.maxDiameter;
   if (g.minDiameter > 0) p.min_panel_diameter = g.minDiameter;
   return p;
@@ -208,7 +210,7 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
     draw();
   });
   $('attractor_radius').addEventListener('input', () => { $('attractor_radius').dataset.typed = '1'; });
-  for (const id of ['orient_x', 'orient_y', 'orient_z', 'max_panel_diameter', 'min_panel_diameter', 'guide_radius',
+  for (const id of ['orient_x', 'orient_y', 'orient_z', 'orient_angle', 'max_panel_diameter', 'min_panel_diameter', 'guide_radius',
     'guide_weight', 'guide_hard', 'attractor_combine']) $(id).addEventListener('change', onChange);
   draw();
 
@@ -217,6 +219,7 @@ export function installGuidance({ canvas, camera, controls, overlay, getTarget, 
       scale, attractors: state.attractors, strokes: state.strokes, combine: $('attractor_combine').value,
       guideRadius: num('guide_radius'), guideWeight: num('guide_weight'), guideHard: $('guide_hard').checked,
       orientation: ['orient_x', 'orient_y', 'orient_z'].map((id) => num(id)),
+      orientationAngle: num('orient_angle', NaN),
       maxDiameter: num('max_panel_diameter'), minDiameter: num('min_panel_diameter'),
     }),
     reset(diagonal) {
