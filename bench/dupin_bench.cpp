@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <Eigen/Geometry>
+#include <array>
 #include <functional>
 #include <chrono>
 #include <cmath>
@@ -194,20 +196,22 @@ std::pair<std::string, double> planarize_row(const Input& in, PlanarizeSolver so
   }
 }
 
-// The fastest of `repeats` runs, each a fresh child process (the machine's load varies by tens
-// of percent from run to run; the fastest is the code's speed): its whole row.
-void run_planarize_row(const Input& in, PlanarizeSolver solver, int repeats) {
+// The fastest of `repeats` runs of `row` (its printed row and its total seconds), each in a fresh
+// child process (the machine's load varies by tens of percent from run to run; the fastest is the
+// code's speed): prints that row and returns its total (a negative total when every run failed).
+double fastest_row(const std::string& crashed_row, int repeats, const std::function<std::pair<std::string, double>()>& row,
+                   std::string* printed = nullptr) {
   std::string best_row;
-  double best = 1e300;
+  double best = -1;
   for (int k = 0; k < std::max(1, repeats); ++k) {
     int fd[2];
-    if (pipe(fd) != 0) return;
+    if (pipe(fd) != 0) break;
     std::fflush(stdout);
     pid_t pid = fork();
     if (pid == 0) {
       close(fd[0]);
-      const auto [row, total] = planarize_row(in, solver);
-      const std::string message = std::to_string(total) + "\t" + row;
+      const auto [text, total] = row();
+      const std::string message = std::to_string(total) + "\t" + text;
       if (write(fd[1], message.data(), message.size()) < 0) _exit(1);
       _exit(0);
     }
@@ -219,15 +223,18 @@ void run_planarize_row(const Input& in, PlanarizeSolver solver, int repeats) {
     int status = 0;
     waitpid(pid, &status, 0);
     const size_t tab = message.find('\t');
-    if (!WIFEXITED(status) || tab == std::string::npos) {
-      if (best_row.empty()) best_row = "| " + in.name + " | | crashed |||||||||||||||\n";
-      continue;
-    }
+    if (!WIFEXITED(status) || tab == std::string::npos) continue;
     const double total = std::atof(message.substr(0, tab).c_str());
-    if (total < best || best_row.empty()) best = total, best_row = message.substr(tab + 1);
+    if (best < 0 || (total >= 0 && total < best)) best = total, best_row = message.substr(tab + 1);
   }
-  std::fputs(best_row.c_str(), stdout);
+  std::fputs(best_row.empty() ? crashed_row.c_str() : best_row.c_str(), stdout);
   std::fflush(stdout);
+  if (printed) *printed = best_row;
+  return best_row.empty() ? -1 : best;
+}
+
+void run_planarize_row(const Input& in, PlanarizeSolver solver, int repeats) {
+  fastest_row("| " + in.name + " | | crashed |||||||||||||||\n", repeats, [&] { return planarize_row(in, solver); });
 }
 
 void print_planarize_table(const std::vector<Input>& inputs, int repeats) {
@@ -522,43 +529,106 @@ void print_alignment_table(const std::vector<Input>& inputs) {
 
 // Each control of the guidance against the plain run: an attractor at the bbox centre (radius 0.3
 // × diagonal, factor 0.5), a guide curve along the bbox's long diagonal (band 0.1 × diagonal),
-// an orientation along X.
-enum class Guide { Plain, Attractor, GuideCurve, Orientation };
+// an orientation along X, a size multiplier halving the cells on the half x < centre, a panel
+// limit at the plain layout's 90th-percentile face diameter (that run is not timed), a layout
+// alternative (seed 1).
+enum class Guide { Plain, Attractor, GuideCurve, Orientation, SizeField, PanelLimit, Variant };
+constexpr Guide kGuides[] = {Guide::Plain, Guide::Attractor, Guide::GuideCurve, Guide::Orientation,
+                             Guide::SizeField, Guide::PanelLimit, Guide::Variant};
+const char* const kGuideNames[] = {"plain", "attractor", "guide curve", "orientation", "size field", "panel limit", "variant seed 1"};
 
-void run_guidance_row(const Input& in, Guide mode) {
-  static const char* kNames[] = {"plain", "attractor", "guide curve", "orientation"};
-  run_row(in.name, kNames[int(mode)], [&] {
-    PipelineOptions opt;
-    Vec3 lo = in.mesh.V.front(), hi = lo;
-    for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    if (mode == Guide::Attractor)
-      opt.guidance.attractors = {{.points = {0.5 * (lo + hi)}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
-    if (mode == Guide::GuideCurve) {
-      opt.field.guide_curves = {{lo, hi}};
-      opt.field.guide_radius = 0.1 * (hi - lo).norm();
-    }
-    if (mode == Guide::Orientation) opt.field.orientation = Vec3(1, 0, 0);
-    const auto [r, total] = timed_run(in, opt);
-    std::printf("| %s | %s | %d | %.1f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", in.name.c_str(),
-                kNames[int(mode)], r.statistics.structure.num_faces, hex_percent(r.statistics), r.num_singularities,
-                stage_seconds(r, {"validate", "guidance"}),
-                stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
-                stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
-                stage_seconds(r, {"measure"}), total);
-  });
+PipelineOptions guidance_options(const Input& in, Guide mode) {
+  PipelineOptions opt;
+  Vec3 lo = in.mesh.V.front(), hi = lo;
+  for (const Vec3& p : in.mesh.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Vec3 centre = 0.5 * (lo + hi);
+  if (mode == Guide::Attractor) opt.guidance.attractors = {{.points = {centre}, .radius = 0.3 * (hi - lo).norm(), .factor = 0.5}};
+  if (mode == Guide::GuideCurve) {
+    opt.field.guide_curves = {{lo, hi}};
+    opt.field.guide_radius = 0.1 * (hi - lo).norm();
+  }
+  if (mode == Guide::Orientation) opt.field.orientation = Vec3(1, 0, 0);
+  if (mode == Guide::SizeField)
+    for (const Vec3& p : in.mesh.V) opt.guidance.size_multiplier.push_back(p.x() < centre.x() ? 0.5 : 1.0);
+  if (mode == Guide::PanelLimit)  // a cap on the plain layout's largest tenth of faces
+    opt.guidance.max_panel_diameter = run_pipeline(in.mesh, PipelineOptions{}).panel_sizes.p90;
+  if (mode == Guide::Variant) opt.variant = 1;
+  return opt;
 }
 
-void print_guidance_table(const std::vector<Input>& inputs) {
+std::pair<std::string, double> guidance_row(const Input& in, Guide mode) {
+  const char* name = kGuideNames[int(mode)];
+  char row[1024];
+  try {
+    const auto [r, total] = timed_run(in, guidance_options(in, mode));
+    const auto& st = r.statistics.structure;
+    std::snprintf(row, sizeof row, "| %s | %s | %d | %.1f | %.1f | %.1f | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+                  in.name.c_str(), name, st.num_faces, hex_percent(r.statistics),
+                  100.0 * (st.num_interior_faces - st.num_interior_non_hex) / std::max(1, st.num_interior_faces),
+                  degree3_percent(r.statistics), r.num_singularities, 100.0 * r.flatness.fraction_within, stage_seconds(r, {"validate", "guidance"}),
+                  stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
+                  stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
+                  stage_seconds(r, {"measure"}), total);
+    return {row, total};
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    std::replace(msg.begin(), msg.end(), '|', '/');
+    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s |\n", in.name.c_str(), name, msg.c_str());
+    return {row, -1.0};
+  }
+}
+
+// Every control on every mesh, then per control its time summed over the meshes against the
+// plain runs' and its largest rise on one mesh (rows whose runs failed are left out of both).
+void print_guidance_table(const std::vector<Input>& inputs, int repeats) {
   std::printf("\n### Guidance: plain vs. each control (attractor at the bbox centre, radius 0.3 x diagonal, factor 0.5; a guide "
-              "curve along the bbox diagonal, band 0.1 x diagonal; orientation along X; seconds)\n\n");
+              "curve along the bbox diagonal, band 0.1 x diagonal; orientation along X; size multiplier 0.5 on the half x < "
+              "centre; max_panel_diameter at the plain layout's 90th-percentile face diameter; variant seed 1; seconds%s)\n\n",
+              repeats > 1 ? (", fastest of " + std::to_string(repeats) + " runs").c_str() : "");
   if (inputs.empty()) {
     std::printf("(no shared meshes: nothing to compare)\n");
     return;
   }
-  std::printf("| mesh | run | #faces | hex %% | #sing | t_validate+guidance | t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const auto& in : inputs)
-    for (Guide mode : {Guide::Plain, Guide::Attractor, Guide::GuideCurve, Guide::Orientation}) run_guidance_row(in, mode);
+  std::printf("| mesh | run | #faces | hex %% | interior hex %% | deg-3 %% | #sing | faces within tolerance %% | t_validate+guidance | "
+              "t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  constexpr int kModes = int(std::size(kGuides));
+  std::vector<std::array<double, kModes>> totals, faces;
+  for (const auto& in : inputs) {
+    std::array<double, kModes> t{}, n{};
+    for (Guide mode : kGuides) {
+      std::string printed;
+      t[size_t(mode)] = fastest_row("| " + in.name + " | " + kGuideNames[int(mode)] + " | crashed |\n", repeats,
+                                    [&] { return guidance_row(in, mode); }, &printed);
+      // "| mesh | run | #faces | ...": the third cell
+      size_t bar = 0;
+      for (int k = 0; k < 2 && bar != std::string::npos; ++k) bar = printed.find('|', bar + 1);
+      n[size_t(mode)] = bar == std::string::npos ? 0 : std::atof(printed.c_str() + bar + 1);
+    }
+    totals.push_back(t), faces.push_back(n);
+  }
+  // Controls that ask for smaller cells make more faces, each of which costs its share: the
+  // seconds per output face compare the work, not the output's size.
+  std::printf("\n| control | plain s (summed) | control s (summed) | overhead %% | largest rise on one mesh %% | mesh | "
+              "overhead per output face %% | largest per-face rise %% | mesh |\n");
+  std::printf("|---|---:|---:|---:|---:|---|---:|---:|---|\n");
+  for (int k = 1; k < kModes; ++k) {
+    double plain = 0, control = 0, plain_faces = 0, control_faces = 0, worst = -1e300, worst_face = -1e300;
+    std::string worst_mesh, worst_face_mesh;
+    for (size_t i = 0; i < totals.size(); ++i) {
+      const size_t c = size_t(k);
+      if (!(totals[i][0] > 0 && totals[i][c] > 0 && faces[i][0] > 0 && faces[i][c] > 0)) continue;
+      plain += totals[i][0], control += totals[i][c], plain_faces += faces[i][0], control_faces += faces[i][c];
+      const double rise = 100 * (totals[i][c] / totals[i][0] - 1);
+      const double per_face = 100 * ((totals[i][c] / faces[i][c]) / (totals[i][0] / faces[i][0]) - 1);
+      if (rise > worst) worst = rise, worst_mesh = inputs[i].name;
+      if (per_face > worst_face) worst_face = per_face, worst_face_mesh = inputs[i].name;
+    }
+    if (plain > 0)
+      std::printf("| %s | %.3f | %.3f | %+.1f | %+.1f | %s | %+.1f | %+.1f | %s |\n", kGuideNames[k], plain, control,
+                  100 * (control / plain - 1), worst, worst_mesh.c_str(),
+                  100 * ((control / control_faces) / (plain / plain_faces) - 1), worst_face, worst_face_mesh.c_str());
+  }
 }
 
 }  // namespace
@@ -600,7 +670,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (only_guidance) {  // the shared meshes only: generated shapes are the tests'
-    print_guidance_table(shared_inputs(meshes));
+    print_guidance_table(shared_inputs(meshes), repeats);
     return 0;
   }
   std::vector<Input> inputs, bigger;
