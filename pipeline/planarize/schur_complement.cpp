@@ -9,6 +9,33 @@
 
 namespace dupin::planarize_detail {
 
+namespace {
+
+// Pairs (key[i], value[i]) grouped by key (0 ≤ key < keys) with each group's values sorted and
+// deduplicated: group g is value_out[begin[g] .. begin[g + 1]). A counting sort, then a sort
+// within each (short) group.
+void group_unique(int keys, const std::vector<int>& key, const std::vector<int>& value, std::vector<int>& begin,
+                  std::vector<int>& value_out) {
+  begin.assign(size_t(keys) + 1, 0);
+  for (int k : key) ++begin[size_t(k) + 1];
+  for (int g = 0; g < keys; ++g) begin[size_t(g) + 1] += begin[size_t(g)];
+  std::vector<int> fill(begin.begin(), begin.end() - 1), grouped(key.size());
+  for (size_t i = 0; i < key.size(); ++i) grouped[size_t(fill[size_t(key[i])]++)] = value[i];
+  value_out.clear();
+  value_out.reserve(grouped.size());
+  int start = 0;
+  for (int g = 0; g < keys; ++g) {
+    auto first = grouped.begin() + start, last = grouped.begin() + begin[size_t(g) + 1];
+    std::sort(first, last);
+    start = begin[size_t(g) + 1];
+    for (auto it = first; it != last; ++it)
+      if (it == first || *it != *(it - 1)) value_out.push_back(*it);
+    begin[size_t(g) + 1] = int(value_out.size());
+  }
+}
+
+}  // namespace
+
 bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, int eliminated) {
   if (eliminated <= 0 || eliminated % 3 != 0 || (unknowns - eliminated) % 3 != 0 || eliminated >= unknowns) return false;
   eliminated_ = eliminated;
@@ -30,19 +57,7 @@ bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, 
     for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
       if (rows.col[p] >= eliminated) pairs_e.push_back(row_block_[r]), pairs_k.push_back(kept_block(rows.col[p]));
   }
-  coupling_begin_.assign(size_t(blocks) + 1, 0);
-  {
-    std::vector<std::vector<int>> of(static_cast<size_t>(blocks));
-    for (size_t i = 0; i < pairs_e.size(); ++i) of[size_t(pairs_e[i])].push_back(pairs_k[i]);
-    coupling_block_.clear();
-    for (int e = 0; e < blocks; ++e) {
-      auto& list = of[size_t(e)];
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
-      coupling_block_.insert(coupling_block_.end(), list.begin(), list.end());
-      coupling_begin_[size_t(e) + 1] = int(coupling_block_.size());
-    }
-  }
+  group_unique(blocks, pairs_e, pairs_k, coupling_begin_, coupling_block_);
   entry_coupling_.assign(rows.col.size(), -1);
   for (int r = 0; r < nr; ++r) {
     const int e = row_block_[r];
@@ -56,44 +71,52 @@ bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, 
 
   // The complement's pattern in 3×3 blocks: per kept block j, the blocks i ≥ j that a row or a
   // pair of couplings of one eliminated block joins to it (sorted, j first).
-  std::vector<std::vector<int>> joined(static_cast<size_t>(kept_blocks));
-  for (int j = 0; j < kept_blocks; ++j) joined[size_t(j)].push_back(j);
+  std::vector<int> lower, upper;  // (j, i), i > j: block pairs a row or an eliminated block joins
   for (int r = 0; r < nr; ++r)
     for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
       for (int q = rows.row_begin[r]; q < rows.row_begin[r + 1]; ++q)
         if (rows.col[p] >= eliminated && rows.col[q] >= eliminated && kept_block(rows.col[p]) > kept_block(rows.col[q]))
-          joined[size_t(kept_block(rows.col[q]))].push_back(kept_block(rows.col[p]));
+          lower.push_back(kept_block(rows.col[q])), upper.push_back(kept_block(rows.col[p]));
   for (int e = 0; e < blocks; ++e)
     for (int a = coupling_begin_[size_t(e)]; a < coupling_begin_[size_t(e) + 1]; ++a)
       for (int b = coupling_begin_[size_t(e)]; b < coupling_begin_[size_t(e) + 1]; ++b)
         if (coupling_block_[size_t(a)] > coupling_block_[size_t(b)])
-          joined[size_t(coupling_block_[size_t(b)])].push_back(coupling_block_[size_t(a)]);
-  for (auto& list : joined) {
-    std::sort(list.begin() + 1, list.end());
-    list.erase(std::unique(list.begin() + 1, list.end()), list.end());
-  }
+          lower.push_back(coupling_block_[size_t(b)]), upper.push_back(coupling_block_[size_t(a)]);
+  std::vector<int> joined_begin, joined_block;  // per kept block j: the blocks i > j joined to it
+  group_unique(kept_blocks, lower, upper, joined_begin, joined_block);
+  // The blocks of column block j in S: j itself, then those (sorted).
+  struct Joined {
+    const std::vector<int>& begin;
+    const std::vector<int>& block;
+    int size(int j) const { return begin[size_t(j) + 1] - begin[size_t(j)] + 1; }
+    int at(int j, int b) const { return b == 0 ? j : block[size_t(begin[size_t(j)] + b - 1)]; }
+  } joined{joined_begin, joined_block};
   // Scalar columns: column 3j+k holds rows 3j+k..3j+2, then each further block's three rows.
-  std::vector<int> s_outer(size_t(kept_) + 1, 0), s_inner;
+  // Straight into S's arrays: the column starts first, then the rows.
+  S_.resize(kept_, kept_);
+  int* s_outer = S_.outerIndexPtr();
+  s_outer[0] = 0;
+  for (int j = 0; j < kept_blocks; ++j)
+    for (int k = 0; k < 3; ++k) s_outer[3 * j + k + 1] = s_outer[3 * j + k] + (3 - k) + 3 * (joined.size(j) - 1);
+  S_.resizeNonZeros(s_outer[kept_]);
+  int* s_inner = S_.innerIndexPtr();
   for (int j = 0; j < kept_blocks; ++j) {
-    const int m = int(joined[size_t(j)].size());
+    const int m = joined.size(j);
     for (int k = 0; k < 3; ++k) {
-      const int c = 3 * j + k;
-      s_outer[size_t(c) + 1] = s_outer[size_t(c)] + (3 - k) + 3 * (m - 1);
-      for (int i = k; i < 3; ++i) s_inner.push_back(3 * j + i);
+      int* out = s_inner + s_outer[3 * j + k];
+      for (int i = k; i < 3; ++i) *out++ = 3 * j + i;
       for (int b = 1; b < m; ++b)
-        for (int i = 0; i < 3; ++i) s_inner.push_back(3 * joined[size_t(j)][size_t(b)] + i);
+        for (int i = 0; i < 3; ++i) *out++ = 3 * joined.at(j, b) + i;
     }
   }
-  const std::vector<double> zeros(s_inner.size(), 0.0);
-  S_ = Eigen::Map<const Eigen::SparseMatrix<double>>(kept_, kept_, int(s_inner.size()), s_outer.data(), s_inner.data(),
-                                                     zeros.data());
-  S_.makeCompressed();
+  std::fill(S_.valuePtr(), S_.valuePtr() + S_.nonZeros(), 0.0);
   // The value index in S of row block i's first row (its diagonal row when i = j) in column 3j+k.
   auto block_slot = [&](int i, int j, int k) {
-    const int base = s_outer[size_t(3 * j + k)];
+    const int base = s_outer[3 * j + k];
     if (i == j) return base;
-    const auto& list = joined[size_t(j)];
-    const int pos = int(std::lower_bound(list.begin() + 1, list.end(), i) - list.begin());
+    const int* first = joined_block.data() + joined_begin[size_t(j)];
+    const int* last = joined_block.data() + joined_begin[size_t(j) + 1];
+    const int pos = int(std::lower_bound(first, last, i) - first) + 1;
     return base + (3 - k) + 3 * (pos - 1);
   };
   // The value index in S of the scalar entry (r, c), r ≥ c, of the kept columns.
