@@ -196,56 +196,67 @@ std::pair<std::string, double> planarize_row(const Input& in, PlanarizeSolver so
   }
 }
 
-// The fastest of `repeats` runs of `row` (its printed row and its total seconds), each in a fresh
-// child process (the machine's load varies by tens of percent from run to run; the fastest is the
-// code's speed): prints that row and returns its total (a negative total when every run failed).
-double fastest_row(const std::string& crashed_row, int repeats, const std::function<std::pair<std::string, double>()>& row,
-                   std::string* printed = nullptr) {
-  std::string best_row;
-  double best = -1;
-  for (int k = 0; k < std::max(1, repeats); ++k) {
-    int fd[2];
-    if (pipe(fd) != 0) break;
-    std::fflush(stdout);
-    pid_t pid = fork();
-    if (pid == 0) {
-      close(fd[0]);
-      const auto [text, total] = row();
-      const std::string message = std::to_string(total) + "\t" + text;
-      if (write(fd[1], message.data(), message.size()) < 0) _exit(1);
-      _exit(0);
-    }
-    close(fd[1]);
-    std::string message;
-    char buffer[4096];
-    for (ssize_t n; (n = read(fd[0], buffer, sizeof buffer)) > 0;) message.append(buffer, size_t(n));
-    close(fd[0]);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    const size_t tab = message.find('\t');
-    if (!WIFEXITED(status) || tab == std::string::npos) continue;
-    const double total = std::atof(message.substr(0, tab).c_str());
-    if (best < 0 || (total >= 0 && total < best)) best = total, best_row = message.substr(tab + 1);
-  }
-  std::fputs(best_row.empty() ? crashed_row.c_str() : best_row.c_str(), stdout);
+// One run of `row` (its printed row and its total seconds) in a fresh child process, so a crash
+// or a leak of one mesh cannot touch the next; the row is empty when the child died.
+std::pair<std::string, double> child_row(const std::function<std::pair<std::string, double>()>& row) {
+  int fd[2];
+  if (pipe(fd) != 0) return {"", -1};
   std::fflush(stdout);
-  if (printed) *printed = best_row;
-  return best_row.empty() ? -1 : best;
+  pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    const auto [text, total] = row();
+    const std::string message = std::to_string(total) + "\t" + text;
+    if (write(fd[1], message.data(), message.size()) < 0) _exit(1);
+    _exit(0);
+  }
+  close(fd[1]);
+  std::string message;
+  char buffer[4096];
+  for (ssize_t n; (n = read(fd[0], buffer, sizeof buffer)) > 0;) message.append(buffer, size_t(n));
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const size_t tab = message.find('\t');
+  if (!WIFEXITED(status) || tab == std::string::npos) return {"", -1};
+  return {message.substr(tab + 1), std::atof(message.substr(0, tab).c_str())};
 }
 
-void run_planarize_row(const Input& in, PlanarizeSolver solver, int repeats) {
-  fastest_row("| " + in.name + " | | crashed |||||||||||||||\n", repeats, [&] { return planarize_row(in, solver); });
+// The fastest of `repeats` rounds over all `rows`, each run in its own child process: the rows
+// of one table take turns (round 1 runs every row once, then round 2, ...), so a spell of load on
+// the machine (its speed varies by tens of percent within minutes) slows every row of a round
+// alike instead of the rows it happens to meet; the fastest run of a row is the code's speed.
+// Prints the rows in order and returns each one's fastest total (negative when every run failed).
+std::vector<double> fastest_rows(const std::vector<std::function<std::pair<std::string, double>()>>& rows,
+                                 const std::vector<std::string>& crashed, int repeats,
+                                 std::vector<std::string>* printed = nullptr) {
+  std::vector<std::string> best_row(rows.size());
+  std::vector<double> best(rows.size(), -1);
+  for (int k = 0; k < std::max(1, repeats); ++k)
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto [text, total] = child_row(rows[i]);
+      if (text.empty()) continue;
+      if (best_row[i].empty() || (total >= 0 && (best[i] < 0 || total < best[i]))) best[i] = total, best_row[i] = text;
+    }
+  for (size_t i = 0; i < rows.size(); ++i) std::fputs(best_row[i].empty() ? crashed[i].c_str() : best_row[i].c_str(), stdout);
+  std::fflush(stdout);
+  if (printed) *printed = best_row;
+  return best;
 }
 
 void print_planarize_table(const std::vector<Input>& inputs, int repeats) {
   std::printf("\n### Planarization: soft local/global (old) vs. guided projection (new), whole pipeline%s\n\n",
-              repeats > 1 ? (" (fastest of " + std::to_string(repeats) + " runs)").c_str() : "");
+              repeats > 1 ? (" (fastest of " + std::to_string(repeats) + " interleaved rounds)").c_str() : "");
   std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | cpu_planarize | t_total | cpu_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const auto& in : inputs) {
-    run_planarize_row(in, PlanarizeSolver::LocalGlobal, repeats);
-    run_planarize_row(in, PlanarizeSolver::GuidedProjection, repeats);
-  }
+  std::vector<std::function<std::pair<std::string, double>()>> rows;
+  std::vector<std::string> crashed;
+  for (const auto& in : inputs)
+    for (PlanarizeSolver solver : {PlanarizeSolver::LocalGlobal, PlanarizeSolver::GuidedProjection}) {
+      rows.push_back([&in, solver] { return planarize_row(in, solver); });
+      crashed.push_back("| " + in.name + " | | crashed |||||||||||||||\n");
+    }
+  fastest_rows(rows, crashed, repeats);
 }
 
 // The fabrication stage on top of the default pipeline: its time against the rest, and the
@@ -584,7 +595,7 @@ void print_guidance_table(const std::vector<Input>& inputs, int repeats) {
   std::printf("\n### Guidance: plain vs. each control (attractor at the bbox centre, radius 0.3 x diagonal, factor 0.5; a guide "
               "curve along the bbox diagonal, band 0.1 x diagonal; orientation along X; size multiplier 0.5 on the half x < "
               "centre; max_panel_diameter at the plain layout's 90th-percentile face diameter; variant seed 1; seconds%s)\n\n",
-              repeats > 1 ? (", fastest of " + std::to_string(repeats) + " runs").c_str() : "");
+              repeats > 1 ? (", fastest of " + std::to_string(repeats) + " interleaved rounds").c_str() : "");
   if (inputs.empty()) {
     std::printf("(no shared meshes: nothing to compare)\n");
     return;
@@ -593,20 +604,25 @@ void print_guidance_table(const std::vector<Input>& inputs, int repeats) {
               "t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   constexpr int kModes = int(std::size(kGuides));
-  std::vector<std::array<double, kModes>> totals, faces;
-  for (const auto& in : inputs) {
-    std::array<double, kModes> t{}, n{};
+  std::vector<std::function<std::pair<std::string, double>()>> rows;
+  std::vector<std::string> crashed;
+  for (const auto& in : inputs)
     for (Guide mode : kGuides) {
-      std::string printed;
-      t[size_t(mode)] = fastest_row("| " + in.name + " | " + kGuideNames[int(mode)] + " | crashed |\n", repeats,
-                                    [&] { return guidance_row(in, mode); }, &printed);
+      rows.push_back([&in, mode] { return guidance_row(in, mode); });
+      crashed.push_back("| " + in.name + " | " + kGuideNames[int(mode)] + " | crashed |\n");
+    }
+  std::vector<std::string> printed;
+  const std::vector<double> fastest = fastest_rows(rows, crashed, repeats, &printed);
+  std::vector<std::array<double, kModes>> totals(inputs.size()), faces(inputs.size());
+  for (size_t i = 0; i < inputs.size(); ++i)
+    for (int k = 0; k < kModes; ++k) {
+      const size_t r = i * kModes + size_t(k);
+      totals[i][size_t(k)] = fastest[r];
       // "| mesh | run | #faces | ...": the third cell
       size_t bar = 0;
-      for (int k = 0; k < 2 && bar != std::string::npos; ++k) bar = printed.find('|', bar + 1);
-      n[size_t(mode)] = bar == std::string::npos ? 0 : std::atof(printed.c_str() + bar + 1);
+      for (int c = 0; c < 2 && bar != std::string::npos; ++c) bar = printed[r].find('|', bar + 1);
+      faces[i][size_t(k)] = bar == std::string::npos ? 0 : std::atof(printed[r].c_str() + bar + 1);
     }
-    totals.push_back(t), faces.push_back(n);
-  }
   // Controls that ask for smaller cells make more faces, each of which costs its share: the
   // seconds per output face compare the work, not the output's size.
   std::printf("\n| control | plain s (summed) | control s (summed) | overhead %% | largest rise on one mesh %% | mesh | "
