@@ -19,11 +19,13 @@ BUILD=${DUPIN_ASAN_BUILD_DIR:-$SRC/build-asan}
 #    reliability_faults and server_integration.
 #  - clients_viewer: headless Chromium driving the web viewer (client-side JavaScript, with
 #    browser start-up timeouts); the server side of its requests is what clients_js covers.
+#  - ServerMemoryPeak.*: the admission estimate against a run's peak resident memory, which
+#    ASan's shadow memory and quarantine multiply (the estimate is for the Release build).
 # and one that checks the Release binary, not code:
 #  - deploy_dockerfile: audits that the Dockerfile's runtime stage installs a package for every
 #    shared library dupin-server links; the -O1 clang build links a few more (OpenMesh, gmpxx,
 #    mpfr) than the Release binary the image ships.
-EXCLUDE=${SANITIZE_EXCLUDE:-^(reliability_load|clients_viewer|deploy_dockerfile)$}
+EXCLUDE=${SANITIZE_EXCLUDE:-^(reliability_load|clients_viewer|deploy_dockerfile|ServerMemoryPeak\..*)$}
 
 bash "$SRC/scripts/sanitized-build.sh"
 
