@@ -21,20 +21,16 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference reduced to the closest of the six branches: result in [−π/6, π/6].
 double branch_residual(double a) { return a - (kPi / 3) * std::round(a / (kPi / 3)); }
 
-// Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}, turned by
-// elliptic_rotation_deg on elliptic faces (by class, when `face_class` is given).
-void alignment_targets(const MetricResult& metric, const CurvatureShape& shape,
-                       const std::vector<CurvatureClass>* face_class, const FieldOptions& opt,
+// Per-face alignment weight λ'_f and target g_f = e^{6i(θ_G + π/2)}.
+void alignment_targets(const MetricResult& metric, const CurvatureShape& shape, const FieldOptions& opt,
                        bool have_hard, double mean_area, std::vector<double>& lambda,
                        std::vector<Cplx>& target) {
   const int nf = static_cast<int>(lambda.size());
-  const double elliptic_turn = opt.elliptic_rotation_deg * kPi / 180;
   double soft_sum = 0;
   int soft_count = 0;
   for (int f = 0; f < nf; ++f) {
     const Vec2& g = metric.guide_q[f];
-    double th = std::atan2(g.y(), g.x()) + kPi / 2;
-    if (face_class && (*face_class)[f] == CurvatureClass::Elliptic) th += elliptic_turn;
+    const double th = std::atan2(g.y(), g.x()) + kPi / 2;
     target[f] = std::polar(1.0, 6 * th);
     const bool hard = have_hard && metric.hard[f];
     if (!hard && metric.alignment_weight[f] > 0) soft_sum += metric.alignment_weight[f], ++soft_count;
@@ -244,8 +240,9 @@ void cancel_dipoles(const TriMesh& m, const TriTopology& t, FieldResult& res) {
   }
 }
 
-// Alignment error: closest branch of u against the target direction θ_G + π/2 (turned as the
-// target is: the sixth of its argument is that direction up to the lattice's 60°).
+// Alignment error: closest branch of u against the target it was solved for (θ_G + π/2, turned
+// where the elliptic turn was kept; the sixth of its argument is that direction up to the
+// lattice's 60°). Faces with λ = 0 in `lambda` are left out.
 void alignment_errors(const MetricResult& metric, const std::vector<CurvatureClass>* face_class,
                       bool have_hard, const std::vector<double>& lambda, const std::vector<Cplx>& target,
                       FieldResult& res) {
@@ -367,26 +364,23 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
 
   std::vector<double> lambda(nf, 0.0);
   std::vector<Cplx> target(nf);
-  FieldOptions plain_opt = opt;
-  plain_opt.elliptic_rotation_deg = 0;
-  alignment_targets(metric, shape, face_class, plain_opt, have_hard, mean_area, lambda, target);
-  bool turned = false;  // some aligned face is elliptic and the options turn those
-  for (int f = 0; face_class && opt.elliptic_rotation_deg != 0 && f < nf && !turned; ++f)
-    turned = (*face_class)[f] == CurvatureClass::Elliptic && lambda[f] > 0;
-  std::vector<Cplx> plain_target;
-  if (turned) {
-    plain_target = target;
-    alignment_targets(metric, shape, face_class, opt, have_hard, mean_area, lambda, target);
-  }
-  std::vector<Cplx> curvature_target = target;  // before the constraints override it
-  const std::vector<Cplx> plain_target_curvature = plain_target;
+  alignment_targets(metric, shape, opt, have_hard, mean_area, lambda, target);
   std::vector<double> wanted;
   const bool constrained = constraints && !constraints->empty();
-  if (constrained) {
-    std::vector<double> lambda_plain = lambda;
-    std::vector<double> wanted_plain;
-    if (turned) apply_constraints(m, shape, *constraints, mean_area, lambda_plain, plain_target, wanted_plain);
-    apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
+  if (constrained) apply_constraints(m, shape, *constraints, mean_area, lambda, target, wanted);
+  // The elliptic turn: the targets of the elliptic faces no constraint holds, turned; empty when
+  // no such face is aligned.
+  std::vector<Cplx> turned_target;
+  if (face_class && opt.elliptic_rotation_deg != 0) {
+    const Cplx turn = std::polar(1.0, 6 * opt.elliptic_rotation_deg * kPi / 180);
+    bool aligned = false;
+    turned_target = target;
+    for (int f = 0; f < nf; ++f)
+      if ((*face_class)[f] == CurvatureClass::Elliptic && (wanted.empty() || !std::isfinite(wanted[f]))) {
+        turned_target[f] *= turn;
+        aligned = aligned || lambda[f] > 0;
+      }
+    if (!aligned) turned_target.clear();
   }
   std::vector<double> edge_w(3 * nf, 0.0);
   SparseCholesky solver;
@@ -394,29 +388,31 @@ FieldResult solve_field(const TriMesh& m, const TriTopology& t, const MetricResu
   check_cancel(cancel, "field");
   progress(0.5);  // the factorisation is most of the solve
 
-  const int num_singular = field_from_targets(m, t, shape, opt, cancel, solver, lambda, target, mean_area, edge_w,
-                                              progress, res);
-  if (turned) {
+  if (turned_target.empty()) {
+    field_from_targets(m, t, shape, opt, cancel, solver, lambda, target, mean_area, edge_w, progress, res);
+  } else {
     // The elliptic turn is free only where it costs no singularity: next to parabolic or
     // hyperbolic regions the field must twist back, and may do so through new ones. Then the
     // paper's guide stays (the same factorisation, another right-hand side).
+    const int turned_singular =
+        field_from_targets(m, t, shape, opt, cancel, solver, lambda, turned_target, mean_area, edge_w, progress, res);
     FieldResult plain;
-    if (field_from_targets(m, t, shape, opt, cancel, solver, lambda, plain_target, mean_area, edge_w, progress,
-                           plain) < num_singular) {
+    if (field_from_targets(m, t, shape, opt, cancel, solver, lambda, target, mean_area, edge_w, progress, plain) <
+        turned_singular) {
       res = std::move(plain);
-      curvature_target = plain_target_curvature;
     } else {
       res.report.elliptic_rotation_deg = opt.elliptic_rotation_deg;
+      target = std::move(turned_target);
     }
   }
   if (constrained) {
     std::vector<double> curvature_lambda = lambda;  // the curvature errors leave constrained faces out
     for (int f = 0; f < nf; ++f)
       if (std::isfinite(wanted[f])) curvature_lambda[f] = 0;
-    alignment_errors(metric, face_class, have_hard, curvature_lambda, curvature_target, res);
+    alignment_errors(metric, face_class, have_hard, curvature_lambda, target, res);
     constraint_errors(*constraints, wanted, res);
   } else {
-    alignment_errors(metric, face_class, have_hard, lambda, curvature_target, res);
+    alignment_errors(metric, face_class, have_hard, lambda, target, res);
   }
   return res;
 }
