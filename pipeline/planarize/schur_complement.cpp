@@ -69,9 +69,9 @@ bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, 
         entry_coupling_[size_t(p)] = int(std::lower_bound(first, last, kept_block(rows.col[p])) - coupling_block_.data());
   }
 
-  // The complement's pattern in 3×3 blocks: per kept block j, the blocks i ≥ j that a row or a
-  // pair of couplings of one eliminated block joins to it (sorted, j first).
-  std::vector<int> lower, upper;  // (j, i), i > j: block pairs a row or an eliminated block joins
+  // The complement's pattern in 3×3 blocks: per kept block j, the blocks i > j that a row or a
+  // pair of couplings of one eliminated block joins to it (sorted), below its diagonal block.
+  std::vector<int> lower, upper;  // (j, i), i > j
   for (int r = 0; r < nr; ++r)
     for (int p = rows.row_begin[r]; p < rows.row_begin[r + 1]; ++p)
       for (int q = rows.row_begin[r]; q < rows.row_begin[r + 1]; ++q)
@@ -82,33 +82,25 @@ bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, 
       for (int b = coupling_begin_[size_t(e)]; b < coupling_begin_[size_t(e) + 1]; ++b)
         if (coupling_block_[size_t(a)] > coupling_block_[size_t(b)])
           lower.push_back(coupling_block_[size_t(b)]), upper.push_back(coupling_block_[size_t(a)]);
-  std::vector<int> joined_begin, joined_block;  // per kept block j: the blocks i > j joined to it
+  std::vector<int> joined_begin, joined_block;
   group_unique(kept_blocks, lower, upper, joined_begin, joined_block);
-  // The blocks of column block j in S: j itself, then those (sorted).
-  struct Joined {
-    const std::vector<int>& begin;
-    const std::vector<int>& block;
-    int size(int j) const { return begin[size_t(j) + 1] - begin[size_t(j)] + 1; }
-    int at(int j, int b) const { return b == 0 ? j : block[size_t(begin[size_t(j)] + b - 1)]; }
-  } joined{joined_begin, joined_block};
-  // Scalar columns: column 3j+k holds rows 3j+k..3j+2, then each further block's three rows.
-  // Straight into S's arrays: the column starts first, then the rows.
+  auto joined = [&](int j) { return joined_begin[size_t(j) + 1] - joined_begin[size_t(j)]; };
+  // Scalar columns: column 3j+k holds rows 3j+k..3j+2, then each joined block's three rows;
+  // written straight into S's arrays, the column starts first.
   S_.resize(kept_, kept_);
   int* s_outer = S_.outerIndexPtr();
   s_outer[0] = 0;
   for (int j = 0; j < kept_blocks; ++j)
-    for (int k = 0; k < 3; ++k) s_outer[3 * j + k + 1] = s_outer[3 * j + k] + (3 - k) + 3 * (joined.size(j) - 1);
+    for (int k = 0; k < 3; ++k) s_outer[3 * j + k + 1] = s_outer[3 * j + k] + (3 - k) + 3 * joined(j);
   S_.resizeNonZeros(s_outer[kept_]);
   int* s_inner = S_.innerIndexPtr();
-  for (int j = 0; j < kept_blocks; ++j) {
-    const int m = joined.size(j);
+  for (int j = 0; j < kept_blocks; ++j)
     for (int k = 0; k < 3; ++k) {
       int* out = s_inner + s_outer[3 * j + k];
       for (int i = k; i < 3; ++i) *out++ = 3 * j + i;
-      for (int b = 1; b < m; ++b)
-        for (int i = 0; i < 3; ++i) *out++ = 3 * joined.at(j, b) + i;
+      for (int b = joined_begin[size_t(j)]; b < joined_begin[size_t(j) + 1]; ++b)
+        for (int i = 0; i < 3; ++i) *out++ = 3 * joined_block[size_t(b)] + i;
     }
-  }
   std::fill(S_.valuePtr(), S_.valuePtr() + S_.nonZeros(), 0.0);
   // The value index in S of row block i's first row (its diagonal row when i = j) in column 3j+k.
   auto block_slot = [&](int i, int j, int k) {
@@ -116,8 +108,7 @@ bool SchurComplement::build_pattern(const LeastSquaresRows& rows, int unknowns, 
     if (i == j) return base;
     const int* first = joined_block.data() + joined_begin[size_t(j)];
     const int* last = joined_block.data() + joined_begin[size_t(j) + 1];
-    const int pos = int(std::lower_bound(first, last, i) - first) + 1;
-    return base + (3 - k) + 3 * (pos - 1);
+    return base + (3 - k) + 3 * int(std::lower_bound(first, last, i) - first);
   };
   // The value index in S of the scalar entry (r, c), r ≥ c, of the kept columns.
   auto slot = [&](int r, int c) {
