@@ -166,10 +166,24 @@ void run_stage_row(const Input& in) {
   if (!WIFEXITED(status)) std::printf("| %s | crashed |||||||||||||||||||||\n", in.name.c_str());
 }
 
+// An exception's message as a table cell: its '|' would split the cell.
+std::string cell_text(const std::exception& e) {
+  std::string msg = e.what();
+  std::replace(msg.begin(), msg.end(), '|', '/');
+  return msg;
+}
+
+// One row of a table as a child process ran it: the printed row, its total seconds (negative
+// when the run failed) and the output's face count (0 when the row does not say).
+struct RowRun {
+  std::string text;
+  double total = -1, faces = 0;
+};
+
 // Planarization, old vs. new from one run: the soft local/global solver alone (stopped at the
 // paper's 1 % measure) and guided projection (flat to the default tolerance, 1e-4 of each face's
 // diameter), each as a whole pipeline in its own child process. The row and its t_total.
-std::pair<std::string, double> planarize_row(const Input& in, PlanarizeSolver solver) {
+RowRun planarize_row(const Input& in, PlanarizeSolver solver) {
   const char* name = solver == PlanarizeSolver::LocalGlobal ? "local/global (old)" : "guided projection (new)";
   char row[1024];
   try {
@@ -187,26 +201,24 @@ std::pair<std::string, double> planarize_row(const Input& in, PlanarizeSolver so
                   r.flatness.projection_iterations, stage_seconds(r, {"planarize"}), r.flatness.cpu_seconds, total,
                   total_cpu, s.planarity_max, s.planarity_mean, r.flatness.max_relative, r.flatness.mean_relative,
                   s.distance.max, s.distance.mean, 100.0 * r.flatness.fraction_within, peak_rss_mb());
-    return {row, total};
+    return {row, total, double(s.structure.num_faces)};
   } catch (const std::exception& e) {
-    std::string msg = e.what();
-    std::replace(msg.begin(), msg.end(), '|', '/');
-    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s ||||||||||||||||\n", in.name.c_str(), name, msg.c_str());
-    return {row, 0.0};
+    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s ||||||||||||||||\n", in.name.c_str(), name, cell_text(e).c_str());
+    return {row};
   }
 }
 
-// One run of `row` (its printed row and its total seconds) in a fresh child process, so a crash
-// or a leak of one mesh cannot touch the next; the row is empty when the child died.
-std::pair<std::string, double> child_row(const std::function<std::pair<std::string, double>()>& row) {
+// One run of `row` in a fresh child process, so a crash or a leak of one mesh cannot touch the
+// next; an empty text when the child died.
+RowRun child_row(const std::function<RowRun()>& row) {
   int fd[2];
-  if (pipe(fd) != 0) return {"", -1};
+  if (pipe(fd) != 0) return {};
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    const auto [text, total] = row();
-    const std::string message = std::to_string(total) + "\t" + text;
+    const RowRun run = row();
+    const std::string message = std::to_string(run.total) + "\t" + std::to_string(run.faces) + "\t" + run.text;
     if (write(fd[1], message.data(), message.size()) < 0) _exit(1);
     _exit(0);
   }
@@ -217,30 +229,28 @@ std::pair<std::string, double> child_row(const std::function<std::pair<std::stri
   close(fd[0]);
   int status = 0;
   waitpid(pid, &status, 0);
-  const size_t tab = message.find('\t');
-  if (!WIFEXITED(status) || tab == std::string::npos) return {"", -1};
-  return {message.substr(tab + 1), std::atof(message.substr(0, tab).c_str())};
+  const size_t tab = message.find('\t'), tab2 = tab == std::string::npos ? tab : message.find('\t', tab + 1);
+  if (!WIFEXITED(status) || tab2 == std::string::npos) return {};
+  return {message.substr(tab2 + 1), std::atof(message.c_str()), std::atof(message.c_str() + tab + 1)};
 }
 
 // The fastest of `repeats` rounds over all `rows`, each run in its own child process: the rows
 // of one table take turns (round 1 runs every row once, then round 2, ...), so a spell of load on
 // the machine (its speed varies by tens of percent within minutes) slows every row of a round
 // alike instead of the rows it happens to meet; the fastest run of a row is the code's speed.
-// Prints the rows in order and returns each one's fastest total (negative when every run failed).
-std::vector<double> fastest_rows(const std::vector<std::function<std::pair<std::string, double>()>>& rows,
-                                 const std::vector<std::string>& crashed, int repeats,
-                                 std::vector<std::string>* printed = nullptr) {
-  std::vector<std::string> best_row(rows.size());
-  std::vector<double> best(rows.size(), -1);
+// Prints the rows in order (`crashed[i]` for a row no run printed) and returns each one's fastest
+// run (a failed one when no run succeeded).
+std::vector<RowRun> fastest_rows(const std::vector<std::function<RowRun()>>& rows, const std::vector<std::string>& crashed,
+                                 int repeats) {
+  std::vector<RowRun> best(rows.size());
   for (int k = 0; k < std::max(1, repeats); ++k)
     for (size_t i = 0; i < rows.size(); ++i) {
-      const auto [text, total] = child_row(rows[i]);
-      if (text.empty()) continue;
-      if (best_row[i].empty() || (total >= 0 && (best[i] < 0 || total < best[i]))) best[i] = total, best_row[i] = text;
+      RowRun run = child_row(rows[i]);
+      if (run.text.empty()) continue;
+      if (best[i].text.empty() || (run.total >= 0 && (best[i].total < 0 || run.total < best[i].total))) best[i] = std::move(run);
     }
-  for (size_t i = 0; i < rows.size(); ++i) std::fputs(best_row[i].empty() ? crashed[i].c_str() : best_row[i].c_str(), stdout);
+  for (size_t i = 0; i < rows.size(); ++i) std::fputs(best[i].text.empty() ? crashed[i].c_str() : best[i].text.c_str(), stdout);
   std::fflush(stdout);
-  if (printed) *printed = best_row;
   return best;
 }
 
@@ -249,7 +259,7 @@ void print_planarize_table(const std::vector<Input>& inputs, int repeats) {
               repeats > 1 ? (" (fastest of " + std::to_string(repeats) + " interleaved rounds)").c_str() : "");
   std::printf("| mesh | solver | #tri | #faces | soft its | GP its | t_planarize | cpu_planarize | t_total | cpu_total | paper max %% | paper mean %% | plane dist max (× diameter) | plane dist mean | Hausdorff %% | mean dist %% | faces within 1e-4 %% | peak MB |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::vector<std::function<std::pair<std::string, double>()>> rows;
+  std::vector<std::function<RowRun()>> rows;
   std::vector<std::string> crashed;
   for (const auto& in : inputs)
     for (PlanarizeSolver solver : {PlanarizeSolver::LocalGlobal, PlanarizeSolver::GuidedProjection}) {
@@ -443,10 +453,14 @@ std::pair<PipelineResult, double> timed_run(const Input& in, const PipelineOptio
   return {std::move(r), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
-// Hexagons among all faces and degree-3 nodes among the interior ones, percent.
+// Hexagons among all faces, among the interior ones, and degree-3 nodes among the interior
+// ones, percent.
 double hex_percent(const MeshStatistics& s) {
   const auto hex = s.structure.faces_by_degree.count(6) ? s.structure.faces_by_degree.at(6) : 0;
   return 100.0 * hex / std::max(1, s.structure.num_faces);
+}
+double interior_hex_percent(const MeshStatistics& s) {
+  return 100.0 * (s.structure.num_interior_faces - s.structure.num_interior_non_hex) / std::max(1, s.structure.num_interior_faces);
 }
 double degree3_percent(const MeshStatistics& s) {
   int interior = 0, deg3 = 0;
@@ -567,25 +581,22 @@ PipelineOptions guidance_options(const Input& in, Guide mode) {
   return opt;
 }
 
-std::pair<std::string, double> guidance_row(const Input& in, Guide mode) {
+RowRun guidance_row(const Input& in, Guide mode) {
   const char* name = kGuideNames[int(mode)];
   char row[1024];
   try {
     const auto [r, total] = timed_run(in, guidance_options(in, mode));
     const auto& st = r.statistics.structure;
     std::snprintf(row, sizeof row, "| %s | %s | %d | %.1f | %.1f | %.1f | %d | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
-                  in.name.c_str(), name, st.num_faces, hex_percent(r.statistics),
-                  100.0 * (st.num_interior_faces - st.num_interior_non_hex) / std::max(1, st.num_interior_faces),
+                  in.name.c_str(), name, st.num_faces, hex_percent(r.statistics), interior_hex_percent(r.statistics),
                   degree3_percent(r.statistics), r.num_singularities, 100.0 * r.flatness.fraction_within, stage_seconds(r, {"validate", "guidance"}),
                   stage_seconds(r, {"features", "curvature", "metric", "curvature_shape"}), stage_seconds(r, {"field"}),
                   stage_seconds(r, {"param"}), stage_seconds(r, {"extract", "reshape"}), stage_seconds(r, {"planarize"}),
                   stage_seconds(r, {"measure"}), total);
-    return {row, total};
+    return {row, total, double(st.num_faces)};
   } catch (const std::exception& e) {
-    std::string msg = e.what();
-    std::replace(msg.begin(), msg.end(), '|', '/');
-    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s |\n", in.name.c_str(), name, msg.c_str());
-    return {row, -1.0};
+    std::snprintf(row, sizeof row, "| %s | %s | failed: %.90s |\n", in.name.c_str(), name, cell_text(e).c_str());
+    return {row};
   }
 }
 
@@ -604,24 +615,19 @@ void print_guidance_table(const std::vector<Input>& inputs, int repeats) {
               "t_curv+metric | t_field | t_param | t_extract+reshape | t_planarize | t_measure | t_total |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   constexpr int kModes = int(std::size(kGuides));
-  std::vector<std::function<std::pair<std::string, double>()>> rows;
+  std::vector<std::function<RowRun()>> rows;
   std::vector<std::string> crashed;
   for (const auto& in : inputs)
     for (Guide mode : kGuides) {
       rows.push_back([&in, mode] { return guidance_row(in, mode); });
       crashed.push_back("| " + in.name + " | " + kGuideNames[int(mode)] + " | crashed |\n");
     }
-  std::vector<std::string> printed;
-  const std::vector<double> fastest = fastest_rows(rows, crashed, repeats, &printed);
+  const std::vector<RowRun> fastest = fastest_rows(rows, crashed, repeats);
   std::vector<std::array<double, kModes>> totals(inputs.size()), faces(inputs.size());
   for (size_t i = 0; i < inputs.size(); ++i)
     for (int k = 0; k < kModes; ++k) {
-      const size_t r = i * kModes + size_t(k);
-      totals[i][size_t(k)] = fastest[r];
-      // "| mesh | run | #faces | ...": the third cell
-      size_t bar = 0;
-      for (int c = 0; c < 2 && bar != std::string::npos; ++c) bar = printed[r].find('|', bar + 1);
-      faces[i][size_t(k)] = bar == std::string::npos ? 0 : std::atof(printed[r].c_str() + bar + 1);
+      totals[i][size_t(k)] = fastest[i * kModes + size_t(k)].total;
+      faces[i][size_t(k)] = fastest[i * kModes + size_t(k)].faces;
     }
   // Controls that ask for smaller cells make more faces, each of which costs its share: the
   // seconds per output face compare the work, not the output's size.
