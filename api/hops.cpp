@@ -197,9 +197,9 @@ std::vector<nlohmann::json> tree_items(const nlohmann::json& tree, const std::st
 }
 
 // The guidance inputs as request params: GuideCurves, Orientation (or OrientationAngle, degrees in
-// plan), and AttractorPoints (one branch
-// an attractor: one point, or a polyline through several) with AttractorRadius, AttractorFactor,
-// AttractorFalloff, each a list whose k-th item is the k-th attractor's (the last one repeated).
+// plan), and AttractorPoints (one branch an attractor: one point, or a polyline through several)
+// with AttractorRadius, AttractorFactor, AttractorFalloff, each a list whose k-th item is the k-th
+// attractor's (the last one repeated).
 void guidance_params(const std::function<const nlohmann::json*(const char*)>& find, nlohmann::json& params) {
   if (const auto* gc = find("GuideCurves")) {
     nlohmann::json lines = point_tree(*gc, "GuideCurves");
@@ -248,7 +248,7 @@ void guidance_params(const std::function<const nlohmann::json*(const char*)>& fi
 std::string hops_field(const std::string& field) {
   for (auto& [hops_name, name] : exposed())
     if (field == "params." + name) return hops_name;
-  if (field == "params.orientation") return "Orientation";  // an angle's errors are as_number's, named there
+  if (field == "params.orientation") return "Orientation";
   for (auto [param, hops_name] : {std::pair{"params.feature_polylines", "FeaturePolylines"},
                                   std::pair{"params.guide_curves", "GuideCurves"}}) {
     const std::string prefix = param;

@@ -78,8 +78,6 @@ nlohmann::json parse_polylines(const nlohmann::json& v, const std::string& field
   return list;
 }
 
-// A direction [x, y, z] of finite numbers, or [0, 0, 0] for none; as text (query strings, the
-// CLI), its JSON or the bare comma-separated list "x,y,z" like the other number lists.
 // The plan direction at `degrees` from +X towards +Y: [cos, sin, 0], exact at multiples of 90°
 // (so that 90 and [0, 1, 0] are one request).
 nlohmann::json plan_direction(double degrees) {
@@ -92,8 +90,9 @@ nlohmann::json plan_direction(double degrees) {
   return nlohmann::json::array({std::cos(a), std::sin(a), 0.0});
 }
 
-// orientation: a direction [x, y, z], or an angle in degrees in plan (one number: the rows at that
-// angle from +X towards +Y, seen from +Z); as JSON or as text ("1, 0, 0", "[1, 0, 0]", "30").
+// orientation: a direction [x, y, z] of finite numbers ([0, 0, 0] for none), or an angle in
+// degrees in plan (one number: the rows at that angle from +X towards +Y, seen from +Z); as JSON
+// or as text (query strings, the CLI): its JSON or the bare comma-separated list ("1,0,0", "30").
 nlohmann::json parse_direction(const nlohmann::json& v, const std::string& field) {
   nlohmann::json d = v;
   if (v.is_string()) {

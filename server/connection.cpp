@@ -216,17 +216,19 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
   int port = -1;
   strm.get_remote_ip_and_port(client, port);
   const bool within_cap = enter(client);
-  // Left on every way out, an exception's too: a connection counted and never left would hold
-  // its client's share of the cap for the server's lifetime.
-  struct Leave {
+  // On every way out, an exception's too (a connection counted and never left would hold its
+  // client's share of the cap for the server's lifetime): leave, then close, so that a client
+  // that sees the close and connects again at once is not counted twice.
+  struct Close {
     HttpServer* server;
     const std::string& client;
-    bool left = false;
-    void now() {
-      if (!left) server->leave(client), left = true;
+    socket_t sock;
+    ~Close() {
+      server->leave(client);
+      ::shutdown(sock, SHUT_RDWR);
+      ::close(sock);
     }
-    ~Leave() { now(); }
-  } leave_on_exit{this, client};
+  } close_on_exit{this, client, sock};
   const auto refuse = [&](int status, const char* reason, const std::string& code, const std::string& msg, bool retry) {
     write_error(strm, status, reason, code, msg, retry);
     if (on_refused) on_refused(status, code);
@@ -258,9 +260,6 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
     t_close_after = false;
     if (!process_request(strm, last, closed, nullptr) || closed || t_close_after) break;
   }
-  leave_on_exit.now();  // before the close: a client that sees it may connect again at once
-  ::shutdown(sock, SHUT_RDWR);
-  ::close(sock);
   return true;
 }
 
