@@ -226,6 +226,22 @@ TEST(Param, TwoComponentsAreGaugedSeparately) {
   EXPECT_EQ(p.report.num_chains, 4);
 }
 
+TEST(Param, StiffeningAroundTheFlipsUnfoldsThem) {
+  // A canopy whose rounded map folds a few triangles: the re-solves around them (a small share
+  // of the map, the rest held) unfold them and keep the seams exact.
+  auto in = make_real_input(make_canopy(1.0, 60));
+  auto fr = run_field(in);
+  ParamOptions plain;
+  plain.stiffening = false;
+  const ParamResult folded = run_param(in, fr, plain);
+  ASSERT_GT(folded.report.flipped_triangles, 2);
+  const ParamResult p = run_param(in, fr);
+  expect_exact(in, fr, p);
+  EXPECT_EQ(p.report.flipped_triangles, 0);
+  EXPECT_GT(p.report.stiffened_unknowns, 0);
+  EXPECT_LT(p.report.stiffened_unknowns, in.mesh.num_vertices());  // under half of two per vertex
+}
+
 TEST(Param, RoundingCapStillExact) {
   auto in = make_real_input(make_ellipsoid(1.5, 1.0, 0.7, 32));
   auto fr = run_field(in);

@@ -200,12 +200,14 @@ class Problem {
     if (nx_ == 0) return;
     if (!analyzed_) {
       CholeskyOptions order;
-      // Nested dissection from 30k unknowns: 2.4× faster on a 200k-triangle mesh (8 s against
-      // 20 s with AMD), as fast on a 50k one; the analysis is shared by the re-solves. It orders
-      // vertices (a vertex's two unknowns are consecutive and couple alike), which halves the
-      // graph METIS bisects: 0.1 s against 0.25 s on a 50k-triangle mesh. Supernodal where
-      // CHOLMOD finds it pays: 0.085 s against 0.19 s per factorisation there.
-      order.nested_dissection = nx_ >= 30000;
+      // The whole map is factorised once (stiffening re-solves only around the flips), and
+      // AMD's cheaper analysis repays its extra flops up to large meshes: analysis and
+      // factorisation took 0.13 s against nested dissection's 0.19 s on a 50k-triangle mesh,
+      // 0.80 against 1.08 s on a 200k one, 5.0 against 5.4 s on an 800k one (where its factor
+      // needs 2.4× the flops, and more memory). Nested dissection from 500k unknowns, then. It
+      // orders vertices (a vertex's two unknowns are consecutive and couple alike), which halves
+      // the graph METIS bisects. Supernodal where CHOLMOD finds it pays.
+      order.nested_dissection = nx_ >= 500000;
       order.block = 2;
       order.supernodal = true;
       // Line terms couple a wedge's own unknowns only (a vertex's two, and integers), so the
@@ -224,6 +226,43 @@ class Problem {
     if (ny_ > 0) rhs -= Axy_ * y;
     Eigen::VectorXd x = solver_.solve(rhs);
     if (x.size() != nx_) throw SolverError("param: the Poisson solve failed (" + std::to_string(nx_) + " unknowns)");
+    return x;
+  }
+
+  // x re-solved over the columns marked in `moving` (#x), the others held at `x_now`:
+  // A_mm x_m = b_m − A_my y − A_mf x_f, factorised on its own (the whole system's factor stays).
+  // Empty when that system cannot be factorised.
+  Eigen::VectorXd solve_x_around(const Eigen::VectorXd& y, const Eigen::VectorXd& x_now,
+                                 const std::vector<uint8_t>& moving) const {
+    std::vector<int> local(nx_, -1);
+    int nm = 0;
+    for (int c = 0; c < nx_; ++c)
+      if (moving[c]) local[c] = nm++;
+    Eigen::VectorXd held = x_now;
+    for (int c = 0; c < nx_; ++c)
+      if (moving[c]) held[c] = 0;
+    Eigen::VectorXd rhs = bx_ - Axx_.selfadjointView<Eigen::Lower>() * held;
+    if (ny_ > 0) rhs -= Axy_ * y;
+    std::vector<Eigen::Triplet<double>> lower;
+    for (int j = 0; j < nx_; ++j) {
+      if (local[j] < 0) continue;
+      for (SpMat::InnerIterator it(Axx_, j); it; ++it)
+        if (local[it.row()] >= 0) lower.emplace_back(local[it.row()], local[j], it.value());
+    }
+    SpMat A(nm, nm);
+    A.setFromTriplets(lower.begin(), lower.end());
+    Eigen::VectorXd b(nm);
+    for (int c = 0; c < nx_; ++c)
+      if (local[c] >= 0) b[local[c]] = rhs[c];
+    SparseCholesky solver;
+    CholeskyOptions order;
+    order.supernodal = true;
+    if (!solver.analyze(A, order) || !solver.factorize(A)) return {};
+    const Eigen::VectorXd xm = solver.solve(b);
+    if (xm.size() != nm) return {};
+    Eigen::VectorXd x = x_now;
+    for (int c = 0; c < nx_; ++c)
+      if (local[c] >= 0) x[c] = xm[local[c]];
     return x;
   }
 
@@ -615,22 +654,59 @@ Eigen::VectorXd round_integers(Problem& P, int ny, bool pinned_by_singularities,
   return y;
 }
 
-// Triangles whose wedge values have signed area ≤ 0.
+// Whether triangle f's wedge values have signed area ≤ 0 (folded or collapsed).
+bool folded(const CutLayout& L, const std::vector<Vec2>& vals, int f) {
+  const Vec2 a = vals[L.corner_wedge[3 * f + 1]] - vals[L.corner_wedge[3 * f]];
+  const Vec2 b = vals[L.corner_wedge[3 * f + 2]] - vals[L.corner_wedge[3 * f]];
+  return !(a.x() * b.y() - a.y() * b.x() > 0);
+}
+
 int count_wedge_flips(const CutLayout& L, const std::vector<Vec2>& vals, int nf) {
   int n = 0;
-  for (int f = 0; f < nf; ++f) {
-    const Vec2 a = vals[L.corner_wedge[3 * f + 1]] - vals[L.corner_wedge[3 * f]];
-    const Vec2 b = vals[L.corner_wedge[3 * f + 2]] - vals[L.corner_wedge[3 * f]];
-    if (!(a.x() * b.y() - a.y() * b.x() > 0)) ++n;
-  }
+  for (int f = 0; f < nf; ++f) n += folded(L, vals, f);
   return n;
 }
 
-// Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part;
-// x and wv are replaced whenever a re-solve has fewer flips.
-void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, int nx, double h,
-             const Eigen::VectorXd& y, const CancelToken* cancel, StageProgress& progress, Eigen::VectorXd& x,
-             std::vector<Vec2>& wv, ParamReport& rep) {
+// Vertices of the triangles folded in `wv`, grown by `rings` rings of faces.
+std::vector<uint8_t> around_flips(const TriMesh& m, const CutLayout& L, const std::vector<Vec2>& wv, int rings) {
+  std::vector<uint8_t> near(m.num_vertices(), 0);
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (folded(L, wv, f)) near[m.F[f][0]] = near[m.F[f][1]] = near[m.F[f][2]] = 1;
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<uint8_t> grown = near;
+    for (const auto& F : m.F)
+      if (near[F[0]] || near[F[1]] || near[F[2]]) grown[F[0]] = grown[F[1]] = grown[F[2]] = 1;
+    near = std::move(grown);
+  }
+  return near;
+}
+
+// The x columns (#x) of the vertices within `rings` rings of faces of a folded triangle; empty
+// when that is half the unknowns or more (then the whole map is re-solved).
+std::vector<uint8_t> columns_around_flips(const TriMesh& m, const CutLayout& L, const std::vector<Vec2>& wv,
+                                          const std::vector<int>& xcol, int nx, int rings) {
+  constexpr double kMaxLocalShare = 0.5;
+  const std::vector<uint8_t> near = around_flips(m, L, wv, rings);
+  std::vector<uint8_t> moving(nx, 0);
+  int count = 0;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (near[v] && xcol[v] >= 0) moving[xcol[v]] = moving[xcol[v] + 1] = 1, count += 2;
+  if (count >= kMaxLocalShare * nx) moving.clear();
+  return moving;
+}
+
+// Stiffening: raise the weight of distorted and flipped faces and re-solve the continuous part
+// around the flips (the rest of the map held); x and wv are replaced whenever a re-solve has
+// fewer flips.
+void stiffen(const TriMesh& m, Problem& P, const CutLayout& L, const std::vector<int>& xcol, const ParamOptions& opt,
+             int nx, double h, const Eigen::VectorXd& y, const CancelToken* cancel, StageProgress& progress,
+             Eigen::VectorXd& x, std::vector<Vec2>& wv, ParamReport& rep) {
+  // A stiffened face sheds its distortion over a few rings: 12 removed as many flips as a
+  // re-solve of the whole map on every mesh tried (fertility 5 → 4, a 50k-triangle mesh 12 → 1)
+  // and more on a 200k one (117 → 98 against 101); 4 rings left 176 there. The local system
+  // factorises in a fraction of the whole one's time (0.01 s against 0.09 s at 50k).
+  constexpr int kRings = 12;
+  const int nf = m.num_faces();
   int flips = count_wedge_flips(L, wv, nf);
   if (!(opt.stiffening && flips > 0 && nx > 0)) return;
   std::vector<double>& w = P.weights();
@@ -642,11 +718,17 @@ void stiffen(Problem& P, const CutLayout& L, const ParamOptions& opt, int nf, in
       w[f] += d;
     }
     P.assemble();
-    P.factorize();
-    const Eigen::VectorXd x2 = P.solve_x(y);
+    const std::vector<uint8_t> moving = columns_around_flips(m, L, wv, xcol, nx, kRings);
+    Eigen::VectorXd x2;
+    if (!moving.empty()) x2 = P.solve_x_around(y, x, moving);
+    if (x2.size() != nx) {
+      P.factorize();
+      x2 = P.solve_x(y);
+    }
     std::vector<Vec2> wv2 = P.wedge_values(x2, y);
     const int f2 = count_wedge_flips(L, wv2, nf);
     rep.stiffening_iterations = it + 1;
+    rep.stiffened_unknowns = moving.empty() ? nx : int(std::count(moving.begin(), moving.end(), uint8_t(1)));
     // A re-solve that removes no flip ends it: the remaining flips sit at pinned singularities.
     if (!(f2 < flips)) break;
     x = x2, wv = std::move(wv2), flips = f2;
@@ -776,23 +858,6 @@ std::vector<LineTerm> lattice_line_terms(const TriMesh& m, const TriTopology& t,
   return terms;
 }
 
-// Vertices of the triangles folded in `wv`, grown by two rings of faces.
-std::vector<uint8_t> around_flips(const TriMesh& m, const CutLayout& L, const std::vector<Vec2>& wv) {
-  std::vector<uint8_t> near(m.num_vertices(), 0);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const Vec2 a = wv[L.corner_wedge[3 * f + 1]] - wv[L.corner_wedge[3 * f]];
-    const Vec2 b = wv[L.corner_wedge[3 * f + 2]] - wv[L.corner_wedge[3 * f]];
-    if (!(a.x() * b.y() - a.y() * b.x() > 0)) near[m.F[f][0]] = near[m.F[f][1]] = near[m.F[f][2]] = 1;
-  }
-  for (int ring = 0; ring < 2; ++ring) {
-    std::vector<uint8_t> grown = near;
-    for (const auto& F : m.F)
-      if (near[F[0]] || near[F[1]] || near[F[2]]) grown[F[0]] = grown[F[1]] = grown[F[2]] = 1;
-    near = std::move(grown);
-  }
-  return near;
-}
-
 // The re-solve with the marked edges on lattice lines. Where it folds triangles (a line meeting a
 // singularity or a corner at an angle the lattice cannot follow) the lines around them are let go
 // and it is solved once more; if that still folds more than the plain map, the plain map stays.
@@ -812,7 +877,7 @@ void hold_lines(const TriMesh& m, const TriTopology& t, const CutLayout& L, cons
       rep.num_line_edges = int(terms.size() / 2);
       return;
     }
-    const std::vector<uint8_t> near = around_flips(m, L, wv_lines);
+    const std::vector<uint8_t> near = around_flips(m, L, wv_lines, 2);
     std::erase_if(terms, [&](const LineTerm& lt) { return near[L.wedges[lt.wedge].vertex] != 0; });
   }
   P.set_line_terms({});
@@ -934,7 +999,7 @@ ParamResult compute_seamless_param(const TriMesh& m, const TriTopology& t,
   if (ny == 0) res.report.energy_relaxed = P.energy(wv);
   res.report.energy_rounded = P.energy(wv);
   if (line_edges && !line_edges->empty()) hold_lines(m, t, L, *line_edges, shift, y, P, x, wv, res.report);
-  stiffen(P, L, opt, nf, nx, h, y, cancel, progress, x, wv, res.report);
+  stiffen(m, P, L, xcol, opt, nx, h, y, cancel, progress, x, wv, res.report);
 
   std::vector<Vec2> tchain;
   const std::vector<Vec2> exact = exact_wedge_values(L, Z, U, xcol, x, y, opt.snap, shift, &tchain, res);

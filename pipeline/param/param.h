@@ -63,9 +63,10 @@ struct ParamOptions {
   double model_scale = 1;   //!< model units per normalised unit (the refusal names hex_size in model units)
   int max_rounding_steps = -1;  //!< cap on greedy rounding iterations (-1 = all integer unknowns)
   bool stiffening = true;   //!< re-solve with stiffened weights to remove flipped triangles
-  //! At most this many re-solves (stops at the first that removes no flip). One: on every shared
-  //! and generated mesh with flips, and on 50k and 200k-triangle ones, a second never removed one.
-  int stiffening_iterations = 1;
+  //! At most this many re-solves (stops at the first that removes no flip). Each re-solves the
+  //! map around the flips only, so they are cheap: on a 200k-triangle mesh three took the flips
+  //! 117 → 98 → 87 → 59 (a re-solve of the whole map: 117 → 101, then 105).
+  int stiffening_iterations = 3;
   double snap = 1.0 / (1 << 20);  //!< dyadic grid for exact seams (must be a power of two)
   //! #F factor on the hex size per face (size guidance): the target Jacobian of face f is divided
   //! by face_size[f] and a cell counts 1 / face_size[f]² of a uniform one; empty = uniform size.
@@ -121,6 +122,7 @@ struct ParamReport {
   double seam_residual = 0;       //!< max over cut edges of |uv_g − (R^k uv_f + t)|; exactly 0
   int num_cut_edges = 0, num_chains = 0, num_singularities = 0;
   int stiffening_iterations = 0;  //!< re-solves spent removing flips
+  int stiffened_unknowns = 0;     //!< continuous unknowns the last of them re-solved (all: the whole map)
   double energy_relaxed = 0, energy_rounded = 0;  //!< Σ_f A_f |∇(a,b) − target|², before/after rounding
   int num_line_edges = 0;  //!< edges held on a lattice line (the `line_edges` argument)
   //! With face_size: faces whose factor the hex-size bounds clamped, and the smallest factor
