@@ -151,46 +151,22 @@ class Problem {
     if (matrix) Ayy_ = Eigen::MatrixXd::Zero(ny_, ny_);
     bx_ = Eigen::VectorXd::Zero(nx_);
     by_ = Eigen::VectorXd::Zero(ny_);
-    std::vector<int> cols;
-    std::vector<std::array<Vec2, 2>> D;  // per local col: D_0[:,k], D_1[:,k]
-    for (int f = 0; f < m_.num_faces(); ++f) {
-      const FaceGeom& g = geom_[f];
-      cols.clear();
-      for (int c = 0; c < 3; ++c)
-        for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) cols.push_back(k.col);
-      std::sort(cols.begin(), cols.end());
-      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-      const int nc = static_cast<int>(cols.size());
-      D.assign(nc, {Vec2::Zero(), Vec2::Zero()});
-      for (int c = 0; c < 3; ++c)
-        for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) {
-          const int li = static_cast<int>(std::lower_bound(cols.begin(), cols.end(), k.col) - cols.begin());
-          D[li][0] += k.v.x() * g.grad[c];
-          D[li][1] += k.v.y() * g.grad[c];
-        }
-      const double w = weight_[f] * g.area;
-      for (int i = 0; i < nc; ++i) {
-        const double bi = w * (D[i][0].dot(g.J.row(0).transpose()) + D[i][1].dot(g.J.row(1).transpose()));
-        if (cols[i] < nx_) bx_[cols[i]] += bi;
-        else by_[cols[i] - nx_] += bi;
-        for (int j = 0; j < nc && matrix; ++j) {
-          // a and b decouple away from the cuts: keep the pattern sparse (and independent of
-          // the weights, so that re-assemblies scatter into it).
-          const double dd = D[i][0].dot(D[j][0]) + D[i][1].dot(D[j][1]);
-          if (dd == 0) continue;
-          const double a = w * dd;
-          const int ci = cols[i], cj = cols[j];
-          if (ci < nx_ && cj < nx_) {
-            if (cj <= ci) txx.emplace_back(ci, cj, a);
-          } else if (ci < nx_) {
-            txy.emplace_back(ci, cj - nx_, a);
-          } else if (cj >= nx_) {
-            Ayy_(ci - nx_, cj - nx_) += a;
-          }
-        }
+    auto rhs = [&](int ci, double bi) {
+      if (ci < nx_) bx_[ci] += bi;
+      else by_[ci - nx_] += bi;
+    };
+    auto entry = [&](int ci, int cj, double a) {
+      if (ci < nx_ && cj < nx_) {
+        if (cj <= ci) txx.emplace_back(ci, cj, a);
+      } else if (ci < nx_) {
+        txy.emplace_back(ci, cj - nx_, a);
+      } else if (cj >= nx_) {
+        Ayy_(ci - nx_, cj - nx_) += a;
       }
-    }
-    add_line_terms(txx, txy, matrix);
+    };
+    FaceScratch scratch;
+    for (int f = 0; f < m_.num_faces(); ++f) face_terms(f, matrix, scratch, entry, rhs);
+    line_terms(matrix, entry, rhs, [](int) { return true; });
     if (!matrix) return;
     if (!scatter(txx, Axx_, xx_slot_)) set_pattern(txx, nx_, Axx_, xx_slot_);
     if (!scatter(txy, Axy_, xy_slot_)) set_pattern(txy, ny_, Axy_, xy_slot_);
@@ -230,7 +206,8 @@ class Problem {
   }
 
   // x re-solved over the columns marked in `moving` (#x), the others held at `x_now`:
-  // A_mm x_m = b_m − A_my y − A_mf x_f, factorised on its own (the whole system's factor stays).
+  // A_mm x_m = b_m − A_my y − A_mf x_f, assembled from the faces and line terms that hold a
+  // moving column only and factorised on its own (the whole system and its factor stay).
   // Empty when that system cannot be factorised.
   Eigen::VectorXd solve_x_around(const Eigen::VectorXd& y, const Eigen::VectorXd& x_now,
                                  const std::vector<uint8_t>& moving) const {
@@ -238,22 +215,34 @@ class Problem {
     int nm = 0;
     for (int c = 0; c < nx_; ++c)
       if (moving[c]) local[c] = nm++;
-    Eigen::VectorXd held = x_now;
-    for (int c = 0; c < nx_; ++c)
-      if (moving[c]) held[c] = 0;
-    Eigen::VectorXd rhs = bx_ - Axx_.selfadjointView<Eigen::Lower>() * held;
-    if (ny_ > 0) rhs -= Axy_ * y;
+    auto value = [&](int c) { return c < nx_ ? x_now[c] : y[c - nx_]; };
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(nm);
     std::vector<Eigen::Triplet<double>> lower;
-    for (int j = 0; j < nx_; ++j) {
-      if (local[j] < 0) continue;
-      for (SpMat::InnerIterator it(Axx_, j); it; ++it)
-        if (local[it.row()] >= 0) lower.emplace_back(local[it.row()], local[j], it.value());
+    auto rhs = [&](int ci, double bi) {
+      if (ci < nx_ && local[ci] >= 0) b[local[ci]] += bi;
+    };
+    auto entry = [&](int ci, int cj, double a) {
+      if (ci >= nx_ || local[ci] < 0) return;
+      if (cj < nx_ && local[cj] >= 0) {
+        if (local[cj] <= local[ci]) lower.emplace_back(local[ci], local[cj], a);
+      } else {
+        b[local[ci]] -= a * value(cj);  // a held column: its term moves to the right-hand side
+      }
+    };
+    auto holds_moving = [&](const std::vector<Coef>& form) {
+      for (const Coef& k : form)
+        if (k.col < nx_ && local[k.col] >= 0) return true;
+      return false;
+    };
+    FaceScratch scratch;
+    for (int f = 0; f < m_.num_faces(); ++f) {
+      bool touches = false;
+      for (int c = 0; c < 3 && !touches; ++c) touches = holds_moving(wcoef_[L_.corner_wedge[3 * f + c]]);
+      if (touches) face_terms(f, true, scratch, entry, rhs);
     }
+    line_terms(true, entry, rhs, [&](int wedge) { return holds_moving(wcoef_[wedge]); });
     SpMat A(nm, nm);
     A.setFromTriplets(lower.begin(), lower.end());
-    Eigen::VectorXd b(nm);
-    for (int c = 0; c < nx_; ++c)
-      if (local[c] >= 0) b[local[c]] = rhs[c];
     SparseCholesky solver;
     CholeskyOptions order;
     order.supernodal = true;
@@ -322,28 +311,56 @@ class Problem {
   }
 
  private:
-  // weight·(c·value(wedge) − target)² for every line term, into the same blocks as the faces'.
-  void add_line_terms(std::vector<Eigen::Triplet<double>>& txx, std::vector<Eigen::Triplet<double>>& txy,
-                      bool matrix) {
+  struct FaceScratch {
+    std::vector<int> cols;
+    std::vector<std::array<Vec2, 2>> D;  // per local col: D_0[:,k], D_1[:,k]
+  };
+
+  // Face f's terms of the energy: entry(ci, cj, a) for both orders of every coupled pair of its
+  // columns (with matrix), rhs(ci, b) for each of them.
+  template <class Entry, class Rhs>
+  void face_terms(int f, bool matrix, FaceScratch& s, Entry&& entry, Rhs&& rhs) const {
+    const FaceGeom& g = geom_[f];
+    s.cols.clear();
+    for (int c = 0; c < 3; ++c)
+      for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) s.cols.push_back(k.col);
+    std::sort(s.cols.begin(), s.cols.end());
+    s.cols.erase(std::unique(s.cols.begin(), s.cols.end()), s.cols.end());
+    const int nc = static_cast<int>(s.cols.size());
+    s.D.assign(nc, {Vec2::Zero(), Vec2::Zero()});
+    for (int c = 0; c < 3; ++c)
+      for (const Coef& k : wcoef_[L_.corner_wedge[3 * f + c]]) {
+        const int li = static_cast<int>(std::lower_bound(s.cols.begin(), s.cols.end(), k.col) - s.cols.begin());
+        s.D[li][0] += k.v.x() * g.grad[c];
+        s.D[li][1] += k.v.y() * g.grad[c];
+      }
+    const double w = weight_[f] * g.area;
+    for (int i = 0; i < nc; ++i) {
+      rhs(s.cols[i], w * (s.D[i][0].dot(g.J.row(0).transpose()) + s.D[i][1].dot(g.J.row(1).transpose())));
+      for (int j = 0; j < nc && matrix; ++j) {
+        // a and b decouple away from the cuts: keep the pattern sparse (and independent of
+        // the weights, so that re-assemblies scatter into it).
+        const double dd = s.D[i][0].dot(s.D[j][0]) + s.D[i][1].dot(s.D[j][1]);
+        if (dd != 0) entry(s.cols[i], s.cols[j], w * dd);
+      }
+    }
+  }
+
+  // weight·(c·value(wedge) − target)² for every line term whose wedge `use` accepts, through
+  // the same callbacks as face_terms.
+  template <class Entry, class Rhs, class Use>
+  void line_terms(bool matrix, Entry&& entry, Rhs&& rhs, Use&& use) const {
     for (const LineTerm& lt : lines_) {
+      if (!use(lt.wedge)) continue;
       const std::vector<Coef>& form = wcoef_[lt.wedge];
       for (const Coef& i : form) {
         const double ci = lt.c.dot(i.v);
         if (ci == 0) continue;
-        const double bi = lt.weight * lt.target * ci;
-        if (i.col < nx_) bx_[i.col] += bi;
-        else by_[i.col - nx_] += bi;
+        rhs(i.col, lt.weight * lt.target * ci);
         for (const Coef& j : form) {
           if (!matrix) break;
           const double a = lt.weight * ci * lt.c.dot(j.v);
-          if (a == 0) continue;
-          if (i.col < nx_ && j.col < nx_) {
-            if (j.col <= i.col) txx.emplace_back(i.col, j.col, a);
-          } else if (i.col < nx_) {
-            txy.emplace_back(i.col, j.col - nx_, a);
-          } else if (j.col >= nx_) {
-            Ayy_(i.col - nx_, j.col - nx_) += a;
-          }
+          if (a != 0) entry(i.col, j.col, a);
         }
       }
     }
@@ -703,8 +720,8 @@ void stiffen(const TriMesh& m, Problem& P, const CutLayout& L, const std::vector
              Eigen::VectorXd& x, std::vector<Vec2>& wv, ParamReport& rep) {
   // A stiffened face sheds its distortion over a few rings: 12 removed as many flips as a
   // re-solve of the whole map on every mesh tried (fertility 5 → 4, a 50k-triangle mesh 12 → 1)
-  // and more on a 200k one (117 → 98 against 101); 4 rings left 176 there. The local system
-  // factorises in a fraction of the whole one's time (0.01 s against 0.09 s at 50k).
+  // and more on a 200k one (117 → 98 against 101); 4 rings left 176 there. The local system is
+  // assembled and factorised in a fraction of the whole one's time (0.01 s against 0.11 s at 50k).
   constexpr int kRings = 12;
   const int nf = m.num_faces();
   int flips = count_wedge_flips(L, wv, nf);
@@ -717,11 +734,11 @@ void stiffen(const TriMesh& m, Problem& P, const CutLayout& L, const std::vector
       const double d = s2 <= 0 ? 5.0 : std::min(5.0, std::abs(s1 - 1) + std::abs(s2 - 1));
       w[f] += d;
     }
-    P.assemble();
     const std::vector<uint8_t> moving = columns_around_flips(m, L, wv, xcol, nx, kRings);
     Eigen::VectorXd x2;
     if (!moving.empty()) x2 = P.solve_x_around(y, x, moving);
     if (x2.size() != nx) {
+      P.assemble();
       P.factorize();
       x2 = P.solve_x(y);
     }
