@@ -347,12 +347,17 @@ void merge_slivers(const TriTopology& t, const ExtractOptions& opt, Overlay& ov,
         slivers.push_back(p);
     if (slivers.empty()) break;
     std::stable_sort(slivers.begin(), slivers.end(), [&](int a, int b) { return area[a] < area[b]; });
+    // Borders of the slivers only: a map over every cell's borders was most of this phase and
+    // grew faster than the mesh (0.86 s on a 200k-triangle mesh, 10× the 50k one's).
+    std::vector<uint8_t> is_sliver(np, 0);
+    for (int p : slivers) is_sliver[p] = 1;
     std::unordered_map<uint64_t, double> shared;
     for (int s = 0; s < ns; ++s) {
       const int r = ov.reverse[s];
       if (!ov.remain[s] || r < 0 || on_feature(ov, t, s)) continue;  // never merged across a feature
-      const int A = ov.uf.find(ov.seg_piece[s]), B = ov.uf.find(ov.seg_piece[r]);
-      shared[pair_key(A, B)] += segment_length(ov, s);
+      const int A = ov.uf.find(ov.seg_piece[s]);
+      if (!is_sliver[A]) continue;
+      shared[pair_key(A, ov.uf.find(ov.seg_piece[r]))] += segment_length(ov, s);
     }
     const Neighbours nbrs = neighbour_lists(shared, np);
     int merged = 0;
