@@ -499,9 +499,12 @@ void measure_flatness(PipelineResult& r, const PlanarizeOptions& opt, double sca
   fl.fraction_within = n ? 1.0 - double(fl.faces_above) / double(n) : 1.0;
 }
 
-// Every output face above the flatness tolerance, worst first by its ratio to the tolerance:
-// index (of the returned mesh), plane distance and tolerance, both in model units.
+// The output faces above the flatness tolerance, worst first by their ratio to the tolerance:
+// index (of the returned mesh), plane distance and tolerance, both in model units. The worst
+// kListedFaces only: on a large mesh left to the soft solver that is every face, and one warning
+// of megabytes (the per-face within_tolerance flags name them all).
 void warn_faces_above_tolerance(PipelineResult& r, const PlanarizeOptions& opt, double scale) {
+  constexpr size_t kListedFaces = 1000;
   if (r.flatness.faces_above == 0) return;
   const auto& fp = r.statistics.face_planarity;
   struct Above {
@@ -522,9 +525,12 @@ void warn_faces_above_tolerance(PipelineResult& r, const PlanarizeOptions& opt, 
     w << opt.tolerance_relative << " x each face's diameter";
   w << "); face: plane distance (model units, x tolerance), worst first:";
   w.precision(3);
-  for (size_t i = 0; i < above.size(); ++i)
+  const size_t listed = std::min(above.size(), kListedFaces);
+  for (size_t i = 0; i < listed; ++i)
     w << (i ? "," : "") << " " << above[i].face << ": " << above[i].distance << " ("
       << above[i].distance / std::max(above[i].tolerance, 1e-300) << ")";
+  if (listed < above.size())
+    w << "; and " << above.size() - listed << " more (each face's within_tolerance says which)";
   r.warnings.push_back(w.str());
 }
 

@@ -184,3 +184,22 @@ TEST(FlatnessUnits, EveryFaceAboveTheToleranceIsWarnedByIndex) {
   for (int f : listed) second_component += f >= r.mesh.num_faces() / 2;
   EXPECT_GT(second_component, 0) << "the second component's faces by their index in the returned mesh";
 }
+
+// Above 1,000 faces the warning lists the worst 1,000 and counts the rest, so a large mesh left
+// to the soft solver does not return a warning of megabytes.
+TEST(FlatnessUnits, TheWarningListsTheWorstThousandFaces) {
+  PipelineOptions opt;
+  opt.planarize.solver = PlanarizeSolver::LocalGlobal;
+  opt.planarize.tolerance = 1e-7;
+  opt.compute_distance = false;
+  const PipelineResult r = run_pipeline(to_poly_mesh(make("roof", 64)), opt);
+  ASSERT_GT(r.flatness.faces_above, 1000);
+  const std::string head = "planarize: " + std::to_string(r.flatness.faces_above) + " face(s) above the flatness tolerance";
+  const auto it = std::find_if(r.warnings.begin(), r.warnings.end(), [&](const std::string& w) { return w.rfind(head, 0) == 0; });
+  ASSERT_NE(it, r.warnings.end()) << "no warning starting with '" << head << "'";
+  // Parentheses: three in the head ("face(s)", the tolerance, the columns), one per listed face, the tail's.
+  EXPECT_EQ(std::count(it->begin(), it->end(), '('), 3 + 1000 + 1);
+  const std::string tail = "; and " + std::to_string(r.flatness.faces_above - 1000) + " more";
+  EXPECT_NE(it->find(tail), std::string::npos) << it->substr(it->size() - std::min<size_t>(it->size(), 200));
+  EXPECT_LT(it->size(), 40000u);
+}
