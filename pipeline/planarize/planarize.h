@@ -39,9 +39,11 @@ struct PlanarizeOptions {
   double exact_min_angle = 1.0;
   int warm_start_iterations = 8;  //!< local/global steps before guided projection (0: none)
   //! Budget of one guided-projection factorisation (flops, predicted by the symbolic analysis;
-  //! 2e10 is some 3 s on one core, reached near 300k input triangles). Above it the stage
-  //! runs the soft solver alone and warns: a bounded request beats a flat one that takes minutes.
-  double projection_max_flops = 2e10;
+  //! reached near 1M input triangles). Above it the stage runs the soft solver alone and warns:
+  //! a bounded request beats a flat one that takes minutes. An 800k-triangle mesh needs 7e10:
+  //! guided projection took 16.5 s there (17 factorisations, one core) and was flat to the
+  //! tolerance, where the soft solver alone took 72 s and left 90 % of the faces above it.
+  double projection_max_flops = 1.2e11;
   int projection_iterations = 60;  //!< cap on guided-projection (Gauss–Newton) iterations
   double projection_closeness = 1e-4;  //!< guided projection: penalty on a step across the surface (constraints weigh 1)
   double projection_fairness = 1e-5;   //!< guided projection: penalty on any step
