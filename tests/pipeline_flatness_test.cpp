@@ -203,3 +203,19 @@ TEST(FlatnessUnits, TheWarningListsTheWorstThousandFaces) {
   EXPECT_NE(it->find(tail), std::string::npos) << it->substr(it->size() - std::min<size_t>(it->size(), 200));
   EXPECT_LT(it->size(), 40000u);
 }
+
+// exact_planes on a flat plate: every face's plane is the same, so a vertex of two or three faces
+// has no point where its planes meet well; it is left where guided projection put it and counted
+// as ill-conditioned (the report says why: only the plate's corners, of one face each, move onto
+// their plane), and the faces are still flat to round-off.
+TEST(FlatnessUnits, ExactPlanesCountTheVerticesWithParallelPlanes) {
+  PipelineOptions opt;
+  opt.planarize.exact_planes = true;
+  const PipelineResult r = run_pipeline(to_poly_mesh(make("plate", 16)), opt);
+  std::cout << "plate exact: " << r.flatness.exact_vertices << " vertices on plane intersections, "
+            << r.flatness.exact_ill_conditioned << " ill-conditioned, " << r.flatness.exact_over_determined
+            << " over-determined, of " << r.mesh.num_vertices() << "\n";
+  EXPECT_GT(r.flatness.exact_ill_conditioned, 0.9 * r.mesh.num_vertices());
+  EXPECT_LT(r.flatness.exact_vertices, r.flatness.exact_ill_conditioned / 10);
+  EXPECT_LE(worst_relative(r.mesh), 1e-9);
+}
